@@ -1,0 +1,94 @@
+# Default configuration: every number the paper fixes, with the paper's value.
+# Angles in degrees unless a key says otherwise; dynamics run in radians.
+seed: 20251005                    # the one seed; every random stream is split from it (SeedSequence)
+
+simulation:
+  sample_period_s: 0.0025         # Section 4.3: 2.5 ms
+  rk4_substeps: 1                 # fixed RK4 steps per sample (zero-order-hold torque)
+  saturate_torque: false          # clip torques at tau_max_Nm (off: the paper's laws are unsaturated)
+  initial_q_deg: [0.0, 0.0]       # DESIGN §3: start hanging at rest
+  initial_qdot_dps: [0.0, 0.0]
+
+plant:                            # Table 1
+  l_m: [0.45, 0.45]
+  tau_max_Nm: [150.0, 15.0]
+  kg_Nm: [40.28, 1.81]
+  gravity_mps2: 9.81
+  coefficients: {m11_const: 2.351, m11_cos: 0.167, m12_const: 0.102, m12_cos: 0.083, m22: 0.102,
+                 c11: 0.167, c12: 0.083, c21: 0.084, g1: 3.92, g2: 0.186, b1: 2.288, b2: 0.175}
+  physical: {m1_kg: 23.902, lc1_m: 0.091, I1_kgm2: 1.266, m2_kg: 3.880, lc2_m: 0.048, I2_kgm2: 0.093}
+
+controllers:                      # Section 4.1
+  pd:   {kp: [157.0, 6.3], rho: [0.3, 0.45]}
+  tanh: {kp: [100.0, 6.3], rho: [0.65, 0.65]}
+  pdn:  {rho: [0.3, 0.45]}
+
+metrics:
+  settling_band: 0.05             # DESIGN §8: fraction of |q~_i(0)|
+  settling_min_step_deg: 1.0      # band reference for a joint not commanded to move (|q~_i(0)| < this)
+
+workspace:                        # Fig. 1b stand-in: a joint-space grid below the shoulder
+  q1_range_deg: [-70.0, 10.0]
+  q2_range_deg: [50.0, 150.0]
+  grid: [10, 10]                  # 100 desired positions
+  split: checkerboard             # 50 training / 50 held-out
+
+calibration:                      # Section 4.1 criteria for the 100 gains
+  horizon_s: 5.0
+  kp1_bounds: [20.0, 400.0]
+  kp2_bounds: [1.0, 30.0]
+  coarse_grid: [16, 16]           # candidate gain pairs per point, log-spaced
+  refine_grid: [9, 9]             # second pass around the best candidate
+  limits: {overshoot_pct: 1.0, settling_s: 2.5, tau_Nm: [150.0, 15.0], qdot_dps: [135.0, 270.0]}
+  chunks: 4                       # Snakemake jobs
+
+rbf:                              # eq. (9), (11), (12)
+  sigma_deg: [7.8, 13.8]
+  sigma_rule: fixed               # fixed | rule11 (largest sigma with every off-diagonal activation < 0.5)
+  strict_condition11: false       # true: refuse a sigma that violates (11)
+  kp_floor: [1.0, 0.1]            # positivity floor of the gain maps (Section 3.2 needs k_p > 0)
+  max_condition_number: 1.0e+12
+  positivity_grid: 81             # points per axis of the dense check grid
+
+regulation:                       # Fig. 3-4
+  setpoint_deg: [-40.0, 120.0]
+  horizon_s: 5.0
+
+montecarlo:                       # Fig. 5-6 and Section 4.2 statistics
+  trials: 200
+  setpoints_deg: [[-40.0, 120.0], [0.0, 90.0], [-20.0, 140.0]]
+  rel_sd: 0.05                    # DESIGN §9: sd of the relative perturbation
+  rel_bound: 0.15                 # truncation at +-15 %
+  mode: coefficients              # coefficients | physical
+  horizon_s: 3.0
+  chunk_size: 100                 # trials per Snakemake job
+
+disturbance:                      # Fig. 7
+  setpoint_deg: [-40.0, 120.0]
+  joint: 2
+  torque_Nm: 6.0
+  start_s: 3.0
+  duration_s: 0.15
+  horizon_s: 6.0
+  recovery_band_deg: 1.0
+
+tracking:                         # Fig. 8, Section 4.3
+  n_points: 200
+  duration_s: 25.0
+  owl_center_m: [0.20, -0.51]   # bounding-box centre of our owl (Fig. 8a is not published)
+  owl_height_m: 0.25
+
+statistics:
+  alpha: 0.05
+  ci_level: 0.95
+  bootstrap_resamples: 2000
+  ci_method: percentile           # percentile | BCa
+  test: kruskal                   # kruskal (the paper's) | friedman (paired by plant) decides the verdicts
+
+sensitivity:                      # variants of the same rules: only overrides are listed
+  variants:
+    band_2pct: {metrics: {settling_band: 0.02}}
+    sd_10pct: {montecarlo: {rel_sd: 0.10}}
+    physical: {montecarlo: {mode: physical}}
+    horizon_5s: {montecarlo: {horizon_s: 5.0}}
+    friedman: {statistics: {test: friedman}}

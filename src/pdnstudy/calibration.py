@@ -1,0 +1,100 @@
+"""Gain calibration at the workspace points (Section 3.1, third step; Section 4.1).
+
+For each desired position, the PD law (5) with fixed ρ (``k_vi = ρ_i k_pi``)
+is started from rest at ``q(0)`` and the proportional gains ``(k_p1, k_p2)``
+are chosen to
+
+    minimize   L2 (eq. 19, RMS of ‖q̃‖ in degrees over the calibration horizon)
+    subject to overshoot < 1 %, settling time (band of DESIGN §8) < 2.5 s,
+               |τ1| < 150 N m, |τ2| < 15 N m, |q̇1| < 135 deg/s, |q̇2| < 270 deg/s
+
+(the paper's criteria, all from config). The search is a grid search in two
+passes, each one batched simulator call over all candidates of all points of
+a chunk: a log-spaced ``coarse_grid`` between the configured gain bounds, then a
+``refine_grid`` spanning the coarse neighbours of the best candidate. The best
+candidate is the feasible one with the least L2; where no candidate is
+feasible, the one with the least total normalized violation is kept and the
+point is flagged ``feasible = False`` (never dropped).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .controllers import pd_gains
+from .metrics import constraint_margins
+from .simulate import Schedule, simulate
+
+
+def log_grid(lo_hi, n) -> np.ndarray:
+    return np.geomspace(float(lo_hi[0]), float(lo_hi[1]), int(n))
+
+
+def _pairs(a, b) -> np.ndarray:
+    g1, g2 = np.meshgrid(a, b, indexing="ij")
+    return np.stack([g1.ravel(), g2.ravel()], -1)
+
+
+def violation(margins: dict, limits: dict) -> np.ndarray:
+    """Total normalized constraint violation (0 when feasible), shape (N,)."""
+    scale = {"margin_overshoot_pct": limits["overshoot_pct"], "margin_settling_s": limits["settling_s"],
+             "margin_tau_Nm": np.asarray(limits["tau_Nm"], float),
+             "margin_qdot_dps": np.asarray(limits["qdot_dps"], float)}
+    total = 0.0
+    for key, s in scale.items():
+        m = np.where(np.isinf(margins[key]), -10.0 * np.asarray(s), margins[key])
+        total = total + np.sum(np.maximum(-m, 0.0) / s, axis=-1)
+    return total
+
+
+def evaluate(qd_deg, kp, rho, sim: dict, limits: dict) -> tuple[dict, dict]:
+    """Simulate PD regulation for candidate gains.
+
+    ``qd_deg`` (P, 2) and ``kp`` (P, M, 2): M candidates per point. Returns the
+    metrics and margins with arrays of shape (P, M, ...).
+    """
+    p_, m_ = kp.shape[:2]
+    qd = np.repeat(np.deg2rad(np.asarray(qd_deg, float)), m_, axis=0)
+    kp_flat = kp.reshape(-1, 2)
+    sched = Schedule(np.array([0]), qd[None], kp_flat[None], pd_gains(kp_flat, rho)[None])
+    res = simulate(sim["plant"], sim["nominal"], "pd", sched, t_end_s=sim["horizon_s"],
+                   sample_period_s=sim["sample_period_s"], substeps=sim["substeps"],
+                   q0_rad=sim["q0_rad"], qdot0_rad_s=sim["qdot0_rad_s"], settling_band=sim["settling_band"],
+                   tau_max_Nm=sim.get("tau_max_Nm"), saturate=sim.get("saturate", False))
+    margins = constraint_margins(res.metrics, limits)
+    shape = lambda d: {k: v.reshape((p_, m_) + v.shape[1:]) for k, v in d.items()}  # noqa: E731
+    return shape(res.metrics), shape(margins)
+
+
+def _best(metrics, margins, limits) -> np.ndarray:
+    """Index of the best candidate per point (P,): feasible with least L2, else least violation."""
+    viol = violation(margins, limits)
+    score = np.where(margins["feasible"], metrics["L2_deg"], np.inf)
+    best_feasible = np.argmin(score, axis=1)
+    best_violation = np.argmin(viol, axis=1)
+    return np.where(np.isfinite(score.min(axis=1)), best_feasible, best_violation)
+
+
+def calibrate(qd_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, limits, sim) -> dict:
+    """Calibrate ``(k_p1, k_p2)`` at each of the points ``qd_deg`` (P, 2), degrees.
+
+    Returns a dict of ``(P, ...)`` arrays: ``kp``, ``kv``, the metrics and the
+    margins of the chosen gains, and ``feasible``.
+    """
+    qd_deg = np.atleast_2d(np.asarray(qd_deg, float))
+    a, b = log_grid(kp1_bounds, coarse_grid[0]), log_grid(kp2_bounds, coarse_grid[1])
+    coarse = np.broadcast_to(_pairs(a, b), (qd_deg.shape[0], a.size * b.size, 2))
+    met, mar = evaluate(qd_deg, coarse, rho, sim, limits)
+    i = _best(met, mar, limits)
+    i1, i2 = np.unravel_index(i, (a.size, b.size))
+    # second pass: a finer log grid between the coarse neighbours of the best candidate
+    fine = np.empty((qd_deg.shape[0], refine_grid[0] * refine_grid[1], 2))
+    for p in range(qd_deg.shape[0]):
+        lo1, hi1 = a[max(i1[p] - 1, 0)], a[min(i1[p] + 1, a.size - 1)]
+        lo2, hi2 = b[max(i2[p] - 1, 0)], b[min(i2[p] + 1, b.size - 1)]
+        fine[p] = _pairs(log_grid((lo1, hi1), refine_grid[0]), log_grid((lo2, hi2), refine_grid[1]))
+    met, mar = evaluate(qd_deg, fine, rho, sim, limits)
+    j = _best(met, mar, limits)
+    take = lambda d: {k: v[np.arange(v.shape[0]), j] for k, v in d.items()}  # noqa: E731
+    kp = fine[np.arange(fine.shape[0]), j]
+    return {"kp": kp, "kv": pd_gains(kp, rho), **take(met), **take(mar)}

@@ -1,0 +1,88 @@
+"""The paper's experiments (Section 4) as functions of the config and the gain map.
+
+* ``controller_gains``: PD and Tanh keep their fixed gains (tuned for
+  (−40°, 120°)); PDN evaluates its network at the desired position.
+* ``regulation``: Fig. 3-4, one set-point, nominal plant, all three laws.
+* ``disturbance``: Fig. 7, regulation plus a torque pulse on one joint.
+* ``tracking``: Fig. 8, point-to-point through the owl, PDN re-evaluating its
+  gains at every new set-point.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .config import nominal_coefficients, sim_kwargs
+from .controllers import pd_gains, pdn_gains
+from .simulate import Pulse, Schedule, disturbance_samples, simulate
+
+CONTROLLERS = ("PD", "Tanh", "PDN")
+LAW = {"PD": "pd", "Tanh": "tanh", "PDN": "pd"}
+
+
+def controller_gains(cfg: dict, kp_map, qd_deg) -> dict:
+    """``{name: (kp, kv)}`` with arrays ``(..., 2)`` for desired positions ``qd_deg`` (..., 2)."""
+    qd_deg = np.asarray(qd_deg, float)
+    c = cfg["controllers"]
+    out = {}
+    for name, key in (("PD", "pd"), ("Tanh", "tanh")):
+        kp = np.broadcast_to(np.asarray(c[key]["kp"], float), qd_deg.shape)
+        out[name] = (kp, pd_gains(kp, c[key]["rho"]))
+    out["PDN"] = pdn_gains(kp_map, qd_deg, c["pdn"]["rho"])
+    return out
+
+
+def _batch(cfg, kp_map, qd_deg_per_segment, starts, controllers=CONTROLLERS):
+    """Schedule and laws for the listed controllers (one trajectory each)."""
+    gains = controller_gains(cfg, kp_map, qd_deg_per_segment)          # (S, 2) each
+    qd = np.deg2rad(np.asarray(qd_deg_per_segment, float))
+    stack = lambda i: np.stack([gains[c][i] for c in controllers], 1)   # (S, C, 2)  # noqa: E731
+    sched = Schedule(np.asarray(starts), np.repeat(qd[:, None, :], len(controllers), 1), stack(0), stack(1))
+    return sched, [LAW[c] for c in controllers], gains
+
+
+def regulation(cfg: dict, kp_map, setpoint_deg=None, horizon_s=None, pulses=()):
+    """Simulate the three regulators on the nominal plant with full series.
+
+    Returns ``(SimResult, gains)`` where trajectory ``i`` is ``CONTROLLERS[i]``.
+    """
+    sp = np.asarray(cfg["regulation"]["setpoint_deg"] if setpoint_deg is None else setpoint_deg, float)
+    t_end = cfg["regulation"]["horizon_s"] if horizon_s is None else horizon_s
+    sched, laws, gains = _batch(cfg, kp_map, sp[None], [0])
+    nominal = nominal_coefficients(cfg)
+    kw = sim_kwargs(cfg)
+    n_samples = int(round(t_end / kw["sample_period_s"]))
+    dist = disturbance_samples(pulses, n_samples, kw["sample_period_s"]) if pulses else None
+    res = simulate(nominal, nominal, laws, sched, t_end_s=t_end, record=True, disturbance_Nm=dist, **kw)
+    return res, {c: (gains[c][0][0], gains[c][1][0]) for c in CONTROLLERS}
+
+
+def disturbance_pulse(cfg: dict) -> Pulse:
+    d = cfg["disturbance"]
+    return Pulse(joint=d["joint"] - 1, torque_Nm=d["torque_Nm"], start_s=d["start_s"], duration_s=d["duration_s"])
+
+
+def disturbance(cfg: dict, kp_map):
+    """Fig. 7: regulation to the disturbance set-point with the configured torque pulse."""
+    d = cfg["disturbance"]
+    return regulation(cfg, kp_map, d["setpoint_deg"], d["horizon_s"], pulses=[disturbance_pulse(cfg)])
+
+
+def tracking(cfg: dict, kp_map, owl_q_deg):
+    """Fig. 8: point-to-point tracking of the owl set-points ``owl_q_deg`` (n, 2).
+
+    The arm starts at rest on the first owl point (the previous point is the
+    initial condition, Section 1) and the set-point steps through points
+    2, ..., n and back to 1, closing the path; each is held for
+    ``duration_s / n`` (an integer number of samples).
+    """
+    tr = cfg["tracking"]
+    kw = sim_kwargs(cfg)
+    owl_q_deg = np.asarray(owl_q_deg, float)
+    n_samples = int(round(tr["duration_s"] / kw["sample_period_s"]))
+    per = n_samples // len(owl_q_deg)
+    targets = np.roll(owl_q_deg, -1, axis=0)
+    sched, laws, _ = _batch(cfg, kp_map, targets, np.arange(len(owl_q_deg)) * per)
+    kw["q0_rad"], kw["qdot0_rad_s"] = tuple(np.deg2rad(owl_q_deg[0])), (0.0, 0.0)
+    nominal = nominal_coefficients(cfg)
+    return simulate(nominal, nominal, laws, sched, t_end_s=tr["duration_s"], record=True, **kw)

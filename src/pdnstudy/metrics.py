@@ -1,0 +1,198 @@
+"""Performance metrics of the paper, on time series and streaming.
+
+All integrals use the trapezoid rule on the sample grid ``t_k = k h``:
+
+* ``L2_deg``: eq. (19), ``sqrt((1/T) ∫ ‖q̃‖² dt)``, the RMS of ‖q̃‖ in degrees;
+* ``ISE_deg2s``: ``∫ ‖q̃‖² dt`` (deg² s) and ``ISE_over_T_deg2 = ISE / T`` (deg²),
+  which is what the paper's Monte Carlo boxplots call "L2" (DESIGN §9);
+* ``energy_J``: eq. (20), ``∫ |τ1 q̇1 + τ2 q̇2| dt`` with q̇ in rad/s;
+* ``Ts_s``: settling time per joint, the first sample after the last one at
+  which ``|q̃_i| > band max(|q̃_i(0)|, min_step_deg)`` (DESIGN §8; NaN if still
+  outside at T). ``min_step_deg`` gives a joint that is not commanded to move
+  (``q̃_i(0) = 0``, e.g. q1 at the set-point (0°, 90°)) a band of its own;
+* ``overshoot_pct``: largest excursion past the set-point, in % of ``|q̃_i(0)|``;
+* ``e_final_deg``: ``|q̃_i(T)|``; ``tau_peak_Nm``: the signed sample of largest
+  magnitude; ``qdot_max_dps``: the largest ``|q̇_i|``.
+
+``StreamingMetrics`` keeps O(N) memory; the functions below compute the same
+quantities from full ``(K+1, N, 2)`` series (for plots and as a cross-check).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+RAD2DEG = 180.0 / math.pi
+
+
+# --- on full time series (axis 0 is time) -------------------------------------
+
+def ise_deg2s(t_s, err_deg):
+    """``∫ ‖q̃‖² dt`` by the trapezoid rule; ``err_deg`` shape ``(K+1, ..., 2)``."""
+    return np.trapezoid(np.sum(np.asarray(err_deg) ** 2, axis=-1), t_s, axis=0)
+
+
+def l2_rms_deg(t_s, err_deg):
+    """Eq. (19): RMS of ‖q̃‖ over [0, T], degrees."""
+    return np.sqrt(ise_deg2s(t_s, err_deg) / (t_s[-1] - t_s[0]))
+
+
+def energy_J(t_s, tau_Nm, qdot_rad_s):
+    """Eq. (20): ``∫ |τ · q̇| dt``."""
+    return np.trapezoid(np.abs(np.sum(np.asarray(tau_Nm) * np.asarray(qdot_rad_s), axis=-1)), t_s, axis=0)
+
+
+def signed_peak(x, axis=0):
+    """The sample of largest magnitude along ``axis``, with its sign."""
+    x = np.asarray(x)
+    idx = np.expand_dims(np.argmax(np.abs(x), axis=axis), axis)
+    return np.take_along_axis(x, idx, axis=axis).squeeze(axis)
+
+
+def settling_time_s(t_s, err_deg, band, min_step_deg=1.0):
+    """DESIGN §8: first sample after the last one outside ``band max(|q̃(0)|, min_step)``; NaN if never settled."""
+    err = np.abs(np.asarray(err_deg))
+    outside = err > band * np.maximum(err[0], min_step_deg)
+    n = err.shape[0]
+    last_out = n - 1 - np.argmax(outside[::-1], axis=0)
+    last_out = np.where(outside.any(axis=0), last_out, -1)
+    ts = np.asarray(t_s)[np.minimum(last_out + 1, n - 1)]
+    return np.where(last_out >= n - 1, np.nan, ts)
+
+
+def overshoot_pct(err_deg):
+    """Largest excursion past the set-point in % of ``|q̃(0)|`` (0 if none)."""
+    err = np.asarray(err_deg)
+    sign0 = np.sign(err[0])
+    past = np.max(-err * sign0, axis=0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(sign0 != 0, np.maximum(past, 0.0) / np.abs(err[0]) * 100.0, 0.0)
+
+
+def series_metrics(t_s, qd_rad, q_rad, qdot_rad_s, tau_Nm, band, min_step_deg=1.0):
+    """All metrics from full series ``(K+1, N, 2)``; same keys as ``StreamingMetrics.finalize``."""
+    err = (np.asarray(qd_rad) - np.asarray(q_rad)) * RAD2DEG
+    ise = ise_deg2s(t_s, err)
+    ts = settling_time_s(t_s, err, band, min_step_deg)
+    return {
+        "L2_deg": np.sqrt(ise / (t_s[-1] - t_s[0])),
+        "ISE_deg2s": ise,
+        "ISE_over_T_deg2": ise / (t_s[-1] - t_s[0]),
+        "energy_J": energy_J(t_s, tau_Nm, qdot_rad_s),
+        "tau_peak_Nm": signed_peak(tau_Nm),
+        "tau_final_Nm": np.asarray(tau_Nm)[-1],
+        "qdot_max_dps": np.max(np.abs(qdot_rad_s), axis=0) * RAD2DEG,
+        "Ts_s": ts,
+        "settled": ~np.isnan(ts),
+        "overshoot_pct": overshoot_pct(err),
+        "e_final_deg": np.abs(err[-1]),
+        "e_initial_deg": err[0],
+    }
+
+
+# --- streaming ----------------------------------------------------------------
+
+class StreamingMetrics:
+    """Accumulates the metrics sample by sample in O(N) memory.
+
+    ``update(k, err_rad, qdot_rad_s, tau_Nm)`` takes per-joint lists/arrays of
+    shape ``(2, N)`` for sample ``k`` (called for k = 0, 1, ..., K in order).
+    """
+
+    def __init__(self, n: int, sample_period_s: float, settling_band: float, min_step_deg: float = 1.0):
+        self.n, self.h, self.band = n, float(sample_period_s), float(settling_band)
+        self.min_step_deg = float(min_step_deg)
+        self.k_last = -1
+
+    def update(self, k, err_rad, qdot_rad_s, tau_Nm):
+        e = np.asarray(err_rad) * RAD2DEG          # (2, N)
+        wd = np.abs(np.asarray(qdot_rad_s)) * RAD2DEG
+        tau = np.asarray(tau_Nm)
+        f = e[0] * e[0] + e[1] * e[1]
+        p = np.abs(tau[0] * qdot_rad_s[0] + tau[1] * qdot_rad_s[1])
+        if k == 0:
+            self.e0 = e.copy()
+            self.thresh = self.band * np.maximum(np.abs(e), self.min_step_deg)
+            self.sign0 = np.sign(e)
+            self.f0, self.sum_f = f, f.copy()
+            self.p0, self.sum_p = p, p.copy()
+            self.tau_peak = tau.copy()
+            self.wmax = wd
+            self.last_out = np.where(np.abs(e) > self.thresh, 0, -1)
+            self.past = -e * self.sign0
+        else:
+            self.sum_f += f
+            self.sum_p += p
+            self.tau_peak = np.where(np.abs(tau) > np.abs(self.tau_peak), tau, self.tau_peak)
+            np.maximum(self.wmax, wd, out=self.wmax)
+            self.last_out = np.where(np.abs(e) > self.thresh, k, self.last_out)
+            np.maximum(self.past, -e * self.sign0, out=self.past)
+        self.f_last, self.p_last, self.e_last, self.tau_last = f, p, e, tau
+        self.k_last = k
+
+    def finalize(self) -> dict:
+        """Metric arrays, trajectory-major: ``(N,)`` for scalars, ``(N, 2)`` per joint."""
+        if self.k_last < 1:
+            raise ValueError("need at least two samples")
+        T = self.k_last * self.h
+        ise = self.h * (self.sum_f - 0.5 * (self.f0 + self.f_last))
+        energy = self.h * (self.sum_p - 0.5 * (self.p0 + self.p_last))
+        settled = self.last_out < self.k_last
+        ts = np.where(settled, (self.last_out + 1) * self.h, np.nan)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            os_pct = np.where(self.sign0 != 0, np.maximum(self.past, 0.0) / np.abs(self.e0) * 100.0, 0.0)
+        return {
+            "L2_deg": np.sqrt(ise / T),
+            "ISE_deg2s": ise,
+            "ISE_over_T_deg2": ise / T,
+            "energy_J": energy,
+            "tau_peak_Nm": self.tau_peak.T.copy(),
+            "tau_final_Nm": self.tau_last.T.copy(),
+            "qdot_max_dps": self.wmax.T.copy(),
+            "Ts_s": ts.T.copy(),
+            "settled": settled.T.copy(),
+            "overshoot_pct": os_pct.T.copy(),
+            "e_final_deg": np.abs(self.e_last).T.copy(),
+            "e_initial_deg": self.e0.T.copy(),
+        }
+
+
+def constraint_margins(metrics: dict, limits: dict) -> dict:
+    """Margins to the calibration criteria of Section 4.1 (positive = satisfied).
+
+    ``limits`` keys: ``overshoot_pct`` (scalar), ``settling_s`` (scalar),
+    ``tau_Nm`` (2,), ``qdot_dps`` (2,). Unsettled joints get margin ``-inf``.
+    Returns ``(N, 2)`` arrays keyed ``margin_overshoot_pct``, ``margin_settling_s``,
+    ``margin_tau_Nm``, ``margin_qdot_dps`` and ``feasible`` ``(N,)``.
+    """
+    ts = np.where(np.isnan(metrics["Ts_s"]), np.inf, metrics["Ts_s"])
+    out = {
+        "margin_overshoot_pct": limits["overshoot_pct"] - metrics["overshoot_pct"],
+        "margin_settling_s": limits["settling_s"] - ts,
+        "margin_tau_Nm": np.asarray(limits["tau_Nm"], float) - np.abs(metrics["tau_peak_Nm"]),
+        "margin_qdot_dps": np.asarray(limits["qdot_dps"], float) - metrics["qdot_max_dps"],
+    }
+    out["feasible"] = np.all(np.stack([np.all(v > 0, axis=-1) for v in out.values()]), axis=0)
+    return out
+
+
+def joint_column(name: str, joint: int) -> str:
+    """Per-joint column name: ``Ts_s`` -> ``Ts1_s``, ``margin_tau_Nm`` -> ``margin_tau1_Nm``."""
+    if name.startswith("margin_"):
+        return "margin_" + joint_column(name[len("margin_"):], joint)
+    head, sep, rest = name.partition("_")
+    return f"{head}{joint}{sep}{rest}"
+
+
+def per_joint_columns(metrics: dict) -> dict:
+    """Flatten ``(N, 2)`` metric arrays into per-joint 1-D columns (``(N,)`` ones kept)."""
+    out = {}
+    for k, v in metrics.items():
+        v = np.asarray(v)
+        if v.ndim == 2:
+            out[joint_column(k, 1)], out[joint_column(k, 2)] = v[:, 0], v[:, 1]
+        else:
+            out[k] = v
+    return out

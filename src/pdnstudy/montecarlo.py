@@ -1,0 +1,99 @@
+"""Monte Carlo robustness study (Section 4.2, Fig. 5-6; DESIGN §9).
+
+Each trial perturbs the plant by independent truncated-Gaussian relative
+factors ``1 + δ``, ``δ ~ N(0, rel_sd²)`` truncated at ``±rel_bound``:
+
+* mode ``coefficients`` (the paper's): every Table 1 coefficient on its own;
+* mode ``physical``: the link masses, centre-of-mass distances, inertias and
+  friction coefficients of DESIGN §7, so the perturbed plant is still a
+  physically consistent arm (symmetric positive definite M, Christoffel C).
+
+Controllers keep the nominal gravity model. The three controllers of a
+set-point see the same perturbed plants (common random numbers), and trial
+``t`` of set-point ``s`` draws from ``SeedSequence(seed, spawn_key=(s, t))``,
+so a trial's plant does not depend on how trials are chunked into jobs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+from scipy.stats import truncnorm
+
+from .config import nominal_coefficients, physical_params, sim_kwargs
+from .experiments import CONTROLLERS, LAW, controller_gains
+from .metrics import per_joint_columns
+from .model import COEFFICIENT_NAMES, Coefficients, PhysicalParams, perturbed
+from .simulate import Schedule, simulate
+
+PHYSICAL_NAMES = ("m1_kg", "lc1_m", "I1_kgm2", "m2_kg", "lc2_m", "I2_kgm2", "b1", "b2")
+MC_STREAM = 1  # first spawn-key entry reserved for the Monte Carlo
+
+
+def parameter_names(mode: str) -> tuple[str, ...]:
+    return {"coefficients": COEFFICIENT_NAMES, "physical": PHYSICAL_NAMES}[mode]
+
+
+def trial_factors(seed: int, setpoint_index: int, trials, n_params: int, rel_sd: float, rel_bound: float):
+    """Relative factors ``(len(trials), n_params)`` for the given trial indices."""
+    a = rel_bound / rel_sd
+    out = np.empty((len(trials), n_params))
+    for row, t in enumerate(trials):
+        rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(MC_STREAM, setpoint_index, int(t))))
+        out[row] = 1.0 + rel_sd * truncnorm.rvs(-a, a, size=n_params, random_state=rng)
+    return out
+
+
+def perturbed_plant(nominal: Coefficients, physical: PhysicalParams, mode: str, factors) -> Coefficients:
+    """A batch of plants, one per row of ``factors``."""
+    if mode == "coefficients":
+        return perturbed(nominal, factors)
+    scaled = replace(physical, **{n: getattr(physical, n) * factors[:, i] for i, n in enumerate(PHYSICAL_NAMES)})
+    return scaled.coefficients()
+
+
+def run_chunk(cfg: dict, kp_map, setpoint_index: int, trials) -> tuple[dict, dict]:
+    """Simulate ``trials`` (indices) at one set-point for the three controllers.
+
+    Returns ``(columns, bands)``: ``columns`` is a dict of 1-D arrays, one row
+    per (controller, trial); ``bands`` holds ``n`` and the per-sample mean and
+    sd of q̃ over these trials, ``(K+1, 3, 2)``, for Fig. 5.
+    """
+    mc = cfg["montecarlo"]
+    trials = np.asarray(trials)
+    qd_deg = np.asarray(mc["setpoints_deg"][setpoint_index], float)
+    names = parameter_names(mc["mode"])
+    factors = trial_factors(cfg["seed"], setpoint_index, trials, len(names), mc["rel_sd"], mc["rel_bound"])
+    nominal = nominal_coefficients(cfg)
+    plants = perturbed_plant(nominal, physical_params(cfg), mc["mode"], factors)
+    n, c = len(trials), len(CONTROLLERS)
+    plant3 = Coefficients.from_stacked(np.tile(plants.stacked(), (c, 1)), nominal.gravity_mps2)
+    gains = controller_gains(cfg, kp_map, qd_deg[None])
+    kp = np.concatenate([np.repeat(gains[k][0], n, 0) for k in CONTROLLERS])
+    kv = np.concatenate([np.repeat(gains[k][1], n, 0) for k in CONTROLLERS])
+    sched = Schedule(np.array([0]), np.deg2rad(qd_deg)[None, None, :], kp[None], kv[None])
+    laws = [LAW[k] for k in CONTROLLERS for _ in range(n)]
+    res = simulate(plant3, nominal, laws, sched, t_end_s=mc["horizon_s"], band_groups=c, **sim_kwargs(cfg))
+    cols = {
+        "setpoint_index": np.full(n * c, setpoint_index),
+        "qd1_deg": np.full(n * c, qd_deg[0]), "qd2_deg": np.full(n * c, qd_deg[1]),
+        "controller": np.repeat(np.array(CONTROLLERS), n), "trial": np.tile(trials, c),
+        **per_joint_columns(res.metrics),
+        "saturated_samples": res.saturated_samples,
+    }
+    for i, name in enumerate(names):
+        cols[f"factor_{name}"] = np.tile(factors[:, i], c)
+    return cols, {"n": np.array(n), "mean_deg": res.err_mean_deg, "sd_deg": res.err_sd_deg}
+
+
+def combine_bands(parts) -> dict:
+    """Pool per-chunk ``(n, mean, sd)`` into the mean and sd over all trials (Chan et al.)."""
+    ns = np.array([float(p["n"]) for p in parts])
+    means = np.stack([p["mean_deg"] for p in parts])
+    sds = np.stack([p["sd_deg"] for p in parts])
+    total = ns.sum()
+    w = ns[:, None, None, None]
+    mean = (w * means).sum(0) / total
+    ss = ((w - 1) * sds**2).sum(0) + (w * (means - mean) ** 2).sum(0)
+    return {"n": np.array(total), "mean_deg": mean, "sd_deg": np.sqrt(ss / max(total - 1, 1))}

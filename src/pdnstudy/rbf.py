@@ -1,0 +1,122 @@
+"""Gaussian RBF interpolation networks for the proportional gains, eq. (9), (11), (12).
+
+One network per joint ``i``: ``k_pi(q_d) = Σ_j w_ij exp(-(‖q_d − C_j‖ / σ_i)²)``
+with centres ``C_j`` the training desired positions in joint space and all
+distances in degrees (DESIGN §4: σ = 7.8 and 13.8 only make sense in degrees).
+The weights solve the interpolation system (12), ``Φ_i w_i = k_i``.
+
+Stability (Section 3.2) needs ``k_pi > 0``; a Gaussian interpolant need not be
+positive away from its centres, so the gain map clamps to a configured floor
+and ``positivity_report`` says where that happens.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import solve
+from scipy.spatial.distance import cdist, pdist
+
+LN2 = math.log(2.0)
+
+
+def activation_matrix(centers_deg, sigma_deg: float) -> np.ndarray:
+    """Φ of eq. (11)-(12): ``exp(-(‖C_k − C_j‖/σ)²)``, shape (m, m)."""
+    d = cdist(centers_deg, centers_deg)
+    return np.exp(-((d / sigma_deg) ** 2))
+
+
+def max_offdiag_activation(centers_deg, sigma_deg: float) -> float:
+    """Largest off-diagonal activation; condition (11) asks for < 0.5."""
+    return float(np.exp(-((pdist(centers_deg).min() / sigma_deg) ** 2)))
+
+
+def sigma_rule11(centers_deg, safety: float = 0.99) -> float:
+    """A σ that satisfies (11): ``safety × d_min / sqrt(ln 2)``, d_min the closest centre pair."""
+    return safety * float(pdist(centers_deg).min()) / math.sqrt(LN2)
+
+
+@dataclass(frozen=True)
+class GainNetwork:
+    """Two interpolation networks (one per joint) and the positivity floor."""
+
+    centers_deg: np.ndarray   # (m, 2)
+    weights: np.ndarray       # (m, 2): column i is joint i's w_i
+    sigma_deg: np.ndarray     # (2,)
+    floor: np.ndarray         # (2,)
+
+    def raw(self, qd_deg) -> np.ndarray:
+        """Eq. (9) without the floor, ``(..., 2)`` for ``qd_deg`` of shape ``(..., 2)``."""
+        qd = np.asarray(qd_deg, float)
+        d2 = cdist(qd.reshape(-1, 2), self.centers_deg, "sqeuclidean")
+        out = np.stack([np.exp(-d2 / s**2) @ self.weights[:, i] for i, s in enumerate(self.sigma_deg)], -1)
+        return out.reshape(qd.shape)
+
+    def __call__(self, qd_deg) -> np.ndarray:
+        """The gain map used by PDN: eq. (9) clamped at the positivity floor."""
+        return np.maximum(self.raw(qd_deg), self.floor)
+
+    def to_dict(self) -> dict:
+        return {k: np.asarray(getattr(self, k)).tolist() for k in ("centers_deg", "weights", "sigma_deg", "floor")}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "GainNetwork":
+        return cls(**{k: np.asarray(d[k], float) for k in ("centers_deg", "weights", "sigma_deg", "floor")})
+
+    @classmethod
+    def from_json(cls, path) -> "GainNetwork":
+        with open(path) as fh:
+            return cls.from_dict(json.load(fh)["network"])
+
+
+def fit_network(centers_deg, kp_train, sigma_deg, floor, *, max_condition_number=1e12,
+                strict_condition11=False) -> tuple[GainNetwork, dict]:
+    """Solve eq. (12) for each joint; returns the network and a fit report.
+
+    Raises ``ValueError`` when Φ is singular or worse conditioned than
+    ``max_condition_number`` (naming the σ to lower), and, with
+    ``strict_condition11``, when a σ violates (11).
+    """
+    centers = np.asarray(centers_deg, float)
+    kp_train = np.asarray(kp_train, float)
+    report, weights = {"joints": []}, []
+    for i, s in enumerate(np.asarray(sigma_deg, float)):
+        phi = activation_matrix(centers, s)
+        act = max_offdiag_activation(centers, s)
+        cond = float(np.linalg.cond(phi))
+        if strict_condition11 and act >= 0.5:
+            raise ValueError(
+                f"rbf.sigma_deg[{i}] = {s} violates condition (11): largest off-diagonal activation "
+                f"{act:.3f} >= 0.5; use sigma < {sigma_rule11(centers, 1.0):.3f} deg")
+        if not np.isfinite(cond) or cond > max_condition_number:
+            raise ValueError(
+                f"interpolation system (12) for joint {i + 1} is singular or badly conditioned "
+                f"(cond = {cond:.3g} > {max_condition_number:.3g}); lower rbf.sigma_deg[{i}] = {s}")
+        weights.append(solve(phi, kp_train[:, i], assume_a="pos"))
+        report["joints"].append({"joint": i + 1, "sigma_deg": s, "max_offdiag_activation": act,
+                                 "condition11_holds": act < 0.5, "condition_number": cond})
+    net = GainNetwork(centers, np.stack(weights, -1), np.asarray(sigma_deg, float), np.asarray(floor, float))
+    return net, report
+
+
+def positivity_report(net: GainNetwork, q1_range_deg, q2_range_deg, n: int, inside=None) -> dict:
+    """Evaluate the raw interpolants on an ``n x n`` grid (optionally masked by ``inside``).
+
+    Returns per joint the minimum raw gain, its location, and the fraction of
+    grid points where the floor acts.
+    """
+    g1, g2 = np.meshgrid(np.linspace(*q1_range_deg, n), np.linspace(*q2_range_deg, n), indexing="ij")
+    q = np.stack([g1.ravel(), g2.ravel()], -1)
+    if inside is not None:
+        q = q[inside(q)]
+    raw = net.raw(q)
+    out = []
+    for i in range(2):
+        j = int(np.argmin(raw[:, i]))
+        out.append({"joint": i + 1, "kp_min": float(raw[j, i]), "at_q1_deg": float(q[j, 0]),
+                    "at_q2_deg": float(q[j, 1]), "floor": float(net.floor[i]),
+                    "floor_fraction": float(np.mean(raw[:, i] < net.floor[i]))})
+    return {"grid_points": int(q.shape[0]), "joints": out}

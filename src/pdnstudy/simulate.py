@@ -1,0 +1,277 @@
+"""Batched sampled-data simulation of the arm under PD-type control.
+
+One call simulates ``N`` trajectories at once (``N`` from 1 to 10^5):
+
+* sampled-data control: the torque is computed at each sample ``t_k = k h`` and
+  held (zero-order hold) until ``t_{k+1}``; the plant, eq. (1), is integrated
+  over each sample with ``substeps`` fixed steps of classical RK4;
+* piecewise-constant set-point schedules: segment ``s`` starts at sample
+  ``Schedule.start_sample[s]`` and carries its own set-point and gains, so
+  point-to-point tracking (and PDN gains re-evaluated at every set-point) is a
+  schedule with many segments;
+* additive torque disturbances acting on the plant, held over each sample;
+* per-trajectory plant parameters (a ``Coefficients`` with ``(N,)`` fields);
+* streaming metrics (``metrics.StreamingMetrics``, O(N) memory whatever the
+  horizon) and, on request, the full time series and the per-sample mean and
+  standard deviation of the error over groups of trajectories (Fig. 5).
+
+State is kept as ``(2, N)`` arrays (joint-major) so the inner loop works on
+contiguous rows; results are returned trajectory-major, ``(N, 2)``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+
+from .controllers import LAWS
+from .metrics import StreamingMetrics
+from .model import Coefficients
+
+RAD2DEG = 180.0 / math.pi
+
+
+class SimulationDiverged(RuntimeError):
+    """A state became non-finite."""
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """Piecewise-constant set-points and gains.
+
+    ``qd_rad``, ``kp``, ``kv`` have shape ``(S, N, 2)`` or ``(S, 1, 2)``;
+    ``start_sample`` is ``(S,)`` increasing integers starting at 0.
+    """
+
+    start_sample: np.ndarray
+    qd_rad: np.ndarray
+    kp: np.ndarray
+    kv: np.ndarray
+
+    def __post_init__(self):
+        starts = np.asarray(self.start_sample)
+        if starts.ndim != 1 or starts[0] != 0 or np.any(np.diff(starts) <= 0):
+            raise ValueError("start_sample must be strictly increasing integers starting at 0")
+        for name in ("qd_rad", "kp", "kv"):
+            arr = getattr(self, name)
+            if arr.ndim != 3 or arr.shape[0] != starts.size or arr.shape[2] != 2:
+                raise ValueError(f"{name} must have shape (S, N or 1, 2) with S = {starts.size}")
+
+
+def constant_schedule(qd_rad, kp, kv) -> Schedule:
+    """A single set-point; each argument ``(2,)`` or ``(N, 2)``."""
+    as3 = lambda a: np.atleast_2d(np.asarray(a, float))[None]  # noqa: E731
+    return Schedule(np.array([0]), as3(qd_rad), as3(kp), as3(kv))
+
+
+@dataclass(frozen=True)
+class Pulse:
+    """A torque pulse on the plant: ``torque_Nm`` on ``joint`` (0 or 1) over [start, start + duration)."""
+
+    joint: int
+    torque_Nm: float
+    start_s: float
+    duration_s: float
+
+
+def disturbance_samples(pulses: Sequence[Pulse], n_samples: int, sample_period_s: float) -> np.ndarray:
+    """Disturbance torque held over each sample, shape ``(n_samples, 2)``.
+
+    A pulse covers the samples ``k`` with ``start ≤ k h < start + duration``;
+    the boundaries are rounded to the sample grid.
+    """
+    d = np.zeros((n_samples, 2))
+    for p in pulses:
+        k0 = int(round(p.start_s / sample_period_s))
+        k1 = int(round((p.start_s + p.duration_s) / sample_period_s))
+        d[max(k0, 0):max(min(k1, n_samples), 0), p.joint] += p.torque_Nm
+    return d
+
+
+@dataclass
+class SimResult:
+    """What a simulation returns. Arrays are trajectory-major.
+
+    ``metrics``: dict of ``(N, 2)`` / ``(N,)`` arrays (see ``StreamingMetrics``).
+    ``t_s``, ``q_rad``, ``qdot_rad_s``, ``tau_Nm``, ``qd_rad``: full series
+    ``(K+1, N, 2)`` when ``record=True``, else None.
+    ``err_mean_deg``, ``err_sd_deg``: ``(K+1, G, 2)`` when ``band_groups=G``.
+    ``saturated_samples``: ``(N,)`` count of samples where any torque was clipped.
+    """
+
+    metrics: dict
+    saturated_samples: np.ndarray
+    t_s: np.ndarray | None = None
+    q_rad: np.ndarray | None = None
+    qdot_rad_s: np.ndarray | None = None
+    tau_Nm: np.ndarray | None = None
+    qd_rad: np.ndarray | None = None
+    err_mean_deg: np.ndarray | None = None
+    err_sd_deg: np.ndarray | None = None
+    extras: dict = field(default_factory=dict)
+
+
+def _accel(p: Coefficients, q1, q2, w1, w2, tau1, tau2):
+    """q̈ of eq. (1) for component arrays, with an explicit 2x2 inverse."""
+    s2, c2 = np.sin(q2), np.cos(q2)
+    m11 = p.m11_const + p.m11_cos * c2
+    m12 = p.m12_const + p.m12_cos * c2
+    m22 = p.m22
+    s12 = np.sin(q1 + q2)
+    g2 = p.gravity_mps2 * p.g2 * s12
+    g1 = p.gravity_mps2 * p.g1 * np.sin(q1) + g2
+    r1 = tau1 + p.c11 * s2 * w1 * w2 + p.c12 * s2 * w2 * w2 - g1 - p.b1 * w1
+    r2 = tau2 - p.c21 * s2 * w1 * w1 - g2 - p.b2 * w2
+    det = m11 * m22 - m12 * m12
+    return (m22 * r1 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det
+
+
+def _rk4(p, q1, q2, w1, w2, tau1, tau2, dt):
+    """One classical RK4 step of eq. (1) with the torque held constant."""
+    a1, b1 = _accel(p, q1, q2, w1, w2, tau1, tau2)
+    hd = 0.5 * dt
+    k2q1, k2q2 = w1 + hd * a1, w2 + hd * b1
+    a2, b2 = _accel(p, q1 + hd * w1, q2 + hd * w2, k2q1, k2q2, tau1, tau2)
+    k3q1, k3q2 = w1 + hd * a2, w2 + hd * b2
+    a3, b3 = _accel(p, q1 + hd * k2q1, q2 + hd * k2q2, k3q1, k3q2, tau1, tau2)
+    k4q1, k4q2 = w1 + dt * a3, w2 + dt * b3
+    a4, b4 = _accel(p, q1 + dt * k3q1, q2 + dt * k3q2, k4q1, k4q2, tau1, tau2)
+    s = dt / 6.0
+    return (
+        q1 + s * (w1 + 2 * k2q1 + 2 * k3q1 + k4q1),
+        q2 + s * (w2 + 2 * k2q2 + 2 * k3q2 + k4q2),
+        w1 + s * (a1 + 2 * a2 + 2 * a3 + a4),
+        w2 + s * (b1 + 2 * b2 + 2 * b3 + b4),
+    )
+
+
+def _check_finite(state, k, sample_period_s):
+    total = sum(float(np.sum(x)) for x in state)
+    if math.isfinite(total):
+        return
+    bad = ~np.isfinite(np.stack(state))
+    if not bad.any():
+        return  # the sum overflowed but every entry is finite
+    traj = int(np.flatnonzero(bad.any(axis=(0, 1)) if bad.ndim == 3 else bad.any(axis=0))[0])
+    raise SimulationDiverged(f"trajectory {traj} became non-finite at t = {k * sample_period_s:.4f} s")
+
+
+def simulate(
+    plant: Coefficients,
+    nominal: Coefficients,
+    law: str | Sequence[str],
+    schedule: Schedule,
+    *,
+    t_end_s: float,
+    sample_period_s: float,
+    n_traj: int | None = None,
+    substeps: int = 1,
+    q0_rad=(0.0, 0.0),
+    qdot0_rad_s=(0.0, 0.0),
+    disturbance_Nm: np.ndarray | None = None,
+    tau_max_Nm=None,
+    saturate: bool = False,
+    record: bool = False,
+    settling_band: float = 0.05,
+    settling_min_step_deg: float = 1.0,
+    band_groups: int | None = None,
+) -> SimResult:
+    """Simulate ``N`` closed loops for ``t_end_s`` seconds.
+
+    ``law`` is ``"pd"`` (PD and PDN), ``"tanh"``, or one of those per trajectory.
+    ``N`` is inferred from the schedule, the plant and ``law`` (or given as
+    ``n_traj``). ``disturbance_Nm`` is ``(K, 2)`` torque per sample (see
+    ``disturbance_samples``). ``tau_max_Nm`` is needed with ``saturate=True``.
+    """
+    h = float(sample_period_s)
+    n_samples = int(round(t_end_s / h))
+    if n_samples < 1 or abs(n_samples * h - t_end_s) > 1e-9 * max(1.0, t_end_s):
+        raise ValueError(f"t_end_s = {t_end_s} must be a positive whole number of samples of {h} s")
+    if substeps < 1:
+        raise ValueError("substeps must be >= 1")
+    laws = [law] if isinstance(law, str) else list(law)
+    if any(x not in LAWS for x in laws):
+        raise ValueError(f"unknown control law in {sorted(set(laws))}; expected one of {LAWS}")
+    sizes = {np.size(np.asarray(getattr(plant, "m11_const"))), schedule.qd_rad.shape[1],
+             schedule.kp.shape[1], schedule.kv.shape[1], len(laws), n_traj or 1}
+    n = max(sizes)
+    if sizes - {1, n}:
+        raise ValueError(f"inconsistent batch sizes {sorted(sizes)}")
+    tanh_mask = np.broadcast_to(np.array([x == "tanh" for x in laws]), (n,))
+    all_tanh, any_tanh = bool(tanh_mask.all()), bool(tanh_mask.any())
+    if saturate and tau_max_Nm is None:
+        raise ValueError("saturate=True needs tau_max_Nm")
+    tau_max = None if tau_max_Nm is None else np.asarray(tau_max_Nm, float).reshape(2, 1)
+    if disturbance_Nm is not None and np.shape(disturbance_Nm) != (n_samples, 2):
+        raise ValueError(f"disturbance_Nm must have shape ({n_samples}, 2)")
+    if band_groups is not None and n % band_groups:
+        raise ValueError(f"band_groups = {band_groups} must divide N = {n}")
+
+    # joint-major state
+    q = [np.full(n, float(q0_rad[0])), np.full(n, float(q0_rad[1]))]
+    w = [np.full(n, float(qdot0_rad_s[0])), np.full(n, float(qdot0_rad_s[1]))]
+    seg_starts = list(np.asarray(schedule.start_sample)) + [n_samples + 1]
+    seg = -1
+
+    def segment(s):
+        pick = lambda a: np.ascontiguousarray(np.broadcast_to(a[s].T, (2, n)))  # noqa: E731
+        return pick(schedule.qd_rad), pick(schedule.kp), pick(schedule.kv)
+
+    acc = StreamingMetrics(n, h, settling_band, settling_min_step_deg)
+    saturated = np.zeros(n, dtype=np.int64)
+    series = [] if record else None
+    if band_groups:
+        mean_b = np.empty((n_samples + 1, band_groups, 2))
+        sd_b = np.empty_like(mean_b)
+    dt = h / substeps
+    for k in range(n_samples + 1):
+        if k == seg_starts[seg + 1]:
+            seg += 1
+            qd, kp, kv = segment(seg)
+        e = [qd[0] - q[0], qd[1] - q[1]]
+        s12 = np.sin(q[0] + q[1])
+        gn2 = nominal.gravity_mps2 * nominal.g2 * s12
+        gn1 = nominal.gravity_mps2 * nominal.g1 * np.sin(q[0]) + gn2
+        tau = []
+        for j, gn in ((0, gn1), (1, gn2)):
+            if all_tanh:
+                ej, wj = np.tanh(e[j]), np.tanh(w[j])
+            elif any_tanh:
+                ej, wj = np.where(tanh_mask, np.tanh(e[j]), e[j]), np.where(tanh_mask, np.tanh(w[j]), w[j])
+            else:
+                ej, wj = e[j], w[j]
+            tau.append(kp[j] * ej - kv[j] * wj + gn)
+        if saturate:
+            clipped = [np.clip(tau[j], -tau_max[j], tau_max[j]) for j in (0, 1)]
+            saturated += ((clipped[0] != tau[0]) | (clipped[1] != tau[1]))
+            tau = clipped
+        acc.update(k, e, w, tau)
+        if record:
+            series.append((q[0].copy(), q[1].copy(), w[0].copy(), w[1].copy(), tau[0], tau[1], qd[0], qd[1]))
+        if band_groups:
+            ed = np.stack(e).reshape(2, band_groups, -1) * RAD2DEG
+            mean_b[k] = ed.mean(axis=2).T
+            sd_b[k] = ed.std(axis=2, ddof=1 if ed.shape[2] > 1 else 0).T
+        if k == n_samples:
+            break
+        t1, t2 = tau
+        if disturbance_Nm is not None:
+            t1, t2 = t1 + disturbance_Nm[k, 0], t2 + disturbance_Nm[k, 1]
+        q1, q2, w1, w2 = q[0], q[1], w[0], w[1]
+        for _ in range(substeps):
+            q1, q2, w1, w2 = _rk4(plant, q1, q2, w1, w2, t1, t2, dt)
+        q, w = [q1, q2], [w1, w2]
+        _check_finite((q1, q2, w1, w2), k + 1, h)
+
+    result = SimResult(metrics=acc.finalize(), saturated_samples=saturated)
+    if record:
+        arr = np.array(series)  # (K+1, 8, N)
+        pair = lambda i: np.moveaxis(arr[:, i:i + 2, :], 1, 2)  # noqa: E731
+        result.t_s = np.arange(n_samples + 1) * h
+        result.q_rad, result.qdot_rad_s, result.tau_Nm, result.qd_rad = pair(0), pair(2), pair(4), pair(6)
+    if band_groups:
+        result.err_mean_deg, result.err_sd_deg = mean_b, sd_b
+    return result

@@ -1,0 +1,287 @@
+"""Statistical tests for comparing controllers over Monte Carlo trials.
+
+Small pure functions over numpy arrays / pandas objects. No file I/O and no
+global RNG state: randomness only enters through an explicit ``seed``
+(int, :class:`numpy.random.SeedSequence` or :class:`numpy.random.Generator`).
+"""
+
+from __future__ import annotations
+
+import itertools
+import warnings
+from typing import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+from scipy import stats as _st
+from statsmodels.stats.diagnostic import lilliefors as _lilliefors
+from statsmodels.stats.multitest import multipletests
+
+__all__ = [
+    "lilliefors_normality", "kruskal_wallis", "bootstrap_median_ci", "dunn_holm",
+    "cliffs_delta", "friedman_paired", "wilcoxon_holm", "improvement_over_worst",
+    "significance_text",
+]
+
+
+def _clean(x) -> np.ndarray:
+    """Return ``x`` as a 1-D float array with NaNs removed."""
+    a = np.asarray(x, dtype=float).ravel()
+    return a[~np.isnan(a)]
+
+
+def _holm(p) -> np.ndarray:
+    """Holm-adjust the finite entries of ``p``; NaNs stay NaN."""
+    p = np.asarray(p, dtype=float)
+    out = np.full_like(p, np.nan)
+    ok = np.isfinite(p)
+    if ok.any():
+        out[ok] = multipletests(p[ok], method="holm")[1]
+    return out
+
+
+def lilliefors_normality(x) -> dict:
+    """Lilliefors (KS with estimated mean/variance) test for normality.
+
+    Parameters
+    ----------
+    x : array_like
+        Sample; NaNs are dropped.
+
+    Returns
+    -------
+    dict
+        ``stat`` (KS distance), ``p`` (table p-value, clipped by statsmodels to
+        [0.001, 0.99]) and ``p_text`` (``"<= 0.001"``, ``">= 0.99"`` or the p with
+        4 significant digits; ``"n/a (n<4)"`` / ``"n/a (constant)"`` if untestable).
+    """
+    a = _clean(x)
+    if a.size < 4:
+        return {"stat": np.nan, "p": np.nan, "p_text": "n/a (n<4)"}
+    if np.all(a == a[0]):
+        return {"stat": np.nan, "p": np.nan, "p_text": "n/a (constant)"}
+    stat, p = _lilliefors(a, dist="norm", pvalmethod="table")
+    stat, p = float(stat), float(p)
+    if p <= 0.001 or np.isclose(p, 0.001, rtol=1e-9, atol=0):
+        text = "<= 0.001"
+    elif p >= 0.99 or np.isclose(p, 0.99, rtol=1e-9, atol=0):
+        text = ">= 0.99"
+    else:
+        text = f"{p:.4g}"
+    return {"stat": stat, "p": p, "p_text": text}
+
+
+def kruskal_wallis(groups: Sequence) -> dict:
+    """Kruskal-Wallis H test (tie-corrected) with epsilon-squared effect size.
+
+    Parameters
+    ----------
+    groups : sequence of array_like
+        One sample per group; NaNs are dropped per group.
+
+    Returns
+    -------
+    dict
+        ``H``, ``df`` (k - 1), ``p``, ``epsilon2`` = H / (n - 1) and ``n`` (total
+        number of observations). If all values are identical, H and p are NaN.
+    """
+    samples = [_clean(g) for g in groups]
+    n = int(sum(s.size for s in samples))
+    pooled = np.concatenate(samples) if samples else np.empty(0)
+    if pooled.size == 0 or np.all(pooled == pooled[0]):
+        h, p = np.nan, np.nan
+    else:
+        h, p = _st.kruskal(*samples)
+        h, p = float(h), float(p)
+    eps = h / (n - 1) if n > 1 else np.nan
+    return {"H": h, "df": len(samples) - 1, "p": p, "epsilon2": eps, "n": n}
+
+
+def bootstrap_median_ci(x, *, level: float = 0.95, n_resamples: int = 2000, seed,
+                        method: str = "percentile",
+                        return_distribution: bool = False) -> dict:
+    """Bootstrap confidence interval of the median.
+
+    Parameters
+    ----------
+    x : array_like
+        Sample; NaNs are dropped.
+    level : float
+        Confidence level.
+    n_resamples : int
+        Number of bootstrap resamples.
+    seed : int, numpy.random.SeedSequence or numpy.random.Generator
+        Source of randomness (passed to :func:`numpy.random.default_rng`).
+    method : {"percentile", "BCa"}
+        Interval method. A degenerate BCa interval (NaN bounds or a scipy
+        warning) falls back to percentile.
+    return_distribution : bool
+        If True also return the bootstrap medians under ``distribution``.
+
+    Returns
+    -------
+    dict
+        ``median``, ``ci_low``, ``ci_high``, ``method`` (the method actually used:
+        ``"percentile"``, ``"BCa"``, ``"percentile (BCa degenerate)"`` or
+        ``"degenerate (constant)"``) and optionally ``distribution``.
+    """
+    if method not in ("percentile", "BCa"):
+        raise ValueError(f"method must be 'percentile' or 'BCa', got {method!r}")
+    a = _clean(x)
+    if a.size == 0:
+        raise ValueError("empty sample")
+    med = float(np.median(a))
+    if np.all(a == a[0]):
+        out = {"median": med, "ci_low": med, "ci_high": med,
+               "method": "degenerate (constant)"}
+        if return_distribution:
+            out["distribution"] = np.full(n_resamples, med)
+        return out
+
+    def run(m):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            res = _st.bootstrap((a,), np.median, confidence_level=level,
+                                n_resamples=n_resamples, method=m,
+                                rng=np.random.default_rng(seed))
+        return res, caught
+
+    res, caught = run(method)
+    used = method
+    if method == "BCa":
+        ci = res.confidence_interval
+        bad = any(issubclass(w.category, (RuntimeWarning, _st.DegenerateDataWarning))
+                  for w in caught)
+        if bad or not (np.isfinite(ci.low) and np.isfinite(ci.high)):
+            res, _ = run("percentile")
+            used = "percentile (BCa degenerate)"
+    out = {"median": med, "ci_low": float(res.confidence_interval.low),
+           "ci_high": float(res.confidence_interval.high), "method": used}
+    if return_distribution:
+        out["distribution"] = np.asarray(res.bootstrap_distribution)
+    return out
+
+
+def dunn_holm(groups: Mapping[str, object]) -> pd.DataFrame:
+    """Dunn's post-hoc test (tie-corrected) with Holm adjustment.
+
+    Parameters
+    ----------
+    groups : mapping of str to array_like
+        Named samples; NaNs are dropped per group.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``a, b, z, p_unadj, p_holm``; one row per unordered pair in the
+        mapping's order. ``z = (meanrank_a - meanrank_b) / sigma`` (the sign
+        convention of R's ``FSA::dunnTest``), ``p_unadj`` two-sided.
+    """
+    names = list(groups)
+    samples = [_clean(groups[k]) for k in names]
+    pooled = np.concatenate(samples)
+    N = pooled.size
+    ranks = _st.rankdata(pooled)
+    _, t = np.unique(pooled, return_counts=True)
+    tie = float(np.sum(t.astype(float) ** 3 - t)) / (12.0 * (N - 1))
+    bounds = np.cumsum([0] + [s.size for s in samples])
+    mean_rank = [ranks[bounds[i]:bounds[i + 1]].mean() for i in range(len(samples))]
+    rows = []
+    for i, j in itertools.combinations(range(len(names)), 2):
+        var = (N * (N + 1) / 12.0 - tie) * (1.0 / samples[i].size + 1.0 / samples[j].size)
+        z = (mean_rank[i] - mean_rank[j]) / np.sqrt(var) if var > 0 else np.nan
+        p = 2.0 * _st.norm.sf(abs(z)) if np.isfinite(z) else np.nan
+        rows.append({"a": names[i], "b": names[j], "z": float(z), "p_unadj": float(p)})
+    df = pd.DataFrame(rows, columns=["a", "b", "z", "p_unadj"])
+    df["p_holm"] = _holm(df["p_unadj"].to_numpy())
+    return df
+
+
+def cliffs_delta(x, y) -> float:
+    """Cliff's delta ``(#(x > y) - #(x < y)) / (n_x * n_y)`` in O(n log n).
+
+    NaNs are dropped; returns NaN if either sample is empty.
+    """
+    a, b = _clean(x), np.sort(_clean(y))
+    if a.size == 0 or b.size == 0:
+        return float("nan")
+    less = np.searchsorted(b, a, side="left")  # number of y < each x
+    greater = b.size - np.searchsorted(b, a, side="right")  # number of y > each x
+    return float((less.sum(dtype=np.int64) - greater.sum(dtype=np.int64))
+                 / (a.size * b.size))
+
+
+def friedman_paired(matrix) -> dict:
+    """Friedman test for a (n_trials, k) table of paired measurements.
+
+    Rows containing any NaN are dropped. Returns ``stat``, ``df`` (k - 1),
+    ``p`` and ``n`` (number of complete rows); stat/p are NaN if undefined
+    (e.g. every row entirely tied).
+    """
+    m = np.asarray(matrix, dtype=float)
+    if m.ndim != 2 or m.shape[1] < 3:
+        raise ValueError("matrix must be 2-D with at least 3 columns")
+    m = m[~np.isnan(m).any(axis=1)]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        stat, p = _st.friedmanchisquare(*m.T) if m.shape[0] > 0 else (np.nan, np.nan)
+    return {"stat": float(stat), "df": m.shape[1] - 1, "p": float(p), "n": int(m.shape[0])}
+
+
+def wilcoxon_holm(columns: Mapping[str, object]) -> pd.DataFrame:
+    """Pairwise two-sided Wilcoxon signed-rank tests with Holm adjustment.
+
+    Parameters
+    ----------
+    columns : mapping of str to array_like
+        Paired samples of equal length (same trial index). For each pair,
+        trials where either value is NaN are dropped.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``a, b, W, p_unadj, p_holm, median_diff`` (median of a - b); one
+        row per unordered pair in mapping order. All-zero differences give
+        W NaN and p 1.0; no complete pairs give W, p NaN.
+    """
+    names = list(columns)
+    data = {k: np.asarray(columns[k], dtype=float).ravel() for k in names}
+    if len({v.size for v in data.values()}) > 1:
+        raise ValueError("all columns must have the same length")
+    rows = []
+    for a, b in itertools.combinations(names, 2):
+        d = data[a] - data[b]
+        d = d[~np.isnan(d)]
+        if d.size == 0:
+            w, p, md = np.nan, np.nan, np.nan
+        elif np.all(d == 0):
+            w, p, md = np.nan, 1.0, 0.0
+        else:
+            w, p = _st.wilcoxon(d, alternative="two-sided")
+            md = np.median(d)
+        rows.append({"a": a, "b": b, "W": float(w), "p_unadj": float(p),
+                     "median_diff": float(md)})
+    df = pd.DataFrame(rows, columns=["a", "b", "W", "p_unadj", "median_diff"])
+    df.insert(4, "p_holm", _holm(df["p_unadj"].to_numpy()))
+    return df
+
+
+def improvement_over_worst(medians: Mapping[str, float]) -> dict:
+    """Percentage improvement of the best over the worst median (lower is better).
+
+    Returns ``best``, ``worst`` (names; first in mapping order on ties) and
+    ``pct = 100 * (worst - best) / worst`` (NaN if the worst median is 0).
+    """
+    names = list(medians)
+    vals = np.array([float(medians[k]) for k in names])
+    best, worst = names[int(np.argmin(vals))], names[int(np.argmax(vals))]
+    w, b = float(medians[worst]), float(medians[best])
+    pct = 100.0 * (w - b) / w if w != 0 else float("nan")
+    return {"best": best, "worst": worst, "pct": pct}
+
+
+def significance_text(p: float, alpha: float = 0.05) -> str:
+    """Short report text: ``"p < alpha"`` if significant, else ``"p = 0.068"``."""
+    if p is None or not np.isfinite(p):
+        return "p = n/a"
+    return f"p < {alpha:g}" if p < alpha else f"p = {p:.3f}"

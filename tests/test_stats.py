@@ -1,0 +1,251 @@
+"""Tests for pdnstudy.stats against independent reference values."""
+
+import warnings
+
+import numpy as np
+import pytest
+import scikit_posthocs as sp
+from scipy import stats as st
+
+from pdnstudy import stats as S
+
+# R datasets::PlantGrowth, weight by group.
+CTRL = [4.17, 5.58, 5.18, 6.11, 4.50, 4.61, 5.17, 4.53, 5.33, 5.14]
+TRT1 = [4.81, 4.17, 4.41, 3.59, 5.87, 3.83, 6.03, 4.89, 4.32, 4.69]
+TRT2 = [6.31, 5.12, 5.54, 5.50, 5.37, 5.29, 4.92, 6.15, 5.80, 5.26]
+PLANT = {"ctrl": CTRL, "trt1": TRT1, "trt2": TRT2}
+
+
+# --------------------------------------------------------------- Lilliefors
+def test_lilliefors_matches_statsmodels_r_checked_case():
+    # statsmodels/stats/tests/test_lilliefors.py::test_normal_table
+    # (np.random.seed(3975); stats.norm.rvs(size=500)); R nortest::lillie.test
+    # D = 0.025957, p = 0.64175. A local RandomState reproduces the stream.
+    x = st.norm.rvs(size=500, random_state=np.random.RandomState(3975))
+    res = S.lilliefors_normality(x)
+    assert res["stat"] == pytest.approx(0.025957, abs=5e-6)
+    assert res["p"] == pytest.approx(0.64175, abs=1e-3)
+    assert res["p_text"] == f"{res['p']:.4g}"
+    assert res["p_text"].startswith("0.64")
+
+
+def test_lilliefors_clipping_text():
+    x = np.random.default_rng(1).exponential(size=500)
+    res = S.lilliefors_normality(x)
+    assert res["p"] <= 0.001 + 1e-12
+    assert res["p_text"] == "<= 0.001"
+    # Perfect normal quantiles: p clipped at the upper table bound.
+    q = st.norm.ppf((np.arange(10.0) + 0.5) / 10)
+    res = S.lilliefors_normality(q)
+    assert res["p"] == pytest.approx(0.99)
+    assert res["p_text"] == ">= 0.99"
+
+
+def test_lilliefors_degenerate_inputs_and_nan_dropping():
+    for x, text in [(np.ones(10), "n/a (constant)"), ([1.0, 2.0, 3.0], "n/a (n<4)"),
+                    ([1.0, np.nan, 2.0, np.nan, 3.0], "n/a (n<4)")]:
+        res = S.lilliefors_normality(x)
+        assert np.isnan(res["stat"]) and np.isnan(res["p"])
+        assert res["p_text"] == text
+    x = st.norm.rvs(size=500, random_state=np.random.RandomState(3975))
+    with_nan = np.concatenate([x[:100], [np.nan, np.nan], x[100:]])
+    assert S.lilliefors_normality(with_nan) == S.lilliefors_normality(x)
+
+
+# ------------------------------------------------------------ Kruskal-Wallis
+def test_kruskal_wallis_plantgrowth_matches_r():
+    res = S.kruskal_wallis([CTRL, TRT1, TRT2])
+    assert res["H"] == pytest.approx(7.988228749443715, rel=1e-10)
+    assert res["p"] == pytest.approx(0.018423755731471966, rel=1e-10)
+    assert res["df"] == 2 and res["n"] == 30
+    assert res["epsilon2"] == pytest.approx(0.2754562, abs=1e-7)
+    assert res["epsilon2"] == pytest.approx(res["H"] / 29)
+
+
+def test_kruskal_wallis_nan_and_constant():
+    res = S.kruskal_wallis([CTRL + [np.nan], TRT1, [np.nan] + TRT2])
+    assert res["H"] == pytest.approx(7.988228749443715, rel=1e-10)
+    assert res["n"] == 30
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        res = S.kruskal_wallis([[2.0, 2.0, 2.0], [2.0, 2.0], [2.0, np.nan]])
+    assert np.isnan(res["H"]) and np.isnan(res["p"])
+
+
+# -------------------------------------------------------------------- Dunn
+def test_dunn_plantgrowth_matches_fsa_and_scikit_posthocs():
+    df = S.dunn_holm(PLANT)
+    assert list(df.columns) == ["a", "b", "z", "p_unadj", "p_holm"]
+    assert list(zip(df["a"], df["b"])) == [("ctrl", "trt1"), ("ctrl", "trt2"),
+                                           ("trt1", "trt2")]
+    # R: FSA::dunnTest(weight ~ group, data = PlantGrowth, method = "holm")
+    np.testing.assert_allclose(df["z"], [1.117725, -1.689290, -2.807015], atol=1e-6)
+    np.testing.assert_allclose(df["p_holm"], [0.26368, 0.18233, 0.01500], atol=1e-5)
+    np.testing.assert_allclose(df["p_unadj"], 2 * st.norm.sf(np.abs(df["z"])))
+    oracle = sp.posthoc_dunn([CTRL, TRT1, TRT2], p_adjust="holm")
+    expected = [oracle.iloc[0, 1], oracle.iloc[0, 2], oracle.iloc[1, 2]]
+    np.testing.assert_allclose(df["p_holm"], expected, rtol=1e-10)
+
+
+def test_dunn_ties_match_scikit_posthocs():
+    rng = np.random.default_rng(7)
+    g = {k: rng.integers(0, 6, size=n).astype(float)
+         for k, n in [("PD", 15), ("Tanh", 12), ("PDN", 18)]}
+    df = S.dunn_holm(g)
+    oracle = sp.posthoc_dunn(list(g.values()), p_adjust="holm")
+    expected = [oracle.iloc[0, 1], oracle.iloc[0, 2], oracle.iloc[1, 2]]
+    np.testing.assert_allclose(df["p_holm"], expected, rtol=1e-10)
+    raw = sp.posthoc_dunn(list(g.values()))
+    np.testing.assert_allclose(df["p_unadj"], [raw.iloc[0, 1], raw.iloc[0, 2],
+                                               raw.iloc[1, 2]], rtol=1e-10)
+
+
+# --------------------------------------------------------------- bootstrap
+def test_bootstrap_percentile_ci_equals_percentiles_of_distribution():
+    x = np.random.default_rng(3).lognormal(size=200)
+    res = S.bootstrap_median_ci(x, seed=123, return_distribution=True)
+    assert res["method"] == "percentile"
+    assert res["median"] == np.median(x)
+    dist = res["distribution"]
+    assert dist.shape == (2000,)
+    lo, hi = np.percentile(dist, [2.5, 97.5])
+    assert res["ci_low"] == pytest.approx(lo, rel=1e-12)
+    assert res["ci_high"] == pytest.approx(hi, rel=1e-12)
+    assert res["ci_low"] <= res["median"] <= res["ci_high"]
+    res90 = S.bootstrap_median_ci(x, seed=123, level=0.90, return_distribution=True)
+    np.testing.assert_allclose([res90["ci_low"], res90["ci_high"]],
+                               np.percentile(res90["distribution"], [5, 95]),
+                               rtol=1e-12)
+
+
+def test_bootstrap_seed_reproducibility():
+    x = np.random.default_rng(4).normal(size=150)
+    a = S.bootstrap_median_ci(x, seed=1)
+    b = S.bootstrap_median_ci(x, seed=1)
+    c = S.bootstrap_median_ci(x, seed=2)
+    assert "distribution" not in a
+    assert (a["ci_low"], a["ci_high"]) == (b["ci_low"], b["ci_high"])
+    assert (a["ci_low"], a["ci_high"]) != (c["ci_low"], c["ci_high"])
+    ss = np.random.SeedSequence(99)
+    d = S.bootstrap_median_ci(x, seed=ss)
+    e = S.bootstrap_median_ci(x, seed=np.random.SeedSequence(99))
+    assert (d["ci_low"], d["ci_high"]) == (e["ci_low"], e["ci_high"])
+
+
+def test_bootstrap_constant_and_bca():
+    res = S.bootstrap_median_ci(np.full(30, 2.5), seed=0)
+    assert res == {"median": 2.5, "ci_low": 2.5, "ci_high": 2.5,
+                   "method": "degenerate (constant)"}
+    x = np.random.default_rng(5).normal(size=100)
+    res = S.bootstrap_median_ci(x, seed=0, method="BCa", n_resamples=500)
+    assert res["method"] == "BCa"
+    assert np.isfinite(res["ci_low"]) and res["ci_low"] < res["ci_high"]
+    # Nearly constant sample: BCa acceleration is undefined -> percentile.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        res = S.bootstrap_median_ci([1.0] * 18 + [2.0] * 3, seed=0, method="BCa",
+                                    n_resamples=500)
+    assert res["method"] == "percentile (BCa degenerate)"
+    assert np.isfinite(res["ci_low"]) and np.isfinite(res["ci_high"])
+    with pytest.raises(ValueError):
+        S.bootstrap_median_ci(x, seed=0, method="basic")
+
+
+# ------------------------------------------------------------ Cliff's delta
+def _cliff_brute(x, y):
+    gt = lt = 0
+    for xi in x:
+        for yj in y:
+            gt += xi > yj
+            lt += xi < yj
+    return (gt - lt) / (len(x) * len(y))
+
+
+def test_cliffs_delta_against_brute_force_with_ties():
+    rng = np.random.default_rng(11)
+    for _ in range(20):
+        x = rng.integers(0, 8, size=rng.integers(1, 30)).astype(float)
+        y = rng.integers(0, 8, size=rng.integers(1, 30)).astype(float)
+        assert S.cliffs_delta(x, y) == pytest.approx(_cliff_brute(x, y), abs=1e-15)
+    x, y = rng.normal(size=40), rng.normal(0.5, size=25)
+    assert S.cliffs_delta(x, y) == pytest.approx(_cliff_brute(x, y), abs=1e-15)
+    assert S.cliffs_delta(y, x) == pytest.approx(-S.cliffs_delta(x, y))
+
+
+def test_cliffs_delta_extremes_and_large_n():
+    assert S.cliffs_delta([5, 6, 7], [1, 2]) == 1.0
+    assert S.cliffs_delta([1, 2], [5, 6, 7]) == -1.0
+    assert S.cliffs_delta([3, 3, 3], [3, 3]) == 0.0
+    assert S.cliffs_delta([1, 2, 3], [1, 2, 3]) == 0.0
+    assert S.cliffs_delta([1, 2, np.nan], [0, np.nan]) == 1.0
+    rng = np.random.default_rng(0)
+    x, y = rng.normal(size=20000), rng.normal(size=20000)
+    d = S.cliffs_delta(x, y)
+    # Cliff's delta = 2 * AUC - 1, AUC from Mann-Whitney U.
+    u = st.mannwhitneyu(x, y).statistic
+    assert d == pytest.approx(2 * u / (20000 * 20000) - 1, abs=1e-12)
+
+
+# ----------------------------------------------------------------- Friedman
+def test_friedman_hand_computed():
+    # All rows rank the columns identically: R = (4, 8, 12),
+    # chi2 = 12/(n k (k+1)) * sum R^2 - 3 n (k+1) = 12/48*224 - 48 = 8 = n(k-1).
+    m = np.array([[1.0, 2, 3], [10, 20, 30], [0.1, 0.5, 0.9], [-3, -2, -1]])
+    res = S.friedman_paired(m)
+    assert res["stat"] == pytest.approx(8.0)
+    assert res["df"] == 2 and res["n"] == 4
+    assert res["p"] == pytest.approx(np.exp(-8.0 / 2))  # chi2(2) sf = exp(-x/2)
+    # Mixed rankings (1,2,3), (1,3,2), (2,1,3), (1,2,3): R = (5, 8, 11),
+    # chi2 = 12/48 * 210 - 48 = 4.5; plus a NaN row that must be dropped.
+    m = np.array([[1.0, 2, 3], [1, 3, 2], [2, 1, 3], [1, 2, 3], [np.nan, 1, 2]])
+    res = S.friedman_paired(m)
+    assert res["n"] == 4
+    assert res["stat"] == pytest.approx(4.5)
+    assert res["p"] == pytest.approx(np.exp(-2.25))
+
+
+# ----------------------------------------------------------------- Wilcoxon
+def test_wilcoxon_holm_hand_computed():
+    # Differences (exact null: 2^5 = 32 equally likely sign patterns):
+    #   A-B = [1,2,3,4,5]     W = 0  -> p = 2*1/32 = 0.0625
+    #   A-C = [3,-1,7,11,15]  W = 1  -> p = 2*2/32 = 0.125
+    #   B-C = [2,-3,4,7,10]   W = 2  -> p = 2*3/32 = 0.1875
+    # Holm: 3*0.0625 = 0.1875; 2*0.125 = 0.25; max(0.25, 1*0.1875) = 0.25.
+    a = [10.0, 20, 30, 40, 50]
+    b = [9.0, 18, 27, 36, 45]
+    c = [7.0, 21, 23, 29, 35]
+    # A trial with NaNs in every pair must be dropped pairwise.
+    cols = {"A": a + [np.nan], "B": b + [np.nan], "C": c + [np.nan]}
+    df = S.wilcoxon_holm(cols)
+    assert list(df.columns) == ["a", "b", "W", "p_unadj", "p_holm", "median_diff"]
+    assert list(zip(df["a"], df["b"])) == [("A", "B"), ("A", "C"), ("B", "C")]
+    np.testing.assert_allclose(df["W"], [0, 1, 2])
+    np.testing.assert_allclose(df["p_unadj"], [0.0625, 0.125, 0.1875])
+    np.testing.assert_allclose(df["p_holm"], [0.1875, 0.25, 0.25])
+    np.testing.assert_allclose(df["median_diff"], [3, 7, 4])
+
+
+def test_wilcoxon_zero_differences_and_length_check():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        df = S.wilcoxon_holm({"X": [1.0, 2, 3], "Y": [1.0, 2, 3]})
+    assert np.isnan(df.loc[0, "W"])
+    assert df.loc[0, "p_unadj"] == 1.0 and df.loc[0, "p_holm"] == 1.0
+    with pytest.raises(ValueError):
+        S.wilcoxon_holm({"X": [1.0, 2], "Y": [1.0, 2, 3]})
+
+
+# --------------------------------------------------------------- reporting
+def test_improvement_over_worst():
+    res = S.improvement_over_worst({"PD": 1.0, "Tanh": 2.0, "PDN": 0.5})
+    assert res == {"best": "PDN", "worst": "Tanh", "pct": pytest.approx(75.0)}
+    res = S.improvement_over_worst({"PD": 0.0, "Tanh": 0.0, "PDN": 0.0})
+    assert np.isnan(res["pct"])
+
+
+def test_significance_text():
+    assert S.significance_text(0.01, 0.05) == "p < 0.05"
+    assert S.significance_text(0.0681, 0.05) == "p = 0.068"
+    assert S.significance_text(0.05, 0.05) == "p = 0.050"
+    assert S.significance_text(0.004, 0.01) == "p < 0.01"
+    assert S.significance_text(float("nan"), 0.05) == "p = n/a"

@@ -1,0 +1,12 @@
+rule workspace:
+    """Fig. 1b: the 100 desired positions, 50 training / 50 held-out."""
+    input:
+        lib=lib("workspace", "model"),
+    output:
+        points="results/workspace/points.csv",
+    params:
+        cfg=sections(config, "workspace", "plant", "regulation", "montecarlo"),
+    log:
+        "logs/workspace.log",
+    script:
+        "../scripts/workspace.py"

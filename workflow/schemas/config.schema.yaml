@@ -1,0 +1,194 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: Configuration of the PDN reproduction study. Angles in degrees, times in s, torques in N m.
+type: object
+additionalProperties: false
+required: [seed, simulation, plant, controllers, metrics, workspace, calibration, rbf, regulation,
+           montecarlo, disturbance, tracking, statistics, sensitivity]
+$defs:
+  pos: {type: number, exclusiveMinimum: 0}
+  pair: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+  pospair: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, maxItems: 2}
+  rho: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 2, maxItems: 2,
+        description: "rho_i of eq. (7), each in (0, 1)"}
+  angle_pair: {type: array, items: {type: number, minimum: -180, maximum: 180}, description: "(q1, q2) in degrees"}
+  bounds: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, maxItems: 2,
+           description: "[low, high] gain bounds, > 0"}
+  grid: {type: array, items: {type: integer, minimum: 2, maximum: 200}, minItems: 2, maxItems: 2}
+properties:
+  seed: {type: integer, minimum: 0, description: "the one seed; all streams are split from it"}
+  simulation:
+    type: object
+    additionalProperties: false
+    required: [sample_period_s, rk4_substeps, saturate_torque, initial_q_deg, initial_qdot_dps]
+    properties:
+      sample_period_s: {type: number, exclusiveMinimum: 0, maximum: 0.1, description: "control sample period h (s); paper 2.5 ms"}
+      rk4_substeps: {type: integer, minimum: 1, maximum: 100, description: "RK4 steps per sample"}
+      saturate_torque: {type: boolean}
+      initial_q_deg: {$ref: "#/$defs/pair", description: "q(0) in degrees"}
+      initial_qdot_dps: {$ref: "#/$defs/pair", description: "qdot(0) in deg/s"}
+  plant:
+    type: object
+    additionalProperties: false
+    required: [l_m, tau_max_Nm, kg_Nm, gravity_mps2, coefficients, physical]
+    properties:
+      l_m: {$ref: "#/$defs/pospair", description: "link lengths (m)"}
+      tau_max_Nm: {$ref: "#/$defs/pospair", description: "actuator limits (N m)"}
+      kg_Nm: {$ref: "#/$defs/pospair", description: "gravity torque bounds of eq. (6) (N m)"}
+      gravity_mps2: {type: number, exclusiveMinimum: 0}
+      coefficients:
+        type: object
+        additionalProperties: false
+        description: Table 1 lumped coefficients
+        required: [m11_const, m11_cos, m12_const, m12_cos, m22, c11, c12, c21, g1, g2, b1, b2]
+        properties:
+          m11_const: {$ref: "#/$defs/pos"}
+          m11_cos: {type: number}
+          m12_const: {type: number}
+          m12_cos: {type: number}
+          m22: {$ref: "#/$defs/pos"}
+          c11: {type: number}
+          c12: {type: number}
+          c21: {type: number}
+          g1: {type: number}
+          g2: {type: number}
+          b1: {type: number, minimum: 0}
+          b2: {type: number, minimum: 0}
+      physical:
+        type: object
+        additionalProperties: false
+        description: DESIGN §7 link parameters (kg, m, kg m^2)
+        required: [m1_kg, lc1_m, I1_kgm2, m2_kg, lc2_m, I2_kgm2]
+        properties:
+          m1_kg: {$ref: "#/$defs/pos"}
+          lc1_m: {$ref: "#/$defs/pos"}
+          I1_kgm2: {$ref: "#/$defs/pos"}
+          m2_kg: {$ref: "#/$defs/pos"}
+          lc2_m: {$ref: "#/$defs/pos"}
+          I2_kgm2: {$ref: "#/$defs/pos"}
+  controllers:
+    type: object
+    additionalProperties: false
+    required: [pd, tanh, pdn]
+    properties:
+      pd:
+        type: object
+        additionalProperties: false
+        required: [kp, rho]
+        properties: {kp: {$ref: "#/$defs/pospair", description: "k_p > 0"}, rho: {$ref: "#/$defs/rho"}}
+      tanh:
+        type: object
+        additionalProperties: false
+        required: [kp, rho]
+        properties: {kp: {$ref: "#/$defs/pospair", description: "k_p > 0"}, rho: {$ref: "#/$defs/rho"}}
+      pdn:
+        type: object
+        additionalProperties: false
+        required: [rho]
+        properties: {rho: {$ref: "#/$defs/rho"}}
+  metrics:
+    type: object
+    additionalProperties: false
+    required: [settling_band, settling_min_step_deg]
+    properties:
+      settling_band: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "fraction of |q~_i(0)|, in (0, 1)"}
+      settling_min_step_deg: {type: number, exclusiveMinimum: 0, description: "band reference for joints not commanded to move"}
+  workspace:
+    type: object
+    additionalProperties: false
+    required: [q1_range_deg, q2_range_deg, grid, split]
+    properties:
+      q1_range_deg: {$ref: "#/$defs/pair"}
+      q2_range_deg: {$ref: "#/$defs/pair"}
+      grid: {$ref: "#/$defs/grid", description: "points per joint axis"}
+      split: {enum: [checkerboard]}
+  calibration:
+    type: object
+    additionalProperties: false
+    required: [horizon_s, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, limits, chunks]
+    properties:
+      horizon_s: {type: number, exclusiveMinimum: 0, maximum: 60}
+      kp1_bounds: {$ref: "#/$defs/bounds"}
+      kp2_bounds: {$ref: "#/$defs/bounds"}
+      coarse_grid: {$ref: "#/$defs/grid"}
+      refine_grid: {$ref: "#/$defs/grid"}
+      chunks: {type: integer, minimum: 1, maximum: 1000, description: "Snakemake jobs"}
+      limits:
+        type: object
+        additionalProperties: false
+        required: [overshoot_pct, settling_s, tau_Nm, qdot_dps]
+        properties:
+          overshoot_pct: {$ref: "#/$defs/pos"}
+          settling_s: {$ref: "#/$defs/pos"}
+          tau_Nm: {$ref: "#/$defs/pospair"}
+          qdot_dps: {$ref: "#/$defs/pospair"}
+  rbf:
+    type: object
+    additionalProperties: false
+    required: [sigma_deg, sigma_rule, strict_condition11, kp_floor, max_condition_number, positivity_grid]
+    properties:
+      sigma_deg: {$ref: "#/$defs/pospair", description: "Gaussian widths (deg); paper 7.8, 13.8"}
+      sigma_rule: {enum: [fixed, rule11]}
+      strict_condition11: {type: boolean}
+      kp_floor: {$ref: "#/$defs/pospair", description: "positivity floor of k_p(q_d), > 0"}
+      max_condition_number: {type: number, exclusiveMinimum: 1}
+      positivity_grid: {type: integer, minimum: 5, maximum: 1000}
+  regulation:
+    type: object
+    additionalProperties: false
+    required: [setpoint_deg, horizon_s]
+    properties:
+      setpoint_deg: {$ref: "#/$defs/angle_pair"}
+      horizon_s: {type: number, exclusiveMinimum: 0, maximum: 600}
+  montecarlo:
+    type: object
+    additionalProperties: false
+    required: [trials, setpoints_deg, rel_sd, rel_bound, mode, horizon_s, chunk_size]
+    properties:
+      trials: {type: integer, minimum: 2, maximum: 10000000, description: "trials per set-point, >= 2"}
+      setpoints_deg: {type: array, minItems: 1, items: {$ref: "#/$defs/angle_pair"}}
+      rel_sd: {type: number, exclusiveMinimum: 0, maximum: 1, description: "sd of the relative perturbation"}
+      rel_bound: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "truncation bound, in (0, 1)"}
+      mode: {enum: [coefficients, physical]}
+      horizon_s: {type: number, exclusiveMinimum: 0, maximum: 600}
+      chunk_size: {type: integer, minimum: 1, description: "trials per Snakemake job"}
+  disturbance:
+    type: object
+    additionalProperties: false
+    required: [setpoint_deg, joint, torque_Nm, start_s, duration_s, horizon_s, recovery_band_deg]
+    properties:
+      setpoint_deg: {$ref: "#/$defs/angle_pair"}
+      joint: {enum: [1, 2]}
+      torque_Nm: {type: number}
+      start_s: {type: number, minimum: 0}
+      duration_s: {$ref: "#/$defs/pos"}
+      horizon_s: {$ref: "#/$defs/pos"}
+      recovery_band_deg: {$ref: "#/$defs/pos"}
+  tracking:
+    type: object
+    additionalProperties: false
+    required: [n_points, duration_s, owl_center_m, owl_height_m]
+    properties:
+      n_points: {type: integer, minimum: 20, maximum: 5000}
+      duration_s: {$ref: "#/$defs/pos"}
+      owl_center_m: {$ref: "#/$defs/pair"}
+      owl_height_m: {$ref: "#/$defs/pos"}
+  statistics:
+    type: object
+    additionalProperties: false
+    required: [alpha, ci_level, bootstrap_resamples, ci_method, test]
+    properties:
+      alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      ci_level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      bootstrap_resamples: {type: integer, minimum: 100}
+      ci_method: {enum: [percentile, BCa]}
+      test: {enum: [kruskal, friedman]}
+  sensitivity:
+    type: object
+    additionalProperties: false
+    required: [variants]
+    properties:
+      variants:
+        type: object
+        description: "name -> partial config merged over the default"
+        propertyNames: {pattern: "^[a-z][a-z0-9_]*$", not: {const: default}}
+        additionalProperties: {type: object}
