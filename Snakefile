@@ -30,10 +30,18 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/workspace.smk"
 include: "workflow/rules/calibration.smk"
 include: "workflow/rules/rbf.smk"
+include: "workflow/rules/experiments.smk"
+include: "workflow/rules/statistics.smk"
+include: "workflow/rules/audit.smk"
+include: "workflow/rules/report.smk"
+
+
+report: "workflow/report/workflow.rst"
 
 
 rule all:
+    """Everything under reports/: tables, figures, the claims audit and the report."""
     input:
-        "results/rbf/network.json",
-        "results/rbf/validation.csv",
+        "reports/README.md",
+        "reports/claims_audit.md",
     default_target: True

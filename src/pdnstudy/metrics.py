@@ -10,7 +10,8 @@ All integrals use the trapezoid rule on the sample grid ``t_k = k h``:
   which ``|q̃_i| > band max(|q̃_i(0)|, min_step_deg)`` (DESIGN §8; NaN if still
   outside at T). ``min_step_deg`` gives a joint that is not commanded to move
   (``q̃_i(0) = 0``, e.g. q1 at the set-point (0°, 90°)) a band of its own;
-* ``overshoot_pct``: largest excursion past the set-point, in % of ``|q̃_i(0)|``;
+* ``overshoot_pct``: largest excursion past the set-point, in % of
+  ``max(|q̃_i(0)|, min_step_deg)`` (a joint with q̃_i(0) = 0 has no overshoot);
 * ``e_final_deg``: ``|q̃_i(T)|``; ``tau_peak_Nm``: the signed sample of largest
   magnitude; ``qdot_max_dps``: the largest ``|q̇_i|``.
 
@@ -62,13 +63,12 @@ def settling_time_s(t_s, err_deg, band, min_step_deg=1.0):
     return np.where(last_out >= n - 1, np.nan, ts)
 
 
-def overshoot_pct(err_deg):
-    """Largest excursion past the set-point in % of ``|q̃(0)|`` (0 if none)."""
+def overshoot_pct(err_deg, min_step_deg=1.0):
+    """Largest excursion past the set-point in % of ``max(|q̃(0)|, min_step_deg)`` (0 if none)."""
     err = np.asarray(err_deg)
     sign0 = np.sign(err[0])
     past = np.max(-err * sign0, axis=0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(sign0 != 0, np.maximum(past, 0.0) / np.abs(err[0]) * 100.0, 0.0)
+    return np.maximum(past, 0.0) / np.maximum(np.abs(err[0]), min_step_deg) * 100.0
 
 
 def series_metrics(t_s, qd_rad, q_rad, qdot_rad_s, tau_Nm, band, min_step_deg=1.0):
@@ -86,7 +86,7 @@ def series_metrics(t_s, qd_rad, q_rad, qdot_rad_s, tau_Nm, band, min_step_deg=1.
         "qdot_max_dps": np.max(np.abs(qdot_rad_s), axis=0) * RAD2DEG,
         "Ts_s": ts,
         "settled": ~np.isnan(ts),
-        "overshoot_pct": overshoot_pct(err),
+        "overshoot_pct": overshoot_pct(err, min_step_deg),
         "e_final_deg": np.abs(err[-1]),
         "e_initial_deg": err[0],
     }
@@ -141,8 +141,7 @@ class StreamingMetrics:
         energy = self.h * (self.sum_p - 0.5 * (self.p0 + self.p_last))
         settled = self.last_out < self.k_last
         ts = np.where(settled, (self.last_out + 1) * self.h, np.nan)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            os_pct = np.where(self.sign0 != 0, np.maximum(self.past, 0.0) / np.abs(self.e0) * 100.0, 0.0)
+        os_pct = np.maximum(self.past, 0.0) / np.maximum(np.abs(self.e0), self.min_step_deg) * 100.0
         return {
             "L2_deg": np.sqrt(ise / T),
             "ISE_deg2s": ise,
@@ -196,3 +195,31 @@ def per_joint_columns(metrics: dict) -> dict:
         else:
             out[k] = v
     return out
+
+
+def disturbance_metrics(t_s, err_deg, start_s, end_s, band_deg) -> dict:
+    """Fig. 7 metrics for one trajectory, ``err_deg`` of shape ``(K+1, 2)``.
+
+    ``q2_min_deg``: the most negative q̃2 from the pulse start on;
+    ``recovery_s``: time from the pulse end until |q̃2| stays within
+    ``band_deg`` (NaN if it never does); ``q1_max_abs_deg``: the largest |q̃1|
+    from the pulse start on; ``ISE_after_deg2s``: ``∫ ‖q̃‖² dt`` from the pulse
+    start to the end.
+    """
+    t = np.asarray(t_s)
+    err = np.asarray(err_deg)
+    after = t >= start_s - 1e-12
+    outside = (np.abs(err[:, 1]) > band_deg) & after
+    last_out = np.flatnonzero(outside)
+    if last_out.size == 0:
+        recovery = 0.0
+    elif last_out[-1] == t.size - 1:
+        recovery = np.nan
+    else:
+        recovery = max(t[last_out[-1] + 1] - end_s, 0.0)
+    return {
+        "q2_min_deg": float(err[after, 1].min()),
+        "recovery_s": float(recovery),
+        "q1_max_abs_deg": float(np.abs(err[after, 0]).max()),
+        "ISE_after_deg2s": float(ise_deg2s(t[after], err[after])),
+    }

@@ -6,6 +6,7 @@ rule fit_rbf:
     output:
         network="results/rbf/network.json",
         validation="results/rbf/validation.csv",
+        fit="results/rbf/rbf_fit.csv",
     params:
         cfg=sections(config, "rbf", "workspace", "controllers"),
     log:

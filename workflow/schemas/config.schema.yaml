@@ -135,10 +135,11 @@ properties:
   regulation:
     type: object
     additionalProperties: false
-    required: [setpoint_deg, horizon_s]
+    required: [setpoint_deg, horizon_s, lyapunov_tolerance_rel]
     properties:
       setpoint_deg: {$ref: "#/$defs/angle_pair"}
       horizon_s: {type: number, exclusiveMinimum: 0, maximum: 600}
+      lyapunov_tolerance_rel: {type: number, minimum: 0, description: "allowed relative increase of V between samples"}
   montecarlo:
     type: object
     additionalProperties: false

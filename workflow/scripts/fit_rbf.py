@@ -36,6 +36,15 @@ for i in (1, 2):
     log.info("held-out relative error of k_p%d: median %.3g, max %.3g", i,
              np.median(np.abs(val[f"kp{i}_rel_err"])), np.max(np.abs(val[f"kp{i}_rel_err"])))
 write_csv(val, snakemake.output.validation)  # noqa: F821
+fit = pd.DataFrame([{
+    **j, "kp_min_workspace": p["kp_min"], "floor_fraction": p["floor_fraction"],
+    "heldout_rel_err_median": float(np.median(np.abs(val[f"kp{j['joint']}_rel_err"]))),
+    "heldout_rel_err_max": float(np.max(np.abs(val[f"kp{j['joint']}_rel_err"]))),
+    "n_train": len(train), "n_heldout": len(held), "n_train_infeasible": int((~train["feasible"]).sum()),
+} for j, p in zip(report["joints"], pos["joints"])])
+write_csv(fit[["joint", "sigma_deg", "max_offdiag_activation", "condition11_holds", "condition_number",
+               "kp_min_workspace", "floor_fraction", "heldout_rel_err_median", "heldout_rel_err_max",
+               "n_train", "n_heldout", "n_train_infeasible"]], snakemake.output.fit)  # noqa: F821
 write_json({"network": net.to_dict(), "rho": cfg["controllers"]["pdn"]["rho"], "fit": report,
             "positivity": pos, "sigma_rule": rb["sigma_rule"], "config_hash": config_hash(cfg)},
            snakemake.output.network)  # noqa: F821

@@ -1,0 +1,160 @@
+"""Throughput of the batched simulator vs a Python loop of scipy solve_ivp calls.
+
+Run on demand (not collected by pytest):
+
+    PYTHONPATH=src python benchmarks/bench_simulator.py
+
+Workload (the Monte Carlo of Section 4.2): PD law at (−40°, 120°), kp = (157, 6.3),
+kv = (0.3, 0.45) kp, one plant per trial with every Table 1 coefficient multiplied
+by a truncated-normal factor (sd 5 %, truncated at ±15 %, DESIGN §9), gravity
+compensation with the nominal model, 3 s at h = 2.5 ms (1200 samples), one RK4
+substep per sample, streaming metrics only (record=False).
+
+A "trajectory-step" is one trajectory advanced by one sample period.
+
+Baseline: per trajectory, per sample, one ``solve_ivp`` call (RK45, default
+tolerances) over [t_k, t_{k+1}] with the PD torque computed from the state at t_k
+and held constant. This is the fair way to do sampled-data control with
+solve_ivp: the ZOH torque is discontinuous at every sample, so an integrator must
+be restarted there anyway (one long solve_ivp call with ``max_step=h`` would step
+across the discontinuities, and a right-hand side that looks the torque up
+from t would have to be fed states at sample times it never lands on). The
+right-hand side is plain-float Python (``math``), the fastest per-call form
+for scipy; it is timed (best of 3) on a handful of trajectories and extrapolated
+to trajectory-steps per second (the cost is linear in the number of trajectories).
+
+The last line printed is machine-readable:
+``RESULT steps_per_s_N600=<float> steps_per_s_N6000=<float> solve_ivp_steps_per_s=<float>``
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from pdnstudy import model as M
+from pdnstudy import simulate as S
+
+H = 0.0025
+T_END = 3.0
+N_SAMPLES = int(round(T_END / H))
+QD = np.deg2rad([-40.0, 120.0])
+KP = np.array([157.0, 6.3])
+KV = np.array([0.3, 0.45]) * KP
+REL_SD, REL_BOUND = 0.05, 0.15
+REPEATS = 3
+N_SOLVE_IVP = 5
+SEED = 12345
+
+
+def truncated_normal_factors(n: int, rng: np.random.Generator) -> np.ndarray:
+    """(n, 12) factors 1 + ε, ε ~ N(0, REL_SD²) truncated at ±REL_BOUND (rejection)."""
+    out = rng.normal(0.0, REL_SD, (n, 12))
+    bad = np.abs(out) > REL_BOUND
+    while bad.any():
+        out[bad] = rng.normal(0.0, REL_SD, bad.sum())
+        bad = np.abs(out) > REL_BOUND
+    return 1.0 + out
+
+
+def run_simulator(plant: M.Coefficients, nominal: M.Coefficients) -> S.SimResult:
+    return S.simulate(plant, nominal, "pd", S.constant_schedule(QD, KP, KV), t_end_s=T_END,
+                      sample_period_s=H, substeps=1, record=False)
+
+
+def bench_simulator(n: int, rng: np.random.Generator) -> tuple[float, float]:
+    nominal = M.Coefficients()
+    plant = M.perturbed(nominal, truncated_normal_factors(n, rng))
+    times = []
+    for _ in range(REPEATS):
+        t0 = time.perf_counter()
+        res = run_simulator(plant, nominal)
+        times.append(time.perf_counter() - t0)
+    assert np.all(np.isfinite(res.metrics["L2_deg"]))
+    best = min(times)
+    return n * N_SAMPLES / best, best
+
+
+def make_rhs(p: dict, tau1: float, tau2: float):
+    """Eq. (1) for one plant (dict of float coefficients), torque held constant."""
+    m11c, m11k, m12c, m12k, m22 = p["m11_const"], p["m11_cos"], p["m12_const"], p["m12_cos"], p["m22"]
+    c11, c12, c21, g1, g2, b1, b2, gr = p["c11"], p["c12"], p["c21"], p["g1"], p["g2"], p["b1"], p["b2"], p["grav"]
+
+    def f(t, y):
+        q1, q2, w1, w2 = y
+        s2, c2 = math.sin(q2), math.cos(q2)
+        m11, m12 = m11c + m11k * c2, m12c + m12k * c2
+        s12 = math.sin(q1 + q2)
+        gg2 = gr * g2 * s12
+        gg1 = gr * g1 * math.sin(q1) + gg2
+        r1 = tau1 + c11 * s2 * w1 * w2 + c12 * s2 * w2 * w2 - gg1 - b1 * w1
+        r2 = tau2 - c21 * s2 * w1 * w1 - gg2 - b2 * w2
+        det = m11 * m22 - m12 * m12
+        return [w1, w2, (m22 * r1 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det]
+
+    return f
+
+
+def solve_ivp_trajectory(p: dict, nominal: M.Coefficients) -> np.ndarray:
+    y = np.zeros(4)
+    gr, gn1, gn2 = nominal.gravity_mps2, float(nominal.g1), float(nominal.g2)
+    for k in range(N_SAMPLES):
+        q1, q2, w1, w2 = y
+        s12 = math.sin(q1 + q2)
+        g2 = gr * gn2 * s12
+        g1 = gr * gn1 * math.sin(q1) + g2
+        tau1 = KP[0] * (QD[0] - q1) - KV[0] * w1 + g1
+        tau2 = KP[1] * (QD[1] - q2) - KV[1] * w2 + g2
+        sol = solve_ivp(make_rhs(p, tau1, tau2), (k * H, (k + 1) * H), y)   # RK45, rtol 1e-3, atol 1e-6
+        y = sol.y[:, -1]
+    return y
+
+
+def bench_solve_ivp(rng: np.random.Generator) -> tuple[float, float, float]:
+    nominal = M.Coefficients()
+    factors = truncated_normal_factors(N_SOLVE_IVP, rng)
+    plant = M.perturbed(nominal, factors)
+    stacked = plant.stacked()
+    plants = [dict(zip(M.COEFFICIENT_NAMES, map(float, stacked[i])), grav=nominal.gravity_mps2)
+              for i in range(N_SOLVE_IVP)]
+    times = []
+    for _ in range(REPEATS):          # best of 3 here too, so the ratio is like for like
+        t0 = time.perf_counter()
+        finals = [solve_ivp_trajectory(p, nominal) for p in plants]
+        times.append(time.perf_counter() - t0)
+    elapsed = min(times)
+    # the same trials on the batched simulator, to show both do the same work
+    res = S.simulate(plant, nominal, "pd", S.constant_schedule(QD, KP, KV), t_end_s=T_END,
+                     sample_period_s=H, record=True)
+    dq_deg = np.max(np.abs(np.array(finals)[:, :2] - res.q_rad[-1])) * 180 / math.pi
+    return N_SOLVE_IVP * N_SAMPLES / elapsed, elapsed, dq_deg
+
+
+def main() -> None:
+    rng = np.random.default_rng(SEED)
+    t_all = time.perf_counter()
+    sps600, best600 = bench_simulator(600, rng)
+    sps6000, best6000 = bench_simulator(6000, rng)
+    sps_ivp, t_ivp, dq_deg = bench_solve_ivp(rng)
+
+    print(f"workload: PD at (-40, 120) deg, 3 s at h = {H * 1e3:g} ms ({N_SAMPLES} samples), "
+          f"truncated-normal plants (sd {REL_SD:.0%}, bound ±{REL_BOUND:.0%}), RK4 x1, record=False")
+    print(f"{'method':<44}{'N':>6}{'time [s]':>11}{'traj-steps/s':>15}{'vs solve_ivp':>14}")
+    rows = [
+        ("pdnstudy.simulate (best of 3)", 600, best600, sps600),
+        ("pdnstudy.simulate (best of 3)", 6000, best6000, sps6000),
+        ("solve_ivp RK45 per sample (best of 3)", N_SOLVE_IVP, t_ivp, sps_ivp),
+    ]
+    for name, n, t, sps in rows:
+        print(f"{name:<44}{n:>6}{t:>11.3f}{sps:>15.4g}{sps / sps_ivp:>13.1f}x")
+    print(f"solve_ivp vs simulator, final |dq| over {N_SOLVE_IVP} trials: {dq_deg:.2e} deg "
+          f"(RK45 default rtol 1e-3 / atol 1e-6)")
+    print(f"total benchmark time: {time.perf_counter() - t_all:.1f} s")
+    print(f"RESULT steps_per_s_N600={sps600:.6g} steps_per_s_N6000={sps6000:.6g} solve_ivp_steps_per_s={sps_ivp:.6g}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,40 @@
+"""Numerical check of the Lyapunov argument of Section 3.2, eq. (13)-(17).
+
+``V = ½ q̇ᵀ M(q) q̇ + ½ q̃ᵀ Kp q̃`` must not increase along a PD/PDN
+trajectory on the nominal plant; its derivative is ``−q̇ᵀ (Kv + B) q̇`` up to
+what Table 1's rounding of C leaves in ``½ q̇ᵀ (Ṁ − 2C) q̇`` (DESIGN §6) and the
+sampled-data (zero-order-hold) effect.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .model import Coefficients, mass_matrix
+
+
+def lyapunov_V(c: Coefficients, q_rad, qdot_rad_s, qd_rad, kp) -> np.ndarray:
+    """Eq. (13) along a series: arrays ``(..., 2)``; returns ``(...)``."""
+    q, w = np.asarray(q_rad, float), np.asarray(qdot_rad_s, float)
+    e = np.asarray(qd_rad, float) - q
+    kinetic = 0.5 * np.einsum("...i,...ij,...j->...", w, mass_matrix(c, q), w)
+    return kinetic + 0.5 * np.sum(np.asarray(kp, float) * e * e, axis=-1)
+
+
+def dissipation(c: Coefficients, qdot_rad_s, kv) -> np.ndarray:
+    """Eq. (17): ``−q̇ᵀ (Kv + B) q̇``."""
+    w = np.asarray(qdot_rad_s, float)
+    return -np.sum((np.asarray(kv, float) + np.stack([c.b1, c.b2])) * w * w, axis=-1)
+
+
+def lyapunov_check(c: Coefficients, t_s, q_rad, qdot_rad_s, qd_rad, kp, kv) -> dict:
+    """Largest sample-to-sample increase of V (relative to V(0)) and the largest dV/dt.
+
+    Arrays are ``(K+1, 2)`` for one trajectory.
+    """
+    v = lyapunov_V(c, q_rad, qdot_rad_s, qd_rad, kp)
+    dv = np.diff(v)
+    rate = dv / np.diff(t_s)
+    return {"V0": float(v[0]), "max_V_increase_rel": float(max(dv.max(), 0.0) / v[0]),
+            "dVdt_max": float(rate.max()),
+            "dissipation_min": float(dissipation(c, qdot_rad_s, kv).min())}

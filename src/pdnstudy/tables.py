@@ -1,0 +1,74 @@
+"""Result tables (pandas) built from simulation results: the output contract of DESIGN.md."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from .experiments import CONTROLLERS
+from .metrics import RAD2DEG, disturbance_metrics, per_joint_columns
+from .model import tuning_rule_kp
+
+REGULATION_COLUMNS = [
+    "controller", "kp1", "kp2", "kv1", "kv2", "L2_deg", "L2_pct_of_PDN", "ISE_deg2s", "energy_J",
+    "tau1_peak_Nm", "tau2_peak_Nm", "tau1_final_Nm", "tau2_final_Nm", "Ts1_s", "Ts2_s",
+    "overshoot1_pct", "overshoot2_pct", "qdot1_max_dps", "qdot2_max_dps",
+]
+TRACKING_COLUMNS = ["controller", "L2_deg", "L2_pct_of_PD", "energy_J", "energy_pct_of_Tanh"]
+
+
+def regulation_table(res, gains: dict) -> pd.DataFrame:
+    """Fig. 3-4 numbers per controller; contract columns first, then the initial torques."""
+    df = pd.DataFrame(per_joint_columns(res.metrics))
+    df.insert(0, "controller", list(CONTROLLERS))
+    for i in (1, 2):
+        df[f"kp{i}"] = [float(gains[c][0][i - 1]) for c in CONTROLLERS]
+        df[f"kv{i}"] = [float(gains[c][1][i - 1]) for c in CONTROLLERS]
+    df["L2_pct_of_PDN"] = 100 * df["L2_deg"] / float(df.loc[df.controller == "PDN", "L2_deg"].iloc[0])
+    df["tau1_initial_Nm"], df["tau2_initial_Nm"] = res.tau_Nm[0, :, 0], res.tau_Nm[0, :, 1]
+    return df[REGULATION_COLUMNS + ["tau1_initial_Nm", "tau2_initial_Nm"]]
+
+
+def tracking_table(res) -> pd.DataFrame:
+    """Fig. 8e-f: L2 with PD = 100 % and energy with Tanh = 100 %, as the paper normalizes."""
+    m = res.metrics
+    df = pd.DataFrame({"controller": list(CONTROLLERS), "L2_deg": m["L2_deg"], "energy_J": m["energy_J"]})
+    df["L2_pct_of_PD"] = 100 * df["L2_deg"] / float(df.loc[df.controller == "PD", "L2_deg"].iloc[0])
+    df["energy_pct_of_Tanh"] = 100 * df["energy_J"] / float(df.loc[df.controller == "Tanh", "energy_J"].iloc[0])
+    return df[TRACKING_COLUMNS]
+
+
+def disturbance_table(res, start_s, end_s, band_deg) -> pd.DataFrame:
+    err = (res.qd_rad - res.q_rad) * RAD2DEG
+    rows = [{"controller": c, **disturbance_metrics(res.t_s, err[:, i], start_s, end_s, band_deg)}
+            for i, c in enumerate(CONTROLLERS)]
+    return pd.DataFrame(rows)
+
+
+def tuning_rule_table(cfg: dict, setpoint_deg) -> pd.DataFrame:
+    """Eq. (6) at a set-point from rest at the configured q(0)."""
+    p = cfg["plant"]
+    e0 = np.deg2rad(np.asarray(setpoint_deg, float) - np.asarray(cfg["simulation"]["initial_q_deg"], float))
+    return pd.DataFrame({
+        "joint": [1, 2], "tau_max_Nm": p["tau_max_Nm"], "kg_Nm": p["kg_Nm"],
+        "initial_error_deg": np.rad2deg(e0), "kp_rule": tuning_rule_kp(p["tau_max_Nm"], p["kg_Nm"], e0),
+        "kp_pd": cfg["controllers"]["pd"]["kp"],
+    })
+
+MONTECARLO_SUMMARY_COLUMNS = ["scenario", "metric", "controller", "n", "median", "ci_low", "ci_high",
+                              "lilliefors_p", "kw_H", "kw_p"]
+_COEFF_UNITS = {"m11_const": "kg m^2", "m11_cos": "kg m^2", "m12_const": "kg m^2", "m12_cos": "kg m^2",
+                "m22": "kg m^2", "c11": "kg m^2", "c12": "kg m^2", "c21": "kg m^2", "g1": "kg m", "g2": "kg m",
+                "b1": "N m s/rad", "b2": "N m s/rad"}
+
+
+def table1(cfg: dict) -> pd.DataFrame:
+    """Table 1 as the run used it (from the config), with the physical set of DESIGN §7."""
+    p = cfg["plant"]
+    rows = [("l1", p["l_m"][0], "m", "Table 1"), ("l2", p["l_m"][1], "m", "Table 1"),
+            ("tau1_max", p["tau_max_Nm"][0], "N m", "Table 1"), ("tau2_max", p["tau_max_Nm"][1], "N m", "Table 1"),
+            ("kg1", p["kg_Nm"][0], "N m", "Table 1"), ("kg2", p["kg_Nm"][1], "N m", "Table 1"),
+            ("gravity", p["gravity_mps2"], "m/s^2", "Table 1")]
+    rows += [(k, v, _COEFF_UNITS[k], "Table 1 (lumped)") for k, v in p["coefficients"].items()]
+    rows += [(k, v, k.rsplit("_", 1)[-1], "DESIGN §7 (physical)") for k, v in p["physical"].items()]
+    return pd.DataFrame(rows, columns=["parameter", "value", "unit", "source"])

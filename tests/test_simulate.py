@@ -1,0 +1,345 @@
+"""Tests for pdnstudy.simulate: RK4 vs a scipy oracle, the Lyapunov function of
+eq. (13)-(17), steady state, batching, schedules, disturbances, saturation,
+divergence and the streaming metrics."""
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from pdnstudy import metrics as MT
+from pdnstudy import model as M
+from pdnstudy import simulate as S
+
+H = 0.0025                                   # paper's sample period (Section 4.3)
+QD = np.deg2rad([-40.0, 120.0])              # regulation set-point
+PD_KP = np.array([157.0, 6.3])
+PD_KV = np.array([0.3, 0.45]) * PD_KP
+TANH_KP = np.array([100.0, 6.3])
+TANH_KV = 0.65 * TANH_KP
+RAD2DEG = 180.0 / math.pi
+
+
+# --------------------------------------------------------------- scipy oracle
+def table1_rhs(tau1, tau2):
+    """Eq. (1) with Table 1 typed in from the paper (independent of pdnstudy)."""
+    def f(t, y):
+        q1, q2, w1, w2 = y
+        c2, s2 = math.cos(q2), math.sin(q2)
+        m11, m12, m22 = 2.351 + 0.167 * c2, 0.102 + 0.083 * c2, 0.102
+        cq1 = -0.167 * s2 * w2 * w1 - 0.083 * s2 * w2 * w2
+        cq2 = 0.084 * s2 * w1 * w1
+        s12 = math.sin(q1 + q2)
+        g1 = 9.81 * (3.92 * math.sin(q1) + 0.186 * s12)
+        g2 = 9.81 * 0.186 * s12
+        r1 = tau1 - cq1 - g1 - 2.288 * w1
+        r2 = tau2 - cq2 - g2 - 0.175 * w2
+        det = m11 * m22 - m12 * m12
+        return [w1, w2, (m22 * r1 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det]
+    return f
+
+
+def table1_g(q1, q2):
+    s12 = math.sin(q1 + q2)
+    return 9.81 * (3.92 * math.sin(q1) + 0.186 * s12), 9.81 * 0.186 * s12
+
+
+def oracle_run(law, kp, kv, qd, t_end, h):
+    """Sampled-data loop: torque from the oracle's own state at t_k, held over
+    [t_k, t_{k+1}), plant integrated by DOP853 at tight tolerances."""
+    y = np.zeros(4)
+    out = [y]
+    for k in range(int(round(t_end / h))):
+        e1, e2 = qd[0] - y[0], qd[1] - y[1]
+        g1, g2 = table1_g(y[0], y[1])
+        if law == "tanh":
+            e1, e2, v1, v2 = math.tanh(e1), math.tanh(e2), math.tanh(y[2]), math.tanh(y[3])
+        else:
+            v1, v2 = y[2], y[3]
+        tau1 = kp[0] * e1 - kv[0] * v1 + g1
+        tau2 = kp[1] * e2 - kv[1] * v2 + g2
+        sol = solve_ivp(table1_rhs(tau1, tau2), (k * h, (k + 1) * h), y, method="DOP853", rtol=1e-10, atol=1e-12)
+        assert sol.success
+        y = sol.y[:, -1]
+        out.append(y)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("law, kp, kv", [("pd", PD_KP, PD_KV), ("tanh", TANH_KP, TANH_KV)])
+def test_rk4_matches_dop853_oracle(law, kp, kv):
+    c = M.Coefficients()
+    res = S.simulate(c, c, law, S.constant_schedule(QD, kp, kv), t_end_s=5.0, sample_period_s=H, record=True)
+    ref = oracle_run(law, kp, kv, QD, 5.0, H)
+    assert res.q_rad.shape == (2001, 1, 2)
+    np.testing.assert_allclose(res.t_s, np.arange(2001) * H, rtol=0, atol=1e-12)
+    assert np.max(np.abs(res.q_rad[:, 0] - ref[:, :2])) < 1e-6
+    assert np.max(np.abs(res.qdot_rad_s[:, 0] - ref[:, 2:])) < 1e-5
+    # the trajectory actually moves (guards against a trivially passing comparison)
+    assert np.max(np.abs(ref[:, :2] - ref[0, :2])) > 1.0
+
+
+# ------------------------------------------------------ Lyapunov, eq. (13)-(17)
+def lyapunov_terms(c, res, kp, kv, qd):
+    """V of eq. (13) at the samples and the pieces of dV/dt on each interval."""
+    q, w, tau = res.q_rad[:, 0], res.qdot_rad_s[:, 0], res.tau_Nm[:, 0]
+    e = qd - q
+    Mq = M.mass_matrix(c, q)
+    V = 0.5 * np.einsum("ki,kij,kj->k", w, Mq, w) + 0.5 * np.sum(kp * e * e, -1)
+    s2 = np.sin(q[:, 1])
+    # q̇ᵀ(Ṁ − 2C)q̇ with Table 1's layout of M and C, written out
+    skew = (s2 * w[:, 0] ** 2 * w[:, 1] * (2 * c.c11 - c.m11_cos - 2 * c.c21)
+            + s2 * w[:, 0] * w[:, 1] ** 2 * (2 * c.c12 - 2 * c.m12_cos))
+    diss = -np.einsum("ki,i,ki->k", w, kv + np.array([c.b1, c.b2]), w)     # −q̇ᵀ(Kv + B)q̇
+    # sampled-data effect at the right end of [t_k, t_{k+1}): q̇ᵀ(τ_k − τ_ideal(t_{k+1}))
+    tau_ideal = kp * e - kv * w + M.gravity_torque(c, q)
+    zoh = np.einsum("ki,ki->k", w[1:], tau[:-1] - tau_ideal[1:])
+    return V, diss, skew, zoh
+
+
+@pytest.mark.parametrize("which", ["table1", "physical"])
+def test_lyapunov_nonincreasing_along_pd(which):
+    c = M.Coefficients() if which == "table1" else M.PhysicalParams().coefficients()
+    h = 0.0005
+    res = S.simulate(c, c, "pd", S.constant_schedule(QD, PD_KP, PD_KV), t_end_s=2.0,
+                     sample_period_s=h, substeps=2, record=True)
+    V, diss, skew, zoh = lyapunov_terms(c, res, PD_KP, PD_KV, QD)
+    dV = np.diff(V)
+    # allowed increase on [t_k, t_{k+1}]: trapezoid of ½|q̇ᵀ(Ṁ − 2C)q̇| plus the ZOH term,
+    # and float round-off of V (~1e-15 relative)
+    allow_skew = 0.5 * h * 0.5 * (np.abs(skew[:-1]) + np.abs(skew[1:]))
+    allow_zoh = 0.5 * h * np.abs(zoh)
+    slack = 1e-13 * V[:-1] + 1e-15
+    if which == "table1":
+        assert np.max(np.abs(skew)) > 1e-4           # Table 1's rounding is visible ...
+        assert np.all(dV <= allow_skew + allow_zoh + slack)
+    else:
+        assert np.max(np.abs(skew)) < 1e-12          # ... the Christoffel form has none
+        assert np.all(dV <= allow_zoh + slack)
+    # Here the dissipation dominates both allowances: V decreases at every sample.
+    assert np.all(dV < 0)
+    assert V[-1] < 1e-3 * V[0]
+
+
+def test_lyapunov_derivative_matches_eq17():
+    """(V_{k+1} − V_k)/h equals the trapezoid of dV/dt = −q̇ᵀ(Kv+B)q̇ + ½q̇ᵀ(Ṁ−2C)q̇
+    + q̇ᵀ(τ_k − τ(t)) (eq. 17 plus the Table 1 and ZOH corrections). The only error left
+    is the trapezoid rule's, O(h²): halving h must cut it by ~4, and at h = 0.5 ms it is
+    a few 1e-6 of max|dV/dt|. Dropping the ZOH term would leave an O(h) error instead."""
+    c = M.Coefficients()
+    errs, zoh_only = [], []
+    for h in (0.001, 0.0005):
+        res = S.simulate(c, c, "pd", S.constant_schedule(QD, PD_KP, PD_KV), t_end_s=1.0,
+                         sample_period_s=h, record=True)
+        V, diss, skew, zoh = lyapunov_terms(c, res, PD_KP, PD_KV, QD)
+        cont = diss + 0.5 * skew
+        pred = 0.5 * (cont[:-1] + cont[1:] + zoh)
+        fd = np.diff(V) / h
+        errs.append(np.max(np.abs(fd - pred)))
+        zoh_only.append(np.max(np.abs(fd - 0.5 * (cont[:-1] + cont[1:]))))
+        scale = np.max(np.abs(pred))
+    assert scale > 100.0
+    assert 3.5 < errs[0] / errs[1] < 4.5               # second order
+    assert errs[1] < 1e-5 * scale
+    assert 1.8 < zoh_only[0] / zoh_only[1] < 2.2       # the ZOH effect is first order ...
+    assert zoh_only[1] > 100 * errs[1]                 # ... and much larger
+
+
+@pytest.mark.parametrize("which", ["table1", "physical"])
+def test_kinetic_energy_balance_free_motion(which):
+    """No gravity, friction or control: dT/dt = ½q̇ᵀ(Ṁ − 2C)q̇ exactly. With the
+    Christoffel-consistent coefficients T is conserved; with Table 1's it drifts by
+    exactly the integral of −0.0005 sin q2 q̇1² q̇2 (DESIGN §6)."""
+    base = M.Coefficients() if which == "table1" else M.PhysicalParams().coefficients()
+    c = replace(base, gravity_mps2=0.0, b1=0.0, b2=0.0)
+    h = 0.001
+    res = S.simulate(c, c, "pd", S.constant_schedule([0, 0], [0, 0], [0, 0]), t_end_s=2.0,
+                     sample_period_s=h, substeps=2, record=True, q0_rad=(0.3, 1.0), qdot0_rad_s=(2.0, -3.0))
+    q, w = res.q_rad[:, 0], res.qdot_rad_s[:, 0]
+    T = 0.5 * np.einsum("ki,kij,kj->k", w, M.mass_matrix(c, q), w)
+    s2 = np.sin(q[:, 1])
+    half_skew = 0.5 * -0.001 * s2 * w[:, 0] ** 2 * w[:, 1]     # from 0.167 − 2 × 0.084
+    drift = np.concatenate([[0.0], np.cumsum(0.5 * h * (half_skew[1:] + half_skew[:-1]))])
+    if which == "table1":
+        assert np.max(np.abs(T - T[0])) > 1e-3
+        np.testing.assert_allclose(T - T[0], drift, rtol=0, atol=1e-7)
+    else:
+        np.testing.assert_allclose(T, T[0], rtol=1e-12)
+
+
+# ----------------------------------------------------------- steady state
+def test_final_torque_equals_gravity_at_setpoint():
+    c = M.Coefficients()
+    res = S.simulate(c, c, "pd", S.constant_schedule(QD, PD_KP, PD_KV), t_end_s=5.0, sample_period_s=H)
+    g1, g2 = table1_g(*QD)
+    assert round(g1, 1) == -22.9 and round(g2, 2) == 1.80
+    # slowest closed-loop pole ~ −2.3 1/s (joint 2: 0.102 s² + 3.01 s + 6.3): after 5 s the
+    # error is ~2e-5 rad, the torque off g(q_d) by ~1e-4 N m
+    np.testing.assert_allclose(res.metrics["tau_final_Nm"][0], [g1, g2], rtol=0, atol=1e-3)
+    assert np.all(res.metrics["e_final_deg"] < 0.01)
+
+
+# ---------------------------------------------------------------- batching
+def test_batch_equals_individual_runs():
+    rng = np.random.default_rng(2)
+    n = 6
+    kp = np.column_stack([rng.uniform(80, 200, n), rng.uniform(3, 10, n)])
+    kv = kp * rng.uniform(0.2, 0.7, (n, 2))
+    qd = np.deg2rad(np.column_stack([rng.uniform(-60, 20, n), rng.uniform(40, 140, n)]))
+    plant = M.perturbed(M.Coefficients(), rng.uniform(0.85, 1.15, (n, 12)))
+    nominal = M.Coefficients()
+    laws = ["pd", "tanh", "pd", "pd", "tanh", "tanh"]
+    kw = dict(t_end_s=1.0, sample_period_s=H, record=True)
+    batch = S.simulate(plant, nominal, laws, S.constant_schedule(qd, kp, kv), **kw)
+    stacked = plant.stacked()
+    for i in range(n):
+        one = S.simulate(M.Coefficients.from_stacked(stacked[i]), nominal, laws[i],
+                         S.constant_schedule(qd[i], kp[i], kv[i]), **kw)
+        for name in ("q_rad", "qdot_rad_s", "tau_Nm"):
+            np.testing.assert_allclose(getattr(batch, name)[:, i], getattr(one, name)[:, 0], rtol=0, atol=1e-12)
+        for key, val in batch.metrics.items():
+            np.testing.assert_allclose(val[i], one.metrics[key][0], rtol=1e-12, atol=1e-12, err_msg=key)
+
+
+# --------------------------------------------------------------- schedules
+def test_two_segment_schedule_switches_at_given_sample():
+    c = M.Coefficients()
+    k_sw = 300
+    qd = np.deg2rad(np.array([[[-40.0, 120.0]], [[10.0, 60.0]]]))
+    kp = np.array([[[157.0, 6.3]], [[90.0, 9.0]]])
+    kv = np.array([[[47.1, 2.835]], [[30.0, 3.0]]])
+    sched = S.Schedule(np.array([0, k_sw]), qd, kp, kv)
+    res = S.simulate(c, c, "pd", sched, t_end_s=1.5, sample_period_s=H, record=True)
+    K = res.t_s.size
+    seg = (np.arange(K) >= k_sw).astype(int)
+    np.testing.assert_array_equal(res.qd_rad[:, 0], qd[seg, 0])
+    # the torque at every sample is eq. (5) with that segment's gains and the recorded state
+    q, w = res.q_rad[:, 0], res.qdot_rad_s[:, 0]
+    g = np.array([table1_g(*qq) for qq in q])
+    tau = kp[seg, 0] * (qd[seg, 0] - q) - kv[seg, 0] * w + g
+    np.testing.assert_allclose(res.tau_Nm[:, 0], tau, rtol=1e-12, atol=1e-10)
+    # the state is continuous across the switch, the torque jumps
+    assert abs(res.tau_Nm[k_sw, 0, 0] - res.tau_Nm[k_sw - 1, 0, 0]) > 10
+
+
+def test_schedule_validation():
+    z = np.zeros((2, 1, 2))
+    with pytest.raises(ValueError):
+        S.Schedule(np.array([5, 10]), z, z, z)
+    with pytest.raises(ValueError):
+        S.Schedule(np.array([0, 0]), z, z, z)
+    with pytest.raises(ValueError):
+        S.Schedule(np.array([0]), z, z, z)
+
+
+def test_disturbance_pulse_samples_and_effect():
+    t_end = 3.5
+    n = int(round(t_end / H))
+    d = S.disturbance_samples([S.Pulse(joint=1, torque_Nm=6.0, start_s=3.0, duration_s=0.15)], n, H)
+    assert d.shape == (n, 2)
+    on = np.flatnonzero(d[:, 1])
+    t_on = on * H
+    assert on.size == 60
+    assert np.all((t_on >= 3.0 - 1e-12) & (t_on < 3.15 - 1e-12))
+    np.testing.assert_array_equal(on, np.arange(1200, 1260))
+    assert np.all(d[on, 1] == 6.0)
+    assert np.all(d[:, 0] == 0.0)
+
+    c = M.Coefficients()
+    sched = S.constant_schedule(QD, PD_KP, PD_KV)
+    free = S.simulate(c, c, "pd", sched, t_end_s=t_end, sample_period_s=H, record=True)
+    hit = S.simulate(c, c, "pd", sched, t_end_s=t_end, sample_period_s=H, record=True, disturbance_Nm=d)
+    np.testing.assert_array_equal(hit.q_rad[:1201], free.q_rad[:1201])
+    np.testing.assert_array_equal(hit.qdot_rad_s[:1201], free.qdot_rad_s[:1201])
+    # one sample after the onset: Δq̇ ≈ h M(q)⁻¹ [0, 6] (the plant feels the pulse on joint 2)
+    dw = hit.qdot_rad_s[1201, 0] - free.qdot_rad_s[1201, 0]
+    expect = H * np.linalg.solve(M.mass_matrix(c, free.q_rad[1200, 0]), [0.0, 6.0])
+    np.testing.assert_allclose(dw, expect, rtol=0.05)
+    # the recorded (controller) torque does not include the disturbance
+    np.testing.assert_array_equal(hit.tau_Nm[:1201], free.tau_Nm[:1201])
+    # q2 error dips negative under a positive pulse on joint 2 (Fig. 7)
+    e2 = (QD[1] - hit.q_rad[:, 0, 1]) * RAD2DEG
+    assert e2[1200:1400].min() < -1.0
+
+
+# --------------------------------------------------------------- saturation
+@pytest.mark.parametrize("tau_max", [(30.0, 3.0), (150.0, 3.0), (30.0, 15.0)])
+def test_torque_saturation(tau_max):
+    """(150, 3): only joint 2 clips; (30, 15): only joint 1 clips (PD peaks ~ −107, 12.7 N m)."""
+    c = M.Coefficients()
+    tau_max = np.array(tau_max)
+    sched = S.constant_schedule(QD, PD_KP, PD_KV)
+    kw = dict(t_end_s=2.0, sample_period_s=H, record=True, tau_max_Nm=tau_max)
+    sat = S.simulate(c, c, "pd", sched, saturate=True, **kw)
+    assert np.all(np.abs(sat.tau_Nm[:, 0]) <= tau_max)
+    assert sat.saturated_samples[0] > 0
+    # the count is the number of samples at which eq. (5) exceeded a limit on either joint
+    q, w = sat.q_rad[:, 0], sat.qdot_rad_s[:, 0]
+    raw = PD_KP * (QD - q) - PD_KV * w + np.array([table1_g(*qq) for qq in q])
+    assert sat.saturated_samples[0] == np.sum(np.any(np.abs(raw) > tau_max, axis=1))
+    clips = np.abs(raw) > tau_max
+    assert clips[:, 0].any() == (tau_max[0] < 100) and clips[:, 1].any() == (tau_max[1] < 12)
+    np.testing.assert_allclose(sat.tau_Nm[:, 0], np.clip(raw, -tau_max, tau_max), rtol=1e-12, atol=1e-10)
+    free = S.simulate(c, c, "pd", sched, saturate=False, **kw)
+    assert free.saturated_samples[0] == 0
+    assert np.any(np.abs(free.tau_Nm[:, 0]) > tau_max)
+
+
+# --------------------------------------------------------------- divergence
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")
+def test_divergence_raises_with_trajectory_and_time():
+    c = M.Coefficients()
+    kp = np.array([[157.0, 6.3], [157.0, 6.3], [-1e6, -1e4]])
+    kv = np.array([[47.1, 2.8], [47.1, 2.8], [-1e4, -1e3]])
+    with np.errstate(all="ignore"), pytest.raises(S.SimulationDiverged) as exc:
+        S.simulate(c, c, "pd", S.constant_schedule(QD, kp, kv), t_end_s=3.0, sample_period_s=H)
+    msg = str(exc.value)
+    assert "trajectory 2" in msg
+    assert "t = " in msg and " s" in msg
+    t = float(msg.split("t = ")[1].split()[0])
+    assert 0 < t < 3.0 and abs(t / H - round(t / H)) < 1e-6
+
+
+# --------------------------------------------------------- streaming metrics
+def small_perturbed_batch(record, band_groups=None, n=6, t_end=2.0):
+    rng = np.random.default_rng(4)
+    plant = M.perturbed(M.Coefficients(), rng.uniform(0.85, 1.15, (n, 12)))
+    laws = ["pd", "pd", "tanh", "tanh", "pd", "tanh"][:n]
+    kp = np.where(np.array([x == "pd" for x in laws])[:, None], PD_KP, TANH_KP)
+    kv = np.where(np.array([x == "pd" for x in laws])[:, None], PD_KV, TANH_KV)
+    return S.simulate(plant, M.Coefficients(), laws, S.constant_schedule(QD, kp, kv), t_end_s=t_end,
+                      sample_period_s=H, record=record, band_groups=band_groups)
+
+
+def test_streaming_metrics_equal_series_metrics():
+    res = small_perturbed_batch(record=True)
+    ref = MT.series_metrics(res.t_s, res.qd_rad, res.q_rad, res.qdot_rad_s, res.tau_Nm, band=0.05)
+    assert set(ref) == set(res.metrics)
+    for key in ref:
+        got = np.asarray(res.metrics[key])
+        assert got.shape == np.shape(ref[key]), key
+        if got.dtype == bool:
+            np.testing.assert_array_equal(got, ref[key], err_msg=key)
+        else:
+            np.testing.assert_allclose(got, ref[key], rtol=1e-10, atol=1e-12, err_msg=key)
+    # both paths are exercised: Tanh joint 1 is still outside the 5 % band at 2 s (NaN Ts)
+    settled = res.metrics["settled"]
+    assert settled.any() and not settled.all()
+    np.testing.assert_array_equal(np.isnan(res.metrics["Ts_s"]), ~settled)
+    np.testing.assert_allclose(res.metrics["e_initial_deg"], np.tile([-40.0, 120.0], (6, 1)), rtol=1e-14)
+    # and independently of series_metrics: L2 is the RMS of ‖q̃‖ in degrees (eq. 19)
+    err = (res.qd_rad - res.q_rad) * RAD2DEG
+    f = np.sum(err**2, -1)
+    ise = H * (f.sum(0) - 0.5 * (f[0] + f[-1]))
+    np.testing.assert_allclose(res.metrics["L2_deg"], np.sqrt(ise / 2.0), rtol=1e-10)
+
+
+def test_band_groups_mean_sd():
+    res = small_perturbed_batch(record=True, band_groups=2)
+    err = (res.qd_rad - res.q_rad) * RAD2DEG            # (K+1, 6, 2)
+    groups = err.reshape(err.shape[0], 2, 3, 2)         # contiguous blocks of N / G trajectories
+    assert res.err_mean_deg.shape == (err.shape[0], 2, 2)
+    np.testing.assert_allclose(res.err_mean_deg, groups.mean(axis=2), rtol=1e-12, atol=1e-10)
+    np.testing.assert_allclose(res.err_sd_deg, groups.std(axis=2, ddof=1), rtol=1e-9, atol=1e-10)
+    assert np.max(res.err_sd_deg) > 0.1

@@ -1,0 +1,31 @@
+"""Stage `report`: render reports/README.md from the pipeline's tables."""
+import platform
+import subprocess
+from importlib.metadata import version
+
+from pdnstudy.config import config_hash
+from pdnstudy.io import get_logger, read_csv, write_text
+from pdnstudy.report import render
+
+inp = snakemake.input  # noqa: F821
+log = get_logger(snakemake.log[0])  # noqa: F821
+cfg = snakemake.params.cfg  # noqa: F821
+try:
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
+                            check=True).stdout.strip()
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "src", "workflow", "config",
+                            "data", "Snakefile"], capture_output=True, text=True).stdout.strip()
+    commit += " (with uncommitted changes)" if dirty else ""
+except (OSError, subprocess.CalledProcessError):
+    commit = "unknown (not a git checkout)"
+packages = ["numpy", "scipy", "pandas", "statsmodels", "scikit-posthocs", "snakemake", "matplotlib"]
+run_info = {"config hash": config_hash(cfg), "seed": cfg["seed"], "code commit": commit,
+            "python": platform.python_version(), **{p: version(p) for p in packages},
+            "Monte Carlo": f"{cfg['montecarlo']['trials']} trials x {len(cfg['montecarlo']['setpoints_deg'])} set-points, "
+                           f"{cfg['montecarlo']['mode']} mode, sd {cfg['montecarlo']['rel_sd']}, "
+                           f"bound {cfg['montecarlo']['rel_bound']}, horizon {cfg['montecarlo']['horizon_s']} s"}
+text = render(audit=read_csv(inp.audit), sensitivity=read_csv(inp.sensitivity), regulation=read_csv(inp.regulation),
+              tracking=read_csv(inp.tracking), rbf_fit=read_csv(inp.rbf_fit), run_info=run_info,
+              figures=list(snakemake.params.figures))  # noqa: F821
+write_text(text, snakemake.output.readme)  # noqa: F821
+log.info("wrote %s (%d lines)", snakemake.output.readme, text.count("\n"))  # noqa: F821

@@ -1,0 +1,27 @@
+"""Stage `tracking` (Fig. 8): point-to-point tracking of our owl."""
+import numpy as np
+import pandas as pd
+
+from pdnstudy.experiments import CONTROLLERS, tracking
+from pdnstudy.io import get_logger, write_csv, write_npz
+from pdnstudy.owl import owl_outline
+from pdnstudy.model import inverse_kinematics
+from pdnstudy.rbf import GainNetwork
+from pdnstudy.tables import tracking_table
+
+cfg = snakemake.params.cfg  # noqa: F821
+out = snakemake.output  # noqa: F821
+log = get_logger(snakemake.log[0])  # noqa: F821
+tr = cfg["tracking"]
+xy = owl_outline(tr["n_points"], center_xy_m=tuple(tr["owl_center_m"]), height_m=tr["owl_height_m"])
+q_deg = np.rad2deg(inverse_kinematics(xy, *cfg["plant"]["l_m"]))
+log.info("owl: %d points, q1 in [%.1f, %.1f] deg, q2 in [%.1f, %.1f] deg", len(xy), q_deg[:, 0].min(),
+         q_deg[:, 0].max(), q_deg[:, 1].min(), q_deg[:, 1].max())
+res = tracking(cfg, GainNetwork.from_json(snakemake.input.network), q_deg)  # noqa: F821
+table = tracking_table(res)
+log.info("tracking:\n%s", table.to_string(index=False))
+write_csv(pd.DataFrame({"point": np.arange(len(xy)), "x_m": xy[:, 0], "y_m": xy[:, 1],
+                        "qd1_deg": q_deg[:, 0], "qd2_deg": q_deg[:, 1]}), out.owl)
+write_npz(out.series, t_s=res.t_s, q_rad=res.q_rad, qdot_rad_s=res.qdot_rad_s, tau_Nm=res.tau_Nm,
+          qd_rad=res.qd_rad, controllers=np.array(CONTROLLERS))
+write_csv(table, out.table)
