@@ -10,7 +10,8 @@ min_version("9.0")
 
 SRC = str(Path(workflow.basedir) / "src")
 sys.path.insert(0, SRC)
-os.environ["PYTHONPATH"] = os.pathsep.join(p for p in (SRC, os.environ.get("PYTHONPATH")) if p)
+# Jobs (scripts, cluster jobs) import this checkout's library even if another pdnstudy is installed.
+os.environ.update(PYTHONPATH=os.pathsep.join(p for p in (SRC, os.environ.get("PYTHONPATH")) if p))
 
 from pdnstudy.config import ConfigError, check_config  # noqa: E402
 

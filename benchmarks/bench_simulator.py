@@ -133,12 +133,71 @@ def bench_solve_ivp(rng: np.random.Generator) -> tuple[float, float, float]:
     return N_SOLVE_IVP * N_SAMPLES / elapsed, elapsed, dq_deg
 
 
+def bench_numba(n: int, rng: np.random.Generator):
+    """The same RK4 sampled-data loop compiled with numba (single core), if numba is installed.
+
+    This is the "compiled loop" reference of the performance target; numba is not
+    a project dependency (``pip install numba`` to enable this row).
+    """
+    try:
+        import numba
+    except ImportError:
+        return None
+    nominal = M.Coefficients()
+    coef = M.perturbed(nominal, truncated_normal_factors(n, rng)).stacked()
+    gr, gn1, gn2 = nominal.gravity_mps2, float(nominal.g1), float(nominal.g2)
+
+    @numba.njit(cache=False, fastmath=False)
+    def run(coef, n_samples, h, qd1, qd2, kp1, kp2, kv1, kv2):
+        out = np.empty((coef.shape[0], 4))
+        for i in range(coef.shape[0]):
+            m11c, m11k, m12c, m12k, m22, c11, c12, c21, g1, g2, b1, b2 = coef[i]
+            y = np.zeros(4)
+            ks = np.empty((4, 4))
+            for _ in range(n_samples):
+                s12 = math.sin(y[0] + y[1])
+                tg2 = gr * gn2 * s12
+                tg1 = gr * gn1 * math.sin(y[0]) + tg2
+                t1 = kp1 * (qd1 - y[0]) - kv1 * y[2] + tg1
+                t2 = kp2 * (qd2 - y[1]) - kv2 * y[3] + tg2
+                for st in range(4):
+                    a = 0.0 if st == 0 else (0.5 * h if st < 3 else h)
+                    q1 = y[0] + a * (ks[st - 1, 0] if st else 0.0)
+                    q2 = y[1] + a * (ks[st - 1, 1] if st else 0.0)
+                    w1 = y[2] + a * (ks[st - 1, 2] if st else 0.0)
+                    w2 = y[3] + a * (ks[st - 1, 3] if st else 0.0)
+                    s2, c2 = math.sin(q2), math.cos(q2)
+                    m11, m12 = m11c + m11k * c2, m12c + m12k * c2
+                    p12 = math.sin(q1 + q2)
+                    pg2 = gr * g2 * p12
+                    pg1 = gr * g1 * math.sin(q1) + pg2
+                    r1 = t1 + c11 * s2 * w1 * w2 + c12 * s2 * w2 * w2 - pg1 - b1 * w1
+                    r2 = t2 - c21 * s2 * w1 * w1 - pg2 - b2 * w2
+                    det = m11 * m22 - m12 * m12
+                    ks[st, 0], ks[st, 1] = w1, w2
+                    ks[st, 2], ks[st, 3] = (m22 * r1 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det
+                for j in range(4):
+                    y[j] += h / 6.0 * (ks[0, j] + 2 * ks[1, j] + 2 * ks[2, j] + ks[3, j])
+            out[i] = y
+        return out
+
+    args = (N_SAMPLES, H, QD[0], QD[1], KP[0], KP[1], KV[0], KV[1])
+    run(coef[:2], *args)  # compile
+    times = []
+    for _ in range(REPEATS):
+        t0 = time.perf_counter()
+        run(coef, *args)
+        times.append(time.perf_counter() - t0)
+    return n * N_SAMPLES / min(times), min(times)
+
+
 def main() -> None:
     rng = np.random.default_rng(SEED)
     t_all = time.perf_counter()
     sps600, best600 = bench_simulator(600, rng)
     sps6000, best6000 = bench_simulator(6000, rng)
     sps_ivp, t_ivp, dq_deg = bench_solve_ivp(rng)
+    numba_row = bench_numba(6000, rng)
 
     print(f"workload: PD at (-40, 120) deg, 3 s at h = {H * 1e3:g} ms ({N_SAMPLES} samples), "
           f"truncated-normal plants (sd {REL_SD:.0%}, bound ±{REL_BOUND:.0%}), RK4 x1, record=False")
@@ -148,8 +207,14 @@ def main() -> None:
         ("pdnstudy.simulate (best of 3)", 6000, best6000, sps6000),
         ("solve_ivp RK45 per sample (best of 3)", N_SOLVE_IVP, t_ivp, sps_ivp),
     ]
+    if numba_row is not None:
+        rows.append(("numba single-core RK4 loop (best of 3)", 6000, numba_row[1], numba_row[0]))
     for name, n, t, sps in rows:
         print(f"{name:<44}{n:>6}{t:>11.3f}{sps:>15.4g}{sps / sps_ivp:>13.1f}x")
+    if numba_row is not None:
+        print(f"simulator / numba at N = 6000: {sps6000 / numba_row[0]:.2f}")
+    else:
+        print("numba not installed: no compiled-loop reference (pip install numba)")
     print(f"solve_ivp vs simulator, final |dq| over {N_SOLVE_IVP} trials: {dq_deg:.2e} deg "
           f"(RK45 default rtol 1e-3 / atol 1e-6)")
     print(f"total benchmark time: {time.perf_counter() - t_all:.1f} s")

@@ -62,7 +62,7 @@ montecarlo:                       # Fig. 5-6 and Section 4.2 statistics
   rel_bound: 0.15                 # truncation at +-15 %
   mode: coefficients              # coefficients | physical
   horizon_s: 3.0
-  chunk_size: 100                 # trials per Snakemake job
+  chunk_size: 200                 # trials per Snakemake job (one job per set-point at 200 trials)
 
 disturbance:                      # Fig. 7
   setpoint_deg: [-40.0, 120.0]

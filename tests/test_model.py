@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pdnstudy import model as M
-from pdnstudy.simulate import _accel
+from pdnstudy.simulate import _accel, _prepare
 
 L1 = L2 = 0.45          # Table 1 link lengths (m)
 R_MAX = L1 + L2         # reachable radius 0.9 m
@@ -323,7 +323,7 @@ def test_forward_dynamics_matches_simulator_accel_and_eq1():
     for c in (M.Coefficients(), M.PhysicalParams().coefficients(),
               M.perturbed(M.Coefficients(), rng.uniform(0.85, 1.15, (n, 12)))):
         qdd = M.forward_dynamics(c, q, w, tau)
-        a1, a2 = _accel(c, q[:, 0], q[:, 1], w[:, 0], w[:, 1], tau[:, 0], tau[:, 1])
+        a1, a2 = _accel(_prepare(c), q[:, 0], q[:, 1], w[:, 0], w[:, 1], tau[:, 0], tau[:, 1])
         np.testing.assert_allclose(qdd, np.stack([a1, a2], -1), rtol=1e-10, atol=1e-9)
         # residual of eq. (1): M q̈ + C q̇ + g + B q̇ = τ
         res = (np.einsum("kij,kj->ki", M.mass_matrix(c, q), qdd) + M.coriolis_vector(c, q, w)

@@ -6,6 +6,8 @@ them is fixed text. ``render`` takes already-loaded tables (no file I/O).
 
 from __future__ import annotations
 
+import re
+
 import pandas as pd
 
 from .io import markdown_table
@@ -25,15 +27,15 @@ INTERPRETATIONS = [
     "Energy is eq. (20), ∫ |τ1 q̇1 + τ2 q̇2| dt.",
 ]
 
-FIGURE_CLAIMS = {  # figure -> claim-id prefixes whose rows are shown beside it
-    "fig01b_workspace": ("rbf_", "cal_"),
-    "fig02_gains": ("rbf_",),
+FIGURE_CLAIMS = {  # figure -> claim-id prefixes (data/claims.yaml) whose rows are shown beside it
+    "fig01b_workspace": ("rbf_n_train", "fig1b_", "calib_"),
+    "fig02_gains": ("rbf_sigma", "rbf_cond11", "rbf_kp"),
     "fig03_regulation": ("reg_L2",),
-    "fig04_torques_speeds": ("reg_tau", "reg_qdot", "reg_speed", "reg_settl", "reg_Ts"),
-    "fig05_montecarlo_bands": ("mc_single_dispersion", "mc_q1_dispersion", "mc_disp"),
-    "fig06_boxplots": ("mc_single",),
-    "fig07_disturbance": ("dist",),
-    "fig08_tracking": ("track",),
+    "fig04_torques_speeds": ("reg_tau", "reg_qdot", "reg_Ts", "reg_overshoot", "stab_"),
+    "fig05_montecarlo_bands": ("mc1_q1_", "mc1_q2_", "mc1_all_settled", "mcp_all_settled"),
+    "fig06_boxplots": ("mc1_Ts", "mc1_e", "mc1_ISE", "mc1_L2", "mc1_normality"),
+    "fig07_disturbance": ("dist_",),
+    "fig08_tracking": ("trk_",),
 }
 FIGURE_TITLES = {
     "fig01a_arm": "Fig. 1a — the two-link arm at (−40°, 120°)",
@@ -46,12 +48,52 @@ FIGURE_TITLES = {
     "fig07_disturbance": "Fig. 7 — rejection of a torque pulse on joint 2",
     "fig08_tracking": "Fig. 8 — point-to-point owl tracking",
 }
+# The headline findings: fixed sentences whose numbers are filled from the audit rows named in them.
+# "{id}" gives our value, "{id:paper}" the paper's, "{id:verdict}" the verdict.
+FINDINGS = [
+    "The paper's Monte Carlo \"L2\" is ISE/T over a 3 s run, not the RMS of eq. (19): its medians give "
+    "ISE/L2 = {mc1_ISE_L2_ratio} and {mcp_ISE_L2_ratio}. Read that way, our ISE median for Tanh, "
+    "{mc1_ISE_Tanh_median} deg² s (paper {mc1_ISE_Tanh_median:paper}), and ISE/T, {mc1_L2_Tanh_median} deg² "
+    "(paper {mc1_L2_Tanh_median:paper}), agree; as an RMS in degrees the same claim is {mc1_L2_Tanh_median_rms:verdict} "
+    "({mc1_L2_Tanh_median_rms}).",
+    "The text's steady torque τ1 \"near −2.9 N m\" for PD/PDN contradicts Table 1: at rest τ = g(q_d) and "
+    "g1(−40°, 120°) = {reg_tau1_final_vs_gravity} N m ({reg_tau1_final_vs_gravity:verdict}); every simulated "
+    "controller settles there ({reg_tau1_final_PD}, {reg_tau1_final_Tanh} N m).",
+    "Owl tracking is where the paper claims PDN's advantage, and it does not reproduce on our owl: L2 of PDN "
+    "{trk_L2_PDN_pct} % of PD (paper {trk_L2_PDN_pct:paper} %), Tanh {trk_L2_Tanh_pct} % (paper "
+    "{trk_L2_Tanh_pct:paper} %); energy of PDN {trk_energy_PDN_pct} % of Tanh (paper {trk_energy_PDN_pct:paper} %). "
+    "Joint speeds peak at {trk_speeds_near_limits_q1} and {trk_speeds_near_limits_q2} deg/s, far from the 135/270 deg/s "
+    "the paper says they stay near, which suggests the paper's owl spanned much more of the workspace than ours "
+    "(kept inside the region the RBF training points cover).",
+    "The Gaussian network does not preserve the calibration criteria between its centres: at (−40°, 120°) the PDN "
+    "gains drive τ2 to {reg_tau2_peak_PDN} N m (limit 15 N m, paper {reg_tau2_peak_PDN:paper} N m), and the held-out "
+    "relative error of k_p1 is large with σ1 = 7.8° (see Fig. 2 and `tables/rbf_fit.csv`).",
+    "Steady-state errors under perturbed gravity are larger than the paper's: e2(ts) median of PD "
+    "{mc1_e2_PD_median}° (paper {mc1_e2_PD_median:paper}°), and e1(ts) differs between controllers "
+    "({mc1_e1_kw}; paper {mc1_e1_kw:paper}).",
+    "Settling-time claims need the 5 % band: with 2 % the Ts(q2) medians and tests flip "
+    "(mc1_Ts2_Tanh_median: {mc1_Ts2_Tanh_median:verdict} at 5 %, see *Sensitivity*).",
+]
 AUDIT_COLUMNS = ["claim_id", "section", "quantity", "paper_value", "reproduced_value", "unit", "verdict", "note"]
 
 
 def _claims_for(audit: pd.DataFrame, prefixes) -> pd.DataFrame:
     mask = audit["claim_id"].astype(str).str.startswith(tuple(prefixes))
     return audit.loc[mask, ["claim_id", "paper_value", "reproduced_value", "unit", "verdict"]]
+
+
+def findings(audit: pd.DataFrame, templates=FINDINGS) -> list[str]:
+    """Fill the finding sentences from the audit; a sentence naming a missing claim is left out."""
+    rows = audit.set_index("claim_id")
+    field = {"": "reproduced_value", "paper": "paper_value", "verdict": "verdict"}
+    out = []
+    for text in templates:
+        try:
+            out.append(re.sub(r"\{(\w+)(?::(\w+))?\}",
+                              lambda m: str(rows.loc[m.group(1), field[m.group(2) or ""]]), text))
+        except KeyError:
+            continue
+    return out
 
 
 def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.DataFrame, tracking: pd.DataFrame,
@@ -67,6 +109,7 @@ def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.Dat
               ", ".join(f"**{counts.get(v, 0)}** {v}" for v in
                         ("reproduced", "partly", "not reproduced", "inconsistent in paper", "not checkable")), ""]
     flips = sensitivity[sensitivity["flips"] > 0]
+    lines += ["## Main findings", ""] + [f"{i}. {t}" for i, t in enumerate(findings(audit), 1)] + [""]
     lines += [f"{len(flips)} of {len(sensitivity)} claims change verdict under at least one alternative analysis "
               "choice (see *Sensitivity*).", "",
               "## Interpretations of the paper used here", ""]

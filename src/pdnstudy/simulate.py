@@ -114,31 +114,39 @@ class SimResult:
     extras: dict = field(default_factory=dict)
 
 
-def _accel(p: Coefficients, q1, q2, w1, w2, tau1, tau2):
-    """q̈ of eq. (1) for component arrays, with an explicit 2x2 inverse."""
+def _prepare(p: Coefficients) -> tuple:
+    """Plant constants in the form the inner loop uses (gravity folded in)."""
+    f = lambda x: np.asarray(x, float)  # noqa: E731
+    return (f(p.m11_const), f(p.m11_cos), f(p.m12_const), f(p.m12_cos), f(p.m22), f(p.c11), f(p.c12),
+            f(p.c21), p.gravity_mps2 * f(p.g1), p.gravity_mps2 * f(p.g2), f(p.b1), f(p.b2))
+
+
+def _accel(k, q1, q2, w1, w2, tau1, tau2):
+    """q̈ of eq. (1) for component arrays, with an explicit 2x2 inverse.
+
+    ``k`` is ``_prepare(plant)``. ``C q̇ = [-s2 w2 (c11 w1 + c12 w2), c21 s2 w1²]`` (Table 1).
+    """
+    m11c, m11k, m12c, m12k, m22, c11, c12, c21, gg1, gg2, b1, b2 = k
     s2, c2 = np.sin(q2), np.cos(q2)
-    m11 = p.m11_const + p.m11_cos * c2
-    m12 = p.m12_const + p.m12_cos * c2
-    m22 = p.m22
-    s12 = np.sin(q1 + q2)
-    g2 = p.gravity_mps2 * p.g2 * s12
-    g1 = p.gravity_mps2 * p.g1 * np.sin(q1) + g2
-    r1 = tau1 + p.c11 * s2 * w1 * w2 + p.c12 * s2 * w2 * w2 - g1 - p.b1 * w1
-    r2 = tau2 - p.c21 * s2 * w1 * w1 - g2 - p.b2 * w2
-    det = m11 * m22 - m12 * m12
-    return (m22 * r1 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det
+    m11 = m11c + m11k * c2
+    m12 = m12c + m12k * c2
+    g2 = gg2 * np.sin(q1 + q2)
+    r1 = tau1 + s2 * w2 * (c11 * w1 + c12 * w2) - gg1 * np.sin(q1) - g2 - b1 * w1
+    r2 = tau2 - c21 * s2 * w1 * w1 - g2 - b2 * w2
+    inv = 1.0 / (m11 * m22 - m12 * m12)
+    return (m22 * r1 - m12 * r2) * inv, (m11 * r2 - m12 * r1) * inv
 
 
-def _rk4(p, q1, q2, w1, w2, tau1, tau2, dt):
-    """One classical RK4 step of eq. (1) with the torque held constant."""
-    a1, b1 = _accel(p, q1, q2, w1, w2, tau1, tau2)
+def _rk4(k, q1, q2, w1, w2, tau1, tau2, dt):
+    """One classical RK4 step of eq. (1) with the torque held constant (``k = _prepare(plant)``)."""
+    a1, b1 = _accel(k, q1, q2, w1, w2, tau1, tau2)
     hd = 0.5 * dt
     k2q1, k2q2 = w1 + hd * a1, w2 + hd * b1
-    a2, b2 = _accel(p, q1 + hd * w1, q2 + hd * w2, k2q1, k2q2, tau1, tau2)
+    a2, b2 = _accel(k, q1 + hd * w1, q2 + hd * w2, k2q1, k2q2, tau1, tau2)
     k3q1, k3q2 = w1 + hd * a2, w2 + hd * b2
-    a3, b3 = _accel(p, q1 + hd * k2q1, q2 + hd * k2q2, k3q1, k3q2, tau1, tau2)
+    a3, b3 = _accel(k, q1 + hd * k2q1, q2 + hd * k2q2, k3q1, k3q2, tau1, tau2)
     k4q1, k4q2 = w1 + dt * a3, w2 + dt * b3
-    a4, b4 = _accel(p, q1 + dt * k3q1, q2 + dt * k3q2, k4q1, k4q2, tau1, tau2)
+    a4, b4 = _accel(k, q1 + dt * k3q1, q2 + dt * k3q2, k4q1, k4q2, tau1, tau2)
     s = dt / 6.0
     return (
         q1 + s * (w1 + 2 * k2q1 + 2 * k3q1 + k4q1),
@@ -227,6 +235,7 @@ def simulate(
         mean_b = np.empty((n_samples + 1, band_groups, 2))
         sd_b = np.empty_like(mean_b)
     dt = h / substeps
+    plant_k = _prepare(plant)
     for k in range(n_samples + 1):
         if k == seg_starts[seg + 1]:
             seg += 1
@@ -262,7 +271,7 @@ def simulate(
             t1, t2 = t1 + disturbance_Nm[k, 0], t2 + disturbance_Nm[k, 1]
         q1, q2, w1, w2 = q[0], q[1], w[0], w[1]
         for _ in range(substeps):
-            q1, q2, w1, w2 = _rk4(plant, q1, q2, w1, w2, t1, t2, dt)
+            q1, q2, w1, w2 = _rk4(plant_k, q1, q2, w1, w2, t1, t2, dt)
         q, w = [q1, q2], [w1, w2]
         _check_finite((q1, q2, w1, w2), k + 1, h)
 

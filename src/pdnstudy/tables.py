@@ -30,12 +30,17 @@ def regulation_table(res, gains: dict) -> pd.DataFrame:
 
 
 def tracking_table(res) -> pd.DataFrame:
-    """Fig. 8e-f: L2 with PD = 100 % and energy with Tanh = 100 %, as the paper normalizes."""
+    """Fig. 8e-f: L2 with PD = 100 % and energy with Tanh = 100 %, as the paper normalizes.
+
+    Contract columns first, then the peak joint speeds (Fig. 8c-d) and torques.
+    """
     m = res.metrics
     df = pd.DataFrame({"controller": list(CONTROLLERS), "L2_deg": m["L2_deg"], "energy_J": m["energy_J"]})
     df["L2_pct_of_PD"] = 100 * df["L2_deg"] / float(df.loc[df.controller == "PD", "L2_deg"].iloc[0])
     df["energy_pct_of_Tanh"] = 100 * df["energy_J"] / float(df.loc[df.controller == "Tanh", "energy_J"].iloc[0])
-    return df[TRACKING_COLUMNS]
+    extra = pd.DataFrame({k: v for k, v in per_joint_columns(m).items()
+                          if k.startswith(("qdot1_max", "qdot2_max", "tau1_peak", "tau2_peak"))})
+    return pd.concat([df[TRACKING_COLUMNS], extra], axis=1)
 
 
 def disturbance_table(res, start_s, end_s, band_deg) -> pd.DataFrame:

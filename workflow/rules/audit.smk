@@ -1,12 +1,3 @@
-from pdnstudy.layout import audit_table_paths
-
-
-def audit_tables(wildcards):
-    """The result tables the audit of one variant reads."""
-    v = wildcards.variant
-    return audit_table_paths(v, effective_variant(config, v, "tracking"))
-
-
 rule audit:
     """Every claim of data/claims.yaml held against this variant's results."""
     input:
@@ -15,6 +6,8 @@ rule audit:
         lib=lib("audit"),
     output:
         audit="results/{variant}/audit.csv",
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/{variant}/audit.log",
     script:
@@ -30,6 +23,8 @@ rule sensitivity:
         table="results/sensitivity.csv",
     params:
         variants=VARIANTS,
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/sensitivity.log",
     script:

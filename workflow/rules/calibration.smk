@@ -8,6 +8,8 @@ rule calibrate_chunk:
     params:
         cfg=sections(config, "simulation", "plant", "metrics", "calibration", "controllers"),
         n_chunks=len(CAL_CHUNKS),
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/calibration/{chunk}.log",
     benchmark:
@@ -25,6 +27,8 @@ rule gather_calibration:
         chunks=expand("results/calibration/chunks/{chunk}.csv", chunk=CAL_CHUNKS),
     output:
         gains="results/calibration/gains.csv",
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/calibration/gather.log",
     script:

@@ -14,6 +14,8 @@ rule regulation:
         tuning="results/regulation/tuning_rule.csv",
     params:
         cfg=sections(config, *SIM_SECTIONS, "regulation"),
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/regulation.log",
     script:
@@ -30,6 +32,8 @@ rule disturbance:
         table="results/disturbance/disturbance.csv",
     params:
         cfg=sections(config, *SIM_SECTIONS, "regulation", "disturbance"),
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/disturbance.log",
     script:
@@ -47,19 +51,14 @@ rule tracking:
         table="results/{variant}/tracking/tracking.csv",
     params:
         cfg=lambda w: sections(vcfg(w), *SIM_SECTIONS, "tracking"),
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/{variant}/tracking.log",
     benchmark:
         "results/benchmarks/{variant}/tracking.tsv"
     script:
         "../scripts/tracking.py"
-
-
-def mc_chunk_files(wildcards):
-    cfg = vcfg(wildcards)
-    n = ceil(cfg["montecarlo"]["trials"] / cfg["montecarlo"]["chunk_size"])
-    return [f"results/{wildcards.variant}/montecarlo/sp{sp}/chunk{c}.npz"
-            for sp in range(len(cfg["montecarlo"]["setpoints_deg"])) for c in range(n)]
 
 
 rule montecarlo_chunk:
@@ -71,6 +70,8 @@ rule montecarlo_chunk:
         chunk="results/{variant}/montecarlo/sp{sp}/chunk{chunk}.npz",
     params:
         cfg=lambda w: sections(vcfg(w), *SIM_SECTIONS, "montecarlo", "seed"),
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/{variant}/montecarlo/sp{sp}_chunk{chunk}.log",
     benchmark:
@@ -90,6 +91,8 @@ rule montecarlo_gather:
     output:
         trials="results/{variant}/montecarlo/trials.csv",
         bands="results/{variant}/montecarlo/bands.npz",
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/{variant}/montecarlo/gather.log",
     script:

@@ -9,6 +9,8 @@ rule fit_rbf:
         fit="results/rbf/rbf_fit.csv",
     params:
         cfg=sections(config, "rbf", "workspace", "controllers"),
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/rbf.log",
     script:

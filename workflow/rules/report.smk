@@ -32,6 +32,8 @@ rule tables:
     params:
         cfg=sections(config, "plant"),
         tables=TABLES,
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/tables.log",
     script:
@@ -59,6 +61,8 @@ rule figures:
            if ext == "png" else f"reports/figures/{f}.{ext}" for f in FIGURES for ext in ("png", "pdf")},
     params:
         cfg=config,
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/figures.log",
     script:
@@ -80,6 +84,8 @@ rule report_readme:
     params:
         cfg=config,
         figures=FIGURES,
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/report.log",
     script:

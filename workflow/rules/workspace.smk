@@ -6,6 +6,8 @@ rule workspace:
         points="results/workspace/points.csv",
     params:
         cfg=sections(config, "workspace", "plant", "regulation", "montecarlo"),
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/workspace.log",
     script:

@@ -3,11 +3,12 @@ import pandas as pd
 
 from pdnstudy.audit import audit_markdown
 from pdnstudy.io import get_logger, markdown_table, read_csv, write_csv, write_text
-from pdnstudy.tables import MONTECARLO_SUMMARY_COLUMNS, REGULATION_COLUMNS, table1
+from pdnstudy.tables import MONTECARLO_SUMMARY_COLUMNS, REGULATION_COLUMNS, TRACKING_COLUMNS, table1
 
 inp, out = snakemake.input, snakemake.output  # noqa: F821
 log = get_logger(snakemake.log[0])  # noqa: F821
-contract = {"regulation": REGULATION_COLUMNS, "montecarlo_summary": MONTECARLO_SUMMARY_COLUMNS}
+contract = {"regulation": REGULATION_COLUMNS, "montecarlo_summary": MONTECARLO_SUMMARY_COLUMNS,
+            "tracking": TRACKING_COLUMNS}
 for name in snakemake.params.tables:  # noqa: F821
     df = table1(snakemake.params.cfg) if name == "table1_parameters" else read_csv(inp[name])  # noqa: F821
     if name in contract:

@@ -1,0 +1,221 @@
+"""Shared helpers for the operational tests: temporary project copies and Snakemake runs.
+
+Every test works in a copy of the project under pytest's tmp_path, never in the repository, so the
+repository's results/, reports/ and .snakemake/ are never touched. Snakemake is always the one of
+the running interpreter (``python -m snakemake``), with that interpreter's bin/ first on PATH.
+
+The completed ``.test`` runs are expensive (a minute or more), so they are made once per pytest
+process and cached here (``completed_run``, ``cluster_run``); test modules wrap them in fixtures.
+Tests that change a run copy it first (``copy_run``) and never modify the cached tree.
+"""
+
+from __future__ import annotations
+
+import ast
+import hashlib
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+PROJECT_ITEMS = ("Snakefile", "workflow", "config", "data", "src", ".test")
+TEST_CONFIG = ".test/config/config.yaml"
+AUDIT_COLUMNS = ["claim_id", "section", "quantity", "paper_value", "reproduced_value", "unit", "verdict", "note"]
+VERDICTS = {"reproduced", "partly", "not reproduced", "inconsistent in paper", "not checkable"}
+CLUSTER_PROFILE = "workflow/profiles/cluster-generic-local"
+RUN_TIMEOUT_S = 900
+
+# Wall times of the expensive runs of this pytest process (printed by the tests that use them).
+TIMINGS: dict[str, float] = {}
+_CACHE: dict[str, Path] = {}
+
+_IGNORE = shutil.ignore_patterns("__pycache__", "*.pyc", ".snakemake", "results", "logs", "reports")
+
+
+def copy_project(dst: Path) -> Path:
+    """A fresh copy of the project's sources (no results, logs, reports or Snakemake state)."""
+    dst.mkdir(parents=True, exist_ok=True)
+    for item in PROJECT_ITEMS:
+        src = REPO / item
+        if src.is_dir():
+            shutil.copytree(src, dst / item, ignore=_IGNORE)
+        elif src.is_file():
+            shutil.copy2(src, dst / item)
+    return dst
+
+
+def copy_run(src: Path, dst: Path) -> Path:
+    """A copy of a finished run (sources, results, reports and .snakemake metadata, mtimes kept)."""
+    shutil.copytree(src, dst, symlinks=True, ignore=shutil.ignore_patterns("__pycache__", "locks"))
+    return dst
+
+
+def env() -> dict:
+    e = dict(os.environ)
+    e["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), e.get("PATH", "")])
+    e.pop("SNAKEMAKE_PROFILE", None)  # a user's global profile must not change what the tests run
+    e.pop("PYTHONDONTWRITEBYTECODE", None)  # let the ~60 job processes reuse the copy's compiled src/
+    return e
+
+
+def snakemake(cwd: Path, *args: str, timeout: float = RUN_TIMEOUT_S) -> subprocess.CompletedProcess:
+    """Run ``python -m snakemake *args`` in ``cwd``; stdout and stderr are captured as text."""
+    return subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=cwd, env=env(), text=True,
+                          capture_output=True, timeout=timeout)
+
+
+def output(proc: subprocess.CompletedProcess) -> str:
+    return (proc.stdout or "") + (proc.stderr or "")
+
+
+def check(proc: subprocess.CompletedProcess, what: str) -> subprocess.CompletedProcess:
+    """Fail with the tail of Snakemake's output when ``proc`` did not succeed."""
+    if proc.returncode != 0:
+        tail = "\n".join(output(proc).splitlines()[-80:])
+        raise AssertionError(f"{what} failed with exit code {proc.returncode}:\n{tail}")
+    return proc
+
+
+def write_yaml(path: Path, data: dict) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+def load_test_config() -> dict:
+    return yaml.safe_load((REPO / TEST_CONFIG).read_text())
+
+
+# --- dry runs -------------------------------------------------------------------------------------
+
+@dataclass
+class Plan:
+    """What a ``snakemake -n`` would run: job counts per rule and the reasons Snakemake gives."""
+    jobs: dict[str, int]
+    reasons: dict[str, list[str]] = field(default_factory=dict)
+    text: str = ""
+
+    @property
+    def rules(self) -> set[str]:
+        return set(self.jobs) - {"all", "total"}
+
+
+def parse_plan(text: str) -> Plan:
+    jobs: dict[str, int] = {}
+    m = re.search(r"^Job stats:\n.*?\n-+\s+-+\n(.*?)(?:\n\s*\n|\Z)", text, flags=re.S | re.M)
+    if m:
+        for line in m.group(1).splitlines():
+            parts = line.split()
+            if len(parts) == 2 and parts[1].isdigit():
+                jobs[parts[0]] = int(parts[1])
+    reasons: dict[str, list[str]] = {}
+    rule = None
+    for line in text.splitlines():
+        hit = re.match(r"^(?:local)?rule (\w+):", line)
+        if hit:
+            rule = hit.group(1)
+        elif rule and line.strip().startswith("reason:"):
+            reasons.setdefault(rule, []).append(line.strip()[len("reason:"):].strip())
+    return Plan(jobs=jobs, reasons=reasons, text=text)
+
+
+def dry_run(cwd: Path, *args: str) -> Plan:
+    """``snakemake -n --cores 1 *args`` in ``cwd``; the plan it prints."""
+    proc = check(snakemake(cwd, "-n", "--cores", "1", *args), "dry run")
+    plan = parse_plan(output(proc))
+    if not plan.jobs and "Nothing to be done" not in plan.text:
+        raise AssertionError("could not read the dry run's job stats:\n" + plan.text[-3000:])
+    return plan
+
+
+# --- what a run produces --------------------------------------------------------------------------
+
+def report_smk_constant(name: str):
+    """A literal constant of workflow/rules/report.smk (e.g. FIGURES; the file is Snakemake, not Python)."""
+    text = (REPO / "workflow/rules/report.smk").read_text()
+    m = re.search(rf"^{name}\s*=\s*(\(.*?\))\s*$", text, flags=re.S | re.M)
+    if not m:
+        raise KeyError(name)
+    return ast.literal_eval(m.group(1))
+
+
+def summary_outputs(cwd: Path, *args: str) -> list[tuple[str, str]]:
+    """(output file, rule) of every output of the DAG, from ``snakemake --summary``."""
+    proc = check(snakemake(cwd, "--summary", "--cores", "1", *args), "snakemake --summary")
+    rows = []
+    for line in proc.stdout.splitlines()[1:]:
+        parts = line.split("\t")
+        if len(parts) >= 3:
+            rows.append((parts[0], parts[2]))
+    return rows
+
+
+def digests(root: Path, patterns) -> dict[str, str]:
+    """sha256 of every file under ``root`` matching the glob ``patterns``, keyed by relative path."""
+    out = {}
+    for pattern in patterns:
+        for p in sorted(root.glob(pattern)):
+            if p.is_file():
+                out[str(p.relative_to(root))] = hashlib.sha256(p.read_bytes()).hexdigest()
+    return out
+
+
+def mtimes(root: Path, patterns) -> dict[str, int]:
+    return {str(p.relative_to(root)): p.stat().st_mtime_ns for pattern in patterns
+            for p in sorted(root.glob(pattern)) if p.is_file()}
+
+
+def stray_temp_files(root: Path) -> list[str]:
+    """Temporary files an interrupted writer could leave (pdnstudy.io writes .<name>.<rand>.tmp)."""
+    return [str(p.relative_to(root)) for sub in ("results", "reports") if (root / sub).exists()
+            for p in (root / sub).rglob("*.tmp")]
+
+
+# --- the expensive runs, once per pytest process -------------------------------------------------
+
+def completed_run(tmp_path_factory) -> Path:
+    """A copy of the project where ``snakemake --cores 2 --configfile .test/...`` ran from nothing."""
+    if "local" not in _CACHE:
+        root = copy_project(tmp_path_factory.mktemp("local_run") / "project")
+        t0 = time.perf_counter()
+        check(snakemake(root, "--cores", "2", "--configfile", TEST_CONFIG), "the .test pipeline (local)")
+        TIMINGS["local .test run"] = time.perf_counter() - t0
+        _CACHE["local"] = root
+    return _CACHE["local"]
+
+
+# Monte Carlo chunks, statistics and audits are many tiny jobs; on a real cluster one would bundle
+# them the same way. Each bundle is still one job script run by a fresh process via submit.sh.
+CLUSTER_GROUPS = ("--groups", "montecarlo_chunk=mc", "montecarlo_gather=gather", "statistics=stats",
+                  "audit=audit", "--group-components", "mc=30", "gather=5", "stats=6", "audit=6")
+
+
+def cluster_run(tmp_path_factory) -> Path:
+    """A second copy, run from nothing through the cluster-generic executor (submit.sh, 2 jobs)."""
+    if "cluster" not in _CACHE:
+        root = copy_project(tmp_path_factory.mktemp("cluster_run") / "project")
+        t0 = time.perf_counter()
+        check(snakemake(root, "--profile", CLUSTER_PROFILE, "--jobs", "2", "--configfile", TEST_CONFIG,
+                        *CLUSTER_GROUPS), "the .test pipeline (cluster-generic)")
+        TIMINGS["cluster-generic .test run"] = time.perf_counter() - t0
+        _CACHE["cluster"] = root
+    return _CACHE["cluster"]
+
+
+def network_run(tmp_path_factory) -> Path:
+    """A project copy holding results/rbf/network.json of the .test config (the completed run if any)."""
+    if "local" in _CACHE:
+        return _CACHE["local"]
+    if "network" not in _CACHE:
+        root = copy_project(tmp_path_factory.mktemp("network_run") / "project")
+        check(snakemake(root, "--cores", "2", "--configfile", TEST_CONFIG, "--", "results/rbf/network.json"),
+              "snakemake results/rbf/network.json")
+        _CACHE["network"] = root
+    return _CACHE["network"]

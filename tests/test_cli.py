@@ -1,0 +1,130 @@
+"""The ``pdnstudy`` command line: help, one regulation run from a pipeline-made network, and user mistakes.
+
+User mistakes must give a non-zero exit and one line on stderr starting ``pdnstudy: error:``, never a
+traceback. The network comes from the .test pipeline run shared with tests/test_pipeline.py (or, when
+this file runs alone, from ``snakemake results/rbf/network.json`` in a temporary copy).
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import helpers_pipeline as hp
+
+CONSOLE_SCRIPT = Path(sys.executable).parent / "pdnstudy"
+PREFIX = "pdnstudy: error:"
+
+
+def pdnstudy(*args, cwd=None) -> subprocess.CompletedProcess:
+    """Run the ``pdnstudy`` console script (or ``python -m pdnstudy.cli`` if it is not installed)."""
+    exe = [str(CONSOLE_SCRIPT)] if CONSOLE_SCRIPT.exists() else (
+        [shutil.which("pdnstudy")] if shutil.which("pdnstudy") else [sys.executable, "-m", "pdnstudy.cli"])
+    return subprocess.run([*exe, *args], cwd=cwd, env=hp.env(), text=True, capture_output=True, timeout=300)
+
+
+def assert_user_error(proc: subprocess.CompletedProcess, *expected: str) -> None:
+    assert proc.returncode != 0
+    assert "Traceback" not in proc.stderr + proc.stdout, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, f"expected one line on stderr, got:\n{proc.stderr}"
+    assert lines[0].startswith(PREFIX), lines[0]
+    for text in expected:
+        assert text in lines[0], f"{text!r} missing from {lines[0]!r}"
+
+
+@pytest.fixture(scope="module")
+def project(tmp_path_factory) -> Path:
+    return hp.network_run(tmp_path_factory)
+
+
+@pytest.mark.parametrize("args", [["--help"], ["simulate", "--help"], ["audit", "--help"]], ids=" ".join)
+def test_help(args):
+    proc = pdnstudy(*args)
+    assert proc.returncode == 0, proc.stderr
+    assert "usage: pdnstudy" in proc.stdout
+
+
+@pytest.mark.pipeline
+def test_simulate_prints_metrics_and_plots(project, tmp_path):
+    png = tmp_path / "pd.png"
+    proc = pdnstudy("simulate", "--controller", "pd", "--setpoint", "-40", "120",
+                    "--config", str(project / "config/config.yaml"),
+                    "--network", str(project / "results/rbf/network.json"), "--plot", str(png), cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    for metric in ("L2_deg", "ISE_deg2s", "energy_J", "Ts1_s", "Ts2_s", "tau1_final_Nm"):
+        assert metric in proc.stdout, metric
+    values = {line.split("=")[0].strip(): line.split("=")[1].strip() for line in proc.stdout.splitlines()
+              if "=" in line and "gains" not in line}
+    assert float(values["L2_deg"]) > 0
+    assert abs(float(values["tau1_final_Nm"]) + 22.9) < 0.1  # at rest tau = g(q_d); g1(-40, 120) = -22.9 N m
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.pipeline
+def test_simulate_pdn_uses_the_network(project, tmp_path):
+    proc = pdnstudy("simulate", "--controller", "pdn", "--setpoint", "-20", "100",
+                    "--config", str(project / "config/config.yaml"),
+                    "--network", str(project / "results/rbf/network.json"), cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.startswith("PDN at q_d = (-20, 100) deg")
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "an unknown --controller is rejected by argparse itself: exit 2, but stderr is the usage block plus "
+    "'pdnstudy simulate: error: argument --controller: invalid choice ...', not one 'pdnstudy: error:' line"))
+def test_unknown_controller_is_one_error_line(tmp_path):
+    proc = pdnstudy("simulate", "--controller", "pid", "--setpoint", "-40", "120", cwd=tmp_path)
+    assert_user_error(proc, "pid")
+
+
+def test_unknown_controller_is_refused_without_traceback(tmp_path):
+    proc = pdnstudy("simulate", "--controller", "pid", "--setpoint", "-40", "120", cwd=tmp_path)
+    assert proc.returncode != 0 and "Traceback" not in proc.stderr
+    assert "invalid choice: 'pid'" in proc.stderr
+
+
+def test_setpoint_out_of_range(tmp_path):
+    proc = pdnstudy("simulate", "--controller", "pd", "--setpoint", "-120", "120",
+                    "--config", str(hp.REPO / "config/config.yaml"), "--network", str(tmp_path / "none.json"),
+                    cwd=tmp_path)
+    assert_user_error(proc, "set-point", "-120", "outside the studied joint range")
+
+
+def test_missing_network_file(tmp_path):
+    proc = pdnstudy("simulate", "--controller", "pdn", "--setpoint", "-40", "120",
+                    "--config", str(hp.REPO / "config/config.yaml"), "--network", str(tmp_path / "missing.json"),
+                    cwd=tmp_path)
+    assert_user_error(proc, "network", "missing.json")
+
+
+def test_missing_config_file(tmp_path):
+    proc = pdnstudy("simulate", "--controller", "pd", "--setpoint", "-40", "120",
+                    "--config", str(tmp_path / "nope.yaml"), cwd=tmp_path)
+    assert_user_error(proc, "config", "nope.yaml")
+
+
+def test_invalid_config_file(tmp_path):
+    bad = hp.load_test_config()
+    bad["montecarlo"]["trials"] = "many"
+    path = hp.write_yaml(tmp_path / "bad.yaml", bad)
+    proc = pdnstudy("simulate", "--controller", "pd", "--setpoint", "-40", "120", "--config", str(path),
+                    cwd=tmp_path)
+    assert_user_error(proc, "montecarlo.trials", "many")
+
+
+def test_audit_without_results(tmp_path):
+    proc = pdnstudy("audit", "--root", str(tmp_path), cwd=tmp_path)
+    assert_user_error(proc, "no results to audit")
+
+
+@pytest.mark.pipeline
+def test_audit_of_a_completed_run(tmp_path_factory):
+    root = hp.completed_run(tmp_path_factory)
+    proc = pdnstudy("audit", "--root", str(root), cwd=root)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.splitlines()[-1].startswith("counts: ")

@@ -1,0 +1,140 @@
+"""A bad config is refused at parse time with one readable message, before any job runs.
+
+Each case writes the tiny .test config with one mistake, runs ``snakemake -n --cores 1 --configfile BAD``
+in a temporary copy of the project and checks: non-zero exit, exactly one problem reported under
+``pdnstudy: invalid configuration:``, naming the key, the bad value and (where the check knows it)
+what is allowed; no Python traceback; nothing created under results/ or reports/.
+"""
+
+from __future__ import annotations
+
+import copy
+import os
+from concurrent.futures import ThreadPoolExecutor
+
+import pytest
+
+from helpers_pipeline import copy_project, load_test_config, output, snakemake, write_yaml
+
+HEADER = "pdnstudy: invalid configuration:"
+
+
+def setp(*path_and_value):
+    """A mutation setting ``cfg[k1][k2]... = value``."""
+    *keys, value = path_and_value
+
+    def mutate(cfg):
+        d = cfg
+        for k in keys[:-1]:
+            d = d[k]
+        d[keys[-1]] = value
+    return mutate
+
+
+def rename_trials(cfg):
+    cfg["montecarlo"]["trails"] = cfg["montecarlo"].pop("trials")
+
+
+def strict_sigma(cfg):
+    cfg["rbf"]["strict_condition11"] = True
+    cfg["rbf"]["sigma_deg"] = [30.0, 13.8]
+
+
+def add_variant(name, override):
+    def mutate(cfg):
+        cfg["sensitivity"]["variants"][name] = override
+    return mutate
+
+
+CASES = [
+    pytest.param(setp("montecarlo", "trials", "many"), ["montecarlo.trials", '"many"', "integer"], id="wrong-type-trials"),
+    pytest.param(rename_trials, ["montecarlo", "unknown key", "trails", "allowed", "trials"], id="typo-montecarlo-trails"),
+    pytest.param(setp("metrics", "settling_band", 1.5), ["metrics.settling_band", "1.5", "maximum of 1"],
+                 id="out-of-range-settling-band"),
+    pytest.param(setp("metrics", "settling_band", 0), ["metrics.settling_band", "value 0", "minimum of 0"],
+                 id="settling-band-zero"),
+    pytest.param(setp("metrics", "settling_band", 1), ["metrics.settling_band", "value 1", "maximum of 1"],
+                 id="settling-band-one"),
+    pytest.param(setp("regulation", "setpoint_deg", [10]), ["regulation.setpoint_deg", "[10]", "2 entries"],
+                 id="setpoint-wrong-length"),
+    pytest.param(setp("regulation", "setpoint_deg", [-120, 120]),
+                 ["regulation.setpoint_deg", "[-120, 120]", "outside the studied joint range", "-70.0, 10.0"],
+                 id="setpoint-outside-joint-range"),
+    pytest.param(setp("montecarlo", "setpoints_deg", [[-40.0, 120.0], [-120.0, 120.0]]),
+                 ["montecarlo.setpoints_deg[1]", "[-120.0, 120.0]", "outside the studied joint range"],
+                 id="montecarlo-setpoint-outside-joint-range"),
+    pytest.param(setp("tracking", "owl_center_m", [2.0, 0.0]),
+                 ["tracking.owl_center_m", "unreachable", "(0, 0.9]"], id="owl-out-of-reach"),
+    pytest.param(setp("controllers", "pd", "kp", [0, 6.3]), ["controllers.pd.kp", "value 0", "minimum of 0"],
+                 id="pd-gain-zero"),
+    pytest.param(setp("controllers", "tanh", "kp", [100.0, -1.0]), ["controllers.tanh.kp", "-1.0", "minimum of 0"],
+                 id="tanh-gain-negative"),
+    pytest.param(setp("controllers", "pdn", "rho", [0.3, 1.0]), ["controllers.pdn.rho", "1.0", "maximum of 1"],
+                 id="rho-one"),
+    pytest.param(setp("controllers", "pd", "rho", [0.0, 0.45]), ["controllers.pd.rho", "value 0.0", "minimum of 0"],
+                 id="rho-zero"),
+    pytest.param(setp("montecarlo", "trials", 1), ["montecarlo.trials", "value 1", "minimum of 2"], id="one-trial"),
+    pytest.param(strict_sigma, ["rbf.sigma_deg[0]", "30", "condition (11)", "allowed: sigma <"],
+                 id="sigma-violates-condition-11"),
+    pytest.param(setp("montecarlo", "chunk_size", 10), ["montecarlo.chunk_size", "10", "exceeds montecarlo.trials 6"],
+                 id="chunk-larger-than-trials"),
+    pytest.param(setp("montecarlo", "mode", "exact"), ["montecarlo.mode", '"exact"', "coefficients", "physical"],
+                 id="unknown-montecarlo-mode"),
+    pytest.param(setp("montecarlo", "horizon_s", 3.001),
+                 ["montecarlo.horizon_s", "3.001", "whole number of samples", "0.0025"], id="horizon-not-whole-samples"),
+    pytest.param(setp("tracking", "n_points", 30), ["tracking.n_points", "30", "must divide the 2000 samples"],
+                 id="owl-points-do-not-divide-duration"),
+    pytest.param(add_variant("sd_big", {"montecarlo": {"rel_sd": 2.0}}),
+                 ["sensitivity.variants.sd_big", "montecarlo.rel_sd", "2.0", "maximum of 1"],
+                 id="variant-override-out-of-range"),
+    pytest.param(add_variant("typo", {"montecarlo": {"trails": 5}}),
+                 ["sensitivity.variants.typo", "unknown key", "trails"], id="variant-override-unknown-key"),
+    pytest.param(add_variant("Bad-Name", {"metrics": {"settling_band": 0.02}}),
+                 ["sensitivity.variants", "Bad-Name"], id="variant-bad-name"),
+    pytest.param(add_variant("far", {"montecarlo": {"setpoints_deg": [[-120.0, 120.0]]}}),
+                 ["sensitivity.variants.far", "montecarlo.setpoints_deg[0]", "outside the studied joint range"],
+                 id="variant-override-setpoint-outside-joint-range",
+                 marks=pytest.mark.xfail(strict=True, reason=(
+                     "pdnstudy.config.check_config runs only the JSON schema on merged variants, not "
+                     "semantic_errors: a variant moving a set-point outside the joint range is accepted"))),
+]
+
+
+def _dry_run_bad(root, mutate):
+    """Dry-run the .test config with one mistake in its own project copy: (exit code, output, copy)."""
+    project = copy_project(root / "project")
+    cfg = copy.deepcopy(load_test_config())
+    mutate(cfg)
+    bad = write_yaml(root / "bad.yaml", cfg)
+    proc = snakemake(project, "-n", "--cores", "1", "--configfile", str(bad), timeout=180)
+    return proc.returncode, output(proc), project
+
+
+@pytest.fixture(scope="module")
+def refused(tmp_path_factory):
+    """Every case at once, as many in parallel as there are cores (each is a 2 s Snakefile parse)."""
+    roots = {c.id: tmp_path_factory.mktemp(c.id) for c in CASES}
+    with ThreadPoolExecutor(max_workers=max(2, os.cpu_count() or 1)) as pool:
+        futures = {c.id: pool.submit(_dry_run_bad, roots[c.id], c.values[0]) for c in CASES}
+        return {k: f.result() for k, f in futures.items()}
+
+
+@pytest.mark.parametrize("case", [pytest.param(c.id, id=c.id, marks=c.marks) for c in CASES])
+def test_bad_config_is_refused_with_one_message(refused, case):
+    returncode, out, project = refused[case]
+    expected = next(c.values[1] for c in CASES if c.id == case)
+    assert returncode != 0, f"snakemake accepted the bad config:\n{out[-2000:]}"
+    assert "Traceback" not in out, out
+    assert out.count(HEADER) == 1, out
+    problems = [line for line in out[out.index(HEADER):].splitlines()[1:] if line.startswith("  - ")]
+    assert len(problems) == 1, f"expected one problem, got {problems}"
+    for text in expected:
+        assert text in problems[0], f"{text!r} missing from: {problems[0]}"
+    assert not (project / "results").exists() and not (project / "reports").exists()
+
+
+def test_the_test_config_itself_is_valid(tmp_path):
+    proc = snakemake(copy_project(tmp_path / "project"), "-n", "--cores", "1", "--configfile",
+                     ".test/config/config.yaml", "--quiet", "all", timeout=120)
+    assert proc.returncode == 0, output(proc)[-3000:]
+    assert HEADER not in output(proc)

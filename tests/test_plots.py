@@ -1,0 +1,227 @@
+"""Tests for pdnstudy.plots: every figure builds from small synthetic inputs, labels carry units,
+the paper's values appear when given, and ``save`` is deterministic."""
+
+import re
+import struct
+from pathlib import Path
+
+import matplotlib
+import matplotlib.style
+import numpy as np
+import pandas as pd
+import pytest
+from matplotlib.figure import Figure
+
+from pdnstudy import plots
+from pdnstudy.experiments import CONTROLLERS
+from pdnstudy.rbf import fit_network
+
+STYLE = Path(__file__).resolve().parents[1] / "workflow" / "report" / "pdnstudy.mplstyle"
+UNIT = re.compile(r"\[[^\]]+\]")  # the convention: units in square brackets, "t [s]"
+L_M = (0.45, 0.45)
+K = 120
+
+
+@pytest.fixture(autouse=True)
+def _style():
+    with matplotlib.style.context(str(STYLE)):
+        yield
+
+
+def _t(T=3.0):
+    return np.linspace(0.0, T, K + 1)
+
+
+def _err(t):
+    """Decaying errors from (−40°, 120°), one rate per controller, shape (K+1, 3, 2)."""
+    rates = np.array([3.0, 1.5, 2.9])[None, :, None]
+    return np.array([-40.0, 120.0])[None, None, :] * np.exp(-rates * t[:, None, None])
+
+
+def _main_axes(fig):
+    """The figure's axes without colorbars (insets are child axes, not in ``fig.axes``)."""
+    return [ax for ax in fig.axes if ax.get_label() != "<colorbar>"]
+
+
+def _insets(fig):
+    return [child for ax in fig.axes for child in ax.child_axes]
+
+
+def _paper_artists(fig):
+    """Every artist tagged as a paper value, in the axes and in their insets."""
+    found = []
+    for ax in fig.axes + _insets(fig):
+        found += [a for a in ax.get_children() if a.get_gid() == plots.PAPER_GID]
+    return found
+
+
+def _assert_units(axes, x=True, y=True):
+    for ax in axes:
+        if y:
+            assert UNIT.search(ax.get_ylabel()), f"y label without unit: {ax.get_ylabel()!r}"
+        if x:
+            assert UNIT.search(ax.get_xlabel()), f"x label without unit: {ax.get_xlabel()!r}"
+
+
+@pytest.fixture(scope="module")
+def net():
+    """A tiny real GainNetwork on a 3 x 3 grid."""
+    g1, g2 = np.meshgrid(np.linspace(-70, 10, 3), np.linspace(50, 150, 3))
+    centers = np.stack([g1.ravel(), g2.ravel()], -1)
+    kp = np.stack([np.linspace(20, 200, 9), np.linspace(1, 15, 9)], -1)
+    network, _ = fit_network(centers, kp, [30.0, 40.0], [1.0, 0.1])
+    return network
+
+
+@pytest.fixture(scope="module")
+def trials():
+    rng = np.random.default_rng(0)
+    rows = []
+    for c in CONTROLLERS:
+        for i in range(20):
+            rows.append({"setpoint_index": 0, "controller": c, "trial": i, "Ts1_s": 0.8 + 0.05 * rng.standard_normal(),
+                         "Ts2_s": 1.4 + 0.05 * rng.standard_normal(), "e1_final_deg": abs(rng.standard_normal()),
+                         "e2_final_deg": abs(rng.standard_normal()), "ISE_deg2s": 3700 + 30 * rng.standard_normal(),
+                         "ISE_over_T_deg2": 1230 + 10 * rng.standard_normal()})
+    return pd.DataFrame(rows)
+
+
+def test_fig01a_arm():
+    fig = plots.fig01a_arm([-40.0, 120.0], L_M)
+    assert isinstance(fig, Figure)
+    assert len(fig.axes) == 1
+    _assert_units(fig.axes)
+    texts = " ".join(t.get_text() for t in fig.axes[0].texts)
+    assert "$q_1$" in texts and "$q_2$" in texts and "$g$" in texts
+
+
+def test_fig01b_workspace():
+    pts = pd.DataFrame({"x_m": [0.1, 0.2, 0.3, 0.4], "y_m": [-0.5, -0.6, -0.4, -0.3],
+                        "split": ["train", "heldout", "train", "heldout"]})
+    owl = np.array([[0.2, -0.5], [0.25, -0.45], [0.15, -0.45]])
+    fig = plots.fig01b_workspace(pts, owl, L_M, [[-40, 120], [0, 90]])
+    assert len(fig.axes) == 1
+    _assert_units(fig.axes)
+    ax = fig.axes[0]
+    assert ax.get_aspect() == 1.0
+    markers = {ln.get_label(): (ln.get_marker(), ln.get_color()) for ln in ax.get_lines()}
+    train = next(v for k, v in markers.items() if k.startswith("training"))
+    held = next(v for k, v in markers.items() if k.startswith("held-out"))
+    assert train[0] != held[0] and train[1] != held[1]
+
+
+def test_fig02_gains(net):
+    fig = plots.fig02_gains(net, (-70, 10), (50, 150), net.centers_deg, net.floor, n=31)
+    assert len(_main_axes(fig)) == 2
+    cbars = [ax for ax in fig.axes if ax.get_label() == "<colorbar>"]
+    assert len(cbars) == 2 and all("N m/rad" in cb.get_ylabel() for cb in cbars)
+    _assert_units(_main_axes(fig))
+    labels = [tx.get_text() for tx in fig.legends[0].get_texts()]
+    assert any("above the floor" in x for x in labels)
+    high = plots.fig02_gains(net, (-70, 10), (50, 150), net.centers_deg, [100.0, 5.0], n=31)
+    assert any("below the floor" in tx.get_text() for tx in high.legends[0].get_texts())
+
+
+def test_fig03_regulation_paper_bars():
+    t = _t(5.0)
+    table = pd.DataFrame({"controller": list(CONTROLLERS), "L2_pct_of_PDN": [100.4, 96.8, 100.0]})
+    fig = plots.fig03_regulation(t, _err(t), table, {"PD": 99.62, "Tanh": 96.1}, setpoint_deg=[-40, 120])
+    assert len(fig.axes) == 3
+    _assert_units([a for a in fig.axes if a.get_xlabel()], x=True)
+    _assert_units(fig.axes, x=False)
+    # the paper's two values plus its reference (PDN = 100 %)
+    assert len(_paper_artists(fig)) == 3
+    fig = plots.fig03_regulation(t, _err(t), table, {})
+    assert _paper_artists(fig) == []
+
+
+def test_fig04_torques_speeds():
+    t = _t(5.0)
+    err = _err(t)
+    fig = plots.fig04_torques_speeds(t, err, 2 * err, [150, 15], [135, 270],
+                                     paper_peaks={"tau1": {"PD": -107.46}, "tau2": {"PD": 12.69, "PDN": 11.51}})
+    assert len(fig.axes) == 4
+    _assert_units(fig.axes, x=False)
+    _assert_units([a for a in fig.axes if a.get_xlabel()])
+    assert len(_paper_artists(fig)) == 3
+    assert len(plots.fig04_torques_speeds(t, err, err, [150, 15], [135, 270]).axes) == 4
+
+
+def test_fig05_montecarlo_bands():
+    t = _t()
+    nom = _err(t)
+    fig = plots.fig05_montecarlo_bands(t, nom, nom + 0.1, np.full_like(nom, 0.5), n_trials=200)
+    assert len(_main_axes(fig)) == 6
+    assert len(_insets(fig)) == 6  # one zoom inset per panel
+    _assert_units([a for a in _main_axes(fig) if a.get_ylabel()], x=False)
+    _assert_units([a for a in _main_axes(fig) if a.get_xlabel()], y=False)
+
+
+def test_fig05_shape_check():
+    t = _t()
+    with pytest.raises(ValueError, match="shape"):
+        plots.fig05_montecarlo_bands(t, _err(t)[:-1], _err(t), _err(t))
+
+
+def test_fig06_boxplots(trials):
+    paper = {"Ts1_s": {"PDN": 0.773}, "ISE_over_T_deg2": {"Tanh": 1191.0}, "e1_final_deg": {}}
+    fig = plots.fig06_boxplots(trials, paper)
+    assert len(fig.axes) == 6
+    _assert_units(fig.axes, x=False)
+    assert len(_paper_artists(fig)) == 2
+    titles = [ax.get_title(loc) for ax in fig.axes for loc in ("left", "center", "right")]
+    assert any("ISE/T — the paper's 'L2'" in tt for tt in titles)
+    assert _paper_artists(plots.fig06_boxplots(trials, {})) == []
+
+
+def test_fig07_disturbance():
+    t = _t(6.0)
+    fig = plots.fig07_disturbance(t, _err(t), 3.0, 3.15, paper_q2_range_deg=(-25, -20))
+    assert len(_main_axes(fig)) == 2
+    _assert_units([a for a in _main_axes(fig)], x=False)
+    _assert_units([_main_axes(fig)[1]], y=False)
+    assert len(_paper_artists(fig)) == 2  # the paper's q2 dip, in the panel and its inset
+
+
+def test_fig08_tracking():
+    t = _t(25.0)
+    th = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+    owl = np.stack([0.2 + 0.05 * np.cos(th), -0.5 + 0.05 * np.sin(th)], -1)
+    trk = np.stack([0.2 + 0.045 * np.cos(2 * np.pi * t / 25), -0.5 + 0.045 * np.sin(2 * np.pi * t / 25)], -1)
+    qd = np.stack([100 * np.sin(t), 200 * np.cos(t)], -1)
+    table = pd.DataFrame({"controller": list(CONTROLLERS), "L2_pct_of_PD": [100, 131, 98.7],
+                          "energy_pct_of_Tanh": [131, 100, 130]})
+    fig = plots.fig08_tracking(owl, trk, t, qd, 0.5 * qd, [135, 270], table,
+                               {"PDN": 73.48, "Tanh": 74.12}, {"PDN": 80.58, "PD": 83.98})
+    assert len(fig.axes) == 6
+    _assert_units(fig.axes[:4])
+    _assert_units(fig.axes[4:], x=False)
+    assert len(_paper_artists(fig)) == 6  # 2 + 2 values, each with its reference bar at 100 %
+    # speeds far below the limits: drawn to the data's scale with the limits stated
+    small = plots.fig08_tracking(owl, trk, t, 0.05 * qd, 0.05 * qd, [135, 270], table, {}, {})
+    assert _paper_artists(small) == []
+    assert "off scale" in " ".join(tx.get_text() for tx in small.axes[2].texts)
+
+
+def test_save_writes_png_and_pdf_deterministically(tmp_path):
+    fig = plots.fig01a_arm([-40.0, 120.0], L_M)
+    png1, pdf1 = plots.save(fig, tmp_path / "a" / "fig")
+    png2, pdf2 = plots.save(fig, tmp_path / "b" / "fig")
+    assert png1.name == "fig.png" and pdf1.name == "fig.pdf"
+    assert png1.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and pdf1.read_bytes()[:5] == b"%PDF-"
+    assert png1.read_bytes() == png2.read_bytes()
+    assert pdf1.read_bytes() == pdf2.read_bytes()
+    assert b"CreationDate" not in pdf1.read_bytes()
+    assert not list(tmp_path.rglob("*.tmp"))  # atomic writes leave no temporary files
+    # dpi >= 150: the PNG is at least 150 px per inch of figure width
+    width = struct.unpack(">I", png1.read_bytes()[16:20])[0]
+    assert width >= 150 * fig.get_size_inches()[0] - 1
+
+
+def test_style_file_settings():
+    rc = matplotlib.rc_params_from_file(str(STYLE), use_default_template=False)
+    assert rc["savefig.dpi"] >= 150
+    assert not rc["axes.spines.top"] and not rc["axes.spines.right"]
+    colors = [("#" + c.lstrip("#")).lower() for c in rc["axes.prop_cycle"].by_key()["color"]]
+    assert colors[:3] == [plots.CONTROLLER_STYLE[c]["color"].lower() for c in CONTROLLERS]
+    assert len({plots.CONTROLLER_STYLE[c]["linestyle"] for c in CONTROLLERS}) == 3

@@ -1,0 +1,31 @@
+# SLURM cluster run (snakemake-executor-plugin-slurm, Snakemake >= 9):
+#   snakemake --profile workflow/profiles/slurm --configfile my_montecarlo.yaml
+# See docs/cluster.md. Every job of the DAG becomes one sbatch job; no rule needs editing.
+executor: slurm             # = --executor slurm
+jobs: 100                   # at most 100 jobs queued/running at once (Monte Carlo chunks are independent)
+latency-wait: 60            # shared filesystems can be slow to show a finished job's outputs
+rerun-incomplete: true      # a job killed by the scheduler (time/memory limit) is rerun, never trusted
+retries: 1                  # resubmit a failed job once (node failure); a real error fails twice
+printshellcmds: true
+show-failed-logs: true
+max-jobs-per-second: 10     # be kind to the scheduler
+local-cores: 1              # cores of the login node for local rules (none here) and bookkeeping
+
+# Resources are declared generically; the plugin maps them to sbatch options:
+#   threads -> --cpus-per-task, mem_mb -> --mem, runtime (minutes) -> -t.
+# A rule's own resources: (calibrate_chunk, montecarlo_chunk declare mem_mb/runtime) win over these.
+default-resources:
+  mem_mb: 2000
+  runtime: 30
+  threads: 1
+  # slurm_account: "<your account>"      # uncomment if your cluster requires one
+  # slurm_partition: "<your partition>"  # otherwise the cluster's default partition is used
+
+# Heavier stages at 10^5 trials (per job, not per workflow); adjust to what benchmarks/ report.
+set-resources:
+  montecarlo_gather:        # reads every chunk of a variant
+    mem_mb: 8000
+    runtime: 60
+  statistics:               # bootstrap CIs over all trials
+    mem_mb: 8000
+    runtime: 120
