@@ -87,6 +87,7 @@ statistics:
   test: kruskal                   # kruskal (the paper's) | friedman (paired by plant) decides the verdicts
 
 sensitivity:                      # variants of the same rules: only overrides are listed
+  run: [band_2pct, sd_10pct, physical, horizon_5s, friedman]
   variants:
     band_2pct: {metrics: {settling_band: 0.02}}
     sd_10pct: {montecarlo: {rel_sd: 0.10}}

@@ -53,7 +53,7 @@ def test_help(args):
 def test_simulate_prints_metrics_and_plots(project, tmp_path):
     png = tmp_path / "pd.png"
     proc = pdnstudy("simulate", "--controller", "pd", "--setpoint", "-40", "120",
-                    "--config", str(project / "config/config.yaml"),
+                    "--config", str(hp.REPO / "config/config.yaml"),
                     "--network", str(project / "results/rbf/network.json"), "--plot", str(png), cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     for metric in ("L2_deg", "ISE_deg2s", "energy_J", "Ts1_s", "Ts2_s", "tau1_final_Nm"):
@@ -68,15 +68,12 @@ def test_simulate_prints_metrics_and_plots(project, tmp_path):
 @pytest.mark.pipeline
 def test_simulate_pdn_uses_the_network(project, tmp_path):
     proc = pdnstudy("simulate", "--controller", "pdn", "--setpoint", "-20", "100",
-                    "--config", str(project / "config/config.yaml"),
+                    "--config", str(hp.REPO / "config/config.yaml"),
                     "--network", str(project / "results/rbf/network.json"), cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.startswith("PDN at q_d = (-20, 100) deg")
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "an unknown --controller is rejected by argparse itself: exit 2, but stderr is the usage block plus "
-    "'pdnstudy simulate: error: argument --controller: invalid choice ...', not one 'pdnstudy: error:' line"))
 def test_unknown_controller_is_one_error_line(tmp_path):
     proc = pdnstudy("simulate", "--controller", "pid", "--setpoint", "-40", "120", cwd=tmp_path)
     assert_user_error(proc, "pid")

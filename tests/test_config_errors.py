@@ -14,7 +14,9 @@ from concurrent.futures import ThreadPoolExecutor
 
 import pytest
 
-from helpers_pipeline import copy_project, load_test_config, output, snakemake, write_yaml
+import yaml
+
+from helpers_pipeline import REPO, copy_project, load_test_config, output, snakemake, write_yaml
 
 HEADER = "pdnstudy: invalid configuration:"
 
@@ -43,7 +45,12 @@ def strict_sigma(cfg):
 def add_variant(name, override):
     def mutate(cfg):
         cfg["sensitivity"]["variants"][name] = override
+        cfg["sensitivity"]["run"] = [*cfg["sensitivity"]["run"], name]
     return mutate
+
+
+def run_undefined_variant(cfg):
+    cfg["sensitivity"]["run"] = [*cfg["sensitivity"]["run"], "nosuch"]
 
 
 CASES = [
@@ -91,12 +98,10 @@ CASES = [
                  ["sensitivity.variants.typo", "unknown key", "trails"], id="variant-override-unknown-key"),
     pytest.param(add_variant("Bad-Name", {"metrics": {"settling_band": 0.02}}),
                  ["sensitivity.variants", "Bad-Name"], id="variant-bad-name"),
+    pytest.param(run_undefined_variant, ["sensitivity.run", "nosuch", "not defined"], id="run-undefined-variant"),
     pytest.param(add_variant("far", {"montecarlo": {"setpoints_deg": [[-120.0, 120.0]]}}),
                  ["sensitivity.variants.far", "montecarlo.setpoints_deg[0]", "outside the studied joint range"],
-                 id="variant-override-setpoint-outside-joint-range",
-                 marks=pytest.mark.xfail(strict=True, reason=(
-                     "pdnstudy.config.check_config runs only the JSON schema on merged variants, not "
-                     "semantic_errors: a variant moving a set-point outside the joint range is accepted"))),
+                 id="variant-override-setpoint-outside-joint-range"),
 ]
 
 
@@ -110,13 +115,34 @@ def _dry_run_bad(root, mutate):
     return proc.returncode, output(proc), project
 
 
+# The first SNAKEMAKE_CASES cases run through Snakemake itself (a 2 s Snakefile parse each); the rest
+# go through the same check the Snakefile calls, in-process, to keep the suite fast.
+SNAKEMAKE_CASES = 12
+
+
+def _check_in_process(mutate):
+    from pdnstudy.config import ConfigError, check_config
+
+    cfg = copy.deepcopy(load_test_config())
+    mutate(cfg)
+    schema = yaml.safe_load((REPO / "workflow/schemas/config.schema.yaml").read_text())
+    try:
+        check_config(cfg, schema)
+    except ConfigError as exc:
+        return 1, f"pdnstudy: {exc}", None
+    return 0, "accepted", None
+
+
 @pytest.fixture(scope="module")
 def refused(tmp_path_factory):
-    """Every case at once, as many in parallel as there are cores (each is a 2 s Snakefile parse)."""
-    roots = {c.id: tmp_path_factory.mktemp(c.id) for c in CASES}
+    """The Snakemake cases at once, as many in parallel as there are cores; the others in-process."""
+    via_snakemake, in_process = CASES[:SNAKEMAKE_CASES], CASES[SNAKEMAKE_CASES:]
+    roots = {c.id: tmp_path_factory.mktemp(c.id) for c in via_snakemake}
     with ThreadPoolExecutor(max_workers=max(2, os.cpu_count() or 1)) as pool:
-        futures = {c.id: pool.submit(_dry_run_bad, roots[c.id], c.values[0]) for c in CASES}
-        return {k: f.result() for k, f in futures.items()}
+        futures = {c.id: pool.submit(_dry_run_bad, roots[c.id], c.values[0]) for c in via_snakemake}
+        out = {k: f.result() for k, f in futures.items()}
+    out.update({c.id: _check_in_process(c.values[0]) for c in in_process})
+    return out
 
 
 @pytest.mark.parametrize("case", [pytest.param(c.id, id=c.id, marks=c.marks) for c in CASES])
@@ -130,7 +156,8 @@ def test_bad_config_is_refused_with_one_message(refused, case):
     assert len(problems) == 1, f"expected one problem, got {problems}"
     for text in expected:
         assert text in problems[0], f"{text!r} missing from: {problems[0]}"
-    assert not (project / "results").exists() and not (project / "reports").exists()
+    if project is not None:
+        assert not (project / "results").exists() and not (project / "reports").exists()
 
 
 def test_the_test_config_itself_is_valid(tmp_path):

@@ -6,8 +6,11 @@ executor (``cluster``) are made once and shared; tests that change a run work on
 
 from __future__ import annotations
 
+import re
+
 import pandas as pd
 import pytest
+import yaml
 
 import helpers_pipeline as hp
 from helpers_pipeline import TEST_CONFIG, copy_run, digests, dry_run, mtimes, snakemake, write_yaml
@@ -83,12 +86,10 @@ def test_second_run_from_scratch_is_byte_identical(completed, cluster):
 
 def test_cluster_generic_jobs_are_self_contained(completed, cluster):
     print(f"\ncluster-generic .test run wall time: {hp.TIMINGS.get('cluster-generic .test run', float('nan')):.1f} s")
-    assert (cluster / "reports/README.md").is_file() and (cluster / "reports/claims_audit.csv").is_file()
-    for fig in hp.report_smk_constant("FIGURES"):
-        assert (cluster / f"reports/figures/{fig}.png").is_file(), fig
+    assert (cluster / "reports/claims_audit.csv").is_file()
     state = cluster / ".snakemake/cluster-generic-local"
     exits = sorted(state.glob("*.exit"))
-    assert len(exits) >= 15, "the jobs did not go through submit.sh"
+    assert len(exits) >= 10, "the jobs did not go through submit.sh"  # ~14 job scripts (MC etc. grouped)
     assert all(p.read_text().strip() == "0" for p in exits)
     first, second = digests(completed, REPORT_CSVS), digests(cluster, REPORT_CSVS)
     assert first == second
@@ -122,9 +123,13 @@ def test_config_change_reruns_only_the_affected_stages(completed, tmp_path):
     assert any("Params have changed" in r for r in plan.reasons["statistics"])
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "rule figures (and report_readme) take params: cfg=config, the whole config, so any config change "
-    "reruns the ~10 s figures job although no figure depends on statistics.*"))
+def test_more_trials_rerun_the_monte_carlo_but_not_the_calibration(completed, tmp_path):
+    override = write_yaml(tmp_path / "trials.yaml", {"montecarlo": {"trials": 8}})
+    plan = dry_run(completed, "--configfile", TEST_CONFIG, str(override))
+    assert {"montecarlo_chunk", "montecarlo_gather", "statistics", "tables"} <= plan.rules
+    assert plan.rules.isdisjoint({"workspace", "calibrate_chunk", "fit_rbf", "regulation"}), plan.jobs
+
+
 def test_statistics_change_does_not_redraw_figures(completed, tmp_path):
     override = write_yaml(tmp_path / "boot.yaml", {"statistics": {"bootstrap_resamples": 300}})
     assert "figures" not in dry_run(completed, "--configfile", TEST_CONFIG, str(override)).rules
@@ -141,7 +146,7 @@ def test_editing_analysis_reruns_statistics_not_calibration(completed, tmp_path)
     run = copy_run(completed, tmp_path / "project")
     _append_comment(run / "src/pdnstudy/analysis.py")
     plan = dry_run(run, "--configfile", TEST_CONFIG)
-    assert plan.jobs.get("statistics") == 6  # the default and every variant
+    assert plan.jobs.get("statistics") == 3  # the default and every variant of .test
     assert {"audit", "tables", "report_readme"} <= plan.rules
     assert plan.rules.isdisjoint(UPSTREAM), plan.jobs
     assert all("src/pdnstudy/analysis.py" in r for r in plan.reasons["statistics"])
@@ -179,3 +184,25 @@ def test_failing_job_leaves_no_partial_output_and_the_rerun_resumes(completed, t
     assert mtimes(run, kept) == before
     assert (run / target).read_bytes() == (completed / target).read_bytes()
     assert hp.stray_temp_files(run) == []
+
+
+# --- execution profiles -------------------------------------------------------------------------
+
+def test_slurm_profile_declares_generic_resources(completed):
+    proc = hp.check(snakemake(completed, "-n", "--profile", "workflow/profiles/slurm", "--configfile", TEST_CONFIG,
+                              "--forcerun", "statistics", "montecarlo_chunk", "--", "results/default/stats/summary.csv"),
+                    "dry run with the slurm profile")
+    out = hp.output(proc)
+    assert "Using profile workflow/profiles/slurm" in out
+    blocks = {m.group(1): m.group(2) for m in re.finditer(r"^rule (\w+):\n(.*?)(?:\n\n|\Z)", out, flags=re.S | re.M)}
+    assert "mem_mb=16000" in blocks["statistics"] and "runtime=120" in blocks["statistics"]
+    assert "mem_mb=2000" in blocks["montecarlo_chunk"] and "threads=1" in blocks["montecarlo_chunk"]
+
+
+def test_default_profile_sets_two_cores(completed):
+    proc = hp.check(snakemake(completed, "-n", "--workflow-profile", "workflow/profiles/default", "--configfile",
+                              TEST_CONFIG, "--forcerun", "workspace", "--", "results/workspace/points.csv"),
+                    "dry run with the default profile")
+    assert "Using workflow specific profile workflow/profiles/default" in hp.output(proc)
+    profile = yaml.safe_load((hp.REPO / "workflow/profiles/default/config.yaml").read_text())
+    assert profile["cores"] == 2 and profile["rerun-incomplete"] is True

@@ -249,3 +249,20 @@ def test_significance_text():
     assert S.significance_text(0.05, 0.05) == "p = 0.050"
     assert S.significance_text(0.004, 0.01) == "p < 0.01"
     assert S.significance_text(float("nan"), 0.05) == "p = n/a"
+
+
+def test_holm_matches_statsmodels_multipletests():
+    """Our Holm step-down equals statsmodels' (the oracle), NaNs kept out of the family."""
+    from statsmodels.stats.multitest import multipletests
+
+    from pdnstudy.stats import _holm
+
+    rng = np.random.default_rng(7)
+    for m in (1, 2, 3, 7, 20):
+        p = rng.uniform(0, 0.2, m)
+        p[rng.integers(0, m)] = p[0]  # a tie
+        np.testing.assert_allclose(_holm(p), multipletests(p, method="holm")[1], rtol=0, atol=1e-15)
+    with_nan = np.array([0.01, np.nan, 0.04, 0.03])
+    out = _holm(with_nan)
+    assert np.isnan(out[1])
+    np.testing.assert_allclose(out[[0, 2, 3]], multipletests(with_nan[[0, 2, 3]], method="holm")[1])

@@ -67,7 +67,7 @@ montecarlo:
   rel_bound: 0.15
   mode: coefficients
   horizon_s: 3.0                  # the paper's T = 3 s (ISE/T = its boxplot "L2")
-  chunk_size: 3                   # 2 jobs per set-point
+  chunk_size: 6                   # 1 job per set-point (a test reruns with 2 to show chunking changes nothing)
 
 disturbance:
   setpoint_deg: [-40.0, 120.0]
@@ -91,10 +91,8 @@ statistics:
   ci_method: percentile
   test: kruskal
 
-sensitivity:
+sensitivity:                      # two variants: one reruns the Monte Carlo, one reuses the default's
+  run: [band_2pct, friedman]
   variants:
     band_2pct: {metrics: {settling_band: 0.02}}
-    sd_10pct: {montecarlo: {rel_sd: 0.10}}
-    physical: {montecarlo: {mode: physical}}
-    horizon_5s: {montecarlo: {horizon_s: 5.0}}
     friedman: {statistics: {test: friedman}}

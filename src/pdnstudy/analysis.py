@@ -30,8 +30,8 @@ def scenario_rows(trials: pd.DataFrame, scenario: str) -> pd.DataFrame:
 
 def paired_matrix(df: pd.DataFrame, metric: str) -> np.ndarray:
     """``(n_plants, 3)`` values of ``metric``, rows paired by (set-point, trial)."""
-    wide = df.pivot_table(index=["setpoint_index", "trial"], columns="controller", values=metric, dropna=False)
-    return wide[list(CONTROLLERS)].to_numpy()
+    wide = df.pivot(index=["setpoint_index", "trial"], columns="controller", values=metric)
+    return wide[list(CONTROLLERS)].to_numpy(float)
 
 
 def analyze(trials: pd.DataFrame, *, seed: int, alpha: float, ci_level: float, n_resamples: int,
@@ -47,9 +47,11 @@ def analyze(trials: pd.DataFrame, *, seed: int, alpha: float, ci_level: float, n
         medians = {}
         for ci, (c, x) in enumerate(groups.items()):
             lil = st.lilliefors_normality(x)
+            finite = x[np.isfinite(x)]
             boot = st.bootstrap_median_ci(
-                x[np.isfinite(x)], level=ci_level, n_resamples=n_resamples, method=ci_method,
-                seed=np.random.SeedSequence(seed, spawn_key=(STATS_STREAM, si, mi, ci)))
+                finite, level=ci_level, n_resamples=n_resamples, method=ci_method,
+                seed=np.random.SeedSequence(seed, spawn_key=(STATS_STREAM, si, mi, ci))) if finite.size else \
+                {"median": np.nan, "ci_low": np.nan, "ci_high": np.nan, "method": "n/a (no finite values)"}
             medians[c] = boot["median"]
             n = int(np.isfinite(x).sum())
             rows["lilliefors"].append({**key, "controller": c, "n": n, **lil})
@@ -65,8 +67,10 @@ def analyze(trials: pd.DataFrame, *, seed: int, alpha: float, ci_level: float, n
         rows["paired"].append({**key, "test": "friedman", "a": "", "b": "", "stat": fr["stat"], "df": fr["df"],
                                "n": fr["n"], "p": fr["p"], "p_holm": np.nan})
         wil = st.wilcoxon_holm({c: mat[:, i] for i, c in enumerate(CONTROLLERS)})
+        complete = {c: np.isfinite(mat[:, i]) for i, c in enumerate(CONTROLLERS)}
         rows["paired"] += [{**key, "test": "wilcoxon", "a": r["a"], "b": r["b"], "stat": r["W"], "df": np.nan,
-                            "n": mat.shape[0], "p": r["p_unadj"], "p_holm": r["p_holm"]} for r in wil.to_dict("records")]
+                            "n": int((complete[r["a"]] & complete[r["b"]]).sum()), "p": r["p_unadj"],
+                            "p_holm": r["p_holm"]} for r in wil.to_dict("records")]
         imp = st.improvement_over_worst(medians)
         p = kw["p"] if test == "kruskal" else fr["p"]
         rows["improvement"].append({**key, "best": imp["best"], "worst": imp["worst"],

@@ -11,7 +11,8 @@ are chosen to
 (the paper's criteria, all from config). The search is a grid search in two
 passes, each one batched simulator call over all candidates of all points of
 a chunk: a log-spaced ``coarse_grid`` between the configured gain bounds, then a
-``refine_grid`` spanning the coarse neighbours of the best candidate. The best
+``refine_grid`` spanning the coarse neighbours of the best candidate (which is
+kept among the refined candidates). The best
 candidate is the feasible one with the least L2; where no candidate is
 feasible, the one with the least total normalized violation is kept and the
 point is flagged ``feasible = False`` (never dropped).
@@ -50,17 +51,17 @@ def violation(margins: dict, limits: dict) -> np.ndarray:
 def evaluate(qd_deg, kp, rho, sim: dict, limits: dict) -> tuple[dict, dict]:
     """Simulate PD regulation for candidate gains.
 
-    ``qd_deg`` (P, 2) and ``kp`` (P, M, 2): M candidates per point. Returns the
-    metrics and margins with arrays of shape (P, M, ...).
+    ``qd_deg`` (P, 2) and ``kp`` (P, M, 2): M candidates per point. ``sim``
+    holds ``plant``, ``nominal``, ``horizon_s`` and keyword arguments of
+    ``simulate`` (``config.sim_kwargs``). Returns the metrics and margins with
+    arrays of shape (P, M, ...).
     """
     p_, m_ = kp.shape[:2]
     qd = np.repeat(np.deg2rad(np.asarray(qd_deg, float)), m_, axis=0)
     kp_flat = kp.reshape(-1, 2)
     sched = Schedule(np.array([0]), qd[None], kp_flat[None], pd_gains(kp_flat, rho)[None])
-    res = simulate(sim["plant"], sim["nominal"], "pd", sched, t_end_s=sim["horizon_s"],
-                   sample_period_s=sim["sample_period_s"], substeps=sim["substeps"],
-                   q0_rad=sim["q0_rad"], qdot0_rad_s=sim["qdot0_rad_s"], settling_band=sim["settling_band"],
-                   tau_max_Nm=sim.get("tau_max_Nm"), saturate=sim.get("saturate", False))
+    kwargs = {k: v for k, v in sim.items() if k not in ("plant", "nominal", "horizon_s")}
+    res = simulate(sim["plant"], sim["nominal"], "pd", sched, t_end_s=sim["horizon_s"], **kwargs)
     margins = constraint_margins(res.metrics, limits)
     shape = lambda d: {k: v.reshape((p_, m_) + v.shape[1:]) for k, v in d.items()}  # noqa: E731
     return shape(res.metrics), shape(margins)
@@ -87,12 +88,14 @@ def calibrate(qd_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, 
     met, mar = evaluate(qd_deg, coarse, rho, sim, limits)
     i = _best(met, mar, limits)
     i1, i2 = np.unravel_index(i, (a.size, b.size))
-    # second pass: a finer log grid between the coarse neighbours of the best candidate
-    fine = np.empty((qd_deg.shape[0], refine_grid[0] * refine_grid[1], 2))
+    # second pass: a finer log grid between the coarse neighbours of the best candidate, plus that
+    # candidate itself (so the refined choice is never worse than the coarse one, whatever the grid)
+    fine = np.empty((qd_deg.shape[0], refine_grid[0] * refine_grid[1] + 1, 2))
     for p in range(qd_deg.shape[0]):
         lo1, hi1 = a[max(i1[p] - 1, 0)], a[min(i1[p] + 1, a.size - 1)]
         lo2, hi2 = b[max(i2[p] - 1, 0)], b[min(i2[p] + 1, b.size - 1)]
-        fine[p] = _pairs(log_grid((lo1, hi1), refine_grid[0]), log_grid((lo2, hi2), refine_grid[1]))
+        fine[p, :-1] = _pairs(log_grid((lo1, hi1), refine_grid[0]), log_grid((lo2, hi2), refine_grid[1]))
+        fine[p, -1] = (a[i1[p]], b[i2[p]])
     met, mar = evaluate(qd_deg, fine, rho, sim, limits)
     j = _best(met, mar, limits)
     take = lambda d: {k: v[np.arange(v.shape[0]), j] for k, v in d.items()}  # noqa: E731

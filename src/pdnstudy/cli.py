@@ -111,9 +111,16 @@ def _cmd_audit(args) -> int:
     return 0
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (``pdnstudy: error: ...``), exit status 2."""
+
+    def error(self, message):
+        self.exit(2, f"pdnstudy: error: {message} (see '{self.prog} --help')\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="pdnstudy", description=__doc__.splitlines()[0])
-    sub = parser.add_subparsers(dest="command", required=True)
+    parser = _Parser(prog="pdnstudy", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     sim = sub.add_parser("simulate", help="simulate one regulation run and print its metrics")
     sim.add_argument("--controller", required=True, choices=sorted(CONTROLLER_NAMES))
     sim.add_argument("--setpoint", required=True, nargs=2, type=float, metavar=("Q1", "Q2"), help="degrees")

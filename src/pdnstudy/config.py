@@ -36,7 +36,8 @@ def deep_merge(base: dict, override: dict) -> dict:
 
 
 def variant_names(cfg: dict) -> list[str]:
-    return [DEFAULT_VARIANT, *cfg.get("sensitivity", {}).get("variants", {})]
+    """The default and the variants listed in ``sensitivity.run`` (a list, so a config file can replace it)."""
+    return [DEFAULT_VARIANT, *cfg.get("sensitivity", {}).get("run", [])]
 
 
 def variant_config(cfg: dict, variant: str) -> dict:
@@ -53,7 +54,7 @@ def variant_config(cfg: dict, variant: str) -> dict:
 # that overrides none of them reuses the default's output (no work done twice).
 STAGE_SECTIONS = {
     "montecarlo": {"seed", "simulation", "plant", "controllers", "metrics", "montecarlo"},
-    "tracking": {"simulation", "plant", "controllers", "tracking", "metrics"},
+    "tracking": {"simulation", "plant", "controllers", "tracking"},  # its table reads no settling metric
 }
 
 
@@ -186,9 +187,14 @@ def check_config(cfg: dict, schema: dict) -> None:
     errs = schema_errors(cfg, schema)
     if not errs:
         errs = semantic_errors(cfg)
+    unknown = [v for v in cfg["sensitivity"]["run"] if v not in cfg["sensitivity"]["variants"]]
+    if not errs and unknown:
+        errs.append(f"sensitivity.run: {unknown} are not defined in sensitivity.variants "
+                    f"(defined: {sorted(cfg['sensitivity']['variants'])})")
     if not errs:
-        for name in cfg["sensitivity"]["variants"]:
+        for name in cfg["sensitivity"]["run"]:
             merged = variant_config(cfg, name)
-            errs += [f"sensitivity.variants.{name} -> {e}" for e in schema_errors(merged, schema)]
+            problems = schema_errors(merged, schema) or semantic_errors(merged)
+            errs += [f"sensitivity.variants.{name} -> {e}" for e in problems]
     if errs:
         raise ConfigError("invalid configuration:\n  - " + "\n  - ".join(errs))

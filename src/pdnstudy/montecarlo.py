@@ -10,7 +10,7 @@ factors ``1 + δ``, ``δ ~ N(0, rel_sd²)`` truncated at ``±rel_bound``:
 
 Controllers keep the nominal gravity model. The three controllers of a
 set-point see the same perturbed plants (common random numbers), and trial
-``t`` of set-point ``s`` draws from ``SeedSequence(seed, spawn_key=(s, t))``,
+``t`` of set-point ``s`` draws from ``SeedSequence(seed, spawn_key=(1, s, t))``,
 so a trial's plant does not depend on how trials are chunked into jobs.
 """
 
@@ -19,7 +19,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
-from scipy.stats import truncnorm
+from scipy.special import ndtr, ndtri
 
 from .config import nominal_coefficients, physical_params, sim_kwargs
 from .experiments import CONTROLLERS, LAW, controller_gains
@@ -35,14 +35,23 @@ def parameter_names(mode: str) -> tuple[str, ...]:
     return {"coefficients": COEFFICIENT_NAMES, "physical": PHYSICAL_NAMES}[mode]
 
 
+def truncated_normal(u, a: float):
+    """Standard normal truncated to ``[-a, a]`` by inverse CDF of uniforms ``u`` in [0, 1)."""
+    lo = ndtr(-a)
+    return np.clip(ndtri(lo + np.asarray(u) * (1.0 - 2.0 * lo)), -a, a)
+
+
 def trial_factors(seed: int, setpoint_index: int, trials, n_params: int, rel_sd: float, rel_bound: float):
-    """Relative factors ``(len(trials), n_params)`` for the given trial indices."""
-    a = rel_bound / rel_sd
-    out = np.empty((len(trials), n_params))
+    """Relative factors ``1 + rel_sd z`` with ``z`` standard normal truncated at ``±rel_bound/rel_sd``.
+
+    Shape ``(len(trials), n_params)``; row ``i`` depends only on
+    ``(seed, setpoint_index, trials[i])``.
+    """
+    u = np.empty((len(trials), n_params))
     for row, t in enumerate(trials):
         rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(MC_STREAM, setpoint_index, int(t))))
-        out[row] = 1.0 + rel_sd * truncnorm.rvs(-a, a, size=n_params, random_state=rng)
-    return out
+        u[row] = rng.random(n_params)
+    return 1.0 + rel_sd * truncated_normal(u, rel_bound / rel_sd)
 
 
 def perturbed_plant(nominal: Coefficients, physical: PhysicalParams, mode: str, factors) -> Coefficients:

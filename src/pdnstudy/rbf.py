@@ -30,13 +30,17 @@ def activation_matrix(centers_deg, sigma_deg: float) -> np.ndarray:
 
 
 def max_offdiag_activation(centers_deg, sigma_deg: float) -> float:
-    """Largest off-diagonal activation; condition (11) asks for < 0.5."""
-    return float(np.exp(-((pdist(centers_deg).min() / sigma_deg) ** 2)))
+    """Largest off-diagonal activation; condition (11) asks for < 0.5 (0 for a single centre)."""
+    d = pdist(centers_deg)
+    return float(np.exp(-((d.min() / sigma_deg) ** 2))) if d.size else 0.0
 
 
 def sigma_rule11(centers_deg, safety: float = 0.99) -> float:
     """A σ that satisfies (11): ``safety × d_min / sqrt(ln 2)``, d_min the closest centre pair."""
-    return safety * float(pdist(centers_deg).min()) / math.sqrt(LN2)
+    d = pdist(centers_deg)
+    if not d.size:
+        raise ValueError("rule (11) needs at least two centres")
+    return safety * float(d.min()) / math.sqrt(LN2)
 
 
 @dataclass(frozen=True)
@@ -90,7 +94,7 @@ def fit_network(centers_deg, kp_train, sigma_deg, floor, *, max_condition_number
         if strict_condition11 and act >= 0.5:
             raise ValueError(
                 f"rbf.sigma_deg[{i}] = {s} violates condition (11): largest off-diagonal activation "
-                f"{act:.3f} >= 0.5; use sigma < {sigma_rule11(centers, 1.0):.3f} deg")
+                f"{act:.3f} >= 0.5; use sigma < {sigma_rule11(centers, 1.0):.3f} deg")  # act > 0: >= 2 centres
         if not np.isfinite(cond) or cond > max_condition_number:
             raise ValueError(
                 f"interpolation system (12) for joint {i + 1} is singular or badly conditioned "

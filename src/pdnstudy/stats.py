@@ -15,13 +15,15 @@ import numpy as np
 import pandas as pd
 from scipy import stats as _st
 from statsmodels.stats.diagnostic import lilliefors as _lilliefors
-from statsmodels.stats.multitest import multipletests
 
 __all__ = [
     "lilliefors_normality", "kruskal_wallis", "bootstrap_median_ci", "dunn_holm",
     "cliffs_delta", "friedman_paired", "wilcoxon_holm", "improvement_over_worst",
     "significance_text",
 ]
+
+
+BOOTSTRAP_BATCH_VALUES = 4_000_000
 
 
 def _clean(x) -> np.ndarray:
@@ -36,7 +38,13 @@ def _holm(p) -> np.ndarray:
     out = np.full_like(p, np.nan)
     ok = np.isfinite(p)
     if ok.any():
-        out[ok] = multipletests(p[ok], method="holm")[1]
+        q = p[ok]
+        order = np.argsort(q, kind="stable")
+        m = q.size
+        stepped = np.maximum.accumulate((m - np.arange(m)) * q[order])  # Holm's step-down
+        adj = np.empty(m)
+        adj[order] = np.minimum(stepped, 1.0)
+        out[ok] = adj
     return out
 
 
@@ -138,11 +146,14 @@ def bootstrap_median_ci(x, *, level: float = 0.95, n_resamples: int = 2000, seed
             out["distribution"] = np.full(n_resamples, med)
         return out
 
+    # resamples per batch: bounds memory to ~BOOTSTRAP_BATCH_VALUES floats for large samples
+    batch = max(1, min(n_resamples, BOOTSTRAP_BATCH_VALUES // a.size))
+
     def run(m):
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             res = _st.bootstrap((a,), np.median, confidence_level=level,
-                                n_resamples=n_resamples, method=m,
+                                n_resamples=n_resamples, method=m, batch=batch,
                                 rng=np.random.default_rng(seed))
         return res, caught
 
@@ -188,6 +199,9 @@ def dunn_holm(groups: Mapping[str, object]) -> pd.DataFrame:
     mean_rank = [ranks[bounds[i]:bounds[i + 1]].mean() for i in range(len(samples))]
     rows = []
     for i, j in itertools.combinations(range(len(names)), 2):
+        if samples[i].size == 0 or samples[j].size == 0:  # a group with no finite values: no test
+            rows.append({"a": names[i], "b": names[j], "z": np.nan, "p_unadj": np.nan})
+            continue
         var = (N * (N + 1) / 12.0 - tie) * (1.0 / samples[i].size + 1.0 / samples[j].size)
         z = (mean_rank[i] - mean_rank[j]) / np.sqrt(var) if var > 0 else np.nan
         p = 2.0 * _st.norm.sf(abs(z)) if np.isfinite(z) else np.nan

@@ -60,7 +60,7 @@ rule figures:
         **{f"{f}_{ext}": report(f"reports/figures/{f}.{ext}", category="Figures", caption=f"../report/{f}.rst")
            if ext == "png" else f"reports/figures/{f}.{ext}" for f in FIGURES for ext in ("png", "pdf")},
     params:
-        cfg=config,
+        cfg=sections(config, "plant", "calibration", "workspace", "regulation", "montecarlo", "disturbance", "rbf"),
     conda:
         "../envs/pdnstudy.yaml"
     log:

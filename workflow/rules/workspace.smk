@@ -5,7 +5,8 @@ rule workspace:
     output:
         points="results/workspace/points.csv",
     params:
-        cfg=sections(config, "workspace", "plant", "regulation", "montecarlo"),
+        cfg=sections(config, "workspace", "plant"),
+        setpoints_deg=[config["regulation"]["setpoint_deg"], *config["montecarlo"]["setpoints_deg"]],
     conda:
         "../envs/pdnstudy.yaml"
     log:

@@ -186,8 +186,13 @@ properties:
   sensitivity:
     type: object
     additionalProperties: false
-    required: [variants]
+    required: [variants, run]
     properties:
+      run:
+        type: array
+        uniqueItems: true
+        items: {type: string}
+        description: "the variants to run (names defined under variants); a list, so another config file replaces it"
       variants:
         type: object
         description: "name -> partial config merged over the default"

@@ -10,7 +10,7 @@ log = get_logger(snakemake.log[0])  # noqa: F821
 ws = cfg["workspace"]
 pts = grid_points(ws["q1_range_deg"], ws["q2_range_deg"], ws["grid"], cfg["plant"]["l_m"])
 train = pts["qd_deg"][pts["train"]]
-setpoints = np.array([cfg["regulation"]["setpoint_deg"], *cfg["montecarlo"]["setpoints_deg"]], float)
+setpoints = np.array(snakemake.params.setpoints_deg, float)  # noqa: F821
 inside = in_hull(setpoints, train)
 for sp, ok in zip(setpoints, inside):
     log.info("set-point (%.1f, %.1f) deg inside the training hull: %s", *sp, bool(ok))

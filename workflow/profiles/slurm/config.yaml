@@ -21,11 +21,12 @@ default-resources:
   # slurm_account: "<your account>"      # uncomment if your cluster requires one
   # slurm_partition: "<your partition>"  # otherwise the cluster's default partition is used
 
-# Heavier stages at 10^5 trials (per job, not per workflow); adjust to what benchmarks/ report.
+# Heavier stages at 10^5 trials (per job, not per workflow; docs/cluster.md has the arithmetic);
+# adjust to what results/benchmarks/ reports for your runs.
 set-resources:
-  montecarlo_gather:        # reads every chunk of a variant
+  montecarlo_gather:        # reads every chunk of a variant, writes ~300 MB of trials.csv at 10^5
     mem_mb: 8000
     runtime: 60
-  statistics:               # bootstrap CIs over all trials
-    mem_mb: 8000
+  statistics:               # bootstrap CIs: 2000 resamples x 3*10^5 pooled trials held at once
+    mem_mb: 16000
     runtime: 120

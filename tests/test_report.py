@@ -1,0 +1,171 @@
+"""Tests for pdnstudy.report (findings, render) and pdnstudy.sensitivity.sensitivity_table,
+on small synthetic audit tables."""
+
+import re
+
+import pandas as pd
+import pytest
+
+from pdnstudy import report as RP
+from pdnstudy.sensitivity import sensitivity_table
+
+VERDICTS = ("reproduced", "partly", "not reproduced", "inconsistent in paper", "not checkable")
+
+
+def make_audit(rows):
+    """rows: (claim_id, paper_value, reproduced_value, verdict)."""
+    return pd.DataFrame([{"claim_id": c, "section": "4.1", "quantity": f"q of {c}", "paper_value": p,
+                          "reproduced_value": r, "unit": "u", "verdict": v, "note": f"note on {c}"}
+                         for c, p, r, v in rows])
+
+
+AUDIT = make_audit([
+    ("reg_tau1_final_vs_gravity", -2.9, -22.9, "inconsistent in paper"),
+    ("reg_tau1_final_PD", -22.9, -22.92, "reproduced"),
+    ("reg_tau1_final_Tanh", -22.9, -22.91, "reproduced"),
+    ("reg_L2_PD", 30.1, 36.6, "partly"),
+    ("reg_tau2_peak_PDN", 14.0, 23.5, "not reproduced"),
+    ("trk_L2_PDN_pct", 80.0, 101.0, "not reproduced"),
+    ("mc1_ISE_Tanh_median", 3573.0, 3600.0, "reproduced"),
+    ("fig1b_points", "n/a", "100", "not checkable"),
+])
+
+
+# ------------------------------------------------------------------ findings
+def test_findings_fills_placeholders():
+    templates = ["ours {reg_L2_PD}, paper {reg_L2_PD:paper}, verdict {reg_L2_PD:verdict}.",
+                 "no placeholder at all."]
+    out = RP.findings(AUDIT, templates)
+    assert out == ["ours 36.6, paper 30.1, verdict partly.", "no placeholder at all."]
+
+
+def test_findings_drops_sentence_naming_missing_claim():
+    templates = ["first {reg_L2_PD}.", "second {no_such_claim} and {reg_L2_PD}.",
+                 "third {reg_tau2_peak_PDN:paper}."]
+    assert RP.findings(AUDIT, templates) == ["first 36.6.", "third 14.0."]
+
+
+def test_default_findings_keep_only_complete_sentences():
+    """With the default sentences, AUDIT completes only the τ1 sentence and the τ2-peak sentence."""
+    out = RP.findings(AUDIT)
+    assert len(out) == 2
+    s1, s2 = out
+    assert s1.startswith("The text's steady torque")
+    assert "-22.9 N m (inconsistent in paper)" in s1
+    assert "(-22.92, -22.91 N m)" in s1
+    assert s2.startswith("The Gaussian network") and "τ2 to 23.5 N m" in s2 and "paper 14.0 N m" in s2
+    assert not any("{" in s or "}" in s for s in out)
+    # adding the missing claims of the tracking sentence brings it back, in template order
+    missing = set(re.findall(r"\{(\w+)", RP.FINDINGS[2])) - set(AUDIT["claim_id"])
+    assert missing
+    extra = make_audit([(c, 1.0, 2.0, "partly") for c in sorted(missing)])
+    out2 = RP.findings(pd.concat([AUDIT, extra], ignore_index=True))
+    assert len(out2) == 3 and out2[0] == s1 and out2[2] == s2
+    assert out2[1].startswith("Owl tracking") and "PDN 101.0 % of PD (paper 80.0 %)" in out2[1]
+
+
+# -------------------------------------------------------------- sensitivity
+def sens_audits():
+    base = AUDIT
+    band = base.copy()
+    band.loc[band["claim_id"] == "reg_L2_PD", "verdict"] = "reproduced"
+    band.loc[band["claim_id"] == "trk_L2_PDN_pct", "verdict"] = "partly"
+    band.loc[band["claim_id"] == "trk_L2_PDN_pct", "reproduced_value"] = 90.0
+    sd = base.copy()
+    sd.loc[sd["claim_id"] == "trk_L2_PDN_pct", "verdict"] = "reproduced"
+    fried = base.copy()
+    return {"default": base, "band_2pct": band, "sd_10pct": sd, "friedman": fried}
+
+
+def test_sensitivity_table_orders_and_counts_flips():
+    t = sensitivity_table(sens_audits())
+    assert list(t["claim_id"][:2]) == ["trk_L2_PDN_pct", "reg_L2_PD"]  # 2 flips, then 1 flip
+    # the rest keep the audit's order
+    rest = [c for c in AUDIT["claim_id"] if c not in ("trk_L2_PDN_pct", "reg_L2_PD")]
+    assert list(t["claim_id"][2:]) == rest
+    f = t.set_index("claim_id")
+    assert f.loc["trk_L2_PDN_pct", "flips"] == 2
+    assert f.loc["trk_L2_PDN_pct", "flipped_in"] == "band_2pct sd_10pct"
+    assert f.loc["reg_L2_PD", "flips"] == 1 and f.loc["reg_L2_PD", "flipped_in"] == "band_2pct"
+    assert (f.loc[rest, "flips"] == 0).all() and (f.loc[rest, "flipped_in"] == "").all()
+    assert f.loc["trk_L2_PDN_pct", "band_2pct"] == "partly"
+    assert f.loc["trk_L2_PDN_pct", "band_2pct_value"] == 90.0
+    assert f.loc["trk_L2_PDN_pct", "default"] == "not reproduced"
+    assert f.loc["trk_L2_PDN_pct", "default_value"] == 101.0
+    for col in ["claim_id", "section", "quantity", "flips", "flipped_in", "default", "band_2pct", "sd_10pct",
+                "friedman", "default_value", "band_2pct_value"]:
+        assert col in t.columns
+    assert len(t) == len(AUDIT)
+
+
+def test_sensitivity_table_variant_order_independent_of_row_order():
+    a = sens_audits()
+    a["sd_10pct"] = a["sd_10pct"].iloc[::-1].reset_index(drop=True)  # same claims, other row order
+    t = sensitivity_table(a).set_index("claim_id")
+    assert t.loc["trk_L2_PDN_pct", "flips"] == 2
+    assert t["flips"].sum() == 3
+
+
+# ------------------------------------------------------------------- render
+def render_inputs():
+    sens = sensitivity_table(sens_audits())
+    regulation = pd.DataFrame({"controller": ["PD", "Tanh", "PDN"], "kp1": [157.0, 100.0, 171.3],
+                               "kp2": [6.3, 6.3, 9.87]})
+    tracking = pd.DataFrame({"controller": ["PD", "Tanh", "PDN"], "L2_pct_of_PD": [100.0, 97.5, 101.25],
+                             "energy_pct_of_Tanh": [88.0, 100.0, 91.5]})
+    rbf_fit = pd.DataFrame({"joint": [1, 2], "heldout_rel_err_median": [0.123, 0.0456],
+                            "heldout_rel_err_max": [0.9, 0.3]})
+    figures = ["fig01b_workspace", "fig02_gains", "fig03_regulation", "fig08_tracking"]
+    return dict(audit=AUDIT, sensitivity=sens, regulation=regulation, tracking=tracking, rbf_fit=rbf_fit,
+                run_info={"config_hash": "abc123", "trials": 200}, figures=figures)
+
+
+def test_render_contains_figures_counts_and_claims():
+    kw = render_inputs()
+    md = RP.render(**kw)
+    for fig in kw["figures"]:
+        assert f"![{fig}](figures/{fig}.png)" in md
+        assert RP.FIGURE_TITLES[fig] in md
+    counts = AUDIT["verdict"].value_counts()
+    for v in VERDICTS:
+        assert f"**{counts.get(v, 0)}** {v}" in md
+    assert "**3** reproduced" in md and "**2** not reproduced" in md and "**1** partly" in md
+    for cid in AUDIT["claim_id"]:
+        assert cid in md
+    assert "2 of 8 claims change verdict" in md
+    assert "- config_hash: `abc123`" in md
+    # PDN gains and the tracking percentages are taken from the tables
+    assert "k_p1 = 171.3" in md and "k_p2 = 9.87" in md
+    assert "PDN 101.25 %" in md and "PDN 91.50 %" in md
+    assert "joint 1: 0.123 / 0.9" in md
+    # the τ1 finding is rendered
+    assert "1. The text's steady torque" in md
+
+
+def test_render_lists_what_was_not_reproduced():
+    md = RP.render(**render_inputs())
+    tail = md.split("## What could not be reproduced, and why", 1)[1]
+    bad = AUDIT[AUDIT["verdict"].isin(["not reproduced", "inconsistent in paper", "not checkable"])]
+    for r in bad.itertuples():
+        assert f"**{r.claim_id}** ({r.verdict})" in tail
+        assert r.note in tail
+    for cid in AUDIT.loc[AUDIT["verdict"].isin(["reproduced", "partly"]), "claim_id"]:
+        assert f"**{cid}**" not in tail
+
+
+def test_render_figure_claims_beside_figures():
+    md = RP.render(**render_inputs())
+    sec = md.split("### " + RP.FIGURE_TITLES["fig03_regulation"], 1)[1].split("### ", 1)[0]
+    assert "| reg_L2_PD |" in sec
+    assert "trk_L2_PDN_pct" not in sec
+    sec8 = md.split("### " + RP.FIGURE_TITLES["fig08_tracking"], 1)[1].split("## ", 1)[0]
+    assert "| trk_L2_PDN_pct |" in sec8
+
+
+@pytest.mark.parametrize("drop", ["reg_L2_PD"])
+def test_render_counts_follow_the_audit(drop):
+    kw = render_inputs()
+    kw["audit"] = AUDIT[AUDIT["claim_id"] != drop].reset_index(drop=True)
+    md = RP.render(**kw)
+    assert "**0** partly" in md
+    assert f"| {drop} |" not in md.split("## Claims audit", 1)[1].split("## Sensitivity", 1)[0]
