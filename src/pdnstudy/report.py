@@ -97,7 +97,7 @@ def findings(audit: pd.DataFrame, templates=FINDINGS) -> list[str]:
 
 
 def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.DataFrame, tracking: pd.DataFrame,
-           rbf_fit: pd.DataFrame, run_info: dict, figures: list[str]) -> str:
+           rbf_fit: pd.DataFrame, run_info: dict, figures: list[str], tables=()) -> str:
     """The Markdown report."""
     counts = audit["verdict"].value_counts()
     lines = ["# Reproduction report: PD control with RBF-network gains (PDN)", "",
@@ -118,12 +118,20 @@ def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.Dat
     pdn = regulation.set_index("controller")
     for fig in figures:
         lines += [f"### {FIGURE_TITLES.get(fig, fig)}", "", f"![{fig}](figures/{fig}.png)", ""]
+        if fig == "fig01b_workspace":
+            lines += ["The points are a 10 x 10 joint-space grid below the shoulder (a stand-in: the paper's are not "
+                      "published), split as a checkerboard; the `workspace` stage stops the run unless every "
+                      "regulation and Monte Carlo set-point lies inside the convex hull of the training points.", ""]
         if fig == "fig02_gains":
             lines += [f"PDN gains at the regulation set-point: k_p1 = {pdn.loc['PDN', 'kp1']:.4g}, "
                       f"k_p2 = {pdn.loc['PDN', 'kp2']:.4g} (PD: {pdn.loc['PD', 'kp1']:.4g}, {pdn.loc['PD', 'kp2']:.4g}). "
                       f"Held-out relative error of the networks (median / max): "
                       + "; ".join(f"joint {int(r.joint)}: {r.heldout_rel_err_median:.3g} / {r.heldout_rel_err_max:.3g}"
-                                  for r in rbf_fit.itertuples()) + ".", ""]
+                                  for r in rbf_fit.itertuples())
+                      + ". Smallest raw gain over the workspace grid: "
+                      + "; ".join(f"k_p{int(r.joint)} {r.kp_min_workspace:.4g} (floor active on "
+                                  f"{100 * r.floor_fraction:.1f} % of the grid)" for r in rbf_fit.itertuples())
+                      + ".", ""]
         if fig == "fig08_tracking":
             t = tracking.set_index("controller")
             lines += ["Our owl: L2 " + ", ".join(f"{c} {t.loc[c, 'L2_pct_of_PD']:.2f} %" for c in t.index)
@@ -132,6 +140,8 @@ def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.Dat
         rows = _claims_for(audit, FIGURE_CLAIMS.get(fig, ()))
         if len(rows):
             lines += [markdown_table(rows), ""]
+    lines += ["## Tables", "", "Each as CSV and Markdown under `tables/`: "
+              + ", ".join(f"[{t}](tables/{t}.md)" for t in tables) + ".", ""]
     lines += ["## Claims audit", "", "One row per claim in `data/claims.yaml`; the note gives the reason.", "",
               markdown_table(audit[AUDIT_COLUMNS]), "",
               "## Sensitivity", "",

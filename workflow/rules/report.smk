@@ -1,6 +1,10 @@
 # Final stage: the paper's tables and figures, the audit, and the reproduction report, under reports/.
 FIGURES = ("fig01a_arm", "fig01b_workspace", "fig02_gains", "fig03_regulation", "fig04_torques_speeds",
            "fig05_montecarlo_bands", "fig06_boxplots", "fig07_disturbance", "fig08_tracking")
+FIGURE_STAGE = {"fig01a_arm": "1 Model", "fig01b_workspace": "2 Calibration and RBF", "fig02_gains": "2 Calibration and RBF",
+                "fig03_regulation": "3 Regulation", "fig04_torques_speeds": "3 Regulation",
+                "fig05_montecarlo_bands": "4 Monte Carlo", "fig06_boxplots": "4 Monte Carlo",
+                "fig07_disturbance": "5 Disturbance", "fig08_tracking": "6 Tracking"}
 TABLE_SOURCES = {
     "regulation": "results/regulation/regulation.csv",
     "montecarlo_summary": "results/default/stats/summary.csv",
@@ -25,9 +29,9 @@ rule tables:
         audit="results/default/audit.csv",
         lib=lib("tables", "audit"),
     output:
-        **{f"{t}_csv": f"reports/tables/{t}.csv" for t in TABLES},
+        **{f"{t}_csv": report(f"reports/tables/{t}.csv", category="Tables", labels={"table": t}) for t in TABLES},
         **{f"{t}_md": f"reports/tables/{t}.md" for t in TABLES},
-        audit_csv="reports/claims_audit.csv",
+        audit_csv=report("reports/claims_audit.csv", category="Claims audit", caption="../report/claims_audit.rst"),
         audit_md="reports/claims_audit.md",
     params:
         cfg=sections(config, "plant"),
@@ -57,7 +61,8 @@ rule figures:
         style="workflow/report/pdnstudy.mplstyle",
         lib=lib("plots", "model", "rbf"),
     output:
-        **{f"{f}_{ext}": report(f"reports/figures/{f}.{ext}", category="Figures", caption=f"../report/{f}.rst")
+        **{f"{f}_{ext}": report(f"reports/figures/{f}.{ext}", category=FIGURE_STAGE[f], labels={"figure": f},
+                                                caption=f"../report/{f}.rst")
            if ext == "png" else f"reports/figures/{f}.{ext}" for f in FIGURES for ext in ("png", "pdf")},
     params:
         cfg=sections(config, "plant", "calibration", "workspace", "regulation", "montecarlo", "disturbance", "rbf"),
@@ -84,6 +89,7 @@ rule report_readme:
     params:
         cfg=config,
         figures=FIGURES,
+        tables=TABLES,
     conda:
         "../envs/pdnstudy.yaml"
     log:
