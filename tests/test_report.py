@@ -114,7 +114,8 @@ def render_inputs():
     tracking = pd.DataFrame({"controller": ["PD", "Tanh", "PDN"], "L2_pct_of_PD": [100.0, 97.5, 101.25],
                              "energy_pct_of_Tanh": [88.0, 100.0, 91.5]})
     rbf_fit = pd.DataFrame({"joint": [1, 2], "heldout_rel_err_median": [0.123, 0.0456],
-                            "heldout_rel_err_max": [0.9, 0.3]})
+                            "heldout_rel_err_max": [0.9, 0.3], "kp_min_workspace": [19.25, -0.75],
+                            "floor_fraction": [0.0, 0.125]})
     figures = ["fig01b_workspace", "fig02_gains", "fig03_regulation", "fig08_tracking"]
     return dict(audit=AUDIT, sensitivity=sens, regulation=regulation, tracking=tracking, rbf_fit=rbf_fit,
                 run_info={"config_hash": "abc123", "trials": 200}, figures=figures)
@@ -138,6 +139,7 @@ def test_render_contains_figures_counts_and_claims():
     assert "k_p1 = 171.3" in md and "k_p2 = 9.87" in md
     assert "PDN 101.25 %" in md and "PDN 91.50 %" in md
     assert "joint 1: 0.123 / 0.9" in md
+    assert "k_p2 -0.75 (floor active on 12.5 % of the grid)" in md
     # the τ1 finding is rendered
     assert "1. The text's steady torque" in md
 
