@@ -20,10 +20,10 @@ INTERPRETATIONS = [
     "Inverse kinematics with atan2 (eq. 10 holds only below the shoulder); unreachable targets are errors.",
     "Table 1's C(q, q̇) is not a Christoffel factorization; only C(q, q̇)q̇ is used and compared.",
     "A physical parameter set reproduces Table 1 (DESIGN §7); it backs the Lagrangian check and the `physical` Monte Carlo mode.",
-    "Settling time: last exit from a 5 % band of |q̃_i(0)| (2 % as a sensitivity variant).",
-    "Monte Carlo: truncated Gaussian factors, sd 5 % truncated at ±15 %, on every Table 1 coefficient; controllers keep the nominal gravity model. The paper's boxplot 'L2' is ISE/T in deg²; both it and the RMS L2 are computed.",
+    "Settling time: last exit from a {band_pct:g} % band of |q̃_i(0)| (other bands as sensitivity variants).",
+    "Monte Carlo: truncated Gaussian factors, sd {rel_sd_pct:g} % truncated at ±{rel_bound_pct:g} %, on every Table 1 coefficient ({mode} mode); controllers keep the nominal gravity model. The paper's boxplot 'L2' is ISE/T in deg²; both it and the RMS L2 are computed.",
     "The 100 workspace points and the owl are not published: both are generated deterministically from the config.",
-    "Point-to-point tracking: the set-point steps through the 200 owl points, each held 25 s / 200; PDN re-evaluates its gains at each step.",
+    "Point-to-point tracking: the set-point steps through the {n_points} owl points, each held {duration_s:g} s / {n_points}; PDN re-evaluates its gains at each step.",
     "Energy is eq. (20), ∫ |τ1 q̇1 + τ2 q̇2| dt.",
 ]
 
@@ -71,8 +71,9 @@ FINDINGS = [
     "Steady-state errors under perturbed gravity are larger than the paper's: e2(ts) median of PD "
     "{mc1_e2_PD_median}° (paper {mc1_e2_PD_median:paper}°), and e1(ts) differs between controllers "
     "({mc1_e1_kw}; paper {mc1_e1_kw:paper}).",
-    "Settling-time claims need the 5 % band: with 2 % the Ts(q2) medians and tests flip "
-    "(mc1_Ts2_Tanh_median: {mc1_Ts2_Tanh_median:verdict} at 5 %, see *Sensitivity*).",
+    "Settling-time claims depend on the band: Ts(q2) of Tanh, median {mc1_Ts2_Tanh_median} s, is "
+    "{mc1_Ts2_Tanh_median:verdict} with the default band; see *Sensitivity* for the 2 % band, where the Ts "
+    "claims flip.",
 ]
 AUDIT_COLUMNS = ["claim_id", "section", "quantity", "paper_value", "reproduced_value", "unit", "verdict", "note"]
 
@@ -96,9 +97,32 @@ def findings(audit: pd.DataFrame, templates=FINDINGS) -> list[str]:
     return out
 
 
+def report_settings(cfg: dict) -> dict:
+    """The config values the interpretation lines quote."""
+    mc, tr = cfg["montecarlo"], cfg["tracking"]
+    return {"band_pct": 100 * cfg["metrics"]["settling_band"], "rel_sd_pct": 100 * mc["rel_sd"],
+            "rel_bound_pct": 100 * mc["rel_bound"], "mode": mc["mode"], "n_points": tr["n_points"],
+            "duration_s": tr["duration_s"]}
+
+
+def _fill(template: str, settings: dict) -> str:
+    try:
+        return template.format(**settings)
+    except KeyError:  # no settings given: keep the line with its placeholders visible
+        return template
+
+
 def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.DataFrame, tracking: pd.DataFrame,
-           rbf_fit: pd.DataFrame, run_info: dict, figures: list[str], tables=()) -> str:
-    """The Markdown report."""
+           rbf_fit: pd.DataFrame, run_info: dict, figures: list[str], tables=(), settings=None,
+           variants=None) -> str:
+    """The Markdown report.
+
+    ``settings`` fills the interpretation lines (``band_pct``, ``rel_sd_pct``, ``rel_bound_pct``,
+    ``mode``, ``n_points``, ``duration_s``; see ``report_settings``); ``variants`` maps each
+    sensitivity variant to its config override.
+    """
+    settings = settings or {}
+    variants = variants or {}
     counts = audit["verdict"].value_counts()
     lines = ["# Reproduction report: PD control with RBF-network gains (PDN)", "",
              "Muñiz-Montero, Sánchez-Gaspariano, Lemus-López (2025), re-run end to end by `snakemake --cores 2`. "
@@ -113,7 +137,7 @@ def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.Dat
     lines += [f"{len(flips)} of {len(sensitivity)} claims change verdict under at least one alternative analysis "
               "choice (see *Sensitivity*).", "",
               "## Interpretations of the paper used here", ""]
-    lines += [f"{i}. {t}" for i, t in enumerate(INTERPRETATIONS, 1)]
+    lines += [f"{i}. {_fill(t, settings)}" for i, t in enumerate(INTERPRETATIONS, 1)]
     lines += ["", "## Figures, with our numbers beside the paper's", ""]
     pdn = regulation.set_index("controller")
     for fig in figures:
@@ -145,9 +169,9 @@ def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.Dat
     lines += ["## Claims audit", "", "One row per claim in `data/claims.yaml`; the note gives the reason.", "",
               markdown_table(audit[AUDIT_COLUMNS]), "",
               "## Sensitivity", "",
-              "Each variant changes one analysis choice and reruns only what depends on it "
-              "(settling band 2 %, perturbation sd 10 %, physical-parameter Monte Carlo, 5 s horizon, "
-              "paired Friedman test). Claims whose verdict flips come first.", ""]
+              "Each variant changes one analysis choice and reruns only what depends on it: "
+              + "; ".join(f"`{name}`: `{override}`" for name, override in variants.items())
+              + ". Claims whose verdict flips come first.", ""]
     verdict_cols = [c for c in sensitivity.columns if not c.endswith("_value") and c not in ("section", "quantity")]
     lines += [markdown_table(sensitivity[verdict_cols]), "",
               "## What could not be reproduced, and why", ""]

@@ -5,7 +5,7 @@ from importlib.metadata import version
 
 from pdnstudy.config import config_hash
 from pdnstudy.io import get_logger, read_csv, write_text
-from pdnstudy.report import render
+from pdnstudy.report import render, report_settings
 
 inp = snakemake.input  # noqa: F821
 log = get_logger(snakemake.log[0])  # noqa: F821
@@ -26,6 +26,8 @@ run_info = {"config hash": config_hash(cfg), "seed": cfg["seed"], "code commit":
                            f"bound {cfg['montecarlo']['rel_bound']}, horizon {cfg['montecarlo']['horizon_s']} s"}
 text = render(audit=read_csv(inp.audit), sensitivity=read_csv(inp.sensitivity), regulation=read_csv(inp.regulation),
               tracking=read_csv(inp.tracking), rbf_fit=read_csv(inp.rbf_fit), run_info=run_info,
-              figures=list(snakemake.params.figures), tables=list(snakemake.params.tables))  # noqa: F821
+              figures=list(snakemake.params.figures), tables=list(snakemake.params.tables),  # noqa: F821
+              settings=report_settings(cfg),
+              variants={v: cfg["sensitivity"]["variants"][v] for v in cfg["sensitivity"]["run"]})
 write_text(text, snakemake.output.readme)  # noqa: F821
 log.info("wrote %s (%d lines)", snakemake.output.readme, text.count("\n"))  # noqa: F821
