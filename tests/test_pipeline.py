@@ -206,3 +206,14 @@ def test_default_profile_sets_two_cores(completed):
     assert "Using workflow specific profile workflow/profiles/default" in hp.output(proc)
     profile = yaml.safe_load((hp.REPO / "workflow/profiles/default/config.yaml").read_text())
     assert profile["cores"] == 2 and profile["rerun-incomplete"] is True
+
+
+def test_snakemake_html_report_is_built(completed, tmp_path):
+    """`snakemake --report` works on a finished run: figures, tables and the audit are in it."""
+    run = copy_run(completed, tmp_path / "project")
+    html = tmp_path / "report.html"
+    hp.check(hp.snakemake(run, "--configfile", TEST_CONFIG, "--report", str(html)), "snakemake --report")
+    text = html.read_text(errors="replace")
+    assert html.stat().st_size > 100_000
+    for name in ("fig03_regulation", "claims_audit.csv", "regulation.csv", "4 Monte Carlo"):
+        assert name in text, name
