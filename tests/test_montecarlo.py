@@ -312,6 +312,10 @@ def test_tiny_config_is_valid_and_variants_reach_the_montecarlo(base_cfg, tiny_c
     assert effective_variant(base_cfg, "horizon_5s", "tracking") == "default"
     for v in ("sd_10pct", "physical", "horizon_5s", "band_2pct"):
         assert effective_variant(base_cfg, v, "montecarlo") == v
+    # the settling band enters the regulation table's Ts: the 2 % variant reruns regulation, others do not
+    assert effective_variant(base_cfg, "band_2pct", "regulation") == "band_2pct"
+    for v in ("sd_10pct", "physical", "horizon_5s", "friedman"):
+        assert effective_variant(base_cfg, v, "regulation") == "default"
 
 
 def test_sd_variant_changes_the_factors_not_the_streams(base_cfg):

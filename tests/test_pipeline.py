@@ -166,7 +166,7 @@ def test_editing_calibration_reruns_calibrate_chunk(completed, tmp_path):
 
 def test_failing_job_leaves_no_partial_output_and_the_rerun_resumes(completed, tmp_path):
     run = copy_run(completed, tmp_path / "project")
-    kept = ["results/calibration/**/*.csv", "results/rbf/*", "results/regulation/*", "results/*/montecarlo/**/*"]
+    kept = ["results/calibration/**/*.csv", "results/rbf/*", "results/default/regulation/*", "results/*/montecarlo/**/*"]
     before = mtimes(run, kept)
     # a 10^6 N m pulse makes the RK4 integration blow up: the simulator raises SimulationDiverged
     diverge = write_yaml(tmp_path / "diverge.yaml", {"disturbance": {"torque_Nm": 1.0e6}})

@@ -171,3 +171,10 @@ def test_render_counts_follow_the_audit(drop):
     md = RP.render(**kw)
     assert "**0** partly" in md
     assert f"| {drop} |" not in md.split("## Claims audit", 1)[1].split("## Sensitivity", 1)[0]
+
+
+def test_findings_drop_a_conclusion_the_audit_no_longer_supports():
+    templates = ["[when reg_L2_PD=partly] kept {reg_L2_PD}.", "[when reg_L2_PD=reproduced] dropped.",
+                 "[when trk_L2_PDN_pct=not reproduced; reg_L2_PD=partly] both {trk_L2_PDN_pct}.",
+                 "[when no_such_claim=reproduced] dropped too."]
+    assert RP.findings(AUDIT, templates) == ["kept 36.6.", "both 101.0."]

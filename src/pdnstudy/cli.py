@@ -91,10 +91,9 @@ def _cmd_audit(args) -> int:
     from .layout import audit_table_paths
 
     root = Path(args.root)
-    tracking = "default"
-    if (root / f"results/{args.variant}/tracking/tracking.csv").is_file():
-        tracking = args.variant  # this variant changed the tracking stage
-    paths = {k: root / v for k, v in audit_table_paths(args.variant, tracking).items()}
+    own = lambda stage: (args.variant if (root / f"results/{args.variant}/{stage}").is_dir()  # noqa: E731
+                         else "default")  # a variant that did not change a stage reuses the default's
+    paths = {k: root / v for k, v in audit_table_paths(args.variant, own("tracking"), own("regulation")).items()}
     missing = [str(p) for p in paths.values() if not p.is_file()]
     if missing:
         raise UserError(f"no results to audit ({len(missing)} table(s) missing, e.g. {missing[0]}); "

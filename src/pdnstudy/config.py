@@ -52,9 +52,11 @@ def variant_config(cfg: dict, variant: str) -> dict:
 
 # Which top-level config sections each variant-aware stage reads. A variant
 # that overrides none of them reuses the default's output (no work done twice).
+# The same tuples are the rules' params, so a variant reruns exactly the stages whose params it changes.
 STAGE_SECTIONS = {
-    "montecarlo": {"seed", "simulation", "plant", "controllers", "metrics", "montecarlo"},
-    "tracking": {"simulation", "plant", "controllers", "tracking"},  # its table reads no settling metric
+    "montecarlo": ("seed", "simulation", "plant", "controllers", "metrics", "montecarlo"),
+    "regulation": ("simulation", "plant", "controllers", "metrics", "regulation"),
+    "tracking": ("simulation", "plant", "controllers", "metrics", "tracking"),
 }
 
 
@@ -63,7 +65,7 @@ def effective_variant(cfg: dict, variant: str, stage: str) -> str:
     if variant == DEFAULT_VARIANT:
         return variant
     overrides = cfg.get("sensitivity", {}).get("variants", {}).get(variant, {})
-    return variant if set(overrides) & STAGE_SECTIONS[stage] else DEFAULT_VARIANT
+    return variant if set(overrides) & set(STAGE_SECTIONS[stage]) else DEFAULT_VARIANT
 
 
 def sections(cfg: dict, *names: str) -> dict:
@@ -187,8 +189,8 @@ def check_config(cfg: dict, schema: dict) -> None:
     errs = schema_errors(cfg, schema)
     if not errs:
         errs = semantic_errors(cfg)
-    unknown = [v for v in cfg["sensitivity"]["run"] if v not in cfg["sensitivity"]["variants"]]
-    if not errs and unknown:
+    unknown = [] if errs else [v for v in cfg["sensitivity"]["run"] if v not in cfg["sensitivity"]["variants"]]
+    if unknown:
         errs.append(f"sensitivity.run: {unknown} are not defined in sensitivity.variants "
                     f"(defined: {sorted(cfg['sensitivity']['variants'])})")
     if not errs:

@@ -49,31 +49,38 @@ FIGURE_TITLES = {
     "fig08_tracking": "Fig. 8 — point-to-point owl tracking",
 }
 # The headline findings: fixed sentences whose numbers are filled from the audit rows named in them.
-# "{id}" gives our value, "{id:paper}" the paper's, "{id:verdict}" the verdict.
+# "{id}" gives our value, "{id:paper}" the paper's, "{id:verdict}" the verdict. A leading
+# "[when id=verdict; ...]" keeps the sentence only while the audit still says so, so a rerun with
+# another config never prints a conclusion its own audit contradicts.
 FINDINGS = [
+    "[when mc1_L2_Tanh_median=reproduced; mc1_ISE_L2_ratio=reproduced] "
     "The paper's Monte Carlo \"L2\" is ISE/T over a 3 s run, not the RMS of eq. (19): its medians give "
     "ISE/L2 = {mc1_ISE_L2_ratio} and {mcp_ISE_L2_ratio}. Read that way, our ISE median for Tanh, "
     "{mc1_ISE_Tanh_median} deg² s (paper {mc1_ISE_Tanh_median:paper}), and ISE/T, {mc1_L2_Tanh_median} deg² "
     "(paper {mc1_L2_Tanh_median:paper}), agree; as an RMS in degrees the same claim is {mc1_L2_Tanh_median_rms:verdict} "
     "({mc1_L2_Tanh_median_rms}).",
+    "[when reg_tau1_final_vs_gravity=inconsistent in paper] "
     "The text's steady torque τ1 \"near −2.9 N m\" for PD/PDN contradicts Table 1: at rest τ = g(q_d) and "
     "g1(−40°, 120°) = {reg_tau1_final_vs_gravity} N m ({reg_tau1_final_vs_gravity:verdict}); every simulated "
     "controller settles there ({reg_tau1_final_PD}, {reg_tau1_final_Tanh} N m).",
+    "[when trk_L2_PDN_pct=not reproduced] "
     "Owl tracking is where the paper claims PDN's advantage, and it does not reproduce on our owl: L2 of PDN "
     "{trk_L2_PDN_pct} % of PD (paper {trk_L2_PDN_pct:paper} %), Tanh {trk_L2_Tanh_pct} % (paper "
     "{trk_L2_Tanh_pct:paper} %); energy of PDN {trk_energy_PDN_pct} % of Tanh (paper {trk_energy_PDN_pct:paper} %). "
-    "Joint speeds peak at {trk_speeds_near_limits_q1} and {trk_speeds_near_limits_q2} deg/s, far from the 135/270 deg/s "
-    "the paper says they stay near, which suggests the paper's owl spanned much more of the workspace than ours "
-    "(kept inside the region the RBF training points cover).",
+    "Joint speeds peak at {trk_speeds_near_limits_q1} and {trk_speeds_near_limits_q2} deg/s "
+    "({trk_speeds_near_limits_q1:verdict} against the paper's \"near the saturation limits\"), which suggests "
+    "the paper's owl spanned much more of the workspace than ours (kept inside the region the RBF training "
+    "points cover).",
+    "[when reg_tau2_peak_PDN=not reproduced] "
     "The Gaussian network does not preserve the calibration criteria between its centres: at (−40°, 120°) the PDN "
     "gains drive τ2 to {reg_tau2_peak_PDN} N m (limit 15 N m, paper {reg_tau2_peak_PDN:paper} N m), and the held-out "
     "relative error of k_p1 is large with σ1 = 7.8° (see Fig. 2 and `tables/rbf_fit.csv`).",
+    "[when mc1_e2_PD_median=not reproduced; mc1_e1_kw=not reproduced] "
     "Steady-state errors under perturbed gravity are larger than the paper's: e2(ts) median of PD "
     "{mc1_e2_PD_median}° (paper {mc1_e2_PD_median:paper}°), and e1(ts) differs between controllers "
     "({mc1_e1_kw}; paper {mc1_e1_kw:paper}).",
     "Settling-time claims depend on the band: Ts(q2) of Tanh, median {mc1_Ts2_Tanh_median} s, is "
-    "{mc1_Ts2_Tanh_median:verdict} with the default band; see *Sensitivity* for the 2 % band, where the Ts "
-    "claims flip.",
+    "{mc1_Ts2_Tanh_median:verdict} with the default band; *Sensitivity* shows the verdicts under the other bands.",
 ]
 AUDIT_COLUMNS = ["claim_id", "section", "quantity", "paper_value", "reproduced_value", "unit", "verdict", "note"]
 
@@ -84,11 +91,19 @@ def _claims_for(audit: pd.DataFrame, prefixes) -> pd.DataFrame:
 
 
 def findings(audit: pd.DataFrame, templates=FINDINGS) -> list[str]:
-    """Fill the finding sentences from the audit; a sentence naming a missing claim is left out."""
+    """Fill the finding sentences from the audit; a sentence naming a missing claim, or whose
+    ``[when ...]`` verdicts no longer hold, is left out."""
     rows = audit.set_index("claim_id")
     field = {"": "reproduced_value", "paper": "paper_value", "verdict": "verdict"}
     out = []
     for text in templates:
+        when = re.match(r"\[when ([^\]]*)\]\s*", text)
+        if when:
+            text = text[when.end():]
+            conditions = [c.split("=", 1) for c in when.group(1).split(";")]
+            if any(c.strip() not in rows.index or rows.loc[c.strip(), "verdict"] != v.strip()
+                   for c, v in conditions):
+                continue
         try:
             out.append(re.sub(r"\{(\w+)(?::(\w+))?\}",
                               lambda m: str(rows.loc[m.group(1), field[m.group(2) or ""]]), text))

@@ -1,7 +1,7 @@
 # Shared helpers for the rules: library inputs, chunking, variants.
 from math import ceil
 
-from pdnstudy.config import DEFAULT_VARIANT, effective_variant, sections, variant_config, variant_names
+from pdnstudy.config import STAGE_SECTIONS, effective_variant, sections, variant_config, variant_names
 from pdnstudy.layout import STAT_TABLES, audit_table_paths
 
 VARIANTS = variant_names(config)
@@ -38,4 +38,5 @@ def mc_source(wildcards):
 def audit_tables(wildcards):
     """The result tables the audit of one variant reads."""
     v = wildcards.variant
-    return audit_table_paths(v, effective_variant(config, v, "tracking"))
+    return audit_table_paths(v, tracking_variant=effective_variant(config, v, "tracking"),
+                             regulation_variant=effective_variant(config, v, "regulation"))

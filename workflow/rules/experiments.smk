@@ -3,21 +3,22 @@ SIM_SECTIONS = ("simulation", "plant", "controllers", "metrics")
 
 
 rule regulation:
-    """Fig. 3-4: the three regulators at one set-point, nominal plant; eq. (13) checked along PD/PDN."""
+    """Fig. 3-4: the three regulators at one set-point, nominal plant; eq. (13) checked along PD/PDN
+    (per variant, where the variant changes it: the settling band enters its Ts columns)."""
     input:
         network="results/rbf/network.json",
         lib=EXPERIMENT_LIB + lib("stability"),
     output:
-        series="results/regulation/timeseries.npz",
-        table="results/regulation/regulation.csv",
-        stability="results/regulation/stability.csv",
-        tuning="results/regulation/tuning_rule.csv",
+        series="results/{variant}/regulation/timeseries.npz",
+        table="results/{variant}/regulation/regulation.csv",
+        stability="results/{variant}/regulation/stability.csv",
+        tuning="results/{variant}/regulation/tuning_rule.csv",
     params:
-        cfg=sections(config, *SIM_SECTIONS, "regulation"),
+        cfg=lambda w: sections(vcfg(w), *STAGE_SECTIONS["regulation"]),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/regulation.log",
+        "logs/{variant}/regulation.log",
     script:
         "../scripts/regulation.py"
 
@@ -50,7 +51,7 @@ rule tracking:
         series="results/{variant}/tracking/timeseries.npz",
         table="results/{variant}/tracking/tracking.csv",
     params:
-        cfg=lambda w: sections(vcfg(w), *SIM_SECTIONS, "tracking"),
+        cfg=lambda w: sections(vcfg(w), *STAGE_SECTIONS["tracking"]),
     conda:
         "../envs/pdnstudy.yaml"
     log:
@@ -69,7 +70,7 @@ rule montecarlo_chunk:
     output:
         chunk="results/{variant}/montecarlo/sp{sp}/chunk{chunk}.npz",
     params:
-        cfg=lambda w: sections(vcfg(w), *SIM_SECTIONS, "montecarlo", "seed"),
+        cfg=lambda w: sections(vcfg(w), *STAGE_SECTIONS["montecarlo"]),
     conda:
         "../envs/pdnstudy.yaml"
     log:

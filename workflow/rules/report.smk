@@ -6,7 +6,7 @@ FIGURE_STAGE = {"fig01a_arm": "1 Model", "fig01b_workspace": "2 Calibration and 
                 "fig05_montecarlo_bands": "4 Monte Carlo", "fig06_boxplots": "4 Monte Carlo",
                 "fig07_disturbance": "5 Disturbance", "fig08_tracking": "6 Tracking"}
 TABLE_SOURCES = {
-    "regulation": "results/regulation/regulation.csv",
+    "regulation": "results/default/regulation/regulation.csv",
     "montecarlo_summary": "results/default/stats/summary.csv",
     **{t: f"results/default/stats/{t}.csv" for t in STAT_TABLES if t != "summary"},
     "disturbance": "results/disturbance/disturbance.csv",
@@ -14,8 +14,8 @@ TABLE_SOURCES = {
     "calibration": "results/calibration/gains.csv",
     "rbf_fit": "results/rbf/rbf_fit.csv",
     "rbf_validation": "results/rbf/validation.csv",
-    "tuning_rule": "results/regulation/tuning_rule.csv",
-    "stability": "results/regulation/stability.csv",
+    "tuning_rule": "results/default/regulation/tuning_rule.csv",
+    "stability": "results/default/regulation/stability.csv",
     "table2_literature": "data/table2_literature.csv",
     "sensitivity": "results/sensitivity.csv",
 }
@@ -49,8 +49,8 @@ rule figures:
     input:
         points="results/workspace/points.csv",
         network="results/rbf/network.json",
-        regulation_series="results/regulation/timeseries.npz",
-        regulation_table="results/regulation/regulation.csv",
+        regulation_series="results/default/regulation/timeseries.npz",
+        regulation_table="results/default/regulation/regulation.csv",
         bands="results/default/montecarlo/bands.npz",
         trials="results/default/montecarlo/trials.csv",
         disturbance_series="results/disturbance/timeseries.npz",

@@ -5,8 +5,8 @@ Relies on exactly these names (the rule must provide them):
 input:
     points              results/workspace/points.csv            (x_m, y_m, qd1_deg, qd2_deg, split)
     network             results/rbf/network.json                (GainNetwork.from_json)
-    regulation_series   results/regulation/timeseries.npz       (t_s, q_rad, qdot_rad_s, tau_Nm, qd_rad, controllers)
-    regulation_table    results/regulation/regulation.csv       (controller, L2_pct_of_PDN, ...)
+    regulation_series   results/default/regulation/timeseries.npz       (t_s, q_rad, qdot_rad_s, tau_Nm, qd_rad, controllers)
+    regulation_table    results/default/regulation/regulation.csv       (controller, L2_pct_of_PDN, ...)
     bands               results/default/montecarlo/bands.npz    (sp0_mean_deg, sp0_sd_deg, sp0_n, ...)
     trials              results/default/montecarlo/trials.csv   (setpoint_index, controller, Ts1_s, ...)
     disturbance_series  results/disturbance/timeseries.npz      (t_s, q_rad, qd_rad, tau_Nm, controllers)
@@ -40,9 +40,8 @@ from pathlib import Path
 import matplotlib.style
 import numpy as np
 import pandas as pd
-import yaml
 
-from pdnstudy import plots
+from pdnstudy import audit, plots
 from pdnstudy.experiments import CONTROLLERS
 from pdnstudy.io import get_logger
 from pdnstudy.model import forward_kinematics
@@ -109,14 +108,8 @@ def paper_range(claims_list, claim_id):
 
 
 def load_claims(path):
-    """The claims list of data/claims.yaml (a list, or a mapping with a ``claims`` list); [] if absent."""
-    if not path or not Path(path).exists():
-        return []
-    with open(path) as fh:
-        doc = yaml.safe_load(fh)
-    if isinstance(doc, dict):
-        doc = doc.get("claims", [])
-    return doc if isinstance(doc, list) else []
+    """The validated claims of data/claims.yaml (a bad file is an error, not missing markers)."""
+    return audit.load_claims(path)
 
 
 def load_series(path):
@@ -195,7 +188,7 @@ def main(sm):
         trials = pd.read_csv(inp.trials)
         single = trials[trials["setpoint_index"] == 0]
         n_per = single.groupby("controller").size()
-        pct = 100 * mc.get("rel_bound", 0.15)
+        pct = 100 * mc["rel_bound"]
         emit("fig06_boxplots", plots.fig06_boxplots(
             single, paper.get("fig06", {}),
             title=f"Boxplots of robustness metrics, {plots.setpoint_text(sp0)}\n"
