@@ -172,3 +172,24 @@ def test_positivity_report_known_case():
     rep_in = R.positivity_report(net, (-10.0, 10.0), (-20.0, 20.0), 41, inside=lambda q: q[:, 1] >= 0)
     assert rep_in["grid_points"] == 41 * 21
     assert rep_in["joints"][1]["at_q2_deg"] == pytest.approx(20.0)
+
+
+def test_validation_and_fit_tables():
+    """Held-out relative error is (network − calibrated)/calibrated; fit_table summarises |error| per joint."""
+    import pandas as pd
+
+    centers = np.array([[0.0, 0.0], [10.0, 0.0], [0.0, 10.0], [10.0, 10.0]])
+    kp = np.array([[100.0, 5.0], [120.0, 6.0], [110.0, 5.5], [130.0, 7.0]])
+    net, report = R.fit_network(centers, kp, [8.0, 12.0], [1.0, 0.1])
+    held = pd.DataFrame({"point_id": [7, 8], "qd1_deg": [5.0, 2.0], "qd2_deg": [5.0, 8.0],
+                         "kp1": [115.0, 105.0], "kp2": [6.0, 5.2]})
+    val = R.validation_table(net, held)
+    for i in (1, 2):
+        expect = (net(held[["qd1_deg", "qd2_deg"]].to_numpy())[:, i - 1] - held[f"kp{i}"]) / held[f"kp{i}"]
+        np.testing.assert_allclose(val[f"kp{i}_rel_err"], expect, rtol=1e-12)
+    pos = R.positivity_report(net, (0, 10), (0, 10), 11)
+    fit = R.fit_table(report, pos, val, n_train=4, n_train_infeasible=1)
+    assert list(fit.columns) == R.FIT_COLUMNS and list(fit["joint"]) == [1, 2]
+    assert fit.loc[0, "heldout_rel_err_max"] == pytest.approx(np.abs(val["kp1_rel_err"]).max())
+    assert fit.loc[1, "heldout_rel_err_median"] == pytest.approx(np.median(np.abs(val["kp2_rel_err"])))
+    assert (fit["n_heldout"] == 2).all() and (fit["n_train_infeasible"] == 1).all()

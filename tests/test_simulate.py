@@ -343,3 +343,18 @@ def test_band_groups_mean_sd():
     np.testing.assert_allclose(res.err_mean_deg, groups.mean(axis=2), rtol=1e-12, atol=1e-10)
     np.testing.assert_allclose(res.err_sd_deg, groups.std(axis=2, ddof=1), rtol=1e-9, atol=1e-10)
     assert np.max(res.err_sd_deg) > 0.1
+
+
+def test_lyapunov_table_passes_on_nominal_pd_and_fails_when_tolerance_is_negative():
+    from pdnstudy.stability import lyapunov_table
+
+    c = M.Coefficients()
+    kp, kv = np.array([157.0, 6.3]), np.array([47.1, 2.835])
+    laws = ["pd", "tanh", "pd"]
+    sched = S.constant_schedule(np.deg2rad([-40.0, 120.0]), np.tile(kp, (3, 1)), np.tile(kv, (3, 1)))
+    res = S.simulate(c, c, laws, sched, t_end_s=1.0, sample_period_s=0.0025, record=True)
+    gains = {"PD": (kp, kv), "Tanh": (kp, kv), "PDN": (kp, kv)}
+    ok = lyapunov_table(c, res, gains, ("PD", "Tanh", "PDN"), 1e-6)
+    assert list(ok["controller"]) == ["PD", "PDN"] and ok["passes"].all()
+    assert (ok["dVdt_max"] <= 0).all()
+    assert not lyapunov_table(c, res, gains, ("PD", "Tanh", "PDN"), -1.0)["passes"].any()

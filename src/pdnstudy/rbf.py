@@ -17,6 +17,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import pandas as pd
 from scipy.linalg import solve
 from scipy.spatial.distance import cdist, pdist
 
@@ -124,3 +125,36 @@ def positivity_report(net: GainNetwork, q1_range_deg, q2_range_deg, n: int, insi
                     "at_q2_deg": float(q[j, 1]), "floor": float(net.floor[i]),
                     "floor_fraction": float(np.mean(raw[:, i] < net.floor[i]))})
     return {"grid_points": int(q.shape[0]), "joints": out}
+
+
+FIT_COLUMNS = ["joint", "sigma_deg", "max_offdiag_activation", "condition11_holds", "condition_number",
+               "kp_min_workspace", "floor_fraction", "heldout_rel_err_median", "heldout_rel_err_max",
+               "n_train", "n_heldout", "n_train_infeasible"]
+
+
+def validation_table(net: GainNetwork, held: pd.DataFrame) -> pd.DataFrame:
+    """Held-out points: calibrated vs network gain and the relative error ``(network − calibrated)/calibrated``.
+
+    ``held`` has ``point_id, qd1_deg, qd2_deg, kp1, kp2`` (the calibration table's held-out rows).
+    """
+    q = held[["qd1_deg", "qd2_deg"]].to_numpy(float)
+    pred = net(q)
+    val = pd.DataFrame({"point_id": held["point_id"].to_numpy(), "qd1_deg": q[:, 0], "qd2_deg": q[:, 1]})
+    for i in (1, 2):
+        calibrated = held[f"kp{i}"].to_numpy(float)
+        val[f"kp{i}_calibrated"] = calibrated
+        val[f"kp{i}_network"] = pred[:, i - 1]
+        val[f"kp{i}_rel_err"] = (pred[:, i - 1] - calibrated) / calibrated
+    return val
+
+
+def fit_table(report: dict, positivity: dict, validation: pd.DataFrame, *, n_train: int,
+              n_train_infeasible: int) -> pd.DataFrame:
+    """One row per joint: condition (11), conditioning, positivity and held-out error."""
+    rows = []
+    for j, p in zip(report["joints"], positivity["joints"]):
+        err = np.abs(validation[f"kp{j['joint']}_rel_err"].to_numpy())
+        rows.append({**j, "kp_min_workspace": p["kp_min"], "floor_fraction": p["floor_fraction"],
+                     "heldout_rel_err_median": float(np.median(err)), "heldout_rel_err_max": float(err.max()),
+                     "n_train": n_train, "n_heldout": len(validation), "n_train_infeasible": n_train_infeasible})
+    return pd.DataFrame(rows)[FIT_COLUMNS]

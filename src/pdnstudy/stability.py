@@ -9,6 +9,7 @@ sampled-data (zero-order-hold) effect.
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 
 from .model import Coefficients, mass_matrix
 
@@ -38,3 +39,19 @@ def lyapunov_check(c: Coefficients, t_s, q_rad, qdot_rad_s, qd_rad, kp, kv) -> d
     return {"V0": float(v[0]), "max_V_increase_rel": float(max(dv.max(), 0.0) / v[0]),
             "dVdt_max": float(rate.max()),
             "dissipation_min": float(dissipation(c, qdot_rad_s, kv).min())}
+
+
+def lyapunov_table(c: Coefficients, res, gains: dict, controllers, tolerance_rel: float) -> pd.DataFrame:
+    """``lyapunov_check`` for each PD-type controller of a regulation run (Tanh has another V).
+
+    ``res`` is a ``SimResult`` with series, trajectory ``i`` = ``controllers[i]``; ``gains`` maps a
+    controller to ``(kp, kv)``. ``passes``: no sample-to-sample increase of V above
+    ``tolerance_rel · V(0)``.
+    """
+    rows = []
+    for i, name in enumerate(controllers):
+        if name == "Tanh":
+            continue  # eq. (13) is the PD/PDN Lyapunov function
+        chk = lyapunov_check(c, res.t_s, res.q_rad[:, i], res.qdot_rad_s[:, i], res.qd_rad[:, i], *gains[name])
+        rows.append({"controller": name, **chk, "passes": chk["max_V_increase_rel"] <= tolerance_rel})
+    return pd.DataFrame(rows)

@@ -1,12 +1,11 @@
 """Stage `regulation` (Fig. 3-4): PD, Tanh and PDN at one set-point on the nominal plant."""
 import numpy as np
-import pandas as pd
 
 from pdnstudy.config import nominal_coefficients
 from pdnstudy.experiments import CONTROLLERS, regulation
 from pdnstudy.io import get_logger, write_csv, write_npz
 from pdnstudy.rbf import GainNetwork
-from pdnstudy.stability import lyapunov_check
+from pdnstudy.stability import lyapunov_table
 from pdnstudy.tables import regulation_table, tuning_rule_table
 
 cfg = snakemake.params.cfg  # noqa: F821
@@ -17,14 +16,7 @@ res, gains = regulation(cfg, net)
 table = regulation_table(res, gains)
 log.info("regulation at %s deg:\n%s", cfg["regulation"]["setpoint_deg"], table.to_string(index=False))
 nominal = nominal_coefficients(cfg)
-rows = []
-for i, c in enumerate(CONTROLLERS):
-    if c == "Tanh":
-        continue  # eq. (13) is the PD/PDN Lyapunov function
-    chk = lyapunov_check(nominal, res.t_s, res.q_rad[:, i], res.qdot_rad_s[:, i], res.qd_rad[:, i], *gains[c])
-    rows.append({"controller": c, **chk,
-                 "passes": chk["max_V_increase_rel"] <= cfg["regulation"]["lyapunov_tolerance_rel"]})
-stab = pd.DataFrame(rows)
+stab = lyapunov_table(nominal, res, gains, CONTROLLERS, cfg["regulation"]["lyapunov_tolerance_rel"])
 log.info("Lyapunov check:\n%s", stab.to_string(index=False))
 write_npz(out.series, t_s=res.t_s, q_rad=res.q_rad, qdot_rad_s=res.qdot_rad_s, tau_Nm=res.tau_Nm,
           qd_rad=res.qd_rad, controllers=np.array(CONTROLLERS))
