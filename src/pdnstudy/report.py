@@ -10,6 +10,7 @@ import re
 
 import pandas as pd
 
+from .audit import COLUMNS as AUDIT_COLUMNS
 from .io import markdown_table
 
 INTERPRETATIONS = [
@@ -82,7 +83,6 @@ FINDINGS = [
     "Settling-time claims depend on the band: Ts(q2) of Tanh, median {mc1_Ts2_Tanh_median} s, is "
     "{mc1_Ts2_Tanh_median:verdict} with the default band; *Sensitivity* shows the verdicts under the other bands.",
 ]
-AUDIT_COLUMNS = ["claim_id", "section", "quantity", "paper_value", "reproduced_value", "unit", "verdict", "note"]
 
 
 def _claims_for(audit: pd.DataFrame, prefixes) -> pd.DataFrame:

@@ -28,10 +28,8 @@ from typing import Sequence
 import numpy as np
 
 from .controllers import LAWS
-from .metrics import StreamingMetrics
+from .metrics import RAD2DEG, StreamingMetrics
 from .model import Coefficients
-
-RAD2DEG = 180.0 / math.pi
 
 
 class SimulationDiverged(RuntimeError):
