@@ -115,7 +115,8 @@ def findings(audit: pd.DataFrame, templates=FINDINGS) -> list[str]:
 def report_settings(cfg: dict) -> dict:
     """The config values the interpretation lines quote."""
     mc, tr = cfg["montecarlo"], cfg["tracking"]
-    return {"band_pct": 100 * cfg["metrics"]["settling_band"], "rel_sd_pct": 100 * mc["rel_sd"],
+    return {"grid": tuple(cfg["workspace"]["grid"]),
+            "band_pct": 100 * cfg["metrics"]["settling_band"], "rel_sd_pct": 100 * mc["rel_sd"],
             "rel_bound_pct": 100 * mc["rel_bound"], "mode": mc["mode"], "n_points": tr["n_points"],
             "duration_s": tr["duration_s"]}
 
@@ -158,7 +159,8 @@ def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.Dat
     for fig in figures:
         lines += [f"### {FIGURE_TITLES.get(fig, fig)}", "", f"![{fig}](figures/{fig}.png)", ""]
         if fig == "fig01b_workspace":
-            lines += ["The points are a 10 x 10 joint-space grid below the shoulder (a stand-in: the paper's are not "
+            grid = settings.get("grid", ("?", "?"))
+            lines += [f"The points are a {grid[0]} x {grid[1]} joint-space grid below the shoulder (a stand-in: the paper's are not "
                       "published), split as a checkerboard; the `workspace` stage stops the run unless every "
                       "regulation and Monte Carlo set-point lies inside the convex hull of the training points.", ""]
         if fig == "fig02_gains":
