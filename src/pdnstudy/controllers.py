@@ -30,7 +30,7 @@ def tanh_torque(err_rad, qdot_rad_s, kp, kv, g_nom_Nm):
     return kp * np.tanh(err_rad) - kv * np.tanh(qdot_rad_s) + g_nom_Nm
 
 
-def saturate(tau_Nm, tau_max_Nm):
+def saturate_torque(tau_Nm, tau_max_Nm):
     """Clip torques at ±τmax; returns the clipped torques and a mask of clipped entries."""
     clipped = np.clip(tau_Nm, -tau_max_Nm, tau_max_Nm)
     return clipped, clipped != tau_Nm

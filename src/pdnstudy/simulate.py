@@ -27,7 +27,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .controllers import LAWS
+from .controllers import LAWS, pd_torque, saturate_torque, tanh_torque
 from .metrics import RAD2DEG, StreamingMetrics
 from .model import Coefficients
 
@@ -244,17 +244,17 @@ def simulate(
         gn1 = nominal.gravity_mps2 * nominal.g1 * np.sin(q[0]) + gn2
         tau = []
         for j, gn in ((0, gn1), (1, gn2)):
+            args = (e[j], w[j], kp[j], kv[j], gn)
             if all_tanh:
-                ej, wj = np.tanh(e[j]), np.tanh(w[j])
+                tau.append(tanh_torque(*args))
             elif any_tanh:
-                ej, wj = np.where(tanh_mask, np.tanh(e[j]), e[j]), np.where(tanh_mask, np.tanh(w[j]), w[j])
+                tau.append(np.where(tanh_mask, tanh_torque(*args), pd_torque(*args)))
             else:
-                ej, wj = e[j], w[j]
-            tau.append(kp[j] * ej - kv[j] * wj + gn)
+                tau.append(pd_torque(*args))
         if saturate:
-            clipped = [np.clip(tau[j], -tau_max[j], tau_max[j]) for j in (0, 1)]
-            saturated += ((clipped[0] != tau[0]) | (clipped[1] != tau[1]))
-            tau = clipped
+            (tau1, clip1), (tau2, clip2) = (saturate_torque(tau[j], tau_max[j]) for j in (0, 1))
+            saturated += clip1 | clip2
+            tau = [tau1, tau2]
         acc.update(k, e, w, tau)
         if record:
             series.append((q[0].copy(), q[1].copy(), w[0].copy(), w[1].copy(), tau[0], tau[1], qd[0], qd[1]))

@@ -66,6 +66,7 @@ rule figures:
            if ext == "png" else f"reports/figures/{f}.{ext}" for f in FIGURES for ext in ("png", "pdf")},
     params:
         cfg=sections(config, "plant", "calibration", "workspace", "regulation", "montecarlo", "disturbance", "rbf"),
+        figures=FIGURES,
     conda:
         "../envs/pdnstudy.yaml"
     log:

@@ -26,7 +26,8 @@ output (reports/figures/<name>.png and .pdf; each pair must share its stem):
     fig07_disturbance_png, fig07_disturbance_pdf         Fig. 7   torque pulse
     fig08_tracking_png, fig08_tracking_pdf               Fig. 8   owl tracking
 params:
-    cfg  the full config (plant.l_m, plant.tau_max_Nm, calibration.limits.qdot_dps,
+    figures  the figure names (report.smk's FIGURES)
+    cfg  the config sections (plant.l_m, plant.tau_max_Nm, calibration.limits.qdot_dps,
          workspace.q1_range_deg/q2_range_deg, regulation.setpoint_deg, montecarlo.setpoints_deg,
          montecarlo.horizon_s, montecarlo.rel_bound, rbf.kp_floor,
          disturbance.setpoint_deg/joint/torque_Nm/start_s/duration_s)
@@ -46,9 +47,6 @@ from pdnstudy.experiments import CONTROLLERS
 from pdnstudy.io import get_logger
 from pdnstudy.model import forward_kinematics
 from pdnstudy.rbf import GainNetwork
-
-FIGURES = ("fig01a_arm", "fig01b_workspace", "fig02_gains", "fig03_regulation", "fig04_torques_speeds",
-           "fig05_montecarlo_bands", "fig06_boxplots", "fig07_disturbance", "fig08_tracking")
 
 # Figure marker -> claim id in data/claims.yaml (ids that are absent are skipped). Only numbers the
 # paper prints are drawn; values it merely implies (the *_implied claims) are not.
@@ -129,7 +127,7 @@ def main(sm):
     cfg = sm.params.cfg
     inp, out = sm.input, sm.output
     log = get_logger(sm.log[0])
-    missing = [f"{f}_{ext}" for f in FIGURES for ext in ("png", "pdf") if not hasattr(out, f"{f}_{ext}")]
+    missing = [f"{f}_{ext}" for f in sm.params.figures for ext in ("png", "pdf") if not hasattr(out, f"{f}_{ext}")]
     if missing:
         raise ValueError(f"rule `figures` lacks the named outputs {missing}")
     claims = load_claims(getattr(inp, "claims", None))

@@ -1,6 +1,4 @@
 """Stage `tables`: copy the default variant's result tables into reports/ as CSV and Markdown."""
-import pandas as pd
-
 from pdnstudy.audit import audit_markdown
 from pdnstudy.io import get_logger, markdown_table, read_csv, write_csv, write_text
 from pdnstudy.tables import MONTECARLO_SUMMARY_COLUMNS, REGULATION_COLUMNS, TRACKING_COLUMNS, table1
