@@ -1,0 +1,276 @@
+"""The simulator and the model checked against the field's own engines (MuJoCo, Pinocchio).
+
+Both engines get the arm of ``PhysicalParams`` (docs/interpretations.md §7), built
+independently of the project's equations:
+
+* MuJoCo: an MJCF string generated from the config (``arm_mjcf``): two hinge
+  links in the vertical x–z plane, q = 0 hanging, viscous joint damping
+  ``b1, b2``, link masses, centres of mass and inertias; stepped with its RK4
+  integrator at the sample period with the torque held over each step
+  (zero-order hold), under the project's control laws (``controllers``) and
+  gains. ``regulation_comparison`` runs the same closed loop in the project's
+  simulator (``simulate``) on the same physical plant (``PhysicalParams.coefficients``,
+  as the ``physical`` Monte Carlo mode builds it) and compares the Fig. 3–4
+  quantities: L2 (eq. 19), peak and final torques, settling times, peak speeds.
+* Pinocchio: the same arm as a kinematic tree (``pinocchio_arm``); ``M(q)`` from
+  CRBA, ``g(q)`` and ``C(q, q̇)q̇ + g(q)`` from RNEA, against ``model.mass_matrix``,
+  ``model.coriolis_vector`` and ``model.gravity_torque`` at random states
+  (``dynamics_comparison``).
+
+Both plants are the exact Lagrangian arm, so what remains is floating-point
+rounding (and, for MuJoCo, the same RK4 evaluated in another order); the
+tolerances (``TOLERANCES``) are a few orders of magnitude above what was measured
+and far below Table 1's rounding (~0.1 %), which a modelling error would exceed.
+
+The engines are imported inside the functions: they are a test extra, not a
+runtime dependency.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from .config import nominal_coefficients, physical_params, sim_kwargs
+from .controllers import pd_gains, pd_torque, saturate_torque, tanh_torque
+from .metrics import series_metrics
+from .model import PhysicalParams, coriolis_vector, gravity_torque, mass_matrix
+from .simulate import constant_schedule, simulate
+
+COLUMNS = ("engine", "engine_version", "quantity", "controller", "ours", "engine_value", "rel_diff",
+           "tolerance", "passes")
+ENGINE_CONTROLLERS = {"PD": ("pd", "pd"), "Tanh": ("tanh", "tanh")}   # name -> (config key, law)
+TORQUE_LAWS = {"pd": pd_torque, "tanh": tanh_torque}
+# Regulation quantities: (table name, key of metrics.series_metrics, joint index or None).
+REGULATION_QUANTITIES = (
+    ("L2_deg", "L2_deg", None),
+    ("tau1_peak_Nm", "tau_peak_Nm", 0), ("tau2_peak_Nm", "tau_peak_Nm", 1),
+    ("tau1_final_Nm", "tau_final_Nm", 0), ("tau2_final_Nm", "tau_final_Nm", 1),
+    ("Ts1_s", "Ts_s", 0), ("Ts2_s", "Ts_s", 1),
+    ("qdot1_max_dps", "qdot_max_dps", 0), ("qdot2_max_dps", "qdot_max_dps", 1),
+)
+DYNAMICS_QUANTITIES = ("M", "Cqdot", "g")
+# Relative tolerances. Measured (config defaults): MuJoCo ≤ 1e-11 on the continuous
+# quantities over 2000 RK4 steps, Pinocchio ≤ 1e-15 at single states; both plants are
+# the same exact Lagrangian arm, so only rounding separates them. The bounds leave room
+# for other platforms/BLAS and stay 1e5 times below Table 1's rounding (≈ 1e-3), the size
+# a wrong inertia, centre of mass or damping would show. A settling time is a sample
+# index: the two runs must pick the same sample (a one-sample flip would be Ts ± h).
+TOLERANCES = {"regulation": 1e-8, "settling": 0.0, "dynamics": 1e-12}
+STATE_WMAX_RAD_S = 5.0   # random joint speeds for the dynamics check, |q̇_i| ≤ this
+N_STATES = 300           # random states of the dynamics check
+ENGINE_STREAM = 3        # spawn-key entry of the config seed reserved for the engine check
+
+
+def _fmt(x: float) -> str:
+    return repr(float(x))
+
+
+def arm_mjcf(phys: PhysicalParams, timestep_s: float) -> str:
+    """MJCF of the two-link arm of ``phys`` (scalar fields), RK4 at ``timestep_s``.
+
+    The arm hangs along −z at q = 0; the hinges turn about −y so that the
+    tip is at ``x = l1 sin q1 + l2 sin(q1 + q2)`` (Fig. 1a). Each link is a body
+    with an explicit ``inertial`` (mass, centre of mass on the link axis,
+    inertia about the hinge-parallel axis through the centre of mass); there are
+    no geoms, contacts, limits, armature or actuators: the torques are applied
+    as ``qfrc_applied``.
+    """
+    g = _fmt(phys.gravity_mps2)
+    i1, i2 = _fmt(phys.I1_kgm2), _fmt(phys.I2_kgm2)
+    return f"""<mujoco model="pdnstudy_arm">
+  <compiler angle="radian" inertiafromgeom="false"/>
+  <option timestep="{_fmt(timestep_s)}" integrator="RK4" gravity="0 0 -{g}">
+    <flag contact="disable" constraint="disable"/>
+  </option>
+  <worldbody>
+    <body name="link1" pos="0 0 0">
+      <joint name="q1" type="hinge" axis="0 -1 0" pos="0 0 0" damping="{_fmt(phys.b1)}"/>
+      <inertial pos="0 0 -{_fmt(phys.lc1_m)}" mass="{_fmt(phys.m1_kg)}" diaginertia="{i1} {i1} {i1}"/>
+      <body name="link2" pos="0 0 -{_fmt(phys.l1_m)}">
+        <joint name="q2" type="hinge" axis="0 -1 0" pos="0 0 0" damping="{_fmt(phys.b2)}"/>
+        <inertial pos="0 0 -{_fmt(phys.lc2_m)}" mass="{_fmt(phys.m2_kg)}" diaginertia="{i2} {i2} {i2}"/>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>
+"""
+
+
+def _regulation_setup(cfg: dict, controller: str):
+    key, law = ENGINE_CONTROLLERS[controller]
+    c = cfg["controllers"][key]
+    kp = np.asarray(c["kp"], float)
+    kv = pd_gains(kp, c["rho"])
+    qd_rad = np.deg2rad(np.asarray(cfg["regulation"]["setpoint_deg"], float))
+    return law, kp, kv, qd_rad
+
+
+def mujoco_regulation(cfg: dict, controller: str) -> dict:
+    """Regulation to ``regulation.setpoint_deg`` in MuJoCo under ``controller`` ("PD" or "Tanh").
+
+    The torque law, its gains and its gravity compensation (the nominal Table 1
+    model, as in the project) are the project's; the plant is MuJoCo's arm of
+    ``physical_params(cfg)``. Returns ``{"metrics": series_metrics(...), "version": str}``.
+    """
+    import mujoco
+
+    kw = sim_kwargs(cfg)
+    h, substeps = kw["sample_period_s"], kw["substeps"]
+    model = mujoco.MjModel.from_xml_string(arm_mjcf(physical_params(cfg), h / substeps))
+    data = mujoco.MjData(model)
+    data.qpos[:] = kw["q0_rad"]
+    data.qvel[:] = kw["qdot0_rad_s"]
+    mujoco.mj_forward(model, data)
+    law, kp, kv, qd = _regulation_setup(cfg, controller)
+    nominal = nominal_coefficients(cfg)
+    tau_max = np.asarray(kw["tau_max_Nm"], float)
+    n_samples = round(cfg["regulation"]["horizon_s"] / h)
+    q, w, tau = (np.empty((n_samples + 1, 2)) for _ in range(3))
+    for k in range(n_samples + 1):
+        q[k], w[k] = data.qpos, data.qvel
+        tau[k] = TORQUE_LAWS[law](qd - q[k], w[k], kp, kv, gravity_torque(nominal, q[k]))
+        if kw["saturate"]:
+            tau[k] = saturate_torque(tau[k], tau_max)[0]
+        if k == n_samples:
+            break
+        data.qfrc_applied[:] = tau[k]
+        for _ in range(substeps):
+            mujoco.mj_step(model, data)
+    t = np.arange(n_samples + 1) * h
+    m = series_metrics(t, np.broadcast_to(qd, q.shape), q, w, tau, kw["settling_band"],
+                       kw["settling_min_step_deg"])
+    return {"metrics": m, "version": mujoco.__version__}
+
+
+def ours_regulation(cfg: dict, controller: str) -> dict:
+    """The same closed loop in ``simulate.simulate`` on ``physical_params(cfg).coefficients()``."""
+    kw = sim_kwargs(cfg)
+    law, kp, kv, qd = _regulation_setup(cfg, controller)
+    res = simulate(physical_params(cfg).coefficients(), nominal_coefficients(cfg), law,
+                   constant_schedule(qd, kp, kv), t_end_s=cfg["regulation"]["horizon_s"], record=True, **kw)
+    m = series_metrics(res.t_s, res.qd_rad[:, 0], res.q_rad[:, 0], res.qdot_rad_s[:, 0], res.tau_Nm[:, 0],
+                       kw["settling_band"], kw["settling_min_step_deg"])
+    return {"metrics": m}
+
+
+def rel_diff(ours, engine) -> float:
+    """``|ours − engine| / |engine|`` (0 when both are 0; NaN-aware: both NaN is 0, one NaN is inf)."""
+    ours, engine = float(ours), float(engine)
+    if np.isnan(ours) and np.isnan(engine):
+        return 0.0
+    if np.isnan(ours) or np.isnan(engine):
+        return float("inf")
+    if ours == engine:
+        return 0.0
+    return abs(ours - engine) / abs(engine) if engine != 0 else float("inf")
+
+
+def _row(engine, version, quantity, controller, ours, value, tol) -> dict:
+    r = rel_diff(ours, value)
+    return {"engine": engine, "engine_version": version, "quantity": quantity, "controller": controller,
+            "ours": float(ours), "engine_value": float(value), "rel_diff": r, "tolerance": tol,
+            "passes": bool(r <= tol)}
+
+
+def regulation_comparison(cfg: dict, controllers=tuple(ENGINE_CONTROLLERS)) -> pd.DataFrame:
+    """MuJoCo vs the project's simulator, one row per (quantity, controller)."""
+    rows = []
+    for name in controllers:
+        eng, ours = mujoco_regulation(cfg, name), ours_regulation(cfg, name)
+        for quantity, key, j in REGULATION_QUANTITIES:
+            a, b = np.asarray(ours["metrics"][key]), np.asarray(eng["metrics"][key])
+            a, b = (a, b) if j is None else (a[j], b[j])
+            tol = TOLERANCES["settling"] if key == "Ts_s" else TOLERANCES["regulation"]
+            rows.append(_row("MuJoCo", eng["version"], quantity, name, a, b, tol))
+    return pd.DataFrame(rows, columns=COLUMNS)
+
+
+def pinocchio_arm(phys: PhysicalParams):
+    """The arm of ``phys`` as a Pinocchio kinematic tree (two revolute joints about −y)."""
+    import pinocchio as pin
+
+    model = pin.Model()
+    model.gravity.linear = np.array([0.0, 0.0, -float(phys.gravity_mps2)])
+    parent = 0
+    links = ((phys.m1_kg, phys.lc1_m, phys.I1_kgm2, 0.0), (phys.m2_kg, phys.lc2_m, phys.I2_kgm2, phys.l1_m))
+    for i, (mass, lc, inertia, offset) in enumerate(links, start=1):
+        placement = pin.SE3(np.eye(3), np.array([0.0, 0.0, -float(offset)]))
+        parent = model.addJoint(parent, pin.JointModelRevoluteUnaligned(0.0, -1.0, 0.0), placement, f"q{i}")
+        body = pin.Inertia(float(mass), np.array([0.0, 0.0, -float(lc)]), float(inertia) * np.eye(3))
+        model.appendBodyToJoint(parent, body, pin.SE3.Identity())
+    return model
+
+
+def random_states(n: int, seed: int, wmax_rad_s: float = STATE_WMAX_RAD_S):
+    """``n`` joint positions in [−π, π)² and speeds in [−wmax, wmax]², drawn from
+    ``SeedSequence(seed, spawn_key=(ENGINE_STREAM,))`` (``seed`` is the config's)."""
+    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(ENGINE_STREAM,)))
+    return rng.uniform(-np.pi, np.pi, (n, 2)), rng.uniform(-wmax_rad_s, wmax_rad_s, (n, 2))
+
+
+def pinocchio_dynamics(phys: PhysicalParams, q, qdot) -> dict:
+    """``M`` (CRBA), ``g`` (RNEA at q̇ = q̈ = 0) and ``C q̇`` (RNEA at q̈ = 0, minus g) per state."""
+    import pinocchio as pin
+
+    model = pinocchio_arm(phys)
+    data = model.createData()
+    out = {k: [] for k in DYNAMICS_QUANTITIES}
+    zero = np.zeros(model.nv)
+    for qi, wi in zip(np.asarray(q, float), np.asarray(qdot, float)):
+        m = pin.crba(model, data, qi).copy()
+        out["M"].append(np.triu(m) + np.triu(m, 1).T)   # CRBA fills the upper triangle
+        g = pin.rnea(model, data, qi, zero, zero).copy()
+        out["g"].append(g)
+        out["Cqdot"].append(pin.rnea(model, data, qi, wi, zero).copy() - g)
+    return {k: np.array(v) for k, v in out.items()} | {"version": pin.__version__}
+
+
+def dynamics_comparison(cfg: dict, n_states: int = N_STATES) -> pd.DataFrame:
+    """Pinocchio vs ``model`` on ``physical_params(cfg)`` at ``n_states`` random states (``random_states``).
+
+    ``rel_diff`` of a quantity is ``max |ours − pin| / max |pin|`` over the
+    states and entries (the scale of the quantity, not of each near-zero entry);
+    ``ours`` and ``engine_value`` are the largest magnitudes.
+    """
+    phys = physical_params(cfg)
+    c = phys.coefficients()
+    q, w = random_states(n_states, cfg["seed"])
+    pin_out = pinocchio_dynamics(phys, q, w)
+    ours = {"M": mass_matrix(c, q), "Cqdot": coriolis_vector(c, q, w), "g": gravity_torque(c, q)}
+    rows = []
+    for k in DYNAMICS_QUANTITIES:
+        scale = np.max(np.abs(pin_out[k]))
+        r = float(np.max(np.abs(ours[k] - pin_out[k])) / scale)
+        rows.append({"engine": "Pinocchio", "engine_version": pin_out["version"], "quantity": k,
+                     "controller": "", "ours": float(np.max(np.abs(ours[k]))), "engine_value": float(scale),
+                     "rel_diff": r, "tolerance": TOLERANCES["dynamics"], "passes": bool(r <= TOLERANCES["dynamics"])})
+    return pd.DataFrame(rows, columns=COLUMNS)
+
+
+def engine_table(cfg: dict, n_states: int = N_STATES) -> pd.DataFrame:
+    """The committed table ``data/engine_check.csv``: MuJoCo rows, then Pinocchio rows."""
+    return pd.concat([regulation_comparison(cfg), dynamics_comparison(cfg, n_states)], ignore_index=True)
+
+
+def engine_check_line(df: pd.DataFrame) -> str:
+    """One report line from the engine table, e.g.
+
+    "checked against MuJoCo 4.0.1 and Pinocchio 4.1.0: largest relative difference 3e-12 (L2_deg, PD) in
+    the regulation and 2e-16 (M) in M, C q̇, g; all 21 comparisons within tolerance".
+    """
+    versions = df.groupby("engine", sort=False)["engine_version"].first()
+    parts = []
+    for engine, what in (("MuJoCo", "the regulation"), ("Pinocchio", "M, C q̇, g")):
+        sub = df[df["engine"] == engine]
+        if sub.empty:
+            continue
+        worst = sub.loc[sub["rel_diff"].idxmax()]
+        label = worst["quantity"] + (f", {worst['controller']}" if worst["controller"] else "")
+        parts.append(f"{worst['rel_diff']:.1g} ({label}) in {what}")
+    n_fail = int((~df["passes"].astype(bool)).sum())
+    verdict = (f"all {len(df)} comparisons within tolerance" if n_fail == 0
+               else f"{n_fail} of {len(df)} comparisons OUTSIDE tolerance")
+    engines = " and ".join(f"{e} {v}" for e, v in versions.items())
+    return f"checked against {engines}: largest relative difference {' and '.join(parts)}; {verdict}"
+
