@@ -31,12 +31,17 @@ from __future__ import annotations
 
 import math
 import time
+from pathlib import Path
 
 import numpy as np
+import yaml
 from scipy.integrate import solve_ivp
 
 from pdnstudy import model as M
 from pdnstudy import simulate as S
+from pdnstudy.config import nominal_coefficients
+
+CONFIG = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
 
 H = 0.0025
 T_END = 3.0
@@ -60,13 +65,18 @@ def truncated_normal_factors(n: int, rng: np.random.Generator) -> np.ndarray:
     return 1.0 + out
 
 
+def nominal_plant() -> M.Coefficients:
+    """Table 1's plant from the config (the one source of the paper's parameters)."""
+    return nominal_coefficients(yaml.safe_load(CONFIG.read_text()))
+
+
 def run_simulator(plant: M.Coefficients, nominal: M.Coefficients) -> S.SimResult:
     return S.simulate(plant, nominal, "pd", S.constant_schedule(QD, KP, KV), t_end_s=T_END,
                       sample_period_s=H, substeps=1, record=False)
 
 
 def bench_simulator(n: int, rng: np.random.Generator) -> tuple[float, float]:
-    nominal = M.Coefficients()
+    nominal = nominal_plant()
     plant = M.perturbed(nominal, truncated_normal_factors(n, rng))
     times = []
     for _ in range(REPEATS):
@@ -114,7 +124,7 @@ def solve_ivp_trajectory(p: dict, nominal: M.Coefficients) -> np.ndarray:
 
 
 def bench_solve_ivp(rng: np.random.Generator) -> tuple[float, float, float]:
-    nominal = M.Coefficients()
+    nominal = nominal_plant()
     factors = truncated_normal_factors(N_SOLVE_IVP, rng)
     plant = M.perturbed(nominal, factors)
     stacked = plant.stacked()
@@ -143,7 +153,7 @@ def bench_numba(n: int, rng: np.random.Generator):
         import numba
     except ImportError:
         return None
-    nominal = M.Coefficients()
+    nominal = nominal_plant()
     coef = M.perturbed(nominal, truncated_normal_factors(n, rng)).stacked()
     gr, gn1, gn2 = nominal.gravity_mps2, float(nominal.g1), float(nominal.g2)
 

@@ -53,7 +53,7 @@ rbf:                              # eq. (9), (11), (12)
 regulation:                       # Fig. 3-4
   setpoint_deg: [-40.0, 120.0]
   horizon_s: 5.0
-  lyapunov_tolerance_rel: 1.0e-6  # largest allowed sample-to-sample increase of V (13), relative to V(0)
+  lyapunov_tolerance_rel: 1.0e-6  # largest allowed sample-to-sample increase of V (13), relative to max(V(0), V at metrics.settling_min_step_deg)
 
 montecarlo:                       # Fig. 5-6 and Section 4.2 statistics
   trials: 200

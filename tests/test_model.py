@@ -140,7 +140,7 @@ def test_unreachable_in_batch_names_the_bad_target():
 
 # ------------------------------------------------ independent Lagrangian model
 @pytest.fixture(scope="module")
-def lagrange():
+def lagrange(physical):
     """M(q), C(q, q̇)q̇, g(q) and the Christoffel C matrix of the two-link arm, from
     T = ½ Σ (m_i |v_ci|² + I_i ω_i²) and U = Σ m_i g y_ci (y up, shoulder at the
     origin, q1 from the downward vertical, q2 relative to link 1)."""
@@ -163,11 +163,11 @@ def lagrange():
         sp.Rational(1, 2) * (sp.diff(Mq[k, j], q[i]) + sp.diff(Mq[k, i], q[j]) - sp.diff(Mq[i, j], q[k])) * w[i]
         for i in range(2)))
     assert sp.simplify(Cmat * w - Cw) == sp.zeros(2, 1)
-    pp = M.PhysicalParams()
+    pp = physical
     subs = {m1: pp.m1_kg, m2: pp.m2_kg, l1: pp.l1_m, lc1: pp.lc1_m, lc2: pp.lc2_m,
             I1: pp.I1_kgm2, I2: pp.I2_kgm2, grav: pp.gravity_mps2}
     args = (q1, q2, w1, w2)
-    f = lambda expr: sp.lambdify(args, expr.subs(subs), "numpy")  # noqa: E731
+    f = lambda expr: sp.lambdify(args, expr.subs(subs), "numpy")
     return {"M": f(Mq), "Cw": f(Cw), "g": f(gq), "C": f(Cmat), "Mdot": f(Mdot)}
 
 
@@ -176,8 +176,8 @@ def eval_sym(fn, q, w):
     return np.array([np.asarray(fn(*qi, *wi), float).squeeze() for qi, wi in zip(q, w)])
 
 
-def test_physical_model_equals_lagrangian_derivation(lagrange):
-    c = M.PhysicalParams().coefficients()
+def test_physical_model_equals_lagrangian_derivation(lagrange, physical):
+    c = physical.coefficients()
     q, w = random_states(200)
     np.testing.assert_allclose(M.mass_matrix(c, q), eval_sym(lagrange["M"], q, w), rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(M.coriolis_vector(c, q, w), eval_sym(lagrange["Cw"], q, w), rtol=1e-12, atol=1e-12)
@@ -189,21 +189,21 @@ def test_physical_model_equals_lagrangian_derivation(lagrange):
 # rounding) is not enough: Table 1 prints 2 m2 l1 lc2 = 0.16762 as 0.167 and
 # m2 l1 lc2 = 0.08381 as 0.083 (M12, C12) but as 0.084 (C21), i.e. it truncates some
 # entries; the physical set itself is only given to ~4 digits (DESIGN §7).
-TABLE1_UNIT = dict(m11_const=1e-3, m11_cos=1e-3, m12_const=1e-3, m12_cos=1e-3, m22=1e-3,
-                   c11=1e-3, c12=1e-3, c21=1e-3, g1=1e-2, g2=1e-3, b1=1e-3, b2=1e-3)
+TABLE1_UNIT = {"m11_const": 1e-3, "m11_cos": 1e-3, "m12_const": 1e-3, "m12_cos": 1e-3, "m22": 1e-3,
+               "c11": 1e-3, "c12": 1e-3, "c21": 1e-3, "g1": 1e-2, "g2": 1e-3, "b1": 1e-3, "b2": 1e-3}
 
 
-def test_physical_coefficients_match_table1_to_printed_precision():
-    phys, tab = M.PhysicalParams().coefficients(), M.Coefficients()
+def test_physical_coefficients_match_table1_to_printed_precision(physical, table1):
+    phys, tab = physical.coefficients(), table1
     for name, unit in TABLE1_UNIT.items():
         assert abs(getattr(phys, name) - getattr(tab, name)) <= unit, name
     assert tab.gravity_mps2 == phys.gravity_mps2 == 9.81
 
 
-def test_table1_model_equals_lagrangian_within_printed_precision(lagrange):
+def test_table1_model_equals_lagrangian_within_printed_precision(lagrange, table1):
     """Each Table 1 term is coefficient x basis function; the tolerance is the sum of
     |basis| x (one unit in the coefficient's last printed digit)."""
-    tab, u = M.Coefficients(), TABLE1_UNIT
+    tab, u = table1, TABLE1_UNIT
     q, w = random_states(200, seed=7)
     s2, c2 = np.sin(q[:, 1]), np.cos(q[:, 1])
     s1, s12 = np.sin(q[:, 0]), np.sin(q[:, 0] + q[:, 1])
@@ -222,9 +222,9 @@ def test_table1_model_equals_lagrangian_within_printed_precision(lagrange):
     assert np.all(np.abs(M.gravity_torque(tab, q) - eval_sym(lagrange["g"], q, w)) <= tol_g)
 
 
-def test_table1_printed_entries():
-    """Table 1 typed from the paper, evaluated by hand at one state."""
-    tab = M.Coefficients()
+def test_table1_printed_entries(table1):
+    """Table 1 typed from the paper, evaluated by hand at one state (the config's plant is Table 1)."""
+    tab = table1
     q, w = np.array([0.7, -1.1]), np.array([1.3, -2.1])
     c2, s2 = math.cos(q[1]), math.sin(q[1])
     Mq = [[2.351 + 0.167 * c2, 0.102 + 0.083 * c2], [0.102 + 0.083 * c2, 0.102]]
@@ -236,11 +236,11 @@ def test_table1_printed_entries():
     np.testing.assert_allclose(M.friction_torque(tab, w), [2.288 * w[0], 0.175 * w[1]], rtol=1e-14)
 
 
-def test_mass_matrix_symmetric_positive_definite():
+def test_mass_matrix_symmetric_positive_definite(table1, physical):
     rng = np.random.default_rng(3)
     q = rng.uniform(-10, 10, (2000, 2))
     factors = rng.uniform(0.85, 1.15, (2000, 12))
-    for c in (M.Coefficients(), M.PhysicalParams().coefficients(), M.perturbed(M.Coefficients(), factors)):
+    for c in (table1, physical.coefficients(), M.perturbed(table1, factors)):
         Mq = M.mass_matrix(c, q)
         assert Mq.shape == (2000, 2, 2)
         assert np.array_equal(Mq, np.swapaxes(Mq, -1, -2))
@@ -272,9 +272,9 @@ def quad(A, w):
     return np.einsum("ki,kij,kj->k", w, A, w)
 
 
-def test_skew_property_table1_vs_christoffel(lagrange):
+def test_skew_property_table1_vs_christoffel(lagrange, table1, physical):
     q, w = random_states(300, seed=11)
-    tab, phys = M.Coefficients(), M.PhysicalParams().coefficients()
+    tab, phys = table1, physical.coefficients()
     for c in (tab, phys):   # the matrix layout reproduces the library's vector C q̇
         np.testing.assert_allclose(np.einsum("kij,kj->ki", table1_C_matrix(c, q, w), w),
                                    M.coriolis_vector(c, q, w), rtol=1e-13, atol=1e-13)
@@ -315,13 +315,12 @@ def test_tuning_rule_eq6_gives_paper_gains():
 
 
 # ---------------------------------------------------------- forward dynamics
-def test_forward_dynamics_matches_simulator_accel_and_eq1():
+def test_forward_dynamics_matches_simulator_accel_and_eq1(table1, physical):
     rng = np.random.default_rng(5)
     n = 500
     q, w = random_states(n, seed=5)
     tau = rng.uniform(-150, 150, (n, 2))
-    for c in (M.Coefficients(), M.PhysicalParams().coefficients(),
-              M.perturbed(M.Coefficients(), rng.uniform(0.85, 1.15, (n, 12)))):
+    for c in (table1, physical.coefficients(), M.perturbed(table1, rng.uniform(0.85, 1.15, (n, 12)))):
         qdd = M.forward_dynamics(c, q, w, tau)
         a1, a2 = _accel(_prepare(c), q[:, 0], q[:, 1], w[:, 0], w[:, 1], tau[:, 0], tau[:, 1])
         np.testing.assert_allclose(qdd, np.stack([a1, a2], -1), rtol=1e-10, atol=1e-9)

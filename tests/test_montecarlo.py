@@ -15,7 +15,7 @@ from scipy import stats
 
 from pdnstudy import montecarlo as MC
 from pdnstudy.config import nominal_coefficients, physical_params
-from pdnstudy.model import COEFFICIENT_NAMES, Coefficients, PhysicalParams, mass_matrix
+from pdnstudy.model import COEFFICIENT_NAMES, Coefficients, mass_matrix
 from pdnstudy.rbf import fit_network
 from pdnstudy.simulate import constant_schedule, simulate
 
@@ -262,7 +262,7 @@ def test_coefficients_mode_breaks_christoffel_relations(base_cfg):
 
 def test_physical_params_nominal_reproduce_table1(base_cfg):
     """DESIGN §7: the physical set reproduces Table 1 to its printed precision."""
-    c = PhysicalParams().coefficients()
+    c = physical_params(base_cfg).coefficients()
     t1 = base_cfg["plant"]["coefficients"]
     for k in COEFFICIENT_NAMES:
         assert getattr(c, k) == pytest.approx(t1[k], abs=1.5e-3), k

@@ -68,8 +68,8 @@ def oracle_run(law, kp, kv, qd, t_end, h):
 
 
 @pytest.mark.parametrize("law, kp, kv", [("pd", PD_KP, PD_KV), ("tanh", TANH_KP, TANH_KV)])
-def test_rk4_matches_dop853_oracle(law, kp, kv):
-    c = M.Coefficients()
+def test_rk4_matches_dop853_oracle(law, kp, kv, table1):
+    c = table1
     res = S.simulate(c, c, law, S.constant_schedule(QD, kp, kv), t_end_s=5.0, sample_period_s=H, record=True)
     ref = oracle_run(law, kp, kv, QD, 5.0, H)
     assert res.q_rad.shape == (2001, 1, 2)
@@ -99,8 +99,8 @@ def lyapunov_terms(c, res, kp, kv, qd):
 
 
 @pytest.mark.parametrize("which", ["table1", "physical"])
-def test_lyapunov_nonincreasing_along_pd(which):
-    c = M.Coefficients() if which == "table1" else M.PhysicalParams().coefficients()
+def test_lyapunov_nonincreasing_along_pd(which, table1, physical):
+    c = table1 if which == "table1" else physical.coefficients()
     h = 0.0005
     res = S.simulate(c, c, "pd", S.constant_schedule(QD, PD_KP, PD_KV), t_end_s=2.0,
                      sample_period_s=h, substeps=2, record=True)
@@ -122,12 +122,12 @@ def test_lyapunov_nonincreasing_along_pd(which):
     assert V[-1] < 1e-3 * V[0]
 
 
-def test_lyapunov_derivative_matches_eq17():
+def test_lyapunov_derivative_matches_eq17(table1):
     """(V_{k+1} − V_k)/h equals the trapezoid of dV/dt = −q̇ᵀ(Kv+B)q̇ + ½q̇ᵀ(Ṁ−2C)q̇
     + q̇ᵀ(τ_k − τ(t)) (eq. 17 plus the Table 1 and ZOH corrections). The only error left
     is the trapezoid rule's, O(h²): halving h must cut it by ~4, and at h = 0.5 ms it is
     a few 1e-6 of max|dV/dt|. Dropping the ZOH term would leave an O(h) error instead."""
-    c = M.Coefficients()
+    c = table1
     errs, zoh_only = [], []
     for h in (0.001, 0.0005):
         res = S.simulate(c, c, "pd", S.constant_schedule(QD, PD_KP, PD_KV), t_end_s=1.0,
@@ -147,11 +147,11 @@ def test_lyapunov_derivative_matches_eq17():
 
 
 @pytest.mark.parametrize("which", ["table1", "physical"])
-def test_kinetic_energy_balance_free_motion(which):
+def test_kinetic_energy_balance_free_motion(which, table1, physical):
     """No gravity, friction or control: dT/dt = ½q̇ᵀ(Ṁ − 2C)q̇ exactly. With the
     Christoffel-consistent coefficients T is conserved; with Table 1's it drifts by
     exactly the integral of −0.0005 sin q2 q̇1² q̇2 (DESIGN §6)."""
-    base = M.Coefficients() if which == "table1" else M.PhysicalParams().coefficients()
+    base = table1 if which == "table1" else physical.coefficients()
     c = replace(base, gravity_mps2=0.0, b1=0.0, b2=0.0)
     h = 0.001
     res = S.simulate(c, c, "pd", S.constant_schedule([0, 0], [0, 0], [0, 0]), t_end_s=2.0,
@@ -169,8 +169,8 @@ def test_kinetic_energy_balance_free_motion(which):
 
 
 # ----------------------------------------------------------- steady state
-def test_final_torque_equals_gravity_at_setpoint():
-    c = M.Coefficients()
+def test_final_torque_equals_gravity_at_setpoint(table1):
+    c = table1
     res = S.simulate(c, c, "pd", S.constant_schedule(QD, PD_KP, PD_KV), t_end_s=5.0, sample_period_s=H)
     g1, g2 = table1_g(*QD)
     assert round(g1, 1) == -22.9 and round(g2, 2) == 1.80
@@ -181,20 +181,20 @@ def test_final_torque_equals_gravity_at_setpoint():
 
 
 # ---------------------------------------------------------------- batching
-def test_batch_equals_individual_runs():
+def test_batch_equals_individual_runs(table1):
     rng = np.random.default_rng(2)
     n = 6
     kp = np.column_stack([rng.uniform(80, 200, n), rng.uniform(3, 10, n)])
     kv = kp * rng.uniform(0.2, 0.7, (n, 2))
     qd = np.deg2rad(np.column_stack([rng.uniform(-60, 20, n), rng.uniform(40, 140, n)]))
-    plant = M.perturbed(M.Coefficients(), rng.uniform(0.85, 1.15, (n, 12)))
-    nominal = M.Coefficients()
+    plant = M.perturbed(table1, rng.uniform(0.85, 1.15, (n, 12)))
+    nominal = table1
     laws = ["pd", "tanh", "pd", "pd", "tanh", "tanh"]
     kw = dict(t_end_s=1.0, sample_period_s=H, record=True)
     batch = S.simulate(plant, nominal, laws, S.constant_schedule(qd, kp, kv), **kw)
     stacked = plant.stacked()
     for i in range(n):
-        one = S.simulate(M.Coefficients.from_stacked(stacked[i]), nominal, laws[i],
+        one = S.simulate(M.Coefficients.from_stacked(stacked[i], nominal.gravity_mps2), nominal, laws[i],
                          S.constant_schedule(qd[i], kp[i], kv[i]), **kw)
         for name in ("q_rad", "qdot_rad_s", "tau_Nm"):
             np.testing.assert_allclose(getattr(batch, name)[:, i], getattr(one, name)[:, 0], rtol=0, atol=1e-12)
@@ -203,8 +203,8 @@ def test_batch_equals_individual_runs():
 
 
 # --------------------------------------------------------------- schedules
-def test_two_segment_schedule_switches_at_given_sample():
-    c = M.Coefficients()
+def test_two_segment_schedule_switches_at_given_sample(table1):
+    c = table1
     k_sw = 300
     qd = np.deg2rad(np.array([[[-40.0, 120.0]], [[10.0, 60.0]]]))
     kp = np.array([[[157.0, 6.3]], [[90.0, 9.0]]])
@@ -233,7 +233,7 @@ def test_schedule_validation():
         S.Schedule(np.array([0]), z, z, z)
 
 
-def test_disturbance_pulse_samples_and_effect():
+def test_disturbance_pulse_samples_and_effect(table1):
     t_end = 3.5
     n = int(round(t_end / H))
     d = S.disturbance_samples([S.Pulse(joint=1, torque_Nm=6.0, start_s=3.0, duration_s=0.15)], n, H)
@@ -246,7 +246,7 @@ def test_disturbance_pulse_samples_and_effect():
     assert np.all(d[on, 1] == 6.0)
     assert np.all(d[:, 0] == 0.0)
 
-    c = M.Coefficients()
+    c = table1
     sched = S.constant_schedule(QD, PD_KP, PD_KV)
     free = S.simulate(c, c, "pd", sched, t_end_s=t_end, sample_period_s=H, record=True)
     hit = S.simulate(c, c, "pd", sched, t_end_s=t_end, sample_period_s=H, record=True, disturbance_Nm=d)
@@ -265,9 +265,9 @@ def test_disturbance_pulse_samples_and_effect():
 
 # --------------------------------------------------------------- saturation
 @pytest.mark.parametrize("tau_max", [(30.0, 3.0), (150.0, 3.0), (30.0, 15.0)])
-def test_torque_saturation(tau_max):
+def test_torque_saturation(tau_max, table1):
     """(150, 3): only joint 2 clips; (30, 15): only joint 1 clips (PD peaks ~ −107, 12.7 N m)."""
-    c = M.Coefficients()
+    c = table1
     tau_max = np.array(tau_max)
     sched = S.constant_schedule(QD, PD_KP, PD_KV)
     kw = dict(t_end_s=2.0, sample_period_s=H, record=True, tau_max_Nm=tau_max)
@@ -288,8 +288,8 @@ def test_torque_saturation(tau_max):
 
 # --------------------------------------------------------------- divergence
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")
-def test_divergence_raises_with_trajectory_and_time():
-    c = M.Coefficients()
+def test_divergence_raises_with_trajectory_and_time(table1):
+    c = table1
     kp = np.array([[157.0, 6.3], [157.0, 6.3], [-1e6, -1e4]])
     kv = np.array([[47.1, 2.8], [47.1, 2.8], [-1e4, -1e3]])
     with np.errstate(all="ignore"), pytest.raises(S.SimulationDiverged) as exc:
@@ -302,18 +302,18 @@ def test_divergence_raises_with_trajectory_and_time():
 
 
 # --------------------------------------------------------- streaming metrics
-def small_perturbed_batch(record, band_groups=None, n=6, t_end=2.0):
+def small_perturbed_batch(table1, record, band_groups=None, n=6, t_end=2.0):
     rng = np.random.default_rng(4)
-    plant = M.perturbed(M.Coefficients(), rng.uniform(0.85, 1.15, (n, 12)))
+    plant = M.perturbed(table1, rng.uniform(0.85, 1.15, (n, 12)))
     laws = ["pd", "pd", "tanh", "tanh", "pd", "tanh"][:n]
     kp = np.where(np.array([x == "pd" for x in laws])[:, None], PD_KP, TANH_KP)
     kv = np.where(np.array([x == "pd" for x in laws])[:, None], PD_KV, TANH_KV)
-    return S.simulate(plant, M.Coefficients(), laws, S.constant_schedule(QD, kp, kv), t_end_s=t_end,
+    return S.simulate(plant, table1, laws, S.constant_schedule(QD, kp, kv), t_end_s=t_end,
                       sample_period_s=H, record=record, band_groups=band_groups)
 
 
-def test_streaming_metrics_equal_series_metrics():
-    res = small_perturbed_batch(record=True)
+def test_streaming_metrics_equal_series_metrics(table1):
+    res = small_perturbed_batch(table1, record=True)
     ref = MT.series_metrics(res.t_s, res.qd_rad, res.q_rad, res.qdot_rad_s, res.tau_Nm, band=0.05)
     assert set(ref) == set(res.metrics)
     for key in ref:
@@ -335,8 +335,8 @@ def test_streaming_metrics_equal_series_metrics():
     np.testing.assert_allclose(res.metrics["L2_deg"], np.sqrt(ise / 2.0), rtol=1e-10)
 
 
-def test_band_groups_mean_sd():
-    res = small_perturbed_batch(record=True, band_groups=2)
+def test_band_groups_mean_sd(table1):
+    res = small_perturbed_batch(table1, record=True, band_groups=2)
     err = (res.qd_rad - res.q_rad) * RAD2DEG            # (K+1, 6, 2)
     groups = err.reshape(err.shape[0], 2, 3, 2)         # contiguous blocks of N / G trajectories
     assert res.err_mean_deg.shape == (err.shape[0], 2, 2)
@@ -345,16 +345,16 @@ def test_band_groups_mean_sd():
     assert np.max(res.err_sd_deg) > 0.1
 
 
-def test_lyapunov_table_passes_on_nominal_pd_and_fails_when_tolerance_is_negative():
+def test_lyapunov_table_passes_on_nominal_pd_and_fails_when_tolerance_is_negative(table1):
     from pdnstudy.stability import lyapunov_table
 
-    c = M.Coefficients()
+    c = table1
     kp, kv = np.array([157.0, 6.3]), np.array([47.1, 2.835])
     laws = ["pd", "tanh", "pd"]
     sched = S.constant_schedule(np.deg2rad([-40.0, 120.0]), np.tile(kp, (3, 1)), np.tile(kv, (3, 1)))
     res = S.simulate(c, c, laws, sched, t_end_s=1.0, sample_period_s=0.0025, record=True)
     gains = {"PD": (kp, kv), "Tanh": (kp, kv), "PDN": (kp, kv)}
-    ok = lyapunov_table(c, res, gains, ("PD", "Tanh", "PDN"), 1e-6)
+    ok = lyapunov_table(c, res, gains, ("PD", "Tanh", "PDN"), 1e-6, min_step_deg=1.0)
     assert list(ok["controller"]) == ["PD", "PDN"] and ok["passes"].all()
     assert (ok["dVdt_max"] <= 0).all()
-    assert not lyapunov_table(c, res, gains, ("PD", "Tanh", "PDN"), -1.0)["passes"].any()
+    assert not lyapunov_table(c, res, gains, ("PD", "Tanh", "PDN"), -1.0, min_step_deg=1.0)["passes"].any()

@@ -36,29 +36,35 @@ class Coefficients:
     ``C(q, q̇) = [[-c11 sin q2 q̇2, -c12 sin q2 q̇2], [c21 sin q2 q̇1, 0]]``;
     ``g(q) = gravity_mps2 [g1 sin q1 + g2 sin(q1 + q2), g2 sin(q1 + q2)]``
     (g1, g2 in kg m); ``B = diag(b1, b2)`` (N m s/rad).
+
+    There are no defaults: the paper's values live in ``config/config.yaml``
+    (``plant.coefficients``, ``plant.gravity_mps2``); build the nominal plant
+    with ``config.nominal_coefficients``.
     """
 
-    m11_const: float | np.ndarray = 2.351
-    m11_cos: float | np.ndarray = 0.167
-    m12_const: float | np.ndarray = 0.102
-    m12_cos: float | np.ndarray = 0.083
-    m22: float | np.ndarray = 0.102
-    c11: float | np.ndarray = 0.167
-    c12: float | np.ndarray = 0.083
-    c21: float | np.ndarray = 0.084
-    g1: float | np.ndarray = 3.92
-    g2: float | np.ndarray = 0.186
-    b1: float | np.ndarray = 2.288
-    b2: float | np.ndarray = 0.175
-    gravity_mps2: float = 9.81
+    m11_const: float | np.ndarray
+    m11_cos: float | np.ndarray
+    m12_const: float | np.ndarray
+    m12_cos: float | np.ndarray
+    m22: float | np.ndarray
+    c11: float | np.ndarray
+    c12: float | np.ndarray
+    c21: float | np.ndarray
+    g1: float | np.ndarray
+    g2: float | np.ndarray
+    b1: float | np.ndarray
+    b2: float | np.ndarray
+    gravity_mps2: float
 
     @classmethod
-    def from_mapping(cls, values: dict) -> "Coefficients":
+    def from_mapping(cls, values: dict) -> Coefficients:
         """Build from a config mapping (unknown keys are an error)."""
         known = {f.name for f in fields(cls)}
-        unknown = set(values) - known
+        unknown, missing = set(values) - known, known - set(values)
         if unknown:
             raise ValueError(f"unknown plant coefficient(s): {sorted(unknown)}")
+        if missing:
+            raise ValueError(f"missing plant coefficient(s): {sorted(missing)}")
         return cls(**{k: (np.asarray(v, float) if np.ndim(v) else float(v)) for k, v in values.items()})
 
     def as_dict(self) -> dict:
@@ -69,7 +75,8 @@ class Coefficients:
         return np.stack(np.broadcast_arrays(*[np.asarray(getattr(self, n), float) for n in COEFFICIENT_NAMES]), axis=-1)
 
     @classmethod
-    def from_stacked(cls, arr: np.ndarray, gravity_mps2: float = 9.81) -> "Coefficients":
+    def from_stacked(cls, arr: np.ndarray, gravity_mps2: float) -> Coefficients:
+        """Inverse of ``stacked``; ``gravity_mps2`` is not part of the stack."""
         arr = np.asarray(arr, float)
         return cls(**{n: arr[..., i] for i, n in enumerate(COEFFICIENT_NAMES)}, gravity_mps2=gravity_mps2)
 
@@ -80,19 +87,21 @@ class PhysicalParams:
 
     Lengths in m, masses in kg, ``lc*`` distance of the link's centre of mass
     from its proximal joint (m), ``I*`` inertia about the centre of mass (kg m²).
+    No defaults: build it from the config with ``config.physical_params``
+    (``plant.physical``, ``plant.l_m``, ``plant.coefficients.b1/b2``, ``plant.gravity_mps2``).
     """
 
-    l1_m: float | np.ndarray = 0.45
-    l2_m: float | np.ndarray = 0.45
-    m1_kg: float | np.ndarray = 23.902
-    lc1_m: float | np.ndarray = 0.091
-    I1_kgm2: float | np.ndarray = 1.266
-    m2_kg: float | np.ndarray = 3.880
-    lc2_m: float | np.ndarray = 0.048
-    I2_kgm2: float | np.ndarray = 0.093
-    b1: float | np.ndarray = 2.288
-    b2: float | np.ndarray = 0.175
-    gravity_mps2: float = 9.81
+    l1_m: float | np.ndarray
+    l2_m: float | np.ndarray
+    m1_kg: float | np.ndarray
+    lc1_m: float | np.ndarray
+    I1_kgm2: float | np.ndarray
+    m2_kg: float | np.ndarray
+    lc2_m: float | np.ndarray
+    I2_kgm2: float | np.ndarray
+    b1: float | np.ndarray
+    b2: float | np.ndarray
+    gravity_mps2: float
 
     def coefficients(self) -> Coefficients:
         """Lumped coefficients of the Lagrangian model of this arm.

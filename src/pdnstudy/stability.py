@@ -4,6 +4,14 @@
 trajectory on the nominal plant; its derivative is ``−q̇ᵀ (Kv + B) q̇`` up to
 what Table 1's rounding of C leaves in ``½ q̇ᵀ (Ṁ − 2C) q̇`` (DESIGN §6) and the
 sampled-data (zero-order-hold) effect.
+
+The increase of V is reported relative to ``max(V(0), V_ref)`` where
+``V_ref = ½ Σ k_pi (min_step)²`` is V at rest with an error of
+``metrics.settling_min_step_deg`` on every joint (``v_reference``): V(0) is the
+natural scale, but it is 0 when the set-point equals q(0) and the arm starts at
+rest, and the smallest step the study treats as a commanded move is the scale
+below which "relative to V(0)" stops meaning anything (the same floor the
+settling band uses, docs/interpretations.md §8).
 """
 
 from __future__ import annotations
@@ -28,30 +36,40 @@ def dissipation(c: Coefficients, qdot_rad_s, kv) -> np.ndarray:
     return -np.sum((np.asarray(kv, float) + np.stack([c.b1, c.b2])) * w * w, axis=-1)
 
 
-def lyapunov_check(c: Coefficients, t_s, q_rad, qdot_rad_s, qd_rad, kp, kv) -> dict:
-    """Largest sample-to-sample increase of V (relative to V(0)) and the largest dV/dt.
+def v_reference(kp, min_step_deg: float) -> float:
+    """``½ Σ k_pi (min_step)²`` (J): V of eq. (13) at rest with ``min_step_deg`` of error on each joint."""
+    return float(0.5 * np.sum(np.asarray(kp, float)) * np.deg2rad(float(min_step_deg)) ** 2)
 
-    Arrays are ``(K+1, 2)`` for one trajectory.
+
+def lyapunov_check(c: Coefficients, t_s, q_rad, qdot_rad_s, qd_rad, kp, kv, *, min_step_deg: float) -> dict:
+    """Largest sample-to-sample increase of V and the largest dV/dt.
+
+    Arrays are ``(K+1, 2)`` for one trajectory. ``max_V_increase_rel`` is the
+    largest increase divided by ``max(V(0), v_reference(kp, min_step_deg))``
+    (finite when V(0) = 0, e.g. a set-point equal to the initial position).
     """
     v = lyapunov_V(c, q_rad, qdot_rad_s, qd_rad, kp)
     dv = np.diff(v)
     rate = dv / np.diff(t_s)
-    return {"V0": float(v[0]), "max_V_increase_rel": float(max(dv.max(), 0.0) / v[0]),
+    scale = max(float(v[0]), v_reference(kp, min_step_deg))
+    return {"V0": float(v[0]), "max_V_increase_rel": float(max(dv.max(), 0.0) / scale),
             "dVdt_max": float(rate.max()),
             "dissipation_min": float(dissipation(c, qdot_rad_s, kv).min())}
 
 
-def lyapunov_table(c: Coefficients, res, gains: dict, controllers, tolerance_rel: float) -> pd.DataFrame:
+def lyapunov_table(c: Coefficients, res, gains: dict, controllers, tolerance_rel: float, *,
+                   min_step_deg: float) -> pd.DataFrame:
     """``lyapunov_check`` for each PD-type controller of a regulation run (Tanh has another V).
 
     ``res`` is a ``SimResult`` with series, trajectory ``i`` = ``controllers[i]``; ``gains`` maps a
     controller to ``(kp, kv)``. ``passes``: no sample-to-sample increase of V above
-    ``tolerance_rel · V(0)``.
+    ``tolerance_rel · max(V(0), V_ref)`` (``min_step_deg`` is ``metrics.settling_min_step_deg``).
     """
     rows = []
     for i, name in enumerate(controllers):
         if name == "Tanh":
             continue  # eq. (13) is the PD/PDN Lyapunov function
-        chk = lyapunov_check(c, res.t_s, res.q_rad[:, i], res.qdot_rad_s[:, i], res.qd_rad[:, i], *gains[name])
+        chk = lyapunov_check(c, res.t_s, res.q_rad[:, i], res.qdot_rad_s[:, i], res.qd_rad[:, i], *gains[name],
+                             min_step_deg=min_step_deg)
         rows.append({"controller": name, **chk, "passes": chk["max_V_increase_rel"] <= tolerance_rel})
     return pd.DataFrame(rows)

@@ -16,7 +16,8 @@ res, gains = regulation(cfg, net)
 table = regulation_table(res, gains)
 log.info("regulation at %s deg:\n%s", cfg["regulation"]["setpoint_deg"], table.to_string(index=False))
 nominal = nominal_coefficients(cfg)
-stab = lyapunov_table(nominal, res, gains, CONTROLLERS, cfg["regulation"]["lyapunov_tolerance_rel"])
+stab = lyapunov_table(nominal, res, gains, CONTROLLERS, cfg["regulation"]["lyapunov_tolerance_rel"],
+                      min_step_deg=cfg["metrics"]["settling_min_step_deg"])
 log.info("Lyapunov check:\n%s", stab.to_string(index=False))
 write_npz(out.series, t_s=res.t_s, q_rad=res.q_rad, qdot_rad_s=res.qdot_rad_s, tau_Nm=res.tau_Nm,
           qd_rad=res.qd_rad, controllers=np.array(CONTROLLERS))
