@@ -1,10 +1,13 @@
 """The simulator and the model against MuJoCo and Pinocchio (pdnstudy.engine_check).
 
 Marked ``engines``. The engines are in the ``test`` extra; without them the tests that
-need them are skipped with the reason shown in the summary (``-ra``), the others run.
+need them are skipped with the reason shown in the summary (``-ra``), the others run;
+under CI (``CI=true``) a missing engine is an error, not a skip.
 """
 
 import copy
+import importlib
+import os
 from pathlib import Path
 
 import numpy as np
@@ -20,14 +23,22 @@ TABLE = Path(__file__).resolve().parents[1] / "data" / "engine_check.csv"
 CSV_RTOL = 1e-9   # io.write_csv keeps 10 significant digits
 
 
+def _engine(module: str, name: str):
+    """The engine module; skipped (reason in the summary) when absent, an error under CI
+    (``.ci/run`` sets ``CI=true`` and installs the test extra, so there they must run)."""
+    if os.environ.get("CI", "").lower() == "true":
+        return importlib.import_module(module)
+    return pytest.importorskip(module, reason=f"{name} not installed (pip install -e '.[test]')")
+
+
 @pytest.fixture(scope="module")
 def mujoco():
-    return pytest.importorskip("mujoco", reason="MuJoCo not installed (pip install -e '.[test]')")
+    return _engine("mujoco", "MuJoCo")
 
 
 @pytest.fixture(scope="module")
 def pinocchio():
-    return pytest.importorskip("pinocchio", reason="Pinocchio not installed (pip install -e '.[test]')")
+    return _engine("pinocchio", "Pinocchio")
 
 
 @pytest.fixture(scope="module")

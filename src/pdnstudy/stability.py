@@ -11,7 +11,7 @@ The increase of V is reported relative to ``max(V(0), V_ref)`` where
 natural scale, but it is 0 when the set-point equals q(0) and the arm starts at
 rest, and the smallest step the study treats as a commanded move is the scale
 below which "relative to V(0)" stops meaning anything (the same floor the
-settling band uses, docs/interpretations.md §8).
+settling band uses, docs/interpretations.md §17).
 """
 
 from __future__ import annotations
