@@ -50,12 +50,15 @@ REGULATION_QUANTITIES = (
     ("qdot1_max_dps", "qdot_max_dps", 0), ("qdot2_max_dps", "qdot_max_dps", 1),
 )
 DYNAMICS_QUANTITIES = ("M", "Cqdot", "g")
-# Relative tolerances. Measured (config defaults): MuJoCo ≤ 1e-11 on the continuous
-# quantities over 2000 RK4 steps, Pinocchio ≤ 1e-15 at single states; both plants are
-# the same exact Lagrangian arm, so only rounding separates them. The bounds leave room
-# for other platforms/BLAS and stay 1e5 times below Table 1's rounding (≈ 1e-3), the size
-# a wrong inertia, centre of mass or damping would show. A settling time is a sample
-# index: the two runs must pick the same sample (a one-sample flip would be Ts ± h).
+# Relative tolerances. Measured (config defaults, data/engine_check.csv): MuJoCo ≤ 3e-16 on
+# the regulation quantities after 2000 RK4 steps (the trajectories agree to 2e-16 rad),
+# Pinocchio ≤ 4e-15 over 300 states: both are the same exact Lagrangian arm integrated by
+# the same classical RK4, so only floating-point rounding separates them. The bounds leave
+# orders of magnitude for other platforms/BLAS (rounding amplified along a trajectory) and
+# stay 1e5 times below Table 1's rounding (≈ 1e-3, what our simulator on Table 1's
+# coefficients differs from MuJoCo by), the size a wrong inertia, centre of mass or damping
+# would show. A settling time is a sample index: both runs must pick the same sample (a
+# one-sample flip would be a relative change of h / Ts ≈ 0.2 %).
 TOLERANCES = {"regulation": 1e-8, "settling": 0.0, "dynamics": 1e-12}
 STATE_WMAX_RAD_S = 5.0   # random joint speeds for the dynamics check, |q̇_i| ≤ this
 N_STATES = 300           # random states of the dynamics check
