@@ -12,7 +12,6 @@ import argparse
 import sys
 from pathlib import Path
 
-import numpy as np
 import yaml
 
 from .config import ConfigError, check_config
@@ -77,7 +76,7 @@ def _plot(res, i, name, path):
 
     fig = Figure(figsize=(7, 4), layout="constrained")
     ax = fig.add_subplot()
-    err = np.rad2deg(res.qd_rad[:, i] - res.q_rad[:, i])
+    err = res.err_deg[:, i]
     ax.plot(res.t_s, err[:, 0], label="q̃1")
     ax.plot(res.t_s, err[:, 1], "--", label="q̃2")
     ax.set(xlabel="t [s]", ylabel="position error [deg]", title=f"{name} regulation")

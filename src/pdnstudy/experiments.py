@@ -44,7 +44,7 @@ def _batch(cfg, kp_map, qd_deg_per_segment, starts, controllers=CONTROLLERS):
 def regulation(cfg: dict, kp_map, setpoint_deg=None, horizon_s=None, pulses=()):
     """Simulate the three regulators on the nominal plant with full series.
 
-    Returns ``(SimResult, gains)`` where trajectory ``i`` is ``CONTROLLERS[i]``.
+    Returns ``(SimResult, gains)`` where trajectory ``i`` is ``CONTROLLERS[i]`` (``SimResult.controllers``).
     """
     sp = np.asarray(cfg["regulation"]["setpoint_deg"] if setpoint_deg is None else setpoint_deg, float)
     t_end = cfg["regulation"]["horizon_s"] if horizon_s is None else horizon_s
@@ -54,6 +54,7 @@ def regulation(cfg: dict, kp_map, setpoint_deg=None, horizon_s=None, pulses=()):
     n_samples = int(round(t_end / kw["sample_period_s"]))
     dist = disturbance_samples(pulses, n_samples, kw["sample_period_s"]) if pulses else None
     res = simulate(nominal, nominal, laws, sched, t_end_s=t_end, record=True, disturbance_Nm=dist, **kw)
+    res.controllers = CONTROLLERS
     return res, {c: (gains[c][0][0], gains[c][1][0]) for c in CONTROLLERS}
 
 
@@ -85,4 +86,6 @@ def tracking(cfg: dict, kp_map, owl_q_deg):
     sched, laws, _ = _batch(cfg, kp_map, targets, np.arange(len(owl_q_deg)) * per)
     kw["q0_rad"], kw["qdot0_rad_s"] = tuple(np.deg2rad(owl_q_deg[0])), (0.0, 0.0)
     nominal = nominal_coefficients(cfg)
-    return simulate(nominal, nominal, laws, sched, t_end_s=tr["duration_s"], record=True, **kw)
+    res = simulate(nominal, nominal, laws, sched, t_end_s=tr["duration_s"], record=True, **kw)
+    res.controllers = CONTROLLERS
+    return res

@@ -135,8 +135,8 @@ def coriolis_vector(c: Coefficients, q: np.ndarray, qdot: np.ndarray) -> np.ndar
 def gravity_torque(c: Coefficients, q: np.ndarray) -> np.ndarray:
     """Gravity vector g(q) of Table 1 / eq. (2) (N m), shape ``(..., 2)``."""
     q = np.asarray(q, float)
-    s12 = np.sin(q[..., 0] + q[..., 1])
-    return c.gravity_mps2 * np.stack([c.g1 * np.sin(q[..., 0]) + c.g2 * s12, c.g2 * s12], -1)
+    g2 = c.gravity_mps2 * c.g2 * np.sin(q[..., 0] + q[..., 1])
+    return np.stack([c.gravity_mps2 * c.g1 * np.sin(q[..., 0]) + g2, g2], -1)
 
 
 def friction_torque(c: Coefficients, qdot: np.ndarray) -> np.ndarray:

@@ -11,6 +11,7 @@ import re
 import pandas as pd
 
 from .audit import COLUMNS as AUDIT_COLUMNS
+from .figures import FIGURE_CLAIMS, FIGURE_TITLES  # figure -> report heading, claim-id prefixes shown
 from .io import markdown_table
 
 INTERPRETATIONS = [
@@ -28,27 +29,6 @@ INTERPRETATIONS = [
     "Energy is eq. (20), ∫ |τ1 q̇1 + τ2 q̇2| dt.",
 ]
 
-FIGURE_CLAIMS = {  # figure -> claim-id prefixes (data/claims.yaml) whose rows are shown beside it
-    "fig01b_workspace": ("rbf_n_train", "fig1b_", "calib_"),
-    "fig02_gains": ("rbf_sigma", "rbf_cond11", "rbf_kp"),
-    "fig03_regulation": ("reg_L2",),
-    "fig04_torques_speeds": ("reg_tau", "reg_qdot", "reg_Ts", "reg_overshoot", "stab_"),
-    "fig05_montecarlo_bands": ("mc1_q1_", "mc1_q2_", "mc1_all_settled", "mcp_all_settled"),
-    "fig06_boxplots": ("mc1_Ts", "mc1_e", "mc1_ISE", "mc1_L2", "mc1_normality"),
-    "fig07_disturbance": ("dist_",),
-    "fig08_tracking": ("trk_",),
-}
-FIGURE_TITLES = {
-    "fig01a_arm": "Fig. 1a — the two-link arm at (−40°, 120°)",
-    "fig01b_workspace": "Fig. 1b — desired positions (training / held-out) and the owl",
-    "fig02_gains": "Fig. 2 — interpolated gains k_p1(q_d), k_p2(q_d)",
-    "fig03_regulation": "Fig. 3 — regulation errors and L2 at (−40°, 120°)",
-    "fig04_torques_speeds": "Fig. 4 — torques and joint speeds",
-    "fig05_montecarlo_bands": "Fig. 5 — Monte Carlo mean ± 1 sd of the errors",
-    "fig06_boxplots": "Fig. 6 — Monte Carlo boxplots at (−40°, 120°)",
-    "fig07_disturbance": "Fig. 7 — rejection of a torque pulse on joint 2",
-    "fig08_tracking": "Fig. 8 — point-to-point owl tracking",
-}
 # The headline findings: fixed sentences whose numbers are filled from the audit rows named in them.
 # "{id}" gives our value, "{id:paper}" the paper's, "{id:verdict}" the verdict. A leading
 # "[when id=verdict; ...]" keeps the sentence only while the audit still says so, so a rerun with

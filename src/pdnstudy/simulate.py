@@ -22,14 +22,15 @@ contiguous rows; results are returned trajectory-major, ``(N, 2)``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, replace
 from typing import Sequence
 
 import numpy as np
 
 from .controllers import LAWS, pd_torque, saturate_torque, tanh_torque
+from .io import write_npz
 from .metrics import RAD2DEG, StreamingMetrics
-from .model import Coefficients
+from .model import Coefficients, gravity_torque
 
 
 class SimulationDiverged(RuntimeError):
@@ -89,15 +90,24 @@ def disturbance_samples(pulses: Sequence[Pulse], n_samples: int, sample_period_s
     return d
 
 
+SERIES_FIELDS = ("q_rad", "qdot_rad_s", "tau_Nm", "qd_rad")
+BAND_FIELDS = ("err_mean_deg", "err_sd_deg")
+_METRIC_KEY = "metrics."
+
+
 @dataclass
 class SimResult:
     """What a simulation returns. Arrays are trajectory-major.
 
     ``metrics``: dict of ``(N, 2)`` / ``(N,)`` arrays (see ``StreamingMetrics``).
-    ``t_s``, ``q_rad``, ``qdot_rad_s``, ``tau_Nm``, ``qd_rad``: full series
+    ``t_s`` ``(K+1,)`` and ``q_rad``, ``qdot_rad_s``, ``tau_Nm``, ``qd_rad``
+    (``SERIES_FIELDS``, the desired position is ``qd_rad``): full series
     ``(K+1, N, 2)`` when ``record=True``, else None.
     ``err_mean_deg``, ``err_sd_deg``: ``(K+1, G, 2)`` when ``band_groups=G``.
     ``saturated_samples``: ``(N,)`` count of samples where any torque was clipped.
+    ``controllers``: optional name of each trajectory's controller (``(N,)``).
+
+    ``save``/``load`` are the one on-disk format of a simulation (npz).
     """
 
     metrics: dict
@@ -109,7 +119,87 @@ class SimResult:
     qd_rad: np.ndarray | None = None
     err_mean_deg: np.ndarray | None = None
     err_sd_deg: np.ndarray | None = None
-    extras: dict = field(default_factory=dict)
+    controllers: tuple[str, ...] | None = None
+
+    @property
+    def err_deg(self) -> np.ndarray:
+        """Position error ``q̃ = q_d − q`` in degrees, ``(K+1, N, 2)`` (eq. 5, errors in degrees)."""
+        if self.q_rad is None or self.qd_rad is None:
+            raise ValueError("this SimResult has no series (simulate with record=True)")
+        return (self.qd_rad - self.q_rad) * RAD2DEG
+
+    def select(self, controllers: Sequence[str]) -> "SimResult":
+        """The trajectories of the named ``controllers``, in that order (needs ``self.controllers``)."""
+        if self.controllers is None:
+            raise ValueError("this SimResult has no controller names to select by")
+        missing = [c for c in controllers if c not in self.controllers]
+        if missing:
+            raise ValueError(f"controllers {missing} not in this SimResult ({list(self.controllers)})")
+        idx = [list(self.controllers).index(c) for c in controllers]
+        pick = lambda a, axis: None if a is None else np.take(a, idx, axis=axis)  # noqa: E731
+        return replace(self, metrics={k: pick(v, 0) for k, v in self.metrics.items()},
+                       saturated_samples=pick(self.saturated_samples, 0),
+                       **{f: pick(getattr(self, f), 1) for f in SERIES_FIELDS}, controllers=tuple(controllers))
+
+    def save(self, path) -> None:
+        """Write every field to ``path`` (compressed npz, atomically); ``load`` reads it back."""
+        arrays = {"saturated_samples": np.asarray(self.saturated_samples)}
+        for f in ("t_s", *SERIES_FIELDS, *BAND_FIELDS):
+            if getattr(self, f) is not None:
+                arrays[f] = np.asarray(getattr(self, f))
+        if self.controllers is not None:
+            arrays["controllers"] = np.array(self.controllers, dtype=str)
+        arrays.update({_METRIC_KEY + k: np.asarray(v) for k, v in self.metrics.items()})
+        write_npz(path, **arrays)
+
+    @classmethod
+    def load(cls, path) -> "SimResult":
+        """Read a ``save``d SimResult; a truncated or malformed file raises ``ValueError`` naming it."""
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                data = {k: z[k] for k in z.files}
+        except FileNotFoundError:
+            raise
+        except Exception as exc:  # a truncated zip, a bad member, not an npz at all
+            raise ValueError(f"{path}: not a readable SimResult npz ({type(exc).__name__}: {exc})") from None
+        problem = _layout_problem(data)
+        if problem:
+            raise ValueError(f"{path}: not a whole SimResult: {problem}")
+        names = data.pop("controllers", None)
+        metrics = {k[len(_METRIC_KEY):]: data.pop(k) for k in list(data) if k.startswith(_METRIC_KEY)}
+        return cls(metrics=metrics, controllers=None if names is None else tuple(str(c) for c in names), **data)
+
+
+def _layout_problem(data: dict) -> str | None:
+    """What is missing or mis-shaped in the arrays of a saved SimResult (None if whole)."""
+    known = {"saturated_samples", "t_s", "controllers", *SERIES_FIELDS, *BAND_FIELDS}
+    unknown = sorted(k for k in data if k not in known and not k.startswith(_METRIC_KEY))
+    if unknown:
+        return f"unknown arrays {unknown}"
+    if "saturated_samples" not in data:
+        return "no saturated_samples"
+    n = data["saturated_samples"].shape[0] if data["saturated_samples"].ndim == 1 else None
+    if n is None:
+        return f"saturated_samples has shape {data['saturated_samples'].shape}, expected (N,)"
+    if "controllers" in data and data["controllers"].shape != (n,):
+        return f"controllers has shape {data['controllers'].shape}, expected ({n},)"
+    for k, v in data.items():
+        if k.startswith(_METRIC_KEY) and (v.ndim == 0 or v.shape[0] != n):
+            return f"{k} has shape {v.shape}, expected ({n}, ...)"
+    series = [f for f in SERIES_FIELDS if f in data]
+    if series and (len(series) < len(SERIES_FIELDS) or "t_s" not in data):
+        return f"partial series: has {series}, needs t_s and all of {list(SERIES_FIELDS)}"
+    if "t_s" in data:
+        n_t = data["t_s"].shape[0] if data["t_s"].ndim == 1 else -1
+        if n_t < 2:
+            return f"t_s has shape {data['t_s'].shape}, expected (K+1,) with K >= 1"
+        for f in series:
+            if data[f].shape != (n_t, n, 2):
+                return f"{f} has shape {data[f].shape}, expected ({n_t}, {n}, 2)"
+        for f in BAND_FIELDS:
+            if f in data and (data[f].ndim != 3 or data[f].shape[0] != n_t or data[f].shape[2] != 2):
+                return f"{f} has shape {data[f].shape}, expected ({n_t}, G, 2)"
+    return None
 
 
 def _prepare(p: Coefficients) -> tuple:
@@ -239,12 +329,10 @@ def simulate(
             seg += 1
             qd, kp, kv = segment(seg)
         e = [qd[0] - q[0], qd[1] - q[1]]
-        s12 = np.sin(q[0] + q[1])
-        gn2 = nominal.gravity_mps2 * nominal.g2 * s12
-        gn1 = nominal.gravity_mps2 * nominal.g1 * np.sin(q[0]) + gn2
+        g_nom = gravity_torque(nominal, np.stack(q, -1))  # every law compensates with the nominal model
         tau = []
-        for j, gn in ((0, gn1), (1, gn2)):
-            args = (e[j], w[j], kp[j], kv[j], gn)
+        for j in (0, 1):
+            args = (e[j], w[j], kp[j], kv[j], g_nom[:, j])
             if all_tanh:
                 tau.append(tanh_torque(*args))
             elif any_tanh:

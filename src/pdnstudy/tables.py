@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 
 from .experiments import CONTROLLERS
-from .metrics import RAD2DEG, disturbance_metrics, per_joint_columns
+from .metrics import disturbance_metrics, per_joint_columns
 from .model import tuning_rule_kp
 
 REGULATION_COLUMNS = [
@@ -44,7 +44,7 @@ def tracking_table(res) -> pd.DataFrame:
 
 
 def disturbance_table(res, start_s, end_s, band_deg) -> pd.DataFrame:
-    err = (res.qd_rad - res.q_rad) * RAD2DEG
+    err = res.err_deg
     rows = [{"controller": c, **disturbance_metrics(res.t_s, err[:, i], start_s, end_s, band_deg)}
             for i, c in enumerate(CONTROLLERS)]
     return pd.DataFrame(rows)

@@ -1,10 +1,20 @@
 # Final stage: the paper's tables and figures, the audit, and the reproduction report, under reports/.
-FIGURES = ("fig01a_arm", "fig01b_workspace", "fig02_gains", "fig03_regulation", "fig04_torques_speeds",
-           "fig05_montecarlo_bands", "fig06_boxplots", "fig07_disturbance", "fig08_tracking")
-FIGURE_STAGE = {"fig01a_arm": "1 Model", "fig01b_workspace": "2 Calibration and RBF", "fig02_gains": "2 Calibration and RBF",
-                "fig03_regulation": "3 Regulation", "fig04_torques_speeds": "3 Regulation",
-                "fig05_montecarlo_bands": "4 Monte Carlo", "fig06_boxplots": "4 Monte Carlo",
-                "fig07_disturbance": "5 Disturbance", "fig08_tracking": "6 Tracking"}
+from pdnstudy.figures import FIGURE_NAMES, FIGURE_STAGE, FIGURES
+
+# The files behind each input name of the figure registry (pdnstudy.figures.INPUT_KINDS).
+FIGURE_INPUT_PATHS = {
+    "points": "results/workspace/points.csv",
+    "network": "results/rbf/network.json",
+    "regulation_series": "results/default/regulation/timeseries.npz",
+    "regulation_table": "results/default/regulation/regulation.csv",
+    "bands": "results/default/montecarlo/bands.npz",
+    "trials": "results/default/montecarlo/trials.csv",
+    "disturbance_series": "results/disturbance/timeseries.npz",
+    "tracking_series": "results/default/tracking/timeseries.npz",
+    "tracking_table": "results/default/tracking/tracking.csv",
+    "owl": "results/default/tracking/owl.csv",
+    "claims": "data/claims.yaml",
+}
 TABLE_SOURCES = {
     "regulation": "results/default/regulation/regulation.csv",
     "montecarlo_summary": "results/default/stats/summary.csv",
@@ -44,33 +54,37 @@ rule tables:
         "../scripts/publish_tables.py"
 
 
-rule figures:
-    """One PNG and one PDF per paper figure."""
+def figure_inputs(wildcards):
+    """What one figure reads (its registry entry's inputs), its style, and the code that draws it."""
+    spec = FIGURES[wildcards.figure]
+    code = ["figures", "plots/__init__", "plots/style", "plots/panels", "plots/output", f"plots/{spec.module}",
+            "model", "rbf", "simulate"]
+    return {**{k: FIGURE_INPUT_PATHS[k] for k in spec.inputs}, "style": "workflow/report/pdnstudy.mplstyle",
+            "lib": lib(*code)}
+
+
+def figure_caption(wildcards):
+    """The figure's caption (workflow/report/<figure>.rst), passed to the report through ../report/figure.rst."""
+    return Path(workflow.basedir, "workflow/report", f"{wildcards.figure}.rst").read_text()
+
+
+rule figure:
+    """One paper figure as PNG (in the report, under its stage) and PDF; each reruns alone."""
     input:
-        points="results/workspace/points.csv",
-        network="results/rbf/network.json",
-        regulation_series="results/default/regulation/timeseries.npz",
-        regulation_table="results/default/regulation/regulation.csv",
-        bands="results/default/montecarlo/bands.npz",
-        trials="results/default/montecarlo/trials.csv",
-        disturbance_series="results/disturbance/timeseries.npz",
-        tracking_series="results/default/tracking/timeseries.npz",
-        tracking_table="results/default/tracking/tracking.csv",
-        owl="results/default/tracking/owl.csv",
-        claims="data/claims.yaml",
-        style="workflow/report/pdnstudy.mplstyle",
-        lib=lib("plots", "model", "rbf"),
+        unpack(figure_inputs),
     output:
-        **{f"{f}_{ext}": report(f"reports/figures/{f}.{ext}", category=FIGURE_STAGE[f], labels={"figure": f},
-                                                caption=f"../report/{f}.rst")
-           if ext == "png" else f"reports/figures/{f}.{ext}" for f in FIGURES for ext in ("png", "pdf")},
+        png=report("reports/figures/{figure}.png", category=lambda w: FIGURE_STAGE[w.figure],
+                   labels={"figure": "{figure}"}, caption="../report/figure.rst"),
+        pdf="reports/figures/{figure}.pdf",
+    wildcard_constraints:
+        figure="|".join(FIGURE_NAMES),
     params:
-        cfg=sections(config, "plant", "calibration", "workspace", "regulation", "montecarlo", "disturbance", "rbf"),
-        figures=FIGURES,
+        cfg=lambda w: sections(config, *FIGURES[w.figure].sections),
+        caption=figure_caption,
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/figures.log",
+        "logs/figures/{figure}.log",
     script:
         "../scripts/figures.py"
 
@@ -83,13 +97,13 @@ rule report_readme:
         regulation="reports/tables/regulation.csv",
         tracking="reports/tables/tracking.csv",
         rbf_fit="reports/tables/rbf_fit.csv",
-        figures=expand("reports/figures/{f}.png", f=FIGURES),
+        figures=expand("reports/figures/{f}.png", f=FIGURE_NAMES),
         lib=lib("report"),
     output:
         readme="reports/README.md",
     params:
         cfg=config,
-        figures=FIGURES,
+        figures=FIGURE_NAMES,
         tables=TABLES,
     conda:
         "../envs/pdnstudy.yaml"

@@ -1,9 +1,7 @@
 """Stage `regulation` (Fig. 3-4): PD, Tanh and PDN at one set-point on the nominal plant."""
-import numpy as np
-
 from pdnstudy.config import nominal_coefficients
 from pdnstudy.experiments import CONTROLLERS, regulation
-from pdnstudy.io import get_logger, write_csv, write_npz
+from pdnstudy.io import get_logger, write_csv
 from pdnstudy.rbf import GainNetwork
 from pdnstudy.stability import lyapunov_table
 from pdnstudy.tables import regulation_table, tuning_rule_table
@@ -18,8 +16,7 @@ log.info("regulation at %s deg:\n%s", cfg["regulation"]["setpoint_deg"], table.t
 nominal = nominal_coefficients(cfg)
 stab = lyapunov_table(nominal, res, gains, CONTROLLERS, cfg["regulation"]["lyapunov_tolerance_rel"])
 log.info("Lyapunov check:\n%s", stab.to_string(index=False))
-write_npz(out.series, t_s=res.t_s, q_rad=res.q_rad, qdot_rad_s=res.qdot_rad_s, tau_Nm=res.tau_Nm,
-          qd_rad=res.qd_rad, controllers=np.array(CONTROLLERS))
+res.save(out.series)
 write_csv(table, out.table)
 write_csv(stab, out.stability)
 write_csv(tuning_rule_table(cfg, cfg["regulation"]["setpoint_deg"]), out.tuning)

@@ -2,8 +2,8 @@
 import numpy as np
 import pandas as pd
 
-from pdnstudy.experiments import CONTROLLERS, tracking
-from pdnstudy.io import get_logger, write_csv, write_npz
+from pdnstudy.experiments import tracking
+from pdnstudy.io import get_logger, write_csv
 from pdnstudy.owl import owl_outline
 from pdnstudy.model import inverse_kinematics
 from pdnstudy.rbf import GainNetwork
@@ -22,6 +22,5 @@ table = tracking_table(res)
 log.info("tracking:\n%s", table.to_string(index=False))
 write_csv(pd.DataFrame({"point": np.arange(len(xy)), "x_m": xy[:, 0], "y_m": xy[:, 1],
                         "qd1_deg": q_deg[:, 0], "qd2_deg": q_deg[:, 1]}), out.owl)
-write_npz(out.series, t_s=res.t_s, q_rad=res.q_rad, qdot_rad_s=res.qdot_rad_s, tau_Nm=res.tau_Nm,
-          qd_rad=res.qd_rad, controllers=np.array(CONTROLLERS))
+res.save(out.series)
 write_csv(table, out.table)
