@@ -13,6 +13,7 @@ import pytest
 import yaml
 
 import helpers_pipeline as hp
+from pdnstudy.figures import FIGURE_NAMES
 from helpers_pipeline import TEST_CONFIG, copy_run, digests, dry_run, mtimes, snakemake, write_yaml
 
 pytestmark = pytest.mark.pipeline
@@ -47,13 +48,13 @@ def test_end_to_end_produces_every_report(completed):
     assert list(audit.columns) == hp.AUDIT_COLUMNS
     assert len(audit) > 0 and audit["claim_id"].is_unique
     assert set(audit["verdict"]) <= hp.VERDICTS
-    # every table the tables rule declares, and every figure of report.smk's FIGURES
+    # every table the tables rule declares, and every figure of the registry (pdnstudy.figures)
     declared = [f for f, rule in hp.summary_outputs(completed, "--configfile", TEST_CONFIG) if rule == "tables"]
     csvs = [f for f in declared if f.startswith("reports/tables/") and f.endswith(".csv")]
     assert len(csvs) >= 10
     for f in declared:
         assert (completed / f).is_file() and (completed / f).stat().st_size > 0, f
-    for fig in hp.report_smk_constant("FIGURES"):
+    for fig in FIGURE_NAMES:
         png = completed / f"reports/figures/{fig}.png"
         assert png.is_file(), png
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 5000, png
@@ -132,7 +133,7 @@ def test_more_trials_rerun_the_monte_carlo_but_not_the_calibration(completed, tm
 
 def test_statistics_change_does_not_redraw_figures(completed, tmp_path):
     override = write_yaml(tmp_path / "boot.yaml", {"statistics": {"bootstrap_resamples": 300}})
-    assert "figures" not in dry_run(completed, "--configfile", TEST_CONFIG, str(override)).rules
+    assert "figure" not in dry_run(completed, "--configfile", TEST_CONFIG, str(override)).rules
 
 
 def test_touching_a_library_file_without_change_reruns_nothing(completed, tmp_path):

@@ -12,6 +12,7 @@ import pandas as pd
 import pytest
 from matplotlib.figure import Figure
 
+from pdnstudy import figures as FIG
 from pdnstudy import plots
 from pdnstudy.experiments import CONTROLLERS
 from pdnstudy.rbf import fit_network
@@ -225,3 +226,180 @@ def test_style_file_settings():
     colors = [("#" + c.lstrip("#")).lower() for c in rc["axes.prop_cycle"].by_key()["color"]]
     assert colors[:3] == [plots.CONTROLLER_STYLE[c]["color"].lower() for c in CONTROLLERS]
     assert len({plots.CONTROLLER_STYLE[c]["linestyle"] for c in CONTROLLERS}) == 3
+
+
+# --- the figure registry and building from loaded inputs ------------------------------------------
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def _report_smk_dict(name):
+    """A literal dict constant of workflow/rules/report.smk (Snakemake, not Python)."""
+    import ast
+
+    text = (REPO / "workflow/rules/report.smk").read_text()
+    m = re.search(rf"^{name}\s*=\s*(\{{.*?^\}})", text, flags=re.S | re.M)
+    assert m, f"{name} not found in report.smk"
+    return ast.literal_eval(m.group(1))
+
+
+def test_registry_figures_have_captions_builders_and_known_config_keys():
+    import yaml
+
+    cfg = yaml.safe_load((REPO / "config/config.yaml").read_text())
+    assert len(FIG.FIGURE_NAMES) == 9 and len(set(FIG.FIGURE_NAMES)) == 9
+    for name, spec in FIG.FIGURES.items():
+        caption = REPO / "workflow/report" / f"{name}.rst"
+        assert caption.is_file() and caption.read_text().strip(), f"no caption {caption}"
+        assert callable(plots.builder(name)), name
+        sub = FIG.config_subset(cfg, spec.config)  # every key exists (else KeyError) ...
+        assert set(sub) < set(cfg), name  # ... and is a part of the config, not all of it
+        assert spec.title.startswith("Fig. ") and spec.category[0].isdigit(), name
+    # the rule's one caption template hands each figure its own caption
+    assert "snakemake.params.caption" in (REPO / "workflow/report/figure.rst").read_text()
+    with pytest.raises(ValueError, match="unknown figure"):
+        plots.builder("fig99_none")
+
+
+def test_registry_claim_ids_exist_in_claims_yaml():
+    from pdnstudy.audit import load_claims
+
+    claims = {c["id"]: c for c in load_claims(REPO / "data/claims.yaml")}
+    for name, spec in FIG.FIGURES.items():
+        for cid in spec.paper_ids():  # drawn as markers: must exist and be a number
+            assert cid in claims, f"{name}: claim {cid} not in data/claims.yaml"
+            assert isinstance(claims[cid]["value"], (int, float)), f"{name}: claim {cid} has no numeric value"
+        for prefix in spec.claims:  # rows shown beside the figure in the report
+            assert any(c.startswith(prefix) for c in claims), f"{name}: no claim id starts with {prefix!r}"
+
+
+def test_registry_inputs_are_all_mapped_to_files_by_the_rule():
+    paths = _report_smk_dict("FIGURE_INPUT_PATHS")
+    assert set(paths) == set(FIG.INPUT_KINDS)
+    used = {i for spec in FIG.FIGURES.values() for i in spec.inputs}
+    assert used == set(FIG.INPUT_KINDS)  # no input kind nobody reads
+    with pytest.raises(ValueError, match="unknown input"):
+        FIG.FigureSpec("figX", "Fig. X", "9 X", "arm", inputs=("nothing",))
+    with pytest.raises(ValueError, match="does not read the claims"):
+        FIG.FigureSpec("figX", "Fig. X", "9 X", "arm", paper={"a": "reg_L2_PD_pct"})
+
+
+def test_figure_rule_makes_exactly_the_registry_figures(tmp_path):
+    import helpers_pipeline as hp
+
+    proj = hp.copy_project(tmp_path / "p")
+    targets = [f"reports/figures/{n}.{ext}" for n in FIG.FIGURE_NAMES for ext in ("png", "pdf")]
+    plan = hp.dry_run(proj, *targets, "--configfile", hp.TEST_CONFIG)  # --configfile takes several values
+    assert plan.jobs.get("figure") == len(FIG.FIGURE_NAMES)
+    bogus = hp.snakemake(proj, "-n", "--cores", "1", "reports/figures/fig99_none.png", "--configfile", hp.TEST_CONFIG)
+    assert bogus.returncode != 0 and "No rule to produce reports/figures/fig99_none.png" in hp.output(bogus)
+
+
+def test_config_subset_keeps_only_the_dotted_keys():
+    cfg = {"a": {"b": 1, "c": {"d": 2, "e": 3}}, "f": 4}
+    assert FIG.config_subset(cfg, ("a.c.d", "f")) == {"a": {"c": {"d": 2}}, "f": 4}
+    with pytest.raises(KeyError):
+        FIG.config_subset(cfg, ("a.x",))
+
+
+def test_paper_values_and_range_from_claims():
+    claims = [{"id": "a", "value": 1.5}, {"id": "b", "value": "n/a"}, {"id": "c", "value": -22.5,
+                                                                      "rule": {"abs_tol": 2.5}}]
+    assert FIG.paper_values(claims, {"x": "a", "y": "b", "z": "missing", "n": {"PD": "c"}}) == {
+        "x": 1.5, "n": {"PD": -22.5}}
+    assert FIG.paper_range(claims, "c") == (-25.0, -20.0)
+    assert FIG.paper_range(claims, "b") is None
+
+
+def _series(t, err_deg, controllers):
+    """A SimResult whose errors are ``err_deg`` (K+1, C, 2) from a fixed set-point."""
+    from pdnstudy.simulate import SimResult
+
+    qd = np.broadcast_to(np.deg2rad([-40.0, 120.0]), err_deg.shape).copy()
+    q = qd - np.deg2rad(err_deg)
+    n = err_deg.shape[1]
+    return SimResult(metrics={}, saturated_samples=np.zeros(n, int), t_s=t, q_rad=q, qdot_rad_s=-np.gradient(q, t, axis=0),
+                     tau_Nm=10 * np.deg2rad(err_deg), qd_rad=qd, controllers=tuple(controllers))
+
+
+@pytest.fixture(scope="module")
+def loaded(net, trials):
+    """Every registry input, in memory, as the figure script hands it to ``plots.build``."""
+    import yaml
+
+    cfg = yaml.safe_load((REPO / "config/config.yaml").read_text())
+    h = 0.05
+    t = np.arange(0.0, cfg["regulation"]["horizon_s"] + h / 2, h)
+    k_mc = int(np.sum(t <= cfg["montecarlo"]["horizon_s"] + 1e-9))
+    stored = ("PDN", "PD", "Tanh")  # not CONTROLLERS' order: the builders must select by name
+    err = _err(t)[:, [CONTROLLERS.index(c) for c in stored]]
+    th = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+    owl = pd.DataFrame({"x_m": 0.2 + 0.05 * np.cos(th), "y_m": -0.5 + 0.05 * np.sin(th)})
+    t_trk = np.arange(0.0, 2.0 + h / 2, h)
+    data = {
+        "points": pd.DataFrame({"x_m": [0.1, 0.3], "y_m": [-0.5, -0.4], "split": ["train", "heldout"]}),
+        "owl": owl,
+        "network": net,
+        "regulation_series": _series(t, err, stored),
+        "regulation_table": pd.DataFrame({"controller": list(CONTROLLERS), "L2_pct_of_PDN": [100.4, 96.8, 100.0]}),
+        "bands": {"sp0_mean_deg": _err(t)[:k_mc], "sp0_sd_deg": np.full((k_mc, 3, 2), 0.5), "sp0_n": np.array(20)},
+        "trials": trials,
+        "disturbance_series": _series(t, err, stored),
+        "tracking_series": _series(t_trk, _err(t_trk)[:, [CONTROLLERS.index(c) for c in stored]], stored),
+        "tracking_table": pd.DataFrame({"controller": list(CONTROLLERS), "L2_pct_of_PD": [100, 131, 98.7],
+                                        "energy_pct_of_Tanh": [131, 100, 130]}),
+        "claims": [{"id": "reg_L2_PD_pct", "value": 99.62}, {"id": "reg_L2_Tanh_pct", "value": 96.1},
+                   {"id": "reg_tau1_peak_PD", "value": -107.46}, {"id": "mc1_Ts1_PDN_median", "value": 0.773},
+                   {"id": "dist_q2_min_PD", "value": -22.5, "rule": {"abs_tol": 2.5}},
+                   {"id": "trk_L2_PDN_pct", "value": 73.48}],
+    }
+    return data, cfg
+
+
+@pytest.mark.parametrize("name, n_paper", [
+    ("fig01a_arm", 0), ("fig01b_workspace", 0), ("fig02_gains", 0), ("fig03_regulation", 3),
+    ("fig04_torques_speeds", 1), ("fig05_montecarlo_bands", 0), ("fig06_boxplots", 1), ("fig07_disturbance", 2),
+    ("fig08_tracking", 2)])
+def test_build_every_registry_figure_from_loaded_inputs(loaded, name, n_paper):
+    data, cfg = loaded
+    spec = FIG.FIGURES[name]
+    fig = plots.build(name, {k: data[k] for k in spec.inputs}, cfg)
+    assert isinstance(fig, Figure)
+    assert len(_paper_artists(fig)) == n_paper  # exactly the registry's claims present in ``claims``
+    with pytest.raises(ValueError, match="needs the inputs"):
+        if spec.inputs:
+            plots.build(name, {}, cfg)
+        else:
+            raise ValueError("needs the inputs (none: nothing to miss)")
+
+
+def test_build_selects_the_series_by_controller_name(loaded):
+    data, cfg = loaded
+    fig = plots.build("fig03_regulation", data, cfg)
+    ax = fig.axes[0]  # (a) q̃1
+    got = {ln.get_label(): ln.get_ydata() for ln in ax.get_lines()}
+    t = data["regulation_series"].t_s
+    for i, c in enumerate(CONTROLLERS):
+        np.testing.assert_allclose(got[c], _err(t)[:, i, 0], rtol=0, atol=1e-9)
+
+
+def _figure_jobs(plan):
+    return sorted(re.findall(r"wildcards: figure=(\w+)", plan.text))
+
+
+@pytest.mark.pipeline
+def test_a_changed_figure_reruns_alone(tmp_path_factory, tmp_path):
+    import helpers_pipeline as hp
+
+    completed = hp.completed_run(tmp_path_factory)
+    # more Monte Carlo trials: only the two Monte Carlo figures are redrawn (Fig. 1b reads only the set-points)
+    override = hp.write_yaml(tmp_path / "trials.yaml", {"montecarlo": {"trials": 8}})
+    plan = hp.dry_run(completed, "--configfile", hp.TEST_CONFIG, str(override))
+    assert _figure_jobs(plan) == ["fig05_montecarlo_bands", "fig06_boxplots"]
+    # an edit of one figure family's module redraws that figure and nothing upstream
+    run = hp.copy_run(completed, tmp_path / "run")
+    with open(run / "src/pdnstudy/plots/tracking.py", "a") as fh:
+        fh.write("\n# edited by tests/test_plots.py\n")
+    plan = hp.dry_run(run, "--configfile", hp.TEST_CONFIG)
+    assert _figure_jobs(plan) == ["fig08_tracking"]
+    assert plan.rules <= {"figure", "report_readme", "all"}, plan.jobs

@@ -358,3 +358,95 @@ def test_lyapunov_table_passes_on_nominal_pd_and_fails_when_tolerance_is_negativ
     assert list(ok["controller"]) == ["PD", "PDN"] and ok["passes"].all()
     assert (ok["dVdt_max"] <= 0).all()
     assert not lyapunov_table(c, res, gains, ("PD", "Tanh", "PDN"), -1.0)["passes"].any()
+
+
+# --------------------------------------------------------------- the on-disk format
+def _labelled_batch():
+    res = small_perturbed_batch(record=True, band_groups=2, t_end=0.25)
+    res.controllers = ("a", "b", "c", "d", "e", "f")
+    res.saturated_samples = np.arange(6)  # distinct per trajectory, so a reordering shows
+    return res
+
+
+def test_simresult_save_load_round_trip(tmp_path):
+    res = _labelled_batch()
+    path = tmp_path / "sub" / "series.npz"
+    res.save(path)
+    back = S.SimResult.load(path)
+    assert back.controllers == res.controllers
+    for f in ("t_s", *S.SERIES_FIELDS, *S.BAND_FIELDS, "saturated_samples"):
+        np.testing.assert_array_equal(getattr(back, f), getattr(res, f), err_msg=f)
+    assert set(back.metrics) == set(res.metrics)
+    for k, v in res.metrics.items():
+        np.testing.assert_array_equal(back.metrics[k], v, err_msg=k)
+    assert not list(tmp_path.rglob("*.tmp"))  # written atomically
+
+
+def test_simresult_without_series_round_trips_and_has_no_error(tmp_path):
+    res = small_perturbed_batch(record=False, t_end=0.1)
+    res.save(tmp_path / "m.npz")
+    back = S.SimResult.load(tmp_path / "m.npz")
+    assert back.q_rad is None and back.controllers is None
+    np.testing.assert_array_equal(back.metrics["L2_deg"], res.metrics["L2_deg"])
+    with pytest.raises(ValueError, match="no series"):
+        back.err_deg
+
+
+def test_simresult_err_deg_is_desired_minus_actual_in_degrees():
+    res = _labelled_batch()
+    np.testing.assert_allclose(res.err_deg[0], np.tile(np.rad2deg(QD), (6, 1)), rtol=0, atol=1e-12)  # from rest at 0
+    np.testing.assert_allclose(res.err_deg, np.rad2deg(res.qd_rad - res.q_rad), rtol=1e-15, atol=0)
+
+
+def test_simresult_select_reorders_every_trajectory_field():
+    res = _labelled_batch()
+    sub = res.select(["c", "a"])
+    assert sub.controllers == ("c", "a")
+    np.testing.assert_array_equal(sub.q_rad, res.q_rad[:, [2, 0]])
+    np.testing.assert_array_equal(sub.tau_Nm[:, 1], res.tau_Nm[:, 0])
+    np.testing.assert_array_equal(sub.saturated_samples, [2, 0])
+    np.testing.assert_array_equal(sub.metrics["L2_deg"], res.metrics["L2_deg"][[2, 0]])
+    np.testing.assert_array_equal(sub.t_s, res.t_s)
+    with pytest.raises(ValueError, match="'z'"):
+        res.select(["z"])
+
+
+def test_simresult_load_names_a_truncated_file(tmp_path):
+    path = tmp_path / "timeseries.npz"
+    _labelled_batch().save(path)
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2])
+    with pytest.raises(ValueError, match=r"timeseries\.npz: not a readable SimResult"):
+        S.SimResult.load(path)
+
+
+@pytest.mark.parametrize("drop, reshape, message", [
+    ("q_rad", None, "partial series"),
+    ("saturated_samples", None, "no saturated_samples"),
+    (None, ("tau_Nm", lambda a: a[:-1]), r"tau_Nm has shape \(100, 6, 2\), expected \(101, 6, 2\)"),
+    (None, ("metrics.L2_deg", lambda a: a[:3]), r"metrics\.L2_deg has shape \(3,\)"),
+    (None, ("controllers", lambda a: a[:2]), "controllers has shape"),
+])
+def test_simresult_load_rejects_missing_or_misshaped_arrays(tmp_path, drop, reshape, message):
+    path = tmp_path / "whole.npz"
+    _labelled_batch().save(path)
+    with np.load(path) as z:
+        arrays = {k: z[k] for k in z.files}
+    if drop:
+        del arrays[drop]
+    if reshape:
+        arrays[reshape[0]] = reshape[1](arrays[reshape[0]])
+    bad = tmp_path / "broken.npz"
+    np.savez(bad, **arrays)
+    with pytest.raises(ValueError, match=r"broken\.npz: not a whole SimResult: " + message):
+        S.SimResult.load(bad)
+
+
+def test_nominal_gravity_compensation_is_the_models_gravity():
+    """Zero gains, the arm held still by the nominal g(q) alone: the first torque is model.gravity_torque."""
+    c = M.Coefficients()
+    q0 = np.deg2rad([-30.0, 70.0])
+    res = S.simulate(c, c, "pd", S.constant_schedule(q0, [0.0, 0.0], [0.0, 0.0]), t_end_s=0.05,
+                     sample_period_s=H, q0_rad=q0, record=True)
+    np.testing.assert_array_equal(res.tau_Nm[0, 0], M.gravity_torque(c, q0))
+    np.testing.assert_allclose(res.q_rad[-1, 0], q0, rtol=0, atol=1e-12)  # exact compensation: no motion

@@ -1,7 +1,7 @@
 """The registry of the paper's figures: what each one is, shows and needs, in one place.
 
 The figure rule (``workflow/rules/report.smk``) takes its wildcard values,
-report categories, config sections and inputs from here; the report
+report categories, config keys and inputs from here; the report
 (``pdnstudy.report``) its titles and the claim rows shown beside each figure;
 ``pdnstudy.plots.build`` the module that draws it. Pure data: no plotting, no
 file paths (the rule maps each input name to its file).
@@ -45,8 +45,9 @@ class FigureSpec:
     ``name`` is the file stem under ``reports/figures/``; ``title`` its heading
     in the report; ``category`` its report category (the pipeline stage);
     ``module`` the ``pdnstudy.plots`` module whose ``build_<name>`` draws it;
-    ``inputs`` the names (``INPUT_KINDS``) of the files it reads; ``sections``
-    the config sections it reads; ``claims`` the claim-id prefixes whose audit
+    ``inputs`` the names (``INPUT_KINDS``) of the files it reads; ``config``
+    the config keys it reads (dotted paths, ``config_subset``), so that no
+    other change reruns it; ``claims`` the claim-id prefixes whose audit
     rows the report shows beside it; ``paper`` maps each marker to the claim id
     whose value it draws (nested by panel where a figure has several).
     """
@@ -56,7 +57,7 @@ class FigureSpec:
     category: str
     module: str
     inputs: tuple[str, ...] = ()
-    sections: tuple[str, ...] = ()
+    config: tuple[str, ...] = ()
     claims: tuple[str, ...] = ()
     paper: Mapping = field(default_factory=dict)
 
@@ -82,34 +83,34 @@ def _flatten(mapping):
 
 _SPECS = (
     FigureSpec("fig01a_arm", "Fig. 1a — the two-link arm at (−40°, 120°)", "1 Model", "arm",
-               sections=("plant", "regulation")),
+               config=("plant.l_m", "regulation.setpoint_deg")),
     FigureSpec("fig01b_workspace", "Fig. 1b — desired positions (training / held-out) and the owl",
-               "2 Calibration and RBF", "arm", inputs=("points", "owl"), sections=("plant", "montecarlo"),
+               "2 Calibration and RBF", "arm", inputs=("points", "owl"), config=("plant.l_m", "montecarlo.setpoints_deg"),
                claims=("rbf_n_train", "fig1b_", "calib_")),
     FigureSpec("fig02_gains", "Fig. 2 — interpolated gains k_p1(q_d), k_p2(q_d)", "2 Calibration and RBF", "arm",
-               inputs=("network",), sections=("workspace", "rbf"), claims=("rbf_sigma", "rbf_cond11", "rbf_kp")),
+               inputs=("network",), config=("workspace.q1_range_deg", "workspace.q2_range_deg", "rbf.kp_floor"), claims=("rbf_sigma", "rbf_cond11", "rbf_kp")),
     FigureSpec("fig03_regulation", "Fig. 3 — regulation errors and L2 at (−40°, 120°)", "3 Regulation",
-               "regulation", inputs=("regulation_series", "regulation_table", "claims"), sections=("regulation",),
+               "regulation", inputs=("regulation_series", "regulation_table", "claims"), config=("regulation.setpoint_deg",),
                claims=("reg_L2",), paper={"PD": "reg_L2_PD_pct", "Tanh": "reg_L2_Tanh_pct"}),
     FigureSpec("fig04_torques_speeds", "Fig. 4 — torques and joint speeds", "3 Regulation", "regulation",
-               inputs=("regulation_series", "claims"), sections=("plant", "calibration", "regulation"),
+               inputs=("regulation_series", "claims"), config=("plant.tau_max_Nm", "calibration.limits.qdot_dps", "regulation.setpoint_deg"),
                claims=("reg_tau", "reg_qdot", "reg_Ts", "reg_overshoot", "stab_"),
                paper={"tau1": {"PD": "reg_tau1_peak_PD", "PDN": "reg_tau1_peak_PDN", "Tanh": "reg_tau1_initial_Tanh"},
                       "tau2": {"PD": "reg_tau2_peak_PD", "PDN": "reg_tau2_peak_PDN", "Tanh": "reg_tau2_initial_Tanh"}}),
     FigureSpec("fig05_montecarlo_bands", "Fig. 5 — Monte Carlo mean ± 1 sd of the errors", "4 Monte Carlo",
-               "montecarlo", inputs=("regulation_series", "bands"), sections=("regulation", "montecarlo"),
+               "montecarlo", inputs=("regulation_series", "bands"), config=("regulation.setpoint_deg", "montecarlo.setpoints_deg", "montecarlo.horizon_s"),
                claims=("mc1_q1_", "mc1_q2_", "mc1_all_settled", "mcp_all_settled")),
     FigureSpec("fig06_boxplots", "Fig. 6 — Monte Carlo boxplots at (−40°, 120°)", "4 Monte Carlo", "montecarlo",
-               inputs=("trials", "claims"), sections=("montecarlo",),
+               inputs=("trials", "claims"), config=("montecarlo.setpoints_deg", "montecarlo.rel_bound"),
                claims=("mc1_Ts", "mc1_e", "mc1_ISE", "mc1_L2", "mc1_normality"),
                paper={"Ts1_s": {"PDN": "mc1_Ts1_PDN_median"}, "Ts2_s": {"Tanh": "mc1_Ts2_Tanh_median"},
                       "e2_final_deg": {"PD": "mc1_e2_PD_median"}, "ISE_deg2s": {"Tanh": "mc1_ISE_Tanh_median"},
                       "ISE_over_T_deg2": {"Tanh": "mc1_L2_Tanh_median"}}),
     FigureSpec("fig07_disturbance", "Fig. 7 — rejection of a torque pulse on joint 2", "5 Disturbance",
-               "disturbance", inputs=("disturbance_series", "claims"), sections=("disturbance",),
+               "disturbance", inputs=("disturbance_series", "claims"), config=tuple(f"disturbance.{k}" for k in ("setpoint_deg", "joint", "torque_Nm", "start_s", "duration_s")),
                claims=("dist_",), paper={"q2_dip": "dist_q2_min_PD"}),
     FigureSpec("fig08_tracking", "Fig. 8 — point-to-point owl tracking", "6 Tracking", "tracking",
-               inputs=("owl", "tracking_series", "tracking_table", "claims"), sections=("plant", "calibration"),
+               inputs=("owl", "tracking_series", "tracking_table", "claims"), config=("plant.l_m", "calibration.limits.qdot_dps"),
                claims=("trk_",),
                paper={"L2": {"PD": "trk_L2_PD_pct", "PDN": "trk_L2_PDN_pct", "Tanh": "trk_L2_Tanh_pct"},
                       "energy": {"PD": "trk_energy_PD_pct", "PDN": "trk_energy_PDN_pct",
@@ -121,6 +122,18 @@ FIGURE_NAMES = tuple(FIGURES)
 FIGURE_TITLES = MappingProxyType({n: s.title for n, s in FIGURES.items()})
 FIGURE_CLAIMS = MappingProxyType({n: s.claims for n, s in FIGURES.items() if s.claims})
 FIGURE_STAGE = MappingProxyType({n: s.category for n, s in FIGURES.items()})
+
+
+def config_subset(cfg: dict, keys) -> dict:
+    """The nested part of ``cfg`` holding only the dotted ``keys`` (``"plant.l_m"``); a missing key is a KeyError."""
+    out: dict = {}
+    for key in keys:
+        *parents, leaf = key.split(".")
+        src, dst = cfg, out
+        for p in parents:
+            src, dst = src[p], dst.setdefault(p, {})
+        dst[leaf] = src[leaf]
+    return out
 
 
 # --- the paper's values drawn on a figure ------------------------------------------------------

@@ -1,5 +1,5 @@
 # Final stage: the paper's tables and figures, the audit, and the reproduction report, under reports/.
-from pdnstudy.figures import FIGURE_NAMES, FIGURE_STAGE, FIGURES
+from pdnstudy.figures import FIGURE_NAMES, FIGURE_STAGE, FIGURES, config_subset
 
 # The files behind each input name of the figure registry (pdnstudy.figures.INPUT_KINDS).
 FIGURE_INPUT_PATHS = {
@@ -79,7 +79,7 @@ rule figure:
     wildcard_constraints:
         figure="|".join(FIGURE_NAMES),
     params:
-        cfg=lambda w: sections(config, *FIGURES[w.figure].sections),
+        cfg=lambda w: config_subset(config, FIGURES[w.figure].config),
         caption=figure_caption,
     conda:
         "../envs/pdnstudy.yaml"

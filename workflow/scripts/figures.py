@@ -1,7 +1,7 @@
 """Stage `figure`: one of the paper's figures, ``reports/figures/{figure}.png`` and ``.pdf``.
 
 The registry ``pdnstudy.figures`` names each figure's inputs (read here by their kind), its config
-sections (``params.cfg``) and the ``pdnstudy.plots`` function that draws it; paper values are only
+keys (``params.cfg``) and the ``pdnstudy.plots`` function that draws it; paper values are only
 drawn as markers beside ours.
 """
 from pathlib import Path
@@ -29,9 +29,8 @@ sm = snakemake  # noqa: F821
 name = sm.wildcards.figure
 log = get_logger(sm.log[0])
 data = {k: READ[INPUT_KINDS[k]](getattr(sm.input, k)) for k in FIGURES[name].inputs}
-with matplotlib.style.context(str(sm.input.style)):
-    fig = plots.build(name, data, sm.params.cfg)
-png, pdf = plots.save(fig, Path(sm.output.png).with_suffix(""))
+with matplotlib.style.context(str(sm.input.style)):  # the style's savefig/pdf settings apply to saving too
+    png, pdf = plots.save(plots.build(name, data, sm.params.cfg), Path(sm.output.png).with_suffix(""))
 if (str(png), str(pdf)) != (sm.output.png, sm.output.pdf):
     raise ValueError(f"{name}: wrote {png} and {pdf}, the rule declares {sm.output.png} and {sm.output.pdf}")
 log.info("wrote %s and %s from %s", png, pdf, ", ".join(FIGURES[name].inputs) or "the config alone")

@@ -35,7 +35,9 @@ def save(fig: Figure, stem, *, dpi: int = 150) -> tuple[Path, Path]:
 
     The layout is settled and frozen first (``settle_layout``); the PNG drops
     the ``Software`` text chunk and the PDF its ``CreationDate``, so saving the
-    same figure twice gives identical files. Writes are atomic.
+    same figure twice gives identical files. Writes are atomic. Call it inside the
+    same ``matplotlib.style.context`` as the drawing: the style's ``savefig.*``
+    and ``pdf.fonttype`` settings are read when saving.
     """
     stem = Path(stem)
     png, pdf = stem.with_name(stem.name + ".png"), stem.with_name(stem.name + ".pdf")
