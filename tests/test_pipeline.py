@@ -13,8 +13,8 @@ import pytest
 import yaml
 
 import helpers_pipeline as hp
-from pdnstudy.figures import FIGURE_NAMES
 from helpers_pipeline import TEST_CONFIG, copy_run, digests, dry_run, mtimes, snakemake, write_yaml
+from pdnstudy.figures import FIGURE_NAMES
 
 pytestmark = pytest.mark.pipeline
 

@@ -238,7 +238,7 @@ def _report_smk_dict(name):
     import ast
 
     text = (REPO / "workflow/rules/report.smk").read_text()
-    m = re.search(rf"^{name}\s*=\s*(\{{.*?^\}})", text, flags=re.S | re.M)
+    m = re.search(rf"^{name}\s*=\s*(\{{.*?^\}})", text, flags=re.DOTALL | re.MULTILINE)
     assert m, f"{name} not found in report.smk"
     return ast.literal_eval(m.group(1))
 

@@ -389,7 +389,7 @@ def test_simresult_without_series_round_trips_and_has_no_error(tmp_path):
     assert back.q_rad is None and back.controllers is None
     np.testing.assert_array_equal(back.metrics["L2_deg"], res.metrics["L2_deg"])
     with pytest.raises(ValueError, match="no series"):
-        back.err_deg
+        _ = back.err_deg
 
 
 def test_simresult_err_deg_is_desired_minus_actual_in_degrees():

@@ -22,6 +22,8 @@ contiguous rows; results are returned trajectory-major, ``(N, 2)``.
 from __future__ import annotations
 
 import math
+import zipfile
+import zlib
 from dataclasses import dataclass, replace
 from typing import Sequence
 
@@ -128,8 +130,11 @@ class SimResult:
             raise ValueError("this SimResult has no series (simulate with record=True)")
         return (self.qd_rad - self.q_rad) * RAD2DEG
 
-    def select(self, controllers: Sequence[str]) -> "SimResult":
-        """The trajectories of the named ``controllers``, in that order (needs ``self.controllers``)."""
+    def select(self, controllers: Sequence[str]) -> SimResult:
+        """The trajectories of the named ``controllers``, in that order (needs ``self.controllers``).
+
+        Group bands (``err_mean_deg``, ``err_sd_deg``) are not per trajectory and are kept as they are.
+        """
         if self.controllers is None:
             raise ValueError("this SimResult has no controller names to select by")
         missing = [c for c in controllers if c not in self.controllers]
@@ -153,14 +158,14 @@ class SimResult:
         write_npz(path, **arrays)
 
     @classmethod
-    def load(cls, path) -> "SimResult":
+    def load(cls, path) -> SimResult:
         """Read a ``save``d SimResult; a truncated or malformed file raises ``ValueError`` naming it."""
         try:
             with np.load(path, allow_pickle=False) as z:
                 data = {k: z[k] for k in z.files}
         except FileNotFoundError:
             raise
-        except Exception as exc:  # a truncated zip, a bad member, not an npz at all
+        except (OSError, EOFError, ValueError, KeyError, zipfile.BadZipFile, zlib.error) as exc:  # truncated, corrupt
             raise ValueError(f"{path}: not a readable SimResult npz ({type(exc).__name__}: {exc})") from None
         problem = _layout_problem(data)
         if problem:

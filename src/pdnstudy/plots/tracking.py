@@ -67,9 +67,9 @@ def fig08_tracking(owl_xy, xy_tracked_pdn, t, qdot_tanh_dps, qdot_pdn_dps, qdot_
                     ax.axhline(sgn * qdot_max[j], color=JOINT_STYLE[j]["color"], linestyle="-.", linewidth=0.9,
                                alpha=0.8)
         if not to_scale:
-            pk = np.nanmax(np.abs(qd), axis=0)
-            ax.text(0.99, 0.97, "limits ±{:g}, ±{:g} deg/s: off scale\npeaks = {:.0f} %, {:.0f} % of them".format(
-                        qdot_max[0], qdot_max[1], 100 * pk[0] / qdot_max[0], 100 * pk[1] / qdot_max[1]),
+            pct = 100 * np.nanmax(np.abs(qd), axis=0) / qdot_max
+            ax.text(0.99, 0.97, f"limits ±{qdot_max[0]:g}, ±{qdot_max[1]:g} deg/s: off scale\n"
+                                f"peaks = {pct[0]:.0f} %, {pct[1]:.0f} % of them",
                     transform=ax.transAxes, ha="right", va="top", fontsize=7,
                     bbox={"boxstyle": "round,pad=0.2", "facecolor": "white", "edgecolor": "0.7", "alpha": 0.9})
         time_xlim(ax, t)
