@@ -233,13 +233,13 @@ def test_style_file_settings():
 REPO = Path(__file__).resolve().parents[1]
 
 
-def _report_smk_dict(name):
-    """A literal dict constant of workflow/rules/report.smk (Snakemake, not Python)."""
+def _rules_dict(name, smk="common.smk"):
+    """A literal dict constant of workflow/rules/<smk> (Snakemake, not Python)."""
     import ast
 
-    text = (REPO / "workflow/rules/report.smk").read_text()
+    text = (REPO / "workflow/rules" / smk).read_text()
     m = re.search(rf"^{name}\s*=\s*(\{{.*?^\}})", text, flags=re.DOTALL | re.MULTILINE)
-    assert m, f"{name} not found in report.smk"
+    assert m, f"{name} not found in {smk}"
     return ast.literal_eval(m.group(1))
 
 
@@ -274,7 +274,7 @@ def test_registry_claim_ids_exist_in_claims_yaml():
 
 
 def test_registry_inputs_are_all_mapped_to_files_by_the_rule():
-    paths = _report_smk_dict("FIGURE_INPUT_PATHS")
+    paths = _rules_dict("FIGURE_INPUT_PATHS")
     assert set(paths) == set(FIG.INPUT_KINDS)
     used = {i for spec in FIG.FIGURES.values() for i in spec.inputs}
     assert used == set(FIG.INPUT_KINDS)  # no input kind nobody reads

@@ -1,20 +1,4 @@
 # Final stage: the paper's tables and figures, the audit, and the reproduction report, under reports/.
-from pdnstudy.figures import FIGURE_NAMES, FIGURE_STAGE, FIGURES, config_subset
-
-# The files behind each input name of the figure registry (pdnstudy.figures.INPUT_KINDS).
-FIGURE_INPUT_PATHS = {
-    "points": "results/workspace/points.csv",
-    "network": "results/rbf/network.json",
-    "regulation_series": "results/default/regulation/timeseries.npz",
-    "regulation_table": "results/default/regulation/regulation.csv",
-    "bands": "results/default/montecarlo/bands.npz",
-    "trials": "results/default/montecarlo/trials.csv",
-    "disturbance_series": "results/disturbance/timeseries.npz",
-    "tracking_series": "results/default/tracking/timeseries.npz",
-    "tracking_table": "results/default/tracking/tracking.csv",
-    "owl": "results/default/tracking/owl.csv",
-    "claims": "data/claims.yaml",
-}
 TABLE_SOURCES = {
     "regulation": "results/default/regulation/regulation.csv",
     "montecarlo_summary": "results/default/stats/summary.csv",
@@ -52,20 +36,6 @@ rule tables:
         "logs/tables.log",
     script:
         "../scripts/publish_tables.py"
-
-
-def figure_inputs(wildcards):
-    """What one figure reads (its registry entry's inputs), its style, and the code that draws it."""
-    spec = FIGURES[wildcards.figure]
-    code = ["figures", "plots/__init__", "plots/style", "plots/panels", "plots/output", f"plots/{spec.module}",
-            "model", "rbf", "simulate"]
-    return {**{k: FIGURE_INPUT_PATHS[k] for k in spec.inputs}, "style": "workflow/report/pdnstudy.mplstyle",
-            "lib": lib(*code)}
-
-
-def figure_caption(wildcards):
-    """The figure's caption (workflow/report/<figure>.rst), passed to the report through ../report/figure.rst."""
-    return Path(workflow.basedir, "workflow/report", f"{wildcards.figure}.rst").read_text()
 
 
 rule figure:
