@@ -366,11 +366,9 @@ def test_build_every_registry_figure_from_loaded_inputs(loaded, name, n_paper):
     fig = plots.build(name, {k: data[k] for k in spec.inputs}, cfg)
     assert isinstance(fig, Figure)
     assert len(_paper_artists(fig)) == n_paper  # exactly the registry's claims present in ``claims``
-    with pytest.raises(ValueError, match="needs the inputs"):
-        if spec.inputs:
-            plots.build(name, {}, cfg)
-        else:
-            raise ValueError("needs the inputs (none: nothing to miss)")
+    if spec.inputs:
+        with pytest.raises(ValueError, match=rf"{name} needs the inputs \['{spec.inputs[0]}'"):
+            plots.build(name, {k: data[k] for k in spec.inputs[1:]}, cfg)
 
 
 def test_build_selects_the_series_by_controller_name(loaded):
