@@ -84,13 +84,12 @@ statistics:
   ci_level: 0.95
   bootstrap_resamples: 2000
   ci_method: percentile           # percentile | BCa
-  test: kruskal                   # kruskal (the paper's) | friedman (paired by plant) decides the verdicts
 
 sensitivity:                      # variants of the same rules: only overrides are listed
-  run: [band_2pct, sd_10pct, physical, horizon_5s, friedman]
+  run: [band_2pct, sd_10pct, physical, horizon_5s, bca]
   variants:
     band_2pct: {metrics: {settling_band: 0.02}}
     sd_10pct: {montecarlo: {rel_sd: 0.10}}
     physical: {montecarlo: {mode: physical}}
     horizon_5s: {montecarlo: {horizon_s: 5.0}}
-    friedman: {statistics: {test: friedman}}
+    bca: {statistics: {ci_method: BCa}}   # the CIs decide Monte Carlo verdicts

@@ -308,13 +308,13 @@ def test_tiny_config_is_valid_and_variants_reach_the_montecarlo(base_cfg, tiny_c
     assert variant_config(base_cfg, "sd_10pct")["montecarlo"]["rel_sd"] == 0.10
     assert base_cfg["montecarlo"]["rel_sd"] == 0.05          # the default is not modified
     # a variant that changes nothing the Monte Carlo reads reuses the default's trials
-    assert effective_variant(base_cfg, "friedman", "montecarlo") == "default"
+    assert effective_variant(base_cfg, "bca", "montecarlo") == "default"
     assert effective_variant(base_cfg, "horizon_5s", "tracking") == "default"
     for v in ("sd_10pct", "physical", "horizon_5s", "band_2pct"):
         assert effective_variant(base_cfg, v, "montecarlo") == v
     # the settling band enters the regulation table's Ts: the 2 % variant reruns regulation, others do not
     assert effective_variant(base_cfg, "band_2pct", "regulation") == "band_2pct"
-    for v in ("sd_10pct", "physical", "horizon_5s", "friedman"):
+    for v in ("sd_10pct", "physical", "horizon_5s", "bca"):
         assert effective_variant(base_cfg, v, "regulation") == "default"
 
 

@@ -89,10 +89,9 @@ statistics:
   ci_level: 0.95
   bootstrap_resamples: 200
   ci_method: percentile
-  test: kruskal
 
 sensitivity:                      # two variants: one reruns the Monte Carlo, one reuses the default's
-  run: [band_2pct, friedman]
+  run: [band_2pct, bca]
   variants:
     band_2pct: {metrics: {settling_band: 0.02}}
-    friedman: {statistics: {test: friedman}}
+    bca: {statistics: {ci_method: BCa}}

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-STAT_TABLES = ("summary", "lilliefors", "kruskal_wallis", "dunn", "paired", "improvement", "robustness")
+STAT_TABLES = ("summary", "lilliefors", "kruskal_wallis", "dunn", "paired", "improvement", "robustness",
+               "pairwise")
 NETWORK = "results/rbf/network.json"
 
 
@@ -23,4 +24,5 @@ def audit_table_paths(variant: str = "default", tracking_variant: str = "default
         "disturbance": "results/disturbance/disturbance.csv",
         "tracking": f"results/{tracking_variant}/tracking/tracking.csv",
         "rbf_fit": "results/rbf/rbf_fit.csv",
+        "calibration": "results/calibration/gains.csv",
     }

@@ -19,8 +19,14 @@ from statsmodels.stats.diagnostic import lilliefors as _lilliefors
 __all__ = [
     "lilliefors_normality", "kruskal_wallis", "bootstrap_median_ci", "dunn_holm",
     "cliffs_delta", "friedman_paired", "wilcoxon_holm", "improvement_over_worst",
-    "significance_text",
+    "significance_text", "holm", "censor", "paired_differences", "paired_test",
+    "paired_bootstrap", "TIES_DOMINATE",
 ]
+
+#: A paired comparison uses the sign test instead of Wilcoxon's signed-rank test when at least this
+#: fraction of the paired differences is exactly zero (settling times live on the sample grid);
+#: docs/verdict_rules.md.
+TIES_DOMINATE = 0.5
 
 
 BOOTSTRAP_BATCH_VALUES = 4_000_000
@@ -30,6 +36,11 @@ def _clean(x) -> np.ndarray:
     """Return ``x`` as a 1-D float array with NaNs removed."""
     a = np.asarray(x, dtype=float).ravel()
     return a[~np.isnan(a)]
+
+
+def holm(p) -> np.ndarray:
+    """Holm's step-down adjustment of ``p`` (NaNs stay NaN and do not count)."""
+    return _holm(p)
 
 
 def _holm(p) -> np.ndarray:
@@ -299,3 +310,98 @@ def significance_text(p: float, alpha: float = 0.05) -> str:
     if p is None or not np.isfinite(p):
         return "p = n/a"
     return f"p < {alpha:g}" if p < alpha else f"p = {p:.3f}"
+
+
+# ----------------------------------------------------------------- censoring and paired comparisons
+def censor(x, settled) -> np.ndarray:
+    """Right-censor at the horizon: values of trials that did not settle become ``+inf``.
+
+    A settling time that never happened is longer than any observed one; ``+inf`` ranks it last in
+    rank tests and keeps it in the median (which stays finite while fewer than half are censored).
+    Trials are never dropped (docs/verdict_rules.md, "Censoring").
+    """
+    a = np.asarray(x, dtype=float).copy()
+    ok = np.asarray(settled, dtype=bool)
+    a[~ok] = np.inf
+    return a
+
+
+def paired_differences(a, b) -> np.ndarray:
+    """``a - b`` per plant; two censored values (``inf - inf``) are a tie (0); NaN pairs dropped."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    both = np.isinf(a) & np.isinf(b) & (np.sign(a) == np.sign(b))
+    with np.errstate(invalid="ignore"):
+        d = np.where(both, 0.0, a - b)
+    return d[~np.isnan(d)]
+
+
+def paired_test(a, b, *, ties_dominate: float = TIES_DOMINATE) -> dict:
+    """Two-sided paired comparison of ``a`` and ``b`` (same plants, same order).
+
+    Wilcoxon signed-rank (zeros dropped, scipy's default) unless at least ``ties_dominate`` of
+    the differences are zero, then the exact sign test on the non-zero differences.
+
+    Returns
+    -------
+    dict
+        ``test`` ("wilcoxon" | "sign" | "none"), ``stat`` (W, or the number of positive
+        differences), ``p``, ``n`` (pairs), ``zero_fraction``, ``median_diff`` (median of a - b)
+        and ``direction``: -1 if a tends to be lower than b (negative rank sum / more negative
+        signs), +1 if higher, 0 if balanced.
+    """
+    d = paired_differences(a, b)
+    n = int(d.size)
+    out = {"test": "none", "stat": np.nan, "p": np.nan, "n": n, "zero_fraction": np.nan,
+           "median_diff": np.nan, "direction": 0}
+    if n == 0:
+        return out
+    nz = d[d != 0]
+    out.update(zero_fraction=float(1 - nz.size / n), median_diff=float(np.median(d)))
+    if nz.size == 0:
+        out.update(test="sign", stat=0.0, p=1.0)
+        return out
+    if out["zero_fraction"] >= ties_dominate:
+        k = int((nz > 0).sum())
+        out.update(test="sign", stat=float(k), p=float(_st.binomtest(k, nz.size, 0.5).pvalue),
+                   direction=int(np.sign(2 * k - nz.size)))
+        return out
+    r = _st.rankdata(np.abs(nz))
+    r_plus, r_minus = float(r[nz > 0].sum()), float(r[nz < 0].sum())
+    res = _st.wilcoxon(nz, alternative="two-sided")
+    out.update(test="wilcoxon", stat=float(res.statistic), p=float(res.pvalue),
+               direction=int(np.sign(r_plus - r_minus)))
+    return out
+
+
+def paired_bootstrap(columns: Mapping[str, object], strata, pairs, *, n_resamples: int, level: float,
+                     seed) -> dict:
+    """Paired bootstrap over plants (rows), resampled within each stratum (set-point).
+
+    For each ``(a, b)`` in ``pairs``: percentile CIs of the median of the paired differences
+    ``a - b`` (:func:`paired_differences` per row) and of ``pct = 100 (median_b - median_a) /
+    median_b``, the paper's "a is pct % better than b" (lower is better), from the same resamples.
+
+    Returns
+    -------
+    dict
+        ``(a, b) -> {"diff_ci_low", "diff_ci_high", "pct_ci_low", "pct_ci_high"}``.
+    """
+    cols = {k: np.asarray(v, dtype=float) for k, v in columns.items()}
+    strata = np.asarray(strata)
+    rng = np.random.default_rng(seed)
+    idx = np.concatenate([rng.choice(np.flatnonzero(strata == s), size=(n_resamples, int((strata == s).sum())))
+                          for s in np.unique(strata)], axis=1)
+    lo_q, hi_q = 50 * (1 - level), 50 * (1 + level)
+    med = {k: np.median(v[idx], axis=1) for k, v in cols.items()}
+    out = {}
+    for a, b in pairs:
+        x, y = cols[a][idx], cols[b][idx]
+        both = np.isinf(x) & np.isinf(y) & (np.sign(x) == np.sign(y))
+        with np.errstate(invalid="ignore"):
+            d = np.median(np.where(both, 0.0, x - y), axis=1)
+            pct = 100.0 * (med[b] - med[a]) / med[b]
+        pct = np.where(np.isfinite(med[a]) & np.isfinite(med[b]), pct, np.nan)
+        q = lambda v, p: float(np.nanpercentile(v, p)) if (~np.isnan(v)).any() else np.nan  # noqa: E731
+        out[(a, b)] = {"diff_ci_low": q(d, lo_q), "diff_ci_high": q(d, hi_q),
+                       "pct_ci_low": q(pct, lo_q), "pct_ci_high": q(pct, hi_q)}
+    return out

@@ -176,13 +176,12 @@ properties:
   statistics:
     type: object
     additionalProperties: false
-    required: [alpha, ci_level, bootstrap_resamples, ci_method, test]
+    required: [alpha, ci_level, bootstrap_resamples, ci_method]
     properties:
       alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
       ci_level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
       bootstrap_resamples: {type: integer, minimum: 100}
       ci_method: {enum: [percentile, BCa]}
-      test: {enum: [kruskal, friedman]}
   sensitivity:
     type: object
     additionalProperties: false
