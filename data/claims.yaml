@@ -2,1387 +2,1575 @@
 # This file is the ONLY place where the paper's numbers live. They are compared against the
 # pipeline's tables by src/pdnstudy/audit.py and never feed a reproduced value.
 #
-# Format: a list of mappings with id, section, quote (exact, short), kind, unit, value, rule,
-# quantity (table kinds: {table, where, column, by?, reduce?, key?, threshold?, label?}; a plain
-# string for consistency / not_checkable), optional caveat (appended to the note) and optional
-# paper_text (how the paper's value is shown). A value claim's `value` may be {expr, inputs}: a
-# number the paper implies (e.g. a worst median from "best median + % improvement").
+# Format: a list of mappings with id, section, quote (exact, short), kind, check, unit, value,
+# rule, quantity (table checks: {table, where, column, by?, reduce?, key?, threshold?, ci?, per?,
+# label?}; a plain string for formula / not_checkable), inputs (formula), optional caveat
+# (appended to the note) and optional paper_text (how the paper's value is printed, which sets
+# its precision). A value claim's `value` may be {expr, inputs}: a number the paper implies
+# (e.g. a worst median from "best median + % improvement"); its precision follows from the
+# printed precision of the inputs.
 #
-# Tolerance policy (written into every claim; partly = within partly_factor x tol, default 3):
-#   rel_tol 0.01   numbers fixed by the configuration or closed-form arithmetic: gains, sigma,
-#                  tuning rule (6).
-#   abs_tol 0      counts (trials, training points).
-#   rel_tol 0.05   simulated quantities: torques, Monte Carlo medians and CI bounds, improvement
-#                  percentages, tracking percentages. The paper leaves the integrator, settling
-#                  band, Monte Carlo sd, workspace points and owl unspecified (DESIGN §3, §8-10),
-#                  so agreement closer than a few percent is not expected.
-#   abs_tol 1.0    percentage points, for percentages of a reference that lie near 100 %
-#                  (regulation L2 99.62 %, 96.1 %): a 5 % relative band around 99.62 % would also
-#                  accept the opposite ranking; the ranking is a separate claim.
-#   bounds         exactly the paper's limits (135 / 270 deg/s, 150 / 15 Nm, 2.5 s, sigma rule 0.5).
-#   consistency    tol = half a unit of the stated number's last digit, widened by the rounding of
-#                  the inputs where that matters (stated per claim).
-# Normality: `bound` on lilliefors.p with reduce fraction_below 0.05 and limit >= 1, i.e. the
-#   claim holds only if normality is rejected for every (metric, controller) cell of the paper's
-#   six metrics; the note reports how many cells were rejected.
-# Disturbance magnitude: each controller's q2 dip as a `value` claim, centre -22.5 deg with
-#   abs_tol 2.5 (the paper's "about -20 to -25"), partly within 5 deg; rankings by |q2_min|.
+# kind: result (decided by what the pipeline simulated), consistency (the paper's own numbers
+#       against each other or physics), setup (a value the study is configured with).
+# check: value | bound | ranking | significance | formula | not_checkable.
+#
+# The verdict rules (families mc / mc_bound / deterministic, limits, rankings by paired evidence,
+# censoring, margins and their reasons) are stated once, in docs/verdict_rules.md, and
+# implemented in src/pdnstudy/verdicts.py. No claim carries its own tolerance; a value rule says
+# only which family it belongs to and, where the paper states them, its own CI (paper_ci), an
+# interval ("about -20 to -25": half_width) or the reference of a "% of" number (reference).
 
-# ------------------------------------------------------------------ 2 / 4.1 gains and tuning rule
 - id: tune_kp1_rule
-  section: "2"
+  section: '2'
   quote: 'can be theoretically approximated according to the tuning rule [11]'
-  kind: value
-  unit: "Nm/rad"
-  value: {expr: "(tau_max - kg) / radians(err_deg)", inputs: {tau_max: 150, kg: 40.28, err_deg: 40}}
-  quantity: {table: tuning_rule, where: {joint: 1}, column: kp_rule, label: "rule (6) bound on k_p1"}
-  rule: {rel_tol: 0.01}
-  caveat: "initial error 40 deg from rest at q(0) = 0 (DESIGN §3)"
+  kind: setup
+  check: value
+  unit: Nm/rad
+  value: {expr: (tau_max - kg) / radians(err_deg), inputs: {tau_max: 150, kg: 40.28, err_deg: 40}}
+  quantity: {table: tuning_rule, where: {joint: 1}, column: kp_rule, label: rule (6) bound on k_p1}
+  rule: {}
+  caveat: initial error 40 deg from rest at q(0) = 0 (DESIGN §3)
 
 - id: tune_kp2_rule
-  section: "2"
+  section: '2'
   quote: 'can be theoretically approximated according to the tuning rule [11]'
-  kind: value
-  unit: "Nm/rad"
-  value: {expr: "(tau_max - kg) / radians(err_deg)", inputs: {tau_max: 15, kg: 1.81, err_deg: 120}}
-  quantity: {table: tuning_rule, where: {joint: 2}, column: kp_rule, label: "rule (6) bound on k_p2"}
-  rule: {rel_tol: 0.01}
-  caveat: "initial error 120 deg from rest at q(0) = 0 (DESIGN §3)"
+  kind: setup
+  check: value
+  unit: Nm/rad
+  value: {expr: (tau_max - kg) / radians(err_deg), inputs: {tau_max: 15, kg: 1.81, err_deg: 120}}
+  quantity: {table: tuning_rule, where: {joint: 2}, column: kp_rule, label: rule (6) bound on k_p2}
+  rule: {}
+  caveat: initial error 120 deg from rest at q(0) = 0 (DESIGN §3)
 
 - id: tune_kp1_consistency
-  section: "4.1"
+  section: '4.1'
   quote: '$k_{p1} = 157$'
   kind: consistency
-  unit: "Nm/rad"
+  check: formula
+  unit: Nm/rad
   value: 157
-  quantity: "rule (6) with Table 1 (tau1_max, k_g1) and q~1(0) = 40 deg vs the PD gain k_p1"
+  quantity: rule (6) with Table 1 (tau1_max, k_g1) and q~1(0) = 40 deg vs the PD gain k_p1
   inputs: {tau_max: 150, kg: 40.28, err_deg: 40}
-  rule: {expr: "(tau_max - kg) / radians(err_deg)", expect: 157, tol: 0.5}   # 157 is printed as an integer
-  caveat: "(6) is an upper bound; 157 < 157.16 satisfies it"
+  rule: {expr: (tau_max - kg) / radians(err_deg), expect: 157, tol: 0.5}
+  caveat: (6) is an upper bound; 157 < 157.16 satisfies it
 
 - id: tune_kp2_consistency
-  section: "4.1"
+  section: '4.1'
   quote: '$k_{p2} = 6.3$'
   kind: consistency
-  unit: "Nm/rad"
+  check: formula
+  unit: Nm/rad
   value: 6.3
-  quantity: "rule (6) with Table 1 (tau2_max, k_g2) and q~2(0) = 120 deg vs the PD gain k_p2"
+  quantity: rule (6) with Table 1 (tau2_max, k_g2) and q~2(0) = 120 deg vs the PD gain k_p2
   inputs: {tau_max: 15, kg: 1.81, err_deg: 120}
-  rule: {expr: "(tau_max - kg) / radians(err_deg)", expect: 6.3, tol: 0.05}  # 6.3 printed to 0.1
-  caveat: "strictly, 6.3 exceeds the bound 6.298 of (6) by 0.002 (rounding)"
+  rule: {expr: (tau_max - kg) / radians(err_deg), expect: 6.3, tol: 0.05}
+  caveat: strictly, 6.3 exceeds the bound 6.298 of (6) by 0.002 (rounding)
 
 - id: cfg_PD_kp1
-  section: "4.1"
+  section: '4.1'
   quote: '$k_{p1} = 157$'
-  kind: value
-  unit: "Nm/rad"
+  kind: setup
+  check: value
+  unit: Nm/rad
   value: 157
-  quantity: {table: regulation, where: {controller: PD}, column: kp1, label: "PD gain k_p1 used"}
-  rule: {rel_tol: 0.01}
+  quantity: {table: regulation, where: {controller: PD}, column: kp1, label: PD gain k_p1 used}
+  rule: {}
 
 - id: cfg_PD_kp2
-  section: "4.1"
+  section: '4.1'
   quote: '$k_{p2} = 6.3$'
-  kind: value
-  unit: "Nm/rad"
+  kind: setup
+  check: value
+  unit: Nm/rad
   value: 6.3
-  quantity: {table: regulation, where: {controller: PD}, column: kp2, label: "PD gain k_p2 used"}
-  rule: {rel_tol: 0.01}
+  quantity: {table: regulation, where: {controller: PD}, column: kp2, label: PD gain k_p2 used}
+  rule: {}
 
 - id: cfg_PD_kv1
-  section: "4.1"
+  section: '4.1'
   quote: '$k_{v1} = 0.3k_{p1}$'
-  kind: value
-  unit: "Nm s/rad"
-  value: {expr: "rho * kp", inputs: {rho: 0.3, kp: 157}}
-  quantity: {table: regulation, where: {controller: PD}, column: kv1, label: "PD gain k_v1 used"}
-  rule: {rel_tol: 0.01}
+  kind: setup
+  check: value
+  unit: Nm s/rad
+  value: {expr: rho * kp, inputs: {rho: 0.3, kp: 157}}
+  quantity: {table: regulation, where: {controller: PD}, column: kv1, label: PD gain k_v1 used}
+  rule: {}
 
 - id: cfg_PD_kv2
-  section: "4.1"
+  section: '4.1'
   quote: '$k_{v2} = 0.45k_{p2}$'
-  kind: value
-  unit: "Nm s/rad"
-  value: {expr: "rho * kp", inputs: {rho: 0.45, kp: 6.3}}
-  quantity: {table: regulation, where: {controller: PD}, column: kv2, label: "PD gain k_v2 used"}
-  rule: {rel_tol: 0.01}
+  kind: setup
+  check: value
+  unit: Nm s/rad
+  value: {expr: rho * kp, inputs: {rho: 0.45, kp: 6.3}}
+  quantity: {table: regulation, where: {controller: PD}, column: kv2, label: PD gain k_v2 used}
+  rule: {}
 
 - id: cfg_Tanh_kp1
-  section: "4.1"
+  section: '4.1'
   quote: 'with $k_{p1} = 100$'
-  kind: value
-  unit: "Nm"
+  kind: setup
+  check: value
+  unit: Nm
   value: 100
-  quantity: {table: regulation, where: {controller: Tanh}, column: kp1, label: "Tanh gain k_p1 used"}
-  rule: {rel_tol: 0.01}
+  quantity: {table: regulation, where: {controller: Tanh}, column: kp1, label: Tanh gain k_p1 used}
+  rule: {}
 
 - id: cfg_Tanh_kp2
-  section: "4.1"
+  section: '4.1'
   quote: '$k_{p2} = 6.3$'
-  kind: value
-  unit: "Nm"
+  kind: setup
+  check: value
+  unit: Nm
   value: 6.3
-  quantity: {table: regulation, where: {controller: Tanh}, column: kp2, label: "Tanh gain k_p2 used"}
-  rule: {rel_tol: 0.01}
+  quantity: {table: regulation, where: {controller: Tanh}, column: kp2, label: Tanh gain k_p2 used}
+  rule: {}
 
 - id: cfg_Tanh_kv1
-  section: "4.1"
+  section: '4.1'
   quote: '$k_{v1} = 0.65k_{p1}$'
-  kind: value
-  unit: "Nm"
-  value: {expr: "rho * kp", inputs: {rho: 0.65, kp: 100}}
-  quantity: {table: regulation, where: {controller: Tanh}, column: kv1, label: "Tanh gain k_v1 used"}
-  rule: {rel_tol: 0.01}
+  kind: setup
+  check: value
+  unit: Nm
+  value: {expr: rho * kp, inputs: {rho: 0.65, kp: 100}}
+  quantity: {table: regulation, where: {controller: Tanh}, column: kv1, label: Tanh gain k_v1 used}
+  rule: {}
 
 - id: cfg_Tanh_kv2
-  section: "4.1"
+  section: '4.1'
   quote: '$k_{v2} = 0.65k_{p2}$'
-  kind: value
-  unit: "Nm"
-  value: {expr: "rho * kp", inputs: {rho: 0.65, kp: 6.3}}
-  quantity: {table: regulation, where: {controller: Tanh}, column: kv2, label: "Tanh gain k_v2 used"}
-  rule: {rel_tol: 0.01}
+  kind: setup
+  check: value
+  unit: Nm
+  value: {expr: rho * kp, inputs: {rho: 0.65, kp: 6.3}}
+  quantity: {table: regulation, where: {controller: Tanh}, column: kv2, label: Tanh gain k_v2 used}
+  rule: {}
 
-# ------------------------------------------------------------------ 3.1 / 4.1 RBF networks
 - id: rbf_sigma1
-  section: "4.1"
+  section: '4.1'
   quote: '$\sigma_1 = 7.8$'
-  kind: value
-  unit: "deg"
+  kind: setup
+  check: value
+  unit: deg
   value: 7.8
-  quantity: {table: rbf_fit, where: {joint: 1}, column: sigma_deg, label: "RBF width sigma_1"}
-  rule: {rel_tol: 0.01}
+  quantity: {table: rbf_fit, where: {joint: 1}, column: sigma_deg, label: RBF width sigma_1}
+  rule: {}
 
 - id: rbf_sigma2
-  section: "4.1"
+  section: '4.1'
   quote: '$\sigma_2 = 13.8$'
-  kind: value
-  unit: "deg"
+  kind: setup
+  check: value
+  unit: deg
   value: 13.8
-  quantity: {table: rbf_fit, where: {joint: 2}, column: sigma_deg, label: "RBF width sigma_2"}
-  rule: {rel_tol: 0.01}
+  quantity: {table: rbf_fit, where: {joint: 2}, column: sigma_deg, label: RBF width sigma_2}
+  rule: {}
 
 - id: rbf_cond11_joint1
-  section: "4.1"
+  section: '4.1'
   quote: 'The condition in (11) is satisfied with $\sigma_1 = 7.8$'
-  kind: bound
-  unit: "-"
-  value: "< 0.5"
-  quantity: {table: rbf_fit, where: {joint: 1}, column: max_offdiag_activation,
-             label: "largest off-diagonal Gaussian activation, network 1"}
-  rule: {op: "<", limit: 0.5}
+  kind: result
+  check: bound
+  unit: '-'
+  value: < 0.5
+  quantity: {table: rbf_fit, where: {joint: 1}, column: max_offdiag_activation, label: 'largest off-diagonal Gaussian activation, network 1'}
+  rule: {op: <, limit: 0.5}
 
 - id: rbf_cond11_joint2
-  section: "4.1"
+  section: '4.1'
   quote: '$\sigma_2 = 13.8$'
-  kind: bound
-  unit: "-"
-  value: "< 0.5"
-  quantity: {table: rbf_fit, where: {joint: 2}, column: max_offdiag_activation,
-             label: "largest off-diagonal Gaussian activation, network 2"}
-  rule: {op: "<", limit: 0.5}
+  kind: result
+  check: bound
+  unit: '-'
+  value: < 0.5
+  quantity: {table: rbf_fit, where: {joint: 2}, column: max_offdiag_activation, label: 'largest off-diagonal Gaussian activation, network 2'}
+  rule: {op: <, limit: 0.5}
 
 - id: rbf_kp1_positive
-  section: "4.1"
+  section: '4.1'
   quote: 'the obtained functions $k_{p1}(q_d) > 0$'
-  kind: bound
-  unit: "Nm/rad"
-  value: "> 0"
-  quantity: {table: rbf_fit, where: {joint: 1}, column: kp_min_workspace,
-             label: "minimum of k_p1(q_d) over the workspace"}
-  rule: {op: ">", limit: 0}
-  caveat: "our maps carry a positivity floor (config rbf.kp_floor); rbf_fit.floor_fraction says how much of the workspace needs it"
+  kind: result
+  check: bound
+  unit: Nm/rad
+  value: '> 0'
+  quantity: {table: rbf_fit, where: {joint: 1}, column: kp_min_workspace, label: minimum of k_p1(q_d) over the workspace}
+  rule: {op: '>', limit: 0}
+  caveat: our maps carry a positivity floor (config rbf.kp_floor); rbf_fit.floor_fraction says how much of the workspace needs it
 
 - id: rbf_kp2_positive
-  section: "4.1"
+  section: '4.1'
   quote: '$k_{p2}(q_d) > 0$'
-  kind: bound
-  unit: "Nm/rad"
-  value: "> 0"
-  quantity: {table: rbf_fit, where: {joint: 2}, column: kp_min_workspace,
-             label: "minimum of k_p2(q_d) over the workspace"}
-  rule: {op: ">", limit: 0}
-  caveat: "our maps carry a positivity floor (config rbf.kp_floor); rbf_fit.floor_fraction says how much of the workspace needs it"
+  kind: result
+  check: bound
+  unit: Nm/rad
+  value: '> 0'
+  quantity: {table: rbf_fit, where: {joint: 2}, column: kp_min_workspace, label: minimum of k_p2(q_d) over the workspace}
+  rule: {op: '>', limit: 0}
+  caveat: our maps carry a positivity floor (config rbf.kp_floor); rbf_fit.floor_fraction says how much of the workspace needs it
 
 - id: rbf_n_train
-  section: "4.1"
+  section: '4.1'
   quote: 'selecting 50 of the 100 desired positions'
-  kind: value
-  unit: "points"
+  kind: setup
+  check: value
+  unit: points
   value: 50
-  quantity: {table: rbf_fit, where: {joint: 1}, column: n_train, label: "training points per network"}
-  rule: {abs_tol: 0}
+  quantity: {table: rbf_fit, where: {joint: 1}, column: n_train, label: training points per network}
+  rule: {}
 
 - id: fig1b_points
-  section: "3.1"
+  section: '3.1'
   quote: 'Desired positions in the workspace for RBF training'
-  kind: not_checkable
-  unit: "-"
-  value: "100 points of Fig. 1b"
-  quantity: "workspace training / held-out points"
-  reason: "the 100 workspace points of Fig. 1b are not published; ours are a deterministic grid from the config (DESIGN §10)"
+  kind: setup
+  check: not_checkable
+  unit: '-'
+  value: 100 points of Fig. 1b
+  quantity: workspace training / held-out points
+  reason: the 100 workspace points of Fig. 1b are not published; ours are a deterministic grid from the config (DESIGN §10)
 
 - id: calib_gains
-  section: "4.1"
+  section: '4.1'
   quote: 'The tuning process aimed to optimize the 100 gains'
-  kind: not_checkable
-  unit: "Nm/rad"
-  value: "100 calibrated gain pairs"
-  quantity: "calibrated k_p1, k_p2 at the 100 points"
-  reason: "the paper publishes neither the 100 calibrated gain pairs nor their achieved overshoot / settling, so the calibration can be re-run but not compared"
+  kind: setup
+  check: not_checkable
+  unit: Nm/rad
+  value: 100 calibrated gain pairs
+  quantity: calibrated k_p1, k_p2 at the 100 points
+  reason: the paper publishes neither the 100 calibrated gain pairs nor their achieved overshoot / settling, so the calibration can be re-run but not compared
 
 - id: reg_overshoot1_PDN
-  section: "4.1"
+  section: '4.1'
   quote: 'less than 1% overshoot'
-  kind: bound
-  unit: "%"
-  value: "< 1"
-  quantity: {table: regulation, where: {controller: PDN}, column: overshoot1_pct, label: "PDN overshoot of q1"}
-  rule: {op: "<", limit: 1.0}
-  caveat: "criterion stated for the calibrated training points; checked at the regulation set-point, where PDN's gains are interpolated"
+  kind: result
+  check: bound
+  unit: '%'
+  value: < 1
+  quantity: {table: regulation, where: {controller: PDN}, column: overshoot1_pct, label: PDN overshoot of q1}
+  rule: {op: <, limit: 1.0}
+  caveat: criterion stated for the calibrated training points; checked at the regulation set-point, where PDN's gains are interpolated
 
 - id: reg_overshoot2_PDN
-  section: "4.1"
+  section: '4.1'
   quote: 'less than 1% overshoot'
-  kind: bound
-  unit: "%"
-  value: "< 1"
-  quantity: {table: regulation, where: {controller: PDN}, column: overshoot2_pct, label: "PDN overshoot of q2"}
-  rule: {op: "<", limit: 1.0}
-  caveat: "criterion stated for the calibrated training points; checked at the regulation set-point, where PDN's gains are interpolated"
+  kind: result
+  check: bound
+  unit: '%'
+  value: < 1
+  quantity: {table: regulation, where: {controller: PDN}, column: overshoot2_pct, label: PDN overshoot of q2}
+  rule: {op: <, limit: 1.0}
+  caveat: criterion stated for the calibrated training points; checked at the regulation set-point, where PDN's gains are interpolated
 
-# ------------------------------------------------------------------ 3.2 stability
 - id: stab_lyapunov
-  section: "3.2"
+  section: '3.2'
   quote: 'Thus, global stability of the equilibrium point'
-  kind: bound
-  unit: "-"
-  value: "V-dot <= 0"
-  quantity: {table: stability, column: passes, reduce: all,
-             label: "Lyapunov function (13) non-increasing along the PD and PDN trajectories"}
-  rule: {op: ">=", limit: 1}
-  caveat: "numerical check with the tolerance for Table 1's rounded C (DESIGN §6)"
+  kind: result
+  check: bound
+  unit: '-'
+  value: V-dot <= 0
+  quantity: {table: stability, column: passes, reduce: all, label: Lyapunov function (13) non-increasing along the PD and PDN trajectories}
+  rule: {op: '>=', limit: 1}
+  caveat: numerical check with the tolerance for Table 1's rounded C (DESIGN §6)
 
-# ------------------------------------------------------------------ 4.2 regulation at (-40, 120) deg
 - id: reg_L2_PD_pct
-  section: "4.2"
+  section: '4.2'
   quote: 'with values of 99.62% and 96.1%'
-  kind: value
-  unit: "% of PDN"
+  kind: result
+  check: value
+  unit: '% of PDN'
   value: 99.62
-  quantity: {table: regulation, where: {controller: PD}, column: L2_pct_of_PDN, label: "L2 of PD, % of PDN"}
-  rule: {abs_tol: 1.0}
+  quantity: {table: regulation, where: {controller: PD}, column: L2_pct_of_PDN, label: 'L2 of PD, % of PDN'}
+  rule: {reference: 100}
 
 - id: reg_L2_Tanh_pct
-  section: "4.2"
+  section: '4.2'
   quote: 'with values of 99.62% and 96.1%'
-  kind: value
-  unit: "% of PDN"
+  kind: result
+  check: value
+  unit: '% of PDN'
   value: 96.1
-  quantity: {table: regulation, where: {controller: Tanh}, column: L2_pct_of_PDN, label: "L2 of Tanh, % of PDN"}
-  rule: {abs_tol: 1.0}
+  quantity: {table: regulation, where: {controller: Tanh}, column: L2_pct_of_PDN, label: 'L2 of Tanh, % of PDN'}
+  rule: {reference: 100}
 
 - id: reg_L2_ranking
-  section: "4.2"
+  section: '4.2'
   quote: 'the Tanh controller offers a slight advantage by minimizing the \mathcal{L}_2 norm'
-  kind: ranking
-  unit: "deg"
+  kind: result
+  check: ranking
+  unit: deg
   value: [Tanh, PD, PDN]
-  quantity: {table: regulation, by: controller, column: L2_deg, label: "regulation L2 (RMS) ranking"}
-  rule: {lower_is_better: true}
+  quantity: {table: regulation, by: controller, column: L2_deg, label: regulation L2 (RMS) ranking}
+  rule: {evidence: numerical, lower_is_better: true}
 
 - id: reg_Ts1_max
-  section: "4.2"
+  section: '4.2'
   quote: 'reaching a steady state in around 2.5 seconds'
-  kind: bound
-  unit: "s"
-  value: "about 2.5"
-  quantity: {table: regulation, column: Ts1_s, reduce: max, label: "settling time of q1, slowest controller"}
-  rule: {op: "<=", limit: 2.5}
-  caveat: "read as an upper limit, as in the Section 4.1 criterion 'a response time under 2.5 second'"
+  kind: result
+  check: bound
+  unit: s
+  value: about 2.5
+  quantity: {table: regulation, column: Ts1_s, reduce: max, label: 'settling time of q1, slowest controller'}
+  rule: {op: <=, limit: 2.5}
+  caveat: read as an upper limit, as in the Section 4.1 criterion 'a response time under 2.5 second'
 
 - id: reg_Ts2_max
-  section: "4.2"
+  section: '4.2'
   quote: 'reaching a steady state also around 2.5 seconds'
-  kind: bound
-  unit: "s"
-  value: "about 2.5"
-  quantity: {table: regulation, column: Ts2_s, reduce: max, label: "settling time of q2, slowest controller"}
-  rule: {op: "<=", limit: 2.5}
-  caveat: "read as an upper limit, as in the Section 4.1 criterion 'a response time under 2.5 second'"
+  kind: result
+  check: bound
+  unit: s
+  value: about 2.5
+  quantity: {table: regulation, column: Ts2_s, reduce: max, label: 'settling time of q2, slowest controller'}
+  rule: {op: <=, limit: 2.5}
+  caveat: read as an upper limit, as in the Section 4.1 criterion 'a response time under 2.5 second'
 
 - id: reg_tau1_peak_PD
-  section: "4.2"
+  section: '4.2'
   quote: '(-107.46 Nm and -102.48 Nm, respectively)'
-  kind: value
-  unit: "Nm"
+  kind: result
+  check: value
+  unit: Nm
   value: -107.46
-  quantity: {table: regulation, where: {controller: PD}, column: tau1_peak_Nm, label: "PD peak tau1"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: regulation, where: {controller: PD}, column: tau1_peak_Nm, label: PD peak tau1}
+  rule: {}
 
 - id: reg_tau1_peak_PDN
-  section: "4.2"
+  section: '4.2'
   quote: '(-107.46 Nm and -102.48 Nm, respectively)'
-  kind: value
-  unit: "Nm"
+  kind: result
+  check: value
+  unit: Nm
   value: -102.48
-  quantity: {table: regulation, where: {controller: PDN}, column: tau1_peak_Nm, label: "PDN peak tau1"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: regulation, where: {controller: PDN}, column: tau1_peak_Nm, label: PDN peak tau1}
+  rule: {}
 
 - id: reg_tau2_peak_PD
-  section: "4.2"
+  section: '4.2'
   quote: '(12.69 Nm in the PD and 11.51 Nm in the PDN'
-  kind: value
-  unit: "Nm"
+  kind: result
+  check: value
+  unit: Nm
   value: 12.69
-  quantity: {table: regulation, where: {controller: PD}, column: tau2_peak_Nm, label: "PD peak tau2"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: regulation, where: {controller: PD}, column: tau2_peak_Nm, label: PD peak tau2}
+  rule: {}
 
 - id: reg_tau2_peak_PDN
-  section: "4.2"
+  section: '4.2'
   quote: '(12.69 Nm in the PD and 11.51 Nm in the PDN'
-  kind: value
-  unit: "Nm"
+  kind: result
+  check: value
+  unit: Nm
   value: 11.51
-  quantity: {table: regulation, where: {controller: PDN}, column: tau2_peak_Nm, label: "PDN peak tau2"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: regulation, where: {controller: PDN}, column: tau2_peak_Nm, label: PDN peak tau2}
+  rule: {}
 
 - id: reg_tau1_limit
-  section: "4.2"
+  section: '4.2'
   quote: 'still within actuator limit of 150 Nm'
-  kind: bound
-  unit: "Nm"
-  value: "< 150"
-  quantity: {table: regulation, column: tau1_peak_Nm, key: abs, reduce: max, label: "largest |tau1| of any controller"}
-  rule: {op: "<", limit: 150}
+  kind: result
+  check: bound
+  unit: Nm
+  value: < 150
+  quantity: {table: regulation, column: tau1_peak_Nm, key: abs, reduce: max, label: largest |tau1| of any controller}
+  rule: {op: <, limit: 150}
 
 - id: reg_tau2_limit
-  section: "4.2"
+  section: '4.2'
   quote: 'still within actuator limit of 15 Nm'
-  kind: bound
-  unit: "Nm"
-  value: "< 15"
-  quantity: {table: regulation, column: tau2_peak_Nm, key: abs, reduce: max, label: "largest |tau2| of any controller"}
-  rule: {op: "<", limit: 15}
+  kind: result
+  check: bound
+  unit: Nm
+  value: < 15
+  quantity: {table: regulation, column: tau2_peak_Nm, key: abs, reduce: max, label: largest |tau2| of any controller}
+  rule: {op: <, limit: 15}
 
 - id: reg_tau1_initial_Tanh
-  section: "4.2"
+  section: '4.2'
   quote: 'initial of -58.74 Nm'
-  kind: value
-  unit: "Nm"
+  kind: result
+  check: value
+  unit: Nm
   value: -58.74
-  quantity: {table: regulation, where: {controller: Tanh}, column: tau1_initial_Nm, label: "Tanh tau1 at t = 0"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: regulation, where: {controller: Tanh}, column: tau1_initial_Nm, label: Tanh tau1 at t = 0}
+  rule: {}
 
 - id: reg_tau2_initial_Tanh
-  section: "4.2"
+  section: '4.2'
   quote: 'initial of 5.75 Nm'
-  kind: value
-  unit: "Nm"
+  kind: result
+  check: value
+  unit: Nm
   value: 5.75
-  quantity: {table: regulation, where: {controller: Tanh}, column: tau2_initial_Nm, label: "Tanh tau2 at t = 0"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: regulation, where: {controller: Tanh}, column: tau2_initial_Nm, label: Tanh tau2 at t = 0}
+  rule: {}
 
 - id: reg_tau1_lower_Tanh
-  section: "4.2"
+  section: '4.2'
   quote: 'The Tanh regulator generates lower torques than the PD and PDN controllers'
-  kind: ranking
-  unit: "Nm"
+  kind: result
+  check: ranking
+  unit: Nm
   value: {best: Tanh}
-  quantity: {table: regulation, by: controller, column: tau1_peak_Nm, key: abs, label: "peak |tau1| ranking"}
-  rule: {lower_is_better: true}
+  quantity: {table: regulation, by: controller, column: tau1_peak_Nm, key: abs, label: peak |tau1| ranking}
+  rule: {evidence: numerical, lower_is_better: true}
 
 - id: reg_tau2_lower_Tanh
-  section: "4.2"
+  section: '4.2'
   quote: 'The Tanh regulator generates lower torques than the PD and PDN controllers'
-  kind: ranking
-  unit: "Nm"
+  kind: result
+  check: ranking
+  unit: Nm
   value: {best: Tanh}
-  quantity: {table: regulation, by: controller, column: tau2_peak_Nm, key: abs, label: "peak |tau2| ranking"}
-  rule: {lower_is_better: true}
+  quantity: {table: regulation, by: controller, column: tau2_peak_Nm, key: abs, label: peak |tau2| ranking}
+  rule: {evidence: numerical, lower_is_better: true}
 
-- id: reg_tau1_final_PD
-  section: "4.2"
+- id: reg_tau1_final_PD_PDN
+  section: '4.2'
   quote: 'stabilizing near to $\tau_1 = -2.9$ Nm'
-  kind: value
-  unit: "Nm"
+  kind: result
+  check: value
+  unit: Nm
   value: -2.9
-  quantity: {table: regulation, where: {controller: PD}, column: tau1_final_Nm, label: "PD steady tau1"}
-  rule: {rel_tol: 0.05}
-  caveat: "at rest tau = g(q_d) and g1(-40, 120 deg) = -22.9 Nm, see reg_tau1_final_vs_gravity"
-
-- id: reg_tau1_final_PDN
-  section: "4.2"
-  quote: 'stabilizing near to $\tau_1 = -2.9$ Nm'
-  kind: value
-  unit: "Nm"
-  value: -2.9
-  quantity: {table: regulation, where: {controller: PDN}, column: tau1_final_Nm, label: "PDN steady tau1"}
-  rule: {rel_tol: 0.05}
-  caveat: "at rest tau = g(q_d) and g1(-40, 120 deg) = -22.9 Nm, see reg_tau1_final_vs_gravity"
+  quantity: {table: regulation, where: {controller: [PD, PDN]}, column: tau1_final_Nm, label: PD and PDN steady tau1, reduce: each, by: controller}
+  rule: {}
+  caveat: one result for both controllers; the paper's -2.9 Nm contradicts its own Table 1 (consistency claim reg_tau1_final_vs_gravity)
 
 - id: reg_tau1_final_Tanh
-  section: "4.2"
+  section: '4.2'
   quote: 'stabilizes more slowly to $\tau_1 = -22.9$ Nm'
-  kind: value
-  unit: "Nm"
+  kind: result
+  check: value
+  unit: Nm
   value: -22.9
-  quantity: {table: regulation, where: {controller: Tanh}, column: tau1_final_Nm, label: "Tanh steady tau1"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: regulation, where: {controller: Tanh}, column: tau1_final_Nm, label: Tanh steady tau1}
+  rule: {}
 
 - id: reg_tau2_final_PD
-  section: "4.2"
+  section: '4.2'
   quote: 'stabilizes to $\tau_2 = 1.79$ Nm'
-  kind: value
-  unit: "Nm"
+  kind: result
+  check: value
+  unit: Nm
   value: 1.79
-  quantity: {table: regulation, where: {controller: PD}, column: tau2_final_Nm, label: "PD steady tau2"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: regulation, where: {controller: PD}, column: tau2_final_Nm, label: PD steady tau2}
+  rule: {}
 
 - id: reg_tau2_final_PDN
-  section: "4.2"
+  section: '4.2'
   quote: 'stabilizes to $\tau_2 = 1.79$ Nm'
-  kind: value
-  unit: "Nm"
+  kind: result
+  check: value
+  unit: Nm
   value: 1.79
-  quantity: {table: regulation, where: {controller: PDN}, column: tau2_final_Nm, label: "PDN steady tau2"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: regulation, where: {controller: PDN}, column: tau2_final_Nm, label: PDN steady tau2}
+  rule: {}
 
 - id: reg_tau2_final_Tanh
-  section: "4.2"
+  section: '4.2'
   quote: 'stabilizes to $\tau_2 = 1.79$ Nm'
-  kind: value
-  unit: "Nm"
+  kind: result
+  check: value
+  unit: Nm
   value: 1.79
-  quantity: {table: regulation, where: {controller: Tanh}, column: tau2_final_Nm, label: "Tanh steady tau2"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: regulation, where: {controller: Tanh}, column: tau2_final_Nm, label: Tanh steady tau2}
+  rule: {}
 
-# g(q) of Table 1 at q_d = (-40, 120) deg; sin is evaluated by the safe evaluator.
-# Tolerances: printed precision of the stated torque plus the rounding of 3.92 / 0.186 (about 0.04 Nm).
 - id: reg_tau1_final_vs_gravity
-  section: "4.2"
+  section: '4.2'
   quote: 'stabilizing near to $\tau_1 = -2.9$ Nm'
   kind: consistency
-  unit: "Nm"
+  check: formula
+  unit: Nm
   value: -2.9
-  quantity: "steady tau1 = g1(q_d) of Table 1 at (-40, 120) deg vs the stated -2.9 Nm"
+  quantity: steady tau1 = g1(q_d) of Table 1 at (-40, 120) deg vs the stated -2.9 Nm
   inputs: {g: 9.81, a1: 3.92, a2: 0.186, q1: -40, q2: 120}
-  rule: {expr: "g * (a1 * sin(radians(q1)) + a2 * sin(radians(q1 + q2)))", expect: -2.9, tol: 0.1}
+  rule: {expr: g * (a1 * sin(radians(q1)) + a2 * sin(radians(q1 + q2))), expect: -2.9, tol: 0.1}
 
 - id: reg_tau1_final_Tanh_vs_gravity
-  section: "4.2"
+  section: '4.2'
   quote: 'stabilizes more slowly to $\tau_1 = -22.9$ Nm'
   kind: consistency
-  unit: "Nm"
+  check: formula
+  unit: Nm
   value: -22.9
-  quantity: "steady tau1 = g1(q_d) of Table 1 at (-40, 120) deg vs the stated -22.9 Nm"
+  quantity: steady tau1 = g1(q_d) of Table 1 at (-40, 120) deg vs the stated -22.9 Nm
   inputs: {g: 9.81, a1: 3.92, a2: 0.186, q1: -40, q2: 120}
-  rule: {expr: "g * (a1 * sin(radians(q1)) + a2 * sin(radians(q1 + q2)))", expect: -22.9, tol: 0.1}
+  rule: {expr: g * (a1 * sin(radians(q1)) + a2 * sin(radians(q1 + q2))), expect: -22.9, tol: 0.1}
 
 - id: reg_tau2_final_vs_gravity
-  section: "4.2"
+  section: '4.2'
   quote: 'stabilizes to $\tau_2 = 1.79$ Nm'
   kind: consistency
-  unit: "Nm"
+  check: formula
+  unit: Nm
   value: 1.79
-  quantity: "steady tau2 = g2(q_d) of Table 1 at (-40, 120) deg vs the stated 1.79 Nm"
+  quantity: steady tau2 = g2(q_d) of Table 1 at (-40, 120) deg vs the stated 1.79 Nm
   inputs: {g: 9.81, a2: 0.186, q1: -40, q2: 120}
-  rule: {expr: "g * a2 * sin(radians(q1 + q2))", expect: 1.79, tol: 0.01}   # 0.186 +- 0.0005 -> +- 0.005 Nm
-  caveat: "g2(q_d) = 1.797 rounds to 1.80; 1.79 is within the rounding of Table 1's 0.186"
+  rule: {expr: g * a2 * sin(radians(q1 + q2)), expect: 1.79, tol: 0.01}
+  caveat: g2(q_d) = 1.797 rounds to 1.80; 1.79 is within the rounding of Table 1's 0.186
 
 - id: reg_qdot1_limit
-  section: "4.2"
+  section: '4.2'
   quote: 'the angular velocities remain within the maximum limits'
-  kind: bound
-  unit: "deg/s"
-  value: "< 135"
-  quantity: {table: regulation, column: qdot1_max_dps, key: abs, reduce: max, label: "largest |qdot1| of any controller"}
-  rule: {op: "<", limit: 135}
+  kind: result
+  check: bound
+  unit: deg/s
+  value: < 135
+  quantity: {table: regulation, column: qdot1_max_dps, key: abs, reduce: max, label: largest |qdot1| of any controller}
+  rule: {op: <, limit: 135}
 
 - id: reg_qdot2_limit
-  section: "4.2"
+  section: '4.2'
   quote: 'the angular velocities remain within the maximum limits'
-  kind: bound
-  unit: "deg/s"
-  value: "< 270"
-  quantity: {table: regulation, column: qdot2_max_dps, key: abs, reduce: max, label: "largest |qdot2| of any controller"}
-  rule: {op: "<", limit: 270}
+  kind: result
+  check: bound
+  unit: deg/s
+  value: < 270
+  quantity: {table: regulation, column: qdot2_max_dps, key: abs, reduce: max, label: largest |qdot2| of any controller}
+  rule: {op: <, limit: 270}
 
-# ------------------------------------------------------------------ 4.2 Monte Carlo, (-40, 120) deg alone
 - id: mc1_n_trials
-  section: "4.2"
+  section: '4.2'
   quote: 'we ran a 200-trial Monte Carlo'
-  kind: value
-  unit: "trials"
+  kind: setup
+  check: value
+  unit: trials
   value: 200
-  quantity: {table: robustness, where: {scenario: single, controller: PDN}, column: n_trials, label: "Monte Carlo trials"}
-  rule: {abs_tol: 0}
+  quantity: {table: robustness, where: {scenario: single, controller: PDN}, column: n_trials, label: Monte Carlo trials}
+  rule: {}
 
 - id: mc1_all_settled
-  section: "5"
+  section: '5'
   quote: 'confirming its reliability in realistic operating conditions'
-  kind: bound
-  unit: "-"
-  value: "every trial converges"
-  quantity: {table: robustness, where: {scenario: single}, column: fraction_settled, reduce: min,
-             label: "fraction of trials with both joints settled by the horizon, worst controller"}
-  rule: {op: ">=", limit: 1}
-  caveat: "settled = both joints inside the settling band by the Monte Carlo horizon"
+  kind: result
+  check: bound
+  unit: '-'
+  value: every trial converges
+  quantity: {table: robustness, where: {scenario: single}, column: fraction_settled, reduce: min, label: 'fraction of trials with both joints settled by the horizon, worst controller'}
+  rule: {op: '>=', limit: 1}
+  caveat: settled = both joints inside the settling band by the Monte Carlo horizon
 
 - id: mcp_all_settled
-  section: "5"
+  section: '5'
   quote: 'confirming its reliability in realistic operating conditions'
-  kind: bound
-  unit: "-"
-  value: "every trial converges"
-  quantity: {table: robustness, where: {scenario: pooled}, column: fraction_settled, reduce: min,
-             label: "fraction of pooled trials (three set-points) settled by the horizon, worst controller"}
-  rule: {op: ">=", limit: 1}
-  caveat: "settled = both joints inside the settling band by the Monte Carlo horizon"
+  kind: result
+  check: bound
+  unit: '-'
+  value: every trial converges
+  quantity: {table: robustness, where: {scenario: pooled}, column: fraction_settled, reduce: min, label: 'fraction of pooled trials (three set-points) settled by the horizon, worst controller'}
+  rule: {op: '>=', limit: 1}
+  caveat: settled = both joints inside the settling band by the Monte Carlo horizon
 
 - id: mc1_normality
-  section: "4.2"
+  section: '4.2'
   quote: 'normality rejected by a Lilliefors/Kolmogorov-Smirnov test'
-  kind: bound
-  unit: "cells"
-  value: "normality rejected"
-  quantity: {table: lilliefors, column: p, reduce: fraction_below, threshold: 0.05,
-             where: {scenario: single, metric: [Ts1_s, Ts2_s, e1_final_deg, e2_final_deg, ISE_deg2s, ISE_over_T_deg2]},
-             label: "share of (metric, controller) cells with Lilliefors p < 0.05"}
-  rule: {op: ">=", limit: 1}
-  caveat: "holds only if normality is rejected in every cell of the paper's six metrics"
+  kind: result
+  check: bound
+  unit: cells
+  value: normality rejected
+  quantity: {table: lilliefors, column: p, reduce: fraction_below, threshold: 0.05, where: {scenario: single, metric: [Ts1_s, Ts2_s, e1_final_deg, e2_final_deg, ISE_deg2s, ISE_over_T_deg2]}, label: 'share of (metric, controller) cells with Lilliefors p < 0.05'}
+  rule: {op: '>=', limit: 1}
+  caveat: holds only if normality is rejected in every cell of the paper's six metrics
 
 - id: mc1_q1_dispersion_PD
-  section: "4.2"
+  section: '4.2'
   quote: 'PD exhibits the tightest dispersion'
-  kind: ranking
-  unit: "deg"
+  kind: result
+  check: ranking
+  unit: deg
   value: {best: PD}
-  quantity: {table: robustness, where: {scenario: single}, by: controller, column: q1_band_sd_mean_deg,
-             label: "Fig. 5 band width of q1 (mean across-trial sd)"}
-  rule: {lower_is_better: true}
+  quantity: {table: robustness, where: {scenario: single}, by: controller, column: q1_band_sd_mean_deg, label: Fig. 5 band width of q1 (mean across-trial sd)}
+  rule: {evidence: dispersion, lower_is_better: true, alpha: 0.05}
 
 - id: mc1_q1_quickest_PD
-  section: "4.2"
+  section: '4.2'
   quote: 'quickest convergence in the q_1 error'
-  kind: ranking
-  unit: "s"
+  kind: result
+  check: ranking
+  unit: s
   value: {best: PD}
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: Ts1_s}, by: controller, column: median,
-             label: "median Ts(q1) ranking"}
-  rule: {lower_is_better: true}
-  caveat: "the same section names PDN fastest in Ts(q1) (mc1_Ts1_ranking); both cannot hold"
+  quantity: {table: pairwise, where: {scenario: single, metric: Ts1_s}, column: p_holm, label: 'median, paired tests: Ts(q1) ranking'}
+  rule: {evidence: paired, lower_is_better: true, alpha: 0.05}
+  caveat: the same section names PDN fastest in Ts(q1) (mc1_Ts1_ranking); both cannot hold
 
 - id: mc1_q2_spread_Tanh
-  section: "4.2"
+  section: '4.2'
   quote: 'Tanh is visibly poorer and with larger spread'
-  kind: ranking
-  unit: "deg"
+  kind: result
+  check: ranking
+  unit: deg
   value: {worst: Tanh}
-  quantity: {table: robustness, where: {scenario: single}, by: controller, column: q2_band_sd_mean_deg,
-             label: "Fig. 5 band width of q2 (mean across-trial sd)"}
-  rule: {lower_is_better: true}
+  quantity: {table: robustness, where: {scenario: single}, by: controller, column: q2_band_sd_mean_deg, label: Fig. 5 band width of q2 (mean across-trial sd)}
+  rule: {evidence: dispersion, lower_is_better: true, alpha: 0.05}
 
 - id: mc1_Ts1_kw
-  section: "4.2"
+  section: '4.2'
   quote: 'settling time $T_s(q_1)$ (significance $p < 0.05$)'
-  kind: significance
-  unit: "-"
-  value: "p < 0.05"
-  quantity: {table: kruskal_wallis, where: {scenario: single, metric: Ts1_s}, column: p, label: "Kruskal-Wallis p, Ts(q1)"}
+  kind: result
+  check: significance
+  unit: '-'
+  value: p < 0.05
+  quantity: {table: kruskal_wallis, where: {scenario: single, metric: Ts1_s}, column: p, label: 'Kruskal-Wallis p, Ts(q1)'}
   rule: {alpha: 0.05}
 
 - id: mc1_Ts1_PDN_median
-  section: "4.2"
+  section: '4.2'
   quote: 'PDN attains the smallest median $T_s(q_1) = 0.773$ s'
-  kind: value
-  unit: "s"
+  kind: result
+  check: value
+  unit: s
   value: 0.773
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: Ts1_s, controller: PDN}, column: median,
-             label: "PDN median Ts(q1)"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: montecarlo_summary, where: {scenario: single, metric: Ts1_s, controller: PDN}, column: median, label: PDN median Ts(q1), ci: [ci_low, ci_high]}
+  rule: {family: mc, paper_ci: [0.768, 0.779]}
 
 - id: mc1_Ts1_PDN_ci_low
-  section: "4.2"
+  section: '4.2'
   quote: 'confidence interval $[0.768, 0.779]$'
-  kind: value
-  unit: "s"
+  kind: result
+  check: value
+  unit: s
   value: 0.768
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: Ts1_s, controller: PDN}, column: ci_low,
-             label: "PDN Ts(q1) median, 95 % CI low"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: montecarlo_summary, where: {scenario: single, metric: Ts1_s, controller: PDN}, column: ci_low, label: 'PDN Ts(q1) median, 95 % CI low', ci: [ci_low, ci_high]}
+  rule: {family: mc_bound}
 
 - id: mc1_Ts1_PDN_ci_high
-  section: "4.2"
+  section: '4.2'
   quote: 'confidence interval $[0.768, 0.779]$'
-  kind: value
-  unit: "s"
+  kind: result
+  check: value
+  unit: s
   value: 0.779
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: Ts1_s, controller: PDN}, column: ci_high,
-             label: "PDN Ts(q1) median, 95 % CI high"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: montecarlo_summary, where: {scenario: single, metric: Ts1_s, controller: PDN}, column: ci_high, label: 'PDN Ts(q1) median, 95 % CI high', ci: [ci_low, ci_high]}
+  rule: {family: mc_bound}
 
 - id: mc1_Ts1_ci_contains
-  section: "4.2"
+  section: '4.2'
   quote: 'confidence interval $[0.768, 0.779]$'
   kind: consistency
-  unit: "s"
-  value: "0.773 in [0.768, 0.779]"
-  quantity: "median minus its clamp to the CI (0 if the CI contains the median)"
+  check: formula
+  unit: s
+  value: 0.773 in [0.768, 0.779]
+  quantity: median minus its clamp to the CI (0 if the CI contains the median)
   inputs: {m: 0.773, lo: 0.768, hi: 0.779}
-  rule: {expr: "min(max(m, lo), hi) - m", expect: 0, tol: 0}
+  rule: {expr: 'min(max(m, lo), hi) - m', expect: 0, tol: 0}
 
 - id: mc1_Ts1_pct
-  section: "4.2"
+  section: '4.2'
   quote: 'a 56.1% improvement over the worst case (Tanh)'
-  kind: value
-  unit: "%"
+  kind: result
+  check: value
+  unit: '%'
   value: 56.1
-  quantity: {table: improvement, where: {scenario: single, metric: Ts1_s}, column: pct, label: "Ts(q1) improvement best vs worst median"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: pairwise, where: {scenario: single, metric: Ts1_s, a: PDN, b: Tanh}, column: pct, ci: [pct_ci_low, pct_ci_high], label: 'Ts(q1): PDN better than Tanh, % of Tanh''s median'}
+  rule: {family: mc}
 
 - id: mc1_Ts1_ranking
-  section: "4.2"
+  section: '4.2'
   quote: 'PDN attains the smallest median $T_s(q_1) = 0.773$ s'
-  kind: ranking
-  unit: "s"
+  kind: result
+  check: ranking
+  unit: s
   value: {best: PDN, worst: Tanh}
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: Ts1_s}, by: controller, column: median,
-             label: "median Ts(q1) ranking"}
-  rule: {lower_is_better: true}
+  quantity: {table: pairwise, where: {scenario: single, metric: Ts1_s}, column: p_holm, label: 'median, paired tests: Ts(q1) ranking'}
+  rule: {evidence: paired, lower_is_better: true, alpha: 0.05}
 
 - id: mc1_Ts1_Tanh_median_implied
-  section: "4.2"
+  section: '4.2'
   quote: 'a 56.1% improvement over the worst case (Tanh)'
-  kind: value
-  unit: "s"
-  value: {expr: "best / (1 - pct / 100)", inputs: {best: 0.773, pct: 56.1}}
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: Ts1_s, controller: Tanh}, column: median,
-             label: "Tanh median Ts(q1)"}
-  rule: {rel_tol: 0.05}
+  kind: result
+  check: value
+  unit: s
+  value: {expr: best / (1 - pct / 100), inputs: {best: 0.773, pct: 56.1}}
+  quantity: {table: montecarlo_summary, where: {scenario: single, metric: Ts1_s, controller: Tanh}, column: median, label: Tanh median Ts(q1), ci: [ci_low, ci_high]}
+  rule: {family: mc}
 
 - id: mc1_Ts2_kw
-  section: "4.2"
+  section: '4.2'
   quote: 'For $T_s(q_2)$ ($p < 0.05$)'
-  kind: significance
-  unit: "-"
-  value: "p < 0.05"
-  quantity: {table: kruskal_wallis, where: {scenario: single, metric: Ts2_s}, column: p, label: "Kruskal-Wallis p, Ts(q2)"}
+  kind: result
+  check: significance
+  unit: '-'
+  value: p < 0.05
+  quantity: {table: kruskal_wallis, where: {scenario: single, metric: Ts2_s}, column: p, label: 'Kruskal-Wallis p, Ts(q2)'}
   rule: {alpha: 0.05}
 
 - id: mc1_Ts2_Tanh_median
-  section: "4.2"
+  section: '4.2'
   quote: 'Tanh is fastest with median 1.117 s [1.068, 1.150]'
-  kind: value
-  unit: "s"
+  kind: result
+  check: value
+  unit: s
   value: 1.117
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: Ts2_s, controller: Tanh}, column: median,
-             label: "Tanh median Ts(q2)"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: montecarlo_summary, where: {scenario: single, metric: Ts2_s, controller: Tanh}, column: median, label: Tanh median Ts(q2), ci: [ci_low, ci_high]}
+  rule: {family: mc, paper_ci: [1.068, 1.15]}
 
 - id: mc1_Ts2_Tanh_ci_low
-  section: "4.2"
+  section: '4.2'
   quote: 'Tanh is fastest with median 1.117 s [1.068, 1.150]'
-  kind: value
-  unit: "s"
+  kind: result
+  check: value
+  unit: s
   value: 1.068
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: Ts2_s, controller: Tanh}, column: ci_low,
-             label: "Tanh Ts(q2) median, 95 % CI low"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: montecarlo_summary, where: {scenario: single, metric: Ts2_s, controller: Tanh}, column: ci_low, label: 'Tanh Ts(q2) median, 95 % CI low', ci: [ci_low, ci_high]}
+  rule: {family: mc_bound}
 
 - id: mc1_Ts2_Tanh_ci_high
-  section: "4.2"
+  section: '4.2'
   quote: 'Tanh is fastest with median 1.117 s [1.068, 1.150]'
-  kind: value
-  unit: "s"
-  value: 1.150
-  paper_text: "1.150"
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: Ts2_s, controller: Tanh}, column: ci_high,
-             label: "Tanh Ts(q2) median, 95 % CI high"}
-  rule: {rel_tol: 0.05}
+  kind: result
+  check: value
+  unit: s
+  value: 1.15
+  paper_text: '1.150'
+  quantity: {table: montecarlo_summary, where: {scenario: single, metric: Ts2_s, controller: Tanh}, column: ci_high, label: 'Tanh Ts(q2) median, 95 % CI high', ci: [ci_low, ci_high]}
+  rule: {family: mc_bound}
 
 - id: mc1_Ts2_ci_contains
-  section: "4.2"
+  section: '4.2'
   quote: 'Tanh is fastest with median 1.117 s [1.068, 1.150]'
   kind: consistency
-  unit: "s"
-  value: "1.117 in [1.068, 1.150]"
-  quantity: "median minus its clamp to the CI (0 if the CI contains the median)"
-  inputs: {m: 1.117, lo: 1.068, hi: 1.150}
-  rule: {expr: "min(max(m, lo), hi) - m", expect: 0, tol: 0}
+  check: formula
+  unit: s
+  value: 1.117 in [1.068, 1.150]
+  quantity: median minus its clamp to the CI (0 if the CI contains the median)
+  inputs: {m: 1.117, lo: 1.068, hi: 1.15}
+  rule: {expr: 'min(max(m, lo), hi) - m', expect: 0, tol: 0}
 
 - id: mc1_Ts2_pct
-  section: "4.2"
+  section: '4.2'
   quote: '19.0% better than the worst (PDN)'
-  kind: value
-  unit: "%"
+  kind: result
+  check: value
+  unit: '%'
   value: 19.0
-  paper_text: "19.0"
-  quantity: {table: improvement, where: {scenario: single, metric: Ts2_s}, column: pct, label: "Ts(q2) improvement best vs worst median"}
-  rule: {rel_tol: 0.05}
+  paper_text: '19.0'
+  quantity: {table: pairwise, where: {scenario: single, metric: Ts2_s, a: Tanh, b: PDN}, column: pct, ci: [pct_ci_low, pct_ci_high], label: 'Ts(q2): Tanh better than PDN, % of PDN''s median'}
+  rule: {family: mc}
 
 - id: mc1_Ts2_ranking
-  section: "4.2"
+  section: '4.2'
   quote: 'Tanh is fastest with median 1.117 s'
-  kind: ranking
-  unit: "s"
+  kind: result
+  check: ranking
+  unit: s
   value: {best: Tanh, worst: PDN}
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: Ts2_s}, by: controller, column: median,
-             label: "median Ts(q2) ranking"}
-  rule: {lower_is_better: true}
+  quantity: {table: pairwise, where: {scenario: single, metric: Ts2_s}, column: p_holm, label: 'median, paired tests: Ts(q2) ranking'}
+  rule: {evidence: paired, lower_is_better: true, alpha: 0.05}
 
 - id: mc1_Ts2_PDN_median_implied
-  section: "4.2"
+  section: '4.2'
   quote: '19.0% better than the worst (PDN)'
-  kind: value
-  unit: "s"
-  value: {expr: "best / (1 - pct / 100)", inputs: {best: 1.117, pct: 19.0}}
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: Ts2_s, controller: PDN}, column: median,
-             label: "PDN median Ts(q2)"}
-  rule: {rel_tol: 0.05}
+  kind: result
+  check: value
+  unit: s
+  value: {expr: best / (1 - pct / 100), inputs: {best: 1.117, pct: 19.0}}
+  quantity: {table: montecarlo_summary, where: {scenario: single, metric: Ts2_s, controller: PDN}, column: median, label: PDN median Ts(q2), ci: [ci_low, ci_high]}
+  rule: {family: mc}
 
 - id: mc1_e1_kw
-  section: "4.2"
+  section: '4.2'
   quote: 'shows no significant differences ($p = 0.068$)'
-  kind: significance
-  unit: "-"
+  kind: result
+  check: significance
+  unit: '-'
   value: 0.068
-  quantity: {table: kruskal_wallis, where: {scenario: single, metric: e1_final_deg}, column: p, label: "Kruskal-Wallis p, e1(ts)"}
+  quantity: {table: kruskal_wallis, where: {scenario: single, metric: e1_final_deg}, column: p, label: 'Kruskal-Wallis p, e1(ts)'}
   rule: {alpha: 0.05}
 
 - id: mc1_e2_kw
-  section: "4.2"
+  section: '4.2'
   quote: 'whereas $e_2(t_s)$ does ($p < 0.05$)'
-  kind: significance
-  unit: "-"
-  value: "p < 0.05"
-  quantity: {table: kruskal_wallis, where: {scenario: single, metric: e2_final_deg}, column: p, label: "Kruskal-Wallis p, e2(ts)"}
+  kind: result
+  check: significance
+  unit: '-'
+  value: p < 0.05
+  quantity: {table: kruskal_wallis, where: {scenario: single, metric: e2_final_deg}, column: p, label: 'Kruskal-Wallis p, e2(ts)'}
   rule: {alpha: 0.05}
 
 - id: mc1_e2_PD_median
-  section: "4.2"
+  section: '4.2'
   quote: 'PD yields the lowest median $e_2(t_s) = 0.185$ deg [0.068, 0.260]'
-  kind: value
-  unit: "deg"
+  kind: result
+  check: value
+  unit: deg
   value: 0.185
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: e2_final_deg, controller: PD}, column: median,
-             label: "PD median e2(ts)"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: montecarlo_summary, where: {scenario: single, metric: e2_final_deg, controller: PD}, column: median, label: PD median e2(ts), ci: [ci_low, ci_high]}
+  rule: {family: mc, paper_ci: [0.068, 0.26]}
 
 - id: mc1_e2_PD_ci_low
-  section: "4.2"
+  section: '4.2'
   quote: 'PD yields the lowest median $e_2(t_s) = 0.185$ deg [0.068, 0.260]'
-  kind: value
-  unit: "deg"
+  kind: result
+  check: value
+  unit: deg
   value: 0.068
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: e2_final_deg, controller: PD}, column: ci_low,
-             label: "PD e2(ts) median, 95 % CI low"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: montecarlo_summary, where: {scenario: single, metric: e2_final_deg, controller: PD}, column: ci_low, label: 'PD e2(ts) median, 95 % CI low', ci: [ci_low, ci_high]}
+  rule: {family: mc_bound}
 
 - id: mc1_e2_PD_ci_high
-  section: "4.2"
+  section: '4.2'
   quote: 'PD yields the lowest median $e_2(t_s) = 0.185$ deg [0.068, 0.260]'
-  kind: value
-  unit: "deg"
-  value: 0.260
-  paper_text: "0.260"
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: e2_final_deg, controller: PD}, column: ci_high,
-             label: "PD e2(ts) median, 95 % CI high"}
-  rule: {rel_tol: 0.05}
+  kind: result
+  check: value
+  unit: deg
+  value: 0.26
+  paper_text: '0.260'
+  quantity: {table: montecarlo_summary, where: {scenario: single, metric: e2_final_deg, controller: PD}, column: ci_high, label: 'PD e2(ts) median, 95 % CI high', ci: [ci_low, ci_high]}
+  rule: {family: mc_bound}
 
 - id: mc1_e2_ci_contains
-  section: "4.2"
+  section: '4.2'
   quote: 'PD yields the lowest median $e_2(t_s) = 0.185$ deg [0.068, 0.260]'
   kind: consistency
-  unit: "deg"
-  value: "0.185 in [0.068, 0.260]"
-  quantity: "median minus its clamp to the CI (0 if the CI contains the median)"
-  inputs: {m: 0.185, lo: 0.068, hi: 0.260}
-  rule: {expr: "min(max(m, lo), hi) - m", expect: 0, tol: 0}
+  check: formula
+  unit: deg
+  value: 0.185 in [0.068, 0.260]
+  quantity: median minus its clamp to the CI (0 if the CI contains the median)
+  inputs: {m: 0.185, lo: 0.068, hi: 0.26}
+  rule: {expr: 'min(max(m, lo), hi) - m', expect: 0, tol: 0}
 
 - id: mc1_e2_pct
-  section: "4.2"
+  section: '4.2'
   quote: 'a 32.8% reduction relative to Tanh'
-  kind: value
-  unit: "%"
+  kind: result
+  check: value
+  unit: '%'
   value: 32.8
-  quantity: {table: improvement, where: {scenario: single, metric: e2_final_deg}, column: pct, label: "e2(ts) improvement best vs worst median"}
-  rule: {rel_tol: 0.05}
-  caveat: "improvement.pct is best vs worst; it is the paper's 'relative to Tanh' only if Tanh is worst (mc1_e2_Tanh_median_implied checks Tanh directly)"
+  quantity: {table: pairwise, where: {scenario: single, metric: e2_final_deg, a: PD, b: Tanh}, column: pct, ci: [pct_ci_low, pct_ci_high], label: 'e2(ts): PD better than Tanh, % of Tanh''s median'}
+  rule: {family: mc}
 
 - id: mc1_e2_ranking
-  section: "4.2"
+  section: '4.2'
   quote: 'PD yields the lowest median $e_2(t_s) = 0.185$ deg'
-  kind: ranking
-  unit: "deg"
+  kind: result
+  check: ranking
+  unit: deg
   value: {best: PD}
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: e2_final_deg}, by: controller, column: median,
-             label: "median e2(ts) ranking"}
-  rule: {lower_is_better: true}
+  quantity: {table: pairwise, where: {scenario: single, metric: e2_final_deg}, column: p_holm, label: 'median, paired tests: e2(ts) ranking'}
+  rule: {evidence: paired, lower_is_better: true, alpha: 0.05}
 
 - id: mc1_e2_Tanh_median_implied
-  section: "4.2"
+  section: '4.2'
   quote: 'a 32.8% reduction relative to Tanh'
-  kind: value
-  unit: "deg"
-  value: {expr: "best / (1 - pct / 100)", inputs: {best: 0.185, pct: 32.8}}
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: e2_final_deg, controller: Tanh}, column: median,
-             label: "Tanh median e2(ts)"}
-  rule: {rel_tol: 0.05}
+  kind: result
+  check: value
+  unit: deg
+  value: {expr: best / (1 - pct / 100), inputs: {best: 0.185, pct: 32.8}}
+  quantity: {table: montecarlo_summary, where: {scenario: single, metric: e2_final_deg, controller: Tanh}, column: median, label: Tanh median e2(ts), ci: [ci_low, ci_high]}
+  rule: {family: mc}
 
 - id: mc1_ISE_kw
-  section: "4.2"
+  section: '4.2'
   quote: 'Integrated error measures also differ markedly ($p < 0.05$)'
-  kind: significance
-  unit: "-"
-  value: "p < 0.05"
-  quantity: {table: kruskal_wallis, where: {scenario: single, metric: ISE_deg2s}, column: p, label: "Kruskal-Wallis p, ISE"}
+  kind: result
+  check: significance
+  unit: '-'
+  value: p < 0.05
+  quantity: {table: kruskal_wallis, where: {scenario: single, metric: ISE_deg2s}, column: p, label: 'Kruskal-Wallis p, ISE'}
   rule: {alpha: 0.05}
 
 - id: mc1_ISE_Tanh_median
-  section: "4.2"
+  section: '4.2'
   quote: 'Tanh achieves the smallest ISE (median 3573)'
-  kind: value
-  unit: "deg^2 s"
+  kind: result
+  check: value
+  unit: deg^2 s
   value: 3573
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: ISE_deg2s, controller: Tanh}, column: median,
-             label: "Tanh median ISE"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: montecarlo_summary, where: {scenario: single, metric: ISE_deg2s, controller: Tanh}, column: median, label: Tanh median ISE, ci: [ci_low, ci_high]}
+  rule: {family: mc}
 
 - id: mc1_ISE_ranking
-  section: "4.2"
+  section: '4.2'
   quote: 'Tanh achieves the smallest ISE (median 3573)'
-  kind: ranking
-  unit: "deg^2 s"
+  kind: result
+  check: ranking
+  unit: deg^2 s
   value: {best: Tanh}
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: ISE_deg2s}, by: controller, column: median,
-             label: "median ISE ranking"}
-  rule: {lower_is_better: true}
+  quantity: {table: pairwise, where: {scenario: single, metric: ISE_deg2s}, column: p_holm, label: 'median, paired tests: ISE ranking'}
+  rule: {evidence: paired, lower_is_better: true, alpha: 0.05}
 
 - id: mc1_L2_kw
-  section: "4.2"
+  section: '4.2'
   quote: 'Integrated error measures also differ markedly ($p < 0.05$)'
-  kind: significance
-  unit: "-"
-  value: "p < 0.05"
-  quantity: {table: kruskal_wallis, where: {scenario: single, metric: ISE_over_T_deg2}, column: p,
-             label: "Kruskal-Wallis p, paper's L2 (= ISE/T)"}
+  kind: result
+  check: significance
+  unit: '-'
+  value: p < 0.05
+  quantity: {table: kruskal_wallis, where: {scenario: single, metric: ISE_over_T_deg2}, column: p, label: 'Kruskal-Wallis p, paper''s L2 (= ISE/T)'}
   rule: {alpha: 0.05}
 
 - id: mc1_L2_Tanh_median
-  section: "4.2"
+  section: '4.2'
   quote: 'the lowest time-normalized error \mathcal{L}_2 (median 1191)'
-  kind: value
-  unit: "deg^2"
+  kind: result
+  check: value
+  unit: deg^2
   value: 1191
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: ISE_over_T_deg2, controller: Tanh}, column: median,
-             label: "Tanh median of the paper's L2, read as ISE/T"}
-  rule: {rel_tol: 0.05}
-  caveat: "the paper's Monte Carlo L2 is ISE/T in deg^2 (DESIGN §9), not the RMS of eq. (19)"
+  quantity: {table: montecarlo_summary, where: {scenario: single, metric: ISE_over_T_deg2, controller: Tanh}, column: median, label: 'Tanh median of the paper''s L2, read as ISE/T', ci: [ci_low, ci_high]}
+  rule: {family: mc}
+  caveat: the paper's Monte Carlo L2 is ISE/T in deg^2 (DESIGN §9), not the RMS of eq. (19)
 
 - id: mc1_L2_Tanh_median_rms
-  section: "4.2"
+  section: '4.2'
   quote: 'the lowest time-normalized error \mathcal{L}_2 (median 1191)'
-  kind: value
-  unit: "deg"
+  kind: result
+  check: value
+  unit: deg
   value: 1191
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: L2_deg, controller: Tanh}, column: median,
-             label: "Tanh median L2 as defined by eq. (19) (RMS)"}
-  rule: {rel_tol: 0.05}
-  caveat: "expected not reproduced: shows that the paper's Monte Carlo L2 is not the RMS of eq. (19)"
+  quantity: {table: montecarlo_summary, where: {scenario: single, metric: L2_deg, controller: Tanh}, column: median, label: Tanh median L2 as defined by eq. (19) (RMS), ci: [ci_low, ci_high]}
+  rule: {family: mc}
+  caveat: 'expected not reproduced: shows that the paper''s Monte Carlo L2 is not the RMS of eq. (19)'
 
 - id: mc1_L2_pct
-  section: "4.2"
+  section: '4.2'
   quote: 'about 8.2% better than PDN'
-  kind: value
-  unit: "%"
+  kind: result
+  check: value
+  unit: '%'
   value: 8.2
-  quantity: {table: improvement, where: {scenario: single, metric: ISE_over_T_deg2}, column: pct,
-             label: "L2 (= ISE/T) improvement best vs worst median"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: pairwise, where: {scenario: single, metric: ISE_over_T_deg2, a: Tanh, b: PDN}, column: pct, ci: [pct_ci_low, pct_ci_high], label: 'L2 (= ISE/T): Tanh better than PDN, % of PDN''s median'}
+  rule: {family: mc}
 
 - id: mc1_L2_ranking
-  section: "4.2"
+  section: '4.2'
   quote: 'about 8.2% better than PDN'
-  kind: ranking
-  unit: "deg^2"
+  kind: result
+  check: ranking
+  unit: deg^2
   value: {best: Tanh, worst: PDN}
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: ISE_over_T_deg2}, by: controller, column: median,
-             label: "median L2 (= ISE/T) ranking"}
-  rule: {lower_is_better: true}
+  quantity: {table: pairwise, where: {scenario: single, metric: ISE_over_T_deg2}, column: p_holm, label: 'median, paired tests: L2 (= ISE/T) ranking'}
+  rule: {evidence: paired, lower_is_better: true, alpha: 0.05}
 
 - id: mc1_L2_PDN_median_implied
-  section: "4.2"
+  section: '4.2'
   quote: 'about 8.2% better than PDN'
-  kind: value
-  unit: "deg^2"
-  value: {expr: "best / (1 - pct / 100)", inputs: {best: 1191, pct: 8.2}}
-  quantity: {table: montecarlo_summary, where: {scenario: single, metric: ISE_over_T_deg2, controller: PDN}, column: median,
-             label: "PDN median of the paper's L2, read as ISE/T"}
-  rule: {rel_tol: 0.05}
+  kind: result
+  check: value
+  unit: deg^2
+  value: {expr: best / (1 - pct / 100), inputs: {best: 1191, pct: 8.2}}
+  quantity: {table: montecarlo_summary, where: {scenario: single, metric: ISE_over_T_deg2, controller: PDN}, column: median, label: 'PDN median of the paper''s L2, read as ISE/T', ci: [ci_low, ci_high]}
+  rule: {family: mc}
 
 - id: mc1_ISE_L2_ratio
-  section: "4.2"
+  section: '4.2'
   quote: 'the lowest time-normalized error \mathcal{L}_2 (median 1191)'
   kind: consistency
-  unit: "s"
-  value: "3573 / 1191"
-  quantity: "implied horizon T = ISE / L2 of the Tanh medians, if the paper's L2 is ISE/T"
+  check: formula
+  unit: s
+  value: 3573 / 1191
+  quantity: implied horizon T = ISE / L2 of the Tanh medians, if the paper's L2 is ISE/T
   inputs: {ISE: 3573, L2: 1191}
-  rule: {expr: "ISE / L2", expect: 3.0, tol: 0.01}   # rounding of both medians: +- 0.002
-  caveat: "T = 3 s is the Monte Carlo horizon; an RMS L2 could not be 1/3 of ISE in deg^2 s"
+  rule: {expr: ISE / L2, expect: 3.0, tol: 0.01}
+  caveat: T = 3 s is the Monte Carlo horizon; an RMS L2 could not be 1/3 of ISE in deg^2 s
 
-# ------------------------------------------------------------------ 4.2 Monte Carlo pooled over three set-points
 - id: mcp_Ts1_kw
-  section: "4.2"
+  section: '4.2'
   quote: 'For settling time $T_s(q_1)$, groups differ ($p < 0.05$)'
-  kind: significance
-  unit: "-"
-  value: "p < 0.05"
-  quantity: {table: kruskal_wallis, where: {scenario: pooled, metric: Ts1_s}, column: p, label: "Kruskal-Wallis p, pooled Ts(q1)"}
+  kind: result
+  check: significance
+  unit: '-'
+  value: p < 0.05
+  quantity: {table: kruskal_wallis, where: {scenario: pooled, metric: Ts1_s}, column: p, label: 'Kruskal-Wallis p, pooled Ts(q1)'}
   rule: {alpha: 0.05}
 
 - id: mcp_Ts1_PDN_median
-  section: "4.2"
+  section: '4.2'
   quote: 'PDN attains the lowest median 0.7725 s'
-  kind: value
-  unit: "s"
+  kind: result
+  check: value
+  unit: s
   value: 0.7725
-  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: Ts1_s, controller: PDN}, column: median,
-             label: "PDN pooled median Ts(q1)"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: Ts1_s, controller: PDN}, column: median, label: PDN pooled median Ts(q1), ci: [ci_low, ci_high]}
+  rule: {family: mc}
 
 - id: mcp_Ts1_pct
-  section: "4.2"
+  section: '4.2'
   quote: 'improving by 56.2% over the worst (Tanh)'
-  kind: value
-  unit: "%"
+  kind: result
+  check: value
+  unit: '%'
   value: 56.2
-  quantity: {table: improvement, where: {scenario: pooled, metric: Ts1_s}, column: pct, label: "pooled Ts(q1) improvement best vs worst"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: pairwise, where: {scenario: pooled, metric: Ts1_s, a: PDN, b: Tanh}, column: pct, ci: [pct_ci_low, pct_ci_high], label: 'pooled Ts(q1): PDN better than Tanh, % of Tanh''s median'}
+  rule: {family: mc}
 
 - id: mcp_Ts1_ranking
-  section: "4.2"
+  section: '4.2'
   quote: 'improving by 56.2% over the worst (Tanh)'
-  kind: ranking
-  unit: "s"
+  kind: result
+  check: ranking
+  unit: s
   value: {best: PDN, worst: Tanh}
-  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: Ts1_s}, by: controller, column: median,
-             label: "pooled median Ts(q1) ranking"}
-  rule: {lower_is_better: true}
+  quantity: {table: pairwise, where: {scenario: pooled, metric: Ts1_s}, column: p_holm, label: 'pooled median, paired tests: Ts(q1) ranking'}
+  rule: {evidence: paired, lower_is_better: true, alpha: 0.05}
 
 - id: mcp_Ts1_Tanh_median_implied
-  section: "4.2"
+  section: '4.2'
   quote: 'improving by 56.2% over the worst (Tanh)'
-  kind: value
-  unit: "s"
-  value: {expr: "best / (1 - pct / 100)", inputs: {best: 0.7725, pct: 56.2}}
-  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: Ts1_s, controller: Tanh}, column: median,
-             label: "Tanh pooled median Ts(q1)"}
-  rule: {rel_tol: 0.05}
+  kind: result
+  check: value
+  unit: s
+  value: {expr: best / (1 - pct / 100), inputs: {best: 0.7725, pct: 56.2}}
+  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: Ts1_s, controller: Tanh}, column: median, label: Tanh pooled median Ts(q1), ci: [ci_low, ci_high]}
+  rule: {family: mc}
 
 - id: mcp_Ts2_kw
-  section: "4.2"
+  section: '4.2'
   quote: 'For $T_s(q_2)$, groups differ ($p < 0.05$)'
-  kind: significance
-  unit: "-"
-  value: "p < 0.05"
-  quantity: {table: kruskal_wallis, where: {scenario: pooled, metric: Ts2_s}, column: p, label: "Kruskal-Wallis p, pooled Ts(q2)"}
+  kind: result
+  check: significance
+  unit: '-'
+  value: p < 0.05
+  quantity: {table: kruskal_wallis, where: {scenario: pooled, metric: Ts2_s}, column: p, label: 'Kruskal-Wallis p, pooled Ts(q2)'}
   rule: {alpha: 0.05}
 
 - id: mcp_Ts2_Tanh_median
-  section: "4.2"
+  section: '4.2'
   quote: 'Tanh is best with median 1.100 s'
-  kind: value
-  unit: "s"
-  value: 1.100
-  paper_text: "1.100"
-  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: Ts2_s, controller: Tanh}, column: median,
-             label: "Tanh pooled median Ts(q2)"}
-  rule: {rel_tol: 0.05}
+  kind: result
+  check: value
+  unit: s
+  value: 1.1
+  paper_text: '1.100'
+  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: Ts2_s, controller: Tanh}, column: median, label: Tanh pooled median Ts(q2), ci: [ci_low, ci_high]}
+  rule: {family: mc}
 
 - id: mcp_Ts2_pct
-  section: "4.2"
+  section: '4.2'
   quote: 'a 19.1% improvement over the worst (PDN)'
-  kind: value
-  unit: "%"
+  kind: result
+  check: value
+  unit: '%'
   value: 19.1
-  quantity: {table: improvement, where: {scenario: pooled, metric: Ts2_s}, column: pct, label: "pooled Ts(q2) improvement best vs worst"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: pairwise, where: {scenario: pooled, metric: Ts2_s, a: Tanh, b: PDN}, column: pct, ci: [pct_ci_low, pct_ci_high], label: 'pooled Ts(q2): Tanh better than PDN, % of PDN''s median'}
+  rule: {family: mc}
 
 - id: mcp_Ts2_ranking
-  section: "4.2"
+  section: '4.2'
   quote: 'a 19.1% improvement over the worst (PDN)'
-  kind: ranking
-  unit: "s"
+  kind: result
+  check: ranking
+  unit: s
   value: {best: Tanh, worst: PDN}
-  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: Ts2_s}, by: controller, column: median,
-             label: "pooled median Ts(q2) ranking"}
-  rule: {lower_is_better: true}
+  quantity: {table: pairwise, where: {scenario: pooled, metric: Ts2_s}, column: p_holm, label: 'pooled median, paired tests: Ts(q2) ranking'}
+  rule: {evidence: paired, lower_is_better: true, alpha: 0.05}
 
 - id: mcp_Ts2_PDN_median_implied
-  section: "4.2"
+  section: '4.2'
   quote: 'a 19.1% improvement over the worst (PDN)'
-  kind: value
-  unit: "s"
-  value: {expr: "best / (1 - pct / 100)", inputs: {best: 1.100, pct: 19.1}}
-  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: Ts2_s, controller: PDN}, column: median,
-             label: "PDN pooled median Ts(q2)"}
-  rule: {rel_tol: 0.05}
+  kind: result
+  check: value
+  unit: s
+  value: {expr: best / (1 - pct / 100), inputs: {best: '1.100', pct: 19.1}}
+  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: Ts2_s, controller: PDN}, column: median, label: PDN pooled median Ts(q2), ci: [ci_low, ci_high]}
+  rule: {family: mc}
 
 - id: mcp_e1_kw
-  section: "4.2"
+  section: '4.2'
   quote: 'differences are not significant ($p \geq 0.05$)'
-  kind: significance
-  unit: "-"
-  value: "p >= 0.05"
-  quantity: {table: kruskal_wallis, where: {scenario: pooled, metric: e1_final_deg}, column: p, label: "Kruskal-Wallis p, pooled e1(ts)"}
+  kind: result
+  check: significance
+  unit: '-'
+  value: p >= 0.05
+  quantity: {table: kruskal_wallis, where: {scenario: pooled, metric: e1_final_deg}, column: p, label: 'Kruskal-Wallis p, pooled e1(ts)'}
   rule: {alpha: 0.05}
 
 - id: mcp_e2_kw
-  section: "4.2"
+  section: '4.2'
   quote: 'For $e_2(t_s)$, groups differ ($p < 0.05$)'
-  kind: significance
-  unit: "-"
-  value: "p < 0.05"
-  quantity: {table: kruskal_wallis, where: {scenario: pooled, metric: e2_final_deg}, column: p, label: "Kruskal-Wallis p, pooled e2(ts)"}
+  kind: result
+  check: significance
+  unit: '-'
+  value: p < 0.05
+  quantity: {table: kruskal_wallis, where: {scenario: pooled, metric: e2_final_deg}, column: p, label: 'Kruskal-Wallis p, pooled e2(ts)'}
   rule: {alpha: 0.05}
 
 - id: mcp_e2_PDN_median
-  section: "4.2"
+  section: '4.2'
   quote: 'PDN is best with median 0.1163 deg'
-  kind: value
-  unit: "deg"
+  kind: result
+  check: value
+  unit: deg
   value: 0.1163
-  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: e2_final_deg, controller: PDN}, column: median,
-             label: "PDN pooled median e2(ts)"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: e2_final_deg, controller: PDN}, column: median, label: PDN pooled median e2(ts), ci: [ci_low, ci_high]}
+  rule: {family: mc}
 
 - id: mcp_e2_pct
-  section: "4.2"
+  section: '4.2'
   quote: 'a 55.9% reduction relative to the worst (Tanh)'
-  kind: value
-  unit: "%"
+  kind: result
+  check: value
+  unit: '%'
   value: 55.9
-  quantity: {table: improvement, where: {scenario: pooled, metric: e2_final_deg}, column: pct, label: "pooled e2(ts) improvement best vs worst"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: pairwise, where: {scenario: pooled, metric: e2_final_deg, a: PDN, b: Tanh}, column: pct, ci: [pct_ci_low, pct_ci_high], label: 'pooled e2(ts): PDN better than Tanh, % of Tanh''s median'}
+  rule: {family: mc}
 
 - id: mcp_e2_ranking
-  section: "4.2"
+  section: '4.2'
   quote: 'a 55.9% reduction relative to the worst (Tanh)'
-  kind: ranking
-  unit: "deg"
+  kind: result
+  check: ranking
+  unit: deg
   value: {best: PDN, worst: Tanh}
-  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: e2_final_deg}, by: controller, column: median,
-             label: "pooled median e2(ts) ranking"}
-  rule: {lower_is_better: true}
+  quantity: {table: pairwise, where: {scenario: pooled, metric: e2_final_deg}, column: p_holm, label: 'pooled median, paired tests: e2(ts) ranking'}
+  rule: {evidence: paired, lower_is_better: true, alpha: 0.05}
 
 - id: mcp_e2_Tanh_median_implied
-  section: "4.2"
+  section: '4.2'
   quote: 'a 55.9% reduction relative to the worst (Tanh)'
-  kind: value
-  unit: "deg"
-  value: {expr: "best / (1 - pct / 100)", inputs: {best: 0.1163, pct: 55.9}}
-  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: e2_final_deg, controller: Tanh}, column: median,
-             label: "Tanh pooled median e2(ts)"}
-  rule: {rel_tol: 0.05}
+  kind: result
+  check: value
+  unit: deg
+  value: {expr: best / (1 - pct / 100), inputs: {best: 0.1163, pct: 55.9}}
+  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: e2_final_deg, controller: Tanh}, column: median, label: Tanh pooled median e2(ts), ci: [ci_low, ci_high]}
+  rule: {family: mc}
 
 - id: mcp_ISE_kw
-  section: "4.2"
+  section: '4.2'
   quote: 'For the integral metrics, ISE and \mathcal{L}_2 , groups differ ($p < 0.05$)'
-  kind: significance
-  unit: "-"
-  value: "p < 0.05"
-  quantity: {table: kruskal_wallis, where: {scenario: pooled, metric: ISE_deg2s}, column: p, label: "Kruskal-Wallis p, pooled ISE"}
+  kind: result
+  check: significance
+  unit: '-'
+  value: p < 0.05
+  quantity: {table: kruskal_wallis, where: {scenario: pooled, metric: ISE_deg2s}, column: p, label: 'Kruskal-Wallis p, pooled ISE'}
   rule: {alpha: 0.05}
 
 - id: mcp_L2_kw
-  section: "4.2"
+  section: '4.2'
   quote: 'For the integral metrics, ISE and \mathcal{L}_2 , groups differ ($p < 0.05$)'
-  kind: significance
-  unit: "-"
-  value: "p < 0.05"
-  quantity: {table: kruskal_wallis, where: {scenario: pooled, metric: ISE_over_T_deg2}, column: p,
-             label: "Kruskal-Wallis p, pooled paper's L2 (= ISE/T)"}
+  kind: result
+  check: significance
+  unit: '-'
+  value: p < 0.05
+  quantity: {table: kruskal_wallis, where: {scenario: pooled, metric: ISE_over_T_deg2}, column: p, label: 'Kruskal-Wallis p, pooled paper''s L2 (= ISE/T)'}
   rule: {alpha: 0.05}
 
 - id: mcp_ISE_Tanh_median
-  section: "4.2"
+  section: '4.2'
   quote: '(ISE = 3529, $\mathcal{L}_2 = 1176$)'
-  kind: value
-  unit: "deg^2 s"
+  kind: result
+  check: value
+  unit: deg^2 s
   value: 3529
-  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: ISE_deg2s, controller: Tanh}, column: median,
-             label: "Tanh pooled median ISE"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: ISE_deg2s, controller: Tanh}, column: median, label: Tanh pooled median ISE, ci: [ci_low, ci_high]}
+  rule: {family: mc}
 
 - id: mcp_L2_Tanh_median
-  section: "4.2"
+  section: '4.2'
   quote: '(ISE = 3529, $\mathcal{L}_2 = 1176$)'
-  kind: value
-  unit: "deg^2"
+  kind: result
+  check: value
+  unit: deg^2
   value: 1176
-  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: ISE_over_T_deg2, controller: Tanh}, column: median,
-             label: "Tanh pooled median of the paper's L2, read as ISE/T"}
-  rule: {rel_tol: 0.05}
-  caveat: "the paper's Monte Carlo L2 is ISE/T in deg^2 (DESIGN §9), not the RMS of eq. (19)"
+  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: ISE_over_T_deg2, controller: Tanh}, column: median, label: 'Tanh pooled median of the paper''s L2, read as ISE/T', ci: [ci_low, ci_high]}
+  rule: {family: mc}
+  caveat: the paper's Monte Carlo L2 is ISE/T in deg^2 (DESIGN §9), not the RMS of eq. (19)
 
 - id: mcp_L2_Tanh_median_rms
-  section: "4.2"
+  section: '4.2'
   quote: '(ISE = 3529, $\mathcal{L}_2 = 1176$)'
-  kind: value
-  unit: "deg"
+  kind: result
+  check: value
+  unit: deg
   value: 1176
-  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: L2_deg, controller: Tanh}, column: median,
-             label: "Tanh pooled median L2 as defined by eq. (19) (RMS)"}
-  rule: {rel_tol: 0.05}
-  caveat: "expected not reproduced: shows that the paper's Monte Carlo L2 is not the RMS of eq. (19)"
+  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: L2_deg, controller: Tanh}, column: median, label: Tanh pooled median L2 as defined by eq. (19) (RMS), ci: [ci_low, ci_high]}
+  rule: {family: mc}
+  caveat: 'expected not reproduced: shows that the paper''s Monte Carlo L2 is not the RMS of eq. (19)'
 
 - id: mcp_ISE_pct
-  section: "4.2"
+  section: '4.2'
   quote: 'each 9.3% better than the worst (PDN)'
-  kind: value
-  unit: "%"
+  kind: result
+  check: value
+  unit: '%'
   value: 9.3
-  quantity: {table: improvement, where: {scenario: pooled, metric: ISE_deg2s}, column: pct, label: "pooled ISE improvement best vs worst"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: pairwise, where: {scenario: pooled, metric: ISE_deg2s, a: Tanh, b: PDN}, column: pct, ci: [pct_ci_low, pct_ci_high], label: 'pooled ISE: Tanh better than PDN, % of PDN''s median'}
+  rule: {family: mc}
 
 - id: mcp_L2_pct
-  section: "4.2"
+  section: '4.2'
   quote: 'each 9.3% better than the worst (PDN)'
-  kind: value
-  unit: "%"
+  kind: result
+  check: value
+  unit: '%'
   value: 9.3
-  quantity: {table: improvement, where: {scenario: pooled, metric: ISE_over_T_deg2}, column: pct,
-             label: "pooled L2 (= ISE/T) improvement best vs worst"}
-  rule: {rel_tol: 0.05}
+  quantity: {table: pairwise, where: {scenario: pooled, metric: ISE_over_T_deg2, a: Tanh, b: PDN}, column: pct, ci: [pct_ci_low, pct_ci_high], label: 'pooled L2 (= ISE/T): Tanh better than PDN, % of PDN''s median'}
+  rule: {family: mc}
 
 - id: mcp_ISE_ranking
-  section: "4.2"
+  section: '4.2'
   quote: 'Tanh achieves the lowest medians'
-  kind: ranking
-  unit: "deg^2 s"
+  kind: result
+  check: ranking
+  unit: deg^2 s
   value: {best: Tanh, worst: PDN}
-  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: ISE_deg2s}, by: controller, column: median,
-             label: "pooled median ISE ranking"}
-  rule: {lower_is_better: true}
+  quantity: {table: pairwise, where: {scenario: pooled, metric: ISE_deg2s}, column: p_holm, label: 'pooled median, paired tests: ISE ranking'}
+  rule: {evidence: paired, lower_is_better: true, alpha: 0.05}
 
 - id: mcp_L2_ranking
-  section: "4.2"
+  section: '4.2'
   quote: 'Tanh achieves the lowest medians'
-  kind: ranking
-  unit: "deg^2"
+  kind: result
+  check: ranking
+  unit: deg^2
   value: {best: Tanh, worst: PDN}
-  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: ISE_over_T_deg2}, by: controller, column: median,
-             label: "pooled median L2 (= ISE/T) ranking"}
-  rule: {lower_is_better: true}
+  quantity: {table: pairwise, where: {scenario: pooled, metric: ISE_over_T_deg2}, column: p_holm, label: 'pooled median, paired tests: L2 (= ISE/T) ranking'}
+  rule: {evidence: paired, lower_is_better: true, alpha: 0.05}
 
 - id: mcp_ISE_PDN_median_implied
-  section: "4.2"
+  section: '4.2'
   quote: 'each 9.3% better than the worst (PDN)'
-  kind: value
-  unit: "deg^2 s"
-  value: {expr: "best / (1 - pct / 100)", inputs: {best: 3529, pct: 9.3}}
-  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: ISE_deg2s, controller: PDN}, column: median,
-             label: "PDN pooled median ISE"}
-  rule: {rel_tol: 0.05}
+  kind: result
+  check: value
+  unit: deg^2 s
+  value: {expr: best / (1 - pct / 100), inputs: {best: 3529, pct: 9.3}}
+  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: ISE_deg2s, controller: PDN}, column: median, label: PDN pooled median ISE, ci: [ci_low, ci_high]}
+  rule: {family: mc}
 
 - id: mcp_L2_PDN_median_implied
-  section: "4.2"
+  section: '4.2'
   quote: 'each 9.3% better than the worst (PDN)'
-  kind: value
-  unit: "deg^2"
-  value: {expr: "best / (1 - pct / 100)", inputs: {best: 1176, pct: 9.3}}
-  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: ISE_over_T_deg2, controller: PDN}, column: median,
-             label: "PDN pooled median of the paper's L2, read as ISE/T"}
-  rule: {rel_tol: 0.05}
+  kind: result
+  check: value
+  unit: deg^2
+  value: {expr: best / (1 - pct / 100), inputs: {best: 1176, pct: 9.3}}
+  quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: ISE_over_T_deg2, controller: PDN}, column: median, label: 'PDN pooled median of the paper''s L2, read as ISE/T', ci: [ci_low, ci_high]}
+  rule: {family: mc}
 
 - id: mcp_ISE_L2_ratio
-  section: "4.2"
+  section: '4.2'
   quote: '(ISE = 3529, $\mathcal{L}_2 = 1176$)'
   kind: consistency
-  unit: "s"
-  value: "3529 / 1176"
-  quantity: "implied horizon T = ISE / L2 of the pooled Tanh medians, if the paper's L2 is ISE/T"
+  check: formula
+  unit: s
+  value: 3529 / 1176
+  quantity: implied horizon T = ISE / L2 of the pooled Tanh medians, if the paper's L2 is ISE/T
   inputs: {ISE: 3529, L2: 1176}
-  rule: {expr: "ISE / L2", expect: 3.0, tol: 0.01}   # rounding of both medians: +- 0.002
+  rule: {expr: ISE / L2, expect: 3.0, tol: 0.01}
 
-# If L2 = ISE/T with T fixed (T = 3573/1191 from the single set-point), the pooled ISE claim
-# (Tanh 3529, 9.3 % better than PDN) implies PDN's L2 median, hence the L2 improvement.
 - id: mcp_each_pct_consistency
-  section: "4.2"
+  section: '4.2'
   quote: 'each 9.3% better than the worst (PDN)'
   kind: consistency
-  unit: "%"
+  check: formula
+  unit: '%'
   value: 9.3
-  quantity: "L2 improvement implied by the ISE medians and 9.3 % with T = 3573/1191"
+  quantity: L2 improvement implied by the ISE medians and 9.3 % with T = 3573/1191
   inputs: {ISE_single: 3573, L2_single: 1191, ISE_tanh: 3529, L2_tanh: 1176, pct_ISE: 9.3}
-  rule: {expr: "100 * (1 - (ISE_single / L2_single) * L2_tanh * (1 - pct_ISE / 100) / ISE_tanh)",
-         expect: 9.3, tol: 0.05}   # 9.3 printed to 0.1
+  rule: {expr: 100 * (1 - (ISE_single / L2_single) * L2_tanh * (1 - pct_ISE / 100) / ISE_tanh), expect: 9.3, tol: 0.05}
 
-# ------------------------------------------------------------------ 4.2 disturbance rejection (Fig. 7)
 - id: dist_q2_min_PD
-  section: "4.2"
+  section: '4.2'
   quote: '(about -20 to -25 degrees)'
-  kind: value
-  unit: "deg"
+  kind: result
+  check: value
+  unit: deg
   value: -22.5
-  paper_text: "about -20 to -25"
-  quantity: {table: disturbance, where: {controller: PD}, column: q2_min_deg, label: "PD most negative q~2 after the pulse"}
-  rule: {abs_tol: 2.5, partly_factor: 2}
+  paper_text: about -20 to -25
+  quantity: {table: disturbance, where: {controller: PD}, column: q2_min_deg, label: PD most negative q~2 after the pulse}
+  rule: {half_width: 2.5}
 
 - id: dist_q2_min_PDN
-  section: "4.2"
+  section: '4.2'
   quote: '(about -20 to -25 degrees)'
-  kind: value
-  unit: "deg"
+  kind: result
+  check: value
+  unit: deg
   value: -22.5
-  paper_text: "about -20 to -25"
-  quantity: {table: disturbance, where: {controller: PDN}, column: q2_min_deg, label: "PDN most negative q~2 after the pulse"}
-  rule: {abs_tol: 2.5, partly_factor: 2}
+  paper_text: about -20 to -25
+  quantity: {table: disturbance, where: {controller: PDN}, column: q2_min_deg, label: PDN most negative q~2 after the pulse}
+  rule: {half_width: 2.5}
 
 - id: dist_q2_min_Tanh
-  section: "4.2"
+  section: '4.2'
   quote: '(about -20 to -25 degrees)'
-  kind: value
-  unit: "deg"
+  kind: result
+  check: value
+  unit: deg
   value: -22.5
-  paper_text: "about -20 to -25"
-  quantity: {table: disturbance, where: {controller: Tanh}, column: q2_min_deg, label: "Tanh most negative q~2 after the pulse"}
-  rule: {abs_tol: 2.5, partly_factor: 2}
+  paper_text: about -20 to -25
+  quantity: {table: disturbance, where: {controller: Tanh}, column: q2_min_deg, label: Tanh most negative q~2 after the pulse}
+  rule: {half_width: 2.5}
 
 - id: dist_excursion_ranking
-  section: "4.2"
+  section: '4.2'
   quote: 'PD shows the smallest excursion and the fastest recovery'
-  kind: ranking
-  unit: "deg"
+  kind: result
+  check: ranking
+  unit: deg
   value: [PD, PDN, Tanh]
-  quantity: {table: disturbance, by: controller, column: q2_min_deg, key: abs, label: "q2 dip depth ranking"}
-  rule: {lower_is_better: true}
+  quantity: {table: disturbance, by: controller, column: q2_min_deg, key: abs, label: q2 dip depth ranking}
+  rule: {evidence: numerical, lower_is_better: true}
 
 - id: dist_recovery_ranking
-  section: "4.2"
+  section: '4.2'
   quote: 'PD shows the smallest excursion and the fastest recovery'
-  kind: ranking
-  unit: "s"
+  kind: result
+  check: ranking
+  unit: s
   value: [PD, PDN, Tanh]
-  quantity: {table: disturbance, by: controller, column: recovery_s, label: "recovery time ranking"}
-  rule: {lower_is_better: true}
+  quantity: {table: disturbance, by: controller, column: recovery_s, label: recovery time ranking}
+  rule: {evidence: numerical, lower_is_better: true}
 
-# ------------------------------------------------------------------ 4.3 owl trajectory tracking (Fig. 8)
 - id: trk_L2_PDN_pct
-  section: "4.3"
+  section: '4.3'
   quote: 'with the lowest \mathcal{L}_2 norm (73.48%)'
-  kind: value
-  unit: "% of PD"
+  kind: result
+  check: value
+  unit: '% of PD'
   value: 73.48
-  quantity: {table: tracking, where: {controller: PDN}, column: L2_pct_of_PD, label: "tracking L2 of PDN, % of PD"}
-  rule: {rel_tol: 0.05}
-  caveat: "owl points are not published; checked against our owl"
+  quantity: {table: tracking, where: {controller: PDN}, column: L2_pct_of_PD, label: 'tracking L2 of PDN, % of PD'}
+  rule: {reference: 100}
+  caveat: owl points are not published; checked against our owl
 
 - id: trk_L2_Tanh_pct
-  section: "4.3"
+  section: '4.3'
   quote: 'followed by the Tanh controller (74.12%)'
-  kind: value
-  unit: "% of PD"
+  kind: result
+  check: value
+  unit: '% of PD'
   value: 74.12
-  quantity: {table: tracking, where: {controller: Tanh}, column: L2_pct_of_PD, label: "tracking L2 of Tanh, % of PD"}
-  rule: {rel_tol: 0.05}
-  caveat: "owl points are not published; checked against our owl"
+  quantity: {table: tracking, where: {controller: Tanh}, column: L2_pct_of_PD, label: 'tracking L2 of Tanh, % of PD'}
+  rule: {reference: 100}
+  caveat: owl points are not published; checked against our owl
 
 - id: trk_L2_PD_pct
-  section: "4.3"
+  section: '4.3'
   quote: 'then the PD (taken as the 100% reference)'
-  kind: value
-  unit: "% of PD"
+  kind: setup
+  check: value
+  unit: '% of PD'
   value: 100
-  quantity: {table: tracking, where: {controller: PD}, column: L2_pct_of_PD, label: "tracking L2 of PD, % of PD (reference)"}
-  rule: {rel_tol: 0.01}
+  quantity: {table: tracking, where: {controller: PD}, column: L2_pct_of_PD, label: 'tracking L2 of PD, % of PD (reference)'}
+  rule: {}
 
 - id: trk_L2_ranking
-  section: "4.3"
+  section: '4.3'
   quote: 'the PDN controller shows the best performance in terms of accumulated position error'
-  kind: ranking
-  unit: "deg"
+  kind: result
+  check: ranking
+  unit: deg
   value: [PDN, Tanh, PD]
-  quantity: {table: tracking, by: controller, column: L2_deg, label: "tracking L2 ranking"}
-  rule: {lower_is_better: true}
-  caveat: "owl points are not published; checked against our owl"
+  quantity: {table: tracking, by: controller, column: L2_deg, label: tracking L2 ranking}
+  rule: {evidence: numerical, lower_is_better: true}
+  caveat: owl points are not published; checked against our owl
 
 - id: trk_energy_PDN_pct
-  section: "4.3"
+  section: '4.3'
   quote: 'the PDN controller also stands out with the best performance (80.58%)'
-  kind: value
-  unit: "% of Tanh"
+  kind: result
+  check: value
+  unit: '% of Tanh'
   value: 80.58
-  quantity: {table: tracking, where: {controller: PDN}, column: energy_pct_of_Tanh, label: "tracking energy of PDN, % of Tanh"}
-  rule: {rel_tol: 0.05}
-  caveat: "owl points are not published; checked against our owl"
+  quantity: {table: tracking, where: {controller: PDN}, column: energy_pct_of_Tanh, label: 'tracking energy of PDN, % of Tanh'}
+  rule: {reference: 100}
+  caveat: owl points are not published; checked against our owl
 
 - id: trk_energy_PD_pct
-  section: "4.3"
+  section: '4.3'
   quote: 'followed by the PD (83.98%)'
-  kind: value
-  unit: "% of Tanh"
+  kind: result
+  check: value
+  unit: '% of Tanh'
   value: 83.98
-  quantity: {table: tracking, where: {controller: PD}, column: energy_pct_of_Tanh, label: "tracking energy of PD, % of Tanh"}
-  rule: {rel_tol: 0.05}
-  caveat: "owl points are not published; checked against our owl"
+  quantity: {table: tracking, where: {controller: PD}, column: energy_pct_of_Tanh, label: 'tracking energy of PD, % of Tanh'}
+  rule: {reference: 100}
+  caveat: owl points are not published; checked against our owl
 
 - id: trk_energy_Tanh_pct
-  section: "4.3"
+  section: '4.3'
   quote: 'the Tanh (100%, taken as the reference)'
-  kind: value
-  unit: "% of Tanh"
+  kind: setup
+  check: value
+  unit: '% of Tanh'
   value: 100
-  quantity: {table: tracking, where: {controller: Tanh}, column: energy_pct_of_Tanh, label: "tracking energy of Tanh, % of Tanh (reference)"}
-  rule: {rel_tol: 0.01}
+  quantity: {table: tracking, where: {controller: Tanh}, column: energy_pct_of_Tanh, label: 'tracking energy of Tanh, % of Tanh (reference)'}
+  rule: {}
 
 - id: trk_energy_ranking
-  section: "4.3"
+  section: '4.3'
   quote: 'the PDN controller also stands out with the best performance (80.58%)'
-  kind: ranking
-  unit: "J"
+  kind: result
+  check: ranking
+  unit: J
   value: [PDN, PD, Tanh]
-  quantity: {table: tracking, by: controller, column: energy_J, label: "tracking energy (20) ranking"}
-  rule: {lower_is_better: true}
-  caveat: "owl points are not published; checked against our owl"
+  quantity: {table: tracking, by: controller, column: energy_J, label: tracking energy (20) ranking}
+  rule: {evidence: numerical, lower_is_better: true}
+  caveat: owl points are not published; checked against our owl
 
 - id: trk_samples
-  section: "4.3"
+  section: '4.3'
   quote: 'corresponding to 10,000 samples'
   kind: consistency
-  unit: "samples"
+  check: formula
+  unit: samples
   value: 10000
-  quantity: "25 s at a 2.5 ms sampling period"
+  quantity: 25 s at a 2.5 ms sampling period
   inputs: {duration_s: 25, period_s: 0.0025}
-  rule: {expr: "duration_s / period_s", expect: 10000, tol: 0.5}
+  rule: {expr: duration_s / period_s, expect: 10000, tol: 0.5}
 
 - id: trk_owl_shape
-  section: "4.3"
+  section: '4.3'
   quote: 'represented in the shape of an owl interpolated from 200 points'
-  kind: not_checkable
-  unit: "-"
-  value: "owl of Fig. 8a"
-  quantity: "owl trajectory points"
-  reason: "the 200 owl points of Fig. 8a are not published; ours are generated from the config (DESIGN §10)"
+  kind: setup
+  check: not_checkable
+  unit: '-'
+  value: owl of Fig. 8a
+  quantity: owl trajectory points
+  reason: the 200 owl points of Fig. 8a are not published; ours are generated from the config (DESIGN §10)
 
 - id: trk_speeds_near_limits_q1
-  section: "4.3"
+  section: '4.3'
   quote: 'the velocities of joints q_1 and q_2 remain near the saturation limits'
-  kind: bound
-  unit: "deg/s"
-  value: "near 135"
-  quantity: {table: tracking, where: {controller: PDN}, column: qdot1_max_dps, label: "peak |qdot1| of PDN while tracking"}
-  rule: {op: ">=", limit: 108}
-  caveat: "'near' read as at least 80 % of the 135 deg/s limit; owl points are not published; checked against our owl"
+  kind: result
+  check: bound
+  unit: deg/s
+  value: near 135
+  quantity: {table: tracking, where: {controller: [Tanh, PDN]}, column: qdot1_max_dps, label: peak |qdot1| of Tanh and PDN (the smaller) while tracking, reduce: min}
+  rule: {op: '>=', limit: 108}
+  caveat: '''near'' read as at least 80 % of the 135 deg/s limit; owl points are not published; checked against our owl; ''in both cases'': Tanh and PDN'
 
 - id: trk_speeds_near_limits_q2
-  section: "4.3"
+  section: '4.3'
   quote: 'the velocities of joints q_1 and q_2 remain near the saturation limits'
-  kind: bound
-  unit: "deg/s"
-  value: "near 270"
-  quantity: {table: tracking, where: {controller: PDN}, column: qdot2_max_dps, label: "peak |qdot2| of PDN while tracking"}
-  rule: {op: ">=", limit: 216}
-  caveat: "'near' read as at least 80 % of the 270 deg/s limit; owl points are not published; checked against our owl"
+  kind: result
+  check: bound
+  unit: deg/s
+  value: near 270
+  quantity: {table: tracking, where: {controller: [Tanh, PDN]}, column: qdot2_max_dps, label: peak |qdot2| of Tanh and PDN (the smaller) while tracking, reduce: min}
+  rule: {op: '>=', limit: 216}
+  caveat: '''near'' read as at least 80 % of the 270 deg/s limit; owl points are not published; checked against our owl; ''in both cases'': Tanh and PDN'
+
+- id: pdn_rho1
+  section: '4.1'
+  quote: 'The resulting regulator with $\rho_1 = 0.3$ and $\rho_2 = 0.45$ in (8)'
+  kind: setup
+  check: value
+  unit: '-'
+  value: 0.3
+  quantity: {table: regulation, where: {controller: PDN}, column: kv1, per: kp1, label: PDN rho_1 = k_v1 / k_p1 used}
+  rule: {}
+
+- id: pdn_rho2
+  section: '4.1'
+  quote: 'The resulting regulator with $\rho_1 = 0.3$ and $\rho_2 = 0.45$ in (8)'
+  kind: setup
+  check: value
+  unit: '-'
+  value: 0.45
+  quantity: {table: regulation, where: {controller: PDN}, column: kv2, per: kp2, label: PDN rho_2 = k_v2 / k_p2 used}
+  rule: {}
+
+- id: calib_overshoot
+  section: '4.1'
+  quote: 'The tuning process aimed to optimize the 100 gains to meet the following criteria: less than 1% overshoot'
+  kind: result
+  check: bound
+  unit: points
+  value: all 100 points
+  quantity: {table: calibration, column: [margin_overshoot1_pct, margin_overshoot2_pct], reduce: fraction_above, threshold: 0, label: calibrated points with overshoot < 1 % in both joints (margin > 0)}
+  rule: {op: '>=', limit: 1}
+
+- id: calib_response
+  section: '4.1'
+  quote: 'a response time under 2.5 second'
+  kind: result
+  check: bound
+  unit: points
+  value: all 100 points
+  quantity: {table: calibration, column: [margin_settling1_s, margin_settling2_s], reduce: fraction_above, threshold: 0, label: calibrated points settling within 2.5 s in both joints (margin > 0)}
+  rule: {op: '>=', limit: 1}
+
+- id: calib_torque
+  section: '4.1'
+  quote: '$\tau_1 < 150 \text{ Nm}$, $\tau_2 < 15 \text{ Nm}$'
+  kind: result
+  check: bound
+  unit: points
+  value: all 100 points
+  quantity: {table: calibration, column: [margin_tau1_Nm, margin_tau2_Nm], reduce: fraction_above, threshold: 0, label: calibrated points within both torque limits (margin > 0)}
+  rule: {op: '>=', limit: 1}
+
+- id: calib_speed
+  section: '4.1'
+  quote: '$\dot{q}_1 < 135 \text{ degrees/s}$, and $\dot{q}_2 < 270 \text{ degrees/s}$'
+  kind: result
+  check: bound
+  unit: points
+  value: all 100 points
+  quantity: {table: calibration, column: [margin_qdot1_dps, margin_qdot2_dps], reduce: fraction_above, threshold: 0, label: calibrated points within both speed limits (margin > 0)}
+  rule: {op: '>=', limit: 1}
+
+- id: reg_Tanh_damped_q1
+  section: '4.2'
+  quote: 'The Tanh controller results in a more damped response, especially for q_1'
+  kind: result
+  check: ranking
+  unit: deg/s
+  value: {best: Tanh}
+  quantity: {table: regulation, by: controller, column: qdot1_max_dps, key: abs, label: peak |qdot1| ranking (lower = more damped)}
+  rule: {evidence: numerical, lower_is_better: true}
+  caveat: '''more damped'' read as the lowest peak joint speed of q1'
+
+- id: reg_tau1_Tanh_slower
+  section: '4.2'
+  quote: 'the torque τ_1 in Tanh stabilizes more slowly'
+  kind: result
+  check: ranking
+  unit: s
+  value: {worst: Tanh}
+  quantity: {table: regulation, by: controller, column: tau1_settle_s, label: settling time of tau1 ranking}
+  rule: {evidence: numerical, lower_is_better: true}
+  caveat: tau1 settled = inside the settling band (fraction of its excursion from the final value) for good
+
+- id: dist_q1_minor
+  section: '4.2'
+  quote: 'In q_1 the impact is minor and short-lived'
+  kind: result
+  check: bound
+  unit: deg
+  value: minor
+  quantity: {table: disturbance, column: q1_max_abs_deg, reduce: max, label: 'largest |q~1| after the pulse, any controller'}
+  rule: {op: <, limit: 1.0}
+  caveat: '''minor'' read as below 1 deg, the recovery band of Fig. 7 (config disturbance.recovery_band_deg)'
+
+- id: trk_Tanh_higher_speed_q1
+  section: '4.3'
+  quote: 'However, the Tanh controller achieves higher velocity values'
+  kind: result
+  check: ranking
+  unit: deg/s
+  value: [Tanh, PDN]
+  quantity: {table: tracking, by: controller, column: qdot1_max_dps, label: 'peak |qdot1| while tracking, Tanh vs PDN'}
+  rule: {evidence: numerical, lower_is_better: false}
+  caveat: owl points are not published; checked against our owl
+
+- id: trk_Tanh_higher_speed_q2
+  section: '4.3'
+  quote: 'However, the Tanh controller achieves higher velocity values'
+  kind: result
+  check: ranking
+  unit: deg/s
+  value: [Tanh, PDN]
+  quantity: {table: tracking, by: controller, column: qdot2_max_dps, label: 'peak |qdot2| while tracking, Tanh vs PDN'}
+  rule: {evidence: numerical, lower_is_better: false}
+  caveat: owl points are not published; checked against our owl
+
+- id: mcp_normality
+  section: '4.2'
+  quote: 'normality rejected by a Lilliefors/Kolmogorov-Smirnov test'
+  kind: result
+  check: bound
+  unit: cells
+  value: normality rejected
+  quantity: {table: lilliefors, column: p, reduce: fraction_below, threshold: 0.05, where: {scenario: pooled, metric: [Ts1_s, Ts2_s, e1_final_deg, e2_final_deg, ISE_deg2s, ISE_over_T_deg2]}, label: 'share of pooled (metric, controller) cells with Lilliefors p < 0.05'}
+  rule: {op: '>=', limit: 1}
+  caveat: holds only if normality is rejected in every cell of the paper's six metrics; settled trials only for Ts
+
+- id: mc1_ISE_pct
+  section: '4.2'
+  quote: 'about 8.2% better than PDN'
+  kind: result
+  check: value
+  unit: '%'
+  value: 8.2
+  quantity: {table: pairwise, where: {scenario: single, metric: ISE_deg2s, a: Tanh, b: PDN}, column: pct, ci: [pct_ci_low, pct_ci_high], label: 'ISE: Tanh better than PDN, % of PDN''s median'}
+  rule: {family: mc}

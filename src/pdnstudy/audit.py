@@ -2,37 +2,58 @@
 
 ``load_claims`` reads and validates ``data/claims.yaml``; ``run_audit`` compares every claim with
 the reproduced tables (``name -> DataFrame``, columns as in :data:`TABLE_COLUMNS`);
-``verdict_counts`` and ``audit_markdown`` summarise. Pure functions, no file paths. The paper's
-numbers are only compared against, never used to compute a reproduced value. The ``consistency``
-kind (statcheck-style) recomputes what the paper states from what it states, with the small safe
-evaluator :func:`safe_eval`, and reads no table.
+``verdict_counts`` and ``audit_markdown`` summarise; ``probe_tables`` moves the cells a result
+claim reads across its decision boundaries (the test that every result claim can fail). Pure
+functions, no file paths. The paper's numbers are only compared against, never used to compute a
+reproduced value. The verdict rules themselves live in :mod:`pdnstudy.verdicts` and
+docs/verdict_rules.md.
+
+Every claim has a ``kind`` (what is being checked) and a ``check`` (how):
+
+* kind ``result``: decided by what the pipeline simulated (``reproduced`` / ``partly`` /
+  ``not reproduced``); ``consistency``: the paper's numbers against each other or physics
+  (``consistent`` / ``inconsistent in paper``); ``setup``: a value the study is configured with
+  (``as configured`` / ``differs``). Any kind may be ``not checkable``.
+* check ``value``, ``bound``, ``ranking``, ``significance`` (read a table), ``formula`` (the
+  paper's own numbers through the small safe evaluator :func:`safe_eval`), ``not_checkable``.
 """
 
 from __future__ import annotations
 
 import ast
+import copy
 import math
 import operator
 import re
 from typing import Any, Mapping, Sequence
 
+import numpy as np
 import pandas as pd
 import yaml
+from scipy.stats import norm
 
-__all__ = ["TABLE_COLUMNS", "COLUMNS", "VERDICTS", "KINDS", "safe_eval", "validate_claim",
-           "load_claims", "run_audit", "verdict_counts", "audit_markdown"]
+from . import verdicts as V
+
+__all__ = ["TABLE_COLUMNS", "CONTRACT_COLUMNS", "COLUMNS", "VERDICTS", "KINDS", "CHECKS", "safe_eval",
+           "validate_claim", "load_claims", "run_audit", "verdict_counts", "counts_line",
+           "audit_markdown", "probe_tables"]
 
 #: Tables the audit may read, with their columns (the pipeline checks its outputs against this).
 TABLE_COLUMNS: dict[str, tuple[str, ...]] = {name: tuple(cols.split()) for name, cols in {
     "regulation": "controller kp1 kp2 kv1 kv2 L2_deg L2_pct_of_PDN ISE_deg2s energy_J tau1_peak_Nm "
                   "tau2_peak_Nm tau1_final_Nm tau2_final_Nm Ts1_s Ts2_s overshoot1_pct "
-                  "overshoot2_pct qdot1_max_dps qdot2_max_dps tau1_initial_Nm tau2_initial_Nm",
-    "montecarlo_summary": "scenario metric controller n median ci_low ci_high lilliefors_p kw_H kw_p",
+                  "overshoot2_pct qdot1_max_dps qdot2_max_dps tau1_initial_Nm tau2_initial_Nm "
+                  "tau1_settle_s sample_period_s",
+    "montecarlo_summary": "scenario metric controller n median ci_low ci_high lilliefors_p kw_H kw_p "
+                          "n_censored",
     "improvement": "scenario metric best worst best_median worst_median pct test p significant",
-    "kruskal_wallis": "scenario metric H df p epsilon2 n",
+    "kruskal_wallis": "scenario metric H df p epsilon2 n p_holm",
     "lilliefors": "scenario metric controller n stat p p_text",
     "dunn": "scenario metric a b z p_unadj p_holm cliffs_delta",
-    "paired": "scenario metric test a b stat df p p_holm",
+    "paired": "scenario metric test a b stat df p p_holm n median_diff diff_ci_low diff_ci_high "
+              "zero_fraction direction",
+    "pairwise": "scenario metric a b median_a median_b pct pct_ci_low pct_ci_high median_diff "
+                "diff_ci_low diff_ci_high test p p_holm direction dunn_p_holm n n_censored_a n_censored_b",
     "disturbance": "controller q2_min_deg recovery_s q1_max_abs_deg ISE_after_deg2s",
     "tracking": "controller L2_deg L2_pct_of_PD energy_J energy_pct_of_Tanh qdot1_max_dps "
                 "qdot2_max_dps tau1_peak_Nm tau2_peak_Nm",
@@ -41,18 +62,28 @@ TABLE_COLUMNS: dict[str, tuple[str, ...]] = {name: tuple(cols.split()) for name,
                "n_train n_heldout",
     "tuning_rule": "joint tau_max_Nm kg_Nm initial_error_deg kp_rule kp_pd",
     "robustness": "scenario controller n_trials fraction_settled q1_band_sd_mean_deg "
-                  "q2_band_sd_mean_deg",
+                  "q2_band_sd_mean_deg n_censored_Ts1 n_censored_Ts2",
+    "calibration": "point_id split qd1_deg qd2_deg kp1 kp2 overshoot1_pct overshoot2_pct Ts1_s Ts2_s "
+                   "margin_overshoot1_pct margin_overshoot2_pct margin_settling1_s margin_settling2_s "
+                   "margin_tau1_Nm margin_tau2_Nm margin_qdot1_dps margin_qdot2_dps feasible",
     "stability": "controller V0 max_V_increase_rel dVdt_max passes",
 }.items()}
-COLUMNS = ["claim_id", "section", "quantity", "paper_value", "reproduced_value", "unit",
-           "verdict", "note"]
-VERDICTS = ("reproduced", "partly", "not reproduced", "inconsistent in paper", "not checkable")
-KINDS = ("value", "bound", "ranking", "significance", "consistency", "not_checkable")
-_TABLE_KINDS = KINDS[:4]
-_FIELDS = set("id section quote kind unit value rule quantity inputs reason caveat paper_text".split())
-_QFIELDS = set("table where column by reduce key threshold label".split())
-_OPS = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge, "==": operator.eq}
-_REDUCE = ("min", "max", "all", "fraction_below")
+CONTRACT_COLUMNS = ["claim_id", "section", "quantity", "paper_value", "reproduced_value", "unit",
+                    "verdict", "note"]
+COLUMNS = CONTRACT_COLUMNS + ["kind"]
+KINDS = ("result", "consistency", "setup")
+KIND_VERDICTS = {"result": ("reproduced", "partly", "not reproduced"),
+                 "consistency": ("consistent", "inconsistent in paper"),
+                 "setup": ("as configured", "differs")}
+VERDICTS = (*KIND_VERDICTS["result"], *KIND_VERDICTS["consistency"], *KIND_VERDICTS["setup"], "not checkable")
+CHECKS = ("value", "bound", "ranking", "significance", "formula", "not_checkable")
+_TABLE_CHECKS = CHECKS[:4]
+_FIELDS = set("id section quote kind check unit value rule quantity inputs reason caveat paper_text".split())
+_QFIELDS = set("table where column by reduce key threshold label ci per".split())
+_OPS = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge}
+_REDUCE = ("min", "max", "all", "fraction_below", "fraction_above", "each")
+_FAMILIES = ("mc", "mc_bound", "deterministic")
+_EVIDENCE = ("paired", "numerical", "dispersion")
 _EPS = 1e-12
 
 
@@ -99,15 +130,44 @@ def safe_eval(expr: str, names: Mapping[str, float] | None = None) -> float:
         raise ValueError(f"cannot evaluate {expr!r}: {e}") from None
 
 
+
 # ----------------------------------------------------------------- validation
 def _is_num(x: Any) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
 
 
+def _num(x: Any) -> float:
+    """A number, or a number printed as a string (``"1.100"`` keeps its printed precision)."""
+    if isinstance(x, str):
+        return float(x.replace(",", ""))
+    if not _is_num(x):
+        raise ValueError(f"not a number: {x!r}")
+    return float(x)
+
+
 def _paper_number(c: Mapping) -> float:
     """A value claim's paper number: a literal, or ``{expr, inputs}`` (a value the paper implies)."""
     v = c["value"]
-    return safe_eval(v["expr"], v["inputs"]) if isinstance(v, Mapping) else float(v)
+    if isinstance(v, Mapping):
+        return safe_eval(v["expr"], {k: _num(x) for k, x in v["inputs"].items()})
+    return _num(v)
+
+
+def _paper_interval(c: Mapping) -> tuple[float, float]:
+    """The true values the paper's number stands for (printed precision; see verdicts)."""
+    v, rule = c["value"], c.get("rule") or {}
+    if "half_width" in rule:  # the paper states an interval ("about -20 to -25")
+        x = _paper_number(c)
+        return x - rule["half_width"], x + rule["half_width"]
+    if isinstance(v, Mapping):
+        return V.printed_interval(None, expr=v["expr"], inputs=v["inputs"],
+                                  evaluate=lambda e, n: safe_eval(e, n))
+    printed = c["paper_text"] if _numeric_text(c.get("paper_text")) else v
+    return V.printed_interval(_num(v), printed=printed)
+
+
+def _numeric_text(x) -> bool:
+    return isinstance(x, str) and re.fullmatch(r"\s*[-+]?[0-9.,]+\s*", x) is not None
 
 
 def _paper_p(value: Any, alpha: float) -> tuple[bool, str, float | None]:
@@ -125,68 +185,89 @@ def _paper_p(value: Any, alpha: float) -> tuple[bool, str, float | None]:
     return op[0] == "<", f"p {op} {thr:g}", None
 
 
+def _columns(q: Mapping) -> list[str]:
+    col = q["column"]
+    return list(col) if isinstance(col, list) else [col]
+
+
 def validate_claim(c: Any) -> None:
     """Raise ValueError naming the claim id and the problem if ``c`` is malformed."""
     if not isinstance(c, Mapping):
         raise ValueError(f"claim is not a mapping: {c!r}")
-    cid, kind, rule = c.get("id", "<missing id>"), c.get("kind"), c.get("rule") or {}
+    cid, kind, check, rule = c.get("id", "<missing id>"), c.get("kind"), c.get("check"), c.get("rule") or {}
 
     def need(ok: Any, msg: str) -> None:
         if not ok:
             raise ValueError(f"claim {cid!r}: {msg}")
 
-    fields = ["id", "section", "quote", "kind", "unit", "value"]
-    fields += ["reason"] if kind == "not_checkable" else ["rule"]
-    fields += ["quantity"] if kind in _TABLE_KINDS else ["inputs"] if kind == "consistency" else []
+    fields = ["id", "section", "quote", "kind", "check", "unit", "value"]
+    fields += ["reason"] if check == "not_checkable" else ["rule"]
+    fields += ["quantity"] if check in _TABLE_CHECKS else ["inputs"] if check == "formula" else []
     need(not (miss := [f for f in fields if f not in c]), f"missing field(s) {', '.join(miss)}")
     need(not (bad := sorted(set(c) - _FIELDS)), f"unknown field(s) {', '.join(bad)}")
     need(isinstance(cid, str) and re.fullmatch(r"[A-Za-z0-9_]+", cid), "id must be a slug")
     need(kind in KINDS, f"unknown kind {kind!r} (known: {', '.join(KINDS)})")
+    need(check in CHECKS, f"unknown check {check!r} (known: {', '.join(CHECKS)})")
+    need(kind != "consistency" or check in ("formula", "not_checkable"),
+         "a consistency claim reads the paper's own numbers (check formula)")
+    need(kind == "consistency" or check != "formula", "check formula is for consistency claims")
     need(isinstance(rule, Mapping), "rule must be a mapping")
-    if kind in _TABLE_KINDS:
+    if check in _TABLE_CHECKS:
         q = c["quantity"]
         need(isinstance(q, Mapping) and "table" in q and "column" in q,
              "quantity must be a mapping with table and column")
         need(not (bad := sorted(set(q) - _QFIELDS)), f"unknown quantity field(s) {', '.join(bad)}")
         need(q["table"] in TABLE_COLUMNS, f"unknown table {q['table']!r}")
         need(isinstance(q.get("where", {}), Mapping), "quantity.where must be a mapping")
-        refs = [q["column"], *q.get("where", {}), *([q["by"]] if "by" in q else [])]
+        refs = [*_columns(q), *q.get("where", {}), *([q["by"]] if "by" in q else []),
+                *q.get("ci", []), *([q["per"]] if "per" in q else [])]
         bad = [str(r) for r in refs if r not in TABLE_COLUMNS[q["table"]]]
         need(not bad, f"table {q['table']!r} has no column(s) {', '.join(bad)}")
         need(q.get("key") in (None, "abs"), f"unknown key {q.get('key')!r} (only 'abs')")
+        need(q.get("reduce") in (None, *_REDUCE), f"unknown reduce {q.get('reduce')!r}")
     try:
-        if kind == "value":
-            tols = [k for k in ("rel_tol", "abs_tol") if k in rule]
-            need(len(tols) == 1 and _is_num(rule[tols[0]]) and rule[tols[0]] >= 0,
-                 "value rule needs exactly one non-negative rel_tol or abs_tol")
-            f = rule.get("partly_factor", 3)
-            need(_is_num(f) and f >= 1, "partly_factor must be a number >= 1")
-            need(tols == ["abs_tol"] or _paper_number(c) != 0, "rel_tol against 0; use abs_tol")
-        elif kind == "bound":
+        if check == "value":
+            fam = rule.get("family", "deterministic")
+            need(fam in _FAMILIES, f"unknown family {fam!r} (known: {', '.join(_FAMILIES)})")
+            need(fam == "deterministic" or len(c["quantity"].get("ci", [])) == 2,
+                 "a Monte Carlo value needs quantity.ci: [low column, high column]")
+            need(fam != "mc" or (c["quantity"]["column"] == "pct" or
+                                 c["quantity"].get("where", {}).get("metric") in V.MC_MARGINS),
+                 "a Monte Carlo value needs a metric with a declared margin (verdicts.MC_MARGINS)")
+            need(c["quantity"].get("reduce") in (None, "each"), "a value claim reduces only with 'each'")
+            need(all(k in ("family", "paper_ci", "half_width", "reference") for k in rule),
+                 f"unknown value rule field(s) in {sorted(rule)}")
+            _paper_interval(c)
+        elif check == "bound":
             need(rule.get("op") in _OPS and _is_num(rule.get("limit")),
                  f"bound rule needs op in {list(_OPS)} and a numeric limit")
             red = c["quantity"].get("reduce")
-            need(red in (None, *_REDUCE), f"unknown reduce {red!r}")
-            need(red != "fraction_below" or _is_num(c["quantity"].get("threshold")),
-                 "reduce fraction_below needs a numeric quantity.threshold")
-        elif kind == "ranking":
+            need(red != "each", "reduce each is for value claims")
+            need(red not in ("fraction_below", "fraction_above") or _is_num(c["quantity"].get("threshold")),
+                 f"reduce {red} needs a numeric quantity.threshold")
+        elif check == "ranking":
             v = c["value"]
             need((isinstance(v, list) and len(v) >= 2 and len(set(v)) == len(v))
                  or (isinstance(v, Mapping) and v and set(v) <= {"best", "worst"}),
                  "ranking value must be a list best->worst or a mapping {best, worst}")
-            need("by" in c["quantity"] and isinstance(rule.get("lower_is_better"), bool),
-                 "ranking needs quantity.by and rule.lower_is_better (bool)")
-        elif kind == "significance":
+            ev = rule.get("evidence")
+            need(ev in _EVIDENCE, f"ranking needs rule.evidence in {list(_EVIDENCE)}")
+            need(isinstance(rule.get("lower_is_better"), bool), "ranking needs rule.lower_is_better (bool)")
+            need(ev == "paired" or "by" in c["quantity"], "a numerical ranking needs quantity.by")
+            need(ev == "numerical" or (_is_num(rule.get("alpha")) and 0 < rule["alpha"] < 1),
+                 "a paired / dispersion ranking needs alpha in (0, 1)")
+            need(ev != "paired" or c["quantity"]["table"] == "pairwise", "paired evidence reads table pairwise")
+        elif check == "significance":
             need(_is_num(rule.get("alpha")) and 0 < rule["alpha"] < 1, "alpha must be in (0, 1)")
             _paper_p(c["value"], rule["alpha"])
-        elif kind == "consistency":
+        elif check == "formula":
             need(isinstance(c["inputs"], Mapping) and all(map(_is_num, c["inputs"].values())),
                  "inputs must map names to numbers")
             need(all(k in rule for k in ("expr", "expect", "tol")) and _is_num(rule["expect"])
                  and _is_num(rule["tol"]) and rule["tol"] >= 0,
-                 "consistency rule needs expr, numeric expect and tol >= 0")
+                 "formula rule needs expr, numeric expect and tol >= 0")
             safe_eval(rule["expr"], c["inputs"])
-        elif kind == "not_checkable":
+        elif check == "not_checkable":
             need(str(c["reason"]).strip(), "reason must not be empty")
     except (KeyError, TypeError) as e:
         need(False, f"malformed ({type(e).__name__}: {e})")
@@ -213,6 +294,8 @@ def load_claims(path) -> list[dict]:
 # ----------------------------------------------------------------- formatting
 def _fmt(x: Any) -> str:
     """A number to 4 significant digits (no exponent between 1e-3 and 1e9)."""
+    if isinstance(x, float) and math.isinf(x):
+        return "inf" if x > 0 else "-inf"
     if not _is_num(x) or x == 0:
         return "0" if x == 0 and _is_num(x) else str(x)
     mag = math.floor(math.log10(abs(x)))
@@ -228,9 +311,11 @@ def _where_text(where: Mapping) -> str:
 def _quantity_text(c: Mapping) -> str:
     q = c.get("quantity")
     if not isinstance(q, Mapping):
-        src = "paper's own numbers" if c["kind"] == "consistency" else "no reproduced counterpart"
+        src = "paper's own numbers" if c["check"] == "formula" else "no reproduced counterpart"
         return f"{q} [{src}]" if q else src
-    col = f"|{q['column']}|" if q.get("key") == "abs" else q["column"]
+    col = "min(" + ", ".join(_columns(q)) + ")" if isinstance(q["column"], list) else q["column"]
+    col = f"{col}/{q['per']}" if "per" in q else col
+    col = f"|{col}|" if q.get("key") == "abs" else col
     parts = [f"{q['table']}.{col}" + (f" by {q['by']}" if "by" in q else "")]
     parts += [_where_text(q["where"])] if q.get("where") else []
     parts += [f"{q['reduce']} over rows"] if q.get("reduce") else []
@@ -242,14 +327,14 @@ def _sep(c: Mapping) -> str:
 
 
 def _paper_text(c: Mapping) -> str:
-    v, kind = c["value"], c["kind"]
+    v, check = c["value"], c["check"]
     if "paper_text" in c:
         return str(c["paper_text"])
-    if kind == "value":
+    if check == "value":
         return _fmt(_paper_number(c))
-    if kind == "ranking":
+    if check == "ranking":
         return _sep(c).join(v) if isinstance(v, list) else ", ".join(f"{k} {x}" for k, x in v.items())
-    return _paper_p(v, c["rule"]["alpha"])[1] if kind == "significance" else _fmt(v)
+    return _paper_p(v, c["rule"]["alpha"])[1] if check == "significance" else _fmt(v)
 
 
 # ----------------------------------------------------------------- table look-up
@@ -261,110 +346,240 @@ def _matches(s: pd.Series, val: Any) -> pd.Series:
     return out
 
 
-def _rows(tables: Mapping[str, pd.DataFrame], q: Mapping, one: bool = False):
-    """Rows matching ``q['where']`` and the numeric values of ``q['column']`` (abs if key=abs);
-    with ``one``, exactly one row must match. Anything missing raises _NotCheckable."""
+def _mask(tables: Mapping[str, pd.DataFrame], q: Mapping, extra=()) -> tuple[pd.DataFrame, pd.Series]:
     name, where = q["table"], q.get("where") or {}
     if (df := tables.get(name)) is None:
         raise _NotCheckable(f"table {name!r} not available")
-    need = [q["column"], *where, *([q["by"]] if "by" in q else [])]
+    need = [*_columns(q), *where, *([q["by"]] if "by" in q else []), *q.get("ci", []),
+            *([q["per"]] if "per" in q else []), *extra]
     if miss := [col for col in need if col not in df.columns]:
         raise _NotCheckable(f"column(s) {', '.join(miss)} missing from table {name!r}")
     mask = pd.Series(True, index=df.index)
     for col, val in where.items():
         mask &= _matches(df[col], val)
-    if (sub := df[mask]).empty:
+    if not mask.any():
         raise _NotCheckable(f"no row of table {name!r} where {_where_text(where)}")
-    if one and len(sub) != 1:
-        raise _NotCheckable(f"{len(sub)} rows of table {name!r} match {_where_text(where)}; "
-                            "expected exactly one")
-    s = sub[q["column"]]
+    return df, mask
+
+
+def _numeric(s: pd.Series, what: str) -> pd.Series:
     vals = pd.to_numeric(s.astype(float) if s.dtype == bool else s, errors="coerce").astype(float)
     if vals.isna().any():
-        raise _NotCheckable(f"{int(vals.isna().sum())} missing/non-numeric value(s) in "
-                            f"{name}.{q['column']} where {_where_text(where)}")
+        raise _NotCheckable(f"{int(vals.isna().sum())} missing/non-numeric value(s) in {what}")
+    return vals
+
+
+def _rows(tables: Mapping[str, pd.DataFrame], q: Mapping, one: bool = False):
+    """Rows matching ``q['where']`` and the numeric values of ``q['column']`` (the row-wise minimum
+    of a list of columns; divided by ``per``; abs if key=abs); with ``one``, exactly one row must
+    match. Anything missing raises _NotCheckable."""
+    df, mask = _mask(tables, q)
+    sub = df[mask]
+    if one and len(sub) != 1:
+        raise _NotCheckable(f"{len(sub)} rows of table {q['table']!r} match {_where_text(q.get('where') or {})}; "
+                            "expected exactly one")
+    what = f"{q['table']}.{q['column']} where {_where_text(q.get('where') or {})}"
+    vals = pd.concat([_numeric(sub[col], what) for col in _columns(q)], axis=1).min(axis=1)
+    if "per" in q:
+        vals = vals / _numeric(sub[q["per"]], what)
     return sub, (vals.abs() if q.get("key") == "abs" else vals)
+
+
+def _sample_period(tables) -> float:
+    reg = tables.get("regulation")
+    if reg is None or "sample_period_s" not in reg.columns or reg["sample_period_s"].isna().all():
+        raise _NotCheckable("the sample period (regulation.sample_period_s) is not available")
+    return float(reg["sample_period_s"].iloc[0])
 
 
 # ----------------------------------------------------------------- evaluators: (ours, verdict, note)
 def _eval_value(c, tables):
-    paper, ours = _paper_number(c), float(_rows(tables, c["quantity"], one=True)[1].iloc[0])
-    rule, factor = c["rule"], c["rule"].get("partly_factor", 3)
-    if "rel_tol" in rule:
-        tol, d, what = rule["rel_tol"], abs(ours - paper) / abs(paper), "relative difference"
-        shown = lambda x: f"{100 * x:.3g} %" if x >= 1e-7 else "0 %"  # noqa: E731
-    else:
-        tol, d, what, shown = rule["abs_tol"], abs(ours - paper), "absolute difference", _fmt
-    if d <= tol + _EPS:
-        verdict, note = "reproduced", f"{what} {shown(d)} <= tolerance {shown(tol)}"
-    elif d <= factor * tol + _EPS:
-        verdict, note = "partly", f"{what} {shown(d)} > tolerance {shown(tol)} but within {factor:g}x"
-    else:
-        verdict, note = "not reproduced", f"{what} {shown(d)} > {factor:g}x tolerance {shown(tol)}"
+    q, rule = c["quantity"], c["rule"]
+    fam = rule.get("family", "deterministic")
+    paper = _paper_interval(c)
+    sub, vals = _rows(tables, q, one=q.get("reduce") != "each")
+    results = []
+    for i in vals.index:
+        ours = float(vals[i])
+        if fam == "deterministic":
+            if not math.isfinite(ours):
+                raise _NotCheckable(f"non-finite value {ours} in {q['table']}.{q['column']}")
+            results.append((ours, *V.deterministic_verdict(paper, ours, reference=rule.get("reference"))))
+            continue
+        lo, hi = (float(sub.loc[i, col]) for col in q["ci"])
+        key = "pct" if q["column"] == "pct" else q["where"]["metric"]
+        margin, why = V.mc_margin(key, paper, _sample_period(tables) if V.MC_MARGINS[key][0] == "sample" else 0.0,
+                                  tuple(rule["paper_ci"]) if "paper_ci" in rule else None)
+        if fam == "mc":
+            verdict, note = V.mc_verdict(paper, (lo, hi), margin, censored_median=math.isinf(ours))
+        else:
+            verdict, note = V.mc_bound_verdict(paper, ours, 0.5 * (hi - lo), margin)
+            note = note.replace("our 95 % CI", f"our {q['column']} ± our CI half-width")
+        note += f" (margin: {why})"
+        if "n_censored" in sub.columns and "n" in sub.columns and sub.loc[i, "n_censored"] > 0:
+            note += f"; {int(sub.loc[i, 'n_censored'])} of {int(sub.loc[i, 'n'])} trials censored at the horizon"
+        results.append((ours, verdict, note))
     if isinstance(c["value"], Mapping):
-        ins = ", ".join(f"{k}={_fmt(x)}" for k, x in c["value"]["inputs"].items())
-        note = f"paper value implied by {c['value']['expr']} with {ins}; {note}"
-    return _fmt(ours), verdict, note
+        ins = ", ".join(f"{k}={x}" for k, x in c["value"]["inputs"].items())
+        implied = f"paper value implied by {c['value']['expr']} with {ins}; "
+    else:
+        implied = ""
+    if len(results) == 1:
+        ours, verdict, note = results[0]
+        return _fmt(ours), verdict, implied + note
+    label = sub[q.get("by", "controller")].astype(str) if q.get("by", "controller") in sub.columns else vals.index
+    shown = "; ".join(f"{label[i]} {_fmt(r[0])}" for i, r in zip(vals.index, results))
+    return shown, V.worst(r[1] for r in results), implied + "; ".join(
+        f"{label[i]}: {r[2]}" for i, r in zip(vals.index, results))
 
 
 def _eval_bound(c, tables):
     q, rule, red = c["quantity"], c["rule"], c["quantity"].get("reduce")
     vals = _rows(tables, q, one=red is None)[1]
     n = len(vals)
-    if red in ("all", "fraction_below"):
-        hit = (vals != 0) if red == "all" else (vals < q["threshold"])
+    op = _OPS[rule["op"]]
+    if red in ("all", "fraction_below", "fraction_above"):
+        thr = q.get("threshold")
+        hit = (vals != 0) if red == "all" else (vals < thr) if red == "fraction_below" else (vals > thr)
         k = int(hit.sum())
         ours = float(k == n) if red == "all" else k / n
-        shown = f"{k} of {n} " + ("true" if red == "all" else f"below {_fmt(q['threshold'])}")
-        how = "all rows true" if red == "all" else f"fraction below {_fmt(q['threshold'])}"
-    else:
-        ours = float(getattr(vals, red)() if red else vals.iloc[0])
-        shown, how = _fmt(ours), f"{red} over {n} row(s)" if red else "value"
-    holds = _OPS[rule["op"]](ours, rule["limit"])
-    note = f"{how} = {_fmt(ours)}; {_fmt(ours)} {rule['op']} {_fmt(rule['limit'])} " + \
-           ("holds" if holds else "does not hold")
-    return shown, "reproduced" if holds else "not reproduced", note
+        shown = f"{k} of {n} " + ("true" if red == "all" else
+                                  f"{'below' if red == 'fraction_below' else 'above'} {_fmt(thr)}")
+        holds = op(ours, rule["limit"])
+        note = f"{shown}; {_fmt(ours)} {rule['op']} {_fmt(rule['limit'])} " + ("holds" if holds else "does not hold")
+        return shown, "reproduced" if holds else "not reproduced", note
+    ours = float(getattr(vals, red)() if red else vals.iloc[0])
+    col = _columns(q)[0]
+    err = V.numerical_error(col, rule["limit"], _sample_period(tables) if col.endswith("_s") else 0.0)
+    verdict, note = V.limit_verdict(ours, op, rule["op"], rule["limit"], err)
+    return _fmt(ours), verdict, (f"{red} over {n} row(s): " if red else "") + note
+
+
+def _stated_pairs(c) -> list[tuple[str, str]]:
+    """(better, worse) pairs the ranking claim states."""
+    v = c["value"]
+    if isinstance(v, list):
+        return [(v[i], v[j]) for i in range(len(v)) for j in range(i + 1, len(v))]
+    others = [x for x in _all_names(c) if x not in v.values()]
+    pairs = []
+    if "best" in v:
+        pairs += [(v["best"], o) for o in [*others, v.get("worst")] if o]
+    if "worst" in v:
+        pairs += [(o, v["worst"]) for o in others]
+    return pairs
+
+
+def _all_names(c) -> list[str]:
+    from .experiments import CONTROLLERS  # the claims rank the study's controllers
+    return list(CONTROLLERS)
+
+
+def _relation_numeric(vals: Mapping[str, float], lower: bool, tie) -> dict:
+    rel = {}
+    for a in vals:
+        for b in vals:
+            if a != b:
+                d = (vals[a] - vals[b]) * (1 if lower else -1)
+                rel[(a, b)] = 0 if tie(vals[a], vals[b]) else (-1 if d < 0 else 1)
+    return rel
+
+
+def _order_text(vals: Mapping[str, float], rel: Mapping, lower: bool) -> str:
+    names = sorted(vals, key=lambda k: vals[k], reverse=not lower)
+    out = names[0]
+    for a, b in zip(names, names[1:]):
+        out += (" = " if rel[(a, b)] == 0 else " < " if lower else " > ") + b
+    return out
 
 
 def _eval_ranking(c, tables):
-    q, expected, lower = c["quantity"], c["value"], c["rule"]["lower_is_better"]
-    sub, vals = _rows(tables, q)
-    by = sub[q["by"]].astype(str)
-    if by.duplicated().any():
-        raise _NotCheckable(f"several rows per {q['by']} in table {q['table']!r} "
-                            f"where {_where_text(q.get('where') or {})}")
-    order = vals.sort_values(ascending=lower, kind="stable")
-    names = [by[i] for i in order.index]
-    wanted = expected if isinstance(expected, list) else list(expected.values())
-    if miss := [x for x in wanted if x not in names]:
-        raise _NotCheckable(f"{', '.join(miss)} not in table {q['table']!r} column {q['by']}")
-    note = f"{q['column']} ({'lower' if lower else 'higher'} is better): " + \
-           ", ".join(f"{by[i]} {_fmt(float(order[i]))}" for i in order.index)
-    note += " (ties present)" if order.duplicated().any() else ""
-    if isinstance(expected, list):
-        ours = [x for x in names if x in expected]
-        verdict = ("reproduced" if ours == list(expected) else
-                   "partly" if ours[0] == expected[0] else "not reproduced")
+    q, rule = c["quantity"], c["rule"]
+    lower, ev = rule["lower_is_better"], rule["evidence"]
+    if ev == "paired":
+        df, mask = _mask(tables, q, extra=("a", "b", "median_a", "direction", "p_holm"))
+        sub = df[mask]
+        vals, rel, ps = {}, {}, {}
+        for r in sub.itertuples():
+            vals[r.a] = float(r.median_a)
+            sig = bool(np.isfinite(r.p_holm) and r.p_holm < rule["alpha"])
+            d = int(r.direction) * (1 if lower else -1)
+            rel[(r.a, r.b)] = d if sig and d != 0 else 0
+            ps[(r.a, r.b)] = (r.test, float(r.p_holm), float(r.dunn_p_holm) if "dunn_p_holm" in sub.columns else None)
+        how = "paired test (Holm) per pair"
     else:
-        hits = [k for k in expected if {"best": names[0], "worst": names[-1]}[k] == expected[k]]
-        verdict = "reproduced" if len(hits) == len(expected) else "partly" if hits else "not reproduced"
-    return _sep(c).join(names), verdict, note
+        sub, v = _rows(tables, q)
+        by = sub[q["by"]].astype(str)
+        if by.duplicated().any():
+            raise _NotCheckable(f"several rows per {q['by']} in table {q['table']!r} "
+                                f"where {_where_text(q.get('where') or {})}")
+        vals = {by[i]: float(v[i]) for i in v.index}
+        if ev == "numerical":
+            col = _columns(q)[0]
+            h = _sample_period(tables) if col.endswith("_s") else 0.0
+            tie = lambda x, y: abs(x - y) <= V.numerical_error(col, max(abs(x), abs(y)), h)  # noqa: E731
+            how = "ties within the numerical error"
+        else:
+            n = int(sub["n_trials"].min()) if "n_trials" in sub.columns else 0
+            if n < 2:
+                raise _NotCheckable("dispersion ranking needs n_trials")
+            z = float(norm.ppf(1 - rule["alpha"] / 2))
+            rel_se = z * math.sqrt(2.0) / math.sqrt(2.0 * (n - 1))  # two sd estimates, each rel. SE 1/sqrt(2(n-1))
+            tie = lambda x, y: abs(x - y) <= rel_se * 0.5 * (abs(x) + abs(y))  # noqa: E731
+            how = f"ties within {rel_se:.1%} (two sd estimates from {n} trials, alpha {rule['alpha']:g})"
+        rel = _relation_numeric(vals, lower, tie)
+        ps = {}
+    stated = _stated_pairs(c)
+    if miss := sorted({x for p in stated for x in p} - set(vals)):
+        raise _NotCheckable(f"{', '.join(miss)} not in table {q['table']!r}")
+    verdict = V.ranking_verdict(stated, rel)
+    ours = _order_text(vals, rel, lower)
+    parts = []
+    for a, b in stated:
+        word = {-1: "holds", 0: "tie", 1: "reversed"}[rel[(a, b)]]
+        extra = ""
+        if (a, b) in ps:
+            test, p, dunn = ps[(a, b)]
+            extra = f" ({test} p_holm {p:.3g}" + (f"; paper's test Dunn p_holm {dunn:.3g}" if dunn is not None else "")
+            if dunn is not None and (p < rule["alpha"]) != (dunn < rule["alpha"]):
+                extra += ", the two disagree"
+            extra += ")"
+        parts.append(f"{a}{_sep(c).strip()}{b} {word}{extra}")
+    note = f"{q['column']} ({'lower' if lower else 'higher'} is better; {how}): " + \
+        ", ".join(f"{k} {_fmt(x)}" for k, x in vals.items()) + "; stated: " + "; ".join(parts)
+    return ours, verdict, note
 
 
 def _eval_significance(c, tables):
     alpha = c["rule"]["alpha"]
     paper_sig, paper_txt, exact = _paper_p(c["value"], alpha)
-    p = float(_rows(tables, c["quantity"], one=True)[1].iloc[0])
+    sub, vals = _rows(tables, c["quantity"], one=True)
+    p = float(vals.iloc[0])
     ours_sig = bool(p < alpha)
     side = lambda s: "significant" if s else "not significant"  # noqa: E731
-    note = (f"ours p = {p:.3g} {'<' if ours_sig else '>='} alpha = {alpha:g} ({side(ours_sig)}); "
+    test = {"kruskal_wallis": "Kruskal-Wallis (the paper's test)"}.get(c["quantity"]["table"], "test")
+    note = (f"{test}: p = {p:.3g} {'<' if ours_sig else '>='} alpha = {alpha:g} ({side(ours_sig)}); "
             f"paper {paper_txt} ({side(paper_sig)})")
     if exact is not None and ours_sig == paper_sig:
         note += f"; same side of alpha, exact p: paper {exact:g}, ours {p:.3g}"
+    if "p_holm" in sub.columns and np.isfinite(sub["p_holm"].iloc[0]):
+        ph = float(sub["p_holm"].iloc[0])
+        note += f"; Holm over the metric family p = {ph:.3g}" + (
+            " (changes the side of alpha)" if (ph < alpha) != ours_sig else "")
+    paired = tables.get("paired")
+    where = c["quantity"].get("where") or {}
+    if paired is not None and {"scenario", "metric", "test", "p"} <= set(paired.columns) and \
+            {"scenario", "metric"} <= set(where):
+        fr = paired[(paired["scenario"] == where["scenario"]) & (paired["metric"] == where["metric"])
+                    & (paired["test"] == "friedman")]
+        if len(fr):
+            pf = float(fr["p"].iloc[0])
+            strat = " (blocked by plant, so stratified by set-point)" if where["scenario"] == "pooled" else ""
+            note += f"; paired Friedman{strat} p = {pf:.3g}" + (
+                ": the paired test disagrees" if (pf < alpha) != ours_sig else ": the paired test agrees")
     return f"p = {p:.4g}", "reproduced" if ours_sig == paper_sig else "not reproduced", note
 
 
-def _eval_consistency(c, tables):
+def _eval_formula(c, tables):
     rule = c["rule"]
     got = safe_eval(rule["expr"], c["inputs"])
     d = abs(got - rule["expect"])
@@ -372,41 +587,184 @@ def _eval_consistency(c, tables):
     ins = ", ".join(f"{k}={_fmt(x)}" for k, x in c["inputs"].items())
     note = (f"from the paper's own numbers ({ins}): {rule['expr']} = {_fmt(got)}; expected "
             f"{_fmt(rule['expect'])}, |difference| {_fmt(d)} {'<=' if ok else '>'} tolerance "
-            f"{_fmt(rule['tol'])}: {'consistent' if ok else 'inconsistent'}")
-    return _fmt(got), "reproduced" if ok else "inconsistent in paper", note
+            f"{_fmt(rule['tol'])}")
+    return _fmt(got), "consistent" if ok else "inconsistent in paper", note
 
 
 _EVAL = {"value": _eval_value, "bound": _eval_bound, "ranking": _eval_ranking,
-         "significance": _eval_significance, "consistency": _eval_consistency,
+         "significance": _eval_significance, "formula": _eval_formula,
          "not_checkable": lambda c, tables: ("", "not checkable", str(c["reason"]))}
+_SETUP = {"reproduced": "as configured", "partly": "differs", "not reproduced": "differs"}
 
 
 # ----------------------------------------------------------------- audit
+def audit_claim(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> dict:
+    """One audit row (:data:`COLUMNS`) for one claim."""
+    validate_claim(c)
+    try:
+        ours, verdict, note = _EVAL[c["check"]](c, tables)
+    except _NotCheckable as e:
+        ours, verdict, note = "", "not checkable", str(e)
+    if c["kind"] == "setup":
+        verdict = _SETUP.get(verdict, verdict)
+    note += f"; caveat: {c['caveat']}" if c.get("caveat") else ""
+    return dict(zip(COLUMNS, [c["id"], str(c["section"]), _quantity_text(c), _paper_text(c), ours,
+                              str(c["unit"]), verdict, note, c["kind"]]))
+
+
 def run_audit(claims: Sequence[Mapping], tables: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
-    """One row per claim (file order) with the contract columns :data:`COLUMNS`. A missing
-    table, column or row makes that claim ``not checkable``; it never stops the audit."""
-    rows = []
-    for c in claims:
-        validate_claim(c)
-        try:
-            ours, verdict, note = _EVAL[c["kind"]](c, tables)
-        except _NotCheckable as e:
-            ours, verdict, note = "", "not checkable", str(e)
-        note += f"; caveat: {c['caveat']}" if c.get("caveat") else ""
-        rows.append(dict(zip(COLUMNS, [c["id"], str(c["section"]), _quantity_text(c),
-                                       _paper_text(c), ours, str(c["unit"]), verdict, note])))
-    return pd.DataFrame(rows, columns=COLUMNS)
+    """One row per claim (file order) with :data:`COLUMNS` (the contract columns, then ``kind``).
+    A missing table, column or row makes that claim ``not checkable``; it never stops the audit."""
+    return pd.DataFrame([audit_claim(c, tables) for c in claims], columns=COLUMNS)
 
 
-def verdict_counts(df: pd.DataFrame) -> dict[str, int]:
-    """Number of claims per verdict (every verdict listed, zeros included)."""
-    return {v: int((df["verdict"] == v).sum()) for v in VERDICTS}
+def verdict_counts(df: pd.DataFrame, kind: str | None = None) -> dict[str, int]:
+    """Number of claims per verdict of ``kind`` (every verdict of that kind listed, zeros
+    included, then ``not checkable``); all verdicts when ``kind`` is None."""
+    sub = df if kind is None or "kind" not in df.columns else df[df["kind"] == kind]
+    names = VERDICTS if kind is None else (*KIND_VERDICTS[kind], "not checkable")
+    return {v: int((sub["verdict"] == v).sum()) for v in names}
+
+
+def counts_line(df: pd.DataFrame, kind: str, bold: bool = False) -> str:
+    """``"N result claims: a reproduced, b partly, ..."`` for one kind."""
+    counts = verdict_counts(df, kind)
+    b = "**" if bold else ""
+    n = sum(counts.values())
+    return f"{b}{n} {kind} claims{b}: " + ", ".join(f"{b}{k}{b} {v}" if False else f"{k} {v}"
+                                                    for v, k in ((v, k) for k, v in counts.items()))
 
 
 def audit_markdown(df: pd.DataFrame) -> str:
-    """A Markdown report: a counts line, then the audit table (``|`` in cells escaped)."""
-    head = f"**{len(df)} claims**: " + ", ".join(f"{n} {v}" for v, n in verdict_counts(df).items())
+    """A Markdown report: one counts line per kind (results first), then the audit table."""
+    heads = [counts_line(df, k, bold=True) for k in KINDS]
     cell = lambda x: str(x).replace("|", "\\|").replace("\n", " ")  # noqa: E731
-    lines = [head, "", "| " + " | ".join(COLUMNS) + " |", "|" + "---|" * len(COLUMNS)]
-    lines += ["| " + " | ".join(cell(r[col]) for col in COLUMNS) + " |" for _, r in df.iterrows()]
-    return "\n".join(lines) + "\n"
+    cols = [c for c in COLUMNS if c in df.columns]
+    lines = [*heads, "", "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    lines += ["| " + " | ".join(cell(r[col]) for col in cols) + " |" for _, r in df.iterrows()]
+    return "\n\n".join(heads) + "\n" + "\n".join(lines[len(heads):]) + "\n"
+
+
+# ----------------------------------------------------------------- decision boundaries (tests)
+def _set(tables, q, values: Mapping[str, Any], row_values=None):
+    """A deep copy of ``tables`` with the cells of the rows ``q`` selects set to ``values``
+    (column -> value) or, per row, to ``row_values`` (list of column -> value, in row order)."""
+    out = {k: v.copy() for k, v in tables.items()}
+    df, mask = _mask(out, q)
+    df = df.copy()
+    for col, val in values.items():
+        if df[col].dtype == bool:
+            df[col] = df[col].astype(object)
+        df.loc[mask, col] = val
+    if row_values is not None:
+        for i, vals in zip(df.index[mask], row_values):
+            for col, val in vals.items():
+                df.loc[i, col] = val
+    out[q["table"]] = df
+    return out
+
+
+def probe_tables(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> list[tuple[dict, str]]:
+    """For a result claim, table sets whose cells (the ones the claim reads) sit just on either
+    side of each decision boundary, with the verdict each must give: ``[(tables, verdict), ...]``.
+    Built from the claim's rule alone (docs/verdict_rules.md); the test runs the audit on each."""
+    check, q, rule = c["check"], c.get("quantity"), c.get("rule") or {}
+    cols = _columns(q) if q else []
+    if check == "value":
+        lo, hi = _paper_interval(c)
+        fam = rule.get("family", "deterministic")
+        if fam == "deterministic":
+            centre = 0.5 * (lo + hi)
+            num = V.NUMERICAL_REL_ERR * abs(centre)
+            scale = abs(centre - rule["reference"]) if "reference" in rule else abs(centre)
+            margin = V.MODEL_MARGIN_REL * scale
+            eps = 1e-3 * min(num, margin) if num > 0 else 1e-9
+            pts = [(hi + num - eps, "reproduced"), (hi + num + eps, "partly"),
+                   (hi + margin - eps, "partly"), (hi + margin + eps, "not reproduced")]
+            if "reference" in rule and margin <= num:
+                pts = [(hi + num - eps, "reproduced"), (hi + num + eps, "not reproduced")]
+            return [(_set(tables, q, {cols[0]: x}), v) for x, v in pts]
+        key = "pct" if q["column"] == "pct" else q["where"]["metric"]
+        margin, _ = V.mc_margin(key, (lo, hi), _sample_period(tables) if V.MC_MARGINS[key][0] == "sample" else 0.0,
+                                tuple(rule["paper_ci"]) if "paper_ci" in rule else None)
+        eps = 1e-3 * margin
+        lo_c, hi_c = q["ci"]
+        if fam == "mc":  # a degenerate CI at x
+            pts = [(hi - eps, "reproduced"), (hi + eps, "partly"), (hi + margin - eps, "partly"),
+                   (hi + margin + eps, "not reproduced")]
+            return [(_set(tables, q, {cols[0]: x, lo_c: x, hi_c: x}), v) for x, v in pts]
+        w = 1.0  # our bound x with a CI of width 2w around it: compatible while x - w <= hi
+        pts = [(hi + w - eps, "reproduced"), (hi + w + eps, "partly"), (hi + w + margin - eps, "partly"),
+               (hi + w + margin + eps, "not reproduced")]
+        return [(_set(tables, q, {cols[0]: x, lo_c: x - 1.0, hi_c: x + 1.0}), v) for x, v in pts]
+    if check == "bound":
+        red, op, limit = q.get("reduce"), rule["op"], rule["limit"]
+        if red in ("all", "fraction_below", "fraction_above"):
+            thr = q.get("threshold", 0)
+            good = {"all": 1, "fraction_below": thr - 1, "fraction_above": thr + 1}[red]
+            bad = {"all": 0, "fraction_below": thr + 1, "fraction_above": thr - 1}[red]
+            n = int(_mask(tables, q)[1].sum())
+            return [(_set(tables, q, {col: good for col in cols}), "reproduced"),
+                    (_set(tables, q, {}, [{col: bad for col in cols}] + [{col: good for col in cols}] * (n - 1)),
+                     "not reproduced")]
+        col = cols[0]
+        num = V.numerical_error(col, limit, _sample_period(tables) if col.endswith("_s") else 0.0)
+        step = max(num, 1e-9)
+        sign = -1 if op in ("<", "<=") else 1  # the holding side of the limit
+        pts = [(limit + sign * 2 * step, "reproduced"), (limit + sign * 0.5 * step, "partly"),
+               (limit - sign * 0.5 * step, "partly"), (limit - sign * 2 * step, "not reproduced")]
+        out = []
+        for x, v in pts:
+            val = abs(x) if q.get("key") == "abs" and x < 0 and limit >= 0 else x
+            out.append((_set(tables, q, {col: val}), v))
+        return out
+    if check == "ranking":
+        lower = rule["lower_is_better"]
+        stated = _stated_pairs(c)
+        names = _all_names(c)
+        # an order consistent with every statement: sort by how many stated pairs each wins
+        wins = {n: sum(1 for a, _ in stated if a == n) - sum(1 for _, b in stated if b == n) for n in names}
+        order = sorted(names, key=lambda n: -wins[n])
+        first = stated[0]
+        if rule["evidence"] == "paired":
+            def paired(rank, sig_pairs):
+                rows = []
+                df, mask = _mask(tables, q, extra=("a", "b"))
+                for i in df.index[mask]:
+                    a, b = df.loc[i, "a"], df.loc[i, "b"]
+                    d = int(np.sign(rank[a] - rank[b])) * (1 if lower else -1)
+                    sig = frozenset((a, b)) in sig_pairs
+                    rows.append({"direction": d, "p_holm": 1e-6 if sig else 0.9,
+                                 "median_a": float(rank[a] if lower else -rank[a])})
+                return _set(tables, q, {}, rows)
+            allp = {frozenset(p) for p in itertools_pairs(names)}
+            rank = {n: i for i, n in enumerate(order)}
+            rev = dict(rank)
+            rev[first[0]], rev[first[1]] = rank[first[1]], rank[first[0]]
+            return [(paired(rank, allp), "reproduced"),
+                    (paired(rank, allp - {frozenset(first)}), "partly"),
+                    (paired(rev, allp), "not reproduced")]
+        col = cols[0]
+        df, mask = _mask(tables, q)
+        spread = 10.0
+        base = {n: (1.0 + spread * i) if lower else (1.0 + spread * (len(order) - i)) for i, n in enumerate(order)}
+
+        def numeric(vals):
+            rows = [{col: vals[str(df.loc[i, q["by"]])]} for i in df.index[mask]]
+            return _set(tables, q, {}, rows)
+        tied = dict(base)
+        tied[first[0]] = tied[first[1]]
+        rev = dict(base)
+        rev[first[0]], rev[first[1]] = base[first[1]], base[first[0]]
+        return [(numeric(base), "reproduced"), (numeric(tied), "partly"), (numeric(rev), "not reproduced")]
+    if check == "significance":
+        alpha = rule["alpha"]
+        paper_sig = _paper_p(c["value"], alpha)[0]
+        below, above = alpha * (1 - 1e-6), alpha * (1 + 1e-6)
+        return [(_set(tables, q, {cols[0]: below}), "reproduced" if paper_sig else "not reproduced"),
+                (_set(tables, q, {cols[0]: above}), "not reproduced" if paper_sig else "reproduced")]
+    raise ValueError(f"claim {c['id']!r}: no decision boundary for check {check!r}")
+
+
+def itertools_pairs(names):
+    return [(a, b) for i, a in enumerate(names) for b in names[i + 1:]]

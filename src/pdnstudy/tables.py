@@ -17,8 +17,19 @@ REGULATION_COLUMNS = [
 TRACKING_COLUMNS = ["controller", "L2_deg", "L2_pct_of_PD", "energy_J", "energy_pct_of_Tanh"]
 
 
-def regulation_table(res, gains: dict) -> pd.DataFrame:
-    """Fig. 3-4 numbers per controller; contract columns first, then the initial torques."""
+def torque_settling_s(t_s, tau_Nm, band: float) -> np.ndarray:
+    """Per controller, the time after which ``tau`` stays within ``band`` x its largest excursion
+    from its final value (DESIGN §8's settling rule applied to a torque); ``(n_samples, n)`` in."""
+    final = tau_Nm[-1]
+    dev = np.abs(tau_Nm - final)
+    out = dev > band * dev.max(axis=0)
+    last = np.where(out.any(axis=0), len(t_s) - 1 - np.argmax(out[::-1], axis=0), -1)
+    return np.asarray(t_s)[np.minimum(last + 1, len(t_s) - 1)]
+
+
+def regulation_table(res, gains: dict, settling_band: float | None = None) -> pd.DataFrame:
+    """Fig. 3-4 numbers per controller; contract columns first, then the initial torques, the
+    settling time of tau1 (when ``settling_band`` is given) and the sample period."""
     df = pd.DataFrame(per_joint_columns(res.metrics))
     df.insert(0, "controller", list(CONTROLLERS))
     for i in (1, 2):
@@ -26,7 +37,12 @@ def regulation_table(res, gains: dict) -> pd.DataFrame:
         df[f"kv{i}"] = [float(gains[c][1][i - 1]) for c in CONTROLLERS]
     df["L2_pct_of_PDN"] = 100 * df["L2_deg"] / float(df.loc[df.controller == "PDN", "L2_deg"].iloc[0])
     df["tau1_initial_Nm"], df["tau2_initial_Nm"] = res.tau_Nm[0, :, 0], res.tau_Nm[0, :, 1]
-    return df[REGULATION_COLUMNS + ["tau1_initial_Nm", "tau2_initial_Nm"]]
+    extra = ["tau1_initial_Nm", "tau2_initial_Nm"]
+    if settling_band is not None:
+        df["tau1_settle_s"] = torque_settling_s(res.t_s, res.tau_Nm[:, :, 0], settling_band)
+        extra.append("tau1_settle_s")
+    df["sample_period_s"] = float(res.t_s[1] - res.t_s[0])
+    return df[REGULATION_COLUMNS + extra + ["sample_period_s"]]
 
 
 def tracking_table(res) -> pd.DataFrame:
@@ -61,7 +77,7 @@ def tuning_rule_table(cfg: dict, setpoint_deg) -> pd.DataFrame:
     })
 
 MONTECARLO_SUMMARY_COLUMNS = ["scenario", "metric", "controller", "n", "median", "ci_low", "ci_high",
-                              "lilliefors_p", "kw_H", "kw_p"]
+                              "lilliefors_p", "kw_H", "kw_p", "n_censored"]
 _COEFF_UNITS = {"m11_const": "kg m^2", "m11_cos": "kg m^2", "m12_const": "kg m^2", "m12_cos": "kg m^2",
                 "m22": "kg m^2", "c11": "kg m^2", "c12": "kg m^2", "c21": "kg m^2", "g1": "kg m", "g2": "kg m",
                 "b1": "N m s/rad", "b2": "N m s/rad"}

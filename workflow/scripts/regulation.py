@@ -13,7 +13,7 @@ out = snakemake.output  # noqa: F821
 log = get_logger(snakemake.log[0])  # noqa: F821
 net = GainNetwork.from_json(snakemake.input.network)  # noqa: F821
 res, gains = regulation(cfg, net)
-table = regulation_table(res, gains)
+table = regulation_table(res, gains, settling_band=cfg["metrics"]["settling_band"])
 log.info("regulation at %s deg:\n%s", cfg["regulation"]["setpoint_deg"], table.to_string(index=False))
 nominal = nominal_coefficients(cfg)
 stab = lyapunov_table(nominal, res, gains, CONTROLLERS, cfg["regulation"]["lyapunov_tolerance_rel"])

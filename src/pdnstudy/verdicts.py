@@ -1,0 +1,198 @@
+"""Verdict rules of the claims audit: the one place where a comparison becomes a verdict.
+
+docs/verdict_rules.md states these rules in prose, with the reason for every margin; this module
+is their implementation and the audit (``pdnstudy.audit``) only calls it. Pure functions over
+numbers, no tables.
+
+Families
+--------
+``mc``
+    A Monte Carlo statistic (median, percentage) with our 95 % bootstrap CI. The paper's value,
+    widened by half a unit of its last printed digit, is held against our CI: ``reproduced`` when
+    they overlap, ``partly`` when they overlap only after widening our CI by the practical-
+    equivalence margin of the quantity (:data:`MC_MARGINS`, or the paper's own CI half-width where
+    it states one, whichever is larger), ``not reproduced`` otherwise, and ``not reproduced`` when
+    half or more of the trials are censored (the median is then the horizon, not a settling time).
+``mc_bound``
+    One bound of the paper's CI against ours: our bound is uncertain by our CI's half-width.
+``deterministic``
+    A simulated quantity without sampling noise (regulation, disturbance, tracking): ``reproduced``
+    within the paper's printed precision plus the simulator's numerical error, ``partly`` within
+    the model margin :data:`MODEL_MARGIN_REL` of the family, ``not reproduced`` beyond.
+``limit``
+    "< 15 Nm" and the like: holds / fails, and ``partly`` when our value is within the simulator's
+    numerical error of the limit (neither a clean pass nor a clean fail).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import re
+from typing import Mapping
+
+__all__ = ["REPRODUCED", "PARTLY", "NOT", "NUMERICAL_REL_ERR", "MODEL_MARGIN_REL", "MC_MARGINS",
+           "half_unit", "printed_interval", "mc_margin", "mc_verdict", "mc_bound_verdict",
+           "deterministic_verdict", "numerical_error", "limit_verdict", "ranking_verdict", "worst"]
+
+REPRODUCED, PARTLY, NOT = "reproduced", "partly", "not reproduced"
+_ORDER = {REPRODUCED: 0, PARTLY: 1, NOT: 2}
+
+#: Relative numerical error of the simulator: the regulation table with 1 and 8 RK4 substeps per
+#: sample agrees to 1.3e-10 (relative) in every amplitude (torques, speeds, L2, ISE); 1e-6 is four
+#: orders of magnitude above that. Times are quantized to the sample period instead.
+NUMERICAL_REL_ERR = 1e-6
+
+#: Model margin of deterministic claims: the paper leaves the integrator, the settling band, the
+#: initial state and the workspace/owl points unstated, so an exact match is not expected; within
+#: 5 % of the paper's number (or of its distance to a reference, for "% of" claims) is "partly".
+MODEL_MARGIN_REL = 0.05
+
+#: Practical-equivalence margin per Monte Carlo quantity: (kind, size, reason). ``sample`` = one
+#: sample period (read from the regulation table), ``abs`` = absolute in the metric's unit,
+#: ``rel`` = relative to the paper's value.
+MC_MARGINS: dict[str, tuple[str, float, str]] = {
+    "Ts1_s": ("sample", 1.0, "one sample period: settling times live on the sample grid"),
+    "Ts2_s": ("sample", 1.0, "one sample period: settling times live on the sample grid"),
+    "e1_final_deg": ("abs", 0.096, "the paper's own CI half-width for a final error (e2 of PD, "
+                                   "[0.068, 0.260] deg), the only dispersion it states for one"),
+    "e2_final_deg": ("abs", 0.096, "the paper's own CI half-width for a final error (e2 of PD, "
+                                   "[0.068, 0.260] deg), the only dispersion it states for one"),
+    "ISE_deg2s": ("rel", 0.01, "1 % of an integral error: the paper states no CI for it, and the "
+                               "controller differences it reports are 6-9 %"),
+    "ISE_over_T_deg2": ("rel", 0.01, "1 % of an integral error: the paper states no CI for it, and "
+                                     "the controller differences it reports are 6-9 %"),
+    "L2_deg": ("rel", 0.01, "1 % of an integral error (as ISE)"),
+    "pct": ("abs", 1.0, "one percentage point: the paper prints percentages to 0.1 pp and the "
+                        "rounding of the medians behind them moves them by up to about 0.5 pp"),
+}
+
+
+def worst(verdicts) -> str:
+    """The worst of several verdicts (not reproduced > partly > reproduced)."""
+    return max(verdicts, key=_ORDER.__getitem__)
+
+
+# ----------------------------------------------------------------- printed precision
+def half_unit(printed) -> float:
+    """Half a unit of the last printed digit: ``"0.773"`` -> 0.0005, ``"1.100"`` -> 0.0005,
+    ``157`` -> 0.5, ``"10,000"`` -> 0.5. Numbers are read from their shortest repr."""
+    s = (printed if isinstance(printed, str) else _shortest(printed)).strip().replace(",", "")
+    m = re.fullmatch(r"[-+]?(\d*)(?:\.(\d*))?(?:[eE]([-+]?\d+))?", s)
+    if not m:
+        raise ValueError(f"not a printed number: {printed!r}")
+    decimals = len(m.group(2) or "") - int(m.group(3) or 0)
+    return 0.5 * 10.0 ** (-decimals)
+
+
+def printed_interval(value: float, printed=None, expr=None, inputs: Mapping | None = None,
+                     evaluate=None) -> tuple[float, float]:
+    """The interval of true values a printed number stands for.
+
+    A literal: ``value ± half_unit(printed or value)``. A value the paper implies
+    (``expr`` of ``inputs``, evaluated by ``evaluate(expr, names)``): the range of the expression
+    over the corners of its inputs' printed intervals.
+    """
+    if expr is None:
+        h = half_unit(printed if printed is not None else _shortest(value))
+        return value - h, value + h
+    names = list(inputs)
+    spans = [(float(inputs[k]) - half_unit(inputs[k]), float(inputs[k]) + half_unit(inputs[k])) for k in names]
+    vals = [evaluate(expr, dict(zip(names, corner))) for corner in itertools.product(*spans)]
+    return min(vals), max(vals)
+
+
+def _shortest(x) -> str:
+    """The shortest text of a number as YAML/Python print it (``157.0`` -> ``"157"``)."""
+    x = float(x)
+    return str(int(x)) if x.is_integer() and abs(x) < 1e15 else repr(x)
+
+
+def _gap(lo1, hi1, lo2, hi2) -> float:
+    """Distance between two intervals (0 if they overlap)."""
+    return max(0.0, lo1 - hi2, lo2 - hi1)
+
+
+# ----------------------------------------------------------------- Monte Carlo statistics
+def mc_margin(quantity: str, paper: tuple[float, float], sample_period_s: float,
+              paper_ci: tuple[float, float] | None = None) -> tuple[float, str]:
+    """(margin, reason) for a Monte Carlo quantity; the paper's CI half-width if larger."""
+    kind, size, reason = MC_MARGINS[quantity]
+    centre = 0.5 * (paper[0] + paper[1])
+    m = {"sample": size * sample_period_s, "abs": size, "rel": size * abs(centre)}[kind]
+    if paper_ci is not None and 0.5 * (paper_ci[1] - paper_ci[0]) > m:
+        return 0.5 * (paper_ci[1] - paper_ci[0]), "the paper's own CI half-width"
+    return m, reason
+
+
+def mc_verdict(paper: tuple[float, float], ci: tuple[float, float], margin: float, *,
+               censored_median: bool = False) -> tuple[str, str]:
+    """Paper interval vs our CI (see the module docstring). Returns (verdict, note)."""
+    lo, hi = ci
+    if censored_median:
+        return NOT, "half or more of the trials are censored at the horizon: the median is not a settling time"
+    if any(math.isnan(x) for x in (lo, hi)):
+        raise ValueError("no CI")
+    g = _gap(paper[0], paper[1], lo, hi)
+    where = f"paper [{_f(paper[0])}, {_f(paper[1])}] vs our 95 % CI [{_f(lo)}, {_f(hi)}]"
+    if g == 0:
+        return REPRODUCED, f"{where} overlap"
+    if g <= margin:
+        return PARTLY, f"{where}: apart by {_f(g)} <= margin {_f(margin)}"
+    return NOT, f"{where}: apart by {_f(g)} > margin {_f(margin)}"
+
+
+def mc_bound_verdict(paper: tuple[float, float], ours: float, half_width: float, margin: float):
+    """A CI bound of the paper against ours, ours uncertain by ``half_width`` (our CI's)."""
+    return mc_verdict(paper, (ours - half_width, ours + half_width), margin)
+
+
+# ----------------------------------------------------------------- deterministic quantities
+def deterministic_verdict(paper: tuple[float, float], ours: float, *, reference: float | None = None):
+    """Printed precision + numerical error -> reproduced; model margin -> partly."""
+    centre = 0.5 * (paper[0] + paper[1])
+    num = NUMERICAL_REL_ERR * abs(centre)
+    g = _gap(paper[0], paper[1], ours, ours)
+    scale = abs(centre - reference) if reference is not None else abs(centre)
+    margin = MODEL_MARGIN_REL * scale
+    what = f"paper [{_f(paper[0])}, {_f(paper[1])}] vs ours {_f(ours)}"
+    if g <= num:
+        return REPRODUCED, f"{what}: within printed precision and numerical error"
+    base = f" of |paper - {_f(reference)}|" if reference is not None else ""
+    if g <= margin:
+        return PARTLY, f"{what}: apart by {_f(g)} <= model margin {_f(margin)} ({MODEL_MARGIN_REL:.0%}{base})"
+    return NOT, f"{what}: apart by {_f(g)} > model margin {_f(margin)} ({MODEL_MARGIN_REL:.0%}{base})"
+
+
+def numerical_error(column: str, value: float, sample_period_s: float) -> float:
+    """Numerical error of a simulated value: one sample period for a time (``*_s``), else relative."""
+    return sample_period_s if column.endswith("_s") else NUMERICAL_REL_ERR * abs(value)
+
+
+def limit_verdict(ours: float, op, op_text: str, limit: float, num_err: float) -> tuple[str, str]:
+    """A limit claim: within ``num_err`` of the limit -> partly; else holds / fails."""
+    margin = limit - ours
+    note = f"{_f(ours)} {op_text} {_f(limit)}: margin {_f(margin)}"
+    if abs(margin) <= num_err:
+        return PARTLY, f"{note} is within the numerical error {_f(num_err)} of the limit"
+    return (REPRODUCED, f"{note}, holds") if op(ours, limit) else (NOT, f"{note}, does not hold")
+
+
+# ----------------------------------------------------------------- rankings
+def ranking_verdict(stated: list[tuple[str, str]], relation: Mapping[tuple[str, str], int]) -> str:
+    """``stated``: pairs (better, worse) the paper states; ``relation[(a, b)]``: -1 if a is
+    significantly better, +1 if significantly worse, 0 if tied (not significant). Every stated order
+    significant -> reproduced; any significantly reversed -> not reproduced; otherwise partly."""
+    rel = [relation[p] for p in stated]
+    if any(r > 0 for r in rel):
+        return NOT
+    return REPRODUCED if all(r < 0 for r in rel) else PARTLY
+
+
+def _f(x) -> str:
+    if isinstance(x, float) and math.isinf(x):
+        return "inf" if x > 0 else "-inf"
+    if x == 0:
+        return "0"
+    mag = math.floor(math.log10(abs(x)))
+    return f"{x:.4g}" if -3 <= mag < 4 else f"{x:.6g}" if mag < 9 else f"{x:.3e}"
