@@ -21,7 +21,6 @@ Every claim has a ``kind`` (what is being checked) and a ``check`` (how):
 from __future__ import annotations
 
 import ast
-import copy
 import math
 import operator
 import re
@@ -544,7 +543,8 @@ def _eval_ranking(c, tables):
                 extra += ", the two disagree"
             extra += ")"
         parts.append(f"{a}{_sep(c).strip()}{b} {word}{extra}")
-    note = f"{q['column']} ({'lower' if lower else 'higher'} is better; {how}): " + \
+    what = "median" if ev == "paired" else q["column"]
+    note = f"{what} ({'lower' if lower else 'higher'} is better; {how}): " + \
         ", ".join(f"{k} {_fmt(x)}" for k, x in vals.items()) + "; stated: " + "; ".join(parts)
     return ours, verdict, note
 
@@ -696,7 +696,9 @@ def probe_tables(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> list[tuple[d
         w = 1.0  # our bound x with a CI of width 2w around it: compatible while x - w <= hi
         pts = [(hi + w - eps, "reproduced"), (hi + w + eps, "partly"), (hi + w + margin - eps, "partly"),
                (hi + w + margin + eps, "not reproduced")]
-        return [(_set(tables, q, {cols[0]: x, lo_c: x - 1.0, hi_c: x + 1.0}), v) for x, v in pts]
+        other = hi_c if cols[0] == lo_c else lo_c
+        sign = 1 if other == hi_c else -1
+        return [(_set(tables, q, {cols[0]: x, other: x + sign * 2 * w}), v) for x, v in pts]
     if check == "bound":
         red, op, limit = q.get("reduce"), rule["op"], rule["limit"]
         if red in ("all", "fraction_below", "fraction_above"):
@@ -709,10 +711,13 @@ def probe_tables(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> list[tuple[d
                      "not reproduced")]
         col = cols[0]
         num = V.numerical_error(col, limit, _sample_period(tables) if col.endswith("_s") else 0.0)
-        step = max(num, 1e-9)
         sign = -1 if op in ("<", "<=") else 1  # the holding side of the limit
-        pts = [(limit + sign * 2 * step, "reproduced"), (limit + sign * 0.5 * step, "partly"),
-               (limit - sign * 0.5 * step, "partly"), (limit - sign * 2 * step, "not reproduced")]
+        if num > 0:
+            pts = [(limit + sign * 2 * num, "reproduced"), (limit + sign * 0.5 * num, "partly"),
+                   (limit - sign * 0.5 * num, "partly"), (limit - sign * 2 * num, "not reproduced")]
+        else:  # no numerical error (a count, a closed form): the limit itself is the boundary
+            eps = 1e-9 * max(1.0, abs(limit))
+            pts = [(limit + sign * eps, "reproduced"), (limit - sign * eps, "not reproduced")]
         out = []
         for x, v in pts:
             val = abs(x) if q.get("key") == "abs" and x < 0 and limit >= 0 else x

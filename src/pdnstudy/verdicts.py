@@ -165,7 +165,10 @@ def deterministic_verdict(paper: tuple[float, float], ours: float, *, reference:
 
 
 def numerical_error(column: str, value: float, sample_period_s: float) -> float:
-    """Numerical error of a simulated value: one sample period for a time (``*_s``), else relative."""
+    """Numerical error of a simulated value: one sample period for a time (``*_s``), none for a
+    count or fraction of trials/points (``fraction*``, ``n_*``, ``passes``), else relative."""
+    if "fraction" in column or column.startswith("n_") or column == "passes":
+        return 0.0
     return sample_period_s if column.endswith("_s") else NUMERICAL_REL_ERR * abs(value)
 
 
@@ -173,7 +176,7 @@ def limit_verdict(ours: float, op, op_text: str, limit: float, num_err: float) -
     """A limit claim: within ``num_err`` of the limit -> partly; else holds / fails."""
     margin = limit - ours
     note = f"{_f(ours)} {op_text} {_f(limit)}: margin {_f(margin)}"
-    if abs(margin) <= num_err:
+    if num_err > 0 and abs(margin) <= num_err:
         return PARTLY, f"{note} is within the numerical error {_f(num_err)} of the limit"
     return (REPRODUCED, f"{note}, holds") if op(ours, limit) else (NOT, f"{note}, does not hold")
 

@@ -3,7 +3,7 @@ rule audit:
     input:
         unpack(audit_tables),
         claims="data/claims.yaml",
-        lib=lib("audit"),
+        lib=lib("audit", "verdicts"),
     output:
         audit="results/{variant}/audit.csv",
     conda:
