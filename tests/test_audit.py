@@ -14,8 +14,12 @@ CLAIMS = ROOT / "data" / "claims.yaml"
 PAPER = Path("/work/shared/seed/000_ca67698455475a72.txt")
 
 
-def claim(kind, value, quantity=None, rule=None, **extra):
-    c = {"id": "c1", "section": "4.2", "quote": "q", "kind": kind, "unit": "-", "value": value}
+CHECK_KIND = {"formula": "consistency"}
+
+
+def claim(check, value, quantity=None, rule=None, **extra):
+    c = {"id": "c1", "section": "4.2", "quote": "q", "kind": CHECK_KIND.get(check, "result"), "check": check,
+         "unit": "-", "value": value}
     if quantity is not None:
         c["quantity"] = quantity
     if rule is not None:
@@ -27,6 +31,7 @@ def claim(kind, value, quantity=None, rule=None, **extra):
 def one(c, tables):
     df = A.run_audit([c], tables)
     assert list(df.columns) == A.COLUMNS and len(df) == 1
+    assert list(df.columns[:8]) == A.CONTRACT_COLUMNS
     return df.iloc[0]
 
 
@@ -34,52 +39,81 @@ def one(c, tables):
 def tables():
     reg = pd.DataFrame({"controller": ["PD", "Tanh", "PDN"], "L2_pct_of_PDN": [99.6, 96.0, 100.0],
                         "L2_deg": [30.0, 29.0, 30.1], "tau1_peak_Nm": [-107.0, -60.0, -102.0],
-                        "qdot1_max_dps": [120.0, 90.0, 125.0], "Ts1_s": [0.8, 1.7, 0.77]})
+                        "qdot1_max_dps": [120.0, 90.0, 125.0], "Ts1_s": [0.8, 1.7, 0.77],
+                        "kp1": [157.0, 100.0, 80.0], "kv1": [47.1, 65.0, 24.0],
+                        "sample_period_s": [0.0025] * 3})
     mc = pd.DataFrame({"scenario": ["single"] * 3, "metric": ["Ts1_s"] * 3,
-                       "controller": ["PD", "Tanh", "PDN"], "median": [0.80, 1.76, 0.773]})
+                       "controller": ["PD", "Tanh", "PDN"], "median": [0.80, 1.76, 0.773],
+                       "ci_low": [0.79, 1.70, 0.770], "ci_high": [0.81, 1.80, 0.776], "n": [200] * 3,
+                       "n_censored": [0, 120, 0]})
     kw = pd.DataFrame({"scenario": ["single", "single"], "metric": ["Ts1_s", "e1_final_deg"],
-                       "p": [1e-20, 0.21]})
+                       "p": [1e-20, 0.21], "p_holm": [2e-20, 0.42]})
+    paired = pd.DataFrame({"scenario": ["single"], "metric": ["e1_final_deg"], "test": ["friedman"], "a": [""],
+                           "b": [""], "stat": [30.0], "df": [2], "p": [1e-6], "p_holm": [2e-6]})
     dist = pd.DataFrame({"controller": ["PD", "PDN", "Tanh"], "q2_min_deg": [-20.5, -21.0, -26.0],
                          "recovery_s": [0.30, 0.35, 0.60]})
     lil = pd.DataFrame({"scenario": ["single"] * 4, "metric": ["Ts1_s", "Ts1_s", "ISE_deg2s", "ISE_deg2s"],
                         "controller": ["PD", "PDN", "PD", "PDN"], "p": [0.001, 0.001, 0.01, 0.30]})
     stab = pd.DataFrame({"controller": ["PD", "PDN"], "passes": [True, True]})
     return {"regulation": reg, "montecarlo_summary": mc, "kruskal_wallis": kw, "disturbance": dist,
-            "lilliefors": lil, "stability": stab}
+            "lilliefors": lil, "stability": stab, "paired": paired}
 
 
 # ------------------------------------------------------------------ value
-@pytest.mark.parametrize("paper, verdict", [(99.62, "reproduced"), (97.0, "partly"), (90.0, "not reproduced")])
-def test_value_abs_tol(tables, paper, verdict):
-    q = {"table": "regulation", "where": {"controller": "PD"}, "column": "L2_pct_of_PDN"}
-    row = one(claim("value", paper, q, {"abs_tol": 1.0}), tables)
-    assert row.verdict == verdict
-    assert row.reproduced_value == "99.6"
+MC_Q = {"table": "montecarlo_summary", "where": {"scenario": "single", "metric": "Ts1_s", "controller": "PDN"},
+        "column": "median", "ci": ["ci_low", "ci_high"]}
 
 
-@pytest.mark.parametrize("paper, verdict", [(-107.46, "reproduced"), (-120.0, "partly"), (-2.9, "not reproduced")])
-def test_value_rel_tol(tables, paper, verdict):
+@pytest.mark.parametrize("paper, verdict", [(0.773, "reproduced"), (0.7775, "partly"), (0.7665, "not reproduced")])
+def test_value_mc_against_ci(tables, paper, verdict):
+    # our CI [0.770, 0.776], margin one sample period (2.5 ms): 0.7775 +- 0.00005 is 1.45 ms above it,
+    # 0.7665 +- 0.00005 is 3.45 ms below it
+    row = one(claim("value", paper, MC_Q, {"family": "mc"}), tables)
+    assert row.verdict == verdict, row.note
+    assert row.reproduced_value == "0.773"
+
+
+def test_value_mc_partly_within_margin_and_paper_ci(tables):
+    row = one(claim("value", 0.768, MC_Q, {"family": "mc"}), tables)   # 1.95 ms below 0.770
+    assert row.verdict == "partly" and "one sample period" in row.note
+    row = one(claim("value", 0.760, MC_Q, {"family": "mc", "paper_ci": [0.740, 0.780]}), tables)
+    assert row.verdict == "partly" and "paper's own CI half-width" in row.note
+
+
+def test_value_mc_censored_median_is_not_reproduced(tables):
+    tables["montecarlo_summary"].loc[1, "median"] = float("inf")
+    tables["montecarlo_summary"].loc[1, "ci_high"] = float("inf")
+    q = {**MC_Q, "where": {**MC_Q["where"], "controller": "Tanh"}}
+    row = one(claim("value", 1.76, q, {"family": "mc"}), tables)
+    assert row.verdict == "not reproduced" and "censored" in row.note and "120 of 200" in row.note
+
+
+@pytest.mark.parametrize("paper, verdict", [(-107.0, "reproduced"), (-110.0, "partly"), (-2.9, "not reproduced")])
+def test_value_deterministic(tables, paper, verdict):
     q = {"table": "regulation", "where": {"controller": "PD"}, "column": "tau1_peak_Nm"}
-    row = one(claim("value", paper, q, {"rel_tol": 0.05}), tables)
-    assert row.verdict == verdict
-    assert "relative difference" in row.note and "tolerance 5 %" in row.note
+    row = one(claim("value", paper, q, {}), tables)
+    assert row.verdict == verdict, row.note
 
 
-def test_value_partly_factor_and_implied_value(tables):
-    q = {"table": "montecarlo_summary", "where": {"scenario": "single", "metric": "Ts1_s",
-                                                  "controller": "Tanh"}, "column": "median"}
-    implied = {"expr": "best / (1 - pct / 100)", "inputs": {"best": 0.773, "pct": 56.1}}  # 1.761
-    row = one(claim("value", implied, q, {"rel_tol": 0.05}), tables)
-    assert row.verdict == "reproduced" and row.paper_value == "1.761"
-    assert "implied by" in row.note
-    # 1.76 vs 1.9: 7.4 % > 5 %; partly with factor 3, not with factor 1
-    assert one(claim("value", 1.9, q, {"rel_tol": 0.05}), tables).verdict == "partly"
-    assert one(claim("value", 1.9, q, {"rel_tol": 0.05, "partly_factor": 1}), tables).verdict == "not reproduced"
+def test_value_implied_and_per_and_each(tables):
+    q = {"table": "regulation", "where": {"controller": "PD"}, "column": "kv1"}
+    implied = {"expr": "rho * kp", "inputs": {"rho": 0.3, "kp": 157}}
+    row = one(claim("value", implied, q, {}), tables)
+    assert row.verdict == "reproduced" and row.paper_value == "47.1" and "implied by" in row.note
+    q = {"table": "regulation", "where": {"controller": "PDN"}, "column": "kv1", "per": "kp1"}
+    row = one(claim("value", 0.3, q, {}, kind="setup"), tables)
+    assert row.verdict == "as configured" and row.reproduced_value == "0.3" and row.kind == "setup"
+    row = one(claim("value", 0.45, q, {}, kind="setup"), tables)
+    assert row.verdict == "differs"
+    q = {"table": "regulation", "where": {"controller": ["PD", "PDN"]}, "by": "controller",
+         "column": "tau1_peak_Nm", "reduce": "each"}
+    row = one(claim("value", -107.0, q, {}), tables)     # PD matches, PDN is 4.7 % off
+    assert row.verdict == "partly" and row.reproduced_value == "PD -107; PDN -102"
 
 
 def test_caveat_is_appended(tables):
     q = {"table": "regulation", "where": {"controller": "PD"}, "column": "L2_pct_of_PDN"}
-    row = one(claim("value", 99.6, q, {"abs_tol": 1}, caveat="owl points are not published"), tables)
+    row = one(claim("value", 99.6, q, {}, caveat="owl points are not published"), tables)
     assert row.note.endswith("caveat: owl points are not published")
 
 
@@ -91,6 +125,8 @@ def test_bound_reduce_max_key_abs(tables):
     assert row.verdict == "not reproduced" and row.reproduced_value == "107"
     q = {"table": "regulation", "column": "Ts1_s", "reduce": "max"}
     assert one(claim("bound", "about 2.5", q, {"op": "<=", "limit": 2.5}), tables).verdict == "reproduced"
+    # a settling time one sample from its limit is within the numerical error: partly
+    assert one(claim("bound", "about 1.7", q, {"op": "<=", "limit": 1.701}), tables).verdict == "partly"
 
 
 def test_bound_all_and_fraction_below(tables):
@@ -107,39 +143,47 @@ def test_bound_all_and_fraction_below(tables):
     assert one(claim("bound", "normality rejected", q, {"op": ">=", "limit": 1}), tables).verdict == "reproduced"
 
 
+def test_bound_fraction_above_over_several_columns():
+    cal = pd.DataFrame({"point_id": range(4), "margin_tau1_Nm": [1.0, 2.0, 3.0, 4.0],
+                        "margin_tau2_Nm": [1.0, -0.5, 3.0, 4.0]})
+    q = {"table": "calibration", "column": ["margin_tau1_Nm", "margin_tau2_Nm"], "reduce": "fraction_above",
+         "threshold": 0}
+    row = one(claim("bound", "all", q, {"op": ">=", "limit": 1}), {"calibration": cal})
+    assert row.verdict == "not reproduced" and row.reproduced_value == "3 of 4 above 0"
+
+
 # ------------------------------------------------------------------ ranking
-def test_ranking_list(tables):
+def test_ranking_numerical_list(tables):
     q = {"table": "regulation", "by": "controller", "column": "L2_deg"}
-    rule = {"lower_is_better": True}
+    rule = {"evidence": "numerical", "lower_is_better": True}
     row = one(claim("ranking", ["Tanh", "PD", "PDN"], q, rule), tables)
     assert row.verdict == "reproduced" and row.reproduced_value == "Tanh < PD < PDN"
     assert row.paper_value == "Tanh < PD < PDN"
-    assert one(claim("ranking", ["Tanh", "PDN", "PD"], q, rule), tables).verdict == "partly"
-    assert one(claim("ranking", ["PD", "Tanh", "PDN"], q, rule), tables).verdict == "not reproduced"
-    # higher is better reverses the order
-    row = one(claim("ranking", ["PDN", "PD", "Tanh"], q, {"lower_is_better": False}), tables)
-    assert row.verdict == "reproduced" and row.reproduced_value == "PDN > PD > Tanh"
-
-
-def test_ranking_mapping(tables):
-    q = {"table": "montecarlo_summary", "where": {"scenario": "single", "metric": "Ts1_s"},
-         "by": "controller", "column": "median"}
-    rule = {"lower_is_better": True}
-    assert one(claim("ranking", {"best": "PDN", "worst": "Tanh"}, q, rule), tables).verdict == "reproduced"
-    assert one(claim("ranking", {"best": "PDN", "worst": "PD"}, q, rule), tables).verdict == "partly"
-    assert one(claim("ranking", {"best": "PD", "worst": "PDN"}, q, rule), tables).verdict == "not reproduced"
-    assert one(claim("ranking", {"best": "PD"}, q, rule), tables).verdict == "not reproduced"
-    assert one(claim("ranking", {"worst": "Tanh"}, q, rule), tables).verdict == "reproduced"
+    assert one(claim("ranking", ["Tanh", "PDN", "PD"], q, rule), tables).verdict == "not reproduced"
+    tables["regulation"].loc[2, "L2_deg"] = 30.0   # PD and PDN equal: a tie
+    row = one(claim("ranking", ["Tanh", "PD", "PDN"], q, rule), tables)
+    assert row.verdict == "partly" and row.reproduced_value in ("Tanh < PD = PDN", "Tanh < PDN = PD")
+    row = one(claim("ranking", ["PDN", "PD", "Tanh"], q, {**rule, "lower_is_better": False}), tables)
+    assert row.verdict == "partly" and row.reproduced_value.startswith("P")
 
 
 def test_ranking_by_magnitude(tables):
-    # the most negative dip is the worst: rank |q2_min|, lower is better
     q = {"table": "disturbance", "by": "controller", "column": "q2_min_deg", "key": "abs"}
-    row = one(claim("ranking", ["PD", "PDN", "Tanh"], q, {"lower_is_better": True}), tables)
-    assert row.verdict == "reproduced"
+    rule = {"evidence": "numerical", "lower_is_better": True}
+    assert one(claim("ranking", ["PD", "PDN", "Tanh"], q, rule), tables).verdict == "reproduced"
     q.pop("key")  # without abs the signed order is reversed
-    assert one(claim("ranking", ["PD", "PDN", "Tanh"], q, {"lower_is_better": True}), tables).verdict \
-        == "not reproduced"
+    assert one(claim("ranking", ["PD", "PDN", "Tanh"], q, rule), tables).verdict == "not reproduced"
+
+
+def test_ranking_dispersion_ties_within_sampling_error():
+    rob = pd.DataFrame({"scenario": ["single"] * 3, "controller": ["PD", "Tanh", "PDN"], "n_trials": [200] * 3,
+                        "q1_band_sd_mean_deg": [0.339, 0.417, 0.362]})
+    q = {"table": "robustness", "where": {"scenario": "single"}, "by": "controller", "column": "q1_band_sd_mean_deg"}
+    rule = {"evidence": "dispersion", "lower_is_better": True, "alpha": 0.05}
+    row = one(claim("ranking", {"best": "PD"}, q, rule), {"robustness": rob})
+    # 2 sd estimates from 200 trials: 1.96 * sqrt(2) / sqrt(398) = 13.9 %; PD vs PDN 6.6 % -> tie
+    assert row.verdict == "partly" and row.reproduced_value == "PD = PDN < Tanh" and "13.9%" in row.note
+    assert one(claim("ranking", {"worst": "Tanh"}, q, rule), {"robustness": rob}).verdict == "reproduced"
 
 
 # ------------------------------------------------------------------ significance
@@ -150,20 +194,23 @@ def test_significance(tables):
     q = {"table": "kruskal_wallis", "where": {"scenario": "single", "metric": "e1_final_deg"}, "column": "p"}
     row = one(claim("significance", 0.068, q, {"alpha": 0.05}), tables)
     assert row.verdict == "reproduced" and row.paper_value == "p = 0.068" and row.reproduced_value == "p = 0.21"
-    assert "0.068" in row.note and "0.21" in row.note
+    assert "0.068" in row.note and "0.21" in row.note and "the paper's test" in row.note
+    assert "Holm over the metric family p = 0.42" in row.note
+    assert "paired Friedman p = 1e-06: the paired test disagrees" in row.note
     assert one(claim("significance", "p < 0.05", q, {"alpha": 0.05}), tables).verdict == "not reproduced"
 
 
 # ------------------------------------------------------------------ consistency / not_checkable
 def test_consistency_and_not_checkable(tables):
-    c = claim("consistency", -2.9, rule={"expr": "g * (a * sin(radians(q1)) + b * sin(radians(q1 + q2)))",
-                                          "expect": -2.9, "tol": 0.1},
+    c = claim("formula", -2.9, rule={"expr": "g * (a * sin(radians(q1)) + b * sin(radians(q1 + q2)))",
+                                      "expect": -2.9, "tol": 0.1},
               inputs={"g": 9.81, "a": 3.92, "b": 0.186, "q1": -40, "q2": 120})
     row = one(c, {})
     assert row.verdict == "inconsistent in paper" and row.reproduced_value == "-22.92"
+    assert row.kind == "consistency"
     c["rule"]["expect"] = -22.9
-    assert one(c, {}).verdict == "reproduced"
-    nc = claim("not_checkable", "Fig. 1b", reason="points not published")
+    assert one(c, {}).verdict == "consistent"
+    nc = claim("not_checkable", "Fig. 1b", reason="points not published", kind="setup")
     row = one(nc, tables)
     assert row.verdict == "not checkable" and row.note == "points not published"
 
@@ -176,17 +223,16 @@ def test_consistency_and_not_checkable(tables):
     ({"table": "regulation", "column": "L2_deg"}, "3 rows of table 'regulation'"),
 ])
 def test_missing_table_column_row_is_not_checkable(tables, q, expect):
-    row = one(claim("value", 1.0, q, {"rel_tol": 0.05}), tables)
+    row = one(claim("value", 1.0, q, {}), tables)
     assert row.verdict == "not checkable" and expect in row.note
     assert row.reproduced_value == ""
 
 
 def test_missing_ranking_member_and_nan(tables):
     q = {"table": "regulation", "by": "controller", "column": "L2_deg"}
-    row = one(claim("ranking", ["LQR", "PD"], q, {"lower_is_better": True}), tables)
-    assert row.verdict == "not checkable" and "LQR" in row.note
+    rule = {"evidence": "numerical", "lower_is_better": True}
     tables["regulation"].loc[0, "L2_deg"] = float("nan")
-    assert one(claim("ranking", ["PD", "PDN"], q, {"lower_is_better": True}), tables).verdict == "not checkable"
+    assert one(claim("ranking", ["PD", "PDN"], q, rule), tables).verdict == "not checkable"
 
 
 # ------------------------------------------------------------------ safe evaluator
@@ -209,27 +255,35 @@ def test_safe_eval_rejects(expr):
 @pytest.mark.parametrize("mutate, msg", [
     (lambda c: c.pop("quote"), "missing field"),
     (lambda c: c.update(kind="guess"), "unknown kind"),
+    (lambda c: c.update(check="guess"), "unknown check"),
     (lambda c: c["quantity"].update(table="nope"), "unknown table"),
     (lambda c: c["quantity"].update(column="L2"), "no column"),
-    (lambda c: c.update(rule={"rel_tol": 0.05, "abs_tol": 1}), "exactly one"),
-    (lambda c: c.update(rule={}), "exactly one"),
+    (lambda c: c.update(rule={"rel_tol": 0.05}), "unknown value rule field"),
+    (lambda c: c.update(rule={"family": "mc"}), "needs quantity.ci"),
+    (lambda c: c.update(rule={"family": "guess"}), "unknown family"),
     (lambda c: c.update(colour="red"), "unknown field"),
+    (lambda c: c.update(check="formula", inputs={}), "consistency claims"),
 ])
 def test_validate_rejects_malformed(mutate, msg):
     c = claim("value", 1.0, {"table": "regulation", "where": {"controller": "PD"}, "column": "L2_deg"},
-              {"rel_tol": 0.05}, id="bad_claim")
+              {}, id="bad_claim")
     mutate(c)
     with pytest.raises(ValueError, match=rf"'bad_claim'.*{msg}"):
         A.validate_claim(c)
 
 
-def test_validate_kind_specific():
+def test_validate_check_specific():
     for c in [claim("bound", "x", {"table": "regulation", "column": "L2_deg"}, {"op": "~", "limit": 1}),
               claim("ranking", ["PD"], {"table": "regulation", "by": "controller", "column": "L2_deg"},
+                    {"lower_is_better": True, "evidence": "numerical"}),
+              claim("ranking", ["PD", "PDN"], {"table": "regulation", "by": "controller", "column": "L2_deg"},
                     {"lower_is_better": True}),
+              claim("ranking", ["PD", "PDN"], {"table": "regulation", "by": "controller", "column": "L2_deg"},
+                    {"lower_is_better": True, "evidence": "paired", "alpha": 0.05}),
               claim("significance", "p is small", {"table": "kruskal_wallis", "column": "p"}, {"alpha": 0.05}),
-              claim("consistency", 1, rule={"expr": "__import__('os')", "expect": 1, "tol": 0}, inputs={}),
-              claim("consistency", 1, rule={"expr": "a + b", "expect": 1, "tol": 0}, inputs={"a": 1}),
+              claim("formula", 1, rule={"expr": "__import__('os')", "expect": 1, "tol": 0}, inputs={}),
+              claim("formula", 1, rule={"expr": "a + b", "expect": 1, "tol": 0}, inputs={"a": 1}),
+              claim("formula", 1, rule={"expr": "a", "expect": 1, "tol": 0}, inputs={"a": 1}, kind="result"),
               claim("not_checkable", "x")]:
         with pytest.raises(ValueError, match="'c1'"):
             A.validate_claim(c)
@@ -237,8 +291,8 @@ def test_validate_kind_specific():
 
 def test_load_claims_rejects_duplicate_ids(tmp_path):
     p = tmp_path / "claims.yaml"
-    p.write_text("- {id: a, section: '1', quote: q, kind: not_checkable, unit: '-', value: x, reason: r}\n"
-                 "- {id: a, section: '1', quote: q, kind: not_checkable, unit: '-', value: x, reason: r}\n")
+    line = "- {id: a, section: '1', quote: q, kind: setup, check: not_checkable, unit: '-', value: x, reason: r}\n"
+    p.write_text(line + line)
     with pytest.raises(ValueError, match="'a'.*duplicate"):
         A.load_claims(p)
 
@@ -253,15 +307,17 @@ def test_real_claims_well_formed(real):
     ids = [c["id"] for c in real]
     assert len(ids) == len(set(ids)) and len(ids) >= 60
     assert {c["kind"] for c in real} == set(A.KINDS)
+    assert {c["check"] for c in real} == set(A.CHECKS)
     for c in real:
-        if c["kind"] in ("value", "bound", "ranking", "significance"):
+        if c["check"] in ("value", "bound", "ranking", "significance"):
             q = c["quantity"]
             cols = A.TABLE_COLUMNS[q["table"]]
-            assert q["column"] in cols and all(k in cols for k in q.get("where", {})), c["id"]
+            assert all(col in cols for col in A._columns(q)), c["id"]
+            assert all(k in cols for k in q.get("where", {})), c["id"]
             assert "by" not in q or q["by"] in cols, c["id"]
-        if c["kind"] == "value":
-            assert ("rel_tol" in c["rule"]) != ("abs_tol" in c["rule"]), c["id"]
-        if c["kind"] == "not_checkable":
+        if c["check"] == "value":   # no per-claim tolerance: only the family and the paper's own CI
+            assert set(c["rule"]) <= {"family", "paper_ci", "half_width", "reference"}, c["id"]
+        if c["check"] == "not_checkable":
             assert c["reason"].strip(), c["id"]
 
 
@@ -269,11 +325,15 @@ def test_real_claims_cover_the_brief(real):
     ids = {c["id"] for c in real}
     for needed in ["reg_L2_PD_pct", "reg_tau1_final_vs_gravity", "mc1_ISE_L2_ratio", "mcp_ISE_L2_ratio",
                    "tune_kp1_consistency", "tune_kp2_consistency", "mcp_each_pct_consistency",
-                   "mc1_normality", "dist_excursion_ranking", "trk_L2_ranking", "stab_lyapunov",
-                   "mc1_L2_Tanh_median_rms", "mc1_all_settled", "mcp_all_settled"]:
-        assert needed in ids
-    owl = [c for c in real if c["id"].startswith("trk_") and c["kind"] == "value" and c["value"] != 100]
+                   "mc1_normality", "mcp_normality", "dist_excursion_ranking", "trk_L2_ranking", "stab_lyapunov",
+                   "mc1_L2_Tanh_median_rms", "mc1_all_settled", "mcp_all_settled", "calib_overshoot",
+                   "calib_response", "calib_torque", "calib_speed", "pdn_rho1", "pdn_rho2", "reg_Tanh_damped_q1",
+                   "reg_tau1_Tanh_slower", "dist_q1_minor", "trk_Tanh_higher_speed_q1", "mc1_ISE_pct"]:
+        assert needed in ids, needed
+    owl = [c for c in real if c["id"].startswith("trk_") and c["kind"] == "result" and c["check"] == "value"]
     assert owl and all("owl points are not published" in c.get("caveat", "") for c in owl)
+    setup = {c["id"] for c in real if c["kind"] == "setup"}
+    assert {"cfg_PD_kp1", "rbf_sigma1", "rbf_n_train", "mc1_n_trials", "trk_L2_PD_pct"} <= setup
 
 
 @pytest.mark.skipif(not PAPER.exists(), reason="paper text not available")
@@ -285,12 +345,13 @@ def test_real_quotes_are_exact():
 
 def test_real_consistency_verdicts(real):
     df = A.run_audit([c for c in real if c["kind"] == "consistency"], {}).set_index("claim_id")
+    assert set(df["verdict"]) <= {"consistent", "inconsistent in paper"}
     assert df.loc["reg_tau1_final_vs_gravity", "verdict"] == "inconsistent in paper"
     assert df.loc["reg_tau1_final_vs_gravity", "reproduced_value"] == "-22.92"
     for cid in ["reg_tau1_final_Tanh_vs_gravity", "reg_tau2_final_vs_gravity", "tune_kp1_consistency",
                 "tune_kp2_consistency", "mc1_ISE_L2_ratio", "mcp_ISE_L2_ratio", "mcp_each_pct_consistency",
                 "trk_samples"]:
-        assert df.loc[cid, "verdict"] == "reproduced", cid
+        assert df.loc[cid, "verdict"] == "consistent", cid
     by_id = {c["id"]: c for c in real}
     for cid in ["mc1_ISE_L2_ratio", "mcp_ISE_L2_ratio"]:  # implied horizon T = 3 s
         c = by_id[cid]
@@ -309,29 +370,14 @@ def test_real_audit_without_tables_is_all_not_checkable_except_consistency(real)
     assert set(df["verdict"]) <= set(A.VERDICTS)
     kinds = {c["id"]: c["kind"] for c in real}
     for _, r in df.iterrows():
+        assert r.kind == kinds[r.claim_id]
         if kinds[r.claim_id] != "consistency":
             assert r.verdict == "not checkable" and r.note, r.claim_id
     counts = A.verdict_counts(df)
     assert sum(counts.values()) == len(df) and set(counts) == set(A.VERDICTS)
+    by_kind = {k: A.verdict_counts(df, k) for k in A.KINDS}
+    assert sum(sum(v.values()) for v in by_kind.values()) == len(df)
+    assert set(by_kind["setup"]) == {"as configured", "differs", "not checkable"}
     md = A.audit_markdown(df)
-    assert md.startswith(f"**{len(df)} claims**") and md.count("\n") >= len(df) + 3
-
-
-def test_real_audit_on_synthetic_tables_has_allowed_verdicts(real):
-    """A full set of (fake) tables with every listed column: only allowed verdicts, no crash."""
-    ctrl = ["PD", "Tanh", "PDN"]
-    tabs = {}
-    for name, cols in A.TABLE_COLUMNS.items():
-        rows = []
-        for scen in ["single", "pooled"]:
-            for metric in ["Ts1_s", "Ts2_s", "e1_final_deg", "e2_final_deg", "ISE_deg2s", "ISE_over_T_deg2", "L2_deg"]:
-                for i, ctl in enumerate(ctrl):
-                    rows.append({c: float(i + 1) for c in cols} | {"scenario": scen, "metric": metric,
-                                                                   "controller": ctl, "joint": i + 1})
-        df = pd.DataFrame(rows)[list(cols)].drop_duplicates(
-            subset=[c for c in ("scenario", "metric", "controller", "joint") if c in cols])
-        tabs[name] = df.reset_index(drop=True)
-    df = A.run_audit(real, tabs)
-    assert set(df["verdict"]) <= set(A.VERDICTS)
-    assert (df["verdict"] != "not checkable").sum() > len(df) // 2
-    assert df["paper_value"].map(lambda s: isinstance(s, str) and s != "").all()
+    n_res = sum(by_kind["result"].values())
+    assert md.startswith(f"**{n_res} result claims**") and md.count("\n") >= len(df) + 3

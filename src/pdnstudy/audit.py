@@ -629,10 +629,8 @@ def verdict_counts(df: pd.DataFrame, kind: str | None = None) -> dict[str, int]:
 def counts_line(df: pd.DataFrame, kind: str, bold: bool = False) -> str:
     """``"N result claims: a reproduced, b partly, ..."`` for one kind."""
     counts = verdict_counts(df, kind)
-    b = "**" if bold else ""
-    n = sum(counts.values())
-    return f"{b}{n} {kind} claims{b}: " + ", ".join(f"{b}{k}{b} {v}" if False else f"{k} {v}"
-                                                    for v, k in ((v, k) for k, v in counts.items()))
+    head = f"{sum(counts.values())} {kind} claims"
+    return (f"**{head}**" if bold else head) + ": " + ", ".join(f"{n} {v}" for v, n in counts.items())
 
 
 def audit_markdown(df: pd.DataFrame) -> str:
@@ -640,9 +638,9 @@ def audit_markdown(df: pd.DataFrame) -> str:
     heads = [counts_line(df, k, bold=True) for k in KINDS]
     cell = lambda x: str(x).replace("|", "\\|").replace("\n", " ")  # noqa: E731
     cols = [c for c in COLUMNS if c in df.columns]
-    lines = [*heads, "", "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    lines = ["\n\n".join(heads), "", "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     lines += ["| " + " | ".join(cell(r[col]) for col in cols) + " |" for _, r in df.iterrows()]
-    return "\n\n".join(heads) + "\n" + "\n".join(lines[len(heads):]) + "\n"
+    return "\n".join(lines) + "\n"
 
 
 # ----------------------------------------------------------------- decision boundaries (tests)
