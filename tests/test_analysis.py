@@ -1,10 +1,13 @@
-"""Tests for pdnstudy.analysis: the Section 4.2 statistics tables on a synthetic trial
-table drawn from known distributions, checked against scipy / numpy directly."""
+"""Tests for pdnstudy.analysis: the Section 4.2 statistics tables on a synthetic trial table drawn
+from known distributions, checked against scipy / statsmodels / scikit-posthocs directly, with
+censoring (unsettled trials at +inf), per-set-point scenarios and paired tests."""
 
 import numpy as np
 import pandas as pd
 import pytest
+import scikit_posthocs as sp
 from scipy import stats
+from statsmodels.stats.multitest import multipletests
 
 from pdnstudy import analysis as A
 from pdnstudy.experiments import CONTROLLERS
@@ -14,6 +17,7 @@ N_TRIALS = 25
 LOC = {"PD": 1.0, "Tanh": 1.6, "PDN": 0.7}
 KW = dict(seed=123, alpha=0.05, ci_level=0.95, n_resamples=200, ci_method="percentile")
 FEW = ("L2_deg", "Ts2_s", "e1_final_deg")   # repeated analyses use fewer metrics (keeps the suite fast)
+PAIRS = [("PD", "Tanh"), ("PD", "PDN"), ("Tanh", "PDN")]
 
 
 def synthetic_trials(seed=0, n=N_TRIALS):
@@ -21,12 +25,12 @@ def synthetic_trials(seed=0, n=N_TRIALS):
     three controllers (paired design), set-point 1 is shifted up so pooled != single."""
     rng = np.random.default_rng(seed)
     rows = []
-    for sp in (0, 1):
+    for s in (0, 1):
         for t in range(n):
             plant = rng.normal(0, 0.3)
             for c in CONTROLLERS:
-                base = LOC[c] + plant + 2.0 * sp
-                r = {"setpoint_index": sp, "trial": t, "controller": c}
+                base = LOC[c] + plant + 2.0 * s
+                r = {"setpoint_index": s, "trial": t, "controller": c}
                 r["Ts1_s"] = base + rng.exponential(0.2)
                 r["Ts2_s"] = base + rng.gamma(2.0, 0.1)
                 r["e1_final_deg"] = abs(base) * rng.lognormal(0, 0.2)
@@ -40,6 +44,7 @@ def synthetic_trials(seed=0, n=N_TRIALS):
     df = pd.DataFrame(rows)
     # unsettled joints have no settling time (NaN), as the simulator reports them
     df.loc[~df["settled2"], "Ts2_s"] = np.nan
+    df.loc[~df["settled1"], "Ts1_s"] = np.nan
     return df
 
 
@@ -50,213 +55,230 @@ def trials():
 
 @pytest.fixture(scope="module")
 def tables(trials):
-    return A.analyze(trials, test="kruskal", **KW)
+    return A.analyze(trials, **KW)
 
 
 def subset(df, scenario):
-    return df[df["setpoint_index"] == 0] if scenario == "single" else df
+    return df if scenario == "pooled" else df[df["setpoint_index"] == {"sp1": 0, "single": 0, "sp2": 1}[scenario]]
+
+
+def censored(df, metric):
+    """The oracle's censoring: NaN settling times of unsettled joints become +inf."""
+    x = df[metric].to_numpy(float).copy()
+    if metric in ("Ts1_s", "Ts2_s"):
+        x[~df["settled" + metric[2]].to_numpy(bool)] = np.inf
+    return x
 
 
 def groups(df, metric):
-    return {c: df.loc[df["controller"] == c, metric].to_numpy(float) for c in CONTROLLERS}
-
-
-def fin(x):
-    return x[np.isfinite(x)]
+    return {c: censored(df[df["controller"] == c], metric) for c in CONTROLLERS}
 
 
 def paired_oracle(df, metric):
-    """(n, 3) matrix paired by (set-point, trial), built by merging, complete rows only."""
+    """(n, 3) matrix paired by (set-point, trial), built by merging."""
     wide = None
     for c in CONTROLLERS:
-        d = df.loc[df["controller"] == c, ["setpoint_index", "trial", metric]].rename(columns={metric: c})
+        d = df.loc[df["controller"] == c, ["setpoint_index", "trial"]].copy()
+        d[c] = censored(df[df["controller"] == c], metric)
         wide = d if wide is None else wide.merge(d, on=["setpoint_index", "trial"])
-    m = wide.sort_values(["setpoint_index", "trial"])[list(CONTROLLERS)].to_numpy(float)
-    return m[~np.isnan(m).any(axis=1)]
+    return wide.sort_values(["setpoint_index", "trial"])[list(CONTROLLERS)].to_numpy(float)
+
+
+SCEN = ("sp1", "sp2", "single", "pooled")
 
 
 def test_tables_and_columns(tables):
-    assert set(tables) == {"summary", "lilliefors", "kruskal_wallis", "dunn", "paired", "improvement"}
+    assert set(tables) == {"summary", "lilliefors", "kruskal_wallis", "dunn", "paired", "pairwise", "improvement"}
     s = tables["summary"]
-    for col in ["scenario", "metric", "controller", "n", "median", "ci_low", "ci_high", "lilliefors_p",
-                "kw_H", "kw_p"]:
-        assert col in s.columns
-    assert len(s) == 2 * len(A.METRICS) * 3
-    assert set(s["scenario"]) == {"single", "pooled"} and set(s["metric"]) == set(A.METRICS)
-    assert len(tables["kruskal_wallis"]) == 2 * len(A.METRICS)
-    assert len(tables["dunn"]) == 2 * len(A.METRICS) * 3
-    assert len(tables["paired"]) == 2 * len(A.METRICS) * 4   # Friedman + 3 Wilcoxon
-    imp = tables["improvement"]
-    for col in ["scenario", "metric", "best", "worst", "best_median", "worst_median", "pct", "test", "p",
-                "significant"]:
-        assert col in imp.columns
+    assert list(s.columns[:10]) == ["scenario", "metric", "controller", "n", "median", "ci_low", "ci_high",
+                                    "lilliefors_p", "kw_H", "kw_p"]
+    assert s.columns[-1] == "n_censored"
+    assert list(dict.fromkeys(s["scenario"])) == list(SCEN)
+    assert len(s) == len(SCEN) * len(A.METRICS) * 3
+    assert len(tables["kruskal_wallis"]) == len(SCEN) * len(A.METRICS)
+    assert len(tables["paired"]) == len(SCEN) * len(A.METRICS) * 4   # Friedman + 3 pairwise
+    assert len(tables["pairwise"]) == len(SCEN) * len(A.METRICS) * 6  # ordered pairs
 
 
-def test_kruskal_and_medians_match_scipy(trials, tables):
+def test_single_is_an_alias_of_sp1(tables):
+    for name, df in tables.items():
+        one = df[df["scenario"] == "single"].drop(columns="scenario").reset_index(drop=True)
+        sp1 = df[df["scenario"] == "sp1"].drop(columns="scenario").reset_index(drop=True)
+        pd.testing.assert_frame_equal(one, sp1, check_dtype=False, obj=name)
+
+
+def test_kruskal_and_censored_medians_match_scipy(trials, tables):
     kw = tables["kruskal_wallis"].set_index(["scenario", "metric"])
     summ = tables["summary"].set_index(["scenario", "metric", "controller"])
-    for scenario in A.SCENARIOS:
+    for scenario in SCEN:
         df = subset(trials, scenario)
         for metric in A.METRICS:
             g = groups(df, metric)
-            h, p = stats.kruskal(*[fin(x) for x in g.values()])
+            h, p = stats.kruskal(*g.values())
             assert kw.loc[(scenario, metric), "H"] == pytest.approx(h, rel=1e-12)
             assert kw.loc[(scenario, metric), "p"] == pytest.approx(p, rel=1e-9, abs=1e-300)
             for c, x in g.items():
                 row = summ.loc[(scenario, metric, c)]
-                assert row["median"] == pytest.approx(np.median(fin(x)), rel=1e-14)
-                assert row["n"] == np.isfinite(x).sum()
-                assert row["kw_H"] == pytest.approx(h, rel=1e-12)
+                assert row["median"] == pytest.approx(np.median(x), rel=1e-14)
+                assert row["n"] == x.size                         # censored trials are never dropped
+                assert row["n_censored"] == np.isinf(x).sum()
                 assert row["ci_low"] <= row["median"] <= row["ci_high"]
+    # the censoring is visible: Ts2 of the synthetic table has about 20 % unsettled trials
+    assert summ.loc[("pooled", "Ts2_s", "PD"), "n_censored"] > 0
+    assert summ.loc[("pooled", "L2_deg", "PD"), "n_censored"] == 0
 
 
-def test_scenarios_use_the_right_setpoints(trials, tables):
-    summ = tables["summary"].set_index(["scenario", "metric", "controller"])
-    for c in CONTROLLERS:
-        assert summ.loc[("single", "L2_deg", c), "n"] == N_TRIALS
-        assert summ.loc[("pooled", "L2_deg", c), "n"] == 2 * N_TRIALS
-        only1 = trials[(trials["setpoint_index"] == 1) & (trials["controller"] == c)]["L2_deg"]
-        both = trials[trials["controller"] == c]["L2_deg"]
-        assert summ.loc[("pooled", "L2_deg", c), "median"] == pytest.approx(np.median(both))
-        assert summ.loc[("single", "L2_deg", c), "median"] != pytest.approx(np.median(both))
-        assert summ.loc[("single", "L2_deg", c), "median"] != pytest.approx(np.median(only1))
+def test_holm_over_the_metric_family_matches_statsmodels(tables):
+    kw = tables["kruskal_wallis"]
+    for scenario in SCEN:
+        k = kw[kw["scenario"] == scenario]
+        np.testing.assert_allclose(k["p_holm"], multipletests(k["p"], method="holm")[1], rtol=1e-12)
+        pw = tables["paired"]
+        pw = pw[(pw["scenario"] == scenario) & (pw["test"] != "friedman")]
+        np.testing.assert_allclose(pw["p_holm"], multipletests(pw["p"], method="holm")[1], rtol=1e-12)
 
 
-def test_improvement_hand_computed(trials, tables):
-    imp = tables["improvement"].set_index(["scenario", "metric"])
-    kw = tables["kruskal_wallis"].set_index(["scenario", "metric"])
-    for scenario in A.SCENARIOS:
-        df = subset(trials, scenario)
-        for metric in A.METRICS:
-            med = {c: np.median(fin(x)) for c, x in groups(df, metric).items()}
-            best, worst = min(med, key=med.get), max(med, key=med.get)
-            row = imp.loc[(scenario, metric)]
-            assert (row["best"], row["worst"]) == (best, worst)
-            assert row["best_median"] == pytest.approx(med[best])
-            assert row["worst_median"] == pytest.approx(med[worst])
-            assert row["pct"] == pytest.approx(100 * (med[worst] - med[best]) / med[worst], rel=1e-12)
-            assert row["test"] == "kruskal"
-            assert row["p"] == kw.loc[(scenario, metric), "p"]
-            assert row["significant"] == bool(row["p"] < KW["alpha"])
-    # the synthetic design: PDN best and Tanh worst on L2, clearly significant
-    row = imp.loc[("single", "L2_deg")]
-    assert (row["best"], row["worst"], bool(row["significant"])) == ("PDN", "Tanh", True)
+def test_dunn_matches_scikit_posthocs(trials, tables):
+    d = tables["dunn"].set_index(["scenario", "metric", "a", "b"])
+    df = subset(trials, "pooled")
+    x = np.concatenate(list(groups(df, "Ts2_s").values()))
+    lab = np.repeat(list(CONTROLLERS), [len(v) for v in groups(df, "Ts2_s").values()])
+    ref = sp.posthoc_dunn(pd.DataFrame({"v": x, "g": lab}), val_col="v", group_col="g", p_adjust="holm")
+    for a, b in PAIRS:
+        assert d.loc[("pooled", "Ts2_s", a, b), "p_holm"] == pytest.approx(ref.loc[a, b], rel=1e-9)
 
 
-def test_paired_matrix_pairs_by_setpoint_and_trial(trials):
-    shuffled = trials.sample(frac=1.0, random_state=np.random.RandomState(9)).reset_index(drop=True)
-    assert not shuffled["trial"].equals(trials["trial"])
-    m0 = A.paired_matrix(trials, "L2_deg")
-    m1 = A.paired_matrix(shuffled, "L2_deg")
-    assert m0.shape == (2 * N_TRIALS, 3)
-    np.testing.assert_array_equal(m0, m1)
-    oracle = paired_oracle(trials, "L2_deg")
-    np.testing.assert_array_equal(m1, oracle)
-    # the controller order of the columns is CONTROLLERS
-    first = trials[(trials["setpoint_index"] == 0) & (trials["trial"] == 0)].set_index("controller")["L2_deg"]
-    np.testing.assert_array_equal(m1[0], [first[c] for c in CONTROLLERS])
-
-
-def test_friedman_unchanged_by_shuffling_and_equals_scipy(trials, tables):
+def test_friedman_is_blocked_by_plant_and_equals_scipy(trials, tables):
     shuffled = trials.sample(frac=1.0, random_state=np.random.RandomState(4)).reset_index(drop=True)
-    t2 = A.analyze(shuffled, test="kruskal", metrics=FEW, **KW)
+    t2 = A.analyze(shuffled, metrics=FEW, **KW)
     for t in (tables, t2):
         fr = t["paired"][t["paired"]["test"] == "friedman"].set_index(["scenario", "metric"])
-        for scenario in A.SCENARIOS:
-            df = subset(trials, scenario)
+        for scenario in SCEN:
             for metric in FEW:
-                m = paired_oracle(df, metric)
+                m = paired_oracle(subset(trials, scenario), metric)
                 stat, p = stats.friedmanchisquare(*m.T)
                 assert fr.loc[(scenario, metric), "stat"] == pytest.approx(stat, rel=1e-12)
                 assert fr.loc[(scenario, metric), "p"] == pytest.approx(p, rel=1e-9, abs=1e-300)
-                assert fr.loc[(scenario, metric), "n"] == m.shape[0]
-    # Friedman on a wrongly paired matrix differs (the test is sensitive to the pairing)
+                assert fr.loc[(scenario, metric), "n"] == m.shape[0]   # no row dropped for censoring
     m = paired_oracle(trials, "L2_deg")
     broken = np.column_stack([m[:, 0], np.roll(m[:, 1], 7), m[:, 2]])
     fr0 = tables["paired"].query("test == 'friedman' and scenario == 'pooled' and metric == 'L2_deg'")
     assert float(fr0["stat"].iloc[0]) != pytest.approx(stats.friedmanchisquare(*broken.T)[0])
 
 
-def test_wilcoxon_rows_match_scipy(trials, tables):
-    w = tables["paired"][tables["paired"]["test"] == "wilcoxon"].set_index(["scenario", "metric", "a", "b"])
-    m = paired_oracle(subset(trials, "single"), "ISE_deg2s")
-    col = dict(zip(CONTROLLERS, m.T))
-    for a, b in [("PD", "Tanh"), ("PD", "PDN"), ("Tanh", "PDN")]:
-        res = stats.wilcoxon(col[a] - col[b])
-        row = w.loc[("single", "ISE_deg2s", a, b)]
-        assert row["stat"] == pytest.approx(res.statistic)
-        assert row["p"] == pytest.approx(res.pvalue, rel=1e-9)
+def test_pairwise_tests_match_scipy(trials, tables):
+    p = tables["paired"][tables["paired"]["test"] != "friedman"].set_index(["scenario", "metric", "a", "b"])
+    for metric in ("ISE_deg2s", "Ts2_s"):
+        m = paired_oracle(subset(trials, "pooled"), metric)
+        col = dict(zip(CONTROLLERS, m.T))
+        for a, b in PAIRS:
+            with np.errstate(invalid="ignore"):
+                d = col[a] - col[b]
+            d = np.where(np.isinf(col[a]) & np.isinf(col[b]), 0.0, d)   # both censored: a tie
+            row = p.loc[("pooled", metric, a, b)]
+            nz = d[d != 0]
+            if np.mean(d == 0) >= 0.5:
+                assert row["test"] == "sign"
+                k = int((nz > 0).sum())
+                assert row["p"] == pytest.approx(stats.binomtest(k, nz.size).pvalue, rel=1e-12)
+            else:
+                assert row["test"] == "wilcoxon"
+                res = stats.wilcoxon(nz)
+                assert row["stat"] == pytest.approx(res.statistic) and row["p"] == pytest.approx(res.pvalue, rel=1e-9)
+            assert row["median_diff"] == pytest.approx(np.median(d))
+            assert row["n"] == d.size
+            assert row["diff_ci_low"] <= row["median_diff"] <= row["diff_ci_high"]
+
+
+def test_pairwise_pct_and_direction(trials, tables):
+    pw = tables["pairwise"].set_index(["scenario", "metric", "a", "b"])
+    summ = tables["summary"].set_index(["scenario", "metric", "controller"])
+    for scenario in ("sp1", "pooled"):
+        for a, b in [("PDN", "Tanh"), ("Tanh", "PDN"), ("PD", "PDN")]:
+            row = pw.loc[(scenario, "L2_deg", a, b)]
+            ma, mb = summ.loc[(scenario, "L2_deg", a), "median"], summ.loc[(scenario, "L2_deg", b), "median"]
+            assert row["pct"] == pytest.approx(100 * (mb - ma) / mb, rel=1e-12)
+            assert row["pct_ci_low"] <= row["pct"] <= row["pct_ci_high"]
+            rev = pw.loc[(scenario, "L2_deg", b, a)]
+            assert rev["direction"] == -row["direction"] and rev["p"] == row["p"]
+    # PDN is designed best, Tanh worst: a < b shows as direction -1
+    assert pw.loc[("pooled", "L2_deg", "PDN", "Tanh"), "direction"] == -1
+    assert pw.loc[("pooled", "L2_deg", "Tanh", "PD"), "direction"] == 1
+
+
+def test_scenarios_use_the_right_setpoints(trials, tables):
+    summ = tables["summary"].set_index(["scenario", "metric", "controller"])
+    for c in CONTROLLERS:
+        assert summ.loc[("sp1", "L2_deg", c), "n"] == N_TRIALS
+        assert summ.loc[("sp2", "L2_deg", c), "n"] == N_TRIALS
+        assert summ.loc[("pooled", "L2_deg", c), "n"] == 2 * N_TRIALS
+        d = trials[trials["controller"] == c]
+        assert summ.loc[("pooled", "L2_deg", c), "median"] == pytest.approx(np.median(d["L2_deg"]))
+        assert summ.loc[("sp2", "L2_deg", c), "median"] == pytest.approx(
+            np.median(d.loc[d["setpoint_index"] == 1, "L2_deg"]))
+
+
+def test_improvement_is_the_papers_kruskal(trials, tables):
+    imp = tables["improvement"].set_index(["scenario", "metric"])
+    kw = tables["kruskal_wallis"].set_index(["scenario", "metric"])
+    for scenario in SCEN:
+        df = subset(trials, scenario)
+        for metric in A.METRICS:
+            med = {c: np.median(x) for c, x in groups(df, metric).items()}
+            best, worst = min(med, key=med.get), max(med, key=med.get)
+            row = imp.loc[(scenario, metric)]
+            assert (row["best"], row["worst"]) == (best, worst)
+            if np.isfinite(med[worst]):
+                assert row["pct"] == pytest.approx(100 * (med[worst] - med[best]) / med[worst], rel=1e-12)
+            assert row["test"] == "kruskal" and row["p"] == kw.loc[(scenario, metric), "p"]
+            assert row["significant"] == bool(row["p"] < KW["alpha"])
+
+
+def test_paired_matrix_pairs_by_setpoint_and_trial(trials):
+    shuffled = trials.sample(frac=1.0, random_state=np.random.RandomState(9)).reset_index(drop=True)
+    m1 = A.paired_matrix(shuffled, "Ts2_s")
+    np.testing.assert_array_equal(m1, paired_oracle(trials, "Ts2_s"))
+    assert np.isinf(m1).any() and not np.isnan(m1).any()
+    first = trials[(trials["setpoint_index"] == 0) & (trials["trial"] == 0)].set_index("controller")["L2_deg"]
+    np.testing.assert_array_equal(A.paired_matrix(trials, "L2_deg")[0], [first[c] for c in CONTROLLERS])
 
 
 def test_same_seed_same_cis_other_seed_other_cis(trials):
-    one = A.analyze(trials, test="kruskal", metrics=("L2_deg",), **KW)["summary"]
-    again = A.analyze(trials, test="kruskal", metrics=("L2_deg",), **KW)["summary"]
+    one = A.analyze(trials, metrics=("L2_deg",), **KW)["summary"]
+    again = A.analyze(trials, metrics=("L2_deg",), **KW)["summary"]
     pd.testing.assert_frame_equal(one, again)
-    other = A.analyze(trials, test="kruskal", metrics=("L2_deg",), **{**KW, "seed": 124})["summary"]
+    other = A.analyze(trials, metrics=("L2_deg",), **{**KW, "seed": 124})["summary"]
     diff = (other["ci_low"] != one["ci_low"]) | (other["ci_high"] != one["ci_high"])
     assert diff.mean() > 0.3
     np.testing.assert_array_equal(other["median"], one["median"])
 
 
-def test_friedman_option_sets_improvement_p(trials, tables):
-    t = A.analyze(trials, test="friedman", metrics=FEW, **KW)
-    imp = t["improvement"].set_index(["scenario", "metric"])
-    fr = t["paired"][t["paired"]["test"] == "friedman"].set_index(["scenario", "metric"])
-    kw = tables["kruskal_wallis"].set_index(["scenario", "metric"])
-    for scenario in A.SCENARIOS:
-        for metric in FEW:
-            p = imp.loc[(scenario, metric), "p"]
-            assert imp.loc[(scenario, metric), "test"] == "friedman"
-            assert p == fr.loc[(scenario, metric), "p"]
-            m = paired_oracle(subset(trials, scenario), metric)
-            assert p == pytest.approx(stats.friedmanchisquare(*m.T)[1], rel=1e-9, abs=1e-300)
-            assert imp.loc[(scenario, metric), "significant"] == bool(p < KW["alpha"])
-    # on Ts2_s (with NaNs) Kruskal and Friedman p differ, so the option is visible
-    assert imp.loc[("single", "Ts2_s"), "p"] != kw.loc[("single", "Ts2_s"), "p"]
-
-
-def test_robustness_table(trials):
+def test_robustness_table_per_setpoint(trials):
     K = 11
     rng = np.random.default_rng(8)
     bands = {"sp0_sd_deg": rng.uniform(0, 1, (K + 1, 3, 2)), "sp1_sd_deg": rng.uniform(1, 2, (K + 1, 3, 2))}
     r = A.robustness(trials, bands, horizon_s=3.0).set_index(["scenario", "controller"])
-    assert len(r) == 6
-    for scenario in A.SCENARIOS:
+    assert len(r) == len(SCEN) * 3
+    for scenario, sps in [("sp1", [0]), ("sp2", [1]), ("single", [0]), ("pooled", [0, 1])]:
         df = subset(trials, scenario)
-        sps = [0] if scenario == "single" else [0, 1]
         for ci, c in enumerate(CONTROLLERS):
             d = df[df["controller"] == c]
             row = r.loc[(scenario, c)]
             assert row["n_trials"] == len(d)
             assert row["fraction_settled"] == pytest.approx(np.mean(d["settled1"] & d["settled2"]))
-            assert row["max_e_final_deg"] == pytest.approx(max(d["e1_final_deg"].max(), d["e2_final_deg"].max()))
+            assert row["n_censored_Ts2"] == (~d["settled2"]).sum()
             sd = np.mean([bands[f"sp{s}_sd_deg"][:, ci, :].mean(axis=0) for s in sps], axis=0)
             assert row["q1_band_sd_mean_deg"] == pytest.approx(sd[0])
-            assert row["q2_band_sd_mean_deg"] == pytest.approx(sd[1])
-            assert row["horizon_s"] == 3.0
 
 
-def test_wilcoxon_n_is_number_of_complete_pairs(trials):
-    t = A.analyze(trials, test="kruskal", metrics=("Ts2_s",), **KW)
-    w = t["paired"][t["paired"]["test"] == "wilcoxon"].set_index(["scenario", "a", "b"])
-    m = paired_oracle(subset(trials, "single"), "Ts2_s")          # complete rows only
-    raw = A.paired_matrix(subset(trials, "single"), "Ts2_s")
-    col = dict(zip(CONTROLLERS, raw.T))
-    for a, b in [("PD", "Tanh"), ("PD", "PDN"), ("Tanh", "PDN")]:
-        ok = np.isfinite(col[a]) & np.isfinite(col[b])
-        assert ok.sum() < raw.shape[0]                              # the NaNs matter here
-        assert w.loc[("single", a, b), "p"] == pytest.approx(stats.wilcoxon(col[a][ok] - col[b][ok]).pvalue)
-        assert w.loc[("single", a, b), "n"] == ok.sum()
-    assert m.shape[0] < raw.shape[0]
-
-
-@pytest.mark.filterwarnings("ignore:One or more sample arguments is too small")
-def test_analyze_survives_a_controller_that_never_settles(trials):
+def test_a_controller_that_never_settles_is_censored_not_dropped(trials):
     df = trials.copy()
+    df.loc[df["controller"] == "Tanh", "settled2"] = False
     df.loc[df["controller"] == "Tanh", "Ts2_s"] = np.nan
-    t = A.analyze(df, test="kruskal", metrics=("Ts2_s",), **KW)
+    t = A.analyze(df, metrics=("Ts2_s",), **KW)
     s = t["summary"].set_index(["scenario", "controller"])
-    assert s.loc[("single", "Tanh"), "n"] == 0
-    assert np.isnan(s.loc[("single", "Tanh"), "median"])
-    pd_ts = df[(df["setpoint_index"] == 0) & (df["controller"] == "PD")]["Ts2_s"].to_numpy()
-    assert s.loc[("single", "PD"), "median"] == pytest.approx(np.median(fin(pd_ts)))
+    assert s.loc[("sp1", "Tanh"), "n"] == N_TRIALS and s.loc[("sp1", "Tanh"), "n_censored"] == N_TRIALS
+    assert np.isinf(s.loc[("sp1", "Tanh"), "median"])          # half or more censored: the median is +inf
+    pw = t["pairwise"].set_index(["scenario", "a", "b"])
+    # Tanh is slowest in every plant where the other settled: significantly worse than PDN
+    assert pw.loc[("sp1", "Tanh", "PDN"), "direction"] == 1 and pw.loc[("sp1", "Tanh", "PDN"), "p"] < 1e-3

@@ -266,3 +266,60 @@ def test_holm_matches_statsmodels_multipletests():
     out = _holm(with_nan)
     assert np.isnan(out[1])
     np.testing.assert_allclose(out[[0, 2, 3]], multipletests(with_nan[[0, 2, 3]], method="holm")[1])
+
+
+# ------------------------------------------------------- censoring and paired comparisons
+def test_censor_puts_unsettled_trials_last():
+    x = S.censor([0.8, np.nan, 1.2, 0.9], [True, False, True, True])
+    assert np.isinf(x[1]) and x[1] > 0 and list(x[[0, 2, 3]]) == [0.8, 1.2, 0.9]
+    assert list(st.rankdata(x)) == [1, 4, 3, 2]          # ranked last
+    assert np.median(x) == pytest.approx(1.05)            # fewer than half censored: finite median
+    assert np.isinf(np.median(S.censor([1.0, 2.0, 3.0, 4.0], [True, False, False, True])))
+
+
+def test_paired_differences_ties_two_censored_values():
+    d = S.paired_differences([1.0, np.inf, np.inf, 2.0, np.nan], [2.0, 1.0, np.inf, np.inf, 1.0])
+    assert list(d) == [-1.0, np.inf, 0.0, -np.inf]
+
+
+def test_paired_test_hand_computed_sign_test():
+    # d = [-1, 0, 2, 0]: half are ties -> sign test on the two non-zero differences
+    r = S.paired_test([1.0, 2.0, 3.0, np.inf], [2.0, 2.0, 1.0, np.inf])
+    assert r["test"] == "sign" and r["zero_fraction"] == 0.5 and r["stat"] == 1.0
+    assert r["p"] == pytest.approx(1.0) and r["direction"] == 0 and r["median_diff"] == 0.0
+    # 9 of 10 non-zero differences positive among 20 with 10 ties: binomial p = 22/1024
+    a = np.r_[np.ones(10), np.full(9, 2.0), 0.0]
+    b = np.r_[np.ones(10), np.ones(9), 1.0]
+    r = S.paired_test(a, b)
+    assert r["test"] == "sign" and r["p"] == pytest.approx(22 / 1024) and r["direction"] == 1
+
+
+def test_paired_test_wilcoxon_matches_scipy_with_censored_values():
+    rng = np.random.default_rng(5)
+    a = rng.normal(1.0, 0.3, 60)
+    b = a + rng.normal(0.1, 0.2, 60)
+    b[:5] = np.inf                                   # b never settles in 5 plants: b is worse there
+    r = S.paired_test(a, b)
+    res = st.wilcoxon(a - b)
+    assert r["test"] == "wilcoxon" and r["stat"] == pytest.approx(res.statistic)
+    assert r["p"] == pytest.approx(res.pvalue, rel=1e-12) and r["direction"] == -1
+    assert r["n"] == 60 and r["median_diff"] == pytest.approx(np.median(a - b))
+
+
+def test_paired_bootstrap_resamples_plants_within_strata():
+    # difference +1 in stratum 0 and -1 in stratum 1: resampling within strata keeps half of each,
+    # so every bootstrap median of the differences is 0 (an unstratified bootstrap would vary)
+    n = 40
+    a = np.r_[np.full(n, 2.0), np.full(n, 1.0)]
+    b = np.r_[np.full(n, 1.0), np.full(n, 2.0)]
+    strata = np.r_[np.zeros(n), np.ones(n)]
+    out = S.paired_bootstrap({"a": a, "b": b}, strata, [("a", "b")], n_resamples=300, level=0.95, seed=1)
+    assert out[("a", "b")]["diff_ci_low"] == 0.0 and out[("a", "b")]["diff_ci_high"] == 0.0
+    # a constant 10 % improvement: the percentage CI is degenerate at 10
+    x = np.random.default_rng(2).uniform(1, 2, 50)
+    out = S.paired_bootstrap({"a": 0.9 * x, "b": x}, np.zeros(50), [("a", "b"), ("b", "a")], n_resamples=300,
+                             level=0.95, seed=3)
+    assert out[("a", "b")]["pct_ci_low"] == pytest.approx(10.0) and out[("a", "b")]["pct_ci_high"] == pytest.approx(10.0)
+    assert out[("b", "a")]["pct_ci_high"] == pytest.approx(-100 / 9)
+    lo, hi = out[("a", "b")]["diff_ci_low"], out[("a", "b")]["diff_ci_high"]
+    assert lo <= -0.1 * np.median(x) <= hi and lo < hi

@@ -155,8 +155,9 @@ def analyze(trials: pd.DataFrame, *, seed: int, alpha: float, ci_level: float, n
     for si, scenario in enumerate(names):
         if scenario in ALIAS:
             continue
-        parts.append(_scenario_tables(scenario_rows(trials, scenario), scenario, si, metrics, seed=seed,
-                                      ci_level=ci_level, n_resamples=n_resamples, ci_method=ci_method))
+        with np.errstate(invalid="ignore"):  # the median of a sample with +inf (censored) values
+            parts.append(_scenario_tables(scenario_rows(trials, scenario), scenario, si, metrics, seed=seed,
+                                          ci_level=ci_level, n_resamples=n_resamples, ci_method=ci_method))
     tables = {k: pd.concat([p[k] for p in parts], ignore_index=True) for k in parts[0]}
     for alias, target in ALIAS.items():  # the alias rows are copies of their target's
         for k, df in tables.items():
