@@ -9,25 +9,28 @@ import pytest
 from pdnstudy import report as RP
 from pdnstudy.sensitivity import sensitivity_table
 
-VERDICTS = ("reproduced", "partly", "not reproduced", "inconsistent in paper", "not checkable")
+KIND_OF = {"inconsistent in paper": "consistency", "consistent": "consistency", "as configured": "setup",
+           "differs": "setup"}
 
 
 def make_audit(rows):
-    """rows: (claim_id, paper_value, reproduced_value, verdict)."""
+    """rows: (claim_id, paper_value, reproduced_value, verdict); the kind follows the verdict."""
     return pd.DataFrame([{"claim_id": c, "section": "4.1", "quantity": f"q of {c}", "paper_value": p,
-                          "reproduced_value": r, "unit": "u", "verdict": v, "note": f"note on {c}"}
+                          "reproduced_value": r, "unit": "u", "verdict": v, "note": f"note on {c}",
+                          "kind": "setup" if c == "fig1b_points" else KIND_OF.get(v, "result")}
                          for c, p, r, v in rows])
 
 
 AUDIT = make_audit([
     ("reg_tau1_final_vs_gravity", -2.9, -22.9, "inconsistent in paper"),
-    ("reg_tau1_final_PD", -22.9, -22.92, "reproduced"),
+    ("reg_tau1_final_PD_PDN", -2.9, "PD -22.92; PDN -22.92", "not reproduced"),
     ("reg_tau1_final_Tanh", -22.9, -22.91, "reproduced"),
     ("reg_L2_PD", 30.1, 36.6, "partly"),
     ("reg_tau2_peak_PDN", 14.0, 23.5, "not reproduced"),
     ("trk_L2_PDN_pct", 80.0, 101.0, "not reproduced"),
     ("mc1_ISE_Tanh_median", 3573.0, 3600.0, "reproduced"),
     ("fig1b_points", "n/a", "100", "not checkable"),
+    ("cfg_PD_kp1", 157, 157, "as configured"),
 ])
 
 
@@ -52,11 +55,12 @@ def test_default_findings_keep_only_complete_sentences():
     s1, s2 = out
     assert s1.startswith("The text's steady torque")
     assert "-22.9 N m (inconsistent in paper)" in s1
-    assert "(-22.92, -22.91 N m)" in s1
+    assert "(PD -22.92; PDN -22.92; Tanh -22.91 N m)" in s1 and "is not reproduced." in s1
     assert s2.startswith("The Gaussian network") and "τ2 to 23.5 N m" in s2 and "paper 14.0 N m" in s2
     assert not any("{" in s or "}" in s for s in out)
     # adding the missing claims of the tracking sentence brings it back, in template order
-    missing = set(re.findall(r"\{(\w+)", RP.FINDINGS[2])) - set(AUDIT["claim_id"])
+    owl = next(t for t in RP.FINDINGS if "Owl tracking" in t)
+    missing = set(re.findall(r"\{(\w+)", owl)) - set(AUDIT["claim_id"])
     assert missing
     extra = make_audit([(c, 1.0, 2.0, "partly") for c in sorted(missing)])
     out2 = RP.findings(pd.concat([AUDIT, extra], ignore_index=True))
@@ -73,8 +77,8 @@ def sens_audits():
     band.loc[band["claim_id"] == "trk_L2_PDN_pct", "reproduced_value"] = 90.0
     sd = base.copy()
     sd.loc[sd["claim_id"] == "trk_L2_PDN_pct", "verdict"] = "reproduced"
-    fried = base.copy()
-    return {"default": base, "band_2pct": band, "sd_10pct": sd, "friedman": fried}
+    bca = base.copy()
+    return {"default": base, "band_2pct": band, "sd_10pct": sd, "bca": bca}
 
 
 def test_sensitivity_table_orders_and_counts_flips():
@@ -93,7 +97,7 @@ def test_sensitivity_table_orders_and_counts_flips():
     assert f.loc["trk_L2_PDN_pct", "default"] == "not reproduced"
     assert f.loc["trk_L2_PDN_pct", "default_value"] == 101.0
     for col in ["claim_id", "section", "quantity", "flips", "flipped_in", "default", "band_2pct", "sd_10pct",
-                "friedman", "default_value", "band_2pct_value"]:
+                "bca", "default_value", "band_2pct_value"]:
         assert col in t.columns
     assert len(t) == len(AUDIT)
 
@@ -127,13 +131,13 @@ def test_render_contains_figures_counts_and_claims():
     for fig in kw["figures"]:
         assert f"![{fig}](figures/{fig}.png)" in md
         assert RP.FIGURE_TITLES[fig] in md
-    counts = AUDIT["verdict"].value_counts()
-    for v in VERDICTS:
-        assert f"**{counts.get(v, 0)}** {v}" in md
-    assert "**3** reproduced" in md and "**2** not reproduced" in md and "**1** partly" in md
+    # the headline counts result claims only; the other kinds have their own lines
+    assert "**6 result claims**: 2 reproduced, 1 partly, 3 not reproduced, 0 not checkable" in md
+    assert "- 1 consistency claims: 0 consistent, 1 inconsistent in paper, 0 not checkable" in md
+    assert "- 2 setup claims: 1 as configured, 0 differs, 1 not checkable" in md
     for cid in AUDIT["claim_id"]:
         assert cid in md
-    assert "2 of 8 claims change verdict" in md
+    assert "2 of 9 claims change verdict" in md
     assert "- config_hash: `abc123`" in md
     # PDN gains and the tracking percentages are taken from the tables
     assert "k_p1 = 171.3" in md and "k_p2 = 9.87" in md
@@ -147,11 +151,11 @@ def test_render_contains_figures_counts_and_claims():
 def test_render_lists_what_was_not_reproduced():
     md = RP.render(**render_inputs())
     tail = md.split("## What could not be reproduced, and why", 1)[1]
-    bad = AUDIT[AUDIT["verdict"].isin(["not reproduced", "inconsistent in paper", "not checkable"])]
+    bad = AUDIT[AUDIT["verdict"].isin(["not reproduced", "inconsistent in paper", "differs", "not checkable"])]
     for r in bad.itertuples():
         assert f"**{r.claim_id}** ({r.verdict})" in tail
         assert r.note in tail
-    for cid in AUDIT.loc[AUDIT["verdict"].isin(["reproduced", "partly"]), "claim_id"]:
+    for cid in AUDIT.loc[AUDIT["verdict"].isin(["reproduced", "partly", "as configured"]), "claim_id"]:
         assert f"**{cid}**" not in tail
 
 
@@ -169,7 +173,7 @@ def test_render_counts_follow_the_audit(drop):
     kw = render_inputs()
     kw["audit"] = AUDIT[AUDIT["claim_id"] != drop].reset_index(drop=True)
     md = RP.render(**kw)
-    assert "**0** partly" in md
+    assert "**5 result claims**: 2 reproduced, 0 partly," in md
     assert f"| {drop} |" not in md.split("## Claims audit", 1)[1].split("## Sensitivity", 1)[0]
 
 

@@ -86,7 +86,7 @@ def _plot(res, i, name, path):
 
 
 def _cmd_audit(args) -> int:
-    from .audit import load_claims, run_audit, verdict_counts
+    from .audit import KINDS, counts_line, load_claims, run_audit
     from .io import read_csv
     from .layout import audit_table_paths
 
@@ -106,7 +106,7 @@ def _cmd_audit(args) -> int:
     print(f"{'claim':<{width['claim_id']}} {'verdict':<{width['verdict']}} paper -> ours")
     for r in audit.itertuples():
         print(f"{r.claim_id:<{width['claim_id']}} {r.verdict:<{width['verdict']}} {r.paper_value} -> {r.reproduced_value}")
-    print("counts: " + ", ".join(f"{k} {v}" for k, v in verdict_counts(audit).items()))
+    print("\n".join(f"counts: {counts_line(audit, k)}" for k in KINDS))  # results, then each other kind
     return 0
 
 

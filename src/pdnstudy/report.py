@@ -11,6 +11,7 @@ import re
 import pandas as pd
 
 from .audit import COLUMNS as AUDIT_COLUMNS
+from .audit import KINDS, counts_line
 from .io import markdown_table
 
 INTERPRETATIONS = [
@@ -30,9 +31,9 @@ INTERPRETATIONS = [
 
 FIGURE_CLAIMS = {  # figure -> claim-id prefixes (data/claims.yaml) whose rows are shown beside it
     "fig01b_workspace": ("rbf_n_train", "fig1b_", "calib_"),
-    "fig02_gains": ("rbf_sigma", "rbf_cond11", "rbf_kp"),
+    "fig02_gains": ("rbf_sigma", "rbf_cond11", "rbf_kp", "pdn_rho"),
     "fig03_regulation": ("reg_L2",),
-    "fig04_torques_speeds": ("reg_tau", "reg_qdot", "reg_Ts", "reg_overshoot", "stab_"),
+    "fig04_torques_speeds": ("reg_tau", "reg_qdot", "reg_Ts", "reg_overshoot", "reg_Tanh_", "stab_"),
     "fig05_montecarlo_bands": ("mc1_q1_", "mc1_q2_", "mc1_all_settled", "mcp_all_settled"),
     "fig06_boxplots": ("mc1_Ts", "mc1_e", "mc1_ISE", "mc1_L2", "mc1_normality"),
     "fig07_disturbance": ("dist_",),
@@ -54,16 +55,37 @@ FIGURE_TITLES = {
 # "[when id=verdict; ...]" keeps the sentence only while the audit still says so, so a rerun with
 # another config never prints a conclusion its own audit contradicts.
 FINDINGS = [
-    "[when mc1_L2_Tanh_median=reproduced; mc1_ISE_L2_ratio=reproduced] "
+    "[when mc1_ISE_L2_ratio=consistent; mc1_L2_Tanh_median_rms=not reproduced] "
     "The paper's Monte Carlo \"L2\" is ISE/T over a 3 s run, not the RMS of eq. (19): its medians give "
-    "ISE/L2 = {mc1_ISE_L2_ratio} and {mcp_ISE_L2_ratio}. Read that way, our ISE median for Tanh, "
-    "{mc1_ISE_Tanh_median} deg² s (paper {mc1_ISE_Tanh_median:paper}), and ISE/T, {mc1_L2_Tanh_median} deg² "
-    "(paper {mc1_L2_Tanh_median:paper}), agree; as an RMS in degrees the same claim is {mc1_L2_Tanh_median_rms:verdict} "
-    "({mc1_L2_Tanh_median_rms}).",
+    "ISE/L2 = {mc1_ISE_L2_ratio} and {mcp_ISE_L2_ratio} ({mc1_ISE_L2_ratio:verdict}). Read that way, our Tanh "
+    "median of ISE/T is {mc1_L2_Tanh_median} deg² at (−40°, 120°) (paper {mc1_L2_Tanh_median:paper}: "
+    "{mc1_L2_Tanh_median:verdict} against our bootstrap CI) and {mcp_L2_Tanh_median} deg² pooled (paper "
+    "{mcp_L2_Tanh_median:paper}: {mcp_L2_Tanh_median:verdict}); as an RMS in degrees the same claim is "
+    "{mc1_L2_Tanh_median_rms:verdict} ({mc1_L2_Tanh_median_rms}).",
     "[when reg_tau1_final_vs_gravity=inconsistent in paper] "
     "The text's steady torque τ1 \"near −2.9 N m\" for PD/PDN contradicts Table 1: at rest τ = g(q_d) and "
     "g1(−40°, 120°) = {reg_tau1_final_vs_gravity} N m ({reg_tau1_final_vs_gravity:verdict}); every simulated "
-    "controller settles there ({reg_tau1_final_PD}, {reg_tau1_final_Tanh} N m).",
+    "controller settles there ({reg_tau1_final_PD_PDN}; Tanh {reg_tau1_final_Tanh} N m), so the result claim "
+    "is {reg_tau1_final_PD_PDN:verdict}.",
+    "[when mc1_Ts1_ranking=reproduced; mc1_q1_quickest_PD=not reproduced] "
+    "Paired by plant (the three controllers of a trial share one perturbed plant), PDN settles q1 faster than PD "
+    "in our Monte Carlo ({mc1_Ts1_ranking}), which the paper's independent-sample Dunn test cannot resolve; so "
+    "its \"PD ... quickest convergence in the q1 error\" is {mc1_q1_quickest_PD:verdict}. For Ts(q2) the paper's "
+    "\"worst (PDN)\" is {mc1_Ts2_ranking:verdict}: {mc1_Ts2_ranking}.",
+    "[when mc1_Ts1_PDN_median=not reproduced] "
+    "Held against our 95 % bootstrap CIs (widened by the paper's printed precision and a declared margin), "
+    "most of the paper's Monte Carlo medians are not reproduced: PDN's Ts(q1) is {mc1_Ts1_PDN_median} s "
+    "(paper {mc1_Ts1_PDN_median:paper} s), Tanh's ISE {mc1_ISE_Tanh_median} deg² s (paper "
+    "{mc1_ISE_Tanh_median:paper}: {mc1_ISE_Tanh_median:verdict}), Tanh's Ts(q2) {mc1_Ts2_Tanh_median} s (paper "
+    "{mc1_Ts2_Tanh_median:paper}: {mc1_Ts2_Tanh_median:verdict}).",
+    "[when mcp_all_settled=not reproduced] "
+    "Not every perturbed plant settles within the 3 s horizon: pooled over the three set-points the worst "
+    "controller settles in a fraction {mcp_all_settled} of the trials (paper: every trial converges); the sp1-sp3 "
+    "rows of `tables/robustness.csv` show which set-point fails. Unsettled trials are censored at the horizon "
+    "and ranked last, never dropped.",
+    "[when calib_speed=not reproduced] "
+    "The Section 4.1 criteria do not all hold on our calibrated points themselves: {calib_speed} meet both "
+    "speed limits and {calib_overshoot} the overshoot criterion (paper: all 100 gains meet every criterion).",
     "[when trk_L2_PDN_pct=not reproduced] "
     "Owl tracking is where the paper claims PDN's advantage, and it does not reproduce on our owl: L2 of PDN "
     "{trk_L2_PDN_pct} % of PD (paper {trk_L2_PDN_pct:paper} %), Tanh {trk_L2_Tanh_pct} % (paper "
@@ -139,15 +161,17 @@ def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.Dat
     """
     settings = settings or {}
     variants = variants or {}
-    counts = audit["verdict"].value_counts()
     lines = ["# Reproduction report: PD control with RBF-network gains (PDN)", "",
              "Muñiz-Montero, Sánchez-Gaspariano, Lemus-López (2025), re-run end to end by `snakemake --cores 2`. "
              "Every number below is read from a file the pipeline wrote.", "",
              "## What was run", ""]
     lines += [f"- {k}: `{v}`" for k, v in run_info.items()]
     lines += ["", "## Verdicts", "",
-              ", ".join(f"**{counts.get(v, 0)}** {v}" for v in
-                        ("reproduced", "partly", "not reproduced", "inconsistent in paper", "not checkable")), ""]
+              "Result claims (decided by what the pipeline simulated; rules in `docs/verdict_rules.md`):", "",
+              counts_line(audit, "result", bold=True), "",
+              "Checked on their own line, not counted as results: the paper's numbers against each other "
+              "(consistency) and values the study is configured with (setup).", "",
+              *[f"- {counts_line(audit, k)}" for k in KINDS if k != "result"], ""]
     flips = sensitivity[sensitivity["flips"] > 0]
     lines += ["## Main findings", ""] + [f"{i}. {t}" for i, t in enumerate(findings(audit), 1)] + [""]
     lines += [f"{len(flips)} of {len(sensitivity)} claims change verdict under at least one alternative analysis "
@@ -192,7 +216,7 @@ def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.Dat
     verdict_cols = [c for c in sensitivity.columns if not c.endswith("_value") and c not in ("section", "quantity")]
     lines += [markdown_table(sensitivity[verdict_cols]), "",
               "## What could not be reproduced, and why", ""]
-    bad = audit[audit["verdict"].isin(["not reproduced", "inconsistent in paper", "not checkable"])]
+    bad = audit[audit["verdict"].isin(["not reproduced", "inconsistent in paper", "differs", "not checkable"])]
     lines += [f"- **{r.claim_id}** ({r.verdict}): paper {r.paper_value}, ours {r.reproduced_value}. {r.note}"
               for r in bad.itertuples()]
     return "\n".join(lines) + "\n"
