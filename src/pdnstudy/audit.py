@@ -417,6 +417,10 @@ def _eval_value(c, tables):
         note += f" (margin: {why})"
         if "n_censored" in sub.columns and "n" in sub.columns and sub.loc[i, "n_censored"] > 0:
             note += f"; {int(sub.loc[i, 'n_censored'])} of {int(sub.loc[i, 'n'])} trials censored at the horizon"
+        if {"n_censored_a", "n_censored_b", "a", "b"} <= set(sub.columns) and \
+                sub.loc[i, "n_censored_a"] + sub.loc[i, "n_censored_b"] > 0:
+            note += (f"; censored at the horizon: {sub.loc[i, 'a']} {int(sub.loc[i, 'n_censored_a'])}, "
+                     f"{sub.loc[i, 'b']} {int(sub.loc[i, 'n_censored_b'])} of {int(sub.loc[i, 'n'])} plants")
         results.append((ours, verdict, note))
     if isinstance(c["value"], Mapping):
         ins = ", ".join(f"{k}={x}" for k, x in c["value"]["inputs"].items())
@@ -740,7 +744,7 @@ def probe_tables(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> list[tuple[d
                     rows.append({"direction": d, "p_holm": 1e-6 if sig else 0.9,
                                  "median_a": float(rank[a] if lower else -rank[a])})
                 return _set(tables, q, {}, rows)
-            allp = {frozenset(p) for p in itertools_pairs(names)}
+            allp = {frozenset(p) for p in _pairs(names)}
             rank = {n: i for i, n in enumerate(order)}
             rev = dict(rank)
             rev[first[0]], rev[first[1]] = rank[first[1]], rank[first[0]]
@@ -769,5 +773,5 @@ def probe_tables(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> list[tuple[d
     raise ValueError(f"claim {c['id']!r}: no decision boundary for check {check!r}")
 
 
-def itertools_pairs(names):
+def _pairs(names):
     return [(a, b) for i, a in enumerate(names) for b in names[i + 1:]]

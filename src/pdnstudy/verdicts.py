@@ -54,17 +54,17 @@ MODEL_MARGIN_REL = 0.05
 MC_MARGINS: dict[str, tuple[str, float, str]] = {
     "Ts1_s": ("sample", 1.0, "one sample period: settling times live on the sample grid"),
     "Ts2_s": ("sample", 1.0, "one sample period: settling times live on the sample grid"),
-    "e1_final_deg": ("abs", 0.096, "the paper's own CI half-width for a final error (e2 of PD, "
-                                   "[0.068, 0.260] deg), the only dispersion it states for one"),
-    "e2_final_deg": ("abs", 0.096, "the paper's own CI half-width for a final error (e2 of PD, "
-                                   "[0.068, 0.260] deg), the only dispersion it states for one"),
-    "ISE_deg2s": ("rel", 0.01, "1 % of an integral error: the paper states no CI for it, and the "
-                               "controller differences it reports are 6-9 %"),
-    "ISE_over_T_deg2": ("rel", 0.01, "1 % of an integral error: the paper states no CI for it, and "
-                                     "the controller differences it reports are 6-9 %"),
+    "e1_final_deg": ("abs", 0.096, ("the paper's own CI half-width for a final error (e2 of PD, "
+                                   "[0.068, 0.260] deg), the only dispersion it states for one")),
+    "e2_final_deg": ("abs", 0.096, ("the paper's own CI half-width for a final error (e2 of PD, "
+                                   "[0.068, 0.260] deg), the only dispersion it states for one")),
+    "ISE_deg2s": ("rel", 0.01, ("1 % of an integral error: the paper states no CI for it, and the "
+                               "controller differences it reports are 6-9 %")),
+    "ISE_over_T_deg2": ("rel", 0.01, ("1 % of an integral error: the paper states no CI for it, and "
+                                     "the controller differences it reports are 6-9 %")),
     "L2_deg": ("rel", 0.01, "1 % of an integral error (as ISE)"),
-    "pct": ("abs", 1.0, "one percentage point: the paper prints percentages to 0.1 pp and the "
-                        "rounding of the medians behind them moves them by up to about 0.5 pp"),
+    "pct": ("abs", 1.0, ("one percentage point: the paper prints percentages to 0.1 pp and the "
+                        "rounding of the medians behind them moves them by up to about 0.5 pp")),
 }
 
 
