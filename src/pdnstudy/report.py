@@ -69,8 +69,8 @@ FINDINGS = [
     "is {reg_tau1_final_PD_PDN:verdict}.",
     "[when mc1_Ts1_ranking=reproduced; mc1_q1_quickest_PD=not reproduced] "
     "Paired by plant (the three controllers of a trial share one perturbed plant), PDN settles q1 faster than PD "
-    "in our Monte Carlo ({mc1_Ts1_ranking}), which the paper's independent-sample Dunn test cannot resolve; so "
-    "its \"PD ... quickest convergence in the q1 error\" is {mc1_q1_quickest_PD:verdict}. For Ts(q2) the paper's "
+    "in our Monte Carlo ({mc1_Ts1_ranking}; the audit note gives the paper's independent-sample Dunn test beside "
+    "the paired one), so its \"PD ... quickest convergence in the q1 error\" is {mc1_q1_quickest_PD:verdict}. For Ts(q2) the paper's "
     "\"worst (PDN)\" is {mc1_Ts2_ranking:verdict}: {mc1_Ts2_ranking}.",
     "[when mc1_Ts1_PDN_median=not reproduced] "
     "Held against our 95 % bootstrap CIs (widened by the paper's printed precision and a declared margin), "
@@ -84,8 +84,9 @@ FINDINGS = [
     "rows of `tables/robustness.csv` show which set-point fails. Unsettled trials are censored at the horizon "
     "and ranked last, never dropped.",
     "[when calib_speed=not reproduced] "
-    "The Section 4.1 criteria do not all hold on our calibrated points themselves: {calib_speed} meet both "
-    "speed limits and {calib_overshoot} the overshoot criterion (paper: all 100 gains meet every criterion).",
+    "The Section 4.1 criteria do not all hold on our calibrated points themselves (`tables/calibration.csv`): "
+    "points with a positive margin to both speed limits, {calib_speed}; to the 1 % overshoot, {calib_overshoot} "
+    "(paper: all 100 gains meet every criterion).",
     "[when trk_L2_PDN_pct=not reproduced] "
     "Owl tracking is where the paper claims PDN's advantage, and it does not reproduce on our owl: L2 of PDN "
     "{trk_L2_PDN_pct} % of PD (paper {trk_L2_PDN_pct:paper} %), Tanh {trk_L2_Tanh_pct} % (paper "
