@@ -381,3 +381,15 @@ def test_real_audit_without_tables_is_all_not_checkable_except_consistency(real)
     md = A.audit_markdown(df)
     n_res = sum(by_kind["result"].values())
     assert md.startswith(f"**{n_res} result claims**") and md.count("\n") >= len(df) + 3
+
+
+def test_censored_ci_bound(tables):
+    """A CI bound at the horizon (+inf, censored trials) is not reproduced; an open CI uses our side."""
+    mc = tables["montecarlo_summary"]
+    mc.loc[2, "ci_high"] = float("inf")
+    q = {**MC_Q, "column": "ci_high"}
+    row = one(claim("value", 0.779, q, {"family": "mc_bound"}), tables)
+    assert row.verdict == "not reproduced" and "censored at the horizon" in row.note
+    q = {**MC_Q, "column": "ci_low"}   # our bound 0.770 +- |0.770 - 0.773|
+    assert one(claim("value", 0.768, q, {"family": "mc_bound"}), tables).verdict == "reproduced"
+    assert one(claim("value", 0.760, q, {"family": "mc_bound"}), tables).verdict == "not reproduced"

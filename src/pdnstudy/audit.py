@@ -409,10 +409,17 @@ def _eval_value(c, tables):
         key = "pct" if q["column"] == "pct" else q["where"]["metric"]
         margin, why = V.mc_margin(key, paper, _sample_period(tables) if V.MC_MARGINS[key][0] == "sample" else 0.0,
                                   tuple(rule["paper_ci"]) if "paper_ci" in rule else None)
+        if math.isnan(lo) or math.isnan(hi):
+            raise _NotCheckable(f"no CI in {q['table']}.{q['ci']} where {_where_text(q.get('where') or {})}")
         if fam == "mc":
             verdict, note = V.mc_verdict(paper, (lo, hi), margin, censored_median=math.isinf(ours))
+        elif math.isinf(ours):
+            verdict, note = V.NOT, f"our {q['column']} is censored at the horizon (+inf)"
         else:
-            verdict, note = V.mc_bound_verdict(paper, ours, 0.5 * (hi - lo), margin)
+            w = 0.5 * (hi - lo)
+            if not math.isfinite(w) and "median" in sub.columns and math.isfinite(float(sub.loc[i, "median"])):
+                w = abs(ours - float(sub.loc[i, "median"]))  # the CI is open at the horizon: use our side
+            verdict, note = V.mc_bound_verdict(paper, ours, w, margin)
             note = note.replace("our 95 % CI", f"our {q['column']} ± our CI half-width")
         note += f" (margin: {why})"
         if "n_censored" in sub.columns and "n" in sub.columns and sub.loc[i, "n_censored"] > 0:
