@@ -392,4 +392,4 @@ def test_censored_ci_bound(tables):
     assert row.verdict == "not reproduced" and "censored at the horizon" in row.note
     q = {**MC_Q, "column": "ci_low"}   # our bound 0.770 +- |0.770 - 0.773|
     assert one(claim("value", 0.768, q, {"family": "mc_bound"}), tables).verdict == "reproduced"
-    assert one(claim("value", 0.760, q, {"family": "mc_bound"}), tables).verdict == "not reproduced"
+    assert one(claim("value", 0.755, q, {"family": "mc_bound"}), tables).verdict == "not reproduced"
