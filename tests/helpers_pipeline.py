@@ -27,8 +27,10 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 PROJECT_ITEMS = ("Snakefile", "workflow", "config", "data", "src", ".test")
 TEST_CONFIG = ".test/config/config.yaml"
-AUDIT_COLUMNS = ["claim_id", "section", "quantity", "paper_value", "reproduced_value", "unit", "verdict", "note"]
-VERDICTS = {"reproduced", "partly", "not reproduced", "inconsistent in paper", "not checkable"}
+AUDIT_COLUMNS = ["claim_id", "section", "quantity", "paper_value", "reproduced_value", "unit", "verdict", "note",
+                 "kind"]
+VERDICTS = {"reproduced", "partly", "not reproduced", "consistent", "inconsistent in paper", "as configured",
+            "differs", "not checkable"}
 CLUSTER_PROFILE = "workflow/profiles/cluster-generic-local"
 RUN_TIMEOUT_S = 900
 

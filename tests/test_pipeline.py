@@ -68,8 +68,8 @@ def test_contract_columns_of_the_main_tables(completed):
     assert sorted(regulation["controller"]) == ["PD", "PDN", "Tanh"]
     summary = pd.read_csv(completed / "reports/tables/montecarlo_summary.csv")
     assert list(summary.columns) == ["scenario", "metric", "controller", "n", "median", "ci_low", "ci_high",
-                                     "lilliefors_p", "kw_H", "kw_p"]
-    assert set(summary["scenario"]) == {"single", "pooled"}
+                                     "lilliefors_p", "kw_H", "kw_p", "n_censored"]
+    assert {"sp1", "single", "pooled"} <= set(summary["scenario"])
     tracking = pd.read_csv(completed / "reports/tables/tracking.csv")
     assert list(tracking.columns) == ["controller", "L2_deg", "L2_pct_of_PD", "energy_J", "energy_pct_of_Tanh"]
 
