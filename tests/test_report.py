@@ -48,24 +48,40 @@ def test_findings_drops_sentence_naming_missing_claim():
     assert RP.findings(AUDIT, templates) == ["first 36.6.", "third 14.0."]
 
 
-def test_default_findings_keep_only_complete_sentences():
+def test_default_findings_keep_only_complete_sentences(paper_cfg):
     """With the default sentences, AUDIT completes only the τ1 sentence and the τ2-peak sentence."""
-    out = RP.findings(AUDIT)
+    settings = RP.report_settings(paper_cfg)
+    out = RP.findings(AUDIT, settings=settings)
     assert len(out) == 2
     s1, s2 = out
     assert s1.startswith("The text's steady torque")
     assert "-22.9 N m (inconsistent in paper)" in s1
     assert "(PD -22.92; PDN -22.92; Tanh -22.91 N m)" in s1 and "is not reproduced." in s1
     assert s2.startswith("The Gaussian network") and "τ2 to 23.5 N m" in s2 and "paper 14.0 N m" in s2
+    assert "at (−40°, 120°) the PDN" in s2 and "(limit 15 N m" in s2 and "σ1 = 7.8°" in s2
     assert not any("{" in s or "}" in s for s in out)
     # adding the missing claims of the tracking sentence brings it back, in template order
     owl = next(t for t in RP.FINDINGS if "Owl tracking" in t)
     missing = set(re.findall(r"\{(\w+)", owl)) - set(AUDIT["claim_id"])
     assert missing
     extra = make_audit([(c, 1.0, 2.0, "partly") for c in sorted(missing)])
-    out2 = RP.findings(pd.concat([AUDIT, extra], ignore_index=True))
+    out2 = RP.findings(pd.concat([AUDIT, extra], ignore_index=True), settings=settings)
     assert len(out2) == 3 and out2[0] == s1 and out2[2] == s2
     assert out2[1].startswith("Owl tracking") and "PDN 101.0 % of PD (paper 80.0 %)" in out2[1]
+
+
+def test_findings_and_titles_quote_the_config_not_the_paper(paper_cfg):
+    """The set-point, limits and widths in the prose come from the config: change them, the text follows."""
+    paper_cfg["regulation"]["setpoint_deg"] = [-30.0, 100.0]
+    paper_cfg["plant"]["tau_max_Nm"] = [150.0, 12.5]
+    paper_cfg["rbf"]["sigma_deg"] = [9.0, 13.8]
+    paper_cfg["montecarlo"]["mode"] = "physical"
+    settings = RP.report_settings(paper_cfg)
+    s2 = next(t for t in RP.findings(AUDIT, settings=settings) if t.startswith("The Gaussian network"))
+    assert "at (−30°, 100°) the PDN" in s2 and "(limit 12.5 N m" in s2 and "σ1 = 9°" in s2
+    assert "Table 1 coefficient" not in settings["perturbed"]
+    assert RP._fill(RP.FIGURE_TITLES["fig03_regulation"], settings).endswith("at (−30°, 100°)")
+    assert RP.findings(AUDIT, ["at {setpoint}: {reg_L2_PD}"]) == []  # no settings: the sentence is dropped
 
 
 # -------------------------------------------------------------- sensitivity
@@ -157,6 +173,17 @@ def test_render_lists_what_was_not_reproduced():
         assert r.note in tail
     for cid in AUDIT.loc[AUDIT["verdict"].isin(["reproduced", "partly", "as configured"]), "claim_id"]:
         assert f"**{cid}**" not in tail
+    assert set(RP.NOT_HOLDING) == {"not reproduced", "inconsistent in paper", "differs", "not checkable"}
+
+
+def test_render_says_so_when_a_claim_has_no_reproduced_value():
+    kw = render_inputs()
+    kw["audit"] = AUDIT.astype({"reproduced_value": object})
+    kw["audit"].loc[kw["audit"]["claim_id"] == "trk_L2_PDN_pct", "reproduced_value"] = float("nan")
+    tail = RP.render(**kw).split("## What could not be reproduced, and why", 1)[1]
+    line = next(x for x in tail.splitlines() if "**trk_L2_PDN_pct**" in x)
+    assert "no reproduced value" in line and "nan" not in line
+    assert "ours -22.9" in tail  # a claim with a value still shows it
 
 
 def test_render_figure_claims_beside_figures():

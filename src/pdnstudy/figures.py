@@ -82,14 +82,14 @@ def _flatten(mapping):
 
 
 _SPECS = (
-    FigureSpec("fig01a_arm", "Fig. 1a — the two-link arm at (−40°, 120°)", "1 Model", "arm",
+    FigureSpec("fig01a_arm", "Fig. 1a — the two-link arm at {setpoint}", "1 Model", "arm",
                config=("plant.l_m", "regulation.setpoint_deg")),
     FigureSpec("fig01b_workspace", "Fig. 1b — desired positions (training / held-out) and the owl",
                "2 Calibration and RBF", "arm", inputs=("points", "owl"), config=("plant.l_m", "montecarlo.setpoints_deg"),
                claims=("rbf_n_train", "fig1b_", "calib_")),
     FigureSpec("fig02_gains", "Fig. 2 — interpolated gains k_p1(q_d), k_p2(q_d)", "2 Calibration and RBF", "arm",
                inputs=("network",), config=("workspace.q1_range_deg", "workspace.q2_range_deg", "rbf.kp_floor"), claims=("rbf_sigma", "rbf_cond11", "rbf_kp", "pdn_rho")),
-    FigureSpec("fig03_regulation", "Fig. 3 — regulation errors and L2 at (−40°, 120°)", "3 Regulation",
+    FigureSpec("fig03_regulation", "Fig. 3 — regulation errors and L2 at {setpoint}", "3 Regulation",
                "regulation", inputs=("regulation_series", "regulation_table", "claims"), config=("regulation.setpoint_deg",),
                claims=("reg_L2",), paper={"PD": "reg_L2_PD_pct", "Tanh": "reg_L2_Tanh_pct"}),
     FigureSpec("fig04_torques_speeds", "Fig. 4 — torques and joint speeds", "3 Regulation", "regulation",
@@ -100,7 +100,7 @@ _SPECS = (
     FigureSpec("fig05_montecarlo_bands", "Fig. 5 — Monte Carlo mean ± 1 sd of the errors", "4 Monte Carlo",
                "montecarlo", inputs=("regulation_series", "bands"), config=("regulation.setpoint_deg", "montecarlo.setpoints_deg", "montecarlo.horizon_s"),
                claims=("mc1_q1_", "mc1_q2_", "mc1_all_settled", "mcp_all_settled")),
-    FigureSpec("fig06_boxplots", "Fig. 6 — Monte Carlo boxplots at (−40°, 120°)", "4 Monte Carlo", "montecarlo",
+    FigureSpec("fig06_boxplots", "Fig. 6 — Monte Carlo boxplots at {setpoint}", "4 Monte Carlo", "montecarlo",
                inputs=("trials", "claims"), config=("montecarlo.setpoints_deg", "montecarlo.rel_bound"),
                claims=("mc1_Ts", "mc1_e", "mc1_ISE", "mc1_L2", "mc1_normality"),
                paper={"Ts1_s": {"PDN": "mc1_Ts1_PDN_median"}, "Ts2_s": {"Tanh": "mc1_Ts2_Tanh_median"},

@@ -11,7 +11,7 @@ import re
 import pandas as pd
 
 from .audit import COLUMNS as AUDIT_COLUMNS
-from .audit import KINDS, counts_line
+from .audit import KIND_VERDICTS, KINDS, counts_line
 from .figures import FIGURE_CLAIMS, FIGURE_TITLES  # figure -> report heading, claim-id prefixes shown
 from .io import markdown_table
 
@@ -24,7 +24,7 @@ INTERPRETATIONS = [
     "Table 1's C(q, q̇) is not a Christoffel factorization; only C(q, q̇)q̇ is used and compared.",
     "A physical parameter set reproduces Table 1 (DESIGN §7); it backs the Lagrangian check and the `physical` Monte Carlo mode.",
     "Settling time: last exit from a {band_pct:g} % band of |q̃_i(0)| (other bands as sensitivity variants).",
-    "Monte Carlo: truncated Gaussian factors, sd {rel_sd_pct:g} % truncated at ±{rel_bound_pct:g} %, on every Table 1 coefficient ({mode} mode); controllers keep the nominal gravity model. The paper's boxplot 'L2' is ISE/T in deg²; both it and the RMS L2 are computed.",
+    "Monte Carlo: truncated Gaussian factors, sd {rel_sd_pct:g} % truncated at ±{rel_bound_pct:g} %, on {perturbed} ({mode} mode); controllers keep the nominal gravity model. The paper's boxplot 'L2' is ISE/T in deg²; both it and the RMS L2 are computed.",
     "The 100 workspace points and the owl are not published: both are generated deterministically from the config.",
     "Point-to-point tracking: the set-point steps through the {n_points} owl points, each held {duration_s:g} s / {n_points}; PDN re-evaluates its gains at each step.",
     "Energy is eq. (20), ∫ |τ1 q̇1 + τ2 q̇2| dt.",
@@ -38,7 +38,7 @@ FINDINGS = [
     "[when mc1_ISE_L2_ratio=consistent; mc1_L2_Tanh_median_rms=not reproduced] "
     "The paper's Monte Carlo \"L2\" is ISE/T over a 3 s run, not the RMS of eq. (19): its medians give "
     "ISE/L2 = {mc1_ISE_L2_ratio} and {mcp_ISE_L2_ratio} ({mc1_ISE_L2_ratio:verdict}). Read that way, our Tanh "
-    "median of ISE/T is {mc1_L2_Tanh_median} deg² at (−40°, 120°) (paper {mc1_L2_Tanh_median:paper}: "
+    "median of ISE/T is {mc1_L2_Tanh_median} deg² at {setpoint} (paper {mc1_L2_Tanh_median:paper}: "
     "{mc1_L2_Tanh_median:verdict} against our bootstrap CI) and {mcp_L2_Tanh_median} deg² pooled (paper "
     "{mcp_L2_Tanh_median:paper}: {mcp_L2_Tanh_median:verdict}); as an RMS in degrees the same claim is "
     "{mc1_L2_Tanh_median_rms:verdict} ({mc1_L2_Tanh_median_rms}).",
@@ -59,14 +59,14 @@ FINDINGS = [
     "{mc1_ISE_Tanh_median:paper}: {mc1_ISE_Tanh_median:verdict}), Tanh's Ts(q2) {mc1_Ts2_Tanh_median} s (paper "
     "{mc1_Ts2_Tanh_median:paper}: {mc1_Ts2_Tanh_median:verdict}).",
     "[when mcp_all_settled=not reproduced] "
-    "Not every perturbed plant settles within the 3 s horizon: pooled over the three set-points the worst "
+    "Not every perturbed plant settles within the {mc_horizon_s} s horizon: pooled over the {n_setpoints} set-points the worst "
     "controller settles in a fraction {mcp_all_settled} of the trials (paper: every trial converges); the sp1-sp3 "
     "rows of `tables/robustness.csv` show which set-point fails. Unsettled trials are censored at the horizon "
     "and ranked last, never dropped.",
     "[when calib_speed=not reproduced] "
     "The Section 4.1 criteria do not all hold on our calibrated points themselves (`tables/calibration.csv`): "
-    "points with a positive margin to both speed limits, {calib_speed}; to the 1 % overshoot, {calib_overshoot} "
-    "(paper: all 100 gains meet every criterion).",
+    "points with a positive margin to both speed limits, {calib_speed}; to the {overshoot_pct} % overshoot, {calib_overshoot} "
+    "(paper: all 100 gains meet every criterion; ours: {n_points_ws} points).",
     "[when trk_L2_PDN_pct=not reproduced] "
     "Owl tracking is where the paper claims PDN's advantage, and it does not reproduce on our owl: L2 of PDN "
     "{trk_L2_PDN_pct} % of PD (paper {trk_L2_PDN_pct:paper} %), Tanh {trk_L2_Tanh_pct} % (paper "
@@ -76,9 +76,9 @@ FINDINGS = [
     "the paper's owl spanned much more of the workspace than ours (kept inside the region the RBF training "
     "points cover).",
     "[when reg_tau2_peak_PDN=not reproduced] "
-    "The Gaussian network does not preserve the calibration criteria between its centres: at (−40°, 120°) the PDN "
-    "gains drive τ2 to {reg_tau2_peak_PDN} N m (limit 15 N m, paper {reg_tau2_peak_PDN:paper} N m), and the held-out "
-    "relative error of k_p1 is large with σ1 = 7.8° (see Fig. 2 and `tables/rbf_fit.csv`).",
+    "The Gaussian network does not preserve the calibration criteria between its centres: at {setpoint} the PDN "
+    "gains drive τ2 to {reg_tau2_peak_PDN} N m (limit {tau2_max_Nm} N m, paper {reg_tau2_peak_PDN:paper} N m), and the held-out "
+    "relative error of k_p1 is large with σ1 = {sigma1_deg}° (see Fig. 2 and `tables/rbf_fit.csv`).",
     "[when mc1_e2_PD_median=not reproduced; mc1_e1_kw=not reproduced] "
     "Steady-state errors under perturbed gravity are larger than the paper's: e2(ts) median of PD "
     "{mc1_e2_PD_median}° (paper {mc1_e2_PD_median:paper}°), and e1(ts) differs between controllers "
@@ -88,16 +88,33 @@ FINDINGS = [
 ]
 
 
+#: verdicts listed under "What could not be reproduced": every kind's failing verdict, and not checkable
+NOT_HOLDING = (*(v for k in KINDS for v in KIND_VERDICTS[k][-1:]), "not checkable")
+
+
+def _present(value) -> bool:
+    """A reproduced value that is there (not empty, not NaN)."""
+    return not (value is None or (isinstance(value, float) and value != value) or str(value).strip() in ("", "nan"))
+
+
 def _claims_for(audit: pd.DataFrame, prefixes) -> pd.DataFrame:
     mask = audit["claim_id"].astype(str).str.startswith(tuple(prefixes))
     return audit.loc[mask, ["claim_id", "paper_value", "reproduced_value", "unit", "verdict"]]
 
 
-def findings(audit: pd.DataFrame, templates=FINDINGS) -> list[str]:
+def findings(audit: pd.DataFrame, templates=FINDINGS, settings=None) -> list[str]:
     """Fill the finding sentences from the audit; a sentence naming a missing claim, or whose
-    ``[when ...]`` verdicts no longer hold, is left out."""
+    ``[when ...]`` verdicts no longer hold, is left out. A placeholder that names a key of
+    ``settings`` (``report_settings``: the config values the prose quotes) takes that value."""
     rows = audit.set_index("claim_id")
+    settings = settings or {}
     field = {"": "reproduced_value", "paper": "paper_value", "verdict": "verdict"}
+
+    def value(m: re.Match) -> str:
+        if m.group(2) is None and m.group(1) in settings:
+            return str(settings[m.group(1)])
+        return str(rows.loc[m.group(1), field[m.group(2) or ""]])
+
     out = []
     for text in templates:
         when = re.match(r"\[when ([^\]]*)\]\s*", text)
@@ -108,20 +125,33 @@ def findings(audit: pd.DataFrame, templates=FINDINGS) -> list[str]:
                    for c, v in conditions):
                 continue
         try:
-            out.append(re.sub(r"\{(\w+)(?::(\w+))?\}",
-                              lambda m: str(rows.loc[m.group(1), field[m.group(2) or ""]]), text))
+            out.append(re.sub(r"\{(\w+)(?::(\w+))?\}", value, text))
         except KeyError:
             continue
     return out
 
 
+PERTURBED = {"coefficients": "every Table 1 coefficient",
+             "physical": "every physical link parameter (m, l_c, I of both links) and both friction coefficients"}
+
+
+def setpoint_text(setpoint_deg) -> str:
+    """``(−40°, 120°)``: a set-point as the report and the figure titles print it."""
+    return "(" + ", ".join(f"{v:g}°".replace("-", "−") for v in setpoint_deg) + ")"
+
+
 def report_settings(cfg: dict) -> dict:
-    """The config values the interpretation lines quote."""
-    mc, tr = cfg["montecarlo"], cfg["tracking"]
-    return {"grid": tuple(cfg["workspace"]["grid"]),
+    """The config values the interpretation lines, findings and figure titles quote."""
+    mc, tr, ws = cfg["montecarlo"], cfg["tracking"], cfg["workspace"]
+    return {"grid": tuple(ws["grid"]), "n_points_ws": ws["grid"][0] * ws["grid"][1],
             "band_pct": 100 * cfg["metrics"]["settling_band"], "rel_sd_pct": 100 * mc["rel_sd"],
-            "rel_bound_pct": 100 * mc["rel_bound"], "mode": mc["mode"], "n_points": tr["n_points"],
-            "duration_s": tr["duration_s"]}
+            "rel_bound_pct": 100 * mc["rel_bound"], "mode": mc["mode"], "perturbed": PERTURBED[mc["mode"]],
+            "n_points": tr["n_points"], "duration_s": tr["duration_s"],
+            "setpoint": setpoint_text(cfg["regulation"]["setpoint_deg"]),
+            "mc_horizon_s": f"{mc['horizon_s']:g}", "n_setpoints": len(mc["setpoints_deg"]),
+            "tau2_max_Nm": f"{cfg['plant']['tau_max_Nm'][1]:g}",
+            "sigma1_deg": f"{cfg['rbf']['sigma_deg'][0]:g}",
+            "overshoot_pct": f"{cfg['calibration']['limits']['overshoot_pct']:g}"}
 
 
 def _fill(template: str, settings: dict) -> str:
@@ -154,7 +184,7 @@ def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.Dat
               "(consistency) and values the study is configured with (setup).", "",
               *[f"- {counts_line(audit, k)}" for k in KINDS if k != "result"], ""]
     flips = sensitivity[sensitivity["flips"] > 0]
-    lines += ["## Main findings", ""] + [f"{i}. {t}" for i, t in enumerate(findings(audit), 1)] + [""]
+    lines += ["## Main findings", ""] + [f"{i}. {t}" for i, t in enumerate(findings(audit, settings=settings), 1)] + [""]
     lines += [f"{len(flips)} of {len(sensitivity)} claims change verdict under at least one alternative analysis "
               "choice (see *Sensitivity*).", "",
               "## Interpretations of the paper used here", ""]
@@ -162,7 +192,7 @@ def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.Dat
     lines += ["", "## Figures, with our numbers beside the paper's", ""]
     pdn = regulation.set_index("controller")
     for fig in figures:
-        lines += [f"### {FIGURE_TITLES.get(fig, fig)}", "", f"![{fig}](figures/{fig}.png)", ""]
+        lines += [f"### {_fill(FIGURE_TITLES.get(fig, fig), settings)}", "", f"![{fig}](figures/{fig}.png)", ""]
         if fig == "fig01b_workspace":
             grid = settings.get("grid", ("?", "?"))
             lines += [f"The points are a {grid[0]} x {grid[1]} joint-space grid below the shoulder (a stand-in: the paper's are not "
@@ -197,7 +227,8 @@ def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.Dat
     verdict_cols = [c for c in sensitivity.columns if not c.endswith("_value") and c not in ("section", "quantity")]
     lines += [markdown_table(sensitivity[verdict_cols]), "",
               "## What could not be reproduced, and why", ""]
-    bad = audit[audit["verdict"].isin(["not reproduced", "inconsistent in paper", "differs", "not checkable"])]
-    lines += [f"- **{r.claim_id}** ({r.verdict}): paper {r.paper_value}, ours {r.reproduced_value}. {r.note}"
-              for r in bad.itertuples()]
+    bad = audit[audit["verdict"].isin(NOT_HOLDING)]
+    lines += [f"- **{r.claim_id}** ({r.verdict}): paper {r.paper_value}, "
+              + (f"ours {r.reproduced_value}" if _present(r.reproduced_value) else "no reproduced value")
+              + f". {r.note}" for r in bad.itertuples()]
     return "\n".join(lines) + "\n"
