@@ -31,7 +31,8 @@ workspace:                        # Fig. 1b stand-in: a joint-space grid below t
   q1_range_deg: [-70.0, 10.0]
   q2_range_deg: [50.0, 150.0]
   grid: [10, 10]                  # 100 desired positions
-  split: checkerboard             # 50 training / 50 held-out
+  split: checkerboard             # 50 training / 50 held-out: checkerboard | random (seeded)
+  layout: grid                    # grid | scatter (one seeded point per grid cell, like Fig. 1b)
 
 calibration:                      # Section 4.1 criteria for the 100 gains
   horizon_s: 5.0
@@ -41,6 +42,7 @@ calibration:                      # Section 4.1 criteria for the 100 gains
   refine_grid: [9, 9]             # second pass around the best candidate
   limits: {overshoot_pct: 1.0, settling_s: 2.5, tau_Nm: [150.0, 15.0], qdot_dps: [135.0, 270.0]}
   chunks: 4                       # Snakemake jobs
+  objective: min_L2               # min_L2 | max_gain | min_gain | min_settling among the feasible gains
 
 rbf:                              # eq. (9), (11), (12)
   sigma_deg: [7.8, 13.8]
@@ -61,6 +63,9 @@ montecarlo:                       # Fig. 5-6 and Section 4.2 statistics
   rel_sd: 0.05                    # DESIGN §9: sd of the relative perturbation
   rel_bound: 0.15                 # truncation at +-15 %
   mode: coefficients              # coefficients | physical
+  distribution: truncnorm         # truncnorm (sd rel_sd, cut at rel_bound) | uniform (+-rel_bound)
+  perturb: all                    # all | inertial | payload: which parameters of the mode move
+  controller_gravity: nominal     # nominal | plant: the controllers' g(q) model
   horizon_s: 3.0
   chunk_size: 200                 # trials per Snakemake job (one job per set-point at 200 trials)
 
@@ -72,12 +77,15 @@ disturbance:                      # Fig. 7
   duration_s: 0.15
   horizon_s: 6.0
   recovery_band_deg: 1.0
+  window: held_sample             # held_sample (pulse rounded to the sample grid) | exact (its overlap with each sample)
 
 tracking:                         # Fig. 8, Section 4.3
   n_points: 200
   duration_s: 25.0
   owl_center_m: [0.20, -0.51]   # bounding-box centre of our owl (Fig. 8a is not published)
   owl_height_m: 0.25
+  initial_state: first_point      # first_point (at rest on owl point 1) | hanging (simulation.initial_q_deg)
+  reference: steps                # steps (each point held duration/n) | interpolated (linear between points)
 
 statistics:
   alpha: 0.05

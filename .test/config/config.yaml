@@ -37,6 +37,7 @@ workspace:
   q2_range_deg: [50.0, 150.0]
   grid: [10, 10]                  # the 100 points: cheap, and the RBF fit needs them
   split: checkerboard
+  layout: grid
 
 calibration:
   horizon_s: 3.0                  # longer than limits.settling_s, so settling can be judged
@@ -46,6 +47,7 @@ calibration:
   refine_grid: [3, 3]
   limits: {overshoot_pct: 1.0, settling_s: 2.5, tau_Nm: [150.0, 15.0], qdot_dps: [135.0, 270.0]}
   chunks: 2
+  objective: min_L2
 
 rbf:
   sigma_deg: [7.8, 13.8]
@@ -66,6 +68,9 @@ montecarlo:
   rel_sd: 0.05
   rel_bound: 0.15
   mode: coefficients
+  distribution: truncnorm
+  perturb: all
+  controller_gravity: nominal
   horizon_s: 3.0                  # the paper's T = 3 s (ISE/T = its boxplot "L2")
   chunk_size: 6                   # 1 job per set-point (a test reruns with 2 to show chunking changes nothing)
 
@@ -77,12 +82,15 @@ disturbance:
   duration_s: 0.15
   horizon_s: 3.0
   recovery_band_deg: 1.0
+  window: held_sample
 
 tracking:
   n_points: 40                    # 5 s / 2.5 ms = 2000 samples, 50 per owl point
   duration_s: 5.0
   owl_center_m: [0.20, -0.51]
   owl_height_m: 0.25
+  initial_state: first_point
+  reference: steps
 
 statistics:
   alpha: 0.05

@@ -16,6 +16,18 @@ kept among the refined candidates). The best
 candidate is the feasible one with the least L2; where no candidate is
 feasible, the one with the least total normalized violation is kept and the
 point is flagged ``feasible = False`` (never dropped).
+
+"The tuning process aimed to optimize the 100 gains to meet the following
+criteria" (Section 4.1) does not say what is optimized. ``objective`` picks
+the feasible candidate by one of :data:`OBJECTIVES`:
+
+* ``min_L2`` (default): the least L2, eq. (19);
+* ``max_gain``: the largest gains (greatest ``log k_p1 + log k_p2``) that still
+  meet every criterion, i.e. the gains pushed to the torque limits that rule
+  (6) bounds;
+* ``min_gain``: the smallest gains that meet every criterion (settling in time
+  with the least effort);
+* ``min_settling``: the shortest settling time (the slower joint's).
 """
 
 from __future__ import annotations
@@ -25,6 +37,8 @@ import numpy as np
 from .controllers import pd_gains
 from .metrics import constraint_margins
 from .simulate import Schedule, simulate
+
+OBJECTIVES = ("min_L2", "max_gain", "min_gain", "min_settling")
 
 
 def log_grid(lo_hi, n) -> np.ndarray:
@@ -67,17 +81,34 @@ def evaluate(qd_deg, kp, rho, sim: dict, limits: dict) -> tuple[dict, dict]:
     return shape(res.metrics), shape(margins)
 
 
-def _best(metrics, margins, limits) -> np.ndarray:
-    """Index of the best candidate per point (P,): feasible with least L2, else least violation."""
+def objective_score(objective: str, metrics: dict, kp) -> np.ndarray:
+    """The quantity ``objective`` minimizes, shape (P, M) for metrics (P, M, ...) and ``kp`` (P, M, 2)."""
+    if objective == "min_L2":
+        return metrics["L2_deg"]
+    if objective == "max_gain":
+        return -np.log(np.asarray(kp, float)).sum(axis=-1)
+    if objective == "min_gain":
+        return np.log(np.asarray(kp, float)).sum(axis=-1)
+    if objective == "min_settling":
+        return np.max(np.where(np.isnan(metrics["Ts_s"]), np.inf, metrics["Ts_s"]), axis=-1)
+    raise ValueError(f"unknown calibration objective {objective!r}; expected one of {OBJECTIVES}")
+
+
+def _best(metrics, margins, limits, objective: str = "min_L2", kp=None) -> np.ndarray:
+    """Index of the best candidate per point (P,): feasible with the least ``objective``, else least violation."""
     viol = violation(margins, limits)
-    score = np.where(margins["feasible"], metrics["L2_deg"], np.inf)
+    score = np.where(margins["feasible"], objective_score(objective, metrics, kp), np.inf)
     best_feasible = np.argmin(score, axis=1)
     best_violation = np.argmin(viol, axis=1)
     return np.where(np.isfinite(score.min(axis=1)), best_feasible, best_violation)
 
 
-def calibrate(qd_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, limits, sim) -> dict:
+def calibrate(qd_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, limits, sim,
+              objective: str = "min_L2") -> dict:
     """Calibrate ``(k_p1, k_p2)`` at each of the points ``qd_deg`` (P, 2), degrees.
+
+    ``objective`` (config ``calibration.objective``) chooses among the feasible
+    candidates, see :data:`OBJECTIVES`.
 
     Returns a dict of ``(P, ...)`` arrays: ``kp``, ``kv``, the metrics and the
     margins of the chosen gains, and ``feasible``.
@@ -86,7 +117,9 @@ def calibrate(qd_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, 
     a, b = log_grid(kp1_bounds, coarse_grid[0]), log_grid(kp2_bounds, coarse_grid[1])
     coarse = np.broadcast_to(_pairs(a, b), (qd_deg.shape[0], a.size * b.size, 2))
     met, mar = evaluate(qd_deg, coarse, rho, sim, limits)
-    i = _best(met, mar, limits)
+    if objective not in OBJECTIVES:
+        raise ValueError(f"unknown calibration objective {objective!r}; expected one of {OBJECTIVES}")
+    i = _best(met, mar, limits, objective, coarse)
     i1, i2 = np.unravel_index(i, (a.size, b.size))
     # second pass: a finer log grid between the coarse neighbours of the best candidate, plus that
     # candidate itself (so the refined choice is never worse than the coarse one, whatever the grid)
@@ -97,7 +130,7 @@ def calibrate(qd_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, 
         fine[p, :-1] = _pairs(log_grid((lo1, hi1), refine_grid[0]), log_grid((lo2, hi2), refine_grid[1]))
         fine[p, -1] = (a[i1[p]], b[i2[p]])
     met, mar = evaluate(qd_deg, fine, rho, sim, limits)
-    j = _best(met, mar, limits)
+    j = _best(met, mar, limits, objective, fine)
     take = lambda d: {k: v[np.arange(v.shape[0]), j] for k, v in d.items()}  # noqa: E731
     kp = fine[np.arange(fine.shape[0]), j]
     return {"kp": kp, "kv": pd_gains(kp, rho), **take(met), **take(mar)}

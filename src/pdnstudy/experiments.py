@@ -14,7 +14,8 @@ import numpy as np
 
 from .config import nominal_coefficients, sim_kwargs
 from .controllers import pd_gains, pdn_gains
-from .simulate import Pulse, Schedule, disturbance_samples, simulate
+from .owl import interpolated_setpoints
+from .simulate import Pulse, Schedule, disturbance_samples, disturbance_samples_exact, simulate
 
 CONTROLLERS = ("PD", "Tanh", "PDN")
 LAW = {"PD": "pd", "Tanh": "tanh", "PDN": "pd"}
@@ -41,8 +42,11 @@ def _batch(cfg, kp_map, qd_deg_per_segment, starts, controllers=CONTROLLERS):
     return sched, [LAW[c] for c in controllers], gains
 
 
-def regulation(cfg: dict, kp_map, setpoint_deg=None, horizon_s=None, pulses=()):
+def regulation(cfg: dict, kp_map, setpoint_deg=None, horizon_s=None, pulses=(), window="held_sample"):
     """Simulate the three regulators on the nominal plant with full series.
+
+    ``window`` (``held_sample`` | ``exact``) says how ``pulses`` map to samples
+    (``simulate.disturbance_samples`` / ``disturbance_samples_exact``).
 
     Returns ``(SimResult, gains)`` where trajectory ``i`` is ``CONTROLLERS[i]``.
     """
@@ -52,7 +56,8 @@ def regulation(cfg: dict, kp_map, setpoint_deg=None, horizon_s=None, pulses=()):
     nominal = nominal_coefficients(cfg)
     kw = sim_kwargs(cfg)
     n_samples = int(round(t_end / kw["sample_period_s"]))
-    dist = disturbance_samples(pulses, n_samples, kw["sample_period_s"]) if pulses else None
+    sampler = {"held_sample": disturbance_samples, "exact": disturbance_samples_exact}[window]
+    dist = sampler(pulses, n_samples, kw["sample_period_s"]) if pulses else None
     res = simulate(nominal, nominal, laws, sched, t_end_s=t_end, record=True, disturbance_Nm=dist, **kw)
     return res, {c: (gains[c][0][0], gains[c][1][0]) for c in CONTROLLERS}
 
@@ -65,24 +70,37 @@ def disturbance_pulse(cfg: dict) -> Pulse:
 def disturbance(cfg: dict, kp_map):
     """Fig. 7: regulation to the disturbance set-point with the configured torque pulse."""
     d = cfg["disturbance"]
-    return regulation(cfg, kp_map, d["setpoint_deg"], d["horizon_s"], pulses=[disturbance_pulse(cfg)])
+    return regulation(cfg, kp_map, d["setpoint_deg"], d["horizon_s"], pulses=[disturbance_pulse(cfg)],
+                      window=d["window"])
 
 
 def tracking(cfg: dict, kp_map, owl_q_deg):
     """Fig. 8: point-to-point tracking of the owl set-points ``owl_q_deg`` (n, 2).
 
-    The arm starts at rest on the first owl point (the previous point is the
-    initial condition, Section 1) and the set-point steps through points
-    2, ..., n and back to 1, closing the path; each is held for
-    ``duration_s / n`` (an integer number of samples).
+    ``tracking.initial_state``: ``first_point`` (default) starts the arm at
+    rest on the first owl point (the previous point is the initial condition,
+    Section 1) and the set-point steps through points 2, ..., n and back to 1,
+    closing the path; ``hanging`` starts it at ``simulation.initial_q_deg`` (at
+    rest, hanging, as the regulation runs) and steps through points 1, ..., n.
+    Each point is held for ``duration_s / n`` (an integer number of samples).
+    ``tracking.reference: interpolated`` instead moves the set-point linearly
+    between consecutive points at every sample (``owl.interpolated_setpoints``),
+    PDN re-evaluating its gains at every sample.
     """
     tr = cfg["tracking"]
     kw = sim_kwargs(cfg)
     owl_q_deg = np.asarray(owl_q_deg, float)
     n_samples = int(round(tr["duration_s"] / kw["sample_period_s"]))
     per = n_samples // len(owl_q_deg)
-    targets = np.roll(owl_q_deg, -1, axis=0)
-    sched, laws, _ = _batch(cfg, kp_map, targets, np.arange(len(owl_q_deg)) * per)
-    kw["q0_rad"], kw["qdot0_rad_s"] = tuple(np.deg2rad(owl_q_deg[0])), (0.0, 0.0)
+    if tr["initial_state"] not in ("first_point", "hanging") or tr["reference"] not in ("steps", "interpolated"):
+        raise ValueError(f"unknown tracking.initial_state / reference {tr['initial_state']!r} / {tr['reference']!r}")
+    if tr["reference"] == "interpolated":
+        targets, starts = interpolated_setpoints(owl_q_deg, per), np.arange(len(owl_q_deg) * per)
+    else:
+        targets = np.roll(owl_q_deg, -1, axis=0) if tr["initial_state"] == "first_point" else owl_q_deg
+        starts = np.arange(len(owl_q_deg)) * per
+    sched, laws, _ = _batch(cfg, kp_map, targets, starts)
+    if tr["initial_state"] == "first_point":
+        kw["q0_rad"], kw["qdot0_rad_s"] = tuple(np.deg2rad(owl_q_deg[0])), (0.0, 0.0)
     nominal = nominal_coefficients(cfg)
     return simulate(nominal, nominal, laws, sched, t_end_s=tr["duration_s"], record=True, **kw)

@@ -1,17 +1,32 @@
 """Monte Carlo robustness study (Section 4.2, Fig. 5-6; DESIGN §9).
 
-Each trial perturbs the plant by independent truncated-Gaussian relative
-factors ``1 + δ``, ``δ ~ N(0, rel_sd²)`` truncated at ``±rel_bound``:
+Each trial perturbs the plant by independent relative factors ``1 + δ``
+(Section 4.2: "truncated Gaussian perturbations (±15 %) applied to all the
+Tab. 1 coefficients"; the sd is not stated):
 
+* ``distribution``: ``truncnorm`` (the paper's), ``δ ~ N(0, rel_sd²)``
+  truncated at ``±rel_bound``; or ``uniform`` on ``[-rel_bound, rel_bound]``
+  (another reading of "±15 %"; ``rel_sd`` is then unused);
 * mode ``coefficients`` (the paper's): every Table 1 coefficient on its own;
 * mode ``physical``: the link masses, centre-of-mass distances, inertias and
   friction coefficients of DESIGN §7, so the perturbed plant is still a
-  physically consistent arm (symmetric positive definite M, Christoffel C).
+  physically consistent arm (symmetric positive definite M, Christoffel C);
+* ``perturb``: which parameters of the mode move (:data:`PERTURBED`): ``all``;
+  ``inertial`` (the coefficients of M and C; in physical mode the two link
+  inertias, the only physical parameters that leave g(q) unchanged);
+  ``payload`` (what a link-2 payload changes, the paper's example: in physical
+  mode m2 and lc2; in coefficient mode every coefficient but the friction);
+  the others keep factor 1;
+* ``controller_gravity``: ``nominal`` (controllers compensate gravity with the
+  nominal Table 1 model) or ``plant`` (each controller uses its perturbed
+  plant's own g(q), as a simulation sharing one parameter set would).
 
-Controllers keep the nominal gravity model. The three controllers of a
-set-point see the same perturbed plants (common random numbers), and trial
-``t`` of set-point ``s`` draws from ``SeedSequence(seed, spawn_key=(1, s, t))``,
-so a trial's plant does not depend on how trials are chunked into jobs.
+The three controllers of a set-point see the same perturbed plants (common
+random numbers), and trial ``t`` of set-point ``s`` draws from
+``SeedSequence(seed, spawn_key=(1, s, t))``, so a trial's plant does not
+depend on how trials are chunked into jobs. Every reading draws the same
+uniforms (one per parameter of the mode), so readings that differ in
+distribution, sd or perturbed set share their random numbers too.
 """
 
 from __future__ import annotations
@@ -29,10 +44,36 @@ from .simulate import Schedule, simulate
 
 PHYSICAL_NAMES = ("m1_kg", "lc1_m", "I1_kgm2", "m2_kg", "lc2_m", "I2_kgm2", "b1", "b2")
 MC_STREAM = 1  # first spawn-key entry reserved for the Monte Carlo
+DISTRIBUTIONS = ("truncnorm", "uniform")
+CONTROLLER_GRAVITY = ("nominal", "plant")
+_FRICTION = ("b1", "b2")
+#: mode -> perturbed set -> the parameters that move (the others keep factor 1).
+PERTURBED = {
+    "coefficients": {
+        "all": COEFFICIENT_NAMES,
+        "inertial": ("m11_const", "m11_cos", "m12_const", "m12_cos", "m22", "c11", "c12", "c21"),
+        "payload": tuple(n for n in COEFFICIENT_NAMES if n not in _FRICTION),
+    },
+    "physical": {
+        "all": PHYSICAL_NAMES,
+        "inertial": ("I1_kgm2", "I2_kgm2"),
+        "payload": ("m2_kg", "lc2_m"),
+    },
+}
 
 
 def parameter_names(mode: str) -> tuple[str, ...]:
     return {"coefficients": COEFFICIENT_NAMES, "physical": PHYSICAL_NAMES}[mode]
+
+
+def perturbed_mask(mode: str, perturb: str) -> np.ndarray:
+    """Boolean mask over ``parameter_names(mode)``: which parameters the ``perturb`` set moves."""
+    try:
+        moved = PERTURBED[mode][perturb]
+    except KeyError:
+        raise ValueError(f"unknown Monte Carlo mode/perturb {mode!r}/{perturb!r}; "
+                         f"known: { {m: sorted(v) for m, v in PERTURBED.items()} }") from None
+    return np.array([n in moved for n in parameter_names(mode)])
 
 
 def truncated_normal(u, a: float):
@@ -41,17 +82,30 @@ def truncated_normal(u, a: float):
     return np.clip(ndtri(lo + np.asarray(u) * (1.0 - 2.0 * lo)), -a, a)
 
 
-def trial_factors(seed: int, setpoint_index: int, trials, n_params: int, rel_sd: float, rel_bound: float):
-    """Relative factors ``1 + rel_sd z`` with ``z`` standard normal truncated at ``±rel_bound/rel_sd``.
+def trial_factors(seed: int, setpoint_index: int, trials, n_params: int, rel_sd: float, rel_bound: float,
+                  distribution: str = "truncnorm", mask=None):
+    """Relative perturbation factors, shape ``(len(trials), n_params)``.
 
-    Shape ``(len(trials), n_params)``; row ``i`` depends only on
+    ``distribution="truncnorm"``: ``1 + rel_sd z`` with ``z`` standard normal
+    truncated at ``±rel_bound/rel_sd``; ``"uniform"``: uniform on
+    ``[1 - rel_bound, 1 + rel_bound]``. Both map the same uniforms by their
+    inverse CDF. ``mask`` (``(n_params,)`` bool, default all): parameters
+    outside it get factor 1. Row ``i`` depends only on
     ``(seed, setpoint_index, trials[i])``.
     """
+    if distribution not in DISTRIBUTIONS:
+        raise ValueError(f"unknown distribution {distribution!r}; expected one of {DISTRIBUTIONS}")
     u = np.empty((len(trials), n_params))
     for row, t in enumerate(trials):
         rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(MC_STREAM, setpoint_index, int(t))))
         u[row] = rng.random(n_params)
-    return 1.0 + rel_sd * truncated_normal(u, rel_bound / rel_sd)
+    if distribution == "truncnorm":
+        factors = 1.0 + rel_sd * truncated_normal(u, rel_bound / rel_sd)
+    else:
+        factors = 1.0 + rel_bound * (2.0 * u - 1.0)
+    if mask is not None:
+        factors = np.where(np.asarray(mask, bool), factors, 1.0)
+    return factors
 
 
 def perturbed_plant(nominal: Coefficients, physical: PhysicalParams, mode: str, factors) -> Coefficients:
@@ -73,17 +127,22 @@ def run_chunk(cfg: dict, kp_map, setpoint_index: int, trials) -> tuple[dict, dic
     trials = np.asarray(trials)
     qd_deg = np.asarray(mc["setpoints_deg"][setpoint_index], float)
     names = parameter_names(mc["mode"])
-    factors = trial_factors(cfg["seed"], setpoint_index, trials, len(names), mc["rel_sd"], mc["rel_bound"])
+    factors = trial_factors(cfg["seed"], setpoint_index, trials, len(names), mc["rel_sd"], mc["rel_bound"],
+                            mc["distribution"], perturbed_mask(mc["mode"], mc["perturb"]))
     nominal = nominal_coefficients(cfg)
     plants = perturbed_plant(nominal, physical_params(cfg), mc["mode"], factors)
     n, c = len(trials), len(CONTROLLERS)
     plant3 = Coefficients.from_stacked(np.tile(plants.stacked(), (c, 1)), nominal.gravity_mps2)
+    if mc["controller_gravity"] not in CONTROLLER_GRAVITY:
+        raise ValueError(f"unknown montecarlo.controller_gravity {mc['controller_gravity']!r}; "
+                         f"expected one of {CONTROLLER_GRAVITY}")
+    model = nominal if mc["controller_gravity"] == "nominal" else plant3  # the controllers' g(q)
     gains = controller_gains(cfg, kp_map, qd_deg[None])
     kp = np.concatenate([np.repeat(gains[k][0], n, 0) for k in CONTROLLERS])
     kv = np.concatenate([np.repeat(gains[k][1], n, 0) for k in CONTROLLERS])
     sched = Schedule(np.array([0]), np.deg2rad(qd_deg)[None, None, :], kp[None], kv[None])
     laws = [LAW[k] for k in CONTROLLERS for _ in range(n)]
-    res = simulate(plant3, nominal, laws, sched, t_end_s=mc["horizon_s"], band_groups=c, **sim_kwargs(cfg))
+    res = simulate(plant3, model, laws, sched, t_end_s=mc["horizon_s"], band_groups=c, **sim_kwargs(cfg))
     cols = {
         "setpoint_index": np.full(n * c, setpoint_index),
         "qd1_deg": np.full(n * c, qd_deg[0]), "qd2_deg": np.full(n * c, qd_deg[1]),

@@ -33,7 +33,7 @@ import numpy as np
 
 from .model import inverse_kinematics
 
-__all__ = ["owl_outline", "owl_joint_path", "owl_eye_centers"]
+__all__ = ["owl_outline", "owl_joint_path", "owl_eye_centers", "interpolated_setpoints"]
 
 # Unit drawing: x in about [-0.47, 0.47], y in [0, 1] (talon tips to ear tips).
 OWL_EYE_CENTERS = ((-0.13, 0.655), (0.13, 0.655))  # unit coordinates
@@ -147,3 +147,20 @@ def owl_joint_path(n_points: int = 200, *, center_xy_m=(0.20, -0.51), height_m=0
     """The owl points in joint space (elbow-up IK), shape ``(n_points, 2)``, radians."""
     xy = owl_outline(n_points, center_xy_m=center_xy_m, height_m=height_m)
     return inverse_kinematics(xy, l1_m, l2_m)
+
+
+def interpolated_setpoints(points, samples_per_point: int) -> np.ndarray:
+    """Set-points moving linearly along the closed path through ``points`` (n, d).
+
+    Returns ``(n * samples_per_point, d)``: sample ``k`` of segment ``i`` is
+    ``p_i + (k / samples_per_point) (p_{i+1} - p_i)`` with ``p_n = p_0``, so the
+    path starts on the first point and ends one sample short of returning to
+    it (a reading of "an owl interpolated from 200 points", Section 4.3).
+    """
+    p = np.asarray(points, float)
+    per = int(samples_per_point)
+    if per < 1:
+        raise ValueError("samples_per_point must be >= 1")
+    frac = (np.arange(per) / per)[None, :, None]
+    seg = p[:, None, :] + frac * (np.roll(p, -1, axis=0) - p)[:, None, :]
+    return seg.reshape(-1, p.shape[1])

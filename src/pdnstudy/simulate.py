@@ -89,6 +89,22 @@ def disturbance_samples(pulses: Sequence[Pulse], n_samples: int, sample_period_s
     return d
 
 
+def disturbance_samples_exact(pulses: Sequence[Pulse], n_samples: int, sample_period_s: float) -> np.ndarray:
+    """Disturbance torque per sample, shape ``(n_samples, 2)``, with each pulse's window taken exactly.
+
+    Sample ``k`` carries ``torque × |[k h, (k+1) h) ∩ [start, start + duration)| / h``, the
+    sample average of the pulse, so the held torque integrates to ``torque × duration``
+    whether or not the window's ends fall on the sample grid (``disturbance.window: exact``;
+    :func:`disturbance_samples` rounds the ends to the grid instead).
+    """
+    d = np.zeros((n_samples, 2))
+    t0 = np.arange(n_samples) * sample_period_s
+    for p in pulses:
+        overlap = np.minimum(t0 + sample_period_s, p.start_s + p.duration_s) - np.maximum(t0, p.start_s)
+        d[:, p.joint] += p.torque_Nm * np.clip(overlap, 0.0, None) / sample_period_s
+    return d
+
+
 @dataclass
 class SimResult:
     """What a simulation returns. Arrays are trajectory-major.

@@ -95,16 +95,17 @@ properties:
   workspace:
     type: object
     additionalProperties: false
-    required: [q1_range_deg, q2_range_deg, grid, split]
+    required: [q1_range_deg, q2_range_deg, grid, split, layout]
     properties:
       q1_range_deg: {$ref: "#/$defs/pair"}
       q2_range_deg: {$ref: "#/$defs/pair"}
       grid: {$ref: "#/$defs/grid", description: "points per joint axis"}
-      split: {enum: [checkerboard]}
+      split: {enum: [checkerboard, random], description: "training half: checkerboard of the grid cells, or a seeded random half"}
+      layout: {enum: [grid, scatter], description: "grid nodes, or one seeded uniform point per grid cell"}
   calibration:
     type: object
     additionalProperties: false
-    required: [horizon_s, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, limits, chunks]
+    required: [horizon_s, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, limits, chunks, objective]
     properties:
       horizon_s: {type: number, exclusiveMinimum: 0, maximum: 60}
       kp1_bounds: {$ref: "#/$defs/bounds"}
@@ -112,6 +113,7 @@ properties:
       coarse_grid: {$ref: "#/$defs/grid"}
       refine_grid: {$ref: "#/$defs/grid"}
       chunks: {type: integer, minimum: 1, maximum: 1000, description: "Snakemake jobs"}
+      objective: {enum: [min_L2, max_gain, min_gain, min_settling], description: "which feasible gain pair is chosen"}
       limits:
         type: object
         additionalProperties: false
@@ -143,19 +145,23 @@ properties:
   montecarlo:
     type: object
     additionalProperties: false
-    required: [trials, setpoints_deg, rel_sd, rel_bound, mode, horizon_s, chunk_size]
+    required: [trials, setpoints_deg, rel_sd, rel_bound, mode, horizon_s, chunk_size, distribution, perturb,
+               controller_gravity]
     properties:
       trials: {type: integer, minimum: 2, maximum: 10000000, description: "trials per set-point, >= 2"}
       setpoints_deg: {type: array, minItems: 1, items: {$ref: "#/$defs/angle_pair"}}
       rel_sd: {type: number, exclusiveMinimum: 0, maximum: 1, description: "sd of the relative perturbation"}
       rel_bound: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "truncation bound, in (0, 1)"}
       mode: {enum: [coefficients, physical]}
+      distribution: {enum: [truncnorm, uniform], description: "relative perturbation: truncated Gaussian or uniform on +-rel_bound"}
+      perturb: {enum: [all, inertial, payload], description: "which parameters of the mode are perturbed"}
+      controller_gravity: {enum: [nominal, plant], description: "gravity model inside the controllers"}
       horizon_s: {type: number, exclusiveMinimum: 0, maximum: 600}
       chunk_size: {type: integer, minimum: 1, description: "trials per Snakemake job"}
   disturbance:
     type: object
     additionalProperties: false
-    required: [setpoint_deg, joint, torque_Nm, start_s, duration_s, horizon_s, recovery_band_deg]
+    required: [setpoint_deg, joint, torque_Nm, start_s, duration_s, horizon_s, recovery_band_deg, window]
     properties:
       setpoint_deg: {$ref: "#/$defs/angle_pair"}
       joint: {enum: [1, 2]}
@@ -164,15 +170,18 @@ properties:
       duration_s: {$ref: "#/$defs/pos"}
       horizon_s: {$ref: "#/$defs/pos"}
       recovery_band_deg: {$ref: "#/$defs/pos"}
+      window: {enum: [held_sample, exact], description: "pulse rounded to the sample grid, or averaged exactly over each sample"}
   tracking:
     type: object
     additionalProperties: false
-    required: [n_points, duration_s, owl_center_m, owl_height_m]
+    required: [n_points, duration_s, owl_center_m, owl_height_m, initial_state, reference]
     properties:
       n_points: {type: integer, minimum: 20, maximum: 5000}
       duration_s: {$ref: "#/$defs/pos"}
       owl_center_m: {$ref: "#/$defs/pair"}
       owl_height_m: {$ref: "#/$defs/pos"}
+      initial_state: {enum: [first_point, hanging], description: "at rest on the first owl point, or at simulation.initial_q_deg"}
+      reference: {enum: [steps, interpolated], description: "set-point held per point, or interpolated linearly between points"}
   statistics:
     type: object
     additionalProperties: false

@@ -21,7 +21,7 @@ log.info("chunk %d/%d: calibrating %d points", chunk + 1, n_chunks, len(mine))
 t0 = time.perf_counter()
 res = calibrate(mine[["qd1_deg", "qd2_deg"]].to_numpy(), rho=cfg["controllers"]["pdn"]["rho"],
                 kp1_bounds=cal["kp1_bounds"], kp2_bounds=cal["kp2_bounds"], coarse_grid=cal["coarse_grid"],
-                refine_grid=cal["refine_grid"], limits=cal["limits"], sim=sim)
+                refine_grid=cal["refine_grid"], limits=cal["limits"], sim=sim, objective=cal["objective"])
 cols = per_joint_columns(res)
 df = pd.concat([mine[["point_id", "split", "qd1_deg", "qd2_deg"]].reset_index(drop=True), pd.DataFrame(cols)], axis=1)
 log.info("chunk %d done in %.1f s; %d/%d feasible", chunk, time.perf_counter() - t0,

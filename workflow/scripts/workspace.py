@@ -3,12 +3,11 @@ import numpy as np
 import pandas as pd
 
 from pdnstudy.io import get_logger, write_csv
-from pdnstudy.workspace import grid_points, in_hull
+from pdnstudy.workspace import in_hull, workspace_points
 
 cfg = snakemake.params.cfg  # noqa: F821
 log = get_logger(snakemake.log[0])  # noqa: F821
-ws = cfg["workspace"]
-pts = grid_points(ws["q1_range_deg"], ws["q2_range_deg"], ws["grid"], cfg["plant"]["l_m"])
+pts = workspace_points(cfg)
 train = pts["qd_deg"][pts["train"]]
 setpoints = np.array(snakemake.params.setpoints_deg, float)  # noqa: F821
 inside = in_hull(setpoints, train)
