@@ -33,7 +33,7 @@ import numpy as np
 
 from .model import inverse_kinematics
 
-__all__ = ["owl_outline", "owl_joint_path", "owl_eye_centers", "interpolated_setpoints"]
+__all__ = ["interpolated_setpoints", "owl_eye_centers", "owl_joint_path", "owl_outline"]
 
 # Unit drawing: x in about [-0.47, 0.47], y in [0, 1] (talon tips to ear tips).
 OWL_EYE_CENTERS = ((-0.13, 0.655), (0.13, 0.655))  # unit coordinates

@@ -32,7 +32,7 @@ import hashlib
 import itertools
 import json
 import math
-from typing import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -40,11 +40,32 @@ import pandas as pd
 from .config import ConfigError, check_config, deep_merge, schema_errors
 
 __all__ = [
-    "READINGS_STREAM", "DEFAULT_READING_ID", "RESULT_VERDICTS", "VERDICT_RANK", "ReadingsError",
-    "leaf_paths", "validate_readings", "load_readings", "axis_ids", "full_reading", "reading_overrides",
-    "reading_config", "reading_id", "reading_label", "design", "design_table", "result_claims",
-    "verdict_counts", "score", "coordinate_ascent", "verdict_matrix", "readings_table",
-    "claim_robustness", "joint_inconsistency", "refutations", "refuted_by",
+    "DEFAULT_READING_ID",
+    "READINGS_STREAM",
+    "RESULT_VERDICTS",
+    "VERDICT_RANK",
+    "ReadingsError",
+    "axis_ids",
+    "claim_robustness",
+    "coordinate_ascent",
+    "design",
+    "design_table",
+    "full_reading",
+    "joint_inconsistency",
+    "leaf_paths",
+    "load_readings",
+    "reading_config",
+    "reading_id",
+    "reading_label",
+    "reading_overrides",
+    "readings_table",
+    "refutations",
+    "refuted_by",
+    "result_claims",
+    "score",
+    "validate_readings",
+    "verdict_counts",
+    "verdict_matrix",
 ]
 
 READINGS_STREAM = 4  # spawn-key entry reserved for the sample of the reading space
@@ -275,7 +296,7 @@ def verdict_counts(audit: pd.DataFrame) -> dict[str, int]:
     """Counts of the result verdicts: ``n_result``, ``n_reproduced``, ``n_partly``, ``n_not_reproduced``,
     ``n_not_checkable``."""
     v = result_claims(audit)["verdict"].value_counts()
-    out = {"n_result": int(len(result_claims(audit)))}
+    out = {"n_result": len(result_claims(audit))}
     for name in RESULT_VERDICTS:
         out["n_" + name.replace(" ", "_")] = int(v.get(name, 0))
     return out
@@ -387,7 +408,7 @@ def claim_robustness(audits: Mapping[str, pd.DataFrame], default_id: str = DEFAU
         got = row.dropna()
         vd = row.get(default_id)
         best = max(got.index, key=lambda r: (VERDICT_RANK.get(got[r], -1), fit[r], -order[r])) if len(got) else None
-        n = int(len(got))
+        n = len(got)
         same = float((got == vd).mean()) if n and isinstance(vd, str) else float("nan")
         recs.append({"claim_id": cid, "verdict_default": vd, "n_readings": n,
                      "n_reproduced": int((got == "reproduced").sum()),
