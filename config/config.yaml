@@ -94,6 +94,12 @@ statistics:
   ci_method: percentile           # percentile | BCa
   test: kruskal                   # kruskal (the paper's) | friedman (paired by plant) decides the verdicts
 
+readings:                         # the reading space of data/readings.yaml (pdnstudy.readings)
+  n_sample: 64                    # seeded sample of the full factorial, beyond the one-at-a-time set
+  robust_fraction: 0.9            # a claim is robust when this share of readings gives the default's verdict
+  search_method: coordinate       # coordinate | steepest: search for the best-fitting reading
+  search_max_rounds: 10
+
 sensitivity:                      # variants of the same rules: only overrides are listed
   run: [band_2pct, sd_10pct, physical, horizon_5s, friedman]
   variants:

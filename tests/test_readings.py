@@ -419,3 +419,41 @@ def test_figures_draw_every_reading_and_axis_value(toy, ten_audits):
     assert len(labels) == 8 and labels[0] == "sd = v0"
     oat = next(ln for ln in fig.axes[0].lines if ln.get_gid() == "one_at_a_time")
     assert list(oat.get_xdata()) == [0, 1, 2, 0, 0, 0, 2, 4]
+
+
+@pytest.mark.parametrize("method", ["coordinate", "steepest"])
+def test_search_frontier_replays_the_search_batch_by_batch(method):
+    """A workflow that runs each frontier batch and asks again ends where the in-process search ends."""
+    space = _grid_space([3, 4, 3, 2])
+    target = {"x0": 1, "x1": 3, "x2": 0, "x3": 1}
+
+    def evaluate(reading):
+        return _audit_with_score(30 - sum(abs(reading[k] - target[k]) for k in target)
+                                 + 3 * (reading["x0"] == 1 and reading["x1"] == 3))
+
+    start = {"x0": 0, "x1": 0, "x2": 2, "x3": 0}
+    direct = R.coordinate_ascent(space, start, evaluate, method=method)
+    audits, batches = {}, 0
+    while True:
+        to_run, result = R.search_frontier(space, start, audits, method=method)
+        if not to_run:
+            break
+        batches += 1
+        assert all(R.reading_id(space, r) not in audits for r in to_run)      # never asks twice
+        audits.update({R.reading_id(space, r): evaluate(r) for r in to_run})
+    assert result["best"] == direct["best"] == target
+    assert result["path"] == direct["path"] and result["score"] == direct["score"] == 33
+    assert set(result["evaluated"]) == set(direct["evaluated"]) == set(audits)
+    if method == "steepest":
+        # one batch per round: the start, then a batch of all 8 neighbours per move
+        assert batches == 1 + len(result["path"])
+        assert len(R.neighbours(space, start)) == 2 + 3 + 2 + 1
+    with pytest.raises(R.ReadingsError, match="method"):
+        R.coordinate_ascent(space, start, evaluate, method="annealing")
+
+
+def test_best_reading_is_the_first_of_the_top_scores():
+    audits = {"default": _audit_with_score(3), "r1": _audit_with_score(5), "r2": _audit_with_score(5)}
+    assert R.best_reading(audits) == "r1"
+    with pytest.raises(R.ReadingsError):
+        R.best_reading({})

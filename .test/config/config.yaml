@@ -99,6 +99,12 @@ statistics:
   ci_method: percentile
   test: kruskal
 
+readings:
+  n_sample: 8                     # a small sample of the reading space (the paper run uses 64)
+  robust_fraction: 0.9
+  search_method: coordinate
+  search_max_rounds: 10
+
 sensitivity:                      # two variants: one reruns the Monte Carlo, one reuses the default's
   run: [band_2pct, friedman]
   variants:

@@ -45,7 +45,9 @@ __all__ = [
     "RESULT_VERDICTS",
     "VERDICT_RANK",
     "ReadingsError",
+    "SEARCH_METHODS",
     "axis_ids",
+    "best_reading",
     "claim_robustness",
     "coordinate_ascent",
     "design",
@@ -53,6 +55,7 @@ __all__ = [
     "full_reading",
     "joint_inconsistency",
     "leaf_paths",
+    "neighbours",
     "load_readings",
     "reading_config",
     "reading_id",
@@ -63,6 +66,7 @@ __all__ = [
     "refuted_by",
     "result_claims",
     "score",
+    "search_frontier",
     "validate_readings",
     "verdict_counts",
     "verdict_matrix",
@@ -307,15 +311,66 @@ def score(audit: pd.DataFrame) -> int:
     return verdict_counts(audit)["n_reproduced"]
 
 
-def coordinate_ascent(space: dict, start: Mapping[str, int], evaluate: Callable[[dict], pd.DataFrame], *,
-                      max_rounds: int = 10, known: Mapping[str, pd.DataFrame] | None = None) -> dict:
-    """Search for the best-fitting reading by coordinate ascent on :func:`score`.
+SEARCH_METHODS = ("coordinate", "steepest")
 
-    From ``start`` (the design's best reading), each round visits the axes in file order; for an
-    axis it evaluates every other value with the other axes held, and moves to the value with
-    the highest score if that is strictly higher than the current one (ties keep the current
-    value, so the search terminates). It stops after a round without a move, or after
-    ``max_rounds``. ``evaluate(reading) -> audit`` runs a reading; ``known`` (``reading_id ->
+
+class _Pending(Exception):
+    """The search needs audits of these readings before it can go on."""
+
+    def __init__(self, readings: list[dict]):
+        super().__init__(f"{len(readings)} reading(s) to run")
+        self.readings = readings
+
+
+def neighbours(space: dict, reading: Mapping[str, int], axis: str | None = None) -> list[dict]:
+    """The readings that differ from ``reading`` on exactly one axis (only ``axis``, if given),
+    in file order of axes and values."""
+    current = full_reading(space, reading)
+    return [{**current, a["id"]: v} for a in space["axes"] if axis in (None, a["id"])
+            for v in range(len(a["values"])) if v != current[a["id"]]]
+
+
+def _ascent(space: dict, start: Mapping[str, int], scores: Callable[[list[dict]], list[int]], method: str,
+            max_rounds: int) -> dict:
+    """The search itself; ``scores(batch)`` scores a batch of readings (or raises ``_Pending``)."""
+    if method not in SEARCH_METHODS:
+        raise ReadingsError(f"unknown search method {method!r}; expected one of {SEARCH_METHODS}")
+    current = full_reading(space, start)
+    cur = scores([current])[0]
+    start_id, start_score = reading_id(space, current), cur
+    path, rounds = [start_id], 0
+    batches = [[a["id"]] for a in space["axes"]] if method == "coordinate" else [None]
+    for rounds in range(1, max_rounds + 1):
+        moved = False
+        for batch in batches:
+            cand = neighbours(space, current, batch[0] if batch else None)
+            got = scores(cand)
+            if got and max(got) > cur:                      # strict: ties keep the current reading
+                k = int(np.argmax(got))                     # first best in file order
+                current, cur, moved = cand[k], got[k], True
+                path.append(reading_id(space, current))
+        if not moved:
+            break
+    return {"best": current, "best_id": reading_id(space, current), "score": cur, "start_id": start_id,
+            "start_score": start_score, "rounds": rounds, "path": path}
+
+
+def coordinate_ascent(space: dict, start: Mapping[str, int], evaluate: Callable[[dict], pd.DataFrame], *,
+                      max_rounds: int = 10, known: Mapping[str, pd.DataFrame] | None = None,
+                      method: str = "coordinate") -> dict:
+    """Search for the best-fitting reading, the one whose audit reproduces most result claims
+    (:func:`score`).
+
+    ``method="coordinate"`` (coordinate ascent): from ``start`` (the design's best reading), each
+    round visits the axes in file order; for an axis it evaluates every other value with the
+    other axes held, and moves to the best of them if its score is strictly higher than the
+    current one (ties keep the current value, and among equal better values the first in file
+    order wins, so the search is deterministic and terminates). ``method="steepest"``: each
+    round evaluates every one-axis neighbour of the current reading at once and moves to the
+    best; fewer sequential steps, so better suited to a workflow that runs each round as one
+    batch (see :func:`search_frontier`). Both stop after a round without a move, or after
+    ``max_rounds``; both find a reading no single-axis change improves, not necessarily the
+    global best. ``evaluate(reading) -> audit`` runs a reading; ``known`` (``reading_id ->
     audit``) are audits already run, never run again.
 
     Returns ``{"best": reading, "best_id", "score", "start_id", "start_score", "rounds",
@@ -325,35 +380,53 @@ def coordinate_ascent(space: dict, start: Mapping[str, int], evaluate: Callable[
     audits = dict(known or {})
     evaluated: dict[str, int] = {}
 
-    def run(reading: dict) -> int:
-        rid = reading_id(space, reading)
-        if rid not in audits:
-            audits[rid] = evaluate(dict(reading))
-        evaluated[rid] = score(audits[rid])
-        return evaluated[rid]
+    def scores(batch: list[dict]) -> list[int]:
+        out = []
+        for reading in batch:
+            rid = reading_id(space, reading)
+            if rid not in audits:
+                audits[rid] = evaluate(dict(reading))
+            evaluated[rid] = score(audits[rid])
+            out.append(evaluated[rid])
+        return out
 
-    current = full_reading(space, start)
-    cur = run(current)
-    start_id, start_score = reading_id(space, current), cur
-    path, rounds = [start_id], 0
-    for rounds in range(1, max_rounds + 1):
-        moved = False
-        for axis in space["axes"]:
-            best_v, best_s = current[axis["id"]], cur
-            for v in range(len(axis["values"])):
-                if v == current[axis["id"]]:
-                    continue
-                s = run({**current, axis["id"]: v})
-                if s > best_s:
-                    best_v, best_s = v, s
-            if best_v != current[axis["id"]]:
-                current, cur, moved = {**current, axis["id"]: best_v}, best_s, True
-                path.append(reading_id(space, current))
-        if not moved:
-            break
-    return {"best": current, "best_id": reading_id(space, current), "score": cur, "start_id": start_id,
-            "start_score": start_score, "rounds": rounds, "path": path, "evaluated": evaluated,
-            "audits": {k: audits[k] for k in evaluated}}
+    res = _ascent(space, start, scores, method, max_rounds)
+    return {**res, "evaluated": evaluated, "audits": {k: audits[k] for k in evaluated}}
+
+
+def search_frontier(space: dict, start: Mapping[str, int], audits: Mapping[str, pd.DataFrame], *,
+                    max_rounds: int = 10, method: str = "steepest") -> tuple[list[dict], dict | None]:
+    """The search of :func:`coordinate_ascent` replayed on the audits run so far.
+
+    Returns ``(to_run, result)``: the readings whose audits the search needs next (one batch:
+    all neighbours for ``steepest``, one axis's values for ``coordinate``) and ``None``; or
+    ``([], result)`` once the search is complete (``result`` as :func:`coordinate_ascent`
+    returns it, without ``audits``). A workflow loops: run ``to_run``, add their audits, call
+    again; with the same audits it gives the same answer as :func:`coordinate_ascent`.
+    """
+    evaluated: dict[str, int] = {}
+
+    def scores(batch: list[dict]) -> list[int]:
+        missing = [r for r in batch if reading_id(space, r) not in audits]
+        if missing:
+            raise _Pending(missing)
+        for r in batch:
+            evaluated[reading_id(space, r)] = score(audits[reading_id(space, r)])
+        return [evaluated[reading_id(space, r)] for r in batch]
+
+    try:
+        res = _ascent(space, start, scores, method, max_rounds)
+    except _Pending as p:
+        return p.readings, None
+    return [], {**res, "evaluated": evaluated}
+
+
+def best_reading(audits: Mapping[str, pd.DataFrame]) -> str:
+    """The id of the audited reading with the highest :func:`score` (the first, in ``audits``
+    order, among ties): the start of the search."""
+    if not audits:
+        raise ReadingsError("no audits to choose from")
+    return max(audits, key=lambda rid: (score(audits[rid]), -list(audits).index(rid)))
 
 
 # ------------------------------------------------------------------ report tables

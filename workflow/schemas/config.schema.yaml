@@ -3,7 +3,7 @@ description: Configuration of the PDN reproduction study. Angles in degrees, tim
 type: object
 additionalProperties: false
 required: [seed, simulation, plant, controllers, metrics, workspace, calibration, rbf, regulation,
-           montecarlo, disturbance, tracking, statistics, sensitivity]
+           montecarlo, disturbance, tracking, statistics, sensitivity, readings]
 $defs:
   pos: {type: number, exclusiveMinimum: 0}
   pair: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
@@ -192,6 +192,16 @@ properties:
       bootstrap_resamples: {type: integer, minimum: 100}
       ci_method: {enum: [percentile, BCa]}
       test: {enum: [kruskal, friedman]}
+  readings:
+    type: object
+    additionalProperties: false
+    description: "the reading space (data/readings.yaml): design size, robustness threshold, search"
+    required: [n_sample, robust_fraction, search_method, search_max_rounds]
+    properties:
+      n_sample: {type: integer, minimum: 0, maximum: 100000, description: "sampled readings beyond the one-at-a-time set"}
+      robust_fraction: {type: number, exclusiveMinimum: 0, maximum: 1}
+      search_method: {enum: [coordinate, steepest]}
+      search_max_rounds: {type: integer, minimum: 1, maximum: 100}
   sensitivity:
     type: object
     additionalProperties: false
