@@ -457,3 +457,13 @@ def test_best_reading_is_the_first_of_the_top_scores():
     assert R.best_reading(audits) == "r1"
     with pytest.raises(R.ReadingsError):
         R.best_reading({})
+
+
+def test_changed_keys_name_only_what_differs(cfg, toy):
+    assert R.changed_keys(cfg, toy, {}) == []
+    assert R.changed_keys(cfg, toy, {"perturbed": 1, "band": 1}) == [
+        "metrics.settling_band", "montecarlo.mode", "montecarlo.perturb"]
+    # perturb "all" is the default: a value that repeats the default changes nothing there
+    half = copy.deepcopy(toy)
+    half["axes"][1]["values"][1]["set"] = {"montecarlo": {"mode": "physical", "perturb": "all"}}
+    assert R.changed_keys(cfg, half, {"perturbed": 1}) == ["montecarlo.mode"]

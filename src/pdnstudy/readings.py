@@ -21,6 +21,8 @@ Pure functions, no file paths and no simulation:
 * :func:`readings_table`, :func:`claim_robustness`, :func:`joint_inconsistency`,
   :func:`refutations`: the report tables.
 
+The method, the axes and the tables are described in ``docs/reading_space.md``.
+
 Audits are DataFrames with columns ``claim_id``, ``verdict`` and ``kind`` (``result``,
 ``consistency``, ``setup``); a missing ``kind`` column or value counts as ``result``. Only
 ``result`` claims are counted and scored.
@@ -43,11 +45,12 @@ __all__ = [
     "DEFAULT_READING_ID",
     "READINGS_STREAM",
     "RESULT_VERDICTS",
+    "SEARCH_METHODS",
     "VERDICT_RANK",
     "ReadingsError",
-    "SEARCH_METHODS",
     "axis_ids",
     "best_reading",
+    "changed_keys",
     "claim_robustness",
     "coordinate_ascent",
     "design",
@@ -55,8 +58,8 @@ __all__ = [
     "full_reading",
     "joint_inconsistency",
     "leaf_paths",
-    "neighbours",
     "load_readings",
+    "neighbours",
     "reading_config",
     "reading_id",
     "reading_label",
@@ -212,6 +215,14 @@ def _choices(space: dict, reading: Mapping[str, int]) -> dict[str, str]:
     """``{axis id: value id}`` of the reading's non-default choices."""
     full = full_reading(space, reading)
     return {a["id"]: a["values"][full[a["id"]]]["id"] for a in space["axes"] if full[a["id"]]}
+
+
+def changed_keys(cfg: dict, space: dict, reading: Mapping[str, int]) -> list[str]:
+    """The dotted config keys whose value the reading changes from ``cfg`` (sorted): what a
+    content-addressed workflow hashes differently, so the stages reading none of them are shared
+    with the default."""
+    over = leaf_paths(reading_overrides(space, reading))
+    return sorted(".".join(map(str, p)) for p, v in over.items() if _get(cfg, p) != v)
 
 
 def reading_id(space: dict, reading: Mapping[str, int]) -> str:
