@@ -99,6 +99,8 @@ readings:                         # the reading space of data/readings.yaml (pdn
   robust_fraction: 0.9            # a claim is robust when this share of readings gives the default's verdict
   search_method: coordinate       # coordinate | steepest: search for the best-fitting reading
   search_max_rounds: 10
+  n_blocks: 4                     # sampled readings share at most this many combinations of the axes
+                                  # that change the calibration (0: an unblocked sample)
 
 sensitivity:                      # variants of the same rules: only overrides are listed
   run: [band_2pct, sd_10pct, physical, horizon_5s, friedman]

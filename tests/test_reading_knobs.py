@@ -241,3 +241,12 @@ def test_tracking_initial_state_and_reference(cfg, network, short_owl, initial_s
         np.testing.assert_allclose(qd[0], short_owl[0], atol=1e-12)
         np.testing.assert_allclose(qd[per // 2], 0.5 * (short_owl[0] + short_owl[1]), atol=1e-9)
         assert len(np.unique(qd[:per, 0])) == per                          # moves at every sample
+
+
+def test_workspace_points_reads_the_seed_only_when_seeded(cfg):
+    sections = {"workspace": cfg["workspace"], "plant": cfg["plant"]}            # what the stage gets today
+    np.testing.assert_array_equal(W.workspace_points(sections)["qd_deg"], W.workspace_points(cfg)["qd_deg"])
+    seeded = copy.deepcopy(sections)
+    seeded["workspace"]["layout"] = "scatter"
+    with pytest.raises(ValueError, match="seed"):
+        W.workspace_points(seeded)

@@ -467,3 +467,28 @@ def test_changed_keys_name_only_what_differs(cfg, toy):
     half = copy.deepcopy(toy)
     half["axes"][1]["values"][1]["set"] = {"montecarlo": {"mode": "physical", "perturb": "all"}}
     assert R.changed_keys(cfg, half, {"perturbed": 1}) == ["montecarlo.mode"]
+
+
+def test_blocked_design_shares_the_expensive_axes(space, cfg):
+    expensive = R.axes_touching(space, ["workspace", "simulation", "plant", "metrics", "calibration", "controllers"])
+    assert {"calibration_objective", "workspace_layout", "settling_band", "torque_saturation"} <= set(expensive)
+    assert "mc_sd" not in expensive and "owl_geometry" not in expensive
+    free = R.design(space, cfg["seed"], 64)
+    blocked = R.design(space, cfg["seed"], 64, blocked_axes=expensive, n_blocks=4)
+    assert [r["reading_id"] for r in blocked if r["role"] != "sample"] == \
+        [r["reading_id"] for r in free if r["role"] != "sample"]            # same default and one-at-a-time part
+    combos = lambda rows: {tuple(r["reading"][a] for a in expensive) for r in rows if r["role"] == "sample"}  # noqa: E731
+    assert len(combos(blocked)) <= 4 < len(combos(free))
+    assert sum(r["role"] == "sample" for r in blocked) == 64
+    assert len({r["reading_id"] for r in blocked}) == len(blocked)
+    assert blocked == R.design(space, cfg["seed"], 64, blocked_axes=expensive, n_blocks=4)   # deterministic
+    with pytest.raises(R.ReadingsError, match="blocked"):
+        R.design(space, cfg["seed"], 4, blocked_axes=["nope"], n_blocks=2)
+
+
+def test_blocked_design_exhausts_exactly_its_subspace(toy):
+    # one block (the default's sd) x 2 x 3 = 6 pooled readings; the one-at-a-time part adds sd=v1, v2
+    d = R.design(toy, 3, 64, blocked_axes=["sd"], n_blocks=1)
+    assert sum(r["role"] != "sample" for r in d) == 1 + 2 + 1 + 2
+    assert {r["reading"]["sd"] for r in d if r["role"] == "sample"} == {0}
+    assert len(d) == 6 + 2                                                   # the pooled 6, plus sd = v1, v2

@@ -104,6 +104,7 @@ readings:
   robust_fraction: 0.9
   search_method: coordinate
   search_max_rounds: 10
+  n_blocks: 4
 
 sensitivity:                      # two variants: one reruns the Monte Carlo, one reuses the default's
   run: [band_2pct, friedman]

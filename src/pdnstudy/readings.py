@@ -48,6 +48,7 @@ __all__ = [
     "SEARCH_METHODS",
     "VERDICT_RANK",
     "ReadingsError",
+    "axes_touching",
     "axis_ids",
     "best_reading",
     "changed_keys",
@@ -243,8 +244,15 @@ def reading_label(space: dict, reading: Mapping[str, int]) -> str:
     return "; ".join(f"{k}={v}" for k, v in choices.items()) or DEFAULT_READING_ID
 
 
-def design(space: dict, seed: int, n_sample: int = 64,
-           valid: Callable[[dict], bool] | None = None) -> list[dict]:
+def axes_touching(space: dict, section_names: Sequence[str]) -> list[str]:
+    """The axes some value of which sets a key in one of the top-level config ``section_names``
+    (e.g. the sections the calibration stage reads: the axes that make a reading recalibrate)."""
+    names = set(section_names)
+    return [a["id"] for a in space["axes"] if any(set(v["set"]) & names for v in a["values"])]
+
+
+def design(space: dict, seed: int, n_sample: int = 64, valid: Callable[[dict], bool] | None = None, *,
+           blocked_axes: Sequence[str] = (), n_blocks: int = 0) -> list[dict]:
     """The readings to run, in a stable order, without duplicates.
 
     1. the default (role ``default``);
@@ -254,12 +262,22 @@ def design(space: dict, seed: int, n_sample: int = 64,
        ``numpy.random.default_rng(SeedSequence(seed, spawn_key=(4,)))`` (role ``sample``),
        skipping those already in the design (fewer only if the space is exhausted).
 
+    Blocking (a split-plot sample): with ``blocked_axes`` and ``n_blocks > 0``, the sample first
+    draws a pool of ``n_blocks`` distinct combinations of the blocked axes (the default's
+    combination first), and each sampled reading takes one of them (uniformly) with the other
+    axes drawn freely. So the sample holds at most ``n_blocks`` distinct combinations of
+    expensive axes (e.g. those of :func:`axes_touching` the calibration's sections), and the
+    stages they feed are shared; the one-at-a-time part still visits every value.
+
     ``valid(reading)`` (optional) rejects readings, e.g. configs that fail a check; rejected
     sampled readings are redrawn. Returns a list of ``{"reading_id", "role", "reading"}``
     with ``reading`` the full ``{axis id: value index}``.
     """
     axes = space["axes"]
     sizes = [len(a["values"]) for a in axes]
+    unknown = sorted(set(blocked_axes) - set(axis_ids(space)))
+    if unknown:
+        raise ReadingsError(f"unknown blocked axis id(s) {unknown}")
     out, seen = [], set()
 
     def add(idx: tuple, role: str) -> bool:
@@ -279,11 +297,24 @@ def design(space: dict, seed: int, n_sample: int = 64,
             idx[i] = v
             add(tuple(idx), "one_at_a_time")
     rng = np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=(READINGS_STREAM,)))
-    total = math.prod(sizes)
+    blocked = [i for i, a in enumerate(axes) if a["id"] in set(blocked_axes)] if n_blocks > 0 else []
+    pool = [tuple([0] * len(blocked))]
+    n_combos = math.prod(sizes[i] for i in blocked)
+    while blocked and len(pool) < min(n_blocks, n_combos):
+        combo = tuple(int(rng.integers(sizes[i])) for i in blocked)
+        if combo not in pool:
+            pool.append(combo)
+    # the sampled subspace (pooled blocks x free axes), and how much of it the design already holds
+    total = math.prod(sizes) // n_combos * len(pool)
+    held = sum(tuple(idx[i] for i in blocked) in pool for idx in seen)
     drawn = 0
-    while drawn < n_sample and len(seen) < total:
-        idx = tuple(int(rng.integers(n)) for n in sizes)
-        drawn += add(idx, "sample")
+    while drawn < n_sample and held < total:
+        idx = [int(rng.integers(n)) for n in sizes]
+        if blocked:
+            for i, v in zip(blocked, pool[int(rng.integers(len(pool)))]):
+                idx[i] = v
+        held += tuple(idx) not in seen
+        drawn += add(tuple(idx), "sample")
     return out
 
 

@@ -32,7 +32,7 @@ SPLITS = ("checkerboard", "random")
 
 def _rng(seed, k: int) -> np.random.Generator:
     if seed is None:
-        raise ValueError("a seeded layout or split needs the config seed")
+        raise ValueError("a seeded workspace layout or split needs the config seed (pass the seed section to the stage)")
     return np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=(WORKSPACE_STREAM, k)))
 
 
@@ -85,7 +85,11 @@ def in_hull(points, hull_points) -> np.ndarray:
 
 
 def workspace_points(cfg: dict) -> dict:
-    """:func:`grid_points` with every option from the config (``workspace``, ``plant.l_m``, ``seed``)."""
+    """:func:`grid_points` with every option from the config (``workspace``, ``plant.l_m``, ``seed``).
+
+    ``seed`` is only needed (and only read) by the seeded layout and split, so a stage given
+    just the ``workspace`` and ``plant`` sections still builds the default grid.
+    """
     ws = cfg["workspace"]
     return grid_points(ws["q1_range_deg"], ws["q2_range_deg"], ws["grid"], cfg["plant"]["l_m"],
-                       layout=ws["layout"], split=ws["split"], seed=cfg["seed"])
+                       layout=ws["layout"], split=ws["split"], seed=cfg.get("seed"))

@@ -196,12 +196,13 @@ properties:
     type: object
     additionalProperties: false
     description: "the reading space (data/readings.yaml): design size, robustness threshold, search"
-    required: [n_sample, robust_fraction, search_method, search_max_rounds]
+    required: [n_sample, robust_fraction, search_method, search_max_rounds, n_blocks]
     properties:
       n_sample: {type: integer, minimum: 0, maximum: 100000, description: "sampled readings beyond the one-at-a-time set"}
       robust_fraction: {type: number, exclusiveMinimum: 0, maximum: 1}
       search_method: {enum: [coordinate, steepest]}
       search_max_rounds: {type: integer, minimum: 1, maximum: 100}
+      n_blocks: {type: integer, minimum: 0, description: "combinations of the calibration's axes in the sample; 0 = unblocked"}
   sensitivity:
     type: object
     additionalProperties: false
