@@ -269,7 +269,7 @@ def ten_audits():
 
 
 def test_claim_robustness_by_hand(ten_audits):
-    t = R.claim_robustness(ten_audits).set_index("claim_id")
+    t = R.claim_robustness(ten_audits, threshold=0.9).set_index("claim_id")
     assert list(t.index) == ["a", "b", "c"]                              # consistency claim left out
     assert list(t.columns) == ["verdict_default", "n_readings", "n_reproduced", "fraction_reproduced",
                                "best_reading_id", "verdict_best", "robustness", "fraction_same_as_default"]
@@ -289,7 +289,7 @@ def test_claim_robustness_by_hand(ten_audits):
     t80 = R.claim_robustness(ten_audits, threshold=0.7).set_index("claim_id")
     assert t80.loc["b", "robustness"] == "robust"
     with pytest.raises(R.ReadingsError, match="default"):
-        R.claim_robustness({"r1": ten_audits["r1"]})
+        R.claim_robustness({"r1": ten_audits["r1"]}, threshold=0.9)
 
 
 def test_joint_inconsistency_by_hand():
@@ -372,7 +372,7 @@ def test_coordinate_ascent_finds_the_optimum_of_a_separable_score():
     start = {"x0": 0, "x1": 3, "x2": 2}
     known = {R.reading_id(space, start): evaluate(start)}
     calls.clear()
-    res = R.coordinate_ascent(space, start, evaluate, known=known)
+    res = R.coordinate_ascent(space, start, evaluate, known=known, max_rounds=10)
     assert res["best"] == target and res["score"] == 30
     assert res["start_score"] == 30 - (2 + 2 * 2 + 3 * 2)
     assert len(calls) == len(set(calls))                                 # nothing evaluated twice
@@ -389,13 +389,13 @@ def test_coordinate_ascent_stops_at_a_coordinatewise_optimum():
     def evaluate(reading):
         return _audit_with_score({(0, 0): 10, (1, 0): 5, (0, 1): 5, (1, 1): 20}[(reading["x0"], reading["x1"])])
 
-    res = R.coordinate_ascent(space, {"x0": 0, "x1": 0}, evaluate)
+    res = R.coordinate_ascent(space, {"x0": 0, "x1": 0}, evaluate, max_rounds=10)
     assert res["best"] == {"x0": 0, "x1": 0} and res["score"] == 10 and res["rounds"] == 1
     # axes are visited in file order: from (1, 0), x0 moves back to (0, 0) first and stays there
-    res = R.coordinate_ascent(space, {"x0": 1, "x1": 0}, evaluate)
+    res = R.coordinate_ascent(space, {"x0": 1, "x1": 0}, evaluate, max_rounds=10)
     assert res["best"] == {"x0": 0, "x1": 0} and res["path"] == [res["start_id"], "default"]
     # from (0, 1), x0 reaches the optimum (1, 1)
-    res = R.coordinate_ascent(space, {"x0": 0, "x1": 1}, evaluate)
+    res = R.coordinate_ascent(space, {"x0": 0, "x1": 1}, evaluate, max_rounds=10)
     assert res["best"] == {"x0": 1, "x1": 1} and res["score"] == 20
 
 
@@ -432,10 +432,10 @@ def test_search_frontier_replays_the_search_batch_by_batch(method):
                                  + 3 * (reading["x0"] == 1 and reading["x1"] == 3))
 
     start = {"x0": 0, "x1": 0, "x2": 2, "x3": 0}
-    direct = R.coordinate_ascent(space, start, evaluate, method=method)
+    direct = R.coordinate_ascent(space, start, evaluate, method=method, max_rounds=10)
     audits, batches = {}, 0
     while True:
-        to_run, result = R.search_frontier(space, start, audits, method=method)
+        to_run, result = R.search_frontier(space, start, audits, method=method, max_rounds=10)
         if not to_run:
             break
         batches += 1
@@ -449,7 +449,7 @@ def test_search_frontier_replays_the_search_batch_by_batch(method):
         assert batches == 1 + len(result["path"])
         assert len(R.neighbours(space, start)) == 2 + 3 + 2 + 1
     with pytest.raises(R.ReadingsError, match="method"):
-        R.coordinate_ascent(space, start, evaluate, method="annealing")
+        R.coordinate_ascent(space, start, evaluate, method="annealing", max_rounds=10)
 
 
 def test_best_reading_is_the_first_of_the_top_scores():

@@ -81,7 +81,6 @@ DEFAULT_READING_ID = "default"
 RESULT_VERDICTS = ("reproduced", "partly", "not reproduced", "not checkable")
 #: Order of result verdicts, best first, for "the best verdict any reading gives".
 VERDICT_RANK = {"reproduced": 3, "partly": 2, "not reproduced": 1, "not checkable": 0}
-ROBUST_FRACTION = 0.9
 ROBUST, DEPENDS = "robust", "depends on reading"
 
 
@@ -251,7 +250,7 @@ def axes_touching(space: dict, section_names: Sequence[str]) -> list[str]:
     return [a["id"] for a in space["axes"] if any(set(v["set"]) & names for v in a["values"])]
 
 
-def design(space: dict, seed: int, n_sample: int = 64, valid: Callable[[dict], bool] | None = None, *,
+def design(space: dict, seed: int, n_sample: int, valid: Callable[[dict], bool] | None = None, *,
            blocked_axes: Sequence[str] = (), n_blocks: int = 0) -> list[dict]:
     """The readings to run, in a stable order, without duplicates.
 
@@ -398,7 +397,7 @@ def _ascent(space: dict, start: Mapping[str, int], scores: Callable[[list[dict]]
 
 
 def coordinate_ascent(space: dict, start: Mapping[str, int], evaluate: Callable[[dict], pd.DataFrame], *,
-                      max_rounds: int = 10, known: Mapping[str, pd.DataFrame] | None = None,
+                      max_rounds: int, known: Mapping[str, pd.DataFrame] | None = None,
                       method: str = "coordinate") -> dict:
     """Search for the best-fitting reading, the one whose audit reproduces most result claims
     (:func:`score`).
@@ -437,7 +436,7 @@ def coordinate_ascent(space: dict, start: Mapping[str, int], evaluate: Callable[
 
 
 def search_frontier(space: dict, start: Mapping[str, int], audits: Mapping[str, pd.DataFrame], *,
-                    max_rounds: int = 10, method: str = "steepest") -> tuple[list[dict], dict | None]:
+                    max_rounds: int, method: str) -> tuple[list[dict], dict | None]:
     """The search of :func:`coordinate_ascent` replayed on the audits run so far.
 
     Returns ``(to_run, result)``: the readings whose audits the search needs next (one batch:
@@ -501,7 +500,7 @@ def readings_table(space: dict, rows: Sequence[dict], audits: Mapping[str, pd.Da
 
 
 def claim_robustness(audits: Mapping[str, pd.DataFrame], default_id: str = DEFAULT_READING_ID,
-                     threshold: float = ROBUST_FRACTION) -> pd.DataFrame:
+                     *, threshold: float) -> pd.DataFrame:
     """``reports/tables/claim_robustness.csv``, one row per result claim.
 
     Columns ``claim_id, verdict_default, n_readings, n_reproduced, fraction_reproduced,
