@@ -492,3 +492,14 @@ def test_blocked_design_exhausts_exactly_its_subspace(toy):
     assert sum(r["role"] != "sample" for r in d) == 1 + 2 + 1 + 2
     assert {r["reading"]["sd"] for r in d if r["role"] == "sample"} == {0}
     assert len(d) == 6 + 2                                                   # the pooled 6, plus sd = v1, v2
+
+
+def test_report_tables_bundle(toy):
+    rows = R.design(toy, 1, 0)
+    a, b = rows[0]["reading_id"], rows[1]["reading_id"]
+    audits = {b: audit({"x": REP, "y": NOT}), a: audit({"x": NOT, "y": REP})}
+    t = R.report_tables({**toy, "checks": []}, rows, audits, threshold=0.9)
+    assert list(t["readings"]["reading_id"]) == [a, b]                     # design order, not audit order
+    assert set(zip(t["joint_inconsistency"]["claim_a"], t["joint_inconsistency"]["claim_b"])) == {("x", "y")}
+    assert list(t["claim_robustness"]["robustness"]) == ["depends on reading"] * 2
+    assert t["refutations"].empty

@@ -68,6 +68,7 @@ __all__ = [
     "readings_table",
     "refutations",
     "refuted_by",
+    "report_tables",
     "result_claims",
     "score",
     "search_frontier",
@@ -606,3 +607,16 @@ def refuted_by(refutation_df: pd.DataFrame) -> dict[str, list[str]]:
     """``{reading_id: [check ids that refute it]}`` (readings no check refutes are left out)."""
     hit = refutation_df[refutation_df["refuted"].astype(bool)]
     return {rid: list(g["check_id"]) for rid, g in hit.groupby("reading_id", sort=False)}
+
+
+def report_tables(space: dict, rows: Sequence[dict], audits: Mapping[str, pd.DataFrame], *, threshold: float,
+                  default_id: str = DEFAULT_READING_ID) -> dict[str, pd.DataFrame]:
+    """Every table of the reading space from the audits of ``rows`` (the design, then any searched
+    readings): ``readings``, ``claim_robustness``, ``joint_inconsistency`` and ``refutations``
+    (one row per reading and check). ``threshold`` is config ``readings.robust_fraction``."""
+    order = [r["reading_id"] for r in rows if r["reading_id"] in audits]
+    ordered = {rid: audits[rid] for rid in dict.fromkeys(order)}
+    ref = refutations(space["checks"], ordered)
+    return {"readings": readings_table(space, rows, ordered, refuted_by(ref)),
+            "claim_robustness": claim_robustness(ordered, default_id, threshold=threshold),
+            "joint_inconsistency": joint_inconsistency(ordered), "refutations": ref}
