@@ -7,7 +7,9 @@
 # a short quote, and `says`: states | ambiguous | silent), and `values`. The first value is the
 # default reading (what config/config.yaml does today); each value has an `id`, a one-line
 # `reason` and `set`, a partial config merged over the default (the config keys it sets).
-# A reading picks one value per axis; two axes never set the same key.
+# A value may list `moot` axes, which have no effect under it (set back to their default, so
+# readings that differ only there are one reading). A reading picks one value per axis; two axes
+# never set the same key.
 #
 # `checks`: numbers the paper reports that some readings cannot produce. A reading is refuted by
 # a check when the reproduced quantity (a width hi - lo or a ratio num / den of two audited
@@ -35,7 +37,7 @@ axes:
       - {id: truncnorm, reason: "the words: a Gaussian truncated at +-15 %",
          set: {montecarlo: {distribution: truncnorm}}}
       - {id: uniform, reason: "+-15 % read as the range of a uniform draw (rel_sd unused), a common Monte Carlo default",
-         set: {montecarlo: {distribution: uniform}}}
+         set: {montecarlo: {distribution: uniform}}, moot: [mc_sd]}
   - id: mc_perturbed
     what: which plant parameters are perturbed
     paper: {section: "4.2", says: ambiguous,

@@ -477,7 +477,10 @@ def test_blocked_design_shares_the_expensive_axes(space, cfg):
     blocked = R.design(space, cfg["seed"], 64, blocked_axes=expensive, n_blocks=4)
     assert [r["reading_id"] for r in blocked if r["role"] != "sample"] == \
         [r["reading_id"] for r in free if r["role"] != "sample"]            # same default and one-at-a-time part
-    combos = lambda rows: {tuple(r["reading"][a] for a in expensive) for r in rows if r["role"] == "sample"}  # noqa: E731
+
+    def combos(rows):
+        return {tuple(r["reading"][a] for a in expensive) for r in rows if r["role"] == "sample"}
+
     assert len(combos(blocked)) <= 4 < len(combos(free))
     assert sum(r["role"] == "sample" for r in blocked) == 64
     assert len({r["reading_id"] for r in blocked}) == len(blocked)
@@ -503,3 +506,32 @@ def test_report_tables_bundle(toy):
     assert set(zip(t["joint_inconsistency"]["claim_a"], t["joint_inconsistency"]["claim_b"])) == {("x", "y")}
     assert list(t["claim_robustness"]["robustness"]) == ["depends on reading"] * 2
     assert t["refutations"].empty
+
+
+def test_moot_axes_collapse_readings(cfg, schema, toy):
+    """Under a value that makes an axis moot, readings differing only there are one reading."""
+    m = copy.deepcopy(toy)
+    m["axes"][1]["values"][1]["moot"] = ["sd"]            # physical payload: pretend the sd is unused
+    R.validate_readings(m, cfg, schema)
+    a, b = {"perturbed": 1, "sd": 2}, {"perturbed": 1}
+    assert R.canonical_reading(m, a) == {"sd": 0, "perturbed": 1, "band": 0}
+    assert R.reading_id(m, a) == R.reading_id(m, b) and R.reading_config(cfg, m, a) == R.reading_config(cfg, m, b)
+    assert R.reading_id(m, {"sd": 2}) != R.reading_id(m, {"sd": 0})          # not moot under the default
+    d = R.design(m, 1, 64)
+    assert len(d) == 3 * 3 + 1 * 3                                          # sd only varies with perturbed = v0
+    assert all(r["reading"]["sd"] == 0 for r in d if r["reading"]["perturbed"] == 1)
+    bad = copy.deepcopy(m)
+    bad["axes"][1]["values"][1]["moot"] = ["perturbed"]
+    with pytest.raises(R.ReadingsError, match="moot"):
+        R.validate_readings(bad, cfg, schema)
+    bad["axes"][1]["values"][1]["moot"] = []
+    bad["axes"][1]["values"][0]["moot"] = ["sd"]
+    with pytest.raises(R.ReadingsError, match="moot"):
+        R.validate_readings(bad, cfg, schema)
+
+
+def test_schemas_are_valid_json_schemas(schema, config_schema):
+    from jsonschema import Draft202012Validator
+
+    Draft202012Validator.check_schema(schema)
+    Draft202012Validator.check_schema(config_schema)

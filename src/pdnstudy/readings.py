@@ -51,6 +51,7 @@ __all__ = [
     "axes_touching",
     "axis_ids",
     "best_reading",
+    "canonical_reading",
     "changed_keys",
     "claim_robustness",
     "coordinate_ascent",
@@ -83,6 +84,10 @@ RESULT_VERDICTS = ("reproduced", "partly", "not reproduced", "not checkable")
 #: Order of result verdicts, best first, for "the best verdict any reading gives".
 VERDICT_RANK = {"reproduced": 3, "partly": 2, "not reproduced": 1, "not checkable": 0}
 ROBUST, DEPENDS = "robust", "depends on reading"
+#: Consecutive sampled draws without a new reading after which the (sampled part of the) space
+#: counts as exhausted; with thousands of unseen readings left a miss streak this long is
+#: practically impossible, so it only ends the sample of a small space.
+EXHAUSTED_AFTER = 10_000
 
 
 class ReadingsError(ValueError):
@@ -142,7 +147,13 @@ def validate_readings(space: dict, cfg: dict, schema: dict, config_schema: dict 
             if path in owner and owner[path] != axis["id"]:
                 errs.append(f"axes {owner[path]} and {axis['id']} both set {'.'.join(map(str, path))}")
             owner.setdefault(path, axis["id"])
+        for v in axis["values"]:
+            bad = [m for m in v.get("moot", ()) if m not in ids or m == axis["id"]]
+            if bad:
+                errs.append(f"axis {axis['id']}, value {v['id']}: moot axes {bad} must be other axes of the file")
         first = axis["values"][0]
+        if first.get("moot"):
+            errs.append(f"axis {axis['id']}: the default value {first['id']!r} cannot make other axes moot")
         if not errs and deep_merge(cfg, first["set"]) != cfg:
             changed = [".".join(map(str, p)) for p, val in leaf_paths(first["set"]).items() if _get(cfg, p) != val]
             errs.append(f"axis {axis['id']}: the first value {first['id']!r} must be the default config, "
@@ -188,16 +199,29 @@ def full_reading(space: dict, reading: Mapping[str, int]) -> dict[str, int]:
     return out
 
 
+def canonical_reading(space: dict, reading: Mapping[str, int]) -> dict[str, int]:
+    """The full reading with every axis made moot by a chosen value set back to its default.
+
+    A value may declare ``moot: [axis ids]``, axes that have no effect under it (e.g. a uniform
+    perturbation has no sd), so readings differing only there are one reading: they get one id,
+    one config, and the design holds them once.
+    """
+    full = full_reading(space, reading)
+    moot = {m for a in space["axes"] for m in a["values"][full[a["id"]]].get("moot", ())}
+    return {aid: (0 if aid in moot else i) for aid, i in full.items()}
+
+
 def reading_overrides(space: dict, reading: Mapping[str, int]) -> dict:
-    """The partial config of a reading: the deep merge of its values' ``set``.
+    """The partial config of a (canonical) reading: the deep merge of its values' ``set``.
 
     Two values that set the same key to different values are refused (``ReadingsError``);
     the same key to the same value is allowed.
     """
     merged: dict = {}
     seen: dict[tuple, tuple[str, object]] = {}
+    canon = canonical_reading(space, reading)
     for axis in space["axes"]:
-        value = axis["values"][full_reading(space, reading)[axis["id"]]]
+        value = axis["values"][canon[axis["id"]]]
         for path, val in leaf_paths(value["set"]).items():
             if path in seen and seen[path][1] != val:
                 raise ReadingsError(f"conflicting overrides of {'.'.join(map(str, path))}: "
@@ -213,8 +237,8 @@ def reading_config(cfg: dict, space: dict, reading: Mapping[str, int]) -> dict:
 
 
 def _choices(space: dict, reading: Mapping[str, int]) -> dict[str, str]:
-    """``{axis id: value id}`` of the reading's non-default choices."""
-    full = full_reading(space, reading)
+    """``{axis id: value id}`` of the (canonical) reading's non-default choices."""
+    full = canonical_reading(space, reading)
     return {a["id"]: a["values"][full[a["id"]]]["id"] for a in space["axes"] if full[a["id"]]}
 
 
@@ -260,7 +284,8 @@ def design(space: dict, seed: int, n_sample: int, valid: Callable[[dict], bool] 
        ``one_at_a_time``);
     3. ``n_sample`` further readings drawn uniformly from the full factorial with
        ``numpy.random.default_rng(SeedSequence(seed, spawn_key=(4,)))`` (role ``sample``),
-       skipping those already in the design (fewer only if the space is exhausted).
+       skipping those already in the design (fewer only if the space is exhausted:
+       :data:`EXHAUSTED_AFTER` draws in a row give nothing new).
 
     Blocking (a split-plot sample): with ``blocked_axes`` and ``n_blocks > 0``, the sample first
     draws a pool of ``n_blocks`` distinct combinations of the blocked axes (the default's
@@ -281,10 +306,11 @@ def design(space: dict, seed: int, n_sample: int, valid: Callable[[dict], bool] 
     out, seen = [], set()
 
     def add(idx: tuple, role: str) -> bool:
+        reading = canonical_reading(space, dict(zip(axis_ids(space), idx)))
+        idx = tuple(reading.values())
         if idx in seen:
             return False
         seen.add(idx)
-        reading = dict(zip(axis_ids(space), idx))
         if valid is not None and not valid(reading):
             return False
         out.append({"reading_id": reading_id(space, reading), "role": role, "reading": reading})
@@ -304,17 +330,14 @@ def design(space: dict, seed: int, n_sample: int, valid: Callable[[dict], bool] 
         combo = tuple(int(rng.integers(sizes[i])) for i in blocked)
         if combo not in pool:
             pool.append(combo)
-    # the sampled subspace (pooled blocks x free axes), and how much of it the design already holds
-    total = math.prod(sizes) // n_combos * len(pool)
-    held = sum(tuple(idx[i] for i in blocked) in pool for idx in seen)
-    drawn = 0
-    while drawn < n_sample and held < total:
+    drawn = misses = 0
+    while drawn < n_sample and misses < EXHAUSTED_AFTER:
         idx = [int(rng.integers(n)) for n in sizes]
         if blocked:
             for i, v in zip(blocked, pool[int(rng.integers(len(pool)))]):
                 idx[i] = v
-        held += tuple(idx) not in seen
-        drawn += add(tuple(idx), "sample")
+        new = add(tuple(idx), "sample")
+        drawn, misses = drawn + new, 0 if new else misses + 1
     return out
 
 
@@ -377,7 +400,7 @@ def _ascent(space: dict, start: Mapping[str, int], scores: Callable[[list[dict]]
     """The search itself; ``scores(batch)`` scores a batch of readings (or raises ``_Pending``)."""
     if method not in SEARCH_METHODS:
         raise ReadingsError(f"unknown search method {method!r}; expected one of {SEARCH_METHODS}")
-    current = full_reading(space, start)
+    current = canonical_reading(space, start)
     cur = scores([current])[0]
     start_id, start_score = reading_id(space, current), cur
     path, rounds = [start_id], 0
@@ -389,7 +412,7 @@ def _ascent(space: dict, start: Mapping[str, int], scores: Callable[[list[dict]]
             got = scores(cand)
             if got and max(got) > cur:                      # strict: ties keep the current reading
                 k = int(np.argmax(got))                     # first best in file order
-                current, cur, moved = cand[k], got[k], True
+                current, cur, moved = canonical_reading(space, cand[k]), got[k], True
                 path.append(reading_id(space, current))
         if not moved:
             break

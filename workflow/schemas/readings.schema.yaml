@@ -17,6 +17,8 @@ $defs:
       id: {$ref: "#/$defs/slug"}
       reason: {type: string, minLength: 10, description: "one line: why this reading is plausible"}
       set: {type: object, minProperties: 1, description: "partial config merged over the default"}
+      moot: {type: array, uniqueItems: true, items: {$ref: "#/$defs/slug"},
+             description: "axes without effect under this value (set back to their default)"}
 properties:
   version: {const: 1}
   axes:
