@@ -535,3 +535,19 @@ def test_schemas_are_valid_json_schemas(schema, config_schema):
 
     Draft202012Validator.check_schema(schema)
     Draft202012Validator.check_schema(config_schema)
+
+
+def test_searched_readings_can_be_best_but_do_not_count(toy):
+    rows = R.design(toy, 1, 0)[:3]
+    ids = [r["reading_id"] for r in rows]
+    audits = {ids[0]: audit({"x": NOT}), ids[1]: audit({"x": NOT}), ids[2]: audit({"x": PART}),
+              "rsearch": audit({"x": REP})}
+    rows = rows + [{"reading_id": "rsearch", "role": "search", "reading": {"sd": 1, "band": 1}},
+                   {"reading_id": ids[1], "role": "search", "reading": rows[1]["reading"]}]   # revisited
+    t = R.report_tables(toy, rows, audits, threshold=0.5)
+    rob = t["claim_robustness"].iloc[0]
+    assert rob["n_readings"] == 3 and rob["n_reproduced"] == 0                 # the design only
+    assert rob["best_reading_id"] == "rsearch" and rob["verdict_best"] == REP
+    assert rob["robustness"] == "robust"                                        # 2 of 3 = default's verdict
+    assert list(t["readings"]["reading_id"]) == [*ids, "rsearch"]               # each reading once
+    assert list(t["readings"]["role"]) == ["default", "one_at_a_time", "one_at_a_time", "search"]

@@ -524,7 +524,7 @@ def readings_table(space: dict, rows: Sequence[dict], audits: Mapping[str, pd.Da
 
 
 def claim_robustness(audits: Mapping[str, pd.DataFrame], default_id: str = DEFAULT_READING_ID,
-                     *, threshold: float) -> pd.DataFrame:
+                     *, threshold: float, searched: Mapping[str, pd.DataFrame] | None = None) -> pd.DataFrame:
     """``reports/tables/claim_robustness.csv``, one row per result claim.
 
     Columns ``claim_id, verdict_default, n_readings, n_reproduced, fraction_reproduced,
@@ -535,23 +535,33 @@ def claim_robustness(audits: Mapping[str, pd.DataFrame], default_id: str = DEFAU
     the overall best-fitting reading whenever that one gives the claim its best verdict.
     ``robustness`` is ``robust`` when at least ``threshold`` of the readings give the default's
     verdict, else ``depends on reading``.
+
+    ``searched`` (optional): audits of readings the search for the best fit ran beyond the
+    design. They may be the claim's ``best_reading_id`` but do not enter the counts and
+    fractions, which describe the design (the search is a fit, not a sample of the space).
     """
     if default_id not in audits:
         raise ReadingsError(f"the default reading {default_id!r} has no audit")
     m = verdict_matrix(audits)
-    fit = {rid: score(a) for rid, a in audits.items()}
-    order = {rid: i for i, rid in enumerate(audits)}
+    every = dict(audits)                                   # the design first, then the searched readings
+    for rid, a in (searched or {}).items():
+        every.setdefault(rid, a)
+    allm = verdict_matrix(every).reindex(m.index)
+    fit = {rid: score(a) for rid, a in every.items()}
+    order = {rid: i for i, rid in enumerate(every)}
     recs = []
     for cid, row in m.iterrows():
         got = row.dropna()
         vd = row.get(default_id)
-        best = max(got.index, key=lambda r: (VERDICT_RANK.get(got[r], -1), fit[r], -order[r])) if len(got) else None
+        cand = allm.loc[cid].dropna()
+        best = (max(cand.index, key=lambda r: (VERDICT_RANK.get(cand[r], -1), fit[r], -order[r]))
+                if len(cand) else None)
         n = len(got)
         same = float((got == vd).mean()) if n and isinstance(vd, str) else float("nan")
         recs.append({"claim_id": cid, "verdict_default": vd, "n_readings": n,
                      "n_reproduced": int((got == "reproduced").sum()),
                      "fraction_reproduced": float((got == "reproduced").mean()) if n else float("nan"),
-                     "best_reading_id": best, "verdict_best": got[best] if best is not None else None,
+                     "best_reading_id": best, "verdict_best": cand[best] if best is not None else None,
                      "robustness": ROBUST if same >= threshold else DEPENDS,
                      "fraction_same_as_default": same})
     return pd.DataFrame(recs, columns=["claim_id", "verdict_default", "n_readings", "n_reproduced",
@@ -634,12 +644,20 @@ def refuted_by(refutation_df: pd.DataFrame) -> dict[str, list[str]]:
 
 def report_tables(space: dict, rows: Sequence[dict], audits: Mapping[str, pd.DataFrame], *, threshold: float,
                   default_id: str = DEFAULT_READING_ID) -> dict[str, pd.DataFrame]:
-    """Every table of the reading space from the audits of ``rows`` (the design, then any searched
-    readings): ``readings``, ``claim_robustness``, ``joint_inconsistency`` and ``refutations``
-    (one row per reading and check). ``threshold`` is config ``readings.robust_fraction``."""
+    """Every table of the reading space from the audits of ``rows``: the design, then any readings
+    the search ran (role ``search``). Returns ``readings`` (every row with an audit),
+    ``claim_robustness`` (counts and fractions over the design only; the searched readings can
+    be a claim's best reading), ``joint_inconsistency`` (every audited reading) and
+    ``refutations`` (one row per reading and check). ``threshold`` is config
+    ``readings.robust_fraction``."""
     order = [r["reading_id"] for r in rows if r["reading_id"] in audits]
     ordered = {rid: audits[rid] for rid in dict.fromkeys(order)}
+    design_ids = [r["reading_id"] for r in rows if r.get("role") != "search" and r["reading_id"] in audits]
+    in_design = {rid: ordered[rid] for rid in dict.fromkeys(design_ids)}
+    searched = {rid: a for rid, a in ordered.items() if rid not in in_design}
     ref = refutations(space["checks"], ordered)
-    return {"readings": readings_table(space, rows, ordered, refuted_by(ref)),
-            "claim_robustness": claim_robustness(ordered, default_id, threshold=threshold),
+    first = list({r["reading_id"]: r for r in reversed(rows)}.values())[::-1]   # each reading once
+    first = sorted(first, key=lambda r: order.index(r["reading_id"]) if r["reading_id"] in order else len(order))
+    return {"readings": readings_table(space, first, ordered, refuted_by(ref)),
+            "claim_robustness": claim_robustness(in_design, default_id, threshold=threshold, searched=searched),
             "joint_inconsistency": joint_inconsistency(ordered), "refutations": ref}
