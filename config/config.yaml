@@ -1,6 +1,7 @@
 # Default configuration: every number the paper fixes, with the paper's value.
 # Angles in degrees unless a key says otherwise; dynamics run in radians.
 seed: 20251005                    # the one seed; every random stream is split from it (SeedSequence)
+reports_dir: reports              # where the tables, figures and README.md go (another config: another folder)
 
 simulation:
   sample_period_s: 0.0025         # Section 4.3: 2.5 ms

@@ -6,6 +6,7 @@
 # The workspace keeps its 10x10 grid (the 100 points are cheap). The numbers are NOT the paper's:
 # the audit verdicts of this run are a smoke test, not a reproduction.
 seed: 20251005
+reports_dir: .test/reports        # never the committed reports/ (git-ignored)
 
 simulation:
   sample_period_s: 0.0025

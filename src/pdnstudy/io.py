@@ -85,21 +85,49 @@ def markdown_table(df: pd.DataFrame, floatfmt: str = "{:.4g}") -> str:
     return "\n".join([head, sep, *rows]) + "\n"
 
 
+def job_label(log_path) -> str:
+    """The job a rule log belongs to, from its path: ``logs/montecarlo_chunk/<key>/sp0_chunk1.log`` ->
+    ``montecarlo_chunk <key> sp0_chunk1``."""
+    parts = list(Path(log_path).with_suffix("").parts)
+    if "logs" in parts:
+        parts = parts[parts.index("logs") + 1:]
+    return " ".join(parts)
+
+
+class _OneLine(logging.Filter):
+    """Console: progress lines only; tables and other multi-line messages stay in the rule log."""
+
+    def filter(self, record):
+        return record.levelno >= logging.WARNING or "\n" not in record.getMessage()
+
+
 def get_logger(log_path, name="pdnstudy") -> logging.Logger:
-    """A logger writing to the rule's ``log:`` file and to stderr (progress lines)."""
+    """A logger writing to the rule's ``log:`` file, and its one-line messages to stderr.
+
+    Every line names the job (``job_label``). An uncaught exception is written with its
+    traceback to the rule log only; the console gets one line (the message of a
+    ``pdnstudy.verify.StageInputError`` says which file is wrong and how to recover).
+    """
+    label = job_label(log_path)
     logger = logging.getLogger(name)
     logger.handlers.clear()
     logger.setLevel(logging.INFO)
-    fmt = logging.Formatter("%(asctime)s %(levelname)s %(message)s")
-    for h in (logging.FileHandler(log_path, mode="w"), logging.StreamHandler()):
+    fmt = logging.Formatter(f"%(asctime)s %(levelname)s [{label}] %(message)s")
+    to_file = logging.FileHandler(log_path, mode="w")
+    to_console = logging.StreamHandler()
+    to_console.addFilter(_OneLine())
+    for h in (to_file, to_console):
         h.setFormatter(fmt)
         logger.addHandler(h)
     logger.propagate = False
-    previous = sys.excepthook
 
-    def log_uncaught(exc_type, exc, tb):  # a failing job's error also lands in its rule log
-        logger.error("job failed", exc_info=(exc_type, exc, tb))
-        previous(exc_type, exc, tb)
+    def log_uncaught(exc_type, exc, tb):
+        to_file.handle(logger.makeRecord(name, logging.ERROR, __file__, 0, "job failed", None, (exc_type, exc, tb)))
+        to_file.flush()
+        if getattr(exc_type, "one_line", False):
+            print(f"pdnstudy [{label}]: {exc}", file=sys.stderr)
+        else:
+            print(f"pdnstudy [{label}]: {exc_type.__name__}: {exc} (traceback in {log_path})", file=sys.stderr)
 
     sys.excepthook = log_uncaught
     return logger

@@ -1,15 +1,28 @@
+def audit_tables(wildcards):
+    """The result tables the audit with this key reads."""
+    return audit_table_paths(BY_KEY["audit"][wildcards.key]["inputs"])
+
+
+# The sensitivity table lines up the audits of every variant run; its key covers the variant -> audit key list.
+SENSITIVITY = {v: RECORDS[v]["audit"]["key"] for v in VARIANTS}
+SENSITIVITY_KEY = config_hash(SENSITIVITY)
+
+
 rule audit:
-    """Every claim of data/claims.yaml held against this variant's results."""
+    """Every claim of data/claims.yaml held against one key's results."""
     input:
         unpack(audit_tables),
+        manifests=upstream_manifests("audit"),
         claims="data/claims.yaml",
         lib=lib("audit"),
     output:
-        audit="results/{variant}/audit.csv",
+        **stage_outputs("audit"),
+    params:
+        record=record("audit"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/{variant}/audit.log",
+        "logs/audit/{key}.log",
     script:
         "../scripts/audit.py"
 
@@ -17,15 +30,16 @@ rule audit:
 rule sensitivity:
     """Claim x variant -> verdict; claims whose verdict flips first."""
     input:
-        audits=expand("results/{variant}/audit.csv", variant=VARIANTS),
+        audits=[stage_path("audit", k, "audit") for k in SENSITIVITY.values()],
+        manifests=[stage_path("audit", k, "manifest") for k in SENSITIVITY.values()],
         lib=lib("sensitivity"),
     output:
-        table="results/sensitivity.csv",
+        table=f"results/sensitivity/{SENSITIVITY_KEY}/sensitivity.csv",
     params:
-        variants=VARIANTS,
+        variants=SENSITIVITY,
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/sensitivity.log",
+        f"logs/sensitivity/{SENSITIVITY_KEY}.log",
     script:
         "../scripts/sensitivity.py"

@@ -1,19 +1,24 @@
+def calibration_chunks(wildcards):
+    n = BY_KEY["calibration"][wildcards.key]["config"]["calibration"]["chunks"]
+    return [f"results/calibration/{wildcards.key}/chunks/{c}.csv" for c in range(n)]
+
+
 rule calibrate_chunk:
     """Section 4.1: PD gains per workspace point that minimize L2 under the paper's criteria."""
     input:
-        points="results/workspace/points.csv",
-        lib=lib("calibration", "simulate", "metrics", "controllers", "model"),
+        points=upstream("calibration", "workspace", "points"),
+        manifests=upstream_manifests("calibration"),
+        lib=lib("calibrate_chunk"),
     output:
-        gains="results/calibration/chunks/{chunk}.csv",
+        gains="results/calibration/{key}/chunks/{chunk}.csv",
     params:
-        cfg=sections(config, "simulation", "plant", "metrics", "calibration", "controllers"),
-        n_chunks=len(CAL_CHUNKS),
+        record=record("calibration"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/calibration/{chunk}.log",
+        "logs/calibrate_chunk/{key}/chunk{chunk}.log",
     benchmark:
-        "results/benchmarks/calibrate_{chunk}.tsv"
+        "results/benchmarks/calibrate_chunk/{key}/chunk{chunk}.tsv"
     resources:
         mem_mb=2000,
         runtime=30,
@@ -22,14 +27,19 @@ rule calibrate_chunk:
 
 
 rule gather_calibration:
-    """All 100 calibrated points in one table."""
+    """All calibrated points in one table, each chunk checked."""
     input:
-        chunks=expand("results/calibration/chunks/{chunk}.csv", chunk=CAL_CHUNKS),
+        chunks=calibration_chunks,
+        points=upstream("calibration", "workspace", "points"),
+        manifests=upstream_manifests("calibration"),
+        lib=lib("gather_calibration"),
     output:
-        gains="results/calibration/gains.csv",
+        **stage_outputs("calibration"),
+    params:
+        record=record("calibration"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/calibration/gather.log",
+        "logs/gather_calibration/{key}.log",
     script:
-        "../scripts/gather_csv.py"
+        "../scripts/gather_calibration.py"

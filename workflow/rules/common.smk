@@ -1,42 +1,85 @@
-# Shared helpers for the rules: library inputs, chunking, variants.
-from math import ceil
+# Shared helpers of the rules: stage keys of every variant, library inputs, config snapshots.
+# Every stage writes under results/<stage>/<key>/ (pdnstudy.keys); a rule's {key} wildcard picks the
+# record (config entries read + input keys) from BY_KEY, so one job serves every variant with that key.
+import json
 
-from pdnstudy.config import STAGE_SECTIONS, effective_variant, sections, variant_config, variant_names
-from pdnstudy.layout import STAT_TABLES, audit_table_paths
+from pdnstudy.config import config_hash, sections
+from pdnstudy.deps import script_deps
+from pdnstudy.keys import STAGES, select, variant_records
+from pdnstudy.layout import STAGE_FILES, STAT_TABLES, audit_table_paths, stage_outputs, stage_path
 
-VARIANTS = variant_names(config)
-CAL_CHUNKS = list(range(config["calibration"]["chunks"]))
+RECORDS = variant_records(config)  # {variant: {stage: record}}
+VARIANTS = list(RECORDS)
+BY_KEY = {stage: {} for stage in STAGES}
+for _recs in RECORDS.values():
+    for _stage, _rec in _recs.items():
+        BY_KEY[_stage].setdefault(_rec["key"], _rec)
+KEY = {stage: rec["key"] for stage, rec in RECORDS["default"].items()}  # the default's keys
+REPORTS = config["reports_dir"]
+CONFIG_HASH = config_hash(config)
 
 
 wildcard_constraints:
+    key=r"[0-9a-f]{12}",
     chunk=r"\d+",
     sp=r"\d+",
-    variant="|".join(VARIANTS),
 
 
-def lib(*modules):
-    """Library modules a rule's script uses: editing one reruns the rule."""
-    return [f"src/pdnstudy/{m}.py" for m in ("__init__", "config", "io", *modules)]
+def lib(script):
+    """Library files the script imports, transitively (pdnstudy.deps): editing one reruns the rule."""
+    return script_deps(f"workflow/scripts/{script}.py", root=ROOT)
 
 
-def vcfg(wildcards):
-    return variant_config(config, wildcards.variant)
+def record(stage):
+    """The rule's params: what the key covers (one value per key, so never a 'params changed' rerun)."""
+    return lambda w: BY_KEY[stage][w.key]
 
 
-def mc_chunk_files(wildcards):
-    cfg = vcfg(wildcards)
-    n = ceil(cfg["montecarlo"]["trials"] / cfg["montecarlo"]["chunk_size"])
-    return [f"results/{wildcards.variant}/montecarlo/sp{sp}/chunk{c}.npz"
-            for sp in range(len(cfg["montecarlo"]["setpoints_deg"])) for c in range(n)]
+def upstream(stage, source, name):
+    """A file of stage `source` that the job of `stage` with wildcard key reads."""
+    return lambda w: stage_path(source, BY_KEY[stage][w.key]["inputs"][source], name)
 
 
-def mc_source(wildcards):
-    v = effective_variant(config, wildcards.variant, "montecarlo")
-    return {"trials": f"results/{v}/montecarlo/trials.csv", "bands": f"results/{v}/montecarlo/bands.npz"}
+def upstream_manifests(stage):
+    return lambda w: [stage_path(s, k, "manifest") for s, k in BY_KEY[stage][w.key]["inputs"].items()]
 
 
-def audit_tables(wildcards):
-    """The result tables the audit of one variant reads."""
-    v = wildcards.variant
-    return audit_table_paths(v, tracking_variant=effective_variant(config, v, "tracking"),
-                             regulation_variant=effective_variant(config, v, "regulation"))
+def default_file(stage, name):
+    return stage_path(stage, KEY[stage], name)
+
+
+# Config snapshots for the rules with fixed outputs (tables, report): the entries travel in a file whose
+# name is their hash, so a change shows as a new input, not as a params dump in `reason:`.
+SNAPSHOTS = {}
+
+
+def snapshot(*paths):
+    data = select(config, paths) if paths else config
+    h = config_hash(data)
+    SNAPSHOTS[h] = data
+    return f"results/config/{h}.json"
+
+
+def write_variant_table():
+    """logs/variants.tsv: each variant's key per stage (a job's log names its key)."""
+    path = Path("logs/variants.tsv")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    stages = list(STAGES)
+    rows = ["variant\t" + "\t".join(stages)]
+    rows += [v + "\t" + "\t".join(RECORDS[v][s]["key"] for s in stages) for v in VARIANTS]
+    path.write_text("\n".join(rows) + "\n")
+    return path
+
+
+localrules:
+    config_snapshot,
+
+
+rule config_snapshot:
+    """The config entries a fixed-path rule reads, in a file named by their hash."""
+    output:
+        "results/config/{hash}.json",
+    wildcard_constraints:
+        hash=r"[0-9a-f]{12}",
+    run:
+        Path(output[0]).write_text(json.dumps(SNAPSHOTS[wildcards.hash], indent=2, sort_keys=True) + "\n")

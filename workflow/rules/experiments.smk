@@ -1,24 +1,20 @@
-EXPERIMENT_LIB = lib("experiments", "simulate", "metrics", "controllers", "model", "rbf", "tables")
-SIM_SECTIONS = ("simulation", "plant", "controllers", "metrics")
+# The experiments of Section 4 on the fitted network: one job per key (shared by the variants with that key).
 
 
 rule regulation:
-    """Fig. 3-4: the three regulators at one set-point, nominal plant; eq. (13) checked along PD/PDN
-    (per variant, where the variant changes it: the settling band enters its Ts columns)."""
+    """Fig. 3-4: the three regulators at one set-point, nominal plant; eq. (13) checked along PD/PDN."""
     input:
-        network="results/rbf/network.json",
-        lib=EXPERIMENT_LIB + lib("stability"),
+        network=upstream("regulation", "rbf", "network"),
+        manifests=upstream_manifests("regulation"),
+        lib=lib("regulation"),
     output:
-        series="results/{variant}/regulation/timeseries.npz",
-        table="results/{variant}/regulation/regulation.csv",
-        stability="results/{variant}/regulation/stability.csv",
-        tuning="results/{variant}/regulation/tuning_rule.csv",
+        **stage_outputs("regulation"),
     params:
-        cfg=lambda w: sections(vcfg(w), *STAGE_SECTIONS["regulation"]),
+        record=record("regulation"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/{variant}/regulation.log",
+        "logs/regulation/{key}.log",
     script:
         "../scripts/regulation.py"
 
@@ -26,57 +22,64 @@ rule regulation:
 rule disturbance:
     """Fig. 7: a torque pulse after regulation."""
     input:
-        network="results/rbf/network.json",
-        lib=EXPERIMENT_LIB,
+        network=upstream("disturbance", "rbf", "network"),
+        manifests=upstream_manifests("disturbance"),
+        lib=lib("disturbance"),
     output:
-        series="results/disturbance/timeseries.npz",
-        table="results/disturbance/disturbance.csv",
+        **stage_outputs("disturbance"),
     params:
-        cfg=sections(config, *SIM_SECTIONS, "regulation", "disturbance"),
+        record=record("disturbance"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/disturbance.log",
+        "logs/disturbance/{key}.log",
     script:
         "../scripts/disturbance.py"
 
 
 rule tracking:
-    """Fig. 8: point-to-point tracking of the owl (per variant, where the variant changes it)."""
+    """Fig. 8: point-to-point tracking of the owl."""
     input:
-        network="results/rbf/network.json",
-        lib=EXPERIMENT_LIB + lib("owl"),
+        network=upstream("tracking", "rbf", "network"),
+        manifests=upstream_manifests("tracking"),
+        lib=lib("tracking"),
     output:
-        owl="results/{variant}/tracking/owl.csv",
-        series="results/{variant}/tracking/timeseries.npz",
-        table="results/{variant}/tracking/tracking.csv",
+        **stage_outputs("tracking"),
     params:
-        cfg=lambda w: sections(vcfg(w), *STAGE_SECTIONS["tracking"]),
+        record=record("tracking"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/{variant}/tracking.log",
+        "logs/tracking/{key}.log",
     benchmark:
-        "results/benchmarks/{variant}/tracking.tsv"
+        "results/benchmarks/tracking/{key}.tsv"
     script:
         "../scripts/tracking.py"
+
+
+def mc_chunk_files(wildcards):
+    mc = BY_KEY["montecarlo"][wildcards.key]["config"]["montecarlo"]
+    n = -(-mc["trials"] // mc["chunk_size"])
+    return [f"results/montecarlo/{wildcards.key}/sp{sp}/chunk{c}.npz"
+            for sp in range(len(mc["setpoints_deg"])) for c in range(n)]
 
 
 rule montecarlo_chunk:
     """Section 4.2: one chunk of Monte Carlo trials at one set-point, all three controllers."""
     input:
-        network="results/rbf/network.json",
-        lib=EXPERIMENT_LIB + lib("montecarlo"),
+        network=upstream("montecarlo", "rbf", "network"),
+        manifests=upstream_manifests("montecarlo"),
+        lib=lib("montecarlo_chunk"),
     output:
-        chunk="results/{variant}/montecarlo/sp{sp}/chunk{chunk}.npz",
+        chunk="results/montecarlo/{key}/sp{sp}/chunk{chunk}.npz",
     params:
-        cfg=lambda w: sections(vcfg(w), *STAGE_SECTIONS["montecarlo"]),
+        record=record("montecarlo"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/{variant}/montecarlo/sp{sp}_chunk{chunk}.log",
+        "logs/montecarlo_chunk/{key}/sp{sp}_chunk{chunk}.log",
     benchmark:
-        "results/benchmarks/{variant}/montecarlo_sp{sp}_chunk{chunk}.tsv"
+        "results/benchmarks/montecarlo_chunk/{key}/sp{sp}_chunk{chunk}.tsv"
     resources:
         mem_mb=2000,
         runtime=30,
@@ -85,16 +88,17 @@ rule montecarlo_chunk:
 
 
 rule montecarlo_gather:
-    """All trials in one table, and the Fig. 5 bands pooled over chunks."""
+    """All trials in one table (each chunk checked), and the Fig. 5 bands pooled over chunks."""
     input:
         chunks=mc_chunk_files,
-        lib=lib("montecarlo"),
+        lib=lib("montecarlo_gather"),
     output:
-        trials="results/{variant}/montecarlo/trials.csv",
-        bands="results/{variant}/montecarlo/bands.npz",
+        **stage_outputs("montecarlo"),
+    params:
+        record=record("montecarlo"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/{variant}/montecarlo/gather.log",
+        "logs/montecarlo_gather/{key}.log",
     script:
         "../scripts/montecarlo_gather.py"

@@ -1,17 +1,16 @@
 rule fit_rbf:
     """Eq. (9), (11), (12): one Gaussian interpolation network per joint."""
     input:
-        gains="results/calibration/gains.csv",
-        lib=lib("rbf", "workspace", "model"),
+        gains=upstream("rbf", "calibration", "gains"),
+        manifests=upstream_manifests("rbf"),
+        lib=lib("fit_rbf"),
     output:
-        network="results/rbf/network.json",
-        validation="results/rbf/validation.csv",
-        fit="results/rbf/rbf_fit.csv",
+        **stage_outputs("rbf"),
     params:
-        cfg=sections(config, "rbf", "workspace", "controllers"),
+        record=record("rbf"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/rbf.log",
+        "logs/fit_rbf/{key}.log",
     script:
         "../scripts/fit_rbf.py"

@@ -1,17 +1,19 @@
 rule statistics:
     """Lilliefors, Kruskal–Wallis, bootstrap CIs, Dunn–Holm, Friedman/Wilcoxon, improvement over the worst."""
     input:
-        unpack(mc_source),
-        lib=lib("analysis", "stats"),
+        trials=upstream("statistics", "montecarlo", "trials"),
+        bands=upstream("statistics", "montecarlo", "bands"),
+        manifests=upstream_manifests("statistics"),
+        lib=lib("statistics"),
     output:
-        **{t: f"results/{{variant}}/stats/{t}.csv" for t in STAT_TABLES},
+        **stage_outputs("statistics"),
     params:
-        cfg=lambda w: sections(vcfg(w), "statistics", "seed", "montecarlo"),
+        record=record("statistics"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/{variant}/statistics.log",
+        "logs/statistics/{key}.log",
     benchmark:
-        "results/benchmarks/{variant}/statistics.tsv"
+        "results/benchmarks/statistics/{key}.tsv"
     script:
         "../scripts/statistics.py"

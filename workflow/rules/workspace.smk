@@ -1,15 +1,14 @@
 rule workspace:
-    """Fig. 1b: the 100 desired positions, 50 training / 50 held-out."""
+    """Fig. 1b: the desired positions, half training / half held-out."""
     input:
-        lib=lib("workspace", "model"),
+        lib=lib("workspace"),
     output:
-        points="results/workspace/points.csv",
+        **stage_outputs("workspace"),
     params:
-        cfg=sections(config, "workspace", "plant"),
-        setpoints_deg=[config["regulation"]["setpoint_deg"], *config["montecarlo"]["setpoints_deg"]],
+        record=record("workspace"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/workspace.log",
+        "logs/workspace/{key}.log",
     script:
         "../scripts/workspace.py"

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: Configuration of the PDN reproduction study. Angles in degrees, times in s, torques in N m.
 type: object
 additionalProperties: false
-required: [seed, simulation, plant, controllers, metrics, workspace, calibration, rbf, regulation,
+required: [seed, reports_dir, simulation, plant, controllers, metrics, workspace, calibration, rbf, regulation,
            montecarlo, disturbance, tracking, statistics, sensitivity]
 $defs:
   pos: {type: number, exclusiveMinimum: 0}
@@ -16,6 +16,7 @@ $defs:
   grid: {type: array, items: {type: integer, minimum: 2, maximum: 200}, minItems: 2, maxItems: 2}
 properties:
   seed: {type: integer, minimum: 0, description: "the one seed; all streams are split from it"}
+  reports_dir: {type: string, minLength: 1, description: "folder of the tables, figures and README.md (reports for the default config)"}
   simulation:
     type: object
     additionalProperties: false

@@ -1,10 +1,9 @@
 """Stage `fit_rbf`: eq. (9), (11), (12), held-out validation and the positivity check."""
-from pdnstudy.config import config_hash
-from pdnstudy.io import get_logger, read_csv, write_csv, write_json
+from pdnstudy.io import read_csv, write_csv, write_json
 from pdnstudy.rbf import fit_network, fit_table, positivity_report, sigma_rule11, validation_table
+from pdnstudy.verify import finish_job, start_job
 
-cfg = snakemake.params.cfg  # noqa: F821
-log = get_logger(snakemake.log[0])  # noqa: F821
+cfg, log = start_job(snakemake)  # noqa: F821
 rb, ws = cfg["rbf"], cfg["workspace"]
 gains = read_csv(snakemake.input.gains)  # noqa: F821
 train, held = gains[gains["split"] == "train"], gains[gains["split"] == "heldout"]
@@ -31,5 +30,6 @@ for r in fit.itertuples():
 write_csv(val, snakemake.output.validation)  # noqa: F821
 write_csv(fit, snakemake.output.fit)  # noqa: F821
 write_json({"network": net.to_dict(), "rho": cfg["controllers"]["pdn"]["rho"], "fit": report,
-            "positivity": pos, "sigma_rule": rb["sigma_rule"], "config_hash": config_hash(cfg)},
+            "positivity": pos, "sigma_rule": rb["sigma_rule"], "key": snakemake.params.record["key"]},  # noqa: F821
            snakemake.output.network)  # noqa: F821
+finish_job(snakemake, {"centers": len(train), "heldout": len(held)})  # noqa: F821

@@ -3,14 +3,14 @@ import numpy as np
 
 from pdnstudy.config import nominal_coefficients
 from pdnstudy.experiments import CONTROLLERS, regulation
-from pdnstudy.io import get_logger, write_csv, write_npz
+from pdnstudy.io import write_csv, write_npz
 from pdnstudy.rbf import GainNetwork
 from pdnstudy.stability import lyapunov_table
 from pdnstudy.tables import regulation_table, tuning_rule_table
+from pdnstudy.verify import finish_job, start_job
 
-cfg = snakemake.params.cfg  # noqa: F821
+cfg, log = start_job(snakemake)  # noqa: F821
 out = snakemake.output  # noqa: F821
-log = get_logger(snakemake.log[0])  # noqa: F821
 net = GainNetwork.from_json(snakemake.input.network)  # noqa: F821
 res, gains = regulation(cfg, net)
 table = regulation_table(res, gains)
@@ -23,3 +23,4 @@ write_npz(out.series, t_s=res.t_s, q_rad=res.q_rad, qdot_rad_s=res.qdot_rad_s, t
 write_csv(table, out.table)
 write_csv(stab, out.stability)
 write_csv(tuning_rule_table(cfg, cfg["regulation"]["setpoint_deg"]), out.tuning)
+finish_job(snakemake, {"controllers": len(CONTROLLERS), "samples": len(res.t_s)})  # noqa: F821

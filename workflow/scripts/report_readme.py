@@ -1,25 +1,21 @@
 """Stage `report`: render reports/README.md from the pipeline's tables."""
+import json
 import platform
-import subprocess
 from importlib.metadata import version
+from pathlib import Path
 
+from pdnstudy import __version__
 from pdnstudy.config import config_hash
 from pdnstudy.io import get_logger, read_csv, write_text
 from pdnstudy.report import render, report_settings
 
 inp = snakemake.input  # noqa: F821
 log = get_logger(snakemake.log[0])  # noqa: F821
-cfg = snakemake.params.cfg  # noqa: F821
-try:
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
-                            check=True).stdout.strip()
-    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "src", "workflow", "config",
-                            "data", "Snakefile"], capture_output=True, text=True).stdout.strip()
-    commit += " (with uncommitted changes)" if dirty else ""
-except (OSError, subprocess.CalledProcessError):
-    commit = "unknown (not a git checkout)"
+cfg = json.loads(Path(inp.cfg).read_text())
+# The committed report names the package version and the config hash; the exact commit goes to
+# Snakemake's own log (the Snakefile's onstart), so a run never makes the checkout look dirty.
 packages = ["numpy", "scipy", "pandas", "statsmodels", "scikit-posthocs", "snakemake", "matplotlib"]
-run_info = {"config hash": config_hash(cfg), "seed": cfg["seed"], "code commit": commit,
+run_info = {"config hash": config_hash(cfg), "seed": cfg["seed"], "pdnstudy version": __version__,
             "python": platform.python_version(), **{p: version(p) for p in packages},
             "Monte Carlo": f"{cfg['montecarlo']['trials']} trials x {len(cfg['montecarlo']['setpoints_deg'])} set-points, "
                            f"{cfg['montecarlo']['mode']} mode, sd {cfg['montecarlo']['rel_sd']}, "

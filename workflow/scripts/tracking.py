@@ -3,15 +3,15 @@ import numpy as np
 import pandas as pd
 
 from pdnstudy.experiments import CONTROLLERS, tracking
-from pdnstudy.io import get_logger, write_csv, write_npz
-from pdnstudy.owl import owl_outline
+from pdnstudy.io import write_csv, write_npz
 from pdnstudy.model import inverse_kinematics
+from pdnstudy.owl import owl_outline
 from pdnstudy.rbf import GainNetwork
 from pdnstudy.tables import tracking_table
+from pdnstudy.verify import finish_job, start_job
 
-cfg = snakemake.params.cfg  # noqa: F821
+cfg, log = start_job(snakemake)  # noqa: F821
 out = snakemake.output  # noqa: F821
-log = get_logger(snakemake.log[0])  # noqa: F821
 tr = cfg["tracking"]
 xy = owl_outline(tr["n_points"], center_xy_m=tuple(tr["owl_center_m"]), height_m=tr["owl_height_m"])
 q_deg = np.rad2deg(inverse_kinematics(xy, *cfg["plant"]["l_m"]))
@@ -25,3 +25,4 @@ write_csv(pd.DataFrame({"point": np.arange(len(xy)), "x_m": xy[:, 0], "y_m": xy[
 write_npz(out.series, t_s=res.t_s, q_rad=res.q_rad, qdot_rad_s=res.qdot_rad_s, tau_Nm=res.tau_Nm,
           qd_rad=res.qd_rad, controllers=np.array(CONTROLLERS))
 write_csv(table, out.table)
+finish_job(snakemake, {"owl_points": len(xy), "controllers": len(CONTROLLERS), "samples": len(res.t_s)})  # noqa: F821

@@ -6,7 +6,7 @@ cores: 2                    # the whole default config runs in about a minute on
 printshellcmds: true        # show what each job runs
 rerun-incomplete: true      # a job killed half-way is rerun, never trusted
 keep-going: false           # stop at the first failing job (the audit needs every stage)
-show-failed-logs: true      # print the log of a failed job
+show-failed-logs: false     # a failed job prints one line; its traceback stays in its rule log (named in the error)
 latency-wait: 5             # seconds to wait for an output to appear (slow network filesystems)
 default-resources:
   mem_mb: 2000

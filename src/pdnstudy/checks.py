@@ -1,0 +1,162 @@
+"""Checks of a configuration, complete before any job runs.
+
+The config (``config/config.yaml``) is checked for non-finite numbers (YAML's
+``.nan``/``.inf`` pass a JSON schema), validated against the schema
+(``workflow/schemas/config.schema.yaml``, shipped in the package as
+``pdnstudy/config.schema.yaml``), then for what a schema cannot say: set-points
+inside the studied joint range and inside the convex hull of the training
+points, a reachable owl, condition (11) when asked to be strict, horizons that
+fit each other, ... Every variant (a partial config merged over the default) is
+checked the same way. All problems are reported in one ``ConfigError`` naming
+the key, the value and what is allowed.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from importlib.resources import files
+
+import numpy as np
+import yaml
+
+from .config import ConfigError, variant_config
+
+
+def load_schema() -> dict:
+    """The config schema shipped with the package (works for non-editable installs too)."""
+    return yaml.safe_load(files("pdnstudy").joinpath("config.schema.yaml").read_text())
+
+
+def nonfinite_errors(node, key: str = "") -> list[str]:
+    """One line per NaN or infinite number anywhere in ``node``, naming its dotted key."""
+    if isinstance(node, dict):
+        return [e for k, v in node.items() for e in nonfinite_errors(v, f"{key}.{k}" if key else str(k))]
+    if isinstance(node, list):
+        return [e for i, v in enumerate(node) for e in nonfinite_errors(v, f"{key}[{i}]")]
+    if isinstance(node, float) and not math.isfinite(node):
+        return [f"{key or '(top level)'}: value {node} is not a finite number"]
+    return []
+
+
+def schema_errors(cfg: dict, schema: dict) -> list[str]:
+    """JSON-schema problems, one line each: key path, value, what is allowed."""
+    from jsonschema import Draft202012Validator
+
+    out = []
+    for err in sorted(Draft202012Validator(schema).iter_errors(cfg), key=lambda e: list(e.absolute_path)):
+        key = ".".join(str(p) for p in err.absolute_path) or "(top level)"
+        if err.validator == "additionalProperties":
+            extra = sorted(set(err.instance) - set(err.schema.get("properties", {})))
+            out.append(f"{key}: unknown key(s) {extra}; allowed: {sorted(err.schema.get('properties', {}))}")
+        else:
+            out.append(f"{key}: value {json.dumps(err.instance, default=str)} is invalid: {err.message}")
+    return out
+
+
+def semantic_errors(cfg: dict, overrides: dict | None = None) -> list[str]:
+    """Problems a schema cannot express (the config has passed the schema).
+
+    ``overrides``: for a variant, its partial config; a variant that sets the regulation or the
+    Monte Carlo set-points itself may make them differ (the ``mc1_*`` claims then do not apply).
+    """
+    from .model import inverse_kinematics
+    from .rbf import max_offdiag_activation, sigma_rule11
+    from .workspace import grid_points
+
+    errs = []
+    ws = cfg["workspace"]
+    lo = np.array([ws["q1_range_deg"][0], ws["q2_range_deg"][0]])
+    hi = np.array([ws["q1_range_deg"][1], ws["q2_range_deg"][1]])
+    if np.any(lo >= hi):
+        errs.append(f"workspace: ranges must be increasing, got q1 {ws['q1_range_deg']}, q2 {ws['q2_range_deg']}")
+    named = [("regulation.setpoint_deg", cfg["regulation"]["setpoint_deg"]),
+             ("disturbance.setpoint_deg", cfg["disturbance"]["setpoint_deg"])]
+    named += [(f"montecarlo.setpoints_deg[{i}]", sp) for i, sp in enumerate(cfg["montecarlo"]["setpoints_deg"])]
+    for key, sp in named:
+        if len(sp) != 2:
+            errs.append(f"{key}: value {sp} must have 2 entries (q1, q2) in degrees")
+        elif np.any(np.asarray(sp) < lo) or np.any(np.asarray(sp) > hi):
+            errs.append(f"{key}: value {sp} is outside the studied joint range q1 {ws['q1_range_deg']}, "
+                        f"q2 {ws['q2_range_deg']} deg")
+    mc = cfg["montecarlo"]
+    if mc["rel_sd"] > mc["rel_bound"]:
+        errs.append(f"montecarlo.rel_sd: value {mc['rel_sd']} exceeds montecarlo.rel_bound {mc['rel_bound']}")
+    if mc["chunk_size"] > mc["trials"]:
+        errs.append(f"montecarlo.chunk_size: value {mc['chunk_size']} exceeds montecarlo.trials {mc['trials']}")
+    n_points = ws["grid"][0] * ws["grid"][1]
+    if cfg["calibration"]["chunks"] > n_points:
+        errs.append(f"calibration.chunks: value {cfg['calibration']['chunks']} exceeds the {n_points} workspace points")
+    h = cfg["simulation"]["sample_period_s"]
+    for key, t in [("regulation.horizon_s", cfg["regulation"]["horizon_s"]), ("montecarlo.horizon_s", mc["horizon_s"]),
+                   ("calibration.horizon_s", cfg["calibration"]["horizon_s"]),
+                   ("disturbance.horizon_s", cfg["disturbance"]["horizon_s"]), ("tracking.duration_s", cfg["tracking"]["duration_s"])]:
+        if abs(round(t / h) * h - t) > 1e-9 * max(t, 1.0):
+            errs.append(f"{key}: value {t} is not a whole number of samples of simulation.sample_period_s = {h}")
+    d = cfg["disturbance"]
+    if d["start_s"] + d["duration_s"] > d["horizon_s"]:
+        errs.append(f"disturbance: the pulse ends at {d['start_s'] + d['duration_s']} s, after horizon_s = {d['horizon_s']}")
+    tr = cfg["tracking"]
+    if round(tr["duration_s"] / h) % tr["n_points"]:
+        errs.append(f"tracking.n_points: value {tr['n_points']} must divide the {round(tr['duration_s'] / h)} samples")
+    if cfg["regulation"]["horizon_s"] < mc["horizon_s"]:
+        errs.append(f"regulation.horizon_s: value {cfg['regulation']['horizon_s']} is shorter than "
+                    f"montecarlo.horizon_s = {mc['horizon_s']} (Fig. 5 draws the nominal regulation over the "
+                    "Monte Carlo horizon); allowed: >= montecarlo.horizon_s")
+    says_otherwise = overrides is not None and (
+        "setpoints_deg" in overrides.get("montecarlo", {}) or "setpoint_deg" in overrides.get("regulation", {}))
+    if (not says_otherwise and len(mc["setpoints_deg"][0]) == 2
+            and not np.allclose(mc["setpoints_deg"][0], cfg["regulation"]["setpoint_deg"])):
+        errs.append(f"montecarlo.setpoints_deg[0]: value {mc['setpoints_deg'][0]} differs from "
+                    f"regulation.setpoint_deg = {cfg['regulation']['setpoint_deg']} (Fig. 5 and the mc1_* claims are "
+                    "the regulation experiment under uncertainty); allowed: equal, or set both in a variant")
+    if not errs:
+        try:
+            pts = grid_points(ws["q1_range_deg"], ws["q2_range_deg"], ws["grid"], cfg["plant"]["l_m"])
+        except ValueError as exc:
+            errs.append(f"workspace: {exc}")
+        else:
+            from .workspace import in_hull
+            train = pts["qd_deg"][pts["train"]]
+            inside = in_hull(np.array([sp for _, sp in named], float), train)
+            errs += [f"{key}: value {sp} lies outside the convex hull of the training points (the PDN gains "
+                     "would be extrapolated); allowed: a set-point inside the hull of the workspace's training grid"
+                     for (key, sp), ok in zip(named, inside) if not ok]
+            rb = cfg["rbf"]
+            if rb["strict_condition11"] and rb["sigma_rule"] == "fixed":
+                centers = pts["qd_deg"][pts["train"]]
+                for i, s in enumerate(rb["sigma_deg"]):
+                    act = max_offdiag_activation(centers, s)
+                    if act >= 0.5:
+                        errs.append(f"rbf.sigma_deg[{i}]: value {s} violates condition (11) on the training "
+                                    f"centres (activation {act:.3f} >= 0.5); allowed: sigma < "
+                                    f"{sigma_rule11(centers, 1.0):.3f}")
+        try:
+            from .owl import owl_outline
+            xy = owl_outline(tr["n_points"], center_xy_m=tuple(tr["owl_center_m"]), height_m=tr["owl_height_m"])
+            inverse_kinematics(xy, *cfg["plant"]["l_m"])
+        except ValueError as exc:
+            errs.append(f"tracking.owl_center_m / owl_height_m: the owl leaves the workspace: {exc}")
+    return errs
+
+
+def check_config(cfg: dict, schema: dict | None = None) -> None:
+    """Raise one ``ConfigError`` listing every problem of the config and of each variant it runs."""
+    schema = load_schema() if schema is None else schema
+    errs = nonfinite_errors(cfg)
+    errs = errs or schema_errors(cfg, schema)
+    if not errs:
+        errs = semantic_errors(cfg)
+    unknown = [] if errs else [v for v in cfg["sensitivity"]["run"] if v not in cfg["sensitivity"]["variants"]]
+    if unknown:
+        errs.append(f"sensitivity.run: {unknown} are not defined in sensitivity.variants "
+                    f"(defined: {sorted(cfg['sensitivity']['variants'])})")
+    if not errs:
+        for name in cfg["sensitivity"]["run"]:
+            override = cfg["sensitivity"]["variants"][name]
+            merged = variant_config(cfg, name)
+            problems = (nonfinite_errors(override) or schema_errors(merged, schema)
+                        or semantic_errors(merged, override))
+            errs += [f"sensitivity.variants.{name} -> {e}" for e in problems]
+    if errs:
+        raise ConfigError("invalid configuration:\n  - " + "\n  - ".join(errs))
