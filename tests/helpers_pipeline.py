@@ -25,8 +25,9 @@ from pathlib import Path
 import yaml
 
 REPO = Path(__file__).resolve().parents[1]
-PROJECT_ITEMS = ("Snakefile", "workflow", "config", "data", "src", ".test")
+PROJECT_ITEMS = ("workflow", "config", "data", "src", ".test", ".gitignore")
 TEST_CONFIG = ".test/config/config.yaml"
+TEST_REPORTS = ".test/reports"  # the .test config's reports_dir (git-ignored; never the committed reports/)
 AUDIT_COLUMNS = ["claim_id", "section", "quantity", "paper_value", "reproduced_value", "unit", "verdict", "note"]
 VERDICTS = {"reproduced", "partly", "not reproduced", "inconsistent in paper", "not checkable"}
 CLUSTER_PROFILE = "workflow/profiles/cluster-generic-local"
@@ -49,6 +50,33 @@ def copy_project(dst: Path) -> Path:
         elif src.is_file():
             shutil.copy2(src, dst / item)
     return dst
+
+
+def git_init(root: Path) -> None:
+    """Make ``root`` a git checkout with everything committed (to see what a run leaves behind)."""
+    for args in (["init", "-q"], ["add", "-A"], ["-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "copy"]):
+        subprocess.run(["git", *args], cwd=root, check=True, capture_output=True)
+
+
+def git_status(root: Path) -> str:
+    return subprocess.run(["git", "status", "--porcelain"], cwd=root, check=True, capture_output=True,
+                          text=True).stdout
+
+
+def run_config(*extra: Path) -> dict:
+    """The config a run with ``--configfile .test/config/config.yaml *extra`` uses (merged as Snakemake does)."""
+    from pdnstudy.config import load_config
+
+    return load_config(REPO / "config/config.yaml", REPO / TEST_CONFIG, *extra)
+
+
+def stage_file(stage: str, name: str, *extra: Path, variant: str = "default") -> str:
+    """Where the .test run (with ``extra`` config files) keeps a stage's file, e.g. ("rbf", "network")."""
+    from pdnstudy.config import variant_config
+    from pdnstudy.keys import stage_keys
+    from pdnstudy.layout import stage_path
+
+    return stage_path(stage, stage_keys(variant_config(run_config(*extra), variant))[stage], name)
 
 
 def copy_run(src: Path, dst: Path) -> Path:
@@ -174,7 +202,7 @@ def mtimes(root: Path, patterns) -> dict[str, int]:
 
 def stray_temp_files(root: Path) -> list[str]:
     """Temporary files an interrupted writer could leave (pdnstudy.io writes .<name>.<rand>.tmp)."""
-    return [str(p.relative_to(root)) for sub in ("results", "reports") if (root / sub).exists()
+    return [str(p.relative_to(root)) for sub in ("results", "reports", TEST_REPORTS) if (root / sub).exists()
             for p in (root / sub).rglob("*.tmp")]
 
 
@@ -184,6 +212,7 @@ def completed_run(tmp_path_factory) -> Path:
     """A copy of the project where ``snakemake --cores 2 --configfile .test/...`` ran from nothing."""
     if "local" not in _CACHE:
         root = copy_project(tmp_path_factory.mktemp("local_run") / "project")
+        git_init(root)  # a clean checkout: the run must leave `git status` clean
         t0 = time.perf_counter()
         check(snakemake(root, "--cores", "2", "--configfile", TEST_CONFIG), "the .test pipeline (local)")
         TIMINGS["local .test run"] = time.perf_counter() - t0
@@ -214,12 +243,12 @@ def cluster_run(tmp_path_factory) -> Path:
 
 
 def network_run(tmp_path_factory) -> Path:
-    """A project copy holding results/rbf/network.json of the .test config (the completed run if any)."""
+    """A project copy holding the network of the .test config (the completed run if any)."""
     if "local" in _CACHE:
         return _CACHE["local"]
     if "network" not in _CACHE:
         root = copy_project(tmp_path_factory.mktemp("network_run") / "project")
-        check(snakemake(root, "--cores", "2", "--configfile", TEST_CONFIG, "--", "results/rbf/network.json"),
-              "snakemake results/rbf/network.json")
+        target = stage_file("rbf", "network")
+        check(snakemake(root, "--cores", "2", "--configfile", TEST_CONFIG, "--", target), f"snakemake {target}")
         _CACHE["network"] = root
     return _CACHE["network"]

@@ -2,7 +2,7 @@
 
 User mistakes must give a non-zero exit and one line on stderr starting ``pdnstudy: error:``, never a
 traceback. The network comes from the .test pipeline run shared with tests/test_pipeline.py (or, when
-this file runs alone, from ``snakemake results/rbf/network.json`` in a temporary copy).
+this file runs alone, from ``snakemake <the network of the .test config>`` in a temporary copy).
 """
 
 from __future__ import annotations
@@ -54,7 +54,7 @@ def test_simulate_prints_metrics_and_plots(project, tmp_path):
     png = tmp_path / "pd.png"
     proc = pdnstudy("simulate", "--controller", "pd", "--setpoint", "-40", "120",
                     "--config", str(hp.REPO / "config/config.yaml"),
-                    "--network", str(project / "results/rbf/network.json"), "--plot", str(png), cwd=tmp_path)
+                    "--network", str(project / hp.stage_file("rbf", "network")), "--plot", str(png), cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     for metric in ("L2_deg", "ISE_deg2s", "energy_J", "Ts1_s", "Ts2_s", "tau1_final_Nm"):
         assert metric in proc.stdout, metric
@@ -69,7 +69,7 @@ def test_simulate_prints_metrics_and_plots(project, tmp_path):
 def test_simulate_pdn_uses_the_network(project, tmp_path):
     proc = pdnstudy("simulate", "--controller", "pdn", "--setpoint", "-20", "100",
                     "--config", str(hp.REPO / "config/config.yaml"),
-                    "--network", str(project / "results/rbf/network.json"), cwd=tmp_path)
+                    "--network", str(project / hp.stage_file("rbf", "network")), cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.startswith("PDN at q_d = (-20, 100) deg")
 
@@ -122,6 +122,39 @@ def test_audit_without_results(tmp_path):
 @pytest.mark.pipeline
 def test_audit_of_a_completed_run(tmp_path_factory):
     root = hp.completed_run(tmp_path_factory)
-    proc = pdnstudy("audit", "--root", str(root), cwd=root)
+    proc = pdnstudy("audit", "--root", str(root), "--configfile", str(root / hp.TEST_CONFIG), cwd=root)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.splitlines()[-1].startswith("counts: ")
+
+
+@pytest.mark.pipeline
+def test_simulate_finds_the_network_of_its_config(project):
+    """Without --network the CLI looks where the pipeline writes the network for this config (its key)."""
+    proc = pdnstudy("simulate", "--controller", "pdn", "--setpoint", "-40", "120", "--config", "config/config.yaml",
+                    "--configfile", hp.TEST_CONFIG, cwd=project)
+    assert proc.returncode == 0, proc.stderr
+    proc = pdnstudy("simulate", "--controller", "pdn", "--setpoint", "-40", "120", "--config", "config/config.yaml",
+                    cwd=project)  # the default config's network was never made in this copy
+    assert_user_error(proc, "gain network not found", "results/rbf/")
+
+
+@pytest.mark.pipeline
+def test_audit_of_a_variant_uses_the_shared_outputs(tmp_path_factory):
+    root = hp.completed_run(tmp_path_factory)
+    proc = pdnstudy("audit", "--root", str(root), "--configfile", str(root / hp.TEST_CONFIG), "--variant", "friedman",
+                    cwd=root)
+    assert proc.returncode == 0, proc.stderr
+    unknown = pdnstudy("audit", "--root", str(root), "--configfile", str(root / hp.TEST_CONFIG), "--variant", "nosuch",
+                       cwd=root)
+    assert_user_error(unknown, "nosuch")
+
+
+def test_the_schema_is_package_data():
+    """The CLI validates with the schema shipped inside the package (a non-editable install has no workflow/)."""
+    from importlib.resources import files
+
+    import yaml
+
+    shipped = files("pdnstudy").joinpath("config.schema.yaml")
+    assert shipped.is_file()
+    assert yaml.safe_load(shipped.read_text()) == yaml.safe_load((hp.REPO / "workflow/schemas/config.schema.yaml").read_text())

@@ -16,6 +16,8 @@ import pytest
 
 import yaml
 
+from pdnstudy.config import ConfigError
+
 from helpers_pipeline import REPO, copy_project, load_test_config, output, snakemake, write_yaml
 
 HEADER = "pdnstudy: invalid configuration:"
@@ -99,6 +101,24 @@ CASES = [
     pytest.param(add_variant("Bad-Name", {"metrics": {"settling_band": 0.02}}),
                  ["sensitivity.variants", "Bad-Name"], id="variant-bad-name"),
     pytest.param(run_undefined_variant, ["sensitivity.run", "nosuch", "not defined"], id="run-undefined-variant"),
+    pytest.param(setp("simulation", "sample_period_s", float("nan")),
+                 ["simulation.sample_period_s", "nan", "not a finite number"], id="nan-sample-period"),
+    pytest.param(add_variant("nansd", {"montecarlo": {"rel_sd": float("nan")}}),
+                 ["sensitivity.variants.nansd", "montecarlo.rel_sd", "nan", "not a finite number"],
+                 id="variant-nan-rel-sd"),
+    pytest.param(setp("tracking", "owl_height_m", float("inf")),
+                 ["tracking.owl_height_m", "inf", "not a finite number"], id="inf-owl-height"),
+    pytest.param(setp("montecarlo", "setpoints_deg", [[-40.0, 120.0], [10.0, 50.0]]),
+                 ["montecarlo.setpoints_deg[1]", "[10.0, 50.0]", "outside the convex hull of the training points"],
+                 id="setpoint-outside-training-hull"),
+    pytest.param(setp("regulation", "horizon_s", 2.0),
+                 ["regulation.horizon_s", "2.0", "montecarlo.horizon_s = 3.0", ">= montecarlo.horizon_s"],
+                 id="regulation-shorter-than-montecarlo"),
+    pytest.param(setp("montecarlo", "setpoints_deg", [[0.0, 90.0], [-40.0, 120.0]]),
+                 ["montecarlo.setpoints_deg[0]", "[0.0, 90.0]", "regulation.setpoint_deg = [-40.0, 120.0]"],
+                 id="montecarlo-first-setpoint-not-the-regulation-one"),
+    pytest.param(add_variant("shorter", {"regulation": {"horizon_s": 1.0}}),
+                 ["sensitivity.variants.shorter", "regulation.horizon_s", "1.0"], id="variant-breaks-horizon-rule"),
     pytest.param(add_variant("far", {"montecarlo": {"setpoints_deg": [[-120.0, 120.0]]}}),
                  ["sensitivity.variants.far", "montecarlo.setpoints_deg[0]", "outside the studied joint range"],
                  id="variant-override-setpoint-outside-joint-range"),
@@ -121,7 +141,8 @@ SNAKEMAKE_CASES = 12
 
 
 def _check_in_process(mutate):
-    from pdnstudy.config import ConfigError, check_config
+    from pdnstudy.checks import check_config
+    from pdnstudy.config import ConfigError
 
     cfg = copy.deepcopy(load_test_config())
     mutate(cfg)
@@ -158,6 +179,40 @@ def test_bad_config_is_refused_with_one_message(refused, case):
         assert text in problems[0], f"{text!r} missing from: {problems[0]}"
     if project is not None:
         assert not (project / "results").exists() and not (project / "reports").exists()
+        assert not (project / ".test/reports").exists()
+
+
+def test_a_variant_that_sets_both_setpoints_may_move_the_montecarlo_one():
+    from pdnstudy.checks import check_config
+
+    cfg = copy.deepcopy(load_test_config())
+    add_variant("elsewhere", {"regulation": {"setpoint_deg": [0.0, 90.0]},
+                              "montecarlo": {"setpoints_deg": [[0.0, 90.0], [-40.0, 120.0]]}})(cfg)
+    check_config(cfg)  # accepted: the variant says so itself
+    add_variant("halfway", {"montecarlo": {"setpoints_deg": [[0.0, 90.0]]}})(cfg)
+    check_config(cfg)  # also accepted: it sets the Monte Carlo set-points explicitly
+    cfg["montecarlo"]["setpoints_deg"] = [[0.0, 90.0]]  # the default may not
+    with pytest.raises(ConfigError, match=r"montecarlo.setpoints_deg\[0\]"):
+        check_config(cfg)
+
+
+def test_the_training_hull_check_agrees_with_scipy_delaunay():
+    """The config check's hull test (facet equations of scipy's ConvexHull) against Delaunay.find_simplex."""
+    import json
+
+    import numpy as np
+
+    from pdnstudy.checks import _inside_training_hull
+    from pdnstudy.workspace import grid_points, in_hull
+
+    cfg = load_test_config()
+    ws = cfg["workspace"]
+    pts = grid_points(ws["q1_range_deg"], ws["q2_range_deg"], ws["grid"], cfg["plant"]["l_m"])
+    key = json.dumps([ws, cfg["plant"]["l_m"]], sort_keys=True)
+    probe = np.random.default_rng(1).uniform([-75, 45], [15, 155], size=(500, 2))
+    ours = np.array([_inside_training_hull(key, tuple(p)) for p in probe])
+    assert 0.2 < ours.mean() < 0.95  # both answers occur
+    np.testing.assert_array_equal(ours, in_hull(probe, pts["qd_deg"][pts["train"]]))
 
 
 def test_the_test_config_itself_is_valid(tmp_path):

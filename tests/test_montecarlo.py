@@ -297,7 +297,9 @@ def test_combine_bands_equals_direct_pooling():
 
 # ------------------------------------------------------- config and variants
 def test_tiny_config_is_valid_and_variants_reach_the_montecarlo(base_cfg, tiny_cfg):
-    from pdnstudy.config import check_config, effective_variant, variant_config
+    from pdnstudy.checks import check_config
+    from pdnstudy.config import variant_config
+    from pdnstudy.keys import effective_variant
 
     schema_path = CONFIG.parents[1] / "workflow" / "schemas" / "config.schema.yaml"
     with open(schema_path) as fh:

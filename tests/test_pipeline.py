@@ -6,18 +6,24 @@ executor (``cluster``) are made once and shared; tests that change a run work on
 
 from __future__ import annotations
 
+import os
 import re
+import signal
+import subprocess
+import sys
+import time
 
 import pandas as pd
 import pytest
 import yaml
 
 import helpers_pipeline as hp
-from helpers_pipeline import TEST_CONFIG, copy_run, digests, dry_run, mtimes, snakemake, write_yaml
+from pdnstudy.layout import STAT_TABLES
+from helpers_pipeline import TEST_CONFIG, TEST_REPORTS, copy_run, digests, dry_run, mtimes, snakemake, stage_file, write_yaml
 
 pytestmark = pytest.mark.pipeline
 
-REPORT_CSVS = ("reports/tables/*.csv", "reports/claims_audit.csv")
+REPORT_CSVS = (f"{TEST_REPORTS}/tables/*.csv", f"{TEST_REPORTS}/claims_audit.csv")
 UPSTREAM = {"workspace", "calibrate_chunk", "gather_calibration", "fit_rbf", "regulation", "disturbance", "tracking",
             "montecarlo_chunk", "montecarlo_gather"}
 
@@ -41,36 +47,36 @@ def _append_comment(path):
 
 def test_end_to_end_produces_every_report(completed):
     print(f"\n.test pipeline wall time: {hp.TIMINGS.get('local .test run', float('nan')):.1f} s")
-    readme = completed / "reports/README.md"
+    readme = completed / TEST_REPORTS / "README.md"
     assert readme.is_file() and readme.stat().st_size > 1000
-    audit = pd.read_csv(completed / "reports/claims_audit.csv")
+    audit = pd.read_csv(completed / TEST_REPORTS / "claims_audit.csv")
     assert list(audit.columns) == hp.AUDIT_COLUMNS
     assert len(audit) > 0 and audit["claim_id"].is_unique
     assert set(audit["verdict"]) <= hp.VERDICTS
     # every table the tables rule declares, and every figure of report.smk's FIGURES
     declared = [f for f, rule in hp.summary_outputs(completed, "--configfile", TEST_CONFIG) if rule == "tables"]
-    csvs = [f for f in declared if f.startswith("reports/tables/") and f.endswith(".csv")]
+    csvs = [f for f in declared if f.startswith(f"{TEST_REPORTS}/tables/") and f.endswith(".csv")]
     assert len(csvs) >= 10
     for f in declared:
         assert (completed / f).is_file() and (completed / f).stat().st_size > 0, f
     for fig in hp.report_smk_constant("FIGURES"):
-        png = completed / f"reports/figures/{fig}.png"
+        png = completed / TEST_REPORTS / f"figures/{fig}.png"
         assert png.is_file(), png
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 5000, png
 
 
 def test_contract_columns_of_the_main_tables(completed):
-    regulation = pd.read_csv(completed / "reports/tables/regulation.csv")
+    regulation = pd.read_csv(completed / TEST_REPORTS / "tables/regulation.csv")
     assert list(regulation.columns) == [
         "controller", "kp1", "kp2", "kv1", "kv2", "L2_deg", "L2_pct_of_PDN", "ISE_deg2s", "energy_J",
         "tau1_peak_Nm", "tau2_peak_Nm", "tau1_final_Nm", "tau2_final_Nm", "Ts1_s", "Ts2_s", "overshoot1_pct",
         "overshoot2_pct", "qdot1_max_dps", "qdot2_max_dps"]
     assert sorted(regulation["controller"]) == ["PD", "PDN", "Tanh"]
-    summary = pd.read_csv(completed / "reports/tables/montecarlo_summary.csv")
+    summary = pd.read_csv(completed / TEST_REPORTS / "tables/montecarlo_summary.csv")
     assert list(summary.columns) == ["scenario", "metric", "controller", "n", "median", "ci_low", "ci_high",
                                      "lilliefors_p", "kw_H", "kw_p"]
     assert set(summary["scenario"]) == {"single", "pooled"}
-    tracking = pd.read_csv(completed / "reports/tables/tracking.csv")
+    tracking = pd.read_csv(completed / TEST_REPORTS / "tables/tracking.csv")
     assert list(tracking.columns) == ["controller", "L2_deg", "L2_pct_of_PD", "energy_J", "energy_pct_of_Tanh"]
 
 
@@ -86,7 +92,7 @@ def test_second_run_from_scratch_is_byte_identical(completed, cluster):
 
 def test_cluster_generic_jobs_are_self_contained(completed, cluster):
     print(f"\ncluster-generic .test run wall time: {hp.TIMINGS.get('cluster-generic .test run', float('nan')):.1f} s")
-    assert (cluster / "reports/claims_audit.csv").is_file()
+    assert (cluster / TEST_REPORTS / "claims_audit.csv").is_file()
     state = cluster / ".snakemake/cluster-generic-local"
     exits = sorted(state.glob("*.exit"))
     assert len(exits) >= 10, "the jobs did not go through submit.sh"  # ~14 job scripts (MC etc. grouped)
@@ -98,14 +104,16 @@ def test_cluster_generic_jobs_are_self_contained(completed, cluster):
 def test_chunk_size_does_not_change_the_results(completed, tmp_path):
     run = copy_run(completed, tmp_path / "project")
     override = write_yaml(tmp_path / "chunks.yaml", {"montecarlo": {"chunk_size": 2}})
-    targets = ["results/default/montecarlo/trials.csv", "results/default/stats/summary.csv"]
-    hp.check(snakemake(run, "--cores", "2", "--configfile", TEST_CONFIG, str(override), "--", *targets),
+    files = [stage_file("montecarlo", "trials"), *[stage_file("statistics", t) for t in STAT_TABLES]]
+    rechunked = [stage_file("montecarlo", "trials", override),
+                 *[stage_file("statistics", t, override) for t in STAT_TABLES]]
+    assert set(files).isdisjoint(rechunked)  # chunk_size is part of the Monte Carlo key: new folders
+    hp.check(snakemake(run, "--cores", "2", "--configfile", TEST_CONFIG, str(override), "--", *rechunked),
              "rerun with chunk_size 2")
-    assert (run / "results/default/montecarlo/sp0/chunk2.npz").is_file()  # 6 trials in 3 chunks now
-    patterns = ["results/default/montecarlo/trials.csv", "results/default/stats/*.csv"]
-    before, after = digests(completed, patterns), digests(run, patterns)
-    assert len(before) >= 8 and before.keys() == after.keys()
-    assert [k for k in before if before[k] != after[k]] == []
+    chunks = sorted((run / rechunked[0]).parent.glob("sp0/chunk*.npz"))
+    assert len(chunks) == 3  # 6 trials in 3 chunks now
+    for before, after in zip(files, rechunked):
+        assert (completed / before).read_bytes() == (run / after).read_bytes(), after
 
 
 # --- incremental reruns -------------------------------------------------------------------------
@@ -120,7 +128,10 @@ def test_config_change_reruns_only_the_affected_stages(completed, tmp_path):
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(override))
     assert {"statistics", "audit", "sensitivity", "tables", "report_readme"} <= plan.rules
     assert plan.rules.isdisjoint(UPSTREAM), plan.jobs
-    assert any("Params have changed" in r for r in plan.reasons["statistics"])
+    assert plan.jobs["statistics"] == 3  # a new statistics key for the default and each variant
+    new = stage_file("statistics", "summary", override)
+    assert any("Missing output files" in r and new in r for r in plan.reasons["statistics"])
+    assert not any("Params have changed" in r for rs in plan.reasons.values() for r in rs)
 
 
 def test_more_trials_rerun_the_monte_carlo_but_not_the_calibration(completed, tmp_path):
@@ -156,7 +167,7 @@ def test_editing_calibration_reruns_calibrate_chunk(completed, tmp_path):
     run = copy_run(completed, tmp_path / "project")
     _append_comment(run / "src/pdnstudy/calibration.py")
     plan = dry_run(run, "--configfile", TEST_CONFIG)
-    assert plan.jobs.get("calibrate_chunk") == 2
+    assert plan.jobs.get("calibrate_chunk") == 4  # 2 chunks each of the default's and band_2pct's calibration
     assert {"gather_calibration", "fit_rbf", "montecarlo_chunk", "statistics", "tables"} <= plan.rules
     assert "workspace" not in plan.rules
     assert all("src/pdnstudy/calibration.py" in r for r in plan.reasons["calibrate_chunk"])
@@ -166,31 +177,140 @@ def test_editing_calibration_reruns_calibrate_chunk(completed, tmp_path):
 
 def test_failing_job_leaves_no_partial_output_and_the_rerun_resumes(completed, tmp_path):
     run = copy_run(completed, tmp_path / "project")
-    kept = ["results/calibration/**/*.csv", "results/rbf/*", "results/default/regulation/*", "results/*/montecarlo/**/*"]
+    kept = ["results/calibration/**/*.csv", "results/rbf/**/*", "results/regulation/**/*", "results/montecarlo/**/*",
+            "results/disturbance/**/*"]
     before = mtimes(run, kept)
     # a 10^6 N m pulse makes the RK4 integration blow up: the simulator raises SimulationDiverged
     diverge = write_yaml(tmp_path / "diverge.yaml", {"disturbance": {"torque_Nm": 1.0e6}})
-    target = "results/disturbance/disturbance.csv"
+    target = stage_file("disturbance", "table", diverge)
     proc = snakemake(run, "--cores", "2", "--configfile", TEST_CONFIG, str(diverge), "--", target)
     assert proc.returncode != 0
-    assert "SimulationDiverged" in hp.output(proc)
-    assert not (run / target).exists() and not (run / "results/disturbance/timeseries.npz").exists()
+    out = hp.output(proc)
+    assert "SimulationDiverged" in out and "Traceback" not in out  # one line; the traceback is in the rule log
+    log = next((run / "logs/disturbance").glob(f"{target.split('/')[2]}.log"))
+    assert "Traceback" in log.read_text()
+    assert not (run / target).parent.exists() or not any((run / target).parent.iterdir())
     assert hp.stray_temp_files(run) == []
     incomplete = run / ".snakemake/incomplete"
     assert not incomplete.exists() or not any(incomplete.iterdir())  # nothing marked half-done
-    # back to the good config: only the failed stage runs again, nothing upstream is recomputed
-    proc = hp.check(snakemake(run, "--cores", "2", "--configfile", TEST_CONFIG, "--", target), "resumed run")
-    assert hp.parse_plan(hp.output(proc)).rules == {"disturbance"}
-    assert mtimes(run, kept) == before
+    assert mtimes(run, kept) == before  # nothing upstream recomputed, the good disturbance untouched
+    # back to the good config: its disturbance exists under its own key, nothing to do
+    assert not dry_run(run, "--configfile", TEST_CONFIG).rules
+
+
+def test_interrupted_run_recovers_with_the_readme_command(completed, tmp_path):
+    """SIGKILL of Snakemake mid-job leaves a lock and an incomplete output: the message names the one
+    command (`snakemake --unlock`), and after it the plain command reruns the job (profile: rerun-incomplete)."""
+    run = copy_run(completed, tmp_path / "project")
+    target = stage_file("tracking", "table")
+    cmd = [sys.executable, "-m", "snakemake", "--cores", "1", "--configfile", TEST_CONFIG, "--forcerun", "tracking",
+           "--", target]
+    proc = subprocess.Popen(cmd, cwd=run, env=hp.env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            start_new_session=True)
+    deadline = time.time() + 120
+    for line in proc.stdout:
+        if "rule tracking:" in line or time.time() > deadline:
+            break
+    time.sleep(1.0)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    locked = snakemake(run, "--cores", "2", "--configfile", TEST_CONFIG, "--", target)
+    assert locked.returncode != 0
+    assert "snakemake --unlock" in hp.output(locked)
+    hp.check(snakemake(run, "--unlock", "--configfile", TEST_CONFIG), "snakemake --unlock")
+    resumed = hp.check(snakemake(run, "--cores", "2", "--configfile", TEST_CONFIG, "--", target), "resumed run")
+    assert "tracking" in hp.parse_plan(hp.output(resumed)).rules
     assert (run / target).read_bytes() == (completed / target).read_bytes()
-    assert hp.stray_temp_files(run) == []
+
+
+# --- content-addressed stages ----------------------------------------------------------------------
+
+def _variant_config(tmp_path, **variants):
+    cfg = hp.load_test_config()["sensitivity"]
+    return write_yaml(tmp_path / "variants.yaml", {"sensitivity": {
+        "run": [*cfg["run"], *variants], "variants": {**cfg["variants"], **variants}}})
+
+
+def test_sigma_variant_reruns_fit_rbf_and_after_not_before(completed, tmp_path):
+    extra = _variant_config(tmp_path, wide={"rbf": {"sigma_deg": [9.0, 13.8]}})
+    plan = dry_run(completed, "--configfile", TEST_CONFIG, str(extra))
+    assert plan.jobs["fit_rbf"] == 1
+    assert {"regulation", "montecarlo_chunk", "montecarlo_gather", "disturbance", "tracking", "statistics", "audit",
+            "sensitivity", "tables"} <= plan.rules
+    assert plan.rules.isdisjoint({"workspace", "calibrate_chunk", "gather_calibration"}), plan.jobs
+
+
+def test_rho_variant_reruns_the_calibration_that_uses_it(completed, tmp_path):
+    extra = _variant_config(tmp_path, rho={"controllers": {"pdn": {"rho": [0.35, 0.45]}}})
+    plan = dry_run(completed, "--configfile", TEST_CONFIG, str(extra))
+    assert plan.jobs["calibrate_chunk"] == 2 and plan.jobs["fit_rbf"] == 1
+    assert "workspace" not in plan.rules
+
+
+def test_variants_with_identical_effective_inputs_share_their_outputs(completed, tmp_path):
+    # a and b are the same reading; c restates a default value (no effective change at all)
+    extra = _variant_config(tmp_path, a={"statistics": {"alpha": 0.01}}, b={"statistics": {"alpha": 0.01}},
+                            c={"tracking": {"n_points": 40}})
+    plan = dry_run(completed, "--configfile", TEST_CONFIG, str(extra))
+    assert plan.jobs["statistics"] == 1 and plan.jobs["audit"] == 1, plan.jobs  # one job serves a and b
+    assert plan.rules.isdisjoint(UPSTREAM), plan.jobs
+    assert plan.rules == {"statistics", "audit", "sensitivity", "tables", "report_readme", "config_snapshot"}
+
+
+def test_the_test_run_leaves_git_status_clean(completed):
+    assert hp.git_status(completed) == ""
+    assert not (completed / "reports").exists()  # the committed reports/ are never written by another config
+    assert (completed / TEST_REPORTS / "README.md").is_file()
+
+
+def test_manifests_record_the_key_and_the_counts(completed):
+    import json
+
+    manifest = json.loads((completed / stage_file("montecarlo", "manifest")).read_text())
+    cfg = hp.run_config()["montecarlo"]
+    assert manifest["stage"] == "montecarlo" and manifest["written_by"] == "montecarlo_gather"
+    assert manifest["config"]["montecarlo"]["trials"] == cfg["trials"]
+    assert manifest["inputs"] == {"rbf": stage_file("rbf", "manifest").split("/")[2]}
+    assert manifest["counts"]["rows"] == len(cfg["setpoints_deg"]) * 3 * cfg["trials"]
+    assert manifest["files"]["trials.csv"]["rows"] == manifest["counts"]["rows"]
+
+
+def _truncate_lines(path):
+    lines = path.read_bytes().splitlines(keepends=True)
+    path.write_bytes(b"".join(lines[: len(lines) // 2]))
+
+
+def _truncate_bytes(path):
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2 + 7])
+
+
+@pytest.mark.parametrize("stage, name, cut, reader, producer", [
+    ("montecarlo", "trials", _truncate_lines, "statistics", "montecarlo_gather"),
+    ("calibration", "gains", _truncate_bytes, "rbf", "gather_calibration"),
+    ("montecarlo", "bands", _truncate_bytes, "statistics", "montecarlo_gather"),
+    ("rbf", "network", _truncate_bytes, "regulation", "fit_rbf"),
+], ids=["csv-at-a-line", "csv-at-a-byte", "npz", "json"])
+def test_a_damaged_input_stops_with_one_line_naming_it(completed, tmp_path, stage, name, cut, reader, producer):
+    run = copy_run(completed, tmp_path / "project")
+    damaged = stage_file(stage, name)
+    cut(run / damaged)
+    target = stage_file(reader, "manifest")  # the stage that reads the damaged file
+    proc = snakemake(run, "--cores", "1", "--configfile", TEST_CONFIG, "--", target)
+    out = hp.output(proc)
+    assert proc.returncode != 0
+    assert "Traceback" not in out
+    lines = [line for line in out.splitlines() if line.startswith("pdnstudy [")]
+    assert len(lines) == 1, out[-3000:]
+    assert damaged in lines[0] and "expected" in lines[0] and "found" in lines[0]
+    assert f"--forcerun {producer}" in lines[0]
 
 
 # --- execution profiles -------------------------------------------------------------------------
 
 def test_slurm_profile_declares_generic_resources(completed):
     proc = hp.check(snakemake(completed, "-n", "--profile", "workflow/profiles/slurm", "--configfile", TEST_CONFIG,
-                              "--forcerun", "statistics", "montecarlo_chunk", "--", "results/default/stats/summary.csv"),
+                              "--forcerun", "statistics", "montecarlo_chunk", "--", stage_file("statistics", "summary")),
                     "dry run with the slurm profile")
     out = hp.output(proc)
     assert "Using profile workflow/profiles/slurm" in out
@@ -199,10 +319,9 @@ def test_slurm_profile_declares_generic_resources(completed):
     assert "mem_mb=2000" in blocks["montecarlo_chunk"] and "threads=1" in blocks["montecarlo_chunk"]
 
 
-def test_default_profile_sets_two_cores(completed):
-    proc = hp.check(snakemake(completed, "-n", "--workflow-profile", "workflow/profiles/default", "--configfile",
-                              TEST_CONFIG, "--forcerun", "workspace", "--", "results/workspace/points.csv"),
-                    "dry run with the default profile")
+def test_default_profile_is_picked_up_without_naming_it(completed):
+    proc = hp.check(snakemake(completed, "-n", "--configfile", TEST_CONFIG, "--forcerun", "workspace", "--",
+                              stage_file("workspace", "points")), "dry run")
     assert "Using workflow specific profile workflow/profiles/default" in hp.output(proc)
     profile = yaml.safe_load((hp.REPO / "workflow/profiles/default/config.yaml").read_text())
     assert profile["cores"] == 2 and profile["rerun-incomplete"] is True

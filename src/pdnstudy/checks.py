@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import json
 import math
+from functools import lru_cache
 from importlib.resources import files
 
 import numpy as np
@@ -39,12 +40,23 @@ def nonfinite_errors(node, key: str = "") -> list[str]:
     return []
 
 
-def schema_errors(cfg: dict, schema: dict) -> list[str]:
-    """JSON-schema problems, one line each: key path, value, what is allowed."""
+_VALIDATORS: dict = {}
+
+
+def _validator(schema: dict):
+    """One compiled validator per schema (checking hundreds of variants stays fast)."""
     from jsonschema import Draft202012Validator
 
+    key = json.dumps(schema, sort_keys=True, default=str)
+    if key not in _VALIDATORS:
+        _VALIDATORS[key] = Draft202012Validator(schema)
+    return _VALIDATORS[key]
+
+
+def schema_errors(cfg: dict, schema: dict) -> list[str]:
+    """JSON-schema problems, one line each: key path, value, what is allowed."""
     out = []
-    for err in sorted(Draft202012Validator(schema).iter_errors(cfg), key=lambda e: list(e.absolute_path)):
+    for err in sorted(_validator(schema).iter_errors(cfg), key=lambda e: list(e.absolute_path)):
         key = ".".join(str(p) for p in err.absolute_path) or "(top level)"
         if err.validator == "additionalProperties":
             extra = sorted(set(err.instance) - set(err.schema.get("properties", {})))
@@ -54,13 +66,27 @@ def schema_errors(cfg: dict, schema: dict) -> list[str]:
     return out
 
 
+def variant_schema_errors(merged: dict, override: dict, schema: dict) -> list[str]:
+    """``schema_errors`` of a variant's merged config, limited to the sections its override touches
+    (the rest is the default's, already checked)."""
+    allowed = schema.get("properties", {})
+    unknown = sorted(set(override) - set(allowed))
+    if unknown:
+        return [f"(top level): unknown key(s) {unknown}; allowed: {sorted(allowed)}"]
+    out = []
+    for section in override:
+        sub = {"$defs": schema.get("$defs", {}), **allowed[section]}
+        out += [f"{section}.{e}" if not e.startswith("(top level)") else section + e[len("(top level)"):]
+                for e in schema_errors(merged[section], sub)]
+    return out
+
+
 def semantic_errors(cfg: dict, overrides: dict | None = None) -> list[str]:
     """Problems a schema cannot express (the config has passed the schema).
 
     ``overrides``: for a variant, its partial config; a variant that sets the regulation or the
     Monte Carlo set-points itself may make them differ (the ``mc1_*`` claims then do not apply).
     """
-    from .model import inverse_kinematics
     from .rbf import max_offdiag_activation, sigma_rule11
     from .workspace import grid_points
 
@@ -103,7 +129,8 @@ def semantic_errors(cfg: dict, overrides: dict | None = None) -> list[str]:
         errs.append(f"regulation.horizon_s: value {cfg['regulation']['horizon_s']} is shorter than "
                     f"montecarlo.horizon_s = {mc['horizon_s']} (Fig. 5 draws the nominal regulation over the "
                     "Monte Carlo horizon); allowed: >= montecarlo.horizon_s")
-    says_otherwise = overrides is not None and (
+    setpoint_errors = any(e.startswith(("regulation.setpoint_deg", "montecarlo.setpoints_deg")) for e in errs)
+    says_otherwise = setpoint_errors or overrides is not None and (
         "setpoints_deg" in overrides.get("montecarlo", {}) or "setpoint_deg" in overrides.get("regulation", {}))
     if (not says_otherwise and len(mc["setpoints_deg"][0]) == 2
             and not np.allclose(mc["setpoints_deg"][0], cfg["regulation"]["setpoint_deg"])):
@@ -116,9 +143,8 @@ def semantic_errors(cfg: dict, overrides: dict | None = None) -> list[str]:
         except ValueError as exc:
             errs.append(f"workspace: {exc}")
         else:
-            from .workspace import in_hull
-            train = pts["qd_deg"][pts["train"]]
-            inside = in_hull(np.array([sp for _, sp in named], float), train)
+            hull_of = json.dumps([ws, cfg["plant"]["l_m"]], sort_keys=True)
+            inside = [_inside_training_hull(hull_of, tuple(map(float, sp))) for _, sp in named]
             errs += [f"{key}: value {sp} lies outside the convex hull of the training points (the PDN gains "
                      "would be extrapolated); allowed: a set-point inside the hull of the workspace's training grid"
                      for (key, sp), ok in zip(named, inside) if not ok]
@@ -131,13 +157,44 @@ def semantic_errors(cfg: dict, overrides: dict | None = None) -> list[str]:
                         errs.append(f"rbf.sigma_deg[{i}]: value {s} violates condition (11) on the training "
                                     f"centres (activation {act:.3f} >= 0.5); allowed: sigma < "
                                     f"{sigma_rule11(centers, 1.0):.3f}")
-        try:
-            from .owl import owl_outline
-            xy = owl_outline(tr["n_points"], center_xy_m=tuple(tr["owl_center_m"]), height_m=tr["owl_height_m"])
-            inverse_kinematics(xy, *cfg["plant"]["l_m"])
-        except ValueError as exc:
-            errs.append(f"tracking.owl_center_m / owl_height_m: the owl leaves the workspace: {exc}")
+        owl_error = _owl_error(json.dumps([tr, cfg["plant"]["l_m"]], sort_keys=True))
+        if owl_error:
+            errs.append(f"tracking.owl_center_m / owl_height_m: the owl leaves the workspace: {owl_error}")
     return errs
+
+
+@lru_cache(maxsize=64)
+def _training_hull(ws_and_l_m: str) -> np.ndarray:
+    """Facet equations ``a q1 + b q2 + c <= 0`` of the convex hull of a workspace's training points."""
+    from scipy.spatial import ConvexHull
+
+    from .workspace import grid_points
+
+    ws, l_m = json.loads(ws_and_l_m)
+    pts = grid_points(ws["q1_range_deg"], ws["q2_range_deg"], ws["grid"], l_m)
+    return ConvexHull(pts["qd_deg"][pts["train"]]).equations
+
+
+@lru_cache(maxsize=4096)
+def _inside_training_hull(ws_and_l_m: str, point: tuple) -> bool:
+    """Whether ``point`` (deg) lies in the training hull (within 1e-9 deg, as a closed set)."""
+    eq = _training_hull(ws_and_l_m)
+    return bool(np.all(eq[:, :2] @ np.asarray(point) + eq[:, 2] <= 1e-9))
+
+
+@lru_cache(maxsize=64)
+def _owl_error(tracking_and_l_m: str) -> str:
+    """Why the owl of a tracking section leaves the workspace, or "" (cached by value)."""
+    from .model import inverse_kinematics
+    from .owl import owl_outline
+
+    tr, l_m = json.loads(tracking_and_l_m)
+    try:
+        xy = owl_outline(tr["n_points"], center_xy_m=tuple(tr["owl_center_m"]), height_m=tr["owl_height_m"])
+        inverse_kinematics(xy, *l_m)
+    except ValueError as exc:
+        return str(exc)
+    return ""
 
 
 def check_config(cfg: dict, schema: dict | None = None) -> None:
@@ -155,7 +212,7 @@ def check_config(cfg: dict, schema: dict | None = None) -> None:
         for name in cfg["sensitivity"]["run"]:
             override = cfg["sensitivity"]["variants"][name]
             merged = variant_config(cfg, name)
-            problems = (nonfinite_errors(override) or schema_errors(merged, schema)
+            problems = (nonfinite_errors(override) or variant_schema_errors(merged, override, schema)
                         or semantic_errors(merged, override))
             errs += [f"sensitivity.variants.{name} -> {e}" for e in problems]
     if errs:

@@ -13,29 +13,44 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import yaml
 
-from .config import ConfigError, check_config
+from .config import ConfigError, load_config
 
 CONTROLLER_NAMES = {"pd": "PD", "tanh": "Tanh", "pdn": "PDN"}
+DEFAULT_CONFIG = "config/config.yaml"
 
 
 class UserError(Exception):
     """A mistake in the command line or missing inputs; shown as one line."""
 
 
-def _load_config(path: str) -> dict:
-    p = Path(path)
-    if not p.is_file():
-        raise UserError(f"config file not found: {p}")
-    cfg = yaml.safe_load(p.read_text())
-    schema = Path(__file__).resolve().parents[2] / "workflow/schemas/config.schema.yaml"
-    if schema.is_file():
-        try:
-            check_config(cfg, yaml.safe_load(schema.read_text()))
-        except ConfigError as exc:
-            raise UserError(str(exc).replace("\n", " ")) from None
+def _load_config(path: str, *overrides: str) -> dict:
+    """``path`` with the ``overrides`` merged over it (as Snakemake's ``--configfile``), fully checked
+    against the schema shipped in the package."""
+    from .checks import check_config
+
+    for p in (path, *overrides):
+        if not Path(p).is_file():
+            raise UserError(f"config file not found: {p}")
+    cfg = load_config(path, *overrides)
+    try:
+        check_config(cfg)
+    except ConfigError as exc:
+        raise UserError(str(exc).replace("\n", " ")) from None
     return cfg
+
+
+def _stage_file(cfg: dict, variant: str, stage: str, name: str, root: Path = Path(".")) -> Path:
+    """A result file of ``variant``, where the pipeline writes it (``pdnstudy.keys``)."""
+    from .config import variant_config
+    from .keys import stage_keys
+    from .layout import stage_path
+
+    try:
+        keys = stage_keys(variant_config(cfg, variant))
+    except ConfigError as exc:
+        raise UserError(str(exc)) from None
+    return root / stage_path(stage, keys[stage], name)
 
 
 def _cmd_simulate(args) -> int:
@@ -43,15 +58,16 @@ def _cmd_simulate(args) -> int:
     from .metrics import per_joint_columns
     from .rbf import GainNetwork
 
-    cfg = _load_config(args.config)
+    cfg = _load_config(args.config, *args.configfile)
     lo = [cfg["workspace"]["q1_range_deg"][0], cfg["workspace"]["q2_range_deg"][0]]
     hi = [cfg["workspace"]["q1_range_deg"][1], cfg["workspace"]["q2_range_deg"][1]]
     if any(not (a <= q <= b) for q, a, b in zip(args.setpoint, lo, hi)):
         raise UserError(f"set-point {args.setpoint} deg is outside the studied joint range q1 {lo[0]}..{hi[0]}, "
                         f"q2 {lo[1]}..{hi[1]} deg")
-    net_path = Path(args.network)
+    net_path = Path(args.network) if args.network else _stage_file(cfg, "default", "rbf", "network")
     if not net_path.is_file():
-        raise UserError(f"gain network not found: {net_path} (run `snakemake --cores 2` first, or pass --network)")
+        raise UserError(f"gain network not found: {net_path} (run `snakemake --cores 2` with this config first, "
+                        "or pass --network)")
     net = GainNetwork.from_json(net_path)
     horizon = args.horizon if args.horizon is not None else cfg["regulation"]["horizon_s"]
     try:
@@ -87,17 +103,22 @@ def _plot(res, i, name, path):
 
 def _cmd_audit(args) -> int:
     from .audit import load_claims, run_audit, verdict_counts
+    from .config import variant_config
     from .io import read_csv
+    from .keys import stage_keys
     from .layout import audit_table_paths
 
     root = Path(args.root)
-    own = lambda stage: (args.variant if (root / f"results/{args.variant}/{stage}").is_dir()  # noqa: E731
-                         else "default")  # a variant that did not change a stage reuses the default's
-    paths = {k: root / v for k, v in audit_table_paths(args.variant, own("tracking"), own("regulation")).items()}
+    cfg = _load_config(root / args.config, *args.configfile)
+    try:
+        keys = stage_keys(variant_config(cfg, args.variant))
+    except ConfigError as exc:
+        raise UserError(str(exc)) from None
+    paths = {k: root / v for k, v in audit_table_paths(keys).items()}
     missing = [str(p) for p in paths.values() if not p.is_file()]
     if missing:
         raise UserError(f"no results to audit ({len(missing)} table(s) missing, e.g. {missing[0]}); "
-                        "run `snakemake --cores 2` first")
+                        "run `snakemake --cores 2` with this config first")
     claims_path = root / args.claims
     if not claims_path.is_file():
         raise UserError(f"claims file not found: {claims_path}")
@@ -123,13 +144,16 @@ def build_parser() -> argparse.ArgumentParser:
     sim = sub.add_parser("simulate", help="simulate one regulation run and print its metrics")
     sim.add_argument("--controller", required=True, choices=sorted(CONTROLLER_NAMES))
     sim.add_argument("--setpoint", required=True, nargs=2, type=float, metavar=("Q1", "Q2"), help="degrees")
-    sim.add_argument("--config", default="config/config.yaml")
-    sim.add_argument("--network", default="results/rbf/network.json", help="fitted gains (from the pipeline)")
+    sim.add_argument("--config", default=DEFAULT_CONFIG)
+    sim.add_argument("--configfile", action="append", default=[], help="merged over --config (repeatable)")
+    sim.add_argument("--network", help="fitted gains (default: where the pipeline writes them for this config)")
     sim.add_argument("--horizon", type=float, help="seconds (default: regulation.horizon_s)")
     sim.add_argument("--plot", help="write a PNG of the errors here")
     sim.set_defaults(func=_cmd_simulate)
     aud = sub.add_parser("audit", help="print the claims verdicts from existing results")
     aud.add_argument("--root", default=".", help="the project folder holding results/ and data/")
+    aud.add_argument("--config", default=DEFAULT_CONFIG, help="relative to --root")
+    aud.add_argument("--configfile", action="append", default=[], help="merged over --config (repeatable)")
     aud.add_argument("--variant", default="default")
     aud.add_argument("--claims", default="data/claims.yaml")
     aud.set_defaults(func=_cmd_audit)

@@ -23,11 +23,27 @@ class ConfigError(ValueError):
 
 
 def deep_merge(base: dict, override: dict) -> dict:
-    """A copy of ``base`` with ``override`` merged in, recursively."""
-    out = copy.deepcopy(base)
+    """``base`` with ``override`` merged in, recursively, as a new dict.
+
+    Sub-trees the override does not touch are shared with ``base``, not copied (merging hundreds of
+    variants stays linear); treat the result as read-only.
+    """
+    out = dict(base)
     for k, v in override.items():
         out[k] = deep_merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else copy.deepcopy(v)
     return out
+
+
+def load_config(*paths) -> dict:
+    """The config Snakemake builds from ``config/config.yaml`` and ``--configfile`` files: each file
+    merged over the ones before (dicts recursively, lists replaced)."""
+    import yaml
+
+    cfg: dict = {}
+    for p in paths:
+        with open(p) as fh:
+            cfg = deep_merge(cfg, yaml.safe_load(fh) or {})
+    return cfg
 
 
 def variant_names(cfg: dict) -> list[str]:

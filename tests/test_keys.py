@@ -1,0 +1,185 @@
+"""Stage keys, library inputs from the import graph, and the checks of what a stage reads (no Snakemake)."""
+
+from __future__ import annotations
+
+import copy
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from helpers_pipeline import REPO, load_test_config
+from pdnstudy.config import deep_merge
+from pdnstudy.deps import module_deps, script_deps
+from pdnstudy.io import write_csv, write_npz
+from pdnstudy.keys import STAGES, stage_keys, stage_records, variant_records
+from pdnstudy.verify import StageInputError, check_inputs, describe, read_table, write_manifest
+
+BEFORE_RBF = {"workspace", "calibration"}
+
+
+@pytest.fixture(scope="module")
+def cfg():
+    from pdnstudy.config import load_config
+
+    return load_config(REPO / "config/config.yaml", REPO / ".test/config/config.yaml")
+
+
+def changed(cfg, override):
+    a, b = stage_keys(cfg), stage_keys(deep_merge(cfg, override))
+    return {s for s in STAGES if a[s] != b[s]}
+
+
+# --- keys -----------------------------------------------------------------------------------------
+
+def test_sigma_changes_the_rbf_and_everything_after_it_not_before(cfg):
+    assert changed(cfg, {"rbf": {"sigma_deg": [9.0, 13.8]}}) == set(STAGES) - BEFORE_RBF
+
+
+def test_pdn_rho_changes_the_calibration(cfg):
+    assert changed(cfg, {"controllers": {"pdn": {"rho": [0.35, 0.45]}}}) == set(STAGES) - {"workspace"}
+
+
+def test_pd_gain_does_not_touch_calibration_or_network(cfg):
+    assert changed(cfg, {"controllers": {"pd": {"kp": [150.0, 6.3]}}}) == {
+        "regulation", "montecarlo", "disturbance", "tracking", "statistics", "audit"}
+
+
+def test_statistics_choice_changes_only_statistics_and_audit(cfg):
+    assert changed(cfg, {"statistics": {"test": "friedman"}}) == {"statistics", "audit"}
+
+
+def test_keys_do_not_depend_on_where_reports_go_or_on_the_variant_list(cfg):
+    assert changed(cfg, {"reports_dir": "elsewhere", "sensitivity": {"run": []}}) == set()
+
+
+def test_identical_effective_variants_share_keys(cfg):
+    cfg = copy.deepcopy(cfg)
+    cfg["sensitivity"]["variants"].update(a={"statistics": {"alpha": 0.01}}, b={"statistics": {"alpha": 0.01}},
+                                          same={"tracking": {"n_points": cfg["tracking"]["n_points"]}})
+    cfg["sensitivity"]["run"] += ["a", "b", "same"]
+    recs = variant_records(cfg)
+    assert recs["a"]["statistics"]["key"] == recs["b"]["statistics"]["key"] != recs["default"]["statistics"]["key"]
+    assert recs["a"]["montecarlo"]["key"] == recs["default"]["montecarlo"]["key"]
+    assert {s: r["key"] for s, r in recs["same"].items()} == {s: r["key"] for s, r in recs["default"].items()}
+
+
+def test_a_record_holds_exactly_the_entries_the_stage_reads(cfg):
+    rec = stage_records(cfg)["calibration"]
+    assert set(rec["config"]) == {"simulation", "metrics", "calibration", "plant", "controllers"}
+    assert set(rec["config"]["plant"]) == {"coefficients", "gravity_mps2", "tau_max_Nm"}
+    assert rec["config"]["controllers"] == {"pdn": {"rho": cfg["controllers"]["pdn"]["rho"]}}
+    assert rec["inputs"] == {"workspace": stage_keys(cfg)["workspace"]}
+
+
+# --- library inputs from the import graph ---------------------------------------------------------
+
+def _names(files):
+    return {f.rsplit("/", 1)[-1] for f in files}
+
+
+def test_statistics_depends_on_analysis_and_stats_transitively_not_on_calibration():
+    deps = _names(script_deps("workflow/scripts/statistics.py", root=REPO))
+    assert {"analysis.py", "stats.py", "__init__.py", "io.py", "verify.py"} <= deps  # stats only via analysis
+    assert deps.isdisjoint({"calibration.py", "owl.py", "plots.py", "audit.py"})
+
+
+def test_calibration_module_reaches_only_the_calibration_script():
+    users = {s.name for s in (REPO / "workflow/scripts").glob("*.py")
+             if "calibration.py" in _names(script_deps(s.relative_to(REPO), root=REPO))}
+    assert users == {"calibrate_chunk.py"}
+
+
+def test_import_graph_follows_relative_imports_and_packages(tmp_path):
+    src = tmp_path / "src"
+    pkg = src / "pdnstudy"
+    (pkg / "plots").mkdir(parents=True)
+    (pkg / "__init__.py").write_text("")
+    (pkg / "a.py").write_text("from .b import f\n")
+    (pkg / "b.py").write_text("def f():\n    from . import c\n")
+    (pkg / "c.py").write_text("import numpy\n")
+    (pkg / "plots" / "__init__.py").write_text("from .style import x\n")
+    (pkg / "plots" / "style.py").write_text("from ..a import f\n")
+    (pkg / "unused.py").write_text("")
+    script = tmp_path / "s.py"
+    script.write_text("from pdnstudy import plots\n")
+    found = {str(p).split("src/")[1] for p in module_deps(str(src), str(script))}
+    assert found == {"pdnstudy/__init__.py", "pdnstudy/plots/__init__.py", "pdnstudy/plots/style.py",
+                     "pdnstudy/a.py", "pdnstudy/b.py", "pdnstudy/c.py"}
+
+
+# --- inputs checked against manifests -------------------------------------------------------------
+
+@pytest.fixture
+def stage_folder(tmp_path, monkeypatch):
+    """A stage folder results/montecarlo/<key>/ with a CSV, an npz, a JSON and their manifest."""
+    monkeypatch.chdir(tmp_path)
+    key = "0123456789ab"
+    folder = tmp_path / "results/montecarlo" / key
+    table = pd.DataFrame({"trial": np.arange(40), "x": np.linspace(0, 1, 40)})
+    write_csv(table, folder / "trials.csv")
+    write_npz(folder / "bands.npz", a=np.arange(1000.0))
+    (folder / "net.json").write_text(json.dumps({"k": list(range(200))}))
+    files = {n: f"results/montecarlo/{key}/{n}" for n in ("trials.csv", "bands.npz", "net.json")}
+    write_manifest(folder / "manifest.json", {"stage": "montecarlo", "key": key, "config": {}, "inputs": {}},
+                   "montecarlo_gather", files)
+    return key, files
+
+
+def _one_line_error(files, key, expect_key=None):
+    with pytest.raises(StageInputError) as err:
+        check_inputs(list(files.values()), {"montecarlo": expect_key or key})
+    msg = str(err.value)
+    assert "\n" not in msg
+    return msg
+
+
+def test_whole_inputs_pass(stage_folder):
+    key, files = stage_folder
+    assert check_inputs(list(files.values()), {"montecarlo": key})["montecarlo"]["files"]["trials.csv"]["rows"] == 40
+
+
+@pytest.mark.parametrize("name, cut, found", [
+    ("trials.csv", lambda b: b[: b.index(b"\n", len(b) // 2) + 1], "rows"),  # at a line boundary
+    ("trials.csv", lambda b: b[: len(b) // 2 + 3], "rows"),                   # inside a line
+    ("bands.npz", lambda b: b[: len(b) // 2], "unreadable NPZ"),
+    ("net.json", lambda b: b[: len(b) // 2], "unreadable JSON"),
+], ids=["csv-line", "csv-byte", "npz", "json"])
+def test_a_truncated_file_is_named_with_expected_found_and_recovery(stage_folder, name, cut, found):
+    key, files = stage_folder
+    path = files[name]
+    with open(path, "rb") as fh:
+        data = fh.read()
+    with open(path, "wb") as fh:
+        fh.write(cut(data))
+    msg = _one_line_error(files, key)
+    assert msg.startswith(path + ": expected ") and found in msg
+    assert "--forcerun montecarlo_gather" in msg and f"delete {path}" in msg
+
+
+def test_a_manifest_of_another_key_is_refused(stage_folder):
+    key, files = stage_folder
+    import shutil
+
+    shutil.copytree(f"results/montecarlo/{key}", "results/montecarlo/ba9876543210")
+    other = {n: p.replace(key, "ba9876543210") for n, p in files.items()}
+    msg = _one_line_error(other, key, expect_key="ba9876543210")
+    assert f"key {key}" in msg and "expected the manifest of stage montecarlo key ba9876543210" in msg
+
+
+def test_structural_checks_name_rows_dtypes_and_missing_values(tmp_path):
+    path = tmp_path / "chunk.csv"
+    pd.DataFrame({"point_id": [0, 1], "feasible": ["True", "x"], "kp1": [1.0, np.nan]}).to_csv(path, index=False)
+    with pytest.raises(StageInputError, match="expected 3 rows, found 2 rows"):
+        read_table(path, "calibrate_chunk", rows=3)
+    with pytest.raises(StageInputError, match="column feasible of dtype kind 'b'"):
+        read_table(path, "calibrate_chunk", dtypes={"feasible": "b"})
+    with pytest.raises(StageInputError, match=r"missing values in \['kp1'\]"):
+        read_table(path, "calibrate_chunk", no_nan=["point_id", "kp1"])
+    assert describe(path)["rows"] == 2
+
+
+def test_every_stage_of_the_test_config_has_a_record():
+    recs = stage_records(deep_merge(load_test_config(), {}))
+    assert list(recs) == list(STAGES) and all(len(r["key"]) == 12 for r in recs.values())
