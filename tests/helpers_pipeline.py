@@ -137,7 +137,7 @@ class Plan:
 
 def parse_plan(text: str) -> Plan:
     jobs: dict[str, int] = {}
-    m = re.search(r"^Job stats:\n.*?\n-+\s+-+\n(.*?)(?:\n\s*\n|\Z)", text, flags=re.S | re.M)
+    m = re.search(r"^Job stats:\n.*?\n-+\s+-+\n(.*?)(?:\n\s*\n|\Z)", text, flags=re.DOTALL | re.MULTILINE)
     if m:
         for line in m.group(1).splitlines():
             parts = line.split()
@@ -168,7 +168,7 @@ def dry_run(cwd: Path, *args: str) -> Plan:
 def report_smk_constant(name: str):
     """A literal constant of workflow/rules/report.smk (e.g. FIGURES; the file is Snakemake, not Python)."""
     text = (REPO / "workflow/rules/report.smk").read_text()
-    m = re.search(rf"^{name}\s*=\s*(\(.*?\))\s*$", text, flags=re.S | re.M)
+    m = re.search(rf"^{name}\s*=\s*(\(.*?\))\s*$", text, flags=re.DOTALL | re.MULTILINE)
     if not m:
         raise KeyError(name)
     return ast.literal_eval(m.group(1))

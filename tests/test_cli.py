@@ -12,9 +12,8 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
 import helpers_pipeline as hp
+import pytest
 
 CONSOLE_SCRIPT = Path(sys.executable).parent / "pdnstudy"
 PREFIX = "pdnstudy: error:"

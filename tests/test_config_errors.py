@@ -13,12 +13,10 @@ import os
 from concurrent.futures import ThreadPoolExecutor
 
 import pytest
-
 import yaml
+from helpers_pipeline import REPO, copy_project, load_test_config, output, snakemake, write_yaml
 
 from pdnstudy.config import ConfigError
-
-from helpers_pipeline import REPO, copy_project, load_test_config, output, snakemake, write_yaml
 
 HEADER = "pdnstudy: invalid configuration:"
 

@@ -13,13 +13,23 @@ import subprocess
 import sys
 import time
 
+import helpers_pipeline as hp
 import pandas as pd
 import pytest
 import yaml
+from helpers_pipeline import (
+    TEST_CONFIG,
+    TEST_REPORTS,
+    copy_run,
+    digests,
+    dry_run,
+    mtimes,
+    snakemake,
+    stage_file,
+    write_yaml,
+)
 
-import helpers_pipeline as hp
 from pdnstudy.layout import STAT_TABLES
-from helpers_pipeline import TEST_CONFIG, TEST_REPORTS, copy_run, digests, dry_run, mtimes, snakemake, stage_file, write_yaml
 
 pytestmark = pytest.mark.pipeline
 
@@ -313,10 +323,16 @@ def test_slurm_profile_declares_generic_resources(completed):
                               "--forcerun", "statistics", "montecarlo_chunk", "--", stage_file("statistics", "summary")),
                     "dry run with the slurm profile")
     out = hp.output(proc)
-    assert "Using profile workflow/profiles/slurm" in out
-    blocks = {m.group(1): m.group(2) for m in re.finditer(r"^rule (\w+):\n(.*?)(?:\n\n|\Z)", out, flags=re.S | re.M)}
+    assert "Using profiles workflow/profiles/slurm and workflow specific profile workflow/profiles/default" in out
+    blocks = {m.group(1): m.group(2) for m in re.finditer(r"^rule (\w+):\n(.*?)(?:\n\n|\Z)", out, flags=re.DOTALL | re.MULTILINE)}
     assert "mem_mb=16000" in blocks["statistics"] and "runtime=120" in blocks["statistics"]
     assert "mem_mb=2000" in blocks["montecarlo_chunk"] and "threads=1" in blocks["montecarlo_chunk"]
+    # the default workflow profile, applied too, must not override the cluster settings
+    probe = subprocess.run([sys.executable, "-c", "from snakemake.cli import parse_args; _, a = parse_args(['-n', "
+                            "'--profile', 'workflow/profiles/slurm']); print(a.latency_wait, a.jobs, a.cores, "
+                            "a.rerun_incomplete)"], cwd=completed, env=hp.env(), text=True, capture_output=True,
+                           check=True)
+    assert probe.stdout.split() == ["60", "100", "None", "True"]
 
 
 def test_default_profile_is_picked_up_without_naming_it(completed):
@@ -324,7 +340,7 @@ def test_default_profile_is_picked_up_without_naming_it(completed):
                               stage_file("workspace", "points")), "dry run")
     assert "Using workflow specific profile workflow/profiles/default" in hp.output(proc)
     profile = yaml.safe_load((hp.REPO / "workflow/profiles/default/config.yaml").read_text())
-    assert profile["cores"] == 2 and profile["rerun-incomplete"] is True
+    assert profile["rerun-incomplete"] is True and profile["show-failed-logs"] is False
 
 
 def test_snakemake_html_report_is_built(completed, tmp_path):

@@ -9,7 +9,7 @@ functions alike); nothing is executed.
 from __future__ import annotations
 
 import ast
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 PACKAGE = "pdnstudy"
@@ -49,7 +49,7 @@ def _imported_modules(src: Path, path: Path) -> set[str]:
     return {m for m in found if m == PACKAGE or m.startswith(PACKAGE + ".")}
 
 
-@lru_cache(maxsize=None)
+@cache
 def module_deps(src: str, start: str) -> tuple[str, ...]:
     """Every library file reachable from the file ``start`` through imports, sorted (paths as strings)."""
     srcp = Path(src)

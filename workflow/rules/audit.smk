@@ -1,8 +1,3 @@
-def audit_tables(wildcards):
-    """The result tables the audit with this key reads."""
-    return audit_table_paths(BY_KEY["audit"][wildcards.key]["inputs"])
-
-
 # The sensitivity table lines up the audits of every variant run; its key covers the variant -> audit key list.
 SENSITIVITY = {v: RECORDS[v]["audit"]["key"] for v in VARIANTS}
 SENSITIVITY_KEY = config_hash(SENSITIVITY)

@@ -1,8 +1,3 @@
-def calibration_chunks(wildcards):
-    n = BY_KEY["calibration"][wildcards.key]["config"]["calibration"]["chunks"]
-    return [f"results/calibration/{wildcards.key}/chunks/{c}.csv" for c in range(n)]
-
-
 rule calibrate_chunk:
     """Section 4.1: PD gains per workspace point that minimize L2 under the paper's criteria."""
     input:

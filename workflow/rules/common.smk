@@ -66,20 +66,23 @@ def write_variant_table():
     path.parent.mkdir(parents=True, exist_ok=True)
     stages = list(STAGES)
     rows = ["variant\t" + "\t".join(stages)]
-    rows += [v + "\t" + "\t".join(RECORDS[v][s]["key"] for s in stages) for v in VARIANTS]
+    rows += ["\t".join([v, *(RECORDS[v][s]["key"] for s in stages)]) for v in VARIANTS]
     path.write_text("\n".join(rows) + "\n")
     return path
 
 
-localrules:
-    config_snapshot,
+def calibration_chunks(wildcards):
+    n = BY_KEY["calibration"][wildcards.key]["config"]["calibration"]["chunks"]
+    return [f"results/calibration/{wildcards.key}/chunks/{c}.csv" for c in range(n)]
 
 
-rule config_snapshot:
-    """The config entries a fixed-path rule reads, in a file named by their hash."""
-    output:
-        "results/config/{hash}.json",
-    wildcard_constraints:
-        hash=r"[0-9a-f]{12}",
-    run:
-        Path(output[0]).write_text(json.dumps(SNAPSHOTS[wildcards.hash], indent=2, sort_keys=True) + "\n")
+def mc_chunk_files(wildcards):
+    mc = BY_KEY["montecarlo"][wildcards.key]["config"]["montecarlo"]
+    n = -(-mc["trials"] // mc["chunk_size"])
+    return [f"results/montecarlo/{wildcards.key}/sp{sp}/chunk{c}.npz"
+            for sp in range(len(mc["setpoints_deg"])) for c in range(n)]
+
+
+def audit_tables(wildcards):
+    """The result tables the audit with this key reads."""
+    return audit_table_paths(BY_KEY["audit"][wildcards.key]["inputs"])

@@ -57,13 +57,6 @@ rule tracking:
         "../scripts/tracking.py"
 
 
-def mc_chunk_files(wildcards):
-    mc = BY_KEY["montecarlo"][wildcards.key]["config"]["montecarlo"]
-    n = -(-mc["trials"] // mc["chunk_size"])
-    return [f"results/montecarlo/{wildcards.key}/sp{sp}/chunk{c}.npz"
-            for sp in range(len(mc["setpoints_deg"])) for c in range(n)]
-
-
 rule montecarlo_chunk:
     """Section 4.2: one chunk of Monte Carlo trials at one set-point, all three controllers."""
     input:

@@ -22,4 +22,4 @@ for c, (path, idx) in enumerate(zip(chunks, parts)):
 gains = pd.concat(frames, ignore_index=True)
 write_csv(gains, snakemake.output.gains)  # noqa: F821
 finish_job(snakemake, {"points": len(gains), "feasible": int(gains["feasible"].sum()), "chunks": len(chunks)})  # noqa: F821
-log.info("gathered %d rows from chunks 0..%d", len(gains), len(chunks) - 1)
+log.info("gathered %d rows from chunks 0-%d", len(gains), len(chunks) - 1)

@@ -14,7 +14,7 @@ cfg = json.loads(Path(inp.cfg).read_text())
 contract = {"regulation": REGULATION_COLUMNS, "montecarlo_summary": MONTECARLO_SUMMARY_COLUMNS,
             "tracking": TRACKING_COLUMNS}
 for name in snakemake.params.tables:  # noqa: F821
-    df = table1(cfg) if name == "table1_parameters" else read_csv(inp[name])  # noqa: F821
+    df = table1(cfg) if name == "table1_parameters" else read_csv(inp[name])
     if name in contract:
         df = df[contract[name]]
     write_csv(df, out[f"{name}_csv"])

@@ -1,13 +1,8 @@
-# Local laptop run:  snakemake --workflow-profile workflow/profiles/default
-# (equivalently --profile workflow/profiles/default). Snakemake only picks a "default" workflow
-# profile up by itself from profiles/default/ beside the Snakefile; ours lives under workflow/,
-# so name it on the command line. Any option given on the command line overrides its key here.
-cores: 2                    # the whole default config runs in about a minute on 2 cores
-printshellcmds: true        # show what each job runs
-rerun-incomplete: true      # a job killed half-way is rerun, never trusted
-keep-going: false           # stop at the first failing job (the audit needs every stage)
+# Picked up by Snakemake on its own for every run of this workflow (workflow/Snakefile + profiles/default/),
+# also together with --profile workflow/profiles/slurm: so it holds only settings that are right
+# everywhere, and leaves cores, latency and resources to the command line or the other profile
+# (a workflow profile's values win over --profile ones). `--workflow-profile none` switches it off.
+rerun-incomplete: true      # a job cut off by an interruption is rerun, never trusted (README's command just works)
 show-failed-logs: false     # a failed job prints one line; its traceback stays in its rule log (named in the error)
-latency-wait: 5             # seconds to wait for an output to appear (slow network filesystems)
-default-resources:
-  mem_mb: 2000
-  runtime: 30               # minutes
+keep-going: false           # stop at the first failing job (the audit needs every stage)
+printshellcmds: true

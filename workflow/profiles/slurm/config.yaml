@@ -7,7 +7,7 @@ latency-wait: 60            # shared filesystems can be slow to show a finished 
 rerun-incomplete: true      # a job killed by the scheduler (time/memory limit) is rerun, never trusted
 retries: 1                  # resubmit a failed job once (node failure); a real error fails twice
 printshellcmds: true
-show-failed-logs: true
+show-failed-logs: false     # one line per failed job; the rule log (named in the error) has the traceback
 max-jobs-per-second: 10     # be kind to the scheduler
 local-cores: 1              # cores of the login node for local rules (none here) and bookkeeping
 
