@@ -114,8 +114,10 @@ def test_invalid_config_file(tmp_path):
 
 
 def test_audit_without_results(tmp_path):
-    proc = pdnstudy("audit", "--root", str(tmp_path), cwd=tmp_path)
-    assert_user_error(proc, "no results to audit")
+    proc = pdnstudy("audit", "--root", str(tmp_path), "--config", str(hp.REPO / "config/config.yaml"), cwd=tmp_path)
+    assert_user_error(proc, "no results to audit", "results/statistics/")
+    proc = pdnstudy("audit", "--root", str(tmp_path), cwd=tmp_path)  # no config in that folder
+    assert_user_error(proc, "config file not found")
 
 
 @pytest.mark.pipeline
