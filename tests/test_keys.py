@@ -183,3 +183,13 @@ def test_structural_checks_name_rows_dtypes_and_missing_values(tmp_path):
 def test_every_stage_of_the_test_config_has_a_record():
     recs = stage_records(deep_merge(load_test_config(), {}))
     assert list(recs) == list(STAGES) and all(len(r["key"]) == 12 for r in recs.values())
+
+
+def test_a_job_log_names_the_variants_its_key_serves(tmp_path):
+    from pdnstudy.verify import variants_of
+
+    table = tmp_path / "variants.tsv"
+    table.write_text("variant\tworkspace\tstatistics\ndefault\taaa\tbbb\nfriedman\taaa\tccc\n")
+    assert variants_of("workspace", "aaa", table) == ["default", "friedman"]
+    assert variants_of("statistics", "ccc", table) == ["friedman"]
+    assert variants_of("statistics", "zzz", table) == [] and variants_of("x", "aaa", tmp_path / "none") == []

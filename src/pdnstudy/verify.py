@@ -184,9 +184,23 @@ def start_job(sm):
     log = get_logger(sm.log[0])
     rec = sm.params.record
     check_inputs(sm.input, rec["inputs"])
-    log.info("stage %s key %s reads %s", rec["stage"], rec["key"],
-             ", ".join(f"{s} {k}" for s, k in rec["inputs"].items()) or "the config only")
+    log.info("stage %s key %s reads %s; serves variant(s) %s", rec["stage"], rec["key"],
+             ", ".join(f"{s} {k}" for s, k in rec["inputs"].items()) or "the config only",
+             ", ".join(variants_of(rec["stage"], rec["key"])) or "(see logs/variants.tsv)")
     return rec["config"], log
+
+
+def variants_of(stage: str, key: str, table="logs/variants.tsv") -> list[str]:
+    """The variants of the current run whose ``stage`` has ``key`` (from the table the run writes at its
+    start; for the log only, never for a result)."""
+    try:
+        head, *rows = (line.split("\t") for line in Path(table).read_text().splitlines())
+    except (OSError, ValueError):
+        return []
+    if stage not in head:
+        return []
+    col = head.index(stage)
+    return [r[0] for r in rows if len(r) > col and r[col] == key]
 
 
 def finish_job(sm, counts: dict | None = None) -> dict:
