@@ -12,4 +12,5 @@ rule config_snapshot:
     log:
         "logs/config_snapshot/{hash}.log",
     run:
-        Path(output[0]).write_text(json.dumps(SNAPSHOTS[wildcards.hash], indent=2, sort_keys=True) + "\n")
+        # in the config's own order (tables follow it); the name is the hash of the sorted content
+        Path(output[0]).write_text(json.dumps(SNAPSHOTS[wildcards.hash], indent=2) + "\n")
