@@ -221,9 +221,11 @@ def test_interrupted_run_recovers_with_the_readme_command(completed, tmp_path):
     for line in proc.stdout:
         if "rule tracking:" in line or time.time() > deadline:
             break
-    time.sleep(1.0)
+    time.sleep(0.3)  # the job has started (its output is marked incomplete), its script is still importing
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
+    marked = run / ".snakemake/incomplete"
+    assert marked.is_dir() and any(marked.iterdir()), "the kill came too late to interrupt the job"
     locked = snakemake(run, "--cores", "2", "--configfile", TEST_CONFIG, "--", target)
     assert locked.returncode != 0
     assert "snakemake --unlock" in hp.output(locked)
