@@ -1,33 +1,40 @@
 # PDN reproduction study: `snakemake --cores 2` regenerates reports/ from the config and the code.
+# The stages, their keys and the data between them: docs/architecture.md.
 import os
+import subprocess
 import sys
 from pathlib import Path
 
-import yaml
-from snakemake.utils import min_version, validate
+from snakemake.utils import min_version
 
 min_version("9.0")
 
-SRC = str(Path(workflow.basedir) / "src")
+ROOT = Path(workflow.basedir)
+SRC = str(ROOT / "src")
 sys.path.insert(0, SRC)
 # Jobs (scripts, cluster jobs) import this checkout's library even if another pdnstudy is installed.
 os.environ.update(PYTHONPATH=os.pathsep.join(p for p in (SRC, os.environ.get("PYTHONPATH")) if p))
 
-from pdnstudy.config import ConfigError, check_config  # noqa: E402
+from pdnstudy.checks import check_config  # noqa: E402
+from pdnstudy.config import ConfigError  # noqa: E402
 
 
 configfile: "config/config.yaml"
 
 
-with open(Path(workflow.basedir) / "workflow/schemas/config.schema.yaml") as _fh:
-    try:
-        check_config(config, yaml.safe_load(_fh))
-    except ConfigError as _exc:
-        sys.exit(f"pdnstudy: {_exc}")
-validate(config, "workflow/schemas/config.schema.yaml")
+try:  # the whole check, every variant included, before any job (one message, no traceback)
+    check_config(config)
+except ConfigError as _exc:
+    sys.exit(f"pdnstudy: {_exc}")
+
+_locks = Path(".snakemake/locks")
+if workflow.is_main_process and _locks.is_dir() and any(_locks.iterdir()):
+    print("pdnstudy: this folder is locked by another Snakemake run. If none is running (an earlier run was "
+          "killed), run `snakemake --unlock` once, then your command again.", file=sys.stderr)
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/config.smk"
 include: "workflow/rules/workspace.smk"
 include: "workflow/rules/calibration.smk"
 include: "workflow/rules/rbf.smk"
@@ -40,9 +47,17 @@ include: "workflow/rules/report.smk"
 report: "workflow/report/workflow.rst"
 
 
+onstart:
+    # The exact code version goes to Snakemake's own log (.snakemake/log/), not to the committed report.
+    _git = lambda *a: subprocess.run(["git", *a], cwd=ROOT, capture_output=True, text=True).stdout.strip()
+    _dirty = " (with uncommitted changes)" if _git("status", "--porcelain", "--untracked-files=no") else ""
+    logger.info(f"pdnstudy: code commit {_git('rev-parse', 'HEAD') or 'unknown'}{_dirty}; "
+                f"config hash {CONFIG_HASH}; variant -> stage keys in {write_variant_table()}")
+
+
 rule all:
-    """Everything under reports/: tables, figures, the claims audit and the report."""
+    """Everything under the reports folder: tables, figures, the claims audit and the report."""
     input:
-        "reports/README.md",
-        "reports/claims_audit.md",
+        f"{REPORTS}/README.md",
+        f"{REPORTS}/claims_audit.md",
     default_target: True

@@ -157,7 +157,7 @@ def test_committed_table_is_current(table):
 
 # ------------------------------------------------------- the report's line
 def test_engine_check_line_from_committed_table():
-    df = pd.read_csv(TABLE, keep_default_na=False, dtype={"engine_version": str})
+    df = E.read_engine_table(TABLE)
     line = E.engine_check_line(df)
     versions = dict(df.groupby("engine")["engine_version"].first())
     assert line.startswith(f"checked against MuJoCo {versions['MuJoCo']} and Pinocchio {versions['Pinocchio']}: ")
@@ -168,7 +168,7 @@ def test_engine_check_line_from_committed_table():
 
 
 def test_engine_check_line_reports_failures():
-    df = pd.read_csv(TABLE, keep_default_na=False, dtype={"engine_version": str})
+    df = E.read_engine_table(TABLE)
     df.loc[3, ["rel_diff", "passes"]] = [0.5, False]
     line = E.engine_check_line(df)
     assert f"0.5 ({df.loc[3, 'quantity']}, {df.loc[3, 'controller']})" in line

@@ -13,6 +13,7 @@ import pytest
 from matplotlib.figure import Figure
 
 from pdnstudy import figures as FIG
+from pdnstudy.keys import select
 from pdnstudy import plots
 from pdnstudy.experiments import CONTROLLERS
 from pdnstudy.rbf import fit_network
@@ -252,7 +253,7 @@ def test_registry_figures_have_captions_builders_and_known_config_keys():
         caption = REPO / "workflow/report" / f"{name}.rst"
         assert caption.is_file() and caption.read_text().strip(), f"no caption {caption}"
         assert callable(plots.builder(name)), name
-        sub = FIG.config_subset(cfg, spec.config)  # every key exists (else KeyError) ...
+        sub = select(cfg, spec.config)  # every key exists (else KeyError) ...
         assert set(sub) < set(cfg), name  # ... and is a part of the config, not all of it
         assert spec.title.startswith("Fig. ") and spec.category[0].isdigit(), name
     # the rule's one caption template hands each figure its own caption
@@ -293,13 +294,6 @@ def test_figure_rule_makes_exactly_the_registry_figures(tmp_path):
     assert plan.jobs.get("figure") == len(FIG.FIGURE_NAMES)
     bogus = hp.snakemake(proj, "-n", "--cores", "1", "reports/figures/fig99_none.png", "--configfile", hp.TEST_CONFIG)
     assert bogus.returncode != 0 and "No rule to produce reports/figures/fig99_none.png" in hp.output(bogus)
-
-
-def test_config_subset_keeps_only_the_dotted_keys():
-    cfg = {"a": {"b": 1, "c": {"d": 2, "e": 3}}, "f": 4}
-    assert FIG.config_subset(cfg, ("a.c.d", "f")) == {"a": {"c": {"d": 2}}, "f": 4}
-    with pytest.raises(KeyError):
-        FIG.config_subset(cfg, ("a.x",))
 
 
 def test_paper_values_and_range_from_claims():

@@ -256,6 +256,11 @@ def engine_table(cfg: dict, n_states: int = N_STATES) -> pd.DataFrame:
     return pd.concat([regulation_comparison(cfg), dynamics_comparison(cfg, n_states)], ignore_index=True)
 
 
+def read_engine_table(path) -> pd.DataFrame:
+    """The committed engine table as written (versions as text, an empty controller as "")."""
+    return pd.read_csv(path, keep_default_na=False, dtype={"engine_version": str})
+
+
 def engine_check_line(df: pd.DataFrame) -> str:
     """One report line from the engine table, e.g.
 
@@ -269,7 +274,8 @@ def engine_check_line(df: pd.DataFrame) -> str:
         if sub.empty:
             continue
         worst = sub.loc[sub["rel_diff"].idxmax()]
-        label = worst["quantity"] + (f", {worst['controller']}" if worst["controller"] else "")
+        controller = worst["controller"] if isinstance(worst["controller"], str) else ""  # NaN when read from CSV
+        label = worst["quantity"] + (f", {controller}" if controller else "")
         parts.append(f"{worst['rel_diff']:.1g} ({label}) in {what}")
     n_fail = int((~df["passes"].astype(bool)).sum())
     verdict = (f"all {len(df)} comparisons within tolerance" if n_fail == 0

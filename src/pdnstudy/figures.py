@@ -46,7 +46,7 @@ class FigureSpec:
     in the report; ``category`` its report category (the pipeline stage);
     ``module`` the ``pdnstudy.plots`` module whose ``build_<name>`` draws it;
     ``inputs`` the names (``INPUT_KINDS``) of the files it reads; ``config``
-    the config keys it reads (dotted paths, ``config_subset``), so that no
+    the config keys it reads (dotted paths, ``pdnstudy.keys.select``), so that no
     other change reruns it; ``claims`` the claim-id prefixes whose audit
     rows the report shows beside it; ``paper`` maps each marker to the claim id
     whose value it draws (nested by panel where a figure has several).
@@ -122,18 +122,6 @@ FIGURE_NAMES = tuple(FIGURES)
 FIGURE_TITLES = MappingProxyType({n: s.title for n, s in FIGURES.items()})
 FIGURE_CLAIMS = MappingProxyType({n: s.claims for n, s in FIGURES.items() if s.claims})
 FIGURE_STAGE = MappingProxyType({n: s.category for n, s in FIGURES.items()})
-
-
-def config_subset(cfg: dict, keys) -> dict:
-    """The nested part of ``cfg`` holding only the dotted ``keys`` (``"plant.l_m"``); a missing key is a KeyError."""
-    out: dict = {}
-    for key in keys:
-        *parents, leaf = key.split(".")
-        src, dst = cfg, out
-        for p in parents:
-            src, dst = src[p], dst.setdefault(p, {})
-        dst[leaf] = src[leaf]
-    return out
 
 
 # --- the paper's values drawn on a figure ------------------------------------------------------

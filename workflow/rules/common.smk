@@ -1,77 +1,121 @@
-# Shared helpers for the rules: library inputs, chunking, variants.
-from math import ceil
-from pathlib import Path
+# Shared helpers of the rules: stage keys of every variant, library inputs, config snapshots.
+# Every stage writes under results/<stage>/<key>/ (pdnstudy.keys); a rule's {key} wildcard picks the
+# record (config entries read + input keys) from BY_KEY, so one job serves every variant with that key.
+import json
 
-from pdnstudy.config import STAGE_SECTIONS, effective_variant, sections, variant_config, variant_names
-from pdnstudy.figures import FIGURE_NAMES, FIGURE_STAGE, FIGURES, INPUT_KINDS, config_subset
-from pdnstudy.layout import STAT_TABLES, audit_table_paths
+from pdnstudy.config import config_hash, sections
+from pdnstudy.deps import script_deps
+from pdnstudy.figures import FIGURE_NAMES, FIGURE_STAGE, FIGURES
+from pdnstudy.keys import STAGES, select, variant_records
+from pdnstudy.layout import STAGE_FILES, STAT_TABLES, audit_table_paths, stage_outputs, stage_path
 
-VARIANTS = variant_names(config)
-CAL_CHUNKS = list(range(config["calibration"]["chunks"]))
+RECORDS = variant_records(config)  # {variant: {stage: record}}
+VARIANTS = list(RECORDS)
+BY_KEY = {stage: {} for stage in STAGES}
+for _recs in RECORDS.values():
+    for _stage, _rec in _recs.items():
+        BY_KEY[_stage].setdefault(_rec["key"], _rec)
+KEY = {stage: rec["key"] for stage, rec in RECORDS["default"].items()}  # the default's keys
+REPORTS = config["reports_dir"]
+CONFIG_HASH = config_hash(config)
 
 
 wildcard_constraints:
+    key=r"[0-9a-f]{12}",
     chunk=r"\d+",
     sp=r"\d+",
-    variant="|".join(VARIANTS),
 
 
-def lib(*modules):
-    """Library modules a rule's script uses: editing one reruns the rule."""
-    return [f"src/pdnstudy/{m}.py" for m in ("__init__", "config", "io", *modules)]
+def lib(script):
+    """Library files the script imports, transitively (pdnstudy.deps): editing one reruns the rule."""
+    return script_deps(f"workflow/scripts/{script}.py", root=ROOT)
 
 
-def vcfg(wildcards):
-    return variant_config(config, wildcards.variant)
+def record(stage):
+    """The rule's params: what the key covers (one value per key, so never a 'params changed' rerun)."""
+    return lambda w: BY_KEY[stage][w.key]
+
+
+def upstream(stage, source, name):
+    """A file of stage `source` that the job of `stage` with wildcard key reads."""
+    return lambda w: stage_path(source, BY_KEY[stage][w.key]["inputs"][source], name)
+
+
+def upstream_manifests(stage):
+    return lambda w: [stage_path(s, k, "manifest") for s, k in BY_KEY[stage][w.key]["inputs"].items()]
+
+
+def default_file(stage, name):
+    return stage_path(stage, KEY[stage], name)
+
+
+# Config snapshots for the rules with fixed outputs (tables, report): the entries travel in a file whose
+# name is their hash, so a change shows as a new input, not as a params dump in `reason:`.
+SNAPSHOTS = {}
+
+
+def snapshot(*paths):
+    data = select(config, paths) if paths else config
+    h = config_hash(data)
+    SNAPSHOTS[h] = data
+    return f"results/config/{h}.json"
+
+
+def write_variant_table():
+    """logs/variants.tsv: each variant's key per stage (a job's log names its key)."""
+    path = Path("logs/variants.tsv")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    stages = list(STAGES)
+    rows = ["variant\t" + "\t".join(stages)]
+    rows += ["\t".join([v, *(RECORDS[v][s]["key"] for s in stages)]) for v in VARIANTS]
+    path.write_text("\n".join(rows) + "\n")
+    return path
+
+
+def calibration_chunks(wildcards):
+    n = BY_KEY["calibration"][wildcards.key]["config"]["calibration"]["chunks"]
+    return [f"results/calibration/{wildcards.key}/chunks/{c}.csv" for c in range(n)]
 
 
 def mc_chunk_files(wildcards):
-    cfg = vcfg(wildcards)
-    n = ceil(cfg["montecarlo"]["trials"] / cfg["montecarlo"]["chunk_size"])
-    return [f"results/{wildcards.variant}/montecarlo/sp{sp}/chunk{c}.npz"
-            for sp in range(len(cfg["montecarlo"]["setpoints_deg"])) for c in range(n)]
-
-
-def mc_source(wildcards):
-    v = effective_variant(config, wildcards.variant, "montecarlo")
-    return {"trials": f"results/{v}/montecarlo/trials.csv", "bands": f"results/{v}/montecarlo/bands.npz"}
+    mc = BY_KEY["montecarlo"][wildcards.key]["config"]["montecarlo"]
+    n = -(-mc["trials"] // mc["chunk_size"])
+    return [f"results/montecarlo/{wildcards.key}/sp{sp}/chunk{c}.npz"
+            for sp in range(len(mc["setpoints_deg"])) for c in range(n)]
 
 
 def audit_tables(wildcards):
-    """The result tables the audit of one variant reads."""
-    v = wildcards.variant
-    return audit_table_paths(v, tracking_variant=effective_variant(config, v, "tracking"),
-                             regulation_variant=effective_variant(config, v, "regulation"))
+    """The result tables the audit with this key reads."""
+    return audit_table_paths(BY_KEY["audit"][wildcards.key]["inputs"])
 
 
 # --- figures (the registry pdnstudy.figures says what each one reads; the files are named here) ---
 
-# The files behind each input name of the figure registry (pdnstudy.figures.INPUT_KINDS).
+# The files behind each input name of the figure registry (pdnstudy.figures.INPUT_KINDS): the default's.
 FIGURE_INPUT_PATHS = {
-    "points": "results/workspace/points.csv",
-    "network": "results/rbf/network.json",
-    "regulation_series": "results/default/regulation/timeseries.npz",
-    "regulation_table": "results/default/regulation/regulation.csv",
-    "bands": "results/default/montecarlo/bands.npz",
-    "trials": "results/default/montecarlo/trials.csv",
-    "disturbance_series": "results/disturbance/timeseries.npz",
-    "tracking_series": "results/default/tracking/timeseries.npz",
-    "tracking_table": "results/default/tracking/tracking.csv",
-    "owl": "results/default/tracking/owl.csv",
+    "points": default_file("workspace", "points"),
+    "network": default_file("rbf", "network"),
+    "regulation_series": default_file("regulation", "series"),
+    "regulation_table": default_file("regulation", "table"),
+    "bands": default_file("montecarlo", "bands"),
+    "trials": default_file("montecarlo", "trials"),
+    "disturbance_series": default_file("disturbance", "series"),
+    "tracking_series": default_file("tracking", "series"),
+    "tracking_table": default_file("tracking", "table"),
+    "owl": default_file("tracking", "owl"),
     "claims": "data/claims.yaml",
 }
+# Each figure's config entries travel in a snapshot file (a change shows as a new input, not a params dump).
+FIGURE_CONFIG = {name: snapshot(*spec.config) for name, spec in FIGURES.items()}
 
 
 def figure_inputs(wildcards):
-    """What one figure reads (its registry entry's inputs), its style, and the code that draws it."""
+    """What one figure reads (its registry entry's inputs), its config entries, its style, and its code."""
     spec = FIGURES[wildcards.figure]
-    readers = {"series": "simulate", "network": "rbf"}  # the library code that reads an input of that kind
-    code = ["figures", "plots/__init__", "plots/style", "plots/panels", "plots/output", f"plots/{spec.module}",
-            "model", *sorted({readers[INPUT_KINDS[k]] for k in spec.inputs if INPUT_KINDS[k] in readers})]
-    return {**{k: FIGURE_INPUT_PATHS[k] for k in spec.inputs}, "style": "workflow/report/pdnstudy.mplstyle",
-            "lib": lib(*code)}
+    return {**{k: FIGURE_INPUT_PATHS[k] for k in spec.inputs}, "cfg": FIGURE_CONFIG[wildcards.figure],
+            "style": "workflow/report/pdnstudy.mplstyle", "lib": lib("figures")}
 
 
 def figure_caption(wildcards):
     """The figure's caption (workflow/report/<figure>.rst), passed to the report through ../report/figure.rst."""
-    return Path(workflow.basedir, "workflow/report", f"{wildcards.figure}.rst").read_text()
+    return Path(ROOT, "workflow/report", f"{wildcards.figure}.rst").read_text()

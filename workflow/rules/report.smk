@@ -1,17 +1,18 @@
-# Final stage: the paper's tables and figures, the audit, and the reproduction report, under reports/.
+# Final stage: the paper's tables and figures, the audit, and the reproduction report, under the config's
+# reports_dir (reports/ for the default config). They show the default variant's results.
 TABLE_SOURCES = {
-    "regulation": "results/default/regulation/regulation.csv",
-    "montecarlo_summary": "results/default/stats/summary.csv",
-    **{t: f"results/default/stats/{t}.csv" for t in STAT_TABLES if t != "summary"},
-    "disturbance": "results/disturbance/disturbance.csv",
-    "tracking": "results/default/tracking/tracking.csv",
-    "calibration": "results/calibration/gains.csv",
-    "rbf_fit": "results/rbf/rbf_fit.csv",
-    "rbf_validation": "results/rbf/validation.csv",
-    "tuning_rule": "results/default/regulation/tuning_rule.csv",
-    "stability": "results/default/regulation/stability.csv",
+    "regulation": default_file("regulation", "table"),
+    "montecarlo_summary": default_file("statistics", "summary"),
+    **{t: default_file("statistics", t) for t in STAT_TABLES if t != "summary"},
+    "disturbance": default_file("disturbance", "table"),
+    "tracking": default_file("tracking", "table"),
+    "calibration": default_file("calibration", "gains"),
+    "rbf_fit": default_file("rbf", "fit"),
+    "rbf_validation": default_file("rbf", "validation"),
+    "tuning_rule": default_file("regulation", "tuning"),
+    "stability": default_file("regulation", "stability"),
     "table2_literature": "data/table2_literature.csv",
-    "sensitivity": "results/sensitivity.csv",
+    "sensitivity": f"results/sensitivity/{SENSITIVITY_KEY}/sensitivity.csv",
 }
 TABLES = ("table1_parameters", *TABLE_SOURCES)
 
@@ -20,15 +21,16 @@ rule tables:
     """The paper's tables and ours as CSV + Markdown, and the claims audit of the default config."""
     input:
         **TABLE_SOURCES,
-        audit="results/default/audit.csv",
-        lib=lib("tables", "audit"),
+        audit=default_file("audit", "audit"),
+        manifests=[stage_path(stage, key, "manifest") for stage, key in KEY.items()],
+        cfg=snapshot("plant"),
+        lib=lib("publish_tables"),
     output:
-        **{f"{t}_csv": report(f"reports/tables/{t}.csv", category="Tables", labels={"table": t}) for t in TABLES},
-        **{f"{t}_md": f"reports/tables/{t}.md" for t in TABLES},
-        audit_csv=report("reports/claims_audit.csv", category="Claims audit", caption="../report/claims_audit.rst"),
-        audit_md="reports/claims_audit.md",
+        **{f"{t}_csv": report(f"{REPORTS}/tables/{t}.csv", category="Tables", labels={"table": t}) for t in TABLES},
+        **{f"{t}_md": f"{REPORTS}/tables/{t}.md" for t in TABLES},
+        audit_csv=report(f"{REPORTS}/claims_audit.csv", category="Claims audit", caption="../report/claims_audit.rst"),
+        audit_md=f"{REPORTS}/claims_audit.md",
     params:
-        cfg=sections(config, "plant"),
         tables=TABLES,
     conda:
         "../envs/pdnstudy.yaml"
@@ -43,13 +45,12 @@ rule figure:
     input:
         unpack(figure_inputs),
     output:
-        png=report("reports/figures/{figure}.png", category=lambda w: FIGURE_STAGE[w.figure],
+        png=report(f"{REPORTS}/figures/{{figure}}.png", category=lambda w: FIGURE_STAGE[w.figure],
                    labels={"figure": "{figure}"}, caption="../report/figure.rst"),
-        pdf="reports/figures/{figure}.pdf",
+        pdf=f"{REPORTS}/figures/{{figure}}.pdf",
     wildcard_constraints:
         figure="|".join(FIGURE_NAMES),
     params:
-        cfg=lambda w: config_subset(config, FIGURES[w.figure].config),
         caption=figure_caption,
     conda:
         "../envs/pdnstudy.yaml"
@@ -60,19 +61,20 @@ rule figure:
 
 
 rule report_readme:
-    """reports/README.md: the reproduction report, every number read from the files above."""
+    """The reproduction report (README.md of the reports folder), every number read from the files above."""
     input:
-        audit="reports/claims_audit.csv",
-        sensitivity="reports/tables/sensitivity.csv",
-        regulation="reports/tables/regulation.csv",
-        tracking="reports/tables/tracking.csv",
-        rbf_fit="reports/tables/rbf_fit.csv",
-        figures=expand("reports/figures/{f}.png", f=FIGURE_NAMES),
-        lib=lib("report"),
+        audit=f"{REPORTS}/claims_audit.csv",
+        sensitivity=f"{REPORTS}/tables/sensitivity.csv",
+        regulation=f"{REPORTS}/tables/regulation.csv",
+        tracking=f"{REPORTS}/tables/tracking.csv",
+        rbf_fit=f"{REPORTS}/tables/rbf_fit.csv",
+        figures=expand(f"{REPORTS}/figures/{{f}}.png", f=FIGURE_NAMES),
+        engines="data/engine_check.csv",
+        cfg=snapshot(),
+        lib=lib("report_readme"),
     output:
-        readme="reports/README.md",
+        readme=f"{REPORTS}/README.md",
     params:
-        cfg=config,
         figures=FIGURE_NAMES,
         tables=TABLES,
     conda:
