@@ -6,7 +6,7 @@ Run on demand (not collected by pytest):
 
 Workload (the Monte Carlo of Section 4.2): PD law at (−40°, 120°), kp = (157, 6.3),
 kv = (0.3, 0.45) kp, one plant per trial with every Table 1 coefficient multiplied
-by a truncated-normal factor (sd 5 %, truncated at ±15 %, DESIGN §9), gravity
+by a truncated-normal factor (sd 5 %, truncated at ±15 %, docs/interpretations.md §9), gravity
 compensation with the nominal model, 3 s at h = 2.5 ms (1200 samples), one RK4
 substep per sample, streaming metrics only (record=False).
 
@@ -46,7 +46,7 @@ CONFIG = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
 H = 0.0025
 T_END = 3.0
 N_SAMPLES = int(round(T_END / H))
-QD = np.deg2rad([-40.0, 120.0])
+Q_DES = np.deg2rad([-40.0, 120.0])
 KP = np.array([157.0, 6.3])
 KV = np.array([0.3, 0.45]) * KP
 REL_SD, REL_BOUND = 0.05, 0.15
@@ -71,7 +71,7 @@ def nominal_plant() -> M.Coefficients:
 
 
 def run_simulator(plant: M.Coefficients, nominal: M.Coefficients) -> S.SimResult:
-    return S.simulate(plant, nominal, "pd", S.constant_schedule(QD, KP, KV), t_end_s=T_END,
+    return S.simulate(plant, nominal, "pd", S.constant_schedule(Q_DES, KP, KV), t_end_s=T_END,
                       sample_period_s=H, substeps=1, record=False)
 
 
@@ -116,8 +116,8 @@ def solve_ivp_trajectory(p: dict, nominal: M.Coefficients) -> np.ndarray:
         s12 = math.sin(q1 + q2)
         g2 = gr * gn2 * s12
         g1 = gr * gn1 * math.sin(q1) + g2
-        tau1 = KP[0] * (QD[0] - q1) - KV[0] * w1 + g1
-        tau2 = KP[1] * (QD[1] - q2) - KV[1] * w2 + g2
+        tau1 = KP[0] * (Q_DES[0] - q1) - KV[0] * w1 + g1
+        tau2 = KP[1] * (Q_DES[1] - q2) - KV[1] * w2 + g2
         sol = solve_ivp(make_rhs(p, tau1, tau2), (k * H, (k + 1) * H), y)   # RK45, rtol 1e-3, atol 1e-6
         y = sol.y[:, -1]
     return y
@@ -137,7 +137,7 @@ def bench_solve_ivp(rng: np.random.Generator) -> tuple[float, float, float]:
         times.append(time.perf_counter() - t0)
     elapsed = min(times)
     # the same trials on the batched simulator, to show both do the same work
-    res = S.simulate(plant, nominal, "pd", S.constant_schedule(QD, KP, KV), t_end_s=T_END,
+    res = S.simulate(plant, nominal, "pd", S.constant_schedule(Q_DES, KP, KV), t_end_s=T_END,
                      sample_period_s=H, record=True)
     dq_deg = np.max(np.abs(np.array(finals)[:, :2] - res.q_rad[-1])) * 180 / math.pi
     return N_SOLVE_IVP * N_SAMPLES / elapsed, elapsed, dq_deg
@@ -191,7 +191,7 @@ def bench_numba(n: int, rng: np.random.Generator):
             out[i] = y
         return out
 
-    args = (N_SAMPLES, H, QD[0], QD[1], KP[0], KP[1], KV[0], KV[1])
+    args = (N_SAMPLES, H, Q_DES[0], Q_DES[1], KP[0], KP[1], KV[0], KV[1])
     run(coef[:2], *args)  # compile
     times = []
     for _ in range(REPEATS):

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import yaml
 
-from pdnstudy.config import check_config
+from pdnstudy.checks import check_config
 from pdnstudy.engine_check import engine_check_line, engine_table
 from pdnstudy.io import write_csv
 

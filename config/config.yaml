@@ -7,7 +7,7 @@ simulation:
   sample_period_s: 0.0025         # Section 4.3: 2.5 ms
   rk4_substeps: 1                 # fixed RK4 steps per sample (zero-order-hold torque)
   saturate_torque: false          # clip torques at tau_max_Nm (off: the paper's laws are unsaturated)
-  initial_q_deg: [0.0, 0.0]       # DESIGN §3: start hanging at rest
+  initial_q_deg: [0.0, 0.0]       # docs/interpretations.md §3: start hanging at rest
   initial_qdot_dps: [0.0, 0.0]
 
 plant:                            # Table 1
@@ -25,7 +25,7 @@ controllers:                      # Section 4.1
   pdn:  {rho: [0.3, 0.45]}
 
 metrics:
-  settling_band: 0.05             # DESIGN §8: fraction of |q~_i(0)|
+  settling_band: 0.05             # docs/interpretations.md §8: fraction of |q~_i(0)|
   settling_min_step_deg: 1.0      # band reference for a joint not commanded to move (|q~_i(0)| < this)
 
 workspace:                        # Fig. 1b stand-in: a joint-space grid below the shoulder
@@ -61,7 +61,7 @@ regulation:                       # Fig. 3-4
 montecarlo:                       # Fig. 5-6 and Section 4.2 statistics
   trials: 200
   setpoints_deg: [[-40.0, 120.0], [0.0, 90.0], [-20.0, 140.0]]
-  rel_sd: 0.05                    # DESIGN §9: sd of the relative perturbation
+  rel_sd: 0.05                    # docs/interpretations.md §9: sd of the relative perturbation
   rel_bound: 0.15                 # truncation at +-15 %
   mode: coefficients              # coefficients | physical
   distribution: truncnorm         # truncnorm (sd rel_sd, cut at rel_bound) | uniform (+-rel_bound)

@@ -29,7 +29,7 @@
   value: {expr: (tau_max - kg) / radians(err_deg), inputs: {tau_max: 150, kg: 40.28, err_deg: 40}}
   quantity: {table: tuning_rule, where: {joint: 1}, column: kp_rule, label: rule (6) bound on k_p1}
   rule: {}
-  caveat: initial error 40 deg from rest at q(0) = 0 (DESIGN §3)
+  caveat: initial error 40 deg from rest at q(0) = 0 (docs/interpretations.md §3)
 
 - id: tune_kp2_rule
   section: '2'
@@ -40,7 +40,7 @@
   value: {expr: (tau_max - kg) / radians(err_deg), inputs: {tau_max: 15, kg: 1.81, err_deg: 120}}
   quantity: {table: tuning_rule, where: {joint: 2}, column: kp_rule, label: rule (6) bound on k_p2}
   rule: {}
-  caveat: initial error 120 deg from rest at q(0) = 0 (DESIGN §3)
+  caveat: initial error 120 deg from rest at q(0) = 0 (docs/interpretations.md §3)
 
 - id: tune_kp1_consistency
   section: '4.1'
@@ -226,7 +226,7 @@
   unit: '-'
   value: 100 points of Fig. 1b
   quantity: workspace training / held-out points
-  reason: the 100 workspace points of Fig. 1b are not published; ours are a deterministic grid from the config (DESIGN §10)
+  reason: the 100 workspace points of Fig. 1b are not published; ours are a deterministic grid from the config (docs/interpretations.md §10)
 
 - id: calib_gains
   section: '4.1'
@@ -269,7 +269,7 @@
   value: V-dot <= 0
   quantity: {table: stability, column: passes, reduce: all, label: Lyapunov function (13) non-increasing along the PD and PDN trajectories}
   rule: {op: '>=', limit: 1}
-  caveat: numerical check with the tolerance for Table 1's rounded C (DESIGN §6)
+  caveat: numerical check with the tolerance for Table 1's rounded C (docs/interpretations.md §6)
 
 - id: reg_L2_PD_pct
   section: '4.2'
@@ -907,7 +907,7 @@
   value: 1191
   quantity: {table: montecarlo_summary, where: {scenario: single, metric: ISE_over_T_deg2, controller: Tanh}, column: median, label: 'Tanh median of the paper''s L2, read as ISE/T', ci: [ci_low, ci_high]}
   rule: {family: mc}
-  caveat: the paper's Monte Carlo L2 is ISE/T in deg^2 (DESIGN §9), not the RMS of eq. (19)
+  caveat: the paper's Monte Carlo L2 is ISE/T in deg^2 (docs/interpretations.md §9), not the RMS of eq. (19)
 
 - id: mc1_L2_Tanh_median_rms
   section: '4.2'
@@ -1162,7 +1162,7 @@
   value: 1176
   quantity: {table: montecarlo_summary, where: {scenario: pooled, metric: ISE_over_T_deg2, controller: Tanh}, column: median, label: 'Tanh pooled median of the paper''s L2, read as ISE/T', ci: [ci_low, ci_high]}
   rule: {family: mc}
-  caveat: the paper's Monte Carlo L2 is ISE/T in deg^2 (DESIGN §9), not the RMS of eq. (19)
+  caveat: the paper's Monte Carlo L2 is ISE/T in deg^2 (docs/interpretations.md §9), not the RMS of eq. (19)
 
 - id: mcp_L2_Tanh_median_rms
   section: '4.2'
@@ -1415,7 +1415,7 @@
   unit: '-'
   value: owl of Fig. 8a
   quantity: owl trajectory points
-  reason: the 200 owl points of Fig. 8a are not published; ours are generated from the config (DESIGN §10)
+  reason: the 200 owl points of Fig. 8a are not published; ours are generated from the config (docs/interpretations.md §10)
 
 - id: trk_speeds_near_limits_q1
   section: '4.3'

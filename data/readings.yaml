@@ -117,8 +117,6 @@ axes:
     values:
       - {id: T5s, reason: "twice the 2.5 s settling, long enough to show the steady state",
          set: {regulation: {horizon_s: 5.0}}}
-      - {id: T3s, reason: "the Monte Carlo horizon",
-         set: {regulation: {horizon_s: 3.0}}}
       - {id: T10s, reason: "a long plot window; L2 is diluted by the steady state",
          set: {regulation: {horizon_s: 10.0}}}
   # ----------------------------------------------------------------- calibration and RBF (Section 3.1, 4.1)

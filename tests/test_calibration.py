@@ -49,14 +49,14 @@ def table1(cfg) -> Coefficients:
     return Coefficients(**{k: float(v) for k, v in p["coefficients"].items()}, gravity_mps2=p["gravity_mps2"])
 
 
-def resimulate(cfg, qd_deg, kp, min_step_deg=None):
+def resimulate(cfg, q_des_deg, kp, min_step_deg=None):
     """PD regulation from rest at q = 0 with k_v = ρ k_p, one trajectory per row of ``kp``."""
     kp = np.atleast_2d(np.asarray(kp, float))
     rho = np.asarray(cfg["controllers"]["pdn"]["rho"], float)
     plant = table1(cfg)
-    qd = np.broadcast_to(np.deg2rad(np.asarray(qd_deg, float)), kp.shape)
+    q_des = np.broadcast_to(np.deg2rad(np.asarray(q_des_deg, float)), kp.shape)
     extra = {} if min_step_deg is None else {"settling_min_step_deg": min_step_deg}
-    res = simulate(plant, plant, "pd", constant_schedule(qd, kp, rho * kp), t_end_s=HORIZON,
+    res = simulate(plant, plant, "pd", constant_schedule(q_des, kp, rho * kp), t_end_s=HORIZON,
                    sample_period_s=cfg["simulation"]["sample_period_s"], substeps=cfg["simulation"]["rk4_substeps"],
                    q0_rad=(0.0, 0.0), qdot0_rad_s=(0.0, 0.0), settling_band=cfg["metrics"]["settling_band"],
                    **extra)
@@ -94,14 +94,14 @@ def test_feasible_points_satisfy_constraints_on_resimulation(cfg, result):
                 assert np.all(result[key][p] > 0), key
 
 
-def _independent_search(cfg, qd_deg):
+def _independent_search(cfg, q_des_deg):
     """The two-pass search re-done by direct simulation: returns the refine grid's candidates,
     their L2 and feasibility, and the best coarse feasible L2."""
     cal, limits = cfg["calibration"], cfg["calibration"]["limits"]
     a = np.geomspace(*cal["kp1_bounds"], COARSE[0])
     b = np.geomspace(*cal["kp2_bounds"], COARSE[1])
     coarse = np.array([[x, y] for x in a for y in b])
-    m = resimulate(cfg, qd_deg, coarse)
+    m = resimulate(cfg, q_des_deg, coarse)
     feas = constraint_margins(m, limits)["feasible"]
     assert feas.any()
     i = int(np.argmin(np.where(feas, m["L2_deg"], np.inf)))
@@ -109,7 +109,7 @@ def _independent_search(cfg, qd_deg):
     r1 = np.geomspace(a[max(i1 - 1, 0)], a[min(i1 + 1, a.size - 1)], REFINE[0])
     r2 = np.geomspace(b[max(i2 - 1, 0)], b[min(i2 + 1, b.size - 1)], REFINE[1])
     fine = np.array([[x, y] for x in r1 for y in r2])
-    mf = resimulate(cfg, qd_deg, fine)
+    mf = resimulate(cfg, q_des_deg, fine)
     return fine, mf["L2_deg"], constraint_margins(mf, limits)["feasible"], float(m["L2_deg"][i])
 
 

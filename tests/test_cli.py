@@ -12,8 +12,9 @@ import subprocess
 import sys
 from pathlib import Path
 
-import helpers_pipeline as hp
 import pytest
+
+import helpers_pipeline as hp
 
 CONSOLE_SCRIPT = Path(sys.executable).parent / "pdnstudy"
 PREFIX = "pdnstudy: error:"

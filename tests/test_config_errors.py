@@ -14,8 +14,8 @@ from concurrent.futures import ThreadPoolExecutor
 
 import pytest
 import yaml
-from helpers_pipeline import REPO, copy_project, load_test_config, output, snakemake, write_yaml
 
+from helpers_pipeline import REPO, copy_project, load_test_config, output, snakemake, write_yaml
 from pdnstudy.config import ConfigError
 
 HEADER = "pdnstudy: invalid configuration:"
@@ -201,16 +201,16 @@ def test_the_training_hull_check_agrees_with_scipy_delaunay():
     import numpy as np
 
     from pdnstudy.checks import _inside_training_hull
-    from pdnstudy.workspace import grid_points, in_hull
+    from pdnstudy.workspace import in_hull, workspace_points
 
     cfg = load_test_config()
-    ws = cfg["workspace"]
-    pts = grid_points(ws["q1_range_deg"], ws["q2_range_deg"], ws["grid"], cfg["plant"]["l_m"])
-    key = json.dumps([ws, cfg["plant"]["l_m"]], sort_keys=True)
+    cfg["workspace"]["layout"] = "scatter"  # any layout: the check builds the configured points
+    pts = workspace_points(cfg)
+    key = json.dumps([cfg["workspace"], cfg["plant"]["l_m"], cfg["seed"]], sort_keys=True)
     probe = np.random.default_rng(1).uniform([-75, 45], [15, 155], size=(500, 2))
     ours = np.array([_inside_training_hull(key, tuple(p)) for p in probe])
     assert 0.2 < ours.mean() < 0.95  # both answers occur
-    np.testing.assert_array_equal(ours, in_hull(probe, pts["qd_deg"][pts["train"]]))
+    np.testing.assert_array_equal(ours, in_hull(probe, pts["q_des_deg"][pts["train"]]))
 
 
 def test_the_test_config_itself_is_valid(tmp_path):

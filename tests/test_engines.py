@@ -105,10 +105,10 @@ def test_table1_rounding_is_what_separates_table1_from_the_engine(mujoco, paper_
     from pdnstudy.simulate import constant_schedule, simulate
 
     kw = sim_kwargs(paper_cfg)
-    law, kp, kv, qd = E._regulation_setup(paper_cfg, "PD")
-    res = simulate(table1, table1, law, constant_schedule(qd, kp, kv),
+    law, kp, kv, q_des = E._regulation_setup(paper_cfg, "PD")
+    res = simulate(table1, table1, law, constant_schedule(q_des, kp, kv),
                    t_end_s=paper_cfg["regulation"]["horizon_s"], record=True, **kw)
-    ours = series_metrics(res.t_s, res.qd_rad[:, 0], res.q_rad[:, 0], res.qdot_rad_s[:, 0], res.tau_Nm[:, 0],
+    ours = series_metrics(res.t_s, res.q_des_rad[:, 0], res.q_rad[:, 0], res.qdot_rad_s[:, 0], res.tau_Nm[:, 0],
                           kw["settling_band"], kw["settling_min_step_deg"])
     eng = E.mujoco_regulation(paper_cfg, "PD")["metrics"]
     r = max(E.rel_diff(ours["L2_deg"], eng["L2_deg"]),

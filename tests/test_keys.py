@@ -8,8 +8,8 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
-from helpers_pipeline import REPO, load_test_config
 
+from helpers_pipeline import REPO, load_test_config
 from pdnstudy.config import deep_merge
 from pdnstudy.deps import module_deps, script_deps
 from pdnstudy.io import write_csv, write_npz

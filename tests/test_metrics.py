@@ -27,19 +27,19 @@ def as_series(err_deg, qdot=None, tau=None):
     """(K+1, 1, 2) series with q_d = 0, q = −q̃ (rad)."""
     err_deg = np.asarray(err_deg)[:, None, :]
     n = err_deg.shape[0]
-    qd = np.zeros_like(err_deg)
+    q_des = np.zeros_like(err_deg)
     q = -err_deg / RAD2DEG
     qdot = np.zeros_like(err_deg) if qdot is None else np.broadcast_to(qdot, err_deg.shape)
     tau = np.zeros_like(err_deg) if tau is None else np.broadcast_to(tau, err_deg.shape)
-    assert qd.shape == (n, 1, 2)
-    return qd, q, qdot, tau
+    assert q_des.shape == (n, 1, 2)
+    return q_des, q, qdot, tau
 
 
-def stream(qd, q, qdot, tau, band, h=H):
+def stream(q_des, q, qdot, tau, band, h=H):
     """Feed StreamingMetrics the samples of (K+1, N, 2) series."""
     acc = MT.StreamingMetrics(q.shape[1], h, band)
     for k in range(q.shape[0]):
-        acc.update(k, (qd[k] - q[k]).T, qdot[k].T, tau[k].T)
+        acc.update(k, (q_des[k] - q[k]).T, qdot[k].T, tau[k].T)
     return acc.finalize()
 
 
@@ -70,9 +70,9 @@ def test_ise_and_l2_exponential_decay():
 def test_all_metrics_exponential_decay_series_and_streaming(band):
     qdot = np.array([0.5, 1.5])
     tau = np.array([3.0, -2.0])
-    qd, q, qdot_s, tau_s = as_series(expo_err_deg(), qdot, tau)
-    ser = MT.series_metrics(T, qd, q, qdot_s, tau_s, band)
-    stm = stream(qd, q, qdot_s, tau_s, band)
+    q_des, q, qdot_s, tau_s = as_series(expo_err_deg(), qdot, tau)
+    ser = MT.series_metrics(T, q_des, q, qdot_s, tau_s, band)
+    stm = stream(q_des, q, qdot_s, tau_s, band)
     exact, lead = ise_exact(), ise_trapezoid_leading_error()
     for m in (ser, stm):
         assert m["ISE_deg2s"][0] == pytest.approx(exact, rel=1.01 * lead / exact)
@@ -98,8 +98,8 @@ def test_all_metrics_exponential_decay_series_and_streaming(band):
 
 def test_settling_never_settled_is_nan():
     err = np.column_stack([30.0 * np.exp(-T / 10.0), 20.0 * np.exp(-T / 0.1)])   # joint 1 too slow
-    qd, q, qdot, tau = as_series(err)
-    for m in (MT.series_metrics(T, qd, q, qdot, tau, 0.05), stream(qd, q, qdot, tau, 0.05)):
+    q_des, q, qdot, tau = as_series(err)
+    for m in (MT.series_metrics(T, q_des, q, qdot, tau, 0.05), stream(q_des, q, qdot, tau, 0.05)):
         assert np.isnan(m["Ts_s"][0, 0]) and not m["settled"][0, 0]
         assert m["Ts_s"][0, 1] == pytest.approx(0.1 * math.log(20), abs=H)
     assert np.isnan(MT.settling_time_s(T, err, 0.05)[0])
@@ -116,8 +116,8 @@ def test_settling_min_step_for_unmoved_joint():
     t_star = tau_b * x
     ts = MT.settling_time_s(T, err, band)
     assert t_star <= ts[1] < t_star + H
-    qd, q, qdot, tau = as_series(err)
-    stm = stream(qd, q, qdot, tau, band)
+    q_des, q, qdot, tau = as_series(err)
+    stm = stream(q_des, q, qdot, tau, band)
     assert stm["Ts_s"][0, 1] == ts[1]
     assert stm["overshoot_pct"][0, 1] == 0.0
 
@@ -136,8 +136,8 @@ def test_overshoot_underdamped_second_order(zeta, wn, e0):
     os_ = MT.overshoot_pct(err)
     assert os_[0] == pytest.approx(expect, rel=1e-4)
     assert os_[1] == 0.0
-    qd, q, qdot, tau = as_series(err)
-    stm = stream(qd, q, qdot, tau, 0.05)
+    q_des, q, qdot, tau = as_series(err)
+    stm = stream(q_des, q, qdot, tau, 0.05)
     assert stm["overshoot_pct"][0, 0] == pytest.approx(expect, rel=1e-4)
 
 
@@ -151,8 +151,8 @@ def test_signed_peak_negative_largest_magnitude():
     np.testing.assert_array_equal(MT.signed_peak(np.array([[1.0, -4.0, 3.0]]), axis=1), [-4.0])
     # the torque peaks in the streaming accumulator keep the sign as well
     tau = np.column_stack([x, -x])[:, None, :]
-    qd = q = np.zeros_like(tau)
-    m = stream(qd, q, np.zeros_like(tau), tau, 0.05, h=t[1])
+    q_des = q = np.zeros_like(tau)
+    m = stream(q_des, q, np.zeros_like(tau), tau, 0.05, h=t[1])
     np.testing.assert_allclose(m["tau_peak_Nm"][0], [-1.3, 1.3], atol=1e-8)
 
 
@@ -175,8 +175,8 @@ def test_constraint_margins_flip_when_tightened():
     err = np.column_stack([e, -50.0 * np.exp(-T / 0.5)])
     qdot = np.array([1.0, 2.0])                 # 57.3 and 114.6 deg/s
     tau = np.array([-100.0, 12.0])
-    qd, q, qdot_s, tau_s = as_series(err, qdot, tau)
-    m = MT.series_metrics(T, qd, q, qdot_s, tau_s, 0.05)
+    q_des, q, qdot_s, tau_s = as_series(err, qdot, tau)
+    m = MT.series_metrics(T, q_des, q, qdot_s, tau_s, 0.05)
     os1, ts, qmax = m["overshoot_pct"][0, 0], m["Ts_s"][0], m["qdot_max_dps"][0]
     assert os1 > 30 and np.all(np.isfinite(ts))
     ok = dict(overshoot_pct=os1 + 1.0, settling_s=float(ts.max()) + 0.1, tau_Nm=[150.0, 15.0], qdot_dps=[135.0, 270.0])

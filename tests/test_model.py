@@ -1,5 +1,5 @@
 """Tests for pdnstudy.model against the paper (Table 1, eq. 1-2, 6, 10) and an
-independent sympy Lagrangian derivation (DESIGN "Reading the paper" §3, §5-§7)."""
+independent sympy Lagrangian derivation (docs/interpretations.md §3, §5-§7)."""
 
 import math
 import re
@@ -88,7 +88,7 @@ def test_ik_equals_eq10_below_shoulder(r, th):
 
 
 def test_eq10_fails_above_shoulder():
-    """DESIGN §5: eq. (10) is wrong for targets above the shoulder (y > 0)."""
+    """docs/interpretations.md §5: eq. (10) is wrong for targets above the shoulder (y > 0)."""
     xy = np.array([0.3, 0.4])
     q = M.inverse_kinematics(xy, L1, L2)
     q10 = M.inverse_kinematics_eq10(xy, L1, L2)
@@ -188,7 +188,7 @@ def test_physical_model_equals_lagrangian_derivation(lagrange, physical):
 # One unit in the last printed digit of each Table 1 coefficient. Half a unit (correct
 # rounding) is not enough: Table 1 prints 2 m2 l1 lc2 = 0.16762 as 0.167 and
 # m2 l1 lc2 = 0.08381 as 0.083 (M12, C12) but as 0.084 (C21), i.e. it truncates some
-# entries; the physical set itself is only given to ~4 digits (DESIGN §7).
+# entries; the physical set itself is only given to ~4 digits (docs/interpretations.md §7).
 TABLE1_UNIT = {"m11_const": 1e-3, "m11_cos": 1e-3, "m12_const": 1e-3, "m12_cos": 1e-3, "m22": 1e-3,
                "c11": 1e-3, "c12": 1e-3, "c21": 1e-3, "g1": 1e-2, "g2": 1e-3, "b1": 1e-3, "b2": 1e-3}
 
@@ -248,7 +248,7 @@ def test_mass_matrix_symmetric_positive_definite(table1, physical):
         np.linalg.cholesky(Mq)   # raises if not positive definite
 
 
-# ---------------------------------------------------------- DESIGN §6 skewness
+# ---------------------------------------------------------- docs/interpretations.md §6 skewness
 def table1_C_matrix(c, q, w):
     """C(q, q̇) laid out as Table 1 prints it, from c11, c12, c21."""
     s2 = np.sin(q[:, 1])
@@ -305,7 +305,7 @@ def test_skew_property_table1_vs_christoffel(lagrange, table1, physical):
 
 # ---------------------------------------------------------------- tuning rule
 def test_tuning_rule_eq6_gives_paper_gains():
-    """DESIGN §3: from q(0) = 0 the initial error is q_d = (−40°, 120°)."""
+    """docs/interpretations.md §3: from q(0) = 0 the initial error is q_d = (−40°, 120°)."""
     e0 = np.deg2rad([-40.0, 120.0]) - np.zeros(2)
     kp = M.tuning_rule_kp([150.0, 15.0], [40.28, 1.81], e0)
     assert round(float(kp[0]), 1) == 157.2

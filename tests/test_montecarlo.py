@@ -1,6 +1,6 @@
-"""Tests for pdnstudy.montecarlo: the truncated-Gaussian factors (DESIGN §9), their
+"""Tests for pdnstudy.montecarlo: the truncated-Gaussian factors (docs/interpretations.md §9), their
 reproducibility and chunk invariance, run_chunk (common random numbers, gains,
-independent re-simulation), the physically consistent mode (DESIGN §7) and the
+independent re-simulation), the physically consistent mode (docs/interpretations.md §7) and the
 pooling of the Fig. 5 bands."""
 
 import copy
@@ -167,7 +167,7 @@ def test_run_chunk_matches_independent_resimulation(tiny_cfg, network, kp_map_ki
     coef = tiny_cfg["plant"]["coefficients"]
     g = tiny_cfg["plant"]["gravity_mps2"]
     nominal = Coefficients(**{k: float(v) for k, v in coef.items()}, gravity_mps2=g)
-    qd = np.deg2rad(np.asarray(tiny_cfg["montecarlo"]["setpoints_deg"][sp], float))
+    q_des = np.deg2rad(np.asarray(tiny_cfg["montecarlo"]["setpoints_deg"][sp], float))
     ctl = tiny_cfg["controllers"]
     gains = {"PD": ("pd", np.asarray(ctl["pd"]["kp"]), np.asarray(ctl["pd"]["rho"])),
              "Tanh": ("tanh", np.asarray(ctl["tanh"]["kp"]), np.asarray(ctl["tanh"]["rho"])),
@@ -182,7 +182,7 @@ def test_run_chunk_matches_independent_resimulation(tiny_cfg, network, kp_map_ki
             row = row.iloc[0]
             plant = Coefficients(**{k: float(v) * float(row[f"factor_{k}"]) for k, v in coef.items()},
                                  gravity_mps2=g)
-            res = simulate(plant, nominal, law, constant_schedule(qd, kp, rho * kp),
+            res = simulate(plant, nominal, law, constant_schedule(q_des, kp, rho * kp),
                            t_end_s=tiny_cfg["montecarlo"]["horizon_s"], sample_period_s=s["sample_period_s"],
                            substeps=s["rk4_substeps"], settling_band=tiny_cfg["metrics"]["settling_band"])
             m = res.metrics
@@ -261,7 +261,7 @@ def test_coefficients_mode_breaks_christoffel_relations(base_cfg):
 
 
 def test_physical_params_nominal_reproduce_table1(base_cfg):
-    """DESIGN §7: the physical set reproduces Table 1 to its printed precision."""
+    """docs/interpretations.md §7: the physical set reproduces Table 1 to its printed precision."""
     c = physical_params(base_cfg).coefficients()
     t1 = base_cfg["plant"]["coefficients"]
     for k in COEFFICIENT_NAMES:

@@ -13,10 +13,11 @@ import subprocess
 import sys
 import time
 
-import helpers_pipeline as hp
 import pandas as pd
 import pytest
 import yaml
+
+import helpers_pipeline as hp
 from helpers_pipeline import (
     TEST_CONFIG,
     TEST_REPORTS,
@@ -28,7 +29,6 @@ from helpers_pipeline import (
     stage_file,
     write_yaml,
 )
-
 from pdnstudy.figures import FIGURE_NAMES
 from pdnstudy.layout import STAT_TABLES
 

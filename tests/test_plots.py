@@ -13,9 +13,9 @@ import pytest
 from matplotlib.figure import Figure
 
 from pdnstudy import figures as FIG
-from pdnstudy.keys import select
 from pdnstudy import plots
 from pdnstudy.experiments import CONTROLLERS
+from pdnstudy.keys import select
 from pdnstudy.rbf import fit_network
 
 STYLE = Path(__file__).resolve().parents[1] / "workflow" / "report" / "pdnstudy.mplstyle"
@@ -190,17 +190,17 @@ def test_fig08_tracking():
     th = np.linspace(0, 2 * np.pi, 40, endpoint=False)
     owl = np.stack([0.2 + 0.05 * np.cos(th), -0.5 + 0.05 * np.sin(th)], -1)
     trk = np.stack([0.2 + 0.045 * np.cos(2 * np.pi * t / 25), -0.5 + 0.045 * np.sin(2 * np.pi * t / 25)], -1)
-    qd = np.stack([100 * np.sin(t), 200 * np.cos(t)], -1)
+    q_des = np.stack([100 * np.sin(t), 200 * np.cos(t)], -1)
     table = pd.DataFrame({"controller": list(CONTROLLERS), "L2_pct_of_PD": [100, 131, 98.7],
                           "energy_pct_of_Tanh": [131, 100, 130]})
-    fig = plots.fig08_tracking(owl, trk, t, qd, 0.5 * qd, [135, 270], table,
+    fig = plots.fig08_tracking(owl, trk, t, q_des, 0.5 * q_des, [135, 270], table,
                                {"PDN": 73.48, "Tanh": 74.12}, {"PDN": 80.58, "PD": 83.98})
     assert len(fig.axes) == 6
     _assert_units(fig.axes[:4])
     _assert_units(fig.axes[4:], x=False)
     assert len(_paper_artists(fig)) == 6  # 2 + 2 values, each with its reference bar at 100 %
     # speeds far below the limits: drawn to the data's scale with the limits stated
-    small = plots.fig08_tracking(owl, trk, t, 0.05 * qd, 0.05 * qd, [135, 270], table, {}, {})
+    small = plots.fig08_tracking(owl, trk, t, 0.05 * q_des, 0.05 * q_des, [135, 270], table, {}, {})
     assert _paper_artists(small) == []
     assert "off scale" in " ".join(tx.get_text() for tx in small.axes[2].texts)
 
@@ -234,14 +234,14 @@ def test_style_file_settings():
 REPO = Path(__file__).resolve().parents[1]
 
 
-def _rules_dict(name, smk="common.smk"):
-    """A literal dict constant of workflow/rules/<smk> (Snakemake, not Python)."""
+def _rules_dict_keys(name, smk="common.smk"):
+    """The keys of a dict constant of workflow/rules/<smk> (Snakemake, not Python; values may be calls)."""
     import ast
 
     text = (REPO / "workflow/rules" / smk).read_text()
     m = re.search(rf"^{name}\s*=\s*(\{{.*?^\}})", text, flags=re.DOTALL | re.MULTILINE)
     assert m, f"{name} not found in {smk}"
-    return ast.literal_eval(m.group(1))
+    return {k.value for k in ast.parse(m.group(1), mode="eval").body.keys}
 
 
 def test_registry_figures_have_captions_builders_and_known_config_keys():
@@ -275,8 +275,7 @@ def test_registry_claim_ids_exist_in_claims_yaml():
 
 
 def test_registry_inputs_are_all_mapped_to_files_by_the_rule():
-    paths = _rules_dict("FIGURE_INPUT_PATHS")
-    assert set(paths) == set(FIG.INPUT_KINDS)
+    assert _rules_dict_keys("FIGURE_INPUT_PATHS") == set(FIG.INPUT_KINDS)
     used = {i for spec in FIG.FIGURES.values() for i in spec.inputs}
     assert used == set(FIG.INPUT_KINDS)  # no input kind nobody reads
     with pytest.raises(ValueError, match="unknown input"):
@@ -289,11 +288,12 @@ def test_figure_rule_makes_exactly_the_registry_figures(tmp_path):
     import helpers_pipeline as hp
 
     proj = hp.copy_project(tmp_path / "p")
-    targets = [f"reports/figures/{n}.{ext}" for n in FIG.FIGURE_NAMES for ext in ("png", "pdf")]
+    targets = [f"{hp.TEST_REPORTS}/figures/{n}.{ext}" for n in FIG.FIGURE_NAMES for ext in ("png", "pdf")]
     plan = hp.dry_run(proj, *targets, "--configfile", hp.TEST_CONFIG)  # --configfile takes several values
     assert plan.jobs.get("figure") == len(FIG.FIGURE_NAMES)
-    bogus = hp.snakemake(proj, "-n", "--cores", "1", "reports/figures/fig99_none.png", "--configfile", hp.TEST_CONFIG)
-    assert bogus.returncode != 0 and "No rule to produce reports/figures/fig99_none.png" in hp.output(bogus)
+    bogus = f"{hp.TEST_REPORTS}/figures/fig99_none.png"
+    proc = hp.snakemake(proj, "-n", "--cores", "1", bogus, "--configfile", hp.TEST_CONFIG)
+    assert proc.returncode != 0 and f"No rule to produce {bogus}" in hp.output(proc)
 
 
 def test_paper_values_and_range_from_claims():
@@ -309,11 +309,11 @@ def _series(t, err_deg, controllers):
     """A SimResult whose errors are ``err_deg`` (K+1, C, 2) from a fixed set-point."""
     from pdnstudy.simulate import SimResult
 
-    qd = np.broadcast_to(np.deg2rad([-40.0, 120.0]), err_deg.shape).copy()
-    q = qd - np.deg2rad(err_deg)
+    q_des = np.broadcast_to(np.deg2rad([-40.0, 120.0]), err_deg.shape).copy()
+    q = q_des - np.deg2rad(err_deg)
     n = err_deg.shape[1]
     return SimResult(metrics={}, saturated_samples=np.zeros(n, int), t_s=t, q_rad=q, qdot_rad_s=-np.gradient(q, t, axis=0),
-                     tau_Nm=10 * np.deg2rad(err_deg), qd_rad=qd, controllers=tuple(controllers))
+                     tau_Nm=10 * np.deg2rad(err_deg), q_des_rad=q_des, controllers=tuple(controllers))
 
 
 @pytest.fixture(scope="module")

@@ -16,7 +16,7 @@ from pdnstudy.workspace import grid_points
 def training():
     """The default config's 50 training centres (10 x 10 checkerboard) with smooth positive gains."""
     pts = grid_points([-70.0, 10.0], [50.0, 150.0], [10, 10], [0.45, 0.45])
-    c = pts["qd_deg"][pts["train"]]
+    c = pts["q_des_deg"][pts["train"]]
     kp = np.stack([150.0 + 60.0 * np.sin(np.deg2rad(c[:, 0])) + 0.3 * c[:, 1],
                    6.0 + 2.0 * np.cos(np.deg2rad(c[:, 1]))], -1)
     return c, kp
@@ -181,11 +181,11 @@ def test_validation_and_fit_tables():
     centers = np.array([[0.0, 0.0], [10.0, 0.0], [0.0, 10.0], [10.0, 10.0]])
     kp = np.array([[100.0, 5.0], [120.0, 6.0], [110.0, 5.5], [130.0, 7.0]])
     net, report = R.fit_network(centers, kp, [8.0, 12.0], [1.0, 0.1])
-    held = pd.DataFrame({"point_id": [7, 8], "qd1_deg": [5.0, 2.0], "qd2_deg": [5.0, 8.0],
+    held = pd.DataFrame({"point_id": [7, 8], "q_des1_deg": [5.0, 2.0], "q_des2_deg": [5.0, 8.0],
                          "kp1": [115.0, 105.0], "kp2": [6.0, 5.2]})
     val = R.validation_table(net, held)
     for i in (1, 2):
-        expect = (net(held[["qd1_deg", "qd2_deg"]].to_numpy())[:, i - 1] - held[f"kp{i}"]) / held[f"kp{i}"]
+        expect = (net(held[["q_des1_deg", "q_des2_deg"]].to_numpy())[:, i - 1] - held[f"kp{i}"]) / held[f"kp{i}"]
         np.testing.assert_allclose(val[f"kp{i}_rel_err"], expect, rtol=1e-12)
     pos = R.positivity_report(net, (0, 10), (0, 10), 11)
     fit = R.fit_table(report, pos, val, n_train=4, n_train_infeasible=1)

@@ -144,14 +144,14 @@ def test_scatter_layout_one_point_per_cell_and_seeded(cfg):
     a = W.grid_points(*args, layout="scatter", seed=cfg["seed"])
     b = W.grid_points(*args, layout="scatter", seed=cfg["seed"])
     c = W.grid_points(*args, layout="scatter", seed=cfg["seed"] + 1)
-    np.testing.assert_array_equal(a["qd_deg"], b["qd_deg"])
-    assert np.all(a["qd_deg"] != c["qd_deg"])
+    np.testing.assert_array_equal(a["q_des_deg"], b["q_des_deg"])
+    assert np.all(a["q_des_deg"] != c["q_des_deg"])
     lo = np.array([ws["q1_range_deg"][0], ws["q2_range_deg"][0]])
     width = (np.array([ws["q1_range_deg"][1], ws["q2_range_deg"][1]]) - lo) / np.array(ws["grid"])
-    cell = np.floor((a["qd_deg"] - lo) / width).astype(int)
+    cell = np.floor((a["q_des_deg"] - lo) / width).astype(int)
     assert len({tuple(x) for x in cell}) == 100 and cell.min() == 0 and cell.max() == 9
     np.testing.assert_array_equal(a["train"], grid["train"])     # the split does not depend on the layout
-    assert not np.allclose(a["qd_deg"], grid["qd_deg"])
+    assert not np.allclose(a["q_des_deg"], grid["q_des_deg"])
     with pytest.raises(ValueError, match="seed"):
         W.grid_points(*args, layout="scatter")
 
@@ -164,7 +164,7 @@ def test_random_split_is_a_seeded_half_independent_of_layout(cfg):
     grid = W.grid_points(*args)
     assert r1["train"].sum() == 50
     np.testing.assert_array_equal(r1["train"], r2["train"])
-    np.testing.assert_array_equal(r1["qd_deg"], grid["qd_deg"])
+    np.testing.assert_array_equal(r1["q_des_deg"], grid["q_des_deg"])
     assert np.any(r1["train"] != grid["train"])
 
 
@@ -176,7 +176,7 @@ def test_seeded_workspaces_keep_the_setpoints_inside_the_training_hull(cfg, layo
     pts = W.workspace_points(c)
     sps = np.array([cfg["regulation"]["setpoint_deg"], cfg["disturbance"]["setpoint_deg"],
                     *cfg["montecarlo"]["setpoints_deg"]], float)
-    assert W.in_hull(sps, pts["qd_deg"][pts["train"]]).all()
+    assert W.in_hull(sps, pts["q_des_deg"][pts["train"]]).all()
 
 
 # ---------------------------------------------------------------- disturbance
@@ -231,21 +231,21 @@ def test_tracking_initial_state_and_reference(cfg, network, short_owl, initial_s
     q0 = np.rad2deg(res.q_rad[0, 0])
     start = short_owl[0] if initial_state == "first_point" else np.array(cfg["simulation"]["initial_q_deg"])
     np.testing.assert_allclose(q0, start, atol=1e-12)
-    qd = np.rad2deg(res.qd_rad[:, 0])                                      # (K+1, 2), first controller
+    q_des = np.rad2deg(res.q_des_rad[:, 0])                                      # (K+1, 2), first controller
     per = 10  # 0.5 s / 2.5 ms / 20 points
     if reference == "steps":
         first_target = short_owl[1] if initial_state == "first_point" else short_owl[0]
-        np.testing.assert_allclose(qd[0], first_target, atol=1e-12)
-        np.testing.assert_allclose(qd[per - 1], first_target, atol=1e-12)
+        np.testing.assert_allclose(q_des[0], first_target, atol=1e-12)
+        np.testing.assert_allclose(q_des[per - 1], first_target, atol=1e-12)
     else:
-        np.testing.assert_allclose(qd[0], short_owl[0], atol=1e-12)
-        np.testing.assert_allclose(qd[per // 2], 0.5 * (short_owl[0] + short_owl[1]), atol=1e-9)
-        assert len(np.unique(qd[:per, 0])) == per                          # moves at every sample
+        np.testing.assert_allclose(q_des[0], short_owl[0], atol=1e-12)
+        np.testing.assert_allclose(q_des[per // 2], 0.5 * (short_owl[0] + short_owl[1]), atol=1e-9)
+        assert len(np.unique(q_des[:per, 0])) == per                          # moves at every sample
 
 
 def test_workspace_points_reads_the_seed_only_when_seeded(cfg):
     sections = {"workspace": cfg["workspace"], "plant": cfg["plant"]}            # what the stage gets today
-    np.testing.assert_array_equal(W.workspace_points(sections)["qd_deg"], W.workspace_points(cfg)["qd_deg"])
+    np.testing.assert_array_equal(W.workspace_points(sections)["q_des_deg"], W.workspace_points(cfg)["q_des_deg"])
     seeded = copy.deepcopy(sections)
     seeded["workspace"]["layout"] = "scatter"
     with pytest.raises(ValueError, match="seed"):

@@ -12,7 +12,7 @@ import pytest
 import yaml
 
 from pdnstudy import readings as R
-from pdnstudy.config import check_config
+from pdnstudy.checks import check_config
 from pdnstudy.workspace import workspace_points
 
 matplotlib.use("Agg")
@@ -103,7 +103,7 @@ def test_workspace_readings_keep_the_setpoints_inside_the_training_hull(cfg, spa
             for split in by["training_split"]["values"]:
                 c = R.deep_merge(R.deep_merge(R.deep_merge(cfg, region["set"]), layout["set"]), split["set"])
                 pts = workspace_points(c)
-                eq = ConvexHull(pts["qd_deg"][pts["train"]]).equations            # facets A x + b <= 0
+                eq = ConvexHull(pts["q_des_deg"][pts["train"]]).equations            # facets A x + b <= 0
                 inside = np.all(sps @ eq[:, :2].T + eq[:, 2] <= 1e-9, axis=1)
                 assert inside.all(), (region["id"], layout["id"], split["id"])
                 combos += 1

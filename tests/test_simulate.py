@@ -14,7 +14,7 @@ from pdnstudy import model as M
 from pdnstudy import simulate as S
 
 H = 0.0025                                   # paper's sample period (Section 4.3)
-QD = np.deg2rad([-40.0, 120.0])              # regulation set-point
+Q_DES = np.deg2rad([-40.0, 120.0])              # regulation set-point
 PD_KP = np.array([157.0, 6.3])
 PD_KV = np.array([0.3, 0.45]) * PD_KP
 TANH_KP = np.array([100.0, 6.3])
@@ -46,13 +46,13 @@ def table1_g(q1, q2):
     return 9.81 * (3.92 * math.sin(q1) + 0.186 * s12), 9.81 * 0.186 * s12
 
 
-def oracle_run(law, kp, kv, qd, t_end, h):
+def oracle_run(law, kp, kv, q_des, t_end, h):
     """Sampled-data loop: torque from the oracle's own state at t_k, held over
     [t_k, t_{k+1}), plant integrated by DOP853 at tight tolerances."""
     y = np.zeros(4)
     out = [y]
     for k in range(int(round(t_end / h))):
-        e1, e2 = qd[0] - y[0], qd[1] - y[1]
+        e1, e2 = q_des[0] - y[0], q_des[1] - y[1]
         g1, g2 = table1_g(y[0], y[1])
         if law == "tanh":
             e1, e2, v1, v2 = math.tanh(e1), math.tanh(e2), math.tanh(y[2]), math.tanh(y[3])
@@ -70,8 +70,8 @@ def oracle_run(law, kp, kv, qd, t_end, h):
 @pytest.mark.parametrize("law, kp, kv", [("pd", PD_KP, PD_KV), ("tanh", TANH_KP, TANH_KV)])
 def test_rk4_matches_dop853_oracle(law, kp, kv, table1):
     c = table1
-    res = S.simulate(c, c, law, S.constant_schedule(QD, kp, kv), t_end_s=5.0, sample_period_s=H, record=True)
-    ref = oracle_run(law, kp, kv, QD, 5.0, H)
+    res = S.simulate(c, c, law, S.constant_schedule(Q_DES, kp, kv), t_end_s=5.0, sample_period_s=H, record=True)
+    ref = oracle_run(law, kp, kv, Q_DES, 5.0, H)
     assert res.q_rad.shape == (2001, 1, 2)
     np.testing.assert_allclose(res.t_s, np.arange(2001) * H, rtol=0, atol=1e-12)
     assert np.max(np.abs(res.q_rad[:, 0] - ref[:, :2])) < 1e-6
@@ -81,10 +81,10 @@ def test_rk4_matches_dop853_oracle(law, kp, kv, table1):
 
 
 # ------------------------------------------------------ Lyapunov, eq. (13)-(17)
-def lyapunov_terms(c, res, kp, kv, qd):
+def lyapunov_terms(c, res, kp, kv, q_des):
     """V of eq. (13) at the samples and the pieces of dV/dt on each interval."""
     q, w, tau = res.q_rad[:, 0], res.qdot_rad_s[:, 0], res.tau_Nm[:, 0]
-    e = qd - q
+    e = q_des - q
     Mq = M.mass_matrix(c, q)
     V = 0.5 * np.einsum("ki,kij,kj->k", w, Mq, w) + 0.5 * np.sum(kp * e * e, -1)
     s2 = np.sin(q[:, 1])
@@ -102,9 +102,9 @@ def lyapunov_terms(c, res, kp, kv, qd):
 def test_lyapunov_nonincreasing_along_pd(which, table1, physical):
     c = table1 if which == "table1" else physical.coefficients()
     h = 0.0005
-    res = S.simulate(c, c, "pd", S.constant_schedule(QD, PD_KP, PD_KV), t_end_s=2.0,
+    res = S.simulate(c, c, "pd", S.constant_schedule(Q_DES, PD_KP, PD_KV), t_end_s=2.0,
                      sample_period_s=h, substeps=2, record=True)
-    V, diss, skew, zoh = lyapunov_terms(c, res, PD_KP, PD_KV, QD)
+    V, diss, skew, zoh = lyapunov_terms(c, res, PD_KP, PD_KV, Q_DES)
     dV = np.diff(V)
     # allowed increase on [t_k, t_{k+1}]: trapezoid of ½|q̇ᵀ(Ṁ − 2C)q̇| plus the ZOH term,
     # and float round-off of V (~1e-15 relative)
@@ -130,9 +130,9 @@ def test_lyapunov_derivative_matches_eq17(table1):
     c = table1
     errs, zoh_only = [], []
     for h in (0.001, 0.0005):
-        res = S.simulate(c, c, "pd", S.constant_schedule(QD, PD_KP, PD_KV), t_end_s=1.0,
+        res = S.simulate(c, c, "pd", S.constant_schedule(Q_DES, PD_KP, PD_KV), t_end_s=1.0,
                          sample_period_s=h, record=True)
-        V, diss, skew, zoh = lyapunov_terms(c, res, PD_KP, PD_KV, QD)
+        V, diss, skew, zoh = lyapunov_terms(c, res, PD_KP, PD_KV, Q_DES)
         cont = diss + 0.5 * skew
         pred = 0.5 * (cont[:-1] + cont[1:] + zoh)
         fd = np.diff(V) / h
@@ -150,7 +150,7 @@ def test_lyapunov_derivative_matches_eq17(table1):
 def test_kinetic_energy_balance_free_motion(which, table1, physical):
     """No gravity, friction or control: dT/dt = ½q̇ᵀ(Ṁ − 2C)q̇ exactly. With the
     Christoffel-consistent coefficients T is conserved; with Table 1's it drifts by
-    exactly the integral of −0.0005 sin q2 q̇1² q̇2 (DESIGN §6)."""
+    exactly the integral of −0.0005 sin q2 q̇1² q̇2 (docs/interpretations.md §6)."""
     base = table1 if which == "table1" else physical.coefficients()
     c = replace(base, gravity_mps2=0.0, b1=0.0, b2=0.0)
     h = 0.001
@@ -171,8 +171,8 @@ def test_kinetic_energy_balance_free_motion(which, table1, physical):
 # ----------------------------------------------------------- steady state
 def test_final_torque_equals_gravity_at_setpoint(table1):
     c = table1
-    res = S.simulate(c, c, "pd", S.constant_schedule(QD, PD_KP, PD_KV), t_end_s=5.0, sample_period_s=H)
-    g1, g2 = table1_g(*QD)
+    res = S.simulate(c, c, "pd", S.constant_schedule(Q_DES, PD_KP, PD_KV), t_end_s=5.0, sample_period_s=H)
+    g1, g2 = table1_g(*Q_DES)
     assert round(g1, 1) == -22.9 and round(g2, 2) == 1.80
     # slowest closed-loop pole ~ −2.3 1/s (joint 2: 0.102 s² + 3.01 s + 6.3): after 5 s the
     # error is ~2e-5 rad, the torque off g(q_d) by ~1e-4 N m
@@ -186,16 +186,16 @@ def test_batch_equals_individual_runs(table1):
     n = 6
     kp = np.column_stack([rng.uniform(80, 200, n), rng.uniform(3, 10, n)])
     kv = kp * rng.uniform(0.2, 0.7, (n, 2))
-    qd = np.deg2rad(np.column_stack([rng.uniform(-60, 20, n), rng.uniform(40, 140, n)]))
+    q_des = np.deg2rad(np.column_stack([rng.uniform(-60, 20, n), rng.uniform(40, 140, n)]))
     plant = M.perturbed(table1, rng.uniform(0.85, 1.15, (n, 12)))
     nominal = table1
     laws = ["pd", "tanh", "pd", "pd", "tanh", "tanh"]
     kw = dict(t_end_s=1.0, sample_period_s=H, record=True)
-    batch = S.simulate(plant, nominal, laws, S.constant_schedule(qd, kp, kv), **kw)
+    batch = S.simulate(plant, nominal, laws, S.constant_schedule(q_des, kp, kv), **kw)
     stacked = plant.stacked()
     for i in range(n):
         one = S.simulate(M.Coefficients.from_stacked(stacked[i], nominal.gravity_mps2), nominal, laws[i],
-                         S.constant_schedule(qd[i], kp[i], kv[i]), **kw)
+                         S.constant_schedule(q_des[i], kp[i], kv[i]), **kw)
         for name in ("q_rad", "qdot_rad_s", "tau_Nm"):
             np.testing.assert_allclose(getattr(batch, name)[:, i], getattr(one, name)[:, 0], rtol=0, atol=1e-12)
         for key, val in batch.metrics.items():
@@ -206,18 +206,18 @@ def test_batch_equals_individual_runs(table1):
 def test_two_segment_schedule_switches_at_given_sample(table1):
     c = table1
     k_sw = 300
-    qd = np.deg2rad(np.array([[[-40.0, 120.0]], [[10.0, 60.0]]]))
+    q_des = np.deg2rad(np.array([[[-40.0, 120.0]], [[10.0, 60.0]]]))
     kp = np.array([[[157.0, 6.3]], [[90.0, 9.0]]])
     kv = np.array([[[47.1, 2.835]], [[30.0, 3.0]]])
-    sched = S.Schedule(np.array([0, k_sw]), qd, kp, kv)
+    sched = S.Schedule(np.array([0, k_sw]), q_des, kp, kv)
     res = S.simulate(c, c, "pd", sched, t_end_s=1.5, sample_period_s=H, record=True)
     K = res.t_s.size
     seg = (np.arange(K) >= k_sw).astype(int)
-    np.testing.assert_array_equal(res.qd_rad[:, 0], qd[seg, 0])
+    np.testing.assert_array_equal(res.q_des_rad[:, 0], q_des[seg, 0])
     # the torque at every sample is eq. (5) with that segment's gains and the recorded state
     q, w = res.q_rad[:, 0], res.qdot_rad_s[:, 0]
     g = np.array([table1_g(*qq) for qq in q])
-    tau = kp[seg, 0] * (qd[seg, 0] - q) - kv[seg, 0] * w + g
+    tau = kp[seg, 0] * (q_des[seg, 0] - q) - kv[seg, 0] * w + g
     np.testing.assert_allclose(res.tau_Nm[:, 0], tau, rtol=1e-12, atol=1e-10)
     # the state is continuous across the switch, the torque jumps
     assert abs(res.tau_Nm[k_sw, 0, 0] - res.tau_Nm[k_sw - 1, 0, 0]) > 10
@@ -247,7 +247,7 @@ def test_disturbance_pulse_samples_and_effect(table1):
     assert np.all(d[:, 0] == 0.0)
 
     c = table1
-    sched = S.constant_schedule(QD, PD_KP, PD_KV)
+    sched = S.constant_schedule(Q_DES, PD_KP, PD_KV)
     free = S.simulate(c, c, "pd", sched, t_end_s=t_end, sample_period_s=H, record=True)
     hit = S.simulate(c, c, "pd", sched, t_end_s=t_end, sample_period_s=H, record=True, disturbance_Nm=d)
     np.testing.assert_array_equal(hit.q_rad[:1201], free.q_rad[:1201])
@@ -259,7 +259,7 @@ def test_disturbance_pulse_samples_and_effect(table1):
     # the recorded (controller) torque does not include the disturbance
     np.testing.assert_array_equal(hit.tau_Nm[:1201], free.tau_Nm[:1201])
     # q2 error dips negative under a positive pulse on joint 2 (Fig. 7)
-    e2 = (QD[1] - hit.q_rad[:, 0, 1]) * RAD2DEG
+    e2 = (Q_DES[1] - hit.q_rad[:, 0, 1]) * RAD2DEG
     assert e2[1200:1400].min() < -1.0
 
 
@@ -269,14 +269,14 @@ def test_torque_saturation(tau_max, table1):
     """(150, 3): only joint 2 clips; (30, 15): only joint 1 clips (PD peaks ~ −107, 12.7 N m)."""
     c = table1
     tau_max = np.array(tau_max)
-    sched = S.constant_schedule(QD, PD_KP, PD_KV)
+    sched = S.constant_schedule(Q_DES, PD_KP, PD_KV)
     kw = dict(t_end_s=2.0, sample_period_s=H, record=True, tau_max_Nm=tau_max)
     sat = S.simulate(c, c, "pd", sched, saturate=True, **kw)
     assert np.all(np.abs(sat.tau_Nm[:, 0]) <= tau_max)
     assert sat.saturated_samples[0] > 0
     # the count is the number of samples at which eq. (5) exceeded a limit on either joint
     q, w = sat.q_rad[:, 0], sat.qdot_rad_s[:, 0]
-    raw = PD_KP * (QD - q) - PD_KV * w + np.array([table1_g(*qq) for qq in q])
+    raw = PD_KP * (Q_DES - q) - PD_KV * w + np.array([table1_g(*qq) for qq in q])
     assert sat.saturated_samples[0] == np.sum(np.any(np.abs(raw) > tau_max, axis=1))
     clips = np.abs(raw) > tau_max
     assert clips[:, 0].any() == (tau_max[0] < 100) and clips[:, 1].any() == (tau_max[1] < 12)
@@ -293,7 +293,7 @@ def test_divergence_raises_with_trajectory_and_time(table1):
     kp = np.array([[157.0, 6.3], [157.0, 6.3], [-1e6, -1e4]])
     kv = np.array([[47.1, 2.8], [47.1, 2.8], [-1e4, -1e3]])
     with np.errstate(all="ignore"), pytest.raises(S.SimulationDiverged) as exc:
-        S.simulate(c, c, "pd", S.constant_schedule(QD, kp, kv), t_end_s=3.0, sample_period_s=H)
+        S.simulate(c, c, "pd", S.constant_schedule(Q_DES, kp, kv), t_end_s=3.0, sample_period_s=H)
     msg = str(exc.value)
     assert "trajectory 2" in msg
     assert "t = " in msg and " s" in msg
@@ -308,13 +308,13 @@ def small_perturbed_batch(table1, record, band_groups=None, n=6, t_end=2.0):
     laws = ["pd", "pd", "tanh", "tanh", "pd", "tanh"][:n]
     kp = np.where(np.array([x == "pd" for x in laws])[:, None], PD_KP, TANH_KP)
     kv = np.where(np.array([x == "pd" for x in laws])[:, None], PD_KV, TANH_KV)
-    return S.simulate(plant, table1, laws, S.constant_schedule(QD, kp, kv), t_end_s=t_end,
+    return S.simulate(plant, table1, laws, S.constant_schedule(Q_DES, kp, kv), t_end_s=t_end,
                       sample_period_s=H, record=record, band_groups=band_groups)
 
 
 def test_streaming_metrics_equal_series_metrics(table1):
     res = small_perturbed_batch(table1, record=True)
-    ref = MT.series_metrics(res.t_s, res.qd_rad, res.q_rad, res.qdot_rad_s, res.tau_Nm, band=0.05)
+    ref = MT.series_metrics(res.t_s, res.q_des_rad, res.q_rad, res.qdot_rad_s, res.tau_Nm, band=0.05)
     assert set(ref) == set(res.metrics)
     for key in ref:
         got = np.asarray(res.metrics[key])
@@ -329,7 +329,7 @@ def test_streaming_metrics_equal_series_metrics(table1):
     np.testing.assert_array_equal(np.isnan(res.metrics["Ts_s"]), ~settled)
     np.testing.assert_allclose(res.metrics["e_initial_deg"], np.tile([-40.0, 120.0], (6, 1)), rtol=1e-14)
     # and independently of series_metrics: L2 is the RMS of ‖q̃‖ in degrees (eq. 19)
-    err = (res.qd_rad - res.q_rad) * RAD2DEG
+    err = (res.q_des_rad - res.q_rad) * RAD2DEG
     f = np.sum(err**2, -1)
     ise = H * (f.sum(0) - 0.5 * (f[0] + f[-1]))
     np.testing.assert_allclose(res.metrics["L2_deg"], np.sqrt(ise / 2.0), rtol=1e-10)
@@ -337,7 +337,7 @@ def test_streaming_metrics_equal_series_metrics(table1):
 
 def test_band_groups_mean_sd(table1):
     res = small_perturbed_batch(table1, record=True, band_groups=2)
-    err = (res.qd_rad - res.q_rad) * RAD2DEG            # (K+1, 6, 2)
+    err = (res.q_des_rad - res.q_rad) * RAD2DEG            # (K+1, 6, 2)
     groups = err.reshape(err.shape[0], 2, 3, 2)         # contiguous blocks of N / G trajectories
     assert res.err_mean_deg.shape == (err.shape[0], 2, 2)
     np.testing.assert_allclose(res.err_mean_deg, groups.mean(axis=2), rtol=1e-12, atol=1e-10)
@@ -394,8 +394,8 @@ def test_simresult_without_series_round_trips_and_has_no_error(tmp_path, table1)
 
 def test_simresult_err_deg_is_desired_minus_actual_in_degrees(table1):
     res = _labelled_batch(table1)
-    np.testing.assert_allclose(res.err_deg[0], np.tile(np.rad2deg(QD), (6, 1)), rtol=0, atol=1e-12)  # from rest at 0
-    np.testing.assert_allclose(res.err_deg, np.rad2deg(res.qd_rad - res.q_rad), rtol=1e-15, atol=0)
+    np.testing.assert_allclose(res.err_deg[0], np.tile(np.rad2deg(Q_DES), (6, 1)), rtol=0, atol=1e-12)  # from rest at 0
+    np.testing.assert_allclose(res.err_deg, np.rad2deg(res.q_des_rad - res.q_rad), rtol=1e-15, atol=0)
 
 
 def test_simresult_select_reorders_every_trajectory_field(table1):

@@ -9,19 +9,19 @@ from pdnstudy.controllers import pd_gains
 from pdnstudy.stability import lyapunov_check, lyapunov_V, v_reference
 
 
-def pd_run(cfg, plant, qd_deg, pulses=(), t_end_s=1.0):
+def pd_run(cfg, plant, q_des_deg, pulses=(), t_end_s=1.0):
     kp = np.asarray(cfg["controllers"]["pd"]["kp"], float)
     kv = pd_gains(kp, cfg["controllers"]["pd"]["rho"])
     kw = sim_kwargs(cfg)
     n = round(t_end_s / kw["sample_period_s"])
     dist = S.disturbance_samples(pulses, n, kw["sample_period_s"]) if pulses else None
-    res = S.simulate(plant, plant, "pd", S.constant_schedule(np.deg2rad(qd_deg), kp, kv), t_end_s=t_end_s,
+    res = S.simulate(plant, plant, "pd", S.constant_schedule(np.deg2rad(q_des_deg), kp, kv), t_end_s=t_end_s,
                      record=True, disturbance_Nm=dist, **kw)
     return res, kp, kv
 
 
 def check(res, plant, kp, kv, min_step_deg):
-    return lyapunov_check(plant, res.t_s, res.q_rad[:, 0], res.qdot_rad_s[:, 0], res.qd_rad[:, 0], kp, kv,
+    return lyapunov_check(plant, res.t_s, res.q_rad[:, 0], res.qdot_rad_s[:, 0], res.q_des_rad[:, 0], kp, kv,
                           min_step_deg=min_step_deg)
 
 
@@ -50,7 +50,7 @@ def test_increase_from_zero_V_is_measured_against_the_floor(paper_cfg, table1):
                     duration_s=paper_cfg["disturbance"]["duration_s"])
     res, kp, kv = pd_run(paper_cfg, table1, paper_cfg["simulation"]["initial_q_deg"], pulses=[pulse])
     chk = check(res, table1, kp, kv, step)
-    v = lyapunov_V(table1, res.q_rad[:, 0], res.qdot_rad_s[:, 0], res.qd_rad[:, 0], kp)
+    v = lyapunov_V(table1, res.q_rad[:, 0], res.qdot_rad_s[:, 0], res.q_des_rad[:, 0], kp)
     assert chk["V0"] == 0.0
     assert chk["max_V_increase_rel"] == pytest.approx(np.diff(v).max() / v_reference(kp, step), rel=1e-12)
     assert chk["max_V_increase_rel"] > paper_cfg["regulation"]["lyapunov_tolerance_rel"]
@@ -60,7 +60,7 @@ def test_large_V0_keeps_the_V0_scale(paper_cfg, table1):
     """At the paper's set-point V(0) ≫ V_ref: the result is the increase over V(0), as before."""
     res, kp, kv = pd_run(paper_cfg, table1, paper_cfg["regulation"]["setpoint_deg"])
     step = paper_cfg["metrics"]["settling_min_step_deg"]
-    v = lyapunov_V(table1, res.q_rad[:, 0], res.qdot_rad_s[:, 0], res.qd_rad[:, 0], kp)
+    v = lyapunov_V(table1, res.q_rad[:, 0], res.qdot_rad_s[:, 0], res.q_des_rad[:, 0], kp)
     assert v[0] > 1e3 * v_reference(kp, step)
     chk = check(res, table1, kp, kv, step)
     assert chk["max_V_increase_rel"] == max(np.diff(v).max(), 0.0) / v[0]

@@ -1,4 +1,4 @@
-"""Tests for pdnstudy.workspace: the 100 desired positions of Fig. 1b (DESIGN §10),
+"""Tests for pdnstudy.workspace: the 100 desired positions of Fig. 1b (docs/interpretations.md §10),
 the checkerboard split, reachability, and the convex-hull check of the set-points."""
 
 import math
@@ -28,37 +28,37 @@ def pts(cfg):
 
 
 def test_counts_and_split(pts):
-    assert pts["qd_deg"].shape == (100, 2) and pts["xy_m"].shape == (100, 2)
+    assert pts["q_des_deg"].shape == (100, 2) and pts["xy_m"].shape == (100, 2)
     np.testing.assert_array_equal(pts["point_id"], np.arange(100))
     assert pts["train"].dtype == bool
     assert pts["train"].sum() == 50 and (~pts["train"]).sum() == 50
     # distinct points
-    assert len(np.unique(pts["qd_deg"], axis=0)) == 100
+    assert len(np.unique(pts["q_des_deg"], axis=0)) == 100
 
 
 def test_grid_spans_configured_ranges(cfg, pts):
     ws = cfg["workspace"]
-    q = pts["qd_deg"]
+    q = pts["q_des_deg"]
     np.testing.assert_allclose(np.unique(q[:, 0]), np.linspace(*ws["q1_range_deg"], ws["grid"][0]))
     np.testing.assert_allclose(np.unique(q[:, 1]), np.linspace(*ws["q2_range_deg"], ws["grid"][1]))
 
 
 def test_points_reachable_and_below_shoulder(cfg, pts):
     l1, l2 = cfg["plant"]["l_m"]
-    q = np.deg2rad(pts["qd_deg"])
+    q = np.deg2rad(pts["q_des_deg"])
     # forward kinematics typed in independently (q1 from the downward vertical)
     x = l1 * np.sin(q[:, 0]) + l2 * np.sin(q[:, 0] + q[:, 1])
     y = -l1 * np.cos(q[:, 0]) - l2 * np.cos(q[:, 0] + q[:, 1])
     np.testing.assert_allclose(pts["xy_m"], np.column_stack([x, y]), atol=1e-14)
     assert np.all(pts["xy_m"][:, 1] < 0)
     back = np.rad2deg(inverse_kinematics(pts["xy_m"], l1, l2))
-    np.testing.assert_allclose(back, pts["qd_deg"], atol=1e-9)
+    np.testing.assert_allclose(back, pts["q_des_deg"], atol=1e-9)
     r = np.hypot(x, y)
     assert np.all(r <= l1 + l2) and np.all(r > abs(l1 - l2))
 
 
 def test_setpoints_inside_training_hull(cfg, pts):
-    train = pts["qd_deg"][pts["train"]]
+    train = pts["q_des_deg"][pts["train"]]
     sps = np.array(cfg["montecarlo"]["setpoints_deg"] + [cfg["regulation"]["setpoint_deg"],
                                                           cfg["disturbance"]["setpoint_deg"]], float)
     assert np.all(W.in_hull(sps, train))
@@ -82,7 +82,7 @@ def test_in_hull_against_facet_inequalities():
 def test_checkerboard_alternates(cfg, pts):
     n1, n2 = cfg["workspace"]["grid"]
     t = pts["train"].reshape(n1, n2)   # row-major: q1 index, q2 index
-    q = pts["qd_deg"].reshape(n1, n2, 2)
+    q = pts["q_des_deg"].reshape(n1, n2, 2)
     assert np.all(np.diff(q[:, :, 0], axis=0) > 0) and np.all(np.diff(q[:, :, 1], axis=1) > 0)
     # no two training points (and no two held-out points) are grid neighbours
     assert not np.any(t[1:, :] & t[:-1, :]) and not np.any(t[:, 1:] & t[:, :-1])

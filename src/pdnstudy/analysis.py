@@ -24,7 +24,7 @@ import numpy as np
 import pandas as pd
 
 from . import stats as st
-from .experiments import CONTROLLERS
+from .controllers import CONTROLLERS
 
 METRICS = ("Ts1_s", "Ts2_s", "e1_final_deg", "e2_final_deg", "ISE_deg2s", "ISE_over_T_deg2", "L2_deg")
 #: Metrics censored at the horizon when the joint never settles, and the column saying whether it did.

@@ -24,7 +24,8 @@ import ast
 import math
 import operator
 import re
-from typing import Any, Mapping, Sequence
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -62,7 +63,7 @@ TABLE_COLUMNS: dict[str, tuple[str, ...]] = {name: tuple(cols.split()) for name,
     "tuning_rule": "joint tau_max_Nm kg_Nm initial_error_deg kp_rule kp_pd",
     "robustness": "scenario controller n_trials fraction_settled q1_band_sd_mean_deg "
                   "q2_band_sd_mean_deg n_censored_Ts1 n_censored_Ts2",
-    "calibration": "point_id split qd1_deg qd2_deg kp1 kp2 overshoot1_pct overshoot2_pct Ts1_s Ts2_s "
+    "calibration": "point_id split q_des1_deg q_des2_deg kp1 kp2 overshoot1_pct overshoot2_pct Ts1_s Ts2_s "
                    "margin_overshoot1_pct margin_overshoot2_pct margin_settling1_s margin_settling2_s "
                    "margin_tau1_Nm margin_tau2_Nm margin_qdot1_dps margin_qdot2_dps feasible",
     "stability": "controller V0 max_V_increase_rel dVdt_max passes",
@@ -480,7 +481,7 @@ def _stated_pairs(c) -> list[tuple[str, str]]:
 
 
 def _all_names(c) -> list[str]:
-    from .experiments import CONTROLLERS  # the claims rank the study's controllers
+    from .controllers import CONTROLLERS  # the claims rank the study's controllers
     return list(CONTROLLERS)
 
 

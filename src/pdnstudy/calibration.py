@@ -5,7 +5,7 @@ is started from rest at ``q(0)`` and the proportional gains ``(k_p1, k_p2)``
 are chosen to
 
     minimize   L2 (eq. 19, RMS of ‖q̃‖ in degrees over the calibration horizon)
-    subject to overshoot < 1 %, settling time (band of DESIGN §8) < 2.5 s,
+    subject to overshoot < 1 %, settling time (band of docs/interpretations.md §8) < 2.5 s,
                |τ1| < 150 N m, |τ2| < 15 N m, |q̇1| < 135 deg/s, |q̇2| < 270 deg/s
 
 (the paper's criteria, all from config). The search is a grid search in two
@@ -62,18 +62,18 @@ def violation(margins: dict, limits: dict) -> np.ndarray:
     return total
 
 
-def evaluate(qd_deg, kp, rho, sim: dict, limits: dict) -> tuple[dict, dict]:
+def evaluate(q_des_deg, kp, rho, sim: dict, limits: dict) -> tuple[dict, dict]:
     """Simulate PD regulation for candidate gains.
 
-    ``qd_deg`` (P, 2) and ``kp`` (P, M, 2): M candidates per point. ``sim``
+    ``q_des_deg`` (P, 2) and ``kp`` (P, M, 2): M candidates per point. ``sim``
     holds ``plant``, ``nominal``, ``horizon_s`` and keyword arguments of
     ``simulate`` (``config.sim_kwargs``). Returns the metrics and margins with
     arrays of shape (P, M, ...).
     """
     p_, m_ = kp.shape[:2]
-    qd = np.repeat(np.deg2rad(np.asarray(qd_deg, float)), m_, axis=0)
+    q_des = np.repeat(np.deg2rad(np.asarray(q_des_deg, float)), m_, axis=0)
     kp_flat = kp.reshape(-1, 2)
-    sched = Schedule(np.array([0]), qd[None], kp_flat[None], pd_gains(kp_flat, rho)[None])
+    sched = Schedule(np.array([0]), q_des[None], kp_flat[None], pd_gains(kp_flat, rho)[None])
     kwargs = {k: v for k, v in sim.items() if k not in ("plant", "nominal", "horizon_s")}
     res = simulate(sim["plant"], sim["nominal"], "pd", sched, t_end_s=sim["horizon_s"], **kwargs)
     margins = constraint_margins(res.metrics, limits)
@@ -103,9 +103,9 @@ def _best(metrics, margins, limits, objective: str = "min_L2", kp=None) -> np.nd
     return np.where(np.isfinite(score.min(axis=1)), best_feasible, best_violation)
 
 
-def calibrate(qd_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, limits, sim,
+def calibrate(q_des_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, limits, sim,
               objective: str = "min_L2") -> dict:
-    """Calibrate ``(k_p1, k_p2)`` at each of the points ``qd_deg`` (P, 2), degrees.
+    """Calibrate ``(k_p1, k_p2)`` at each of the points ``q_des_deg`` (P, 2), degrees.
 
     ``objective`` (config ``calibration.objective``) chooses among the feasible
     candidates, see :data:`OBJECTIVES`.
@@ -113,23 +113,23 @@ def calibrate(qd_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, 
     Returns a dict of ``(P, ...)`` arrays: ``kp``, ``kv``, the metrics and the
     margins of the chosen gains, and ``feasible``.
     """
-    qd_deg = np.atleast_2d(np.asarray(qd_deg, float))
+    q_des_deg = np.atleast_2d(np.asarray(q_des_deg, float))
     a, b = log_grid(kp1_bounds, coarse_grid[0]), log_grid(kp2_bounds, coarse_grid[1])
-    coarse = np.broadcast_to(_pairs(a, b), (qd_deg.shape[0], a.size * b.size, 2))
-    met, mar = evaluate(qd_deg, coarse, rho, sim, limits)
+    coarse = np.broadcast_to(_pairs(a, b), (q_des_deg.shape[0], a.size * b.size, 2))
+    met, mar = evaluate(q_des_deg, coarse, rho, sim, limits)
     if objective not in OBJECTIVES:
         raise ValueError(f"unknown calibration objective {objective!r}; expected one of {OBJECTIVES}")
     i = _best(met, mar, limits, objective, coarse)
     i1, i2 = np.unravel_index(i, (a.size, b.size))
     # second pass: a finer log grid between the coarse neighbours of the best candidate, plus that
     # candidate itself (so the refined choice is never worse than the coarse one, whatever the grid)
-    fine = np.empty((qd_deg.shape[0], refine_grid[0] * refine_grid[1] + 1, 2))
-    for p in range(qd_deg.shape[0]):
+    fine = np.empty((q_des_deg.shape[0], refine_grid[0] * refine_grid[1] + 1, 2))
+    for p in range(q_des_deg.shape[0]):
         lo1, hi1 = a[max(i1[p] - 1, 0)], a[min(i1[p] + 1, a.size - 1)]
         lo2, hi2 = b[max(i2[p] - 1, 0)], b[min(i2[p] + 1, b.size - 1)]
         fine[p, :-1] = _pairs(log_grid((lo1, hi1), refine_grid[0]), log_grid((lo2, hi2), refine_grid[1]))
         fine[p, -1] = (a[i1[p]], b[i2[p]])
-    met, mar = evaluate(qd_deg, fine, rho, sim, limits)
+    met, mar = evaluate(q_des_deg, fine, rho, sim, limits)
     j = _best(met, mar, limits, objective, fine)
     take = lambda d: {k: v[np.arange(v.shape[0]), j] for k, v in d.items()}  # noqa: E731
     kp = fine[np.arange(fine.shape[0]), j]

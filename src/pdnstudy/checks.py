@@ -150,7 +150,7 @@ def semantic_errors(cfg: dict, overrides: dict | None = None) -> list[str]:
                      for (key, sp), ok in zip(named, inside) if not ok]
             rb = cfg["rbf"]
             if rb["strict_condition11"] and rb["sigma_rule"] == "fixed":
-                centers = pts["qd_deg"][pts["train"]]
+                centers = pts["q_des_deg"][pts["train"]]
                 for i, s in enumerate(rb["sigma_deg"]):
                     act = max_offdiag_activation(centers, s)
                     if act >= 0.5:
@@ -173,7 +173,7 @@ def _training_hull(ws_and_l_m: str) -> np.ndarray:
 
     ws, l_m, seed = json.loads(ws_and_l_m)
     pts = workspace_points({"workspace": ws, "plant": {"l_m": l_m}, "seed": seed})
-    return ConvexHull(pts["qd_deg"][pts["train"]]).equations
+    return ConvexHull(pts["q_des_deg"][pts["train"]]).equations
 
 
 @lru_cache(maxsize=4096)

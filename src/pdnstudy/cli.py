@@ -12,7 +12,6 @@ import argparse
 import sys
 from pathlib import Path
 
-
 from .config import ConfigError, load_config
 
 CONTROLLER_NAMES = {"pd": "PD", "tanh": "Tanh", "pdn": "PDN"}

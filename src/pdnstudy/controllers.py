@@ -1,9 +1,9 @@
 """The three regulators compared in the paper, as pure torque laws.
 
 * PD of Takegaki–Arimoto, eq. (5): ``τ = Kp q̃ − Kv q̇ + g(q)``.
-* Tanh, eq. (18) read as DESIGN §2 says: ``τ = Kp tanh(q̃) − Kv tanh(q̇) + g(q)``
+* Tanh, eq. (18) read as docs/interpretations.md §2 says: ``τ = Kp tanh(q̃) − Kv tanh(q̇) + g(q)``
   (printed literally, ``tanh(k_pi)`` would make every gain ≈ 1).
-* PDN, eq. (8) with ``q̃`` in place of the misprinted ``q̈`` (DESIGN §1): the PD
+* PDN, eq. (8) with ``q̃`` in place of the misprinted ``q̈`` (docs/interpretations.md §1): the PD
   law whose gains ``Kp(q_d) = diag{k_pi(q_d)}``, ``Kv = diag{ρ_i k_pi(q_d)}``
   come from a gain map evaluated at the desired position.
 
@@ -13,11 +13,12 @@ whatever the plant's perturbed parameters are.
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
 LAWS = ("pd", "tanh")
+CONTROLLERS = ("PD", "Tanh", "PDN")  # the compared controllers, in the order of every table and array
 
 
 def pd_torque(err_rad, qdot_rad_s, kp, kv, g_nom_Nm):
@@ -26,7 +27,7 @@ def pd_torque(err_rad, qdot_rad_s, kp, kv, g_nom_Nm):
 
 
 def tanh_torque(err_rad, qdot_rad_s, kp, kv, g_nom_Nm):
-    """Eq. (18) as DESIGN §2 reads it: ``Kp tanh(q̃) − Kv tanh(q̇) + g(q)``."""
+    """Eq. (18) as docs/interpretations.md §2 reads it: ``Kp tanh(q̃) − Kv tanh(q̇) + g(q)``."""
     return kp * np.tanh(err_rad) - kv * np.tanh(qdot_rad_s) + g_nom_Nm
 
 
@@ -41,13 +42,13 @@ def pd_gains(kp, rho):
     return np.asarray(kp, float) * np.asarray(rho, float)
 
 
-def pdn_gains(kp_map: Callable[[np.ndarray], np.ndarray], qd_deg: np.ndarray, rho) -> tuple[np.ndarray, np.ndarray]:
-    """PDN gains (eq. 8-9) at desired positions ``qd_deg`` (…, 2), degrees.
+def pdn_gains(kp_map: Callable[[np.ndarray], np.ndarray], q_des_deg: np.ndarray, rho) -> tuple[np.ndarray, np.ndarray]:
+    """PDN gains (eq. 8-9) at desired positions ``q_des_deg`` (…, 2), degrees.
 
     ``kp_map`` maps desired joint positions in degrees to ``(…, 2)`` proportional
     gains (an RBF network, or any callable). Returns ``(kp, kv)``.
     """
-    kp = np.asarray(kp_map(np.asarray(qd_deg, float)), float)
+    kp = np.asarray(kp_map(np.asarray(q_des_deg, float)), float)
     if np.any(kp <= 0):
         raise ValueError("the gain map returned k_p <= 0; stability (Section 3.2) needs k_p > 0")
     return kp, pd_gains(kp, rho)

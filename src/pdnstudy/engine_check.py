@@ -105,8 +105,8 @@ def _regulation_setup(cfg: dict, controller: str):
     c = cfg["controllers"][key]
     kp = np.asarray(c["kp"], float)
     kv = pd_gains(kp, c["rho"])
-    qd_rad = np.deg2rad(np.asarray(cfg["regulation"]["setpoint_deg"], float))
-    return law, kp, kv, qd_rad
+    q_des_rad = np.deg2rad(np.asarray(cfg["regulation"]["setpoint_deg"], float))
+    return law, kp, kv, q_des_rad
 
 
 def mujoco_regulation(cfg: dict, controller: str) -> dict:
@@ -125,14 +125,14 @@ def mujoco_regulation(cfg: dict, controller: str) -> dict:
     data.qpos[:] = kw["q0_rad"]
     data.qvel[:] = kw["qdot0_rad_s"]
     mujoco.mj_forward(model, data)
-    law, kp, kv, qd = _regulation_setup(cfg, controller)
+    law, kp, kv, q_des = _regulation_setup(cfg, controller)
     nominal = nominal_coefficients(cfg)
     tau_max = np.asarray(kw["tau_max_Nm"], float)
     n_samples = round(cfg["regulation"]["horizon_s"] / h)
     q, w, tau = (np.empty((n_samples + 1, 2)) for _ in range(3))
     for k in range(n_samples + 1):
         q[k], w[k] = data.qpos, data.qvel
-        tau[k] = TORQUE_LAWS[law](qd - q[k], w[k], kp, kv, gravity_torque(nominal, q[k]))
+        tau[k] = TORQUE_LAWS[law](q_des - q[k], w[k], kp, kv, gravity_torque(nominal, q[k]))
         if kw["saturate"]:
             tau[k] = saturate_torque(tau[k], tau_max)[0]
         if k == n_samples:
@@ -141,7 +141,7 @@ def mujoco_regulation(cfg: dict, controller: str) -> dict:
         for _ in range(substeps):
             mujoco.mj_step(model, data)
     t = np.arange(n_samples + 1) * h
-    m = series_metrics(t, np.broadcast_to(qd, q.shape), q, w, tau, kw["settling_band"],
+    m = series_metrics(t, np.broadcast_to(q_des, q.shape), q, w, tau, kw["settling_band"],
                        kw["settling_min_step_deg"])
     return {"metrics": m, "version": mujoco.__version__}
 
@@ -149,10 +149,10 @@ def mujoco_regulation(cfg: dict, controller: str) -> dict:
 def ours_regulation(cfg: dict, controller: str) -> dict:
     """The same closed loop in ``simulate.simulate`` on ``physical_params(cfg).coefficients()``."""
     kw = sim_kwargs(cfg)
-    law, kp, kv, qd = _regulation_setup(cfg, controller)
+    law, kp, kv, q_des = _regulation_setup(cfg, controller)
     res = simulate(physical_params(cfg).coefficients(), nominal_coefficients(cfg), law,
-                   constant_schedule(qd, kp, kv), t_end_s=cfg["regulation"]["horizon_s"], record=True, **kw)
-    m = series_metrics(res.t_s, res.qd_rad[:, 0], res.q_rad[:, 0], res.qdot_rad_s[:, 0], res.tau_Nm[:, 0],
+                   constant_schedule(q_des, kp, kv), t_end_s=cfg["regulation"]["horizon_s"], record=True, **kw)
+    m = series_metrics(res.t_s, res.q_des_rad[:, 0], res.q_rad[:, 0], res.qdot_rad_s[:, 0], res.tau_Nm[:, 0],
                        kw["settling_band"], kw["settling_min_step_deg"])
     return {"metrics": m}
 

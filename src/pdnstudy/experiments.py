@@ -13,32 +13,31 @@ from __future__ import annotations
 import numpy as np
 
 from .config import nominal_coefficients, sim_kwargs
-from .controllers import pd_gains, pdn_gains
+from .controllers import CONTROLLERS, pd_gains, pdn_gains
 from .owl import interpolated_setpoints
 from .simulate import Pulse, Schedule, disturbance_samples, disturbance_samples_exact, simulate
 
-CONTROLLERS = ("PD", "Tanh", "PDN")
 LAW = {"PD": "pd", "Tanh": "tanh", "PDN": "pd"}
 
 
-def controller_gains(cfg: dict, kp_map, qd_deg) -> dict:
-    """``{name: (kp, kv)}`` with arrays ``(..., 2)`` for desired positions ``qd_deg`` (..., 2)."""
-    qd_deg = np.asarray(qd_deg, float)
+def controller_gains(cfg: dict, kp_map, q_des_deg) -> dict:
+    """``{name: (kp, kv)}`` with arrays ``(..., 2)`` for desired positions ``q_des_deg`` (..., 2)."""
+    q_des_deg = np.asarray(q_des_deg, float)
     c = cfg["controllers"]
     out = {}
     for name, key in (("PD", "pd"), ("Tanh", "tanh")):
-        kp = np.broadcast_to(np.asarray(c[key]["kp"], float), qd_deg.shape)
+        kp = np.broadcast_to(np.asarray(c[key]["kp"], float), q_des_deg.shape)
         out[name] = (kp, pd_gains(kp, c[key]["rho"]))
-    out["PDN"] = pdn_gains(kp_map, qd_deg, c["pdn"]["rho"])
+    out["PDN"] = pdn_gains(kp_map, q_des_deg, c["pdn"]["rho"])
     return out
 
 
-def _batch(cfg, kp_map, qd_deg_per_segment, starts, controllers=CONTROLLERS):
+def _batch(cfg, kp_map, q_des_deg_per_segment, starts, controllers=CONTROLLERS):
     """Schedule and laws for the listed controllers (one trajectory each)."""
-    gains = controller_gains(cfg, kp_map, qd_deg_per_segment)          # (S, 2) each
-    qd = np.deg2rad(np.asarray(qd_deg_per_segment, float))
+    gains = controller_gains(cfg, kp_map, q_des_deg_per_segment)          # (S, 2) each
+    q_des = np.deg2rad(np.asarray(q_des_deg_per_segment, float))
     stack = lambda i: np.stack([gains[c][i] for c in controllers], 1)   # (S, C, 2)  # noqa: E731
-    sched = Schedule(np.asarray(starts), np.repeat(qd[:, None, :], len(controllers), 1), stack(0), stack(1))
+    sched = Schedule(np.asarray(starts), np.repeat(q_des[:, None, :], len(controllers), 1), stack(0), stack(1))
     return sched, [LAW[c] for c in controllers], gains
 
 

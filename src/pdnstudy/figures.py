@@ -24,7 +24,7 @@ import numpy as np
 # "table" a CSV, "network" a GainNetwork JSON, "series" a SimResult npz,
 # "arrays" a plain npz of arrays, "claims" the validated claims YAML.
 INPUT_KINDS = MappingProxyType({
-    "points": "table",              # workspace points: x_m, y_m, qd1_deg, qd2_deg, split
+    "points": "table",              # workspace points: x_m, y_m, q_des1_deg, q_des2_deg, split
     "network": "network",           # the fitted RBF gain network
     "regulation_series": "series",  # regulation time series, nominal plant
     "regulation_table": "table",    # regulation.csv (L2_pct_of_PDN, ...)
@@ -33,7 +33,7 @@ INPUT_KINDS = MappingProxyType({
     "disturbance_series": "series",  # disturbance time series
     "tracking_series": "series",    # owl-tracking time series
     "tracking_table": "table",      # tracking.csv (L2_pct_of_PD, energy_pct_of_Tanh)
-    "owl": "table",                 # owl points: x_m, y_m, qd1_deg, qd2_deg
+    "owl": "table",                 # owl points: x_m, y_m, q_des1_deg, q_des2_deg
     "claims": "claims",             # data/claims.yaml
 })
 

@@ -4,10 +4,10 @@ All integrals use the trapezoid rule on the sample grid ``t_k = k h``:
 
 * ``L2_deg``: eq. (19), ``sqrt((1/T) ∫ ‖q̃‖² dt)``, the RMS of ‖q̃‖ in degrees;
 * ``ISE_deg2s``: ``∫ ‖q̃‖² dt`` (deg² s) and ``ISE_over_T_deg2 = ISE / T`` (deg²),
-  which is what the paper's Monte Carlo boxplots call "L2" (DESIGN §9);
+  which is what the paper's Monte Carlo boxplots call "L2" (docs/interpretations.md §9);
 * ``energy_J``: eq. (20), ``∫ |τ1 q̇1 + τ2 q̇2| dt`` with q̇ in rad/s;
 * ``Ts_s``: settling time per joint, the first sample after the last one at
-  which ``|q̃_i| > band max(|q̃_i(0)|, min_step_deg)`` (DESIGN §8; NaN if still
+  which ``|q̃_i| > band max(|q̃_i(0)|, min_step_deg)`` (docs/interpretations.md §8; NaN if still
   outside at T). ``min_step_deg`` gives a joint that is not commanded to move
   (``q̃_i(0) = 0``, e.g. q1 at the set-point (0°, 90°)) a band of its own;
 * ``overshoot_pct``: largest excursion past the set-point, in % of
@@ -53,7 +53,7 @@ def signed_peak(x, axis=0):
 
 
 def settling_time_s(t_s, err_deg, band, min_step_deg=1.0):
-    """DESIGN §8: first sample after the last one outside ``band max(|q̃(0)|, min_step)``; NaN if never settled."""
+    """docs/interpretations.md §8: first sample after the last one outside ``band max(|q̃(0)|, min_step)``; NaN if never settled."""
     err = np.abs(np.asarray(err_deg))
     outside = err > band * np.maximum(err[0], min_step_deg)
     n = err.shape[0]
@@ -71,9 +71,9 @@ def overshoot_pct(err_deg, min_step_deg=1.0):
     return np.maximum(past, 0.0) / np.maximum(np.abs(err[0]), min_step_deg) * 100.0
 
 
-def series_metrics(t_s, qd_rad, q_rad, qdot_rad_s, tau_Nm, band, min_step_deg=1.0):
+def series_metrics(t_s, q_des_rad, q_rad, qdot_rad_s, tau_Nm, band, min_step_deg=1.0):
     """All metrics from full series ``(K+1, N, 2)``; same keys as ``StreamingMetrics.finalize``."""
-    err = (np.asarray(qd_rad) - np.asarray(q_rad)) * RAD2DEG
+    err = (np.asarray(q_des_rad) - np.asarray(q_rad)) * RAD2DEG
     ise = ise_deg2s(t_s, err)
     ts = settling_time_s(t_s, err, band, min_step_deg)
     return {

@@ -1,6 +1,6 @@
 """The paper's two-link arm (Table 1, eq. 1-2 and eq. 10), vectorized.
 
-Conventions (DESIGN "Reading the paper" §3-§7):
+Conventions (docs/interpretations.md §3-§7):
 
 * Joint angles are in radians inside the dynamics; ``q1`` is measured from the
   downward vertical, ``q2`` relative to link 1 (Fig. 1a). At ``q = 0`` the arm
@@ -11,7 +11,7 @@ Conventions (DESIGN "Reading the paper" §3-§7):
 * Table 1's ``C(q, q̇)`` is not a Christoffel factorization; only the vector
   ``C(q, q̇) q̇`` is physical, so only that vector is exposed.
 * ``PhysicalParams`` is a set of link masses, lengths and inertias that
-  reproduces Table 1 to its printed precision (DESIGN §7); it is used for an
+  reproduces Table 1 to its printed precision (docs/interpretations.md §7); it is used for an
   independent Lagrangian check and for the physically consistent Monte Carlo.
 """
 
@@ -83,7 +83,7 @@ class Coefficients:
 
 @dataclass(frozen=True)
 class PhysicalParams:
-    """Link parameters that reproduce Table 1 (DESIGN §7).
+    """Link parameters that reproduce Table 1 (docs/interpretations.md §7).
 
     Lengths in m, masses in kg, ``lc*`` distance of the link's centre of mass
     from its proximal joint (m), ``I*`` inertia about the centre of mass (kg m²).
@@ -172,7 +172,7 @@ def forward_kinematics(q: np.ndarray, l1_m: float, l2_m: float) -> np.ndarray:
 
 
 def inverse_kinematics(xy: np.ndarray, l1_m: float, l2_m: float) -> np.ndarray:
-    """Elbow-up inverse kinematics with atan2 (DESIGN §5), radians.
+    """Elbow-up inverse kinematics with atan2 (docs/interpretations.md §5), radians.
 
     Equals eq. (10) wherever eq. (10) applies (targets below the shoulder,
     ``y < 0``) and is valid everywhere else in the annulus

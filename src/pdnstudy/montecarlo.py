@@ -1,4 +1,4 @@
-"""Monte Carlo robustness study (Section 4.2, Fig. 5-6; DESIGN §9).
+"""Monte Carlo robustness study (Section 4.2, Fig. 5-6; docs/interpretations.md §9).
 
 Each trial perturbs the plant by independent relative factors ``1 + δ``
 (Section 4.2: "truncated Gaussian perturbations (±15 %) applied to all the
@@ -9,7 +9,7 @@ Tab. 1 coefficients"; the sd is not stated):
   (another reading of "±15 %"; ``rel_sd`` is then unused);
 * mode ``coefficients`` (the paper's): every Table 1 coefficient on its own;
 * mode ``physical``: the link masses, centre-of-mass distances, inertias and
-  friction coefficients of DESIGN §7, so the perturbed plant is still a
+  friction coefficients of docs/interpretations.md §7, so the perturbed plant is still a
   physically consistent arm (symmetric positive definite M, Christoffel C);
 * ``perturb``: which parameters of the mode move (:data:`PERTURBED`): ``all``;
   ``inertial`` (the coefficients of M and C; in physical mode the two link
@@ -125,7 +125,7 @@ def run_chunk(cfg: dict, kp_map, setpoint_index: int, trials) -> tuple[dict, dic
     """
     mc = cfg["montecarlo"]
     trials = np.asarray(trials)
-    qd_deg = np.asarray(mc["setpoints_deg"][setpoint_index], float)
+    q_des_deg = np.asarray(mc["setpoints_deg"][setpoint_index], float)
     names = parameter_names(mc["mode"])
     factors = trial_factors(cfg["seed"], setpoint_index, trials, len(names), mc["rel_sd"], mc["rel_bound"],
                             mc["distribution"], perturbed_mask(mc["mode"], mc["perturb"]))
@@ -137,15 +137,15 @@ def run_chunk(cfg: dict, kp_map, setpoint_index: int, trials) -> tuple[dict, dic
         raise ValueError(f"unknown montecarlo.controller_gravity {mc['controller_gravity']!r}; "
                          f"expected one of {CONTROLLER_GRAVITY}")
     model = nominal if mc["controller_gravity"] == "nominal" else plant3  # the controllers' g(q)
-    gains = controller_gains(cfg, kp_map, qd_deg[None])
+    gains = controller_gains(cfg, kp_map, q_des_deg[None])
     kp = np.concatenate([np.repeat(gains[k][0], n, 0) for k in CONTROLLERS])
     kv = np.concatenate([np.repeat(gains[k][1], n, 0) for k in CONTROLLERS])
-    sched = Schedule(np.array([0]), np.deg2rad(qd_deg)[None, None, :], kp[None], kv[None])
+    sched = Schedule(np.array([0]), np.deg2rad(q_des_deg)[None, None, :], kp[None], kv[None])
     laws = [LAW[k] for k in CONTROLLERS for _ in range(n)]
     res = simulate(plant3, model, laws, sched, t_end_s=mc["horizon_s"], band_groups=c, **sim_kwargs(cfg))
     cols = {
         "setpoint_index": np.full(n * c, setpoint_index),
-        "qd1_deg": np.full(n * c, qd_deg[0]), "qd2_deg": np.full(n * c, qd_deg[1]),
+        "q_des1_deg": np.full(n * c, q_des_deg[0]), "q_des2_deg": np.full(n * c, q_des_deg[1]),
         "controller": np.repeat(np.array(CONTROLLERS), n), "trial": np.tile(trials, c),
         **per_joint_columns(res.metrics),
         "saturated_samples": res.saturated_samples,

@@ -1,7 +1,7 @@
 """The owl-shaped closed trajectory of Section 4.3 / Fig. 8a (our stand-in).
 
 The paper tracks an "owl" interpolated from 200 points over 25 s, but the points
-are not published (DESIGN §10). This module generates a deterministic owl from a
+are not published (docs/interpretations.md §10). This module generates a deterministic owl from a
 parametric line drawing, resampled uniformly by arc length, so that the
 point-to-point set-point steps are even.
 

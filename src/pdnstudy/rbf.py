@@ -2,7 +2,7 @@
 
 One network per joint ``i``: ``k_pi(q_d) = Σ_j w_ij exp(-(‖q_d − C_j‖ / σ_i)²)``
 with centres ``C_j`` the training desired positions in joint space and all
-distances in degrees (DESIGN §4: σ = 7.8 and 13.8 only make sense in degrees).
+distances in degrees (docs/interpretations.md §4: σ = 7.8 and 13.8 only make sense in degrees).
 The weights solve the interpolation system (12), ``Φ_i w_i = k_i``.
 
 Stability (Section 3.2) needs ``k_pi > 0``; a Gaussian interpolant need not be
@@ -53,26 +53,26 @@ class GainNetwork:
     sigma_deg: np.ndarray     # (2,)
     floor: np.ndarray         # (2,)
 
-    def raw(self, qd_deg) -> np.ndarray:
-        """Eq. (9) without the floor, ``(..., 2)`` for ``qd_deg`` of shape ``(..., 2)``."""
-        qd = np.asarray(qd_deg, float)
-        d2 = cdist(qd.reshape(-1, 2), self.centers_deg, "sqeuclidean")
+    def raw(self, q_des_deg) -> np.ndarray:
+        """Eq. (9) without the floor, ``(..., 2)`` for ``q_des_deg`` of shape ``(..., 2)``."""
+        q_des = np.asarray(q_des_deg, float)
+        d2 = cdist(q_des.reshape(-1, 2), self.centers_deg, "sqeuclidean")
         out = np.stack([np.exp(-d2 / s**2) @ self.weights[:, i] for i, s in enumerate(self.sigma_deg)], -1)
-        return out.reshape(qd.shape)
+        return out.reshape(q_des.shape)
 
-    def __call__(self, qd_deg) -> np.ndarray:
+    def __call__(self, q_des_deg) -> np.ndarray:
         """The gain map used by PDN: eq. (9) clamped at the positivity floor."""
-        return np.maximum(self.raw(qd_deg), self.floor)
+        return np.maximum(self.raw(q_des_deg), self.floor)
 
     def to_dict(self) -> dict:
         return {k: np.asarray(getattr(self, k)).tolist() for k in ("centers_deg", "weights", "sigma_deg", "floor")}
 
     @classmethod
-    def from_dict(cls, d: dict) -> "GainNetwork":
+    def from_dict(cls, d: dict) -> GainNetwork:
         return cls(**{k: np.asarray(d[k], float) for k in ("centers_deg", "weights", "sigma_deg", "floor")})
 
     @classmethod
-    def from_json(cls, path) -> "GainNetwork":
+    def from_json(cls, path) -> GainNetwork:
         with open(path) as fh:
             return cls.from_dict(json.load(fh)["network"])
 
@@ -135,11 +135,11 @@ FIT_COLUMNS = ["joint", "sigma_deg", "max_offdiag_activation", "condition11_hold
 def validation_table(net: GainNetwork, held: pd.DataFrame) -> pd.DataFrame:
     """Held-out points: calibrated vs network gain and the relative error ``(network − calibrated)/calibrated``.
 
-    ``held`` has ``point_id, qd1_deg, qd2_deg, kp1, kp2`` (the calibration table's held-out rows).
+    ``held`` has ``point_id, q_des1_deg, q_des2_deg, kp1, kp2`` (the calibration table's held-out rows).
     """
-    q = held[["qd1_deg", "qd2_deg"]].to_numpy(float)
+    q = held[["q_des1_deg", "q_des2_deg"]].to_numpy(float)
     pred = net(q)
-    val = pd.DataFrame({"point_id": held["point_id"].to_numpy(), "qd1_deg": q[:, 0], "qd2_deg": q[:, 1]})
+    val = pd.DataFrame({"point_id": held["point_id"].to_numpy(), "q_des1_deg": q[:, 0], "q_des2_deg": q[:, 1]})
     for i in (1, 2):
         calibrated = held[f"kp{i}"].to_numpy(float)
         val[f"kp{i}_calibrated"] = calibrated

@@ -39,7 +39,8 @@ from collections.abc import Callable, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from .config import ConfigError, check_config, deep_merge, schema_errors
+from .checks import check_config, schema_errors
+from .config import ConfigError, deep_merge
 
 __all__ = [
     "DEFAULT_READING_ID",

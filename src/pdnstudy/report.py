@@ -22,7 +22,7 @@ INTERPRETATIONS = [
     "Dynamics in radians; errors, metrics and the RBF widths σ in degrees; L2 of eq. (19) is the RMS of ‖q̃‖ in degrees.",
     "Inverse kinematics with atan2 (eq. 10 holds only below the shoulder); unreachable targets are errors.",
     "Table 1's C(q, q̇) is not a Christoffel factorization; only C(q, q̇)q̇ is used and compared.",
-    "A physical parameter set reproduces Table 1 (DESIGN §7); it backs the Lagrangian check and the `physical` Monte Carlo mode.",
+    "A physical parameter set reproduces Table 1 (docs/interpretations.md §7); it backs the Lagrangian check and the `physical` Monte Carlo mode.",
     "Settling time: last exit from a {band_pct:g} % band of |q̃_i(0)| (other bands as sensitivity variants).",
     "Monte Carlo: truncated Gaussian factors, sd {rel_sd_pct:g} % truncated at ±{rel_bound_pct:g} %, on {perturbed} ({mode} mode); controllers keep the nominal gravity model. The paper's boxplot 'L2' is ISE/T in deg²; both it and the RMS L2 are computed.",
     "The 100 workspace points and the owl are not published: both are generated deterministically from the config.",

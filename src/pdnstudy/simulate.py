@@ -24,8 +24,8 @@ from __future__ import annotations
 import math
 import zipfile
 import zlib
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Sequence
 
 import numpy as np
 
@@ -43,12 +43,12 @@ class SimulationDiverged(RuntimeError):
 class Schedule:
     """Piecewise-constant set-points and gains.
 
-    ``qd_rad``, ``kp``, ``kv`` have shape ``(S, N, 2)`` or ``(S, 1, 2)``;
+    ``q_des_rad``, ``kp``, ``kv`` have shape ``(S, N, 2)`` or ``(S, 1, 2)``;
     ``start_sample`` is ``(S,)`` increasing integers starting at 0.
     """
 
     start_sample: np.ndarray
-    qd_rad: np.ndarray
+    q_des_rad: np.ndarray
     kp: np.ndarray
     kv: np.ndarray
 
@@ -56,16 +56,16 @@ class Schedule:
         starts = np.asarray(self.start_sample)
         if starts.ndim != 1 or starts[0] != 0 or np.any(np.diff(starts) <= 0):
             raise ValueError("start_sample must be strictly increasing integers starting at 0")
-        for name in ("qd_rad", "kp", "kv"):
+        for name in ("q_des_rad", "kp", "kv"):
             arr = getattr(self, name)
             if arr.ndim != 3 or arr.shape[0] != starts.size or arr.shape[2] != 2:
                 raise ValueError(f"{name} must have shape (S, N or 1, 2) with S = {starts.size}")
 
 
-def constant_schedule(qd_rad, kp, kv) -> Schedule:
+def constant_schedule(q_des_rad, kp, kv) -> Schedule:
     """A single set-point; each argument ``(2,)`` or ``(N, 2)``."""
     as3 = lambda a: np.atleast_2d(np.asarray(a, float))[None]  # noqa: E731
-    return Schedule(np.array([0]), as3(qd_rad), as3(kp), as3(kv))
+    return Schedule(np.array([0]), as3(q_des_rad), as3(kp), as3(kv))
 
 
 @dataclass(frozen=True)
@@ -108,7 +108,7 @@ def disturbance_samples_exact(pulses: Sequence[Pulse], n_samples: int, sample_pe
     return d
 
 
-SERIES_FIELDS = ("q_rad", "qdot_rad_s", "tau_Nm", "qd_rad")
+SERIES_FIELDS = ("q_rad", "qdot_rad_s", "tau_Nm", "q_des_rad")
 BAND_FIELDS = ("err_mean_deg", "err_sd_deg")
 _METRIC_KEY = "metrics."
 
@@ -118,8 +118,8 @@ class SimResult:
     """What a simulation returns. Arrays are trajectory-major.
 
     ``metrics``: dict of ``(N, 2)`` / ``(N,)`` arrays (see ``StreamingMetrics``).
-    ``t_s`` ``(K+1,)`` and ``q_rad``, ``qdot_rad_s``, ``tau_Nm``, ``qd_rad``
-    (``SERIES_FIELDS``, the desired position is ``qd_rad``): full series
+    ``t_s`` ``(K+1,)`` and ``q_rad``, ``qdot_rad_s``, ``tau_Nm``, ``q_des_rad``
+    (``SERIES_FIELDS``, the desired position is ``q_des_rad``): full series
     ``(K+1, N, 2)`` when ``record=True``, else None.
     ``err_mean_deg``, ``err_sd_deg``: ``(K+1, G, 2)`` when ``band_groups=G``.
     ``saturated_samples``: ``(N,)`` count of samples where any torque was clipped.
@@ -134,7 +134,7 @@ class SimResult:
     q_rad: np.ndarray | None = None
     qdot_rad_s: np.ndarray | None = None
     tau_Nm: np.ndarray | None = None
-    qd_rad: np.ndarray | None = None
+    q_des_rad: np.ndarray | None = None
     err_mean_deg: np.ndarray | None = None
     err_sd_deg: np.ndarray | None = None
     controllers: tuple[str, ...] | None = None
@@ -142,9 +142,9 @@ class SimResult:
     @property
     def err_deg(self) -> np.ndarray:
         """Position error ``q̃ = q_d − q`` in degrees, ``(K+1, N, 2)`` (eq. 5, errors in degrees)."""
-        if self.q_rad is None or self.qd_rad is None:
+        if self.q_rad is None or self.q_des_rad is None:
             raise ValueError("this SimResult has no series (simulate with record=True)")
-        return (self.qd_rad - self.q_rad) * RAD2DEG
+        return (self.q_des_rad - self.q_rad) * RAD2DEG
 
     def select(self, controllers: Sequence[str]) -> SimResult:
         """The trajectories of the named ``controllers``, in that order (needs ``self.controllers``).
@@ -312,7 +312,7 @@ def simulate(
     laws = [law] if isinstance(law, str) else list(law)
     if any(x not in LAWS for x in laws):
         raise ValueError(f"unknown control law in {sorted(set(laws))}; expected one of {LAWS}")
-    sizes = {np.size(np.asarray(getattr(plant, "m11_const"))), schedule.qd_rad.shape[1],
+    sizes = {np.size(np.asarray(plant.m11_const)), schedule.q_des_rad.shape[1],
              schedule.kp.shape[1], schedule.kv.shape[1], len(laws), n_traj or 1}
     n = max(sizes)
     if sizes - {1, n}:
@@ -335,7 +335,7 @@ def simulate(
 
     def segment(s):
         pick = lambda a: np.ascontiguousarray(np.broadcast_to(a[s].T, (2, n)))  # noqa: E731
-        return pick(schedule.qd_rad), pick(schedule.kp), pick(schedule.kv)
+        return pick(schedule.q_des_rad), pick(schedule.kp), pick(schedule.kv)
 
     acc = StreamingMetrics(n, h, settling_band, settling_min_step_deg)
     saturated = np.zeros(n, dtype=np.int64)
@@ -348,8 +348,8 @@ def simulate(
     for k in range(n_samples + 1):
         if k == seg_starts[seg + 1]:
             seg += 1
-            qd, kp, kv = segment(seg)
-        e = [qd[0] - q[0], qd[1] - q[1]]
+            q_des, kp, kv = segment(seg)
+        e = [q_des[0] - q[0], q_des[1] - q[1]]
         g_nom = gravity_torque(nominal, np.stack(q, -1))  # every law compensates with the nominal model
         tau = []
         for j in (0, 1):
@@ -366,7 +366,7 @@ def simulate(
             tau = [tau1, tau2]
         acc.update(k, e, w, tau)
         if record:
-            series.append((q[0].copy(), q[1].copy(), w[0].copy(), w[1].copy(), tau[0], tau[1], qd[0], qd[1]))
+            series.append((q[0].copy(), q[1].copy(), w[0].copy(), w[1].copy(), tau[0], tau[1], q_des[0], q_des[1]))
         if band_groups:
             ed = np.stack(e).reshape(2, band_groups, -1) * RAD2DEG
             mean_b[k] = ed.mean(axis=2).T
@@ -387,7 +387,7 @@ def simulate(
         arr = np.array(series)  # (K+1, 8, N)
         pair = lambda i: np.moveaxis(arr[:, i:i + 2, :], 1, 2)  # noqa: E731
         result.t_s = np.arange(n_samples + 1) * h
-        result.q_rad, result.qdot_rad_s, result.tau_Nm, result.qd_rad = pair(0), pair(2), pair(4), pair(6)
+        result.q_rad, result.qdot_rad_s, result.tau_Nm, result.q_des_rad = pair(0), pair(2), pair(4), pair(6)
     if band_groups:
         result.err_mean_deg, result.err_sd_deg = mean_b, sd_b
     return result

@@ -2,7 +2,7 @@
 
 ``V = ½ q̇ᵀ M(q) q̇ + ½ q̃ᵀ Kp q̃`` must not increase along a PD/PDN
 trajectory on the nominal plant; its derivative is ``−q̇ᵀ (Kv + B) q̇`` up to
-what Table 1's rounding of C leaves in ``½ q̇ᵀ (Ṁ − 2C) q̇`` (DESIGN §6) and the
+what Table 1's rounding of C leaves in ``½ q̇ᵀ (Ṁ − 2C) q̇`` (docs/interpretations.md §6) and the
 sampled-data (zero-order-hold) effect.
 
 The increase of V is reported relative to ``max(V(0), V_ref)`` where
@@ -22,10 +22,10 @@ import pandas as pd
 from .model import Coefficients, mass_matrix
 
 
-def lyapunov_V(c: Coefficients, q_rad, qdot_rad_s, qd_rad, kp) -> np.ndarray:
+def lyapunov_V(c: Coefficients, q_rad, qdot_rad_s, q_des_rad, kp) -> np.ndarray:
     """Eq. (13) along a series: arrays ``(..., 2)``; returns ``(...)``."""
     q, w = np.asarray(q_rad, float), np.asarray(qdot_rad_s, float)
-    e = np.asarray(qd_rad, float) - q
+    e = np.asarray(q_des_rad, float) - q
     kinetic = 0.5 * np.einsum("...i,...ij,...j->...", w, mass_matrix(c, q), w)
     return kinetic + 0.5 * np.sum(np.asarray(kp, float) * e * e, axis=-1)
 
@@ -41,14 +41,14 @@ def v_reference(kp, min_step_deg: float) -> float:
     return float(0.5 * np.sum(np.asarray(kp, float)) * np.deg2rad(float(min_step_deg)) ** 2)
 
 
-def lyapunov_check(c: Coefficients, t_s, q_rad, qdot_rad_s, qd_rad, kp, kv, *, min_step_deg: float) -> dict:
+def lyapunov_check(c: Coefficients, t_s, q_rad, qdot_rad_s, q_des_rad, kp, kv, *, min_step_deg: float) -> dict:
     """Largest sample-to-sample increase of V and the largest dV/dt.
 
     Arrays are ``(K+1, 2)`` for one trajectory. ``max_V_increase_rel`` is the
     largest increase divided by ``max(V(0), v_reference(kp, min_step_deg))``
     (finite when V(0) = 0, e.g. a set-point equal to the initial position).
     """
-    v = lyapunov_V(c, q_rad, qdot_rad_s, qd_rad, kp)
+    v = lyapunov_V(c, q_rad, qdot_rad_s, q_des_rad, kp)
     dv = np.diff(v)
     rate = dv / np.diff(t_s)
     scale = max(float(v[0]), v_reference(kp, min_step_deg))
@@ -69,7 +69,7 @@ def lyapunov_table(c: Coefficients, res, gains: dict, controllers, tolerance_rel
     for i, name in enumerate(controllers):
         if name == "Tanh":
             continue  # eq. (13) is the PD/PDN Lyapunov function
-        chk = lyapunov_check(c, res.t_s, res.q_rad[:, i], res.qdot_rad_s[:, i], res.qd_rad[:, i], *gains[name],
+        chk = lyapunov_check(c, res.t_s, res.q_rad[:, i], res.qdot_rad_s[:, i], res.q_des_rad[:, i], *gains[name],
                              min_step_deg=min_step_deg)
         rows.append({"controller": name, **chk, "passes": chk["max_V_increase_rel"] <= tolerance_rel})
     return pd.DataFrame(rows)

@@ -1,11 +1,11 @@
-"""Result tables (pandas) built from simulation results: the output contract of DESIGN.md."""
+"""Result tables (pandas) built from simulation results: the output contract in docs/architecture.md."""
 
 from __future__ import annotations
 
 import numpy as np
 import pandas as pd
 
-from .experiments import CONTROLLERS
+from .controllers import CONTROLLERS
 from .metrics import disturbance_metrics, per_joint_columns
 from .model import tuning_rule_kp
 
@@ -19,7 +19,7 @@ TRACKING_COLUMNS = ["controller", "L2_deg", "L2_pct_of_PD", "energy_J", "energy_
 
 def torque_settling_s(t_s, tau_Nm, band: float) -> np.ndarray:
     """Per controller, the time after which ``tau`` stays within ``band`` x its largest excursion
-    from its final value (DESIGN §8's settling rule applied to a torque); ``(n_samples, n)`` in."""
+    from its final value (docs/interpretations.md §8's settling rule applied to a torque); ``(n_samples, n)`` in."""
     final = tau_Nm[-1]
     dev = np.abs(tau_Nm - final)
     out = dev > band * dev.max(axis=0)
@@ -84,12 +84,12 @@ _COEFF_UNITS = {"m11_const": "kg m^2", "m11_cos": "kg m^2", "m12_const": "kg m^2
 
 
 def table1(cfg: dict) -> pd.DataFrame:
-    """Table 1 as the run used it (from the config), with the physical set of DESIGN §7."""
+    """Table 1 as the run used it (from the config), with the physical set of docs/interpretations.md §7."""
     p = cfg["plant"]
     rows = [("l1", p["l_m"][0], "m", "Table 1"), ("l2", p["l_m"][1], "m", "Table 1"),
             ("tau1_max", p["tau_max_Nm"][0], "N m", "Table 1"), ("tau2_max", p["tau_max_Nm"][1], "N m", "Table 1"),
             ("kg1", p["kg_Nm"][0], "N m", "Table 1"), ("kg2", p["kg_Nm"][1], "N m", "Table 1"),
             ("gravity", p["gravity_mps2"], "m/s^2", "Table 1")]
     rows += [(k, v, _COEFF_UNITS[k], "Table 1 (lumped)") for k, v in p["coefficients"].items()]
-    rows += [(k, v, k.rsplit("_", 1)[-1], "DESIGN §7 (physical)") for k, v in p["physical"].items()]
+    rows += [(k, v, k.rsplit("_", 1)[-1], "docs/interpretations.md §7 (physical)") for k, v in p["physical"].items()]
     return pd.DataFrame(rows, columns=["parameter", "value", "unit", "source"])

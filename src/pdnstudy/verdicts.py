@@ -29,7 +29,7 @@ from __future__ import annotations
 import itertools
 import math
 import re
-from typing import Mapping
+from collections.abc import Mapping
 
 __all__ = ["REPRODUCED", "PARTLY", "NOT", "NUMERICAL_REL_ERR", "MODEL_MARGIN_REL", "MC_MARGINS",
            "half_unit", "printed_interval", "mc_margin", "mc_verdict", "mc_bound_verdict",

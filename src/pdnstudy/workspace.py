@@ -24,7 +24,6 @@ from scipy.spatial import Delaunay
 
 from .model import forward_kinematics
 
-
 WORKSPACE_STREAM = 3  # spawn-key entry reserved for the workspace layout and split
 LAYOUTS = ("grid", "scatter")
 SPLITS = ("checkerboard", "random")
@@ -45,7 +44,7 @@ def grid_points(q1_range_deg, q2_range_deg, grid, l_m, *, layout: str = "grid", 
     partition of the box. ``split="checkerboard"``: training points alternate
     over the grid (cell) indices; ``"random"``: a seeded random
     ``ceil(n/2)`` of the points. ``seed`` (the config seed) is needed by the
-    seeded options. Returns a dict of arrays: ``point_id`` (n,), ``qd_deg``
+    seeded options. Returns a dict of arrays: ``point_id`` (n,), ``q_des_deg``
     (n, 2), ``xy_m`` (n, 2), ``train`` (n,) bool. Raises ``ValueError`` if a
     point is not below the shoulder.
     """
@@ -57,26 +56,26 @@ def grid_points(q1_range_deg, q2_range_deg, grid, l_m, *, layout: str = "grid", 
         q1 = np.linspace(q1_range_deg[0], q1_range_deg[1], n1)
         q2 = np.linspace(q2_range_deg[0], q2_range_deg[1], n2)
         g1, g2 = np.meshgrid(q1, q2, indexing="ij")
-        qd = np.stack([g1.ravel(), g2.ravel()], -1)
+        q_des = np.stack([g1.ravel(), g2.ravel()], -1)
     else:
         lo = np.array([q1_range_deg[0], q2_range_deg[0]], float)
         width = (np.array([q1_range_deg[1], q2_range_deg[1]], float) - lo) / np.array([n1, n2])
         cell = np.stack([i1.ravel(), i2.ravel()], -1)
-        qd = lo + (cell + _rng(seed, 0).random(cell.shape)) * width
+        q_des = lo + (cell + _rng(seed, 0).random(cell.shape)) * width
     if split == "checkerboard":
         train = ((i1 + i2) % 2 == 0).ravel()
     else:
         n = n1 * n2
         train = np.zeros(n, bool)
         train[_rng(seed, 1).permutation(n)[: (n + 1) // 2]] = True
-    xy = forward_kinematics(np.deg2rad(qd), l_m[0], l_m[1])
+    xy = forward_kinematics(np.deg2rad(q_des), l_m[0], l_m[1])
     above = xy[:, 1] >= 0
     if above.any():
-        bad = qd[np.flatnonzero(above)[0]]
+        bad = q_des[np.flatnonzero(above)[0]]
         raise ValueError(
             f"workspace point q = ({bad[0]:.1f}, {bad[1]:.1f}) deg is not below the shoulder (y >= 0); "
             "narrow workspace.q1_range_deg / q2_range_deg")
-    return {"point_id": np.arange(qd.shape[0]), "qd_deg": qd, "xy_m": xy, "train": train}
+    return {"point_id": np.arange(q_des.shape[0]), "q_des_deg": q_des, "xy_m": xy, "train": train}
 
 
 def in_hull(points, hull_points) -> np.ndarray:

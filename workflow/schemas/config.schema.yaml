@@ -57,7 +57,7 @@ properties:
       physical:
         type: object
         additionalProperties: false
-        description: DESIGN §7 link parameters (kg, m, kg m^2)
+        description: docs/interpretations.md §7 link parameters (kg, m, kg m^2)
         required: [m1_kg, lc1_m, I1_kgm2, m2_kg, lc2_m, I2_kgm2]
         properties:
           m1_kg: {$ref: "#/$defs/pos"}

@@ -19,11 +19,11 @@ nominal = nominal_coefficients(cfg)
 sim = {**sim_kwargs(cfg), "plant": nominal, "nominal": nominal, "horizon_s": cal["horizon_s"]}
 log.info("chunk %d of chunks 0-%d: calibrating %d points", chunk, n_chunks - 1, len(mine))
 t0 = time.perf_counter()
-res = calibrate(mine[["qd1_deg", "qd2_deg"]].to_numpy(), rho=cfg["controllers"]["pdn"]["rho"],
+res = calibrate(mine[["q_des1_deg", "q_des2_deg"]].to_numpy(), rho=cfg["controllers"]["pdn"]["rho"],
                 kp1_bounds=cal["kp1_bounds"], kp2_bounds=cal["kp2_bounds"], coarse_grid=cal["coarse_grid"],
                 refine_grid=cal["refine_grid"], limits=cal["limits"], sim=sim, objective=cal["objective"])
 cols = per_joint_columns(res)
-df = pd.concat([mine[["point_id", "split", "qd1_deg", "qd2_deg"]].reset_index(drop=True), pd.DataFrame(cols)], axis=1)
+df = pd.concat([mine[["point_id", "split", "q_des1_deg", "q_des2_deg"]].reset_index(drop=True), pd.DataFrame(cols)], axis=1)
 log.info("chunk %d of chunks 0-%d done in %.1f s; %d/%d feasible", chunk, n_chunks - 1, time.perf_counter() - t0,
          int(df["feasible"].sum()), len(df))
 write_csv(df, snakemake.output.gains)  # noqa: F821

@@ -7,7 +7,7 @@ cfg, log = start_job(snakemake)  # noqa: F821
 rb, ws = cfg["rbf"], cfg["workspace"]
 gains = read_csv(snakemake.input.gains)  # noqa: F821
 train, held = gains[gains["split"] == "train"], gains[gains["split"] == "heldout"]
-centers = train[["qd1_deg", "qd2_deg"]].to_numpy()
+centers = train[["q_des1_deg", "q_des2_deg"]].to_numpy()
 if not train["feasible"].all():
     log.warning("training points without a feasible calibration: %s", train.loc[~train["feasible"], "point_id"].tolist())
 sigma = rb["sigma_deg"] if rb["sigma_rule"] == "fixed" else [sigma_rule11(centers)] * 2

@@ -12,9 +12,9 @@ parts = np.array_split(np.arange(len(points)), len(chunks))
 frames = []
 for c, (path, idx) in enumerate(zip(chunks, parts)):
     df = read_table(path, "calibrate_chunk", rows=len(idx),
-                    columns=["point_id", "split", "qd1_deg", "qd2_deg", "kp1", "kp2", "feasible"],
-                    dtypes={"point_id": "iu", "qd1_deg": "f", "qd2_deg": "f", "feasible": "b"},
-                    no_nan=["point_id", "split", "qd1_deg", "qd2_deg", "feasible"])
+                    columns=["point_id", "split", "q_des1_deg", "q_des2_deg", "kp1", "kp2", "feasible"],
+                    dtypes={"point_id": "iu", "q_des1_deg": "f", "q_des2_deg": "f", "feasible": "b"},
+                    no_nan=["point_id", "split", "q_des1_deg", "q_des2_deg", "feasible"])
     if df["point_id"].tolist() != points["point_id"].iloc[idx].tolist():
         raise fail(path, f"points {points['point_id'].iloc[idx].tolist()}", f"points {df['point_id'].tolist()}",
                    "calibrate_chunk")

@@ -21,7 +21,7 @@ res = tracking(cfg, GainNetwork.from_json(snakemake.input.network), q_deg)  # no
 table = tracking_table(res)
 log.info("tracking:\n%s", table.to_string(index=False))
 write_csv(pd.DataFrame({"point": np.arange(len(xy)), "x_m": xy[:, 0], "y_m": xy[:, 1],
-                        "qd1_deg": q_deg[:, 0], "qd2_deg": q_deg[:, 1]}), out.owl)
+                        "q_des1_deg": q_deg[:, 0], "q_des2_deg": q_deg[:, 1]}), out.owl)
 res.save(out.series)
 write_csv(table, out.table)
 finish_job(snakemake, {"owl_points": len(xy), "controllers": len(CONTROLLERS), "samples": len(res.t_s)})  # noqa: F821

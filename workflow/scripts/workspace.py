@@ -10,7 +10,7 @@ cfg, log = start_job(snakemake)  # noqa: F821
 pts = workspace_points(cfg)
 df = pd.DataFrame({
     "point_id": pts["point_id"], "x_m": pts["xy_m"][:, 0], "y_m": pts["xy_m"][:, 1],
-    "qd1_deg": pts["qd_deg"][:, 0], "qd2_deg": pts["qd_deg"][:, 1],
+    "q_des1_deg": pts["q_des_deg"][:, 0], "q_des2_deg": pts["q_des_deg"][:, 1],
     "split": np.where(pts["train"], "train", "heldout"),
 })
 write_csv(df, snakemake.output.points)  # noqa: F821

@@ -145,7 +145,7 @@ def fig02_gains(net, q1_range, q2_range, centers_deg, floor, *, n=201,
                 title="Interpolation of $k_{p1}(q_{d1}, q_{d2})$ and $k_{p2}(q_{d1}, q_{d2})$") -> Figure:
     """Fig. 2: the gain maps used by PDN (eq. 9 clamped at ``floor``) over the joint box.
 
-    ``net`` needs ``raw(qd_deg) -> (..., 2)`` (``rbf.GainNetwork``). The region
+    ``net`` needs ``raw(q_des_deg) -> (..., 2)`` (``rbf.GainNetwork``). The region
     where the raw interpolant falls below the floor is hatched and outlined.
     """
     floor = np.broadcast_to(np.asarray(floor, float), (2,))

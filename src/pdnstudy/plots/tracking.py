@@ -50,24 +50,24 @@ def fig08_tracking(owl_xy, xy_tracked_pdn, t, qdot_tanh_dps, qdot_pdn_dps, qdot_
         axd[key].set_xlabel("x [m]")
         axd[key].set_ylabel("y [m]")
     speeds = {}
-    for key, qd, name in (("c", qdot_tanh_dps, "Tanh"), ("d", qdot_pdn_dps, "PDN")):
-        qd = np.asarray(qd, float)
-        if qd.shape != (len(t), 2):
-            raise ValueError(f"qdot_{name.lower()}_dps must have shape ({len(t)}, 2), got {qd.shape}")
-        speeds[key] = qd
+    for key, speed, name in (("c", qdot_tanh_dps, "Tanh"), ("d", qdot_pdn_dps, "PDN")):
+        speed = np.asarray(speed, float)
+        if speed.shape != (len(t), 2):
+            raise ValueError(f"qdot_{name.lower()}_dps must have shape ({len(t)}, 2), got {speed.shape}")
+        speeds[key] = speed
     peak = max(float(np.nanmax(np.abs(v))) for v in speeds.values())
     to_scale = peak >= limit_scale_fraction * float(qdot_max.min())
     y_max = 1.15 * (qdot_max.max() if to_scale else peak)
     for key, name in (("c", "Tanh"), ("d", "PDN")):
-        ax, qd = axd[key], speeds[key]
+        ax, speed = axd[key], speeds[key]
         for j in range(2):
-            ax.plot(t, qd[:, j], linewidth=0.7, **JOINT_STYLE[j])
+            ax.plot(t, speed[:, j], linewidth=0.7, **JOINT_STYLE[j])
             if to_scale:
                 for sgn in (1, -1):
                     ax.axhline(sgn * qdot_max[j], color=JOINT_STYLE[j]["color"], linestyle="-.", linewidth=0.9,
                                alpha=0.8)
         if not to_scale:
-            pct = 100 * np.nanmax(np.abs(qd), axis=0) / qdot_max
+            pct = 100 * np.nanmax(np.abs(speed), axis=0) / qdot_max
             ax.text(0.99, 0.97, f"limits ±{qdot_max[0]:g}, ±{qdot_max[1]:g} deg/s: off scale\n"
                                 f"peaks = {pct[0]:.0f} %, {pct[1]:.0f} % of them",
                     transform=ax.transAxes, ha="right", va="top", fontsize=7,
