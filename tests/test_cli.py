@@ -159,4 +159,5 @@ def test_the_schema_is_package_data():
 
     shipped = files("pdnstudy").joinpath("config.schema.yaml")
     assert shipped.is_file()
-    assert yaml.safe_load(shipped.read_text()) == yaml.safe_load((hp.REPO / "workflow/schemas/config.schema.yaml").read_text())
+    in_repo = hp.REPO / "workflow/schemas/config.schema.yaml"
+    assert yaml.safe_load(shipped.read_text()) == yaml.safe_load(in_repo.read_text())

@@ -54,8 +54,10 @@ def run_undefined_variant(cfg):
 
 
 CASES = [
-    pytest.param(setp("montecarlo", "trials", "many"), ["montecarlo.trials", '"many"', "integer"], id="wrong-type-trials"),
-    pytest.param(rename_trials, ["montecarlo", "unknown key", "trails", "allowed", "trials"], id="typo-montecarlo-trails"),
+    pytest.param(setp("montecarlo", "trials", "many"), ["montecarlo.trials", '"many"', "integer"],
+                 id="wrong-type-trials"),
+    pytest.param(rename_trials, ["montecarlo", "unknown key", "trails", "allowed", "trials"],
+                 id="typo-montecarlo-trails"),
     pytest.param(setp("metrics", "settling_band", 1.5), ["metrics.settling_band", "1.5", "maximum of 1"],
                  id="out-of-range-settling-band"),
     pytest.param(setp("metrics", "settling_band", 0), ["metrics.settling_band", "value 0", "minimum of 0"],
@@ -88,7 +90,8 @@ CASES = [
     pytest.param(setp("montecarlo", "mode", "exact"), ["montecarlo.mode", '"exact"', "coefficients", "physical"],
                  id="unknown-montecarlo-mode"),
     pytest.param(setp("montecarlo", "horizon_s", 2.999),
-                 ["montecarlo.horizon_s", "2.999", "whole number of samples", "0.0025"], id="horizon-not-whole-samples"),
+                 ["montecarlo.horizon_s", "2.999", "whole number of samples", "0.0025"],
+                 id="horizon-not-whole-samples"),
     pytest.param(setp("tracking", "n_points", 30), ["tracking.n_points", "30", "must divide the 2000 samples"],
                  id="owl-points-do-not-divide-duration"),
     pytest.param(add_variant("sd_big", {"montecarlo": {"rel_sd": 2.0}}),

@@ -167,7 +167,10 @@ def lagrange(physical):
     subs = {m1: pp.m1_kg, m2: pp.m2_kg, l1: pp.l1_m, lc1: pp.lc1_m, lc2: pp.lc2_m,
             I1: pp.I1_kgm2, I2: pp.I2_kgm2, grav: pp.gravity_mps2}
     args = (q1, q2, w1, w2)
-    f = lambda expr: sp.lambdify(args, expr.subs(subs), "numpy")
+
+    def f(expr):
+        return sp.lambdify(args, expr.subs(subs), "numpy")
+
     return {"M": f(Mq), "Cw": f(Cw), "g": f(gq), "C": f(Cmat), "Mdot": f(Mdot)}
 
 

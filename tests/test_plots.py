@@ -312,7 +312,8 @@ def _series(t, err_deg, controllers):
     q_des = np.broadcast_to(np.deg2rad([-40.0, 120.0]), err_deg.shape).copy()
     q = q_des - np.deg2rad(err_deg)
     n = err_deg.shape[1]
-    return SimResult(metrics={}, saturated_samples=np.zeros(n, int), t_s=t, q_rad=q, qdot_rad_s=-np.gradient(q, t, axis=0),
+    return SimResult(metrics={}, saturated_samples=np.zeros(n, int), t_s=t, q_rad=q,
+                     qdot_rad_s=-np.gradient(q, t, axis=0),
                      tau_Nm=10 * np.deg2rad(err_deg), q_des_rad=q_des, controllers=tuple(controllers))
 
 

@@ -319,7 +319,8 @@ def test_paired_bootstrap_resamples_plants_within_strata():
     x = np.random.default_rng(2).uniform(1, 2, 50)
     out = S.paired_bootstrap({"a": 0.9 * x, "b": x}, np.zeros(50), [("a", "b"), ("b", "a")], n_resamples=300,
                              level=0.95, seed=3)
-    assert out[("a", "b")]["pct_ci_low"] == pytest.approx(10.0) and out[("a", "b")]["pct_ci_high"] == pytest.approx(10.0)
+    assert out[("a", "b")]["pct_ci_low"] == pytest.approx(10.0)
+    assert out[("a", "b")]["pct_ci_high"] == pytest.approx(10.0)
     assert out[("b", "a")]["pct_ci_high"] == pytest.approx(-100 / 9)
     lo, hi = out[("a", "b")]["diff_ci_low"], out[("a", "b")]["diff_ci_high"]
     assert lo <= -0.1 * np.median(x) <= hi and lo < hi

@@ -114,14 +114,17 @@ def semantic_errors(cfg: dict, overrides: dict | None = None) -> list[str]:
     if cfg["calibration"]["chunks"] > n_points:
         errs.append(f"calibration.chunks: value {cfg['calibration']['chunks']} exceeds the {n_points} workspace points")
     h = cfg["simulation"]["sample_period_s"]
-    for key, t in [("regulation.horizon_s", cfg["regulation"]["horizon_s"]), ("montecarlo.horizon_s", mc["horizon_s"]),
+    for key, t in [("regulation.horizon_s", cfg["regulation"]["horizon_s"]),
+                   ("montecarlo.horizon_s", mc["horizon_s"]),
                    ("calibration.horizon_s", cfg["calibration"]["horizon_s"]),
-                   ("disturbance.horizon_s", cfg["disturbance"]["horizon_s"]), ("tracking.duration_s", cfg["tracking"]["duration_s"])]:
+                   ("disturbance.horizon_s", cfg["disturbance"]["horizon_s"]),
+                   ("tracking.duration_s", cfg["tracking"]["duration_s"])]:
         if abs(round(t / h) * h - t) > 1e-9 * max(t, 1.0):
             errs.append(f"{key}: value {t} is not a whole number of samples of simulation.sample_period_s = {h}")
     d = cfg["disturbance"]
     if d["start_s"] + d["duration_s"] > d["horizon_s"]:
-        errs.append(f"disturbance: the pulse ends at {d['start_s'] + d['duration_s']} s, after horizon_s = {d['horizon_s']}")
+        errs.append(f"disturbance: the pulse ends at {d['start_s'] + d['duration_s']} s, "
+                    f"after horizon_s = {d['horizon_s']}")
     tr = cfg["tracking"]
     if round(tr["duration_s"] / h) % tr["n_points"]:
         errs.append(f"tracking.n_points: value {tr['n_points']} must divide the {round(tr['duration_s'] / h)} samples")

@@ -124,7 +124,8 @@ def _cmd_audit(args) -> int:
     width = {"claim_id": 28, "verdict": 22}
     print(f"{'claim':<{width['claim_id']}} {'verdict':<{width['verdict']}} paper -> ours")
     for r in audit.itertuples():
-        print(f"{r.claim_id:<{width['claim_id']}} {r.verdict:<{width['verdict']}} {r.paper_value} -> {r.reproduced_value}")
+        print(f"{r.claim_id:<{width['claim_id']}} {r.verdict:<{width['verdict']}} "
+              f"{r.paper_value} -> {r.reproduced_value}")
     print("\n".join(f"counts: {counts_line(audit, k)}" for k in KINDS))  # results, then each other kind
     return 0
 

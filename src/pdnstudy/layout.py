@@ -33,7 +33,8 @@ def stage_path(stage: str, key: str, name: str) -> str:
 
 def stage_outputs(stage: str, key: str = "{key}") -> dict[str, str]:
     """Every output of a stage's last job (its files and its manifest), keyed by name."""
-    return {**{n: stage_path(stage, key, n) for n in STAGE_FILES[stage]}, "manifest": stage_path(stage, key, "manifest")}
+    files = {n: stage_path(stage, key, n) for n in STAGE_FILES[stage]}
+    return {**files, "manifest": stage_path(stage, key, "manifest")}
 
 
 def audit_table_paths(keys: dict[str, str]) -> dict[str, str]:

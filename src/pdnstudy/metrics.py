@@ -53,7 +53,8 @@ def signed_peak(x, axis=0):
 
 
 def settling_time_s(t_s, err_deg, band, min_step_deg=1.0):
-    """docs/interpretations.md §8: first sample after the last one outside ``band max(|q̃(0)|, min_step)``; NaN if never settled."""
+    """docs/interpretations.md §8: first sample after the last one outside ``band max(|q̃(0)|, min_step)``;
+    NaN if never settled."""
     err = np.abs(np.asarray(err_deg))
     outside = err > band * np.maximum(err[0], min_step_deg)
     n = err.shape[0]

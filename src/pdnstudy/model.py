@@ -216,4 +216,5 @@ def tuning_rule_kp(tau_max_Nm: np.ndarray, kg_Nm: np.ndarray, initial_error_rad:
 def perturbed(c: Coefficients, factors: np.ndarray) -> Coefficients:
     """Multiply each coefficient by a factor, ``factors`` shape ``(N, 12)`` in ``COEFFICIENT_NAMES`` order."""
     factors = np.asarray(factors, float)
-    return replace(c, **{n: np.asarray(getattr(c, n), float) * factors[..., i] for i, n in enumerate(COEFFICIENT_NAMES)})
+    scaled = {n: np.asarray(getattr(c, n), float) * factors[..., i] for i, n in enumerate(COEFFICIENT_NAMES)}
+    return replace(c, **scaled)

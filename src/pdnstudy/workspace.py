@@ -31,7 +31,8 @@ SPLITS = ("checkerboard", "random")
 
 def _rng(seed, k: int) -> np.random.Generator:
     if seed is None:
-        raise ValueError("a seeded workspace layout or split needs the config seed (pass the seed section to the stage)")
+        raise ValueError("a seeded workspace layout or split needs the config seed "
+                         "(pass the seed section to the stage)")
     return np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=(WORKSPACE_STREAM, k)))
 
 

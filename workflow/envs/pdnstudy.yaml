@@ -1,17 +1,12 @@
 # Software of every rule (documentation and `--sdm conda`); the default run uses the active venv.
+# Python from conda-forge, every package at the exact version of requirements/lock.txt (the environment
+# the committed reports were made with), then this project.
 channels:
   - conda-forge
   - nodefaults
 dependencies:
-  - python>=3.11
-  - numpy>=2.0
-  - scipy>=1.14
-  - pandas>=2.2
-  - statsmodels>=0.14
-  - scikit-posthocs>=0.9
-  - matplotlib>=3.9
-  - pyyaml>=6.0
-  - jsonschema>=4.20
+  - python=3.11
   - pip
   - pip:
-      - -e ../..
+      - -r ../../requirements/lock.txt
+      - -e ../..   # its dependencies are all pinned above, so pip adds nothing

@@ -23,7 +23,8 @@ res = calibrate(mine[["q_des1_deg", "q_des2_deg"]].to_numpy(), rho=cfg["controll
                 kp1_bounds=cal["kp1_bounds"], kp2_bounds=cal["kp2_bounds"], coarse_grid=cal["coarse_grid"],
                 refine_grid=cal["refine_grid"], limits=cal["limits"], sim=sim, objective=cal["objective"])
 cols = per_joint_columns(res)
-df = pd.concat([mine[["point_id", "split", "q_des1_deg", "q_des2_deg"]].reset_index(drop=True), pd.DataFrame(cols)], axis=1)
+ids = mine[["point_id", "split", "q_des1_deg", "q_des2_deg"]].reset_index(drop=True)
+df = pd.concat([ids, pd.DataFrame(cols)], axis=1)
 log.info("chunk %d of chunks 0-%d done in %.1f s; %d/%d feasible", chunk, n_chunks - 1, time.perf_counter() - t0,
          int(df["feasible"].sum()), len(df))
 write_csv(df, snakemake.output.gains)  # noqa: F821

@@ -9,7 +9,8 @@ gains = read_csv(snakemake.input.gains)  # noqa: F821
 train, held = gains[gains["split"] == "train"], gains[gains["split"] == "heldout"]
 centers = train[["q_des1_deg", "q_des2_deg"]].to_numpy()
 if not train["feasible"].all():
-    log.warning("training points without a feasible calibration: %s", train.loc[~train["feasible"], "point_id"].tolist())
+    log.warning("training points without a feasible calibration: %s",
+                train.loc[~train["feasible"], "point_id"].tolist())
 sigma = rb["sigma_deg"] if rb["sigma_rule"] == "fixed" else [sigma_rule11(centers)] * 2
 net, report = fit_network(centers, train[["kp1", "kp2"]].to_numpy(), sigma, rb["kp_floor"],
                           max_condition_number=rb["max_condition_number"],

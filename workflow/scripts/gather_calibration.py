@@ -10,7 +10,7 @@ points = read_csv(snakemake.input.points)  # noqa: F821
 chunks = list(snakemake.input.chunks)  # noqa: F821
 parts = np.array_split(np.arange(len(points)), len(chunks))
 frames = []
-for c, (path, idx) in enumerate(zip(chunks, parts)):
+for path, idx in zip(chunks, parts):
     df = read_table(path, "calibrate_chunk", rows=len(idx),
                     columns=["point_id", "split", "q_des1_deg", "q_des2_deg", "kp1", "kp2", "feasible"],
                     dtypes={"point_id": "iu", "q_des1_deg": "f", "q_des2_deg": "f", "feasible": "b"},
