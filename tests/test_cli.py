@@ -143,7 +143,7 @@ def test_simulate_finds_the_network_of_its_config(project):
 @pytest.mark.pipeline
 def test_audit_of_a_variant_uses_the_shared_outputs(tmp_path_factory):
     root = hp.completed_run(tmp_path_factory)
-    proc = pdnstudy("audit", "--root", str(root), "--configfile", str(root / hp.TEST_CONFIG), "--variant", "friedman",
+    proc = pdnstudy("audit", "--root", str(root), "--configfile", str(root / hp.TEST_CONFIG), "--variant", "bca",
                     cwd=root)
     assert proc.returncode == 0, proc.stderr
     unknown = pdnstudy("audit", "--root", str(root), "--configfile", str(root / hp.TEST_CONFIG), "--variant", "nosuch",

@@ -326,8 +326,10 @@ def test_slurm_profile_declares_generic_resources(completed):
                               "--forcerun", "statistics", "montecarlo_chunk", "--", stage_file("statistics", "summary")),
                     "dry run with the slurm profile")
     out = hp.output(proc)
-    assert "Using profiles workflow/profiles/slurm and workflow specific profile workflow/profiles/default" in out
-    blocks = {m.group(1): m.group(2) for m in re.finditer(r"^rule (\w+):\n(.*?)(?:\n\n|\Z)", out, flags=re.DOTALL | re.MULTILINE)}
+    # the default profile is found through the top-level link profiles -> workflow/profiles
+    assert "Using profiles workflow/profiles/slurm and workflow specific profile profiles/default" in out
+    blocks = {m.group(1): m.group(2)
+              for m in re.finditer(r"^rule (\w+):\n(.*?)(?:\n\n|\Z)", out, flags=re.DOTALL | re.MULTILINE)}
     assert "mem_mb=16000" in blocks["statistics"] and "runtime=120" in blocks["statistics"]
     assert "mem_mb=2000" in blocks["montecarlo_chunk"] and "threads=1" in blocks["montecarlo_chunk"]
     # the default workflow profile, applied too, must not override the cluster settings
@@ -341,7 +343,8 @@ def test_slurm_profile_declares_generic_resources(completed):
 def test_default_profile_is_picked_up_without_naming_it(completed):
     proc = hp.check(snakemake(completed, "-n", "--configfile", TEST_CONFIG, "--forcerun", "workspace", "--",
                               stage_file("workspace", "points")), "dry run")
-    assert "Using workflow specific profile workflow/profiles/default" in hp.output(proc)
+    assert "Using workflow specific profile profiles/default" in hp.output(proc)
+    assert (hp.REPO / "profiles").resolve() == (hp.REPO / "workflow/profiles").resolve()  # one profile, linked
     profile = yaml.safe_load((hp.REPO / "workflow/profiles/default/config.yaml").read_text())
     assert profile["rerun-incomplete"] is True and profile["show-failed-logs"] is False
 

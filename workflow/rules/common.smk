@@ -109,11 +109,18 @@ FIGURE_INPUT_PATHS = {
 FIGURE_CONFIG = {name: snapshot(*spec.config) for name, spec in FIGURES.items()}
 
 
+# The figure script imports every figure family of pdnstudy.plots; a figure depends on its own family only.
+FAMILY_FILES = {f"src/pdnstudy/plots/{spec.module}.py" for spec in FIGURES.values()}
+
+
 def figure_inputs(wildcards):
-    """What one figure reads (its registry entry's inputs), its config entries, its style, and its code."""
+    """What one figure reads (its registry entry's inputs), its config entries, its style, and its code
+    (the figure script's imports, less the other figure families: editing one family reruns its figures)."""
     spec = FIGURES[wildcards.figure]
+    others = FAMILY_FILES - {f"src/pdnstudy/plots/{spec.module}.py"}
     return {**{k: FIGURE_INPUT_PATHS[k] for k in spec.inputs}, "cfg": FIGURE_CONFIG[wildcards.figure],
-            "style": "workflow/report/pdnstudy.mplstyle", "lib": lib("figures")}
+            "style": "workflow/report/pdnstudy.mplstyle",
+            "lib": [f for f in lib("figures") if f not in others]}
 
 
 def figure_caption(wildcards):
