@@ -41,6 +41,7 @@ include: "workflow/rules/rbf.smk"
 include: "workflow/rules/experiments.smk"
 include: "workflow/rules/statistics.smk"
 include: "workflow/rules/audit.smk"
+include: "workflow/rules/readings.smk"
 include: "workflow/rules/report.smk"
 
 
@@ -60,4 +61,5 @@ rule all:
     input:
         f"{REPORTS}/README.md",
         f"{REPORTS}/claims_audit.md",
+        [f"{REPORTS}/tables/{t}.csv" for t in READING_TABLES] if READINGS_ON else [],
     default_target: True

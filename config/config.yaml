@@ -95,6 +95,8 @@ statistics:
   ci_method: percentile           # percentile | BCa
 
 readings:                         # the reading space of data/readings.yaml (pdnstudy.readings)
+  run: true                       # run the design and the search with the default (false: the default alone)
+  axes: []                        # the axes of data/readings.yaml to vary (empty: every axis)
   n_sample: 64                    # seeded sample of the full factorial, beyond the one-at-a-time set
   robust_fraction: 0.9            # a claim is robust when this share of readings gives the default's verdict
   search_method: coordinate       # coordinate | steepest: search for the best-fitting reading

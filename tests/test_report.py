@@ -209,3 +209,52 @@ def test_findings_drop_a_conclusion_the_audit_no_longer_supports():
                  "[when trk_L2_PDN_pct=not reproduced; reg_L2_PD=partly] both {trk_L2_PDN_pct}.",
                  "[when no_such_claim=reproduced] dropped too."]
     assert RP.findings(AUDIT, templates) == ["kept 36.6.", "both 101.0."]
+
+
+# ------------------------------------------------------------------ the reading space section
+def reading_tables():
+    """Three design readings and one searched over claims a, b, c (counted by hand below)."""
+    from pdnstudy import readings as R
+
+    space = {"axes": [{"id": "x", "values": [{"id": "x0", "set": {}}, {"id": "x1", "set": {}}, {"id": "x2", "set": {}}]}],
+             "checks": []}
+    rows = [{"reading_id": "default", "role": "default", "reading": {"x": 0}},
+            {"reading_id": R.reading_id(space, {"x": 1}), "role": "one_at_a_time", "reading": {"x": 1}},
+            {"reading_id": R.reading_id(space, {"x": 2}), "role": "search", "reading": {"x": 2}}]
+    v = {"default": ["reproduced", "not reproduced", "not reproduced"],
+         rows[1]["reading_id"]: ["reproduced", "reproduced", "not reproduced"],
+         rows[2]["reading_id"]: ["partly", "reproduced", "partly"]}
+    audits = {rid: pd.DataFrame({"claim_id": ["a", "b", "c"], "verdict": vs, "kind": "result"}) for rid, vs in v.items()}
+    t = R.report_tables(space, rows, audits, threshold=0.9)
+    t["readings_search"] = pd.DataFrame([{"method": "coordinate", "max_rounds": 2, "rounds": 1,
+                                          "start_id": rows[1]["reading_id"], "start_score": 2,
+                                          "best_id": rows[1]["reading_id"], "best_score": 2, "n_design": 2,
+                                          "n_search_extra": 1, "n_evaluated": 3, "n_invalid": 0, "path": "",
+                                          "best_label": "x=x1"}])
+    t.pop("refutations")
+    return t, rows
+
+
+def test_reading_space_section_by_hand():
+    t, rows = reading_tables()
+    text = "\n".join(RP.reading_space_section(**t, n_axes=1))
+    x1 = rows[1]["reading_id"]
+    assert "under 2 readings" in text and "ran 1 more" in text
+    assert "Default reading: 1 reproduced, 0 partly, 2 not reproduced, 0 not checkable of 3." in text
+    assert f"Best-fitting reading `{x1}` (x=x1): 2 reproduced, 0 partly, 1 not reproduced" in text
+    assert "scored 3 readings" in text
+    # b: the default does not reproduce it, one of the two design readings does; c: no reading does
+    assert f"**b** (not reproduced; depends on reading): reproduced by 1 of 2 readings of the design, e.g. `{x1}`" in text
+    # c: not reproduced in both design readings (robust), only partly under the searched one
+    assert "**c** (not reproduced; robust): reproduced by no reading (best: partly)" in text
+    assert "**a**" not in text.split("under every reading", 1)[1].split("###", 1)[0]   # a is reproduced by default
+    assert "2 of 3 result claims are robust" in text              # a and c: 2 of 2 give the default's verdict
+    assert "0 pairs of result claims" in text          # b and a are reproduced together by x1; c by none
+    assert "Refuted by the paper's own numbers: 0 of 2 readings." in text
+
+
+def test_render_places_the_reading_space_after_the_default_headline():
+    t, _ = reading_tables()
+    md = RP.render(**render_inputs(), readings={**t, "n_axes": 1})
+    assert md.index("## Verdicts") < md.index("## Reading space") < md.index("## What could not be reproduced")
+    assert "## Reading space" not in RP.render(**render_inputs())

@@ -100,11 +100,13 @@ statistics:
   ci_method: percentile
 
 readings:
-  n_sample: 8                     # a small sample of the reading space (the paper run uses 64)
+  run: true
+  axes: [mc_sd, ci_method, tracking_start]   # three cheap axes: a 7-reading design
+  n_sample: 2                     # a tiny sample of the reading space (the paper run uses 64)
   robust_fraction: 0.9
   search_method: coordinate
-  search_max_rounds: 10
-  n_blocks: 4
+  search_max_rounds: 1
+  n_blocks: 1
 
 sensitivity:                      # two variants: one reruns the Monte Carlo, one reuses the default's
   run: [band_2pct, bca]

@@ -163,12 +163,14 @@ def _fill(template: str, settings: dict) -> str:
 
 def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.DataFrame, tracking: pd.DataFrame,
            rbf_fit: pd.DataFrame, run_info: dict, figures: list[str], tables=(), settings=None,
-           variants=None) -> str:
+           variants=None, readings: dict | None = None) -> str:
     """The Markdown report.
 
     ``settings`` fills the interpretation lines (``band_pct``, ``rel_sd_pct``, ``rel_bound_pct``,
     ``mode``, ``n_points``, ``duration_s``; see ``report_settings``); ``variants`` maps each
-    sensitivity variant to its config override.
+    sensitivity variant to its config override. ``readings`` (optional): the reading space's tables
+    (``readings``, ``claim_robustness``, ``joint_inconsistency``, ``readings_search``; see
+    ``reading_space_section``), rendered after *Sensitivity*; the headline stays the default's.
     """
     settings = settings or {}
     variants = variants or {}
@@ -225,10 +227,77 @@ def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.Dat
               + "; ".join(f"`{name}`: `{override}`" for name, override in variants.items())
               + ". Claims whose verdict flips come first.", ""]
     verdict_cols = [c for c in sensitivity.columns if not c.endswith("_value") and c not in ("section", "quantity")]
-    lines += [markdown_table(sensitivity[verdict_cols]), "",
-              "## What could not be reproduced, and why", ""]
+    lines += [markdown_table(sensitivity[verdict_cols]), ""]
+    if readings is not None:
+        lines += reading_space_section(**readings)
+    lines += ["## What could not be reproduced, and why", ""]
     bad = audit[audit["verdict"].isin(NOT_HOLDING)]
     lines += [f"- **{r.claim_id}** ({r.verdict}): paper {r.paper_value}, "
               + (f"ours {r.reproduced_value}" if _present(r.reproduced_value) else "no reproduced value")
               + f". {r.note}" for r in bad.itertuples()]
     return "\n".join(lines) + "\n"
+
+
+def reading_space_section(*, readings: pd.DataFrame, claim_robustness: pd.DataFrame,
+                          joint_inconsistency: pd.DataFrame, readings_search: pd.DataFrame,
+                          n_axes: int, figures=("figR1_readings_spec_curve", "figR2_readings_axis_effects")) -> list[str]:
+    """The *Reading space* section (``docs/reading_space.md``) as Markdown lines.
+
+    ``readings``, ``claim_robustness``, ``joint_inconsistency`` and ``readings_search`` are the tables
+    of the ``readings`` rule (``readings_search``: one row, the search for the best-fitting reading);
+    ``n_axes`` the number of axes varied. For each result claim the default does not reproduce, it
+    says whether any reading reproduces it and which; the best-fitting reading is reported as a fit to
+    the paper's numbers, with the number of readings searched, beside the default's counts.
+    """
+    design = readings[readings["role"] != "search"]
+    search = readings_search.iloc[0]
+    by_id = readings.set_index("reading_id")
+
+    def count_text(rid: str) -> str:
+        r = by_id.loc[rid]
+        return (f"{int(r['n_reproduced'])} reproduced, {int(r['n_partly'])} partly, "
+                f"{int(r['n_not_reproduced'])} not reproduced, {int(r['n_not_checkable'])} not checkable "
+                f"of {int(r['n_result'])}")
+
+    labels = by_id["label"].to_dict()
+    n_depends = int((claim_robustness["robustness"] != "robust").sum())
+    lines = ["## Reading space", "",
+             f"The paper leaves open what {n_axes} axes of `data/readings.yaml` declare (method: "
+             f"`docs/reading_space.md`). The audit was run under {len(design)} readings (the default, every axis one "
+             "at a time, and a seeded sample), and the search for the best-fitting reading ran "
+             f"{int(search['n_search_extra'])} more. The headline verdicts above are the default reading's.", "",
+             f"- Default reading: {count_text('default')}.",
+             f"- Best-fitting reading `{search['best_id']}` ({labels.get(search['best_id'], '')}): "
+             f"{count_text(search['best_id'])}. It is a fit to the paper's numbers, not a finding: the "
+             f"{search['method']} search started from the design's best reading `{search['start_id']}` "
+             f"({int(search['start_score'])} reproduced), ran {int(search['rounds'])} round(s) (at most "
+             f"{int(search['max_rounds'])}) and scored {int(search['n_evaluated'])} readings; it ends at a reading no "
+             "single-axis change improves, which need not be the global best.",
+             f"- Robustness: {len(claim_robustness) - n_depends} of {len(claim_robustness)} result claims are "
+             f"robust (the default's verdict in at least the configured share of the design's readings); "
+             f"{n_depends} depend on the reading.", ""]
+    refuted = design[design["refuted_by"].fillna("").astype(str).str.len() > 0]
+    lines += [f"- Refuted by the paper's own numbers: {len(refuted)} of {len(design)} readings"
+              + (": " + "; ".join(f"`{r.reading_id}` ({r.refuted_by})" for r in refuted.itertuples()) if len(refuted)
+                 else "") + ".", ""]
+    nr = claim_robustness[claim_robustness["verdict_default"] != "reproduced"]
+    lines += ["### Claims the default does not reproduce, under every reading", ""]
+    for r in nr.itertuples():
+        if r.verdict_best == "reproduced":
+            how = (f"reproduced by {int(r.n_reproduced)} of {int(r.n_readings)} readings of the design"
+                   if r.n_reproduced else "reproduced by no reading of the design but by the search")
+            how += f", e.g. `{r.best_reading_id}` ({labels.get(r.best_reading_id, '')})"
+        else:
+            how = f"reproduced by no reading (best: {r.verdict_best})"
+        lines.append(f"- **{r.claim_id}** ({r.verdict_default}; {r.robustness}): {how}.")
+    depends = claim_robustness[claim_robustness["robustness"] != "robust"].sort_values(
+        ["fraction_same_as_default", "claim_id"])
+    lines += ["", "### The claims whose verdict depends most on the reading", "",
+              markdown_table(depends[["claim_id", "verdict_default", "fraction_same_as_default", "n_reproduced",
+                                      "n_readings", "verdict_best", "best_reading_id"]].head(10)) if len(depends)
+              else "None: every result claim is robust.", ""]
+    lines += [f"{len(joint_inconsistency)} pairs of result claims are each reproduced by some reading but never by "
+              "the same one (`tables/joint_inconsistency.csv`). Every reading's counts: `tables/readings.csv`; per "
+              "claim: `tables/claim_robustness.csv`; refutation checks: `tables/refutations.csv`.", ""]
+    lines += [f"![{f}](figures/{f}.png)" for f in figures] + [""]
+    return lines

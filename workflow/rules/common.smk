@@ -16,6 +16,40 @@ for _recs in RECORDS.values():
     for _stage, _rec in _recs.items():
         BY_KEY[_stage].setdefault(_rec["key"], _rec)
 KEY = {stage: rec["key"] for stage, rec in RECORDS["default"].items()}  # the default's keys
+
+
+def add_records(recs):
+    """Let the rules find these stage records by key (a key already there is shared, not added)."""
+    for _stage, _rec in recs.items():
+        BY_KEY[_stage].setdefault(_rec["key"], _rec)
+
+
+# The reading space (docs/reading_space.md): each reading of the design is a variant whose stage records
+# join BY_KEY, so a stage two readings (or a reading and the default) share is one job.
+READINGS_ON = bool(config["readings"]["run"])
+if READINGS_ON:
+    import yaml as _yaml
+
+    from pdnstudy.checks import load_schema as _load_schema
+    from pdnstudy.readings import validate_readings
+    from pdnstudy.readings_dag import design_key, design_rows, reading_records, restrict_space
+
+    _schema = _load_schema()
+    READING_SPACE_FILE = "data/readings.yaml"
+    try:
+        # only the axes varied are checked against this config (another config may differ on the others)
+        SPACE = restrict_space(_yaml.safe_load((ROOT / READING_SPACE_FILE).read_text()), config["readings"]["axes"])
+        validate_readings(SPACE, config, _yaml.safe_load((ROOT / "workflow/schemas/readings.schema.yaml").read_text()),
+                          _schema)
+    except ValueError as _exc:
+        sys.exit(f"pdnstudy: {READING_SPACE_FILE}: {_exc}")
+    READING_ROWS = design_rows(config, SPACE, _schema)
+    READING_RECORDS = reading_records(config, SPACE, READING_ROWS)
+    for _recs in READING_RECORDS.values():
+        add_records(_recs)
+    READINGS_KEY = design_key(config, READING_ROWS, READING_RECORDS)
+else:
+    READING_ROWS, READING_RECORDS = [], {}
 REPORTS = config["reports_dir"]
 CONFIG_HASH = config_hash(config)
 
@@ -68,6 +102,7 @@ def write_variant_table():
     stages = list(STAGES)
     rows = ["variant\t" + "\t".join(stages)]
     rows += ["\t".join([v, *(RECORDS[v][s]["key"] for s in stages)]) for v in VARIANTS]
+    rows += ["\t".join([f"reading:{r}", *(recs[s]["key"] for s in stages)]) for r, recs in READING_RECORDS.items()]
     path.write_text("\n".join(rows) + "\n")
     return path
 

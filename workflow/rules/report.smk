@@ -70,6 +70,7 @@ rule report_readme:
         rbf_fit=f"{REPORTS}/tables/rbf_fit.csv",
         figures=expand(f"{REPORTS}/figures/{{f}}.png", f=FIGURE_NAMES),
         engines="data/engine_check.csv",
+        **({f"readings_{t}": f"{REPORTS}/tables/{t}.csv" for t in READING_TABLES} if READINGS_ON else {}),
         cfg=snapshot(),
         lib=lib("report_readme"),
     output:
@@ -77,6 +78,7 @@ rule report_readme:
     params:
         figures=FIGURE_NAMES,
         tables=TABLES,
+        n_axes=len(SPACE["axes"]) if READINGS_ON else 0,
     conda:
         "../envs/pdnstudy.yaml"
     log:

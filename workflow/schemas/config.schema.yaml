@@ -196,8 +196,10 @@ properties:
     type: object
     additionalProperties: false
     description: "the reading space (data/readings.yaml): design size, robustness threshold, search"
-    required: [n_sample, robust_fraction, search_method, search_max_rounds, n_blocks]
+    required: [run, axes, n_sample, robust_fraction, search_method, search_max_rounds, n_blocks]
     properties:
+      run: {type: boolean, description: "run the reading space with the default (false: the default reading alone)"}
+      axes: {type: array, items: {type: string}, uniqueItems: true, description: "axes of data/readings.yaml to vary; empty: every axis"}
       n_sample: {type: integer, minimum: 0, maximum: 100000, description: "sampled readings beyond the one-at-a-time set"}
       robust_fraction: {type: number, exclusiveMinimum: 0, maximum: 1}
       search_method: {enum: [coordinate, steepest]}

@@ -10,6 +10,8 @@ from pdnstudy.engine_check import engine_check_line, read_engine_table
 from pdnstudy.io import get_logger, read_csv, write_text
 from pdnstudy.report import render, report_settings
 
+READING_TABLES = ("readings", "claim_robustness", "joint_inconsistency", "readings_search")
+
 inp = snakemake.input  # noqa: F821
 log = get_logger(snakemake.log[0])  # noqa: F821
 cfg = json.loads(Path(inp.cfg).read_text())
@@ -26,6 +28,8 @@ text = render(audit=read_csv(inp.audit), sensitivity=read_csv(inp.sensitivity), 
               tracking=read_csv(inp.tracking), rbf_fit=read_csv(inp.rbf_fit), run_info=run_info,
               figures=list(snakemake.params.figures), tables=list(snakemake.params.tables),  # noqa: F821
               settings=report_settings(cfg),
-              variants={v: cfg["sensitivity"]["variants"][v] for v in cfg["sensitivity"]["run"]})
+              variants={v: cfg["sensitivity"]["variants"][v] for v in cfg["sensitivity"]["run"]},
+              readings=({t: read_csv(inp[f"readings_{t}"]) for t in READING_TABLES} | {"n_axes": snakemake.params.n_axes}  # noqa: F821
+                        if "readings_readings" in inp.keys() else None))
 write_text(text, snakemake.output.readme)  # noqa: F821
 log.info("wrote %s (%d lines)", snakemake.output.readme, text.count("\n"))  # noqa: F821

@@ -1,0 +1,86 @@
+"""The reading space as variants of the content-addressed DAG (``docs/reading_space.md``).
+
+Each reading of ``data/readings.yaml`` is a partial config over the default
+(``pdnstudy.readings.reading_config``); its stage records (``pdnstudy.keys.stage_records``)
+join the workflow's records, so a stage whose inputs two readings (or a reading and the
+default) share has one key and runs once. Pure functions over configs and records; the
+rules live in ``workflow/rules/readings.smk``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+from . import readings as R
+from .checks import check_config
+from .config import ConfigError, config_hash
+from .keys import STAGES, stage_records
+
+#: The stages whose config sections decide the blocking of the sample: a reading that changes one
+#: of them recalibrates, so the sample shares few combinations of them (``readings.design``).
+BLOCKED_STAGES = ("workspace", "calibration")
+READING_PREFIX = "reading:"  # readings' names among the variants (logs/variants.tsv)
+
+
+def restrict_space(space: dict, axes: Sequence[str]) -> dict:
+    """The space with only the axes ``axes`` (config ``readings.axes``; empty: every axis). Reading ids
+    depend only on non-default choices, so a reading keeps its id in the restricted space."""
+    if not axes:
+        return space
+    unknown = sorted(set(axes) - set(R.axis_ids(space)))
+    if unknown:
+        raise R.ReadingsError(f"readings.axes: unknown axis id(s) {unknown}; known: {R.axis_ids(space)}")
+    return {**space, "axes": [a for a in space["axes"] if a["id"] in set(axes)]}
+
+
+def blocked_sections() -> list[str]:
+    """The top-level config sections the stages of ``BLOCKED_STAGES`` read (dotted paths cut to
+    their section)."""
+    return sorted({p.split(".")[0] for s in BLOCKED_STAGES for p in STAGES[s][0]})
+
+
+def design_rows(cfg: dict, space: dict, schema: dict | None = None) -> list[dict]:
+    """The design of the config: the default, every axis one at a time, and ``readings.n_sample``
+    sampled readings blocked over the axes touching the calibration's and workspace's sections
+    (``readings.n_blocks`` combinations). A sampled reading whose merged config fails
+    ``check_config`` is redrawn."""
+    rc = cfg["readings"]
+
+    def valid(reading: dict) -> bool:
+        try:
+            check_config(R.reading_config(cfg, space, reading), schema)
+        except ConfigError:
+            return False
+        return True
+
+    return R.design(space, cfg["seed"], rc["n_sample"], valid,
+                    blocked_axes=R.axes_touching(space, blocked_sections()), n_blocks=rc["n_blocks"])
+
+
+def reading_records(cfg: dict, space: dict, rows: Sequence[Mapping]) -> dict[str, dict[str, dict]]:
+    """``{reading_id: {stage: record}}`` of the readings ``rows`` (each ``{"reading_id", "reading"}``)."""
+    return {r["reading_id"]: stage_records(R.reading_config(cfg, space, r["reading"])) for r in rows}
+
+
+def reused_fraction(records: Mapping[str, Mapping[str, Mapping]]) -> float:
+    """The share of (reading, stage) pairs that need no job of their own: 1 − distinct keys / pairs."""
+    pairs = sum(len(r) for r in records.values())
+    distinct = len({(s, rec["key"]) for r in records.values() for s, rec in r.items()})
+    return 1.0 - distinct / pairs if pairs else 0.0
+
+
+def distinct_keys(records: Mapping[str, Mapping[str, Mapping]]) -> dict[str, int]:
+    """Distinct keys per stage over ``records``: the jobs each stage needs."""
+    return {s: len({r[s]["key"] for r in records.values()}) for s in STAGES}
+
+
+def design_key(cfg: dict, rows: Sequence[Mapping], records: Mapping[str, Mapping[str, Mapping]]) -> str:
+    """The key of the reading-space stage: the readings (id → audit key), the search settings and
+    the robustness threshold, so a change of any of them is a new folder."""
+    return config_hash({"readings": {r["reading_id"]: records[r["reading_id"]]["audit"]["key"] for r in rows},
+                        "settings": cfg["readings"]})
+
+
+def json_reading(reading: Mapping[str, int]) -> dict[str, int]:
+    """A reading as plain ints (JSON)."""
+    return {k: int(v) for k, v in reading.items()}

@@ -1,0 +1,117 @@
+# The reading space (docs/reading_space.md): the design's readings are variants in BY_KEY (common.smk), so
+# their stages are the ordinary keyed jobs. Here: the search for the best-fitting reading (a checkpoint per
+# batch of the search, pdnstudy.readings.search_frontier) and the tables and figures of every reading's audit.
+READINGS_DIR = f"results/readings/{READINGS_KEY}" if READINGS_ON else None
+SEARCH_STEP = f"{READINGS_DIR}/search/step{{n}}.json"
+# The search can take at most this many batches (coordinate: one per axis and round; steepest: one per round).
+MAX_SEARCH_STEPS = (config["readings"]["search_max_rounds"] * (len(SPACE["axes"]) + 1) + 1) if READINGS_ON else 0
+
+
+def read_plan(path):
+    """A search step's plan; the readings it runs become variants (their records join BY_KEY)."""
+    plan = json.loads(Path(path).read_text())
+    new = [r for r in plan["to_run"] if r["reading_id"] not in READING_RECORDS]
+    READING_RECORDS.update(reading_records(config, SPACE, new))
+    for r in new:
+        add_records(READING_RECORDS[r["reading_id"]])
+    return plan
+
+
+# A job run in its own Snakemake process (cluster profile) parses this file again: the readings of the
+# plans already written must be known then too.
+if READINGS_ON:
+    for _n in range(MAX_SEARCH_STEPS):
+        if not Path(SEARCH_STEP.format(n=_n)).exists():
+            break
+        read_plan(SEARCH_STEP.format(n=_n))
+
+
+def reading_audit(rid):
+    return stage_path("audit", READING_RECORDS[rid]["audit"]["key"], "audit")
+
+
+def searched_rows(upto):
+    """The rows the search ran in its steps before ``upto`` (each step waits for the one before it)."""
+    rows = []
+    for n in range(upto):
+        rows += read_plan(checkpoints.readings_search_step.get(n=n).output.plan)["to_run"]
+    return rows
+
+
+def row_audits(rows):
+    return {"audits": [reading_audit(r["reading_id"]) for r in rows],
+            "manifests": [stage_path("audit", READING_RECORDS[r["reading_id"]]["audit"]["key"], "manifest")
+                          for r in rows]}
+
+
+def search_step_inputs(wildcards):
+    return {**row_audits(READING_ROWS + searched_rows(int(wildcards.n))), "space": READING_SPACE_FILE,
+            "cfg": snapshot(), "lib": lib("readings_search")}
+
+
+def final_search_step():
+    """The last step of the search: the first plan that says it is done."""
+    for n in range(MAX_SEARCH_STEPS):
+        path = checkpoints.readings_search_step.get(n=n).output.plan
+        if read_plan(path)["done"]:
+            return n
+    raise ValueError(f"the search for the best-fitting reading did not end within {MAX_SEARCH_STEPS} steps")
+
+
+def readings_inputs(wildcards):
+    n = final_search_step()
+    rows = READING_ROWS + searched_rows(n + 1)
+    return {**row_audits(rows), "plan": SEARCH_STEP.format(n=n), "space": READING_SPACE_FILE,
+            "style": "workflow/report/pdnstudy.mplstyle", "lib": lib("readings")}
+
+
+def row_params(rows):
+    return [{"reading_id": r["reading_id"], "role": r["role"], "reading": r["reading"],
+             "audit_key": READING_RECORDS[r["reading_id"]]["audit"]["key"]} for r in rows]
+
+
+checkpoint readings_search_step:
+    """One batch of the search for the best-fitting reading: the readings it needs next, or its result."""
+    input:
+        unpack(search_step_inputs),
+    output:
+        plan=SEARCH_STEP,
+    params:
+        rows=lambda w: row_params(READING_ROWS + searched_rows(int(w.n))),
+        settings=config["readings"],
+    wildcard_constraints:
+        n=r"\d+",
+    log:
+        f"logs/readings_search/{READINGS_KEY}/step{{n}}.log",
+    script:
+        "../scripts/readings_search.py"
+
+
+READING_TABLES = ("readings", "claim_robustness", "joint_inconsistency", "refutations", "readings_search")
+READING_FIGURES = ("figR1_readings_spec_curve", "figR2_readings_axis_effects")
+
+
+rule readings:
+    """The reading space's tables and figures from every reading's audit (the design and the search)."""
+    input:
+        unpack(readings_inputs),
+    output:
+        **{t: f"{REPORTS}/tables/{t}.csv" for t in READING_TABLES},
+        **{f: f"{REPORTS}/figures/{f}.png" for f in READING_FIGURES},
+        **{f"{f}_pdf": f"{REPORTS}/figures/{f}.pdf" for f in READING_FIGURES},
+    params:
+        rows=lambda w: row_params(READING_ROWS + searched_rows(final_search_step() + 1)),
+        threshold=config["readings"]["robust_fraction"],
+        settings=config["readings"],
+    log:
+        "logs/readings.log",
+    script:
+        "../scripts/readings.py"
+
+
+rule default:
+    """The paper's default reading alone, as without the reading space (its tables, figures and report)."""
+    input:
+        f"{REPORTS}/claims_audit.md",
+        f"{REPORTS}/tables/sensitivity.csv",
+        expand(f"{REPORTS}/figures/{{f}}.png", f=FIGURE_NAMES),

@@ -1,0 +1,55 @@
+"""Stage `readings`: the reading space's tables and figures from every reading's audit.
+
+``reports/tables/readings.csv``, ``claim_robustness.csv``, ``joint_inconsistency.csv``,
+``refutations.csv`` (``pdnstudy.readings.report_tables``), ``readings_search.csv`` (the search for the
+best-fitting reading, one row) and the figures ``figR1_readings_spec_curve`` (specification curve) and
+``figR2_readings_axis_effects`` (axis effects).
+"""
+import json
+from pathlib import Path
+
+import matplotlib.style
+import pandas as pd
+import yaml
+
+from pdnstudy import readings as R
+from pdnstudy.io import get_logger, read_csv, write_csv
+from pdnstudy.plots.output import save
+from pdnstudy.readings_plots import axis_effects, specification_curve
+from pdnstudy.readings_dag import restrict_space
+from pdnstudy.verify import check_inputs
+
+sm = snakemake  # noqa: F821
+log = get_logger(sm.log[0])
+rows = sm.params.rows
+space = restrict_space(yaml.safe_load(Path(sm.input.space).read_text()), sm.params.settings["axes"])
+for key in {r["audit_key"] for r in rows}:
+    check_inputs(sm.input.audits, {"audit": key})
+audits = {r["reading_id"]: read_csv(p) for r, p in zip(rows, sm.input.audits)}
+plan = json.loads(Path(sm.input.plan).read_text())
+if not plan["done"]:
+    raise ValueError(f"{sm.input.plan}: the search is not complete")
+result = plan["result"]
+tables = R.report_tables(space, rows, audits, threshold=sm.params.threshold)
+n_design = sum(r["role"] != "search" for r in rows)
+best = tables["readings"].set_index("reading_id").loc[result["best_id"]] if result["best_id"] in audits else None
+tables["readings_search"] = pd.DataFrame([{
+    "method": sm.params.settings["search_method"], "max_rounds": sm.params.settings["search_max_rounds"],
+    "rounds": result["rounds"], "start_id": result["start_id"], "start_score": result["start_score"],
+    "best_id": result["best_id"], "best_score": result["score"], "n_design": n_design,
+    "n_search_extra": len(rows) - n_design, "n_evaluated": len(result["evaluated"]),
+    "n_invalid": len(plan["invalid"]), "path": " > ".join(result["path"]),
+    "best_label": best["label"] if best is not None else ""}])
+for name, df in tables.items():
+    write_csv(df, getattr(sm.output, name))
+design_ids = [r["reading_id"] for r in rows]
+with matplotlib.style.context(str(sm.input.style)):
+    fig = specification_curve(R.verdict_matrix({rid: audits[rid] for rid in dict.fromkeys(design_ids)}),
+                              best_id=result["best_id"])
+    save(fig, Path(sm.output.figR1_readings_spec_curve).with_suffix(""))
+    fig = axis_effects(space, tables["readings"][tables["readings"]["role"] != "search"])
+    save(fig, Path(sm.output.figR2_readings_axis_effects).with_suffix(""))
+rob = tables["claim_robustness"]
+log.info("%d readings (%d searched beyond the design); best %s with %d reproduced; %d of %d claims depend on the "
+         "reading", len(audits), len(rows) - n_design, result["best_id"], result["score"],
+         int((rob["robustness"] != "robust").sum()), len(rob))
