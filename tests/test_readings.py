@@ -551,3 +551,33 @@ def test_searched_readings_can_be_best_but_do_not_count(toy):
     assert rob["robustness"] == "robust"                                        # 2 of 3 = default's verdict
     assert list(t["readings"]["reading_id"]) == [*ids, "rsearch"]               # each reading once
     assert list(t["readings"]["role"]) == ["default", "one_at_a_time", "one_at_a_time", "search"]
+
+
+# ------------------------------------------------------------------ readings as DAG variants
+def test_reused_stage_fraction_by_hand():
+    from pdnstudy.readings_dag import added_stage_keys, reused_stage_fraction
+
+    rec = {"default": {"cal": {"key": "c0"}, "mc": {"key": "m0"}},
+           "r1": {"cal": {"key": "c0"}, "mc": {"key": "m1"}},      # shares the calibration
+           "r2": {"cal": {"key": "c0"}, "mc": {"key": "m1"}}}      # the same jobs as r1
+    assert added_stage_keys(rec) == {("mc", "m1")}
+    assert reused_stage_fraction(rec) == pytest.approx(1 - 1 / 4)
+    assert reused_stage_fraction({"default": rec["default"]}) == 0.0
+
+
+def test_design_readings_share_the_default_calibration_unless_they_change_its_inputs(cfg, space):
+    from pdnstudy.keys import STAGES
+    from pdnstudy.readings_dag import blocked_sections, design_rows, reading_records
+
+    rows = design_rows(cfg, space)
+    rec = reading_records(cfg, space, rows)
+    cal_sections = {p.split(".")[0] for p in STAGES["calibration"][0] + STAGES["workspace"][0]}
+    assert cal_sections <= set(blocked_sections())
+    blocked = set(R.axes_touching(space, blocked_sections()))
+    for r in rows:
+        moved = {a for a, i in r["reading"].items() if i}
+        same = rec[r["reading_id"]]["calibration"]["key"] == rec["default"]["calibration"]["key"]
+        if not moved & blocked:
+            assert same, r["reading_id"]
+    assert len({v["calibration"]["key"] for v in rec.values()}) <= 1 + sum(
+        len(a["values"]) - 1 for a in space["axes"] if a["id"] in blocked) + cfg["readings"]["n_blocks"]

@@ -216,15 +216,15 @@ def reading_tables():
     """Three design readings and one searched over claims a, b, c (counted by hand below)."""
     from pdnstudy import readings as R
 
-    space = {"axes": [{"id": "x", "values": [{"id": "x0", "set": {}}, {"id": "x1", "set": {}}, {"id": "x2", "set": {}}]}],
-             "checks": []}
+    space = {"axes": [{"id": "x", "values": [{"id": f"x{i}", "set": {}} for i in range(3)]}], "checks": []}
     rows = [{"reading_id": "default", "role": "default", "reading": {"x": 0}},
             {"reading_id": R.reading_id(space, {"x": 1}), "role": "one_at_a_time", "reading": {"x": 1}},
             {"reading_id": R.reading_id(space, {"x": 2}), "role": "search", "reading": {"x": 2}}]
     v = {"default": ["reproduced", "not reproduced", "not reproduced"],
          rows[1]["reading_id"]: ["reproduced", "reproduced", "not reproduced"],
          rows[2]["reading_id"]: ["partly", "reproduced", "partly"]}
-    audits = {rid: pd.DataFrame({"claim_id": ["a", "b", "c"], "verdict": vs, "kind": "result"}) for rid, vs in v.items()}
+    audits = {rid: pd.DataFrame({"claim_id": ["a", "b", "c"], "verdict": vs, "kind": "result"})
+              for rid, vs in v.items()}
     t = R.report_tables(space, rows, audits, threshold=0.9)
     t["readings_search"] = pd.DataFrame([{"method": "coordinate", "max_rounds": 2, "rounds": 1,
                                           "start_id": rows[1]["reading_id"], "start_score": 2,
@@ -237,24 +237,37 @@ def reading_tables():
 
 def test_reading_space_section_by_hand():
     t, rows = reading_tables()
-    text = "\n".join(RP.reading_space_section(**t, n_axes=1))
+    text = "\n".join(RP.reading_space_section(**t, n_axes=1, robust_fraction=0.9))
     x1 = rows[1]["reading_id"]
     assert "under 2 readings" in text and "ran 1 more" in text
     assert "Default reading: 1 reproduced, 0 partly, 2 not reproduced, 0 not checkable of 3." in text
     assert f"Best-fitting reading `{x1}` (x=x1): 2 reproduced, 0 partly, 1 not reproduced" in text
     assert "scored 3 readings" in text
     # b: the default does not reproduce it, one of the two design readings does; c: no reading does
-    assert f"**b** (not reproduced; depends on reading): reproduced by 1 of 2 readings of the design, e.g. `{x1}`" in text
+    assert (f"**b** (not reproduced; depends on reading): reproduced by 1 of 2 readings of the design, "
+            f"e.g. `{x1}`") in text
     # c: not reproduced in both design readings (robust), only partly under the searched one
     assert "**c** (not reproduced; robust): reproduced by no reading (best: partly)" in text
     assert "**a**" not in text.split("under every reading", 1)[1].split("###", 1)[0]   # a is reproduced by default
     assert "2 of 3 result claims are robust" in text              # a and c: 2 of 2 give the default's verdict
     assert "0 pairs of result claims" in text          # b and a are reproduced together by x1; c by none
     assert "Refuted by the paper's own numbers: 0 of 2 readings." in text
+    assert "robust (the default's verdict in at least 90 % of the design's readings)" in text
+
+
+def test_reading_space_section_lists_refuted_readings_by_check():
+    t, rows = reading_tables()
+    t["readings"].loc[t["readings"]["reading_id"] == "default", "refuted_by"] = "w1;w2"
+    t["readings"].loc[t["readings"]["reading_id"] == rows[1]["reading_id"], "refuted_by"] = "w1"
+    text = "\n".join(RP.reading_space_section(**t, n_axes=1, robust_fraction=0.9))
+    assert ("Refuted by the paper's own numbers: 2 of 2 readings (`w1` 2, `w2` 1): "
+            f"`default`, `{rows[1]['reading_id']}`.") in text
+    short = "\n".join(RP.reading_space_section(**t, n_axes=1, robust_fraction=0.9, max_listed=1))
+    assert "2 of 2 readings (`w1` 2, `w2` 1)." in short
 
 
 def test_render_places_the_reading_space_after_the_default_headline():
     t, _ = reading_tables()
-    md = RP.render(**render_inputs(), readings={**t, "n_axes": 1})
+    md = RP.render(**render_inputs(), readings={**t, "n_axes": 1, "robust_fraction": 0.9})
     assert md.index("## Verdicts") < md.index("## Reading space") < md.index("## What could not be reproduced")
     assert "## Reading space" not in RP.render(**render_inputs())

@@ -62,16 +62,18 @@ def reading_records(cfg: dict, space: dict, rows: Sequence[Mapping]) -> dict[str
     return {r["reading_id"]: stage_records(R.reading_config(cfg, space, r["reading"])) for r in rows}
 
 
-def reused_fraction(records: Mapping[str, Mapping[str, Mapping]]) -> float:
-    """The share of (reading, stage) pairs that need no job of their own: 1 − distinct keys / pairs."""
-    pairs = sum(len(r) for r in records.values())
-    distinct = len({(s, rec["key"]) for r in records.values() for s, rec in r.items()})
-    return 1.0 - distinct / pairs if pairs else 0.0
+def added_stage_keys(records: Mapping[str, Mapping[str, Mapping]], baseline: str = "default") -> set:
+    """The ``(stage, key)`` pairs the readings other than ``baseline`` need beyond the baseline's: one job
+    (or one chunked set of jobs) each, however many readings share it."""
+    base = {(s, rec["key"]) for s, rec in records[baseline].items()}
+    return {(s, rec["key"]) for rid, r in records.items() if rid != baseline for s, rec in r.items()} - base
 
 
-def distinct_keys(records: Mapping[str, Mapping[str, Mapping]]) -> dict[str, int]:
-    """Distinct keys per stage over ``records``: the jobs each stage needs."""
-    return {s: len({r[s]["key"] for r in records.values()}) for s in STAGES}
+def reused_stage_fraction(records: Mapping[str, Mapping[str, Mapping]], baseline: str = "default") -> float:
+    """The share of the other readings' (reading, stage) pairs that no job of their own serves:
+    ``1 − len(added_stage_keys) / ((readings − 1) × stages)`` (0 with no other reading)."""
+    pairs = sum(len(r) for rid, r in records.items() if rid != baseline)
+    return 1.0 - len(added_stage_keys(records, baseline)) / pairs if pairs else 0.0
 
 
 def design_key(cfg: dict, rows: Sequence[Mapping], records: Mapping[str, Mapping[str, Mapping]]) -> str:

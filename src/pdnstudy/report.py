@@ -240,13 +240,15 @@ def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.Dat
 
 def reading_space_section(*, readings: pd.DataFrame, claim_robustness: pd.DataFrame,
                           joint_inconsistency: pd.DataFrame, readings_search: pd.DataFrame,
-                          n_axes: int, figures=("figR1_readings_spec_curve", "figR2_readings_axis_effects")) -> list[str]:
+                          n_axes: int, robust_fraction: float, max_listed: int = 10,
+                          figures=("figR1_readings_spec_curve", "figR2_readings_axis_effects")) -> list[str]:
     """The *Reading space* section (``docs/reading_space.md``) as Markdown lines.
 
     ``readings``, ``claim_robustness``, ``joint_inconsistency`` and ``readings_search`` are the tables
     of the ``readings`` rule (``readings_search``: one row, the search for the best-fitting reading);
-    ``n_axes`` the number of axes varied. For each result claim the default does not reproduce, it
-    says whether any reading reproduces it and which; the best-fitting reading is reported as a fit to
+    ``n_axes`` the number of axes varied; ``robust_fraction`` config ``readings.robust_fraction``;
+    refuted readings are listed by id when at most ``max_listed``. For each result claim the default
+    does not reproduce, it says whether any reading reproduces it and which; the best-fitting reading is reported as a fit to
     the paper's numbers, with the number of readings searched, beside the default's counts.
     """
     design = readings[readings["role"] != "search"]
@@ -274,13 +276,15 @@ def reading_space_section(*, readings: pd.DataFrame, claim_robustness: pd.DataFr
              f"{int(search['max_rounds'])}) and scored {int(search['n_evaluated'])} readings; it ends at a reading no "
              "single-axis change improves, which need not be the global best.",
              f"- Robustness: {len(claim_robustness) - n_depends} of {len(claim_robustness)} result claims are "
-             f"robust (the default's verdict in at least the configured share of the design's readings); "
+             f"robust (the default's verdict in at least {100 * robust_fraction:g} % of the design's readings); "
              f"{n_depends} depend on the reading.", ""]
     refuted = design[design["refuted_by"].fillna("").astype(str).str.len() > 0]
+    by_check = pd.Series([c for r in refuted["refuted_by"] for c in str(r).split(";")]).value_counts(sort=False)
     lines += [f"- Refuted by the paper's own numbers: {len(refuted)} of {len(design)} readings"
-              + (": " + "; ".join(f"`{r.reading_id}` ({r.refuted_by})" for r in refuted.itertuples()) if len(refuted)
-                 else "") + ".", ""]
-    nr = claim_robustness[claim_robustness["verdict_default"] != "reproduced"]
+              + (" (" + ", ".join(f"`{c}` {n}" for c, n in sorted(by_check.items())) + ")" if len(refuted) else "")
+              + (": " + ", ".join(f"`{r}`" for r in refuted["reading_id"]) if 0 < len(refuted) <= max_listed else "")
+              + ".", ""]
+    nr = claim_robustness[claim_robustness["verdict_default"] == "not reproduced"]
     lines += ["### Claims the default does not reproduce, under every reading", ""]
     for r in nr.itertuples():
         if r.verdict_best == "reproduced":

@@ -25,7 +25,7 @@ space = restrict_space(yaml.safe_load(Path(sm.input.space).read_text()), sm.para
 cfg = json.loads(Path(sm.input.cfg).read_text())
 for key in {r["audit_key"] for r in rows}:
     check_inputs(sm.input.audits, {"audit": key})
-audits = {r["reading_id"]: read_csv(p) for r, p in zip(rows, sm.input.audits)}
+audits = {r["reading_id"]: read_csv(p) for r, p in zip(rows, sm.input.audits, strict=True)}
 empty = pd.DataFrame(columns=["claim_id", "verdict", "kind"])
 design = {r["reading_id"]: audits[r["reading_id"]] for r in rows if r["role"] != "search"}
 start_id = R.best_reading(design)

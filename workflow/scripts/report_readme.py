@@ -24,12 +24,14 @@ run_info = {"config hash": config_hash(cfg), "seed": cfg["seed"], "pdnstudy vers
             "Monte Carlo": f"{cfg['montecarlo']['trials']} trials x {len(cfg['montecarlo']['setpoints_deg'])} set-points, "
                            f"{cfg['montecarlo']['mode']} mode, sd {cfg['montecarlo']['rel_sd']}, "
                            f"bound {cfg['montecarlo']['rel_bound']}, horizon {cfg['montecarlo']['horizon_s']} s"}
+readings = None
+if "readings_readings" in inp.keys():  # the reading space ran (config readings.run)
+    readings = {t: read_csv(inp[f"readings_{t}"]) for t in READING_TABLES}
+    readings.update(n_axes=snakemake.params.n_axes, robust_fraction=cfg["readings"]["robust_fraction"])  # noqa: F821
 text = render(audit=read_csv(inp.audit), sensitivity=read_csv(inp.sensitivity), regulation=read_csv(inp.regulation),
               tracking=read_csv(inp.tracking), rbf_fit=read_csv(inp.rbf_fit), run_info=run_info,
               figures=list(snakemake.params.figures), tables=list(snakemake.params.tables),  # noqa: F821
               settings=report_settings(cfg),
-              variants={v: cfg["sensitivity"]["variants"][v] for v in cfg["sensitivity"]["run"]},
-              readings=({t: read_csv(inp[f"readings_{t}"]) for t in READING_TABLES} | {"n_axes": snakemake.params.n_axes}  # noqa: F821
-                        if "readings_readings" in inp.keys() else None))
+              variants={v: cfg["sensitivity"]["variants"][v] for v in cfg["sensitivity"]["run"]}, readings=readings)
 write_text(text, snakemake.output.readme)  # noqa: F821
 log.info("wrote %s (%d lines)", snakemake.output.readme, text.count("\n"))  # noqa: F821
