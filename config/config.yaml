@@ -99,8 +99,8 @@ readings:                         # the reading space of data/readings.yaml (pdn
   axes: []                        # the axes of data/readings.yaml to vary (empty: every axis)
   n_sample: 64                    # seeded sample of the full factorial, beyond the one-at-a-time set
   robust_fraction: 0.9            # a claim is robust when this share of readings gives the default's verdict
-  search_method: coordinate       # coordinate | steepest: search for the best-fitting reading
-  search_max_rounds: 10
+  search_method: steepest         # coordinate | steepest: search for the best-fitting reading (steepest: one batch per round)
+  search_max_rounds: 1            # the default run searches one round (every one-axis neighbour of the sample's best)
   n_blocks: 4                     # sampled readings share at most this many combinations of the axes
                                   # that change the calibration (0: an unblocked sample)
 

@@ -139,7 +139,9 @@ def test_config_change_reruns_only_the_affected_stages(completed, tmp_path):
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(override))
     assert {"statistics", "audit", "sensitivity", "tables", "report_readme"} <= plan.rules
     assert plan.rules.isdisjoint(UPSTREAM), plan.jobs
-    assert plan.jobs["statistics"] == 3  # a new statistics key for the default and each variant
+    # a new statistics key for each statistics key of the run (the default, the variants, the readings)
+    variants = pd.read_csv(completed / "logs/variants.tsv", sep="\t")
+    assert plan.jobs["statistics"] == variants["statistics"].nunique() >= 3
     new = stage_file("statistics", "summary", override)
     assert any("Missing output files" in r and new in r for r in plan.reasons["statistics"])
     assert not any("Params have changed" in r for rs in plan.reasons.values() for r in rs)
@@ -268,6 +270,53 @@ def test_variants_with_identical_effective_inputs_share_their_outputs(completed,
     assert plan.jobs["statistics"] == 1 and plan.jobs["audit"] == 1, plan.jobs  # one job serves a and b
     assert plan.rules.isdisjoint(UPSTREAM), plan.jobs
     assert plan.rules == {"statistics", "audit", "sensitivity", "tables", "report_readme", "config_snapshot"}
+
+
+def _readings_axes(tmp_path, *axes):
+    cfg = hp.load_test_config()["readings"]
+    return write_yaml(tmp_path / "axes.yaml", {"readings": {"axes": [*cfg["axes"], *axes]}})
+
+
+def test_a_reading_sharing_the_default_calibration_runs_no_calibration_job(completed, tmp_path):
+    """A new axis of the Monte Carlo only: its readings run the Monte Carlo and after, never the calibration."""
+    plan = dry_run(completed, "--configfile", TEST_CONFIG, str(_readings_axes(tmp_path, "mc_distribution")))
+    assert {"montecarlo_chunk", "statistics", "audit", "readings_search_step"} <= plan.rules, plan.jobs
+    assert plan.rules.isdisjoint({"workspace", "calibrate_chunk", "gather_calibration", "fit_rbf"}), plan.jobs
+
+
+def test_a_reading_of_the_calibration_objective_recalibrates(completed, tmp_path):
+    """The counterpart: each of the 3 other objectives is a new calibration (2 chunks each in .test); the
+    sample (one block: the default's calibration) adds none."""
+    plan = dry_run(completed, "--configfile", TEST_CONFIG, str(_readings_axes(tmp_path, "calibration_objective")))
+    assert plan.jobs["calibrate_chunk"] == 3 * 2 and plan.jobs["gather_calibration"] == 3, plan.jobs
+    assert "workspace" not in plan.rules
+
+
+def test_readings_tables_and_figures_from_the_run(completed):
+    tables = completed / TEST_REPORTS / "tables"
+    readings = pd.read_csv(tables / "readings.csv")
+    cfg = hp.load_test_config()["readings"]
+    design = readings[readings["role"] != "search"]
+    # the default, every value of the .test axes one at a time, the sample
+    assert len(design) == 1 + (3 - 1) + (2 - 1) + (2 - 1) + cfg["n_sample"]
+    assert readings["reading_id"].iloc[0] == "default" and readings["reading_id"].is_unique
+    robust = pd.read_csv(tables / "claim_robustness.csv")
+    audit = pd.read_csv(completed / TEST_REPORTS / "claims_audit.csv")
+    assert set(robust["claim_id"]) == set(audit.loc[audit["kind"] == "result", "claim_id"])
+    assert (robust["n_readings"] == len(design)).all()
+    search = pd.read_csv(tables / "readings_search.csv").iloc[0]
+    assert search["best_id"] in set(readings["reading_id"])
+    assert search["best_score"] >= readings.set_index("reading_id").loc["default", "n_reproduced"]
+    for fig in ("figR1_readings_spec_curve", "figR2_readings_axis_effects"):
+        assert (completed / TEST_REPORTS / f"figures/{fig}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "## Reading space" in (completed / TEST_REPORTS / "README.md").read_text()
+
+
+def test_readings_off_runs_the_default_alone(completed, tmp_path):
+    plan = dry_run(completed, "--configfile", TEST_CONFIG, str(write_yaml(tmp_path / "off.yaml",
+                                                                          {"readings": {"run": False}})))
+    assert plan.rules.isdisjoint({"readings", "readings_search_step", "audit", "statistics"}), plan.jobs
+    assert "report_readme" in plan.rules      # the report loses its reading-space section
 
 
 def test_the_test_run_leaves_git_status_clean(completed):

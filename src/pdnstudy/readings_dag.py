@@ -39,6 +39,20 @@ def blocked_sections() -> list[str]:
     return sorted({p.split(".")[0] for s in BLOCKED_STAGES for p in STAGES[s][0]})
 
 
+def without_variants(cfg: dict) -> dict:
+    """The config with no sensitivity variant: what a reading's own validity depends on."""
+    return {**cfg, "sensitivity": {"run": [], "variants": {}}}
+
+
+def reading_valid(cfg: dict, space: dict, reading: Mapping[str, int], schema: dict | None = None) -> bool:
+    """Whether the reading's merged config passes ``check_config`` (its own config, not the variants')."""
+    try:
+        check_config(R.reading_config(without_variants(cfg), space, reading), schema)
+    except ConfigError:
+        return False
+    return True
+
+
 def design_rows(cfg: dict, space: dict, schema: dict | None = None) -> list[dict]:
     """The design of the config: the default, every axis one at a time, and ``readings.n_sample``
     sampled readings blocked over the axes touching the calibration's and workspace's sections
@@ -47,11 +61,7 @@ def design_rows(cfg: dict, space: dict, schema: dict | None = None) -> list[dict
     rc = cfg["readings"]
 
     def valid(reading: dict) -> bool:
-        try:
-            check_config(R.reading_config(cfg, space, reading), schema)
-        except ConfigError:
-            return False
-        return True
+        return reading_valid(cfg, space, reading, schema)
 
     return R.design(space, cfg["seed"], rc["n_sample"], valid,
                     blocked_axes=R.axes_touching(space, blocked_sections()), n_blocks=rc["n_blocks"])

@@ -48,8 +48,8 @@ if READINGS_ON:
     for _recs in READING_RECORDS.values():
         add_records(_recs)
     READINGS_KEY = design_key(config, READING_ROWS, READING_RECORDS)
-else:
-    READING_ROWS, READING_RECORDS = [], {}
+else:  # the rules of workflow/rules/readings.smk exist but no target asks for them
+    READING_ROWS, READING_RECORDS, SPACE, READINGS_KEY = [], {}, {"axes": []}, "off"
 REPORTS = config["reports_dir"]
 CONFIG_HASH = config_hash(config)
 

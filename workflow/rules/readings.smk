@@ -1,10 +1,9 @@
 # The reading space (docs/reading_space.md): the design's readings are variants in BY_KEY (common.smk), so
 # their stages are the ordinary keyed jobs. Here: the search for the best-fitting reading (a checkpoint per
 # batch of the search, pdnstudy.readings.search_frontier) and the tables and figures of every reading's audit.
-READINGS_DIR = f"results/readings/{READINGS_KEY}" if READINGS_ON else None
-SEARCH_STEP = f"{READINGS_DIR}/search/step{{n}}.json"
+SEARCH_STEP = f"results/readings/{READINGS_KEY}/search/step{{n}}.json"
 # The search can take at most this many batches (coordinate: one per axis and round; steepest: one per round).
-MAX_SEARCH_STEPS = (config["readings"]["search_max_rounds"] * (len(SPACE["axes"]) + 1) + 1) if READINGS_ON else 0
+MAX_SEARCH_STEPS = config["readings"]["search_max_rounds"] * (len(SPACE["axes"]) + 1) + 1
 
 
 def read_plan(path):
@@ -19,11 +18,10 @@ def read_plan(path):
 
 # A job run in its own Snakemake process (cluster profile) parses this file again: the readings of the
 # plans already written must be known then too.
-if READINGS_ON:
-    for _n in range(MAX_SEARCH_STEPS):
-        if not Path(SEARCH_STEP.format(n=_n)).exists():
-            break
-        read_plan(SEARCH_STEP.format(n=_n))
+for _n in range(MAX_SEARCH_STEPS if READINGS_ON else 0):
+    if not Path(SEARCH_STEP.format(n=_n)).exists():
+        break
+    read_plan(SEARCH_STEP.format(n=_n))
 
 
 def reading_audit(rid):
@@ -46,7 +44,7 @@ def row_audits(rows):
 
 def search_step_inputs(wildcards):
     return {**row_audits(READING_ROWS + searched_rows(int(wildcards.n))), "space": READING_SPACE_FILE,
-            "cfg": snapshot(), "lib": lib("readings_search")}
+            "cfg": snapshot(*(k for k in config if k != "sensitivity")), "lib": lib("readings_search")}
 
 
 def final_search_step():

@@ -12,17 +12,15 @@ import pandas as pd
 import yaml
 
 from pdnstudy import readings as R
-from pdnstudy.checks import check_config
-from pdnstudy.config import ConfigError
 from pdnstudy.io import get_logger, read_csv, write_json
-from pdnstudy.readings_dag import json_reading, restrict_space
+from pdnstudy.readings_dag import json_reading, reading_valid, restrict_space, without_variants
 from pdnstudy.verify import check_inputs
 
 sm = snakemake  # noqa: F821
 log = get_logger(sm.log[0])
 rows, settings = sm.params.rows, sm.params.settings
 space = restrict_space(yaml.safe_load(Path(sm.input.space).read_text()), sm.params.settings["axes"])
-cfg = json.loads(Path(sm.input.cfg).read_text())
+cfg = without_variants(json.loads(Path(sm.input.cfg).read_text()))  # the snapshot leaves them out
 for key in {r["audit_key"] for r in rows}:
     check_inputs(sm.input.audits, {"audit": key})
 audits = {r["reading_id"]: read_csv(p) for r, p in zip(rows, sm.input.audits, strict=True)}
@@ -38,12 +36,11 @@ while True:   # each pass either finishes or meets only candidates that cannot r
     for reading in to_run:
         canon = R.canonical_reading(space, reading)
         rid = R.reading_id(space, canon)
-        try:
-            check_config(R.reading_config(cfg, space, canon))
+        if reading_valid(cfg, space, canon):
             runnable[rid] = canon
-        except ConfigError as exc:
+        else:
             invalid[rid] = canon
-            log.info("search candidate %s cannot run: %s", rid, str(exc).splitlines()[0])
+            log.info("search candidate %s cannot run: its config fails check_config", rid)
     if runnable or result is not None:
         break
 plan = {"step": int(sm.wildcards.n), "start_id": start_id, "done": result is not None,
