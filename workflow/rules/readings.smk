@@ -68,6 +68,10 @@ def row_params(rows):
              "audit_key": READING_RECORDS[r["reading_id"]]["audit"]["key"]} for r in rows]
 
 
+localrules:
+    readings_search_step,  # light (reads the audits, writes a plan); on a cluster each step would wait in the queue
+
+
 checkpoint readings_search_step:
     """One batch of the search for the best-fitting reading: the readings it needs next, or its result."""
     input:
