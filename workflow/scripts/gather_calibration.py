@@ -13,7 +13,8 @@ frames = []
 for c, (path, idx) in enumerate(zip(chunks, parts)):
     df = read_table(path, "calibrate_chunk", rows=len(idx),
                     columns=["point_id", "split", "q_des1_deg", "q_des2_deg", "kp1", "kp2", "feasible"],
-                    dtypes={"point_id": "iu", "q_des1_deg": "fi", "q_des2_deg": "fi", "feasible": "b"},  # a grid on whole degrees reads back as int
+                    # a grid of whole degrees (a workspace_region reading) reads back as int
+                    dtypes={"point_id": "iu", "q_des1_deg": "fi", "q_des2_deg": "fi", "feasible": "b"},
                     no_nan=["point_id", "split", "q_des1_deg", "q_des2_deg", "feasible"])
     if df["point_id"].tolist() != points["point_id"].iloc[idx].tolist():
         raise fail(path, f"points {points['point_id'].iloc[idx].tolist()}", f"points {df['point_id'].tolist()}",
