@@ -42,9 +42,14 @@ def row_audits(rows):
                           for r in rows]}
 
 
+# The config a search step checks its candidates against (without the variants: a reading's own validity),
+# registered at parse time like every snapshot (a job in its own process parses the workflow again).
+SEARCH_CONFIG = snapshot(*(k for k in config if k != "sensitivity"))
+
+
 def search_step_inputs(wildcards):
     return {**row_audits(READING_ROWS + searched_rows(int(wildcards.n))), "space": READING_SPACE_FILE,
-            "cfg": snapshot(*(k for k in config if k != "sensitivity")), "lib": lib("readings_search")}
+            "cfg": SEARCH_CONFIG, "lib": lib("readings_search")}
 
 
 def final_search_step():
