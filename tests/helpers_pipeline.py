@@ -231,14 +231,16 @@ CLUSTER_GROUPS = ("--groups", "montecarlo_chunk=mc", "montecarlo_gather=gather",
 def cluster_run(tmp_path_factory) -> Path:
     """A second copy, run from nothing through the cluster-generic executor (submit.sh, 2 jobs).
 
-    It stops at the `tables` rule (every table and the claims audit; the figures and the README,
-    which the local run covers, are left out to keep the suite fast).
+    It stops at the `tables` and `readings` rules (every table, the claims audit and the reading space,
+    whose search steps are checkpoints that a job in its own process must find; the paper's figures and
+    the README, which the local run covers, are left out to keep the suite fast).
     """
     if "cluster" not in _CACHE:
         root = copy_project(tmp_path_factory.mktemp("cluster_run") / "project")
         t0 = time.perf_counter()
         check(snakemake(root, "--profile", CLUSTER_PROFILE, "--jobs", "2", "--configfile", TEST_CONFIG,
-                        *CLUSTER_GROUPS, "--", "tables"), "the .test pipeline up to `tables` (cluster-generic)")
+                        *CLUSTER_GROUPS, "--", "tables", "readings"),
+              "the .test pipeline up to `tables` and `readings` (cluster-generic)")
         TIMINGS["cluster-generic .test run"] = time.perf_counter() - t0
         _CACHE["cluster"] = root
     return _CACHE["cluster"]
