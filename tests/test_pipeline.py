@@ -170,7 +170,8 @@ def test_editing_analysis_reruns_statistics_not_calibration(completed, tmp_path)
     run = copy_run(completed, tmp_path / "project")
     _append_comment(run / "src/pdnstudy/analysis.py")
     plan = dry_run(run, "--configfile", TEST_CONFIG)
-    assert plan.jobs.get("statistics") == 3  # the default and every variant of .test
+    # every statistics key of the run: the default, the variants and the readings of .test
+    assert plan.jobs.get("statistics") == pd.read_csv(completed / "logs/variants.tsv", sep="\t")["statistics"].nunique()
     assert {"audit", "tables", "report_readme"} <= plan.rules
     assert plan.rules.isdisjoint(UPSTREAM), plan.jobs
     assert all("src/pdnstudy/analysis.py" in r for r in plan.reasons["statistics"])
@@ -280,7 +281,8 @@ def _readings_axes(tmp_path, *axes):
 def test_a_reading_sharing_the_default_calibration_runs_no_calibration_job(completed, tmp_path):
     """A new axis of the Monte Carlo only: its readings run the Monte Carlo and after, never the calibration."""
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(_readings_axes(tmp_path, "mc_distribution")))
-    assert {"montecarlo_chunk", "statistics", "audit", "readings_search_step"} <= plan.rules, plan.jobs
+    assert {"montecarlo_chunk", "statistics", "audit", "readings_search_step", "readings_tables"} <= plan.rules, \
+        plan.jobs
     assert plan.rules.isdisjoint({"workspace", "calibrate_chunk", "gather_calibration", "fit_rbf"}), plan.jobs
 
 
@@ -315,7 +317,8 @@ def test_readings_tables_and_figures_from_the_run(completed):
 def test_readings_off_runs_the_default_alone(completed, tmp_path):
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(write_yaml(tmp_path / "off.yaml",
                                                                           {"readings": {"run": False}})))
-    assert plan.rules.isdisjoint({"readings", "readings_search_step", "audit", "statistics"}), plan.jobs
+    assert plan.rules.isdisjoint({"readings", "readings_tables", "readings_search_step", "audit", "statistics"}), \
+        plan.jobs
     assert "report_readme" in plan.rules      # the report loses its reading-space section
 
 

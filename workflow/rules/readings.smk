@@ -94,26 +94,49 @@ checkpoint readings_search_step:
         "../scripts/readings_search.py"
 
 
+import shutil
+
 READING_TABLES = ("readings", "claim_robustness", "joint_inconsistency", "refutations", "readings_search")
 READING_FIGURES = ("figR1_readings_spec_curve", "figR2_readings_axis_effects")
 
 
-rule readings:
-    """The reading space's tables and figures from every reading's audit (the design and the search)."""
+READINGS_OUT = f"results/readings/{READINGS_KEY}"
+READING_FILES = {**{t: f"tables/{t}.csv" for t in READING_TABLES}, **{f: f"figures/{f}.png" for f in READING_FIGURES},
+                 **{f"{f}_pdf": f"figures/{f}.pdf" for f in READING_FIGURES}}
+
+
+rule readings_tables:
+    """The reading space's tables and figures from every reading's audit (the design and the search), under
+    the reading space's key: a new design or setting is a missing output, so the search is asked again."""
     input:
         unpack(readings_inputs),
     output:
-        **{t: f"{REPORTS}/tables/{t}.csv" for t in READING_TABLES},
-        **{f: f"{REPORTS}/figures/{f}.png" for f in READING_FIGURES},
-        **{f"{f}_pdf": f"{REPORTS}/figures/{f}.pdf" for f in READING_FIGURES},
+        **{name: f"{READINGS_OUT}/{path}" for name, path in READING_FILES.items()},
     params:
         rows=lambda w: row_params(READING_ROWS + searched_rows(final_search_step() + 1)),
         threshold=config["readings"]["robust_fraction"],
         settings=config["readings"],
     log:
-        "logs/readings.log",
+        f"logs/readings/{READINGS_KEY}.log",
     script:
         "../scripts/readings.py"
+
+
+localrules:
+    readings,
+
+
+rule readings:
+    """The reading space's tables and figures in the reports folder (copies of the keyed ones)."""
+    input:
+        **{name: f"{READINGS_OUT}/{path}" for name, path in READING_FILES.items()},
+    output:
+        **{name: f"{REPORTS}/{path}" for name, path in READING_FILES.items()},
+    log:
+        "logs/readings.log",
+    run:
+        for name in READING_FILES:
+            shutil.copyfile(input[name], output[name])
 
 
 rule default:
