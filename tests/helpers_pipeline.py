@@ -92,6 +92,8 @@ def env() -> dict:
     e["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), e.get("PATH", "")])
     e.pop("SNAKEMAKE_PROFILE", None)  # a user's global profile must not change what the tests run
     e.pop("PYTHONDONTWRITEBYTECODE", None)  # let the ~60 job processes reuse the copy's compiled src/
+    if e.get("PYTHONPATH"):  # `PYTHONPATH=src pytest`: a subprocess in another folder must find the same src/
+        e["PYTHONPATH"] = os.pathsep.join(str(Path(p).resolve()) for p in e["PYTHONPATH"].split(os.pathsep) if p)
     return e
 
 
