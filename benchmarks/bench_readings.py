@@ -45,6 +45,7 @@ ITEMS = ("Snakefile", "profiles", "workflow", "config", "data", "src", ".test", 
 
 def copy_project(dst: Path) -> Path:
     ignore = shutil.ignore_patterns("__pycache__", ".snakemake", "results", "logs", "reports")
+    dst.mkdir(parents=True)
     for item in ITEMS:
         src = REPO / item
         if src.is_dir():
