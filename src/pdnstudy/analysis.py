@@ -116,7 +116,8 @@ def _scenario_tables(df, scenario, si, metrics, *, seed, ci_level, n_resamples, 
                                    "zero_fraction": t["zero_fraction"], "direction": t["direction"]})
             for x, y, sign in ((a, b, 1), (b, a, -1)):
                 with np.errstate(invalid="ignore", divide="ignore"):
-                    pct = 100.0 * (medians[y] - medians[x]) / medians[y]
+                    # numpy floats: a zero median (e.g. e2 of a reading that settles exactly) gives NaN, not an error
+                    pct = 100.0 * (np.float64(medians[y]) - medians[x]) / np.float64(medians[y])
                 rows["pairwise"].append({
                     **key, "a": x, "b": y, "median_a": medians[x], "median_b": medians[y],
                     "pct": pct if np.isfinite(pct) else np.nan,
