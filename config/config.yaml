@@ -95,7 +95,11 @@ statistics:
   ci_method: percentile           # percentile | BCa
 
 readings:                         # the reading space of data/readings.yaml (pdnstudy.readings)
-  run: true                       # run the design and the search with the default (false: the default alone)
+  # Off by default: the full design (96 readings + one search round) takes about 20 min of 2 cores, far over the
+  # 5-minute budget of the default run; turn it on with
+  # `snakemake --cores 2 --configfile config/reading_space.yaml`. The .test config runs a 7-reading design,
+  # so the tests exercise the whole reading space.
+  run: false                      # run the design and the search with the default (false: the default alone)
   axes: []                        # the axes of data/readings.yaml to vary (empty: every axis)
   n_sample: 64                    # seeded sample of the full factorial, beyond the one-at-a-time set
   robust_fraction: 0.9            # a claim is robust when this share of readings gives the default's verdict

@@ -374,8 +374,9 @@ def test_a_damaged_input_stops_with_one_line_naming_it(completed, tmp_path, stag
 # --- execution profiles -------------------------------------------------------------------------
 
 def test_slurm_profile_declares_generic_resources(completed):
+    summary = stage_file("statistics", "summary")
     proc = hp.check(snakemake(completed, "-n", "--profile", "workflow/profiles/slurm", "--configfile", TEST_CONFIG,
-                              "--forcerun", "statistics", "montecarlo_chunk", "--", stage_file("statistics", "summary")),
+                              "--forcerun", "statistics", "montecarlo_chunk", "--", summary),
                     "dry run with the slurm profile")
     out = hp.output(proc)
     # the default profile is found through the top-level link profiles -> workflow/profiles

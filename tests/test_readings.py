@@ -111,9 +111,11 @@ def test_workspace_readings_keep_the_setpoints_inside_the_training_hull(cfg, spa
 
 
 @pytest.mark.parametrize("mutate, message", [
-    (lambda s: s["axes"][0]["values"].__setitem__(0, {**s["axes"][0]["values"][0], "set": {"montecarlo": {"rel_sd": 0.07}}}),
+    (lambda s: s["axes"][0]["values"].__setitem__(
+        0, {**s["axes"][0]["values"][0], "set": {"montecarlo": {"rel_sd": 0.07}}}),
      "must be the default config"),
-    (lambda s: s["axes"][2]["values"][1]["set"].update({"montecarlo": {"rel_sd": 0.025}}), "both set montecarlo.rel_sd"),
+    (lambda s: s["axes"][2]["values"][1]["set"].update({"montecarlo": {"rel_sd": 0.025}}),
+     "both set montecarlo.rel_sd"),
     (lambda s: s["axes"][0]["values"][1]["set"].update({"montecarlo": {"rel_sdev": 0.025}}), "not a config key"),
     (lambda s: s["axes"][0]["values"][1].pop("reason"), "reason"),
     (lambda s: s["axes"][0]["paper"].update(says="unclear"), "says"),
@@ -197,7 +199,8 @@ def test_design_sizes_determinism_and_dedup(space, cfg):
             assert sum(v != 0 for v in r["reading"].values()) == 1
     assert [r["reading_id"] for r in R.design(space, cfg["seed"], 64)] == [r["reading_id"] for r in d]
     other = R.design(space, cfg["seed"] + 1, 64)
-    assert {r["reading_id"] for r in other if r["role"] == "sample"} != {r["reading_id"] for r in d if r["role"] == "sample"}
+    sampled = {r["reading_id"] for r in d if r["role"] == "sample"}
+    assert {r["reading_id"] for r in other if r["role"] == "sample"} != sampled
     # a longer sample extends the shorter one (same stream)
     longer = R.design(space, cfg["seed"], 80)
     assert [r["reading_id"] for r in longer[:len(d)]] == [r["reading_id"] for r in d]

@@ -270,4 +270,11 @@ def test_render_places_the_reading_space_after_the_default_headline():
     t, _ = reading_tables()
     md = RP.render(**render_inputs(), readings={**t, "n_axes": 1, "robust_fraction": 0.9})
     assert md.index("## Verdicts") < md.index("## Reading space") < md.index("## What could not be reproduced")
-    assert "## Reading space" not in RP.render(**render_inputs())
+    assert "Not run for this report" not in md
+    assert "Not run for this report" in RP.render(**render_inputs())  # without the tables, the section says so
+
+
+def test_render_says_when_the_reading_space_was_not_run():
+    md = RP.render(**render_inputs())
+    section = md.split("## Reading space", 1)[1].split("\n## ", 1)[0]
+    assert "Not run for this report" in section and "readings.run: false" in section

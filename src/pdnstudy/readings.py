@@ -406,7 +406,7 @@ def _ascent(space: dict, start: Mapping[str, int], scores: Callable[[list[dict]]
     start_id, start_score = reading_id(space, current), cur
     path, rounds = [start_id], 0
     batches = [[a["id"]] for a in space["axes"]] if method == "coordinate" else [None]
-    for rounds in range(1, max_rounds + 1):
+    for rounds in range(1, max_rounds + 1):  # noqa: B007 (the number of rounds run is returned)
         moved = False
         for batch in batches:
             cand = neighbours(space, current, batch[0] if batch else None)

@@ -89,7 +89,7 @@ def axis_effects(space: dict, table: pd.DataFrame, *, default_id: str = DEFAULT_
     labels, data, oat = [], [], []
     for axis in space["axes"]:
         aid = axis["id"]
-        for k, v in enumerate(axis["values"]):
+        for v in axis["values"]:
             labels.append(f"{aid} = {v['id']}")
             data.append(table.loc[table[aid] == v["id"], count].to_numpy(float))
             is_oat = (table[aid] == v["id"]) & np.all(

@@ -21,7 +21,8 @@ packages = ["numpy", "scipy", "pandas", "statsmodels", "scikit-posthocs", "snake
 run_info = {"config hash": config_hash(cfg), "seed": cfg["seed"], "pdnstudy version": __version__,
             "python": platform.python_version(), **{p: version(p) for p in packages},
             "independent engines": engine_check_line(read_engine_table(inp.engines)),
-            "Monte Carlo": f"{cfg['montecarlo']['trials']} trials x {len(cfg['montecarlo']['setpoints_deg'])} set-points, "
+            "Monte Carlo": f"{cfg['montecarlo']['trials']} trials x "
+                           f"{len(cfg['montecarlo']['setpoints_deg'])} set-points, "
                            f"{cfg['montecarlo']['mode']} mode, sd {cfg['montecarlo']['rel_sd']}, "
                            f"bound {cfg['montecarlo']['rel_bound']}, horizon {cfg['montecarlo']['horizon_s']} s"}
 readings = None
