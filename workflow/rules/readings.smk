@@ -65,7 +65,9 @@ def readings_inputs(wildcards):
     n = final_search_step()
     rows = READING_ROWS + searched_rows(n + 1)
     return {**row_audits(rows), "plan": SEARCH_STEP.format(n=n), "space": READING_SPACE_FILE,
-            "style": "workflow/report/pdnstudy.mplstyle", "lib": lib("readings")}
+            "style": "workflow/report/pdnstudy.mplstyle",
+            # pdnstudy.plots.output pulls in the package, whose figure families these figures do not use
+            "lib": [f for f in lib("readings") if f not in FAMILY_FILES]}
 
 
 def row_params(rows):
