@@ -41,6 +41,7 @@ include: "workflow/rules/rbf.smk"
 include: "workflow/rules/experiments.smk"
 include: "workflow/rules/statistics.smk"
 include: "workflow/rules/audit.smk"
+include: "workflow/rules/readings_common.smk"
 include: "workflow/rules/readings.smk"
 include: "workflow/rules/report.smk"
 

@@ -1,0 +1,76 @@
+# Helpers of the reading-space rules (workflow/rules/readings.smk): the search plan and the inputs.
+# The reading space (docs/reading_space.md): the design's readings are variants in BY_KEY (common.smk), so
+# their stages are the ordinary keyed jobs. Here: the search for the best-fitting reading (a checkpoint per
+# batch of the search, pdnstudy.readings.search_frontier) and the tables and figures of every reading's audit.
+SEARCH_STEP = f"results/readings/{READINGS_KEY}/search/step{{n}}.json"
+# The search can take at most this many batches (coordinate: one per axis and round; steepest: one per round).
+MAX_SEARCH_STEPS = config["readings"]["search_max_rounds"] * (len(SPACE["axes"]) + 1) + 1
+
+
+def read_plan(path):
+    """A search step's plan; the readings it runs become variants (their records join BY_KEY)."""
+    plan = json.loads(Path(path).read_text())
+    new = [r for r in plan["to_run"] if r["reading_id"] not in READING_RECORDS]
+    READING_RECORDS.update(reading_records(config, SPACE, new))
+    for r in new:
+        add_records(READING_RECORDS[r["reading_id"]])
+    return plan
+
+
+# A job run in its own Snakemake process (cluster profile) parses this file again: the readings of the
+# plans already written must be known then too.
+for _n in range(MAX_SEARCH_STEPS if READINGS_ON else 0):
+    if not Path(SEARCH_STEP.format(n=_n)).exists():
+        break
+    read_plan(SEARCH_STEP.format(n=_n))
+
+
+def reading_audit(rid):
+    return stage_path("audit", READING_RECORDS[rid]["audit"]["key"], "audit")
+
+
+def searched_rows(upto):
+    """The rows the search ran in its steps before ``upto`` (each step waits for the one before it)."""
+    rows = []
+    for n in range(upto):
+        rows += read_plan(checkpoints.readings_search_step.get(n=n).output.plan)["to_run"]
+    return rows
+
+
+def row_audits(rows):
+    return {"audits": [reading_audit(r["reading_id"]) for r in rows],
+            "manifests": [stage_path("audit", READING_RECORDS[r["reading_id"]]["audit"]["key"], "manifest")
+                          for r in rows]}
+
+
+# The config a search step checks its candidates against (without the variants: a reading's own validity),
+# registered at parse time like every snapshot (a job in its own process parses the workflow again).
+SEARCH_CONFIG = snapshot(*(k for k in config if k != "sensitivity"))
+
+
+def search_step_inputs(wildcards):
+    return {**row_audits(READING_ROWS + searched_rows(int(wildcards.n))), "space": READING_SPACE_FILE,
+            "cfg": SEARCH_CONFIG, "lib": lib("readings_search")}
+
+
+def final_search_step():
+    """The last step of the search: the first plan that says it is done."""
+    for n in range(MAX_SEARCH_STEPS):
+        path = checkpoints.readings_search_step.get(n=n).output.plan
+        if read_plan(path)["done"]:
+            return n
+    raise ValueError(f"the search for the best-fitting reading did not end within {MAX_SEARCH_STEPS} steps")
+
+
+def readings_inputs(wildcards):
+    n = final_search_step()
+    rows = READING_ROWS + searched_rows(n + 1)
+    return {**row_audits(rows), "plan": SEARCH_STEP.format(n=n), "space": READING_SPACE_FILE,
+            "style": "workflow/report/pdnstudy.mplstyle",
+            # pdnstudy.plots.output pulls in the package, whose figure families these figures do not use
+            "lib": [f for f in lib("readings") if f not in FAMILY_FILES]}
+
+
+def row_params(rows):
+    return [{"reading_id": r["reading_id"], "role": r["role"], "reading": r["reading"],
+             "audit_key": READING_RECORDS[r["reading_id"]]["audit"]["key"]} for r in rows]
