@@ -274,8 +274,7 @@ def engine_check_line(df: pd.DataFrame) -> str:
         if sub.empty:
             continue
         worst = sub.loc[sub["rel_diff"].idxmax()]
-        controller = worst["controller"] if isinstance(worst["controller"], str) else ""  # NaN when read from CSV
-        label = worst["quantity"] + (f", {controller}" if controller else "")
+        label = worst["quantity"] + (f", {worst['controller']}" if worst["controller"] else "")
         parts.append(f"{worst['rel_diff']:.1g} ({label}) in {what}")
     n_fail = int((~df["passes"].astype(bool)).sum())
     verdict = (f"all {len(df)} comparisons within tolerance" if n_fail == 0
