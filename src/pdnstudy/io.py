@@ -100,6 +100,9 @@ class _OneLine(logging.Filter):
         return record.levelno >= logging.WARNING or "\n" not in record.getMessage()
 
 
+QUIET_CONSOLE_ENV = "PDNSTUDY_QUIET_CONSOLE"  # set: job logs go to their files only
+
+
 def get_logger(log_path, name="pdnstudy") -> logging.Logger:
     """A logger writing to the rule's ``log:`` file, and its one-line messages to stderr.
 
@@ -115,7 +118,8 @@ def get_logger(log_path, name="pdnstudy") -> logging.Logger:
     to_file = logging.FileHandler(log_path, mode="w")
     to_console = logging.StreamHandler()
     to_console.addFilter(_OneLine())
-    for h in (to_file, to_console):
+    # a job run inside a batch (pdnstudy.batch) logs to its file only; the batch prints the progress
+    for h in (to_file,) if os.environ.get(QUIET_CONSOLE_ENV) else (to_file, to_console):
         h.setFormatter(fmt)
         logger.addHandler(h)
     logger.propagate = False

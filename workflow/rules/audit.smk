@@ -6,20 +6,17 @@ SENSITIVITY_KEY = config_hash(SENSITIVITY)
 rule audit:
     """Every claim of data/claims.yaml held against one key's results."""
     input:
-        unpack(audit_tables),
-        manifests=upstream_manifests("audit"),
-        claims="data/claims.yaml",
-        lib=lib("audit"),
+        unpack(job_input("audit")),
     output:
-        **stage_outputs("audit"),
+        **JOBS["audit"]["output"],
     params:
         record=record("audit"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/audit/{key}.log",
+        JOBS["audit"]["log"],
     script:
-        "../scripts/audit.py"
+        job_script("audit")
 
 
 rule sensitivity:

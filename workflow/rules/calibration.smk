@@ -1,40 +1,35 @@
 rule calibrate_chunk:
     """Section 4.1: PD gains per workspace point that minimize L2 under the paper's criteria."""
     input:
-        points=upstream("calibration", "workspace", "points"),
-        manifests=upstream_manifests("calibration"),
-        lib=lib("calibrate_chunk"),
+        unpack(job_input("calibrate_chunk")),
     output:
-        gains="results/calibration/{key}/chunks/{chunk}.csv",
+        **JOBS["calibrate_chunk"]["output"],
     params:
         record=record("calibration"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/calibrate_chunk/{key}/chunk{chunk}.log",
+        JOBS["calibrate_chunk"]["log"],
     benchmark:
         "results/benchmarks/calibrate_chunk/{key}/chunk{chunk}.tsv"
     resources:
         mem_mb=2000,
         runtime=30,
     script:
-        "../scripts/calibrate_chunk.py"
+        job_script("calibrate_chunk")
 
 
 rule gather_calibration:
     """All calibrated points in one table, each chunk checked."""
     input:
-        chunks=calibration_chunks,
-        points=upstream("calibration", "workspace", "points"),
-        manifests=upstream_manifests("calibration"),
-        lib=lib("gather_calibration"),
+        unpack(job_input("gather_calibration")),
     output:
-        **stage_outputs("calibration"),
+        **JOBS["gather_calibration"]["output"],
     params:
         record=record("calibration"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/gather_calibration/{key}.log",
+        JOBS["gather_calibration"]["log"],
     script:
-        "../scripts/gather_calibration.py"
+        job_script("gather_calibration")

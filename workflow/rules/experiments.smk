@@ -4,94 +4,85 @@
 rule regulation:
     """Fig. 3-4: the three regulators at one set-point, nominal plant; eq. (13) checked along PD/PDN."""
     input:
-        network=upstream("regulation", "rbf", "network"),
-        manifests=upstream_manifests("regulation"),
-        lib=lib("regulation"),
+        unpack(job_input("regulation")),
     output:
-        **stage_outputs("regulation"),
+        **JOBS["regulation"]["output"],
     params:
         record=record("regulation"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/regulation/{key}.log",
+        JOBS["regulation"]["log"],
     script:
-        "../scripts/regulation.py"
+        job_script("regulation")
 
 
 rule disturbance:
     """Fig. 7: a torque pulse after regulation."""
     input:
-        network=upstream("disturbance", "rbf", "network"),
-        manifests=upstream_manifests("disturbance"),
-        lib=lib("disturbance"),
+        unpack(job_input("disturbance")),
     output:
-        **stage_outputs("disturbance"),
+        **JOBS["disturbance"]["output"],
     params:
         record=record("disturbance"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/disturbance/{key}.log",
+        JOBS["disturbance"]["log"],
     script:
-        "../scripts/disturbance.py"
+        job_script("disturbance")
 
 
 rule tracking:
     """Fig. 8: point-to-point tracking of the owl."""
     input:
-        network=upstream("tracking", "rbf", "network"),
-        manifests=upstream_manifests("tracking"),
-        lib=lib("tracking"),
+        unpack(job_input("tracking")),
     output:
-        **stage_outputs("tracking"),
+        **JOBS["tracking"]["output"],
     params:
         record=record("tracking"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/tracking/{key}.log",
+        JOBS["tracking"]["log"],
     benchmark:
         "results/benchmarks/tracking/{key}.tsv"
     script:
-        "../scripts/tracking.py"
+        job_script("tracking")
 
 
 rule montecarlo_chunk:
     """Section 4.2: one chunk of Monte Carlo trials at one set-point, all three controllers."""
     input:
-        network=upstream("montecarlo", "rbf", "network"),
-        manifests=upstream_manifests("montecarlo"),
-        lib=lib("montecarlo_chunk"),
+        unpack(job_input("montecarlo_chunk")),
     output:
-        chunk="results/montecarlo/{key}/sp{sp}/chunk{chunk}.npz",
+        **JOBS["montecarlo_chunk"]["output"],
     params:
         record=record("montecarlo"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/montecarlo_chunk/{key}/sp{sp}_chunk{chunk}.log",
+        JOBS["montecarlo_chunk"]["log"],
     benchmark:
         "results/benchmarks/montecarlo_chunk/{key}/sp{sp}_chunk{chunk}.tsv"
     resources:
         mem_mb=2000,
         runtime=30,
     script:
-        "../scripts/montecarlo_chunk.py"
+        job_script("montecarlo_chunk")
 
 
 rule montecarlo_gather:
     """All trials in one table (each chunk checked), and the Fig. 5 bands pooled over chunks."""
     input:
-        chunks=mc_chunk_files,
-        lib=lib("montecarlo_gather"),
+        unpack(job_input("montecarlo_gather")),
     output:
-        **stage_outputs("montecarlo"),
+        **JOBS["montecarlo_gather"]["output"],
     params:
         record=record("montecarlo"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/montecarlo_gather/{key}.log",
+        JOBS["montecarlo_gather"]["log"],
     script:
-        "../scripts/montecarlo_gather.py"
+        job_script("montecarlo_gather")

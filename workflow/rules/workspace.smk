@@ -1,14 +1,14 @@
 rule workspace:
     """Fig. 1b: the desired positions, half training / half held-out."""
     input:
-        lib=lib("workspace"),
+        unpack(job_input("workspace")),
     output:
-        **stage_outputs("workspace"),
+        **JOBS["workspace"]["output"],
     params:
         record=record("workspace"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/workspace/{key}.log",
+        JOBS["workspace"]["log"],
     script:
-        "../scripts/workspace.py"
+        job_script("workspace")

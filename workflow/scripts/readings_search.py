@@ -13,6 +13,7 @@ import yaml
 
 from pdnstudy import readings as R
 from pdnstudy.io import get_logger, read_csv, write_json
+from pdnstudy.layout import stage_path
 from pdnstudy.readings_dag import json_reading, reading_valid, restrict_space, without_variants
 from pdnstudy.verify import check_inputs
 
@@ -21,9 +22,10 @@ log = get_logger(sm.log[0])
 rows, settings = sm.params.rows, sm.params.settings
 space = restrict_space(yaml.safe_load(Path(sm.input.space).read_text()), sm.params.settings["axes"])
 cfg = without_variants(json.loads(Path(sm.input.cfg).read_text()))  # the snapshot leaves them out
+paths = [stage_path("audit", r["audit_key"], "audit") for r in rows]  # inputs: these or their batches' markers
 for key in {r["audit_key"] for r in rows}:
-    check_inputs(sm.input.audits, {"audit": key})
-audits = {r["reading_id"]: read_csv(p) for r, p in zip(rows, sm.input.audits, strict=True)}
+    check_inputs(paths, {"audit": key})
+audits = {r["reading_id"]: read_csv(p) for r, p in zip(rows, paths, strict=True)}
 empty = pd.DataFrame(columns=["claim_id", "verdict", "kind"])
 design = {r["reading_id"]: audits[r["reading_id"]] for r in rows if r["role"] != "search"}
 start_id = R.best_reading(design)

@@ -6,3 +6,4 @@ rerun-incomplete: true      # a job cut off by an interruption is rerun, never t
 show-failed-logs: false     # a failed job prints one line; its traceback stays in its rule log (named in the error)
 keep-going: false           # stop at the first failing job (the audit needs every stage)
 printshellcmds: true
+force-use-threads: true     # `run:` jobs (config snapshots, copies) in a thread, not a fresh Snakemake process (~3 s each)
