@@ -23,13 +23,35 @@ right-hand side is plain-float Python (``math``), the fastest per-call form
 for scipy; it is timed (best of 3) on a handful of trajectories and extrapolated
 to trajectory-steps per second (the cost is linear in the number of trajectories).
 
+Second part, old vs new: the simulator against its frozen pre-speed-up copy
+(``tests/reference_simulate.py``), in the same process, on the typical uses of the
+pipeline's stages (nominal plant and gains from the config; set-points and gains drawn
+from a fixed seed):
+
+* calibration: 25 points x 256 candidate gains (N = 6400), PD, nominal plant, 5 s;
+* Monte Carlo: 200 perturbed plants (per-trajectory coefficients) x 3 controllers
+  (N = 600, laws pd / tanh / pd), 3 s, ``band_groups=3``;
+* tracking: N = 3 (pd / tanh / pd), 25 s (10000 samples), a 200-segment schedule
+  with per-segment gains, starting at rest off the origin, ``record=True``;
+* disturbance: N = 3, 6 s with a 6 N m pulse on joint 2 (``disturbance_Nm``), ``record=True``;
+* regulation: N = 3, 5 s, ``record=True``.
+
+Each case is timed best of ``--repeats`` (old and new interleaved) and its outputs are
+checked bit for bit (``np.array_equal``, NaN-aware) before the ratio old / new is printed.
+``--quick`` shortens every horizon 10x (a smoke run); ``--part speedup`` skips the
+solve_ivp / numba part.
+
 The last line printed is machine-readable:
-``RESULT steps_per_s_N600=<float> steps_per_s_N6000=<float> solve_ivp_steps_per_s=<float>``
+``RESULT calibration_speedup=<float> montecarlo_speedup=<float> tracking_speedup=<float>``
+(the first part prints its own line before it:
+``RESULT steps_per_s_N600=<float> steps_per_s_N6000=<float> solve_ivp_steps_per_s=<float>``).
 """
 
 from __future__ import annotations
 
+import argparse
 import math
+import sys
 import time
 from pathlib import Path
 
@@ -41,7 +63,11 @@ from pdnstudy import model as M
 from pdnstudy import simulate as S
 from pdnstudy.config import nominal_coefficients
 
-CONFIG = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
+REPO = Path(__file__).resolve().parents[1]
+CONFIG = REPO / "config" / "config.yaml"
+sys.path.insert(0, str(REPO / "tests"))
+
+from reference_simulate import reference_simulate  # noqa: E402  (the frozen pre-speed-up simulator)
 
 H = 0.0025
 T_END = 3.0
@@ -201,7 +227,117 @@ def bench_numba(n: int, rng: np.random.Generator):
     return n * N_SAMPLES / min(times), min(times)
 
 
+# --------------------------------------------------------------- old vs new
+
+def stage_cases(quick: bool = False) -> dict:
+    """``{name: kwargs of simulate}`` for the typical uses of the pipeline's stages."""
+    cfg = yaml.safe_load(CONFIG.read_text())
+    nominal = nominal_coefficients(cfg)
+    rng = np.random.default_rng(SEED)
+    c = cfg["controllers"]
+    pd_kp, tanh_kp = np.array(c["pd"]["kp"]), np.array(c["tanh"]["kp"])
+    pd_kv, tanh_kv = pd_kp * c["pd"]["rho"], tanh_kp * c["tanh"]["rho"]
+    scale = 10 if quick else 1
+    common = dict(sample_period_s=H, tau_max_Nm=cfg["plant"]["tau_max_Nm"], saturate=False,
+                  settling_band=cfg["metrics"]["settling_band"],
+                  settling_min_step_deg=cfg["metrics"]["settling_min_step_deg"])
+
+    # calibration: P points x M candidate gains, one trajectory each
+    p_, m_ = 25, 256
+    q_des = np.repeat(np.deg2rad(rng.uniform([-70.0, 50.0], [10.0, 150.0], (p_, 2))), m_, axis=0)
+    kp = np.exp(rng.uniform(np.log([20.0, 1.0]), np.log([400.0, 30.0]), (p_ * m_, 2)))
+    calib = dict(plant=nominal, nominal=nominal, law="pd",
+                 schedule=S.Schedule(np.array([0]), q_des[None], kp[None], (kp * c["pd"]["rho"])[None]),
+                 t_end_s=5.0 / scale, **common)
+
+    # Monte Carlo: 200 perturbed plants x (PD, Tanh, PDN)
+    n = 200
+    plants = M.perturbed(nominal, truncated_normal_factors(n, rng))
+    plant3 = M.Coefficients.from_stacked(np.tile(plants.stacked(), (3, 1)), nominal.gravity_mps2)
+    pdn_kp = np.array([180.0, 7.1])
+    kp3 = np.concatenate([np.tile(pd_kp, (n, 1)), np.tile(tanh_kp, (n, 1)), np.tile(pdn_kp, (n, 1))])
+    kv3 = np.concatenate([np.tile(pd_kv, (n, 1)), np.tile(tanh_kv, (n, 1)),
+                          np.tile(pdn_kp * c["pdn"]["rho"], (n, 1))])
+    mc = dict(plant=plant3, nominal=nominal, law=["pd"] * n + ["tanh"] * n + ["pd"] * n,
+              schedule=S.Schedule(np.array([0]), Q_DES[None, None, :], kp3[None], kv3[None]),
+              t_end_s=3.0 / scale, band_groups=3, **common)
+
+    # tracking: 200 set-points held 50 samples each, PDN gains per segment
+    n_seg, per = 200, 50 // (5 if quick else 1)
+    targets = np.deg2rad(rng.uniform([-70.0, 50.0], [10.0, 150.0], (n_seg, 2)))
+    seg_kp = np.stack([np.tile(pd_kp, (n_seg, 1)), np.tile(tanh_kp, (n_seg, 1)),
+                       np.exp(rng.uniform(np.log([20.0, 1.0]), np.log([400.0, 30.0]), (n_seg, 2)))], 1)
+    seg_kv = seg_kp * np.array([c["pd"]["rho"], c["tanh"]["rho"], c["pdn"]["rho"]])
+    sched = S.Schedule(np.arange(n_seg) * per, np.repeat(targets[:, None], 3, 1), seg_kp, seg_kv)
+    laws3 = ["pd", "tanh", "pd"]
+    three = S.Schedule(np.array([0]), np.repeat(Q_DES[None, None], 3, 1),
+                       np.stack([pd_kp, tanh_kp, pdn_kp])[None],
+                       np.stack([pd_kv, tanh_kv, pdn_kp * c["pdn"]["rho"]])[None])
+    tracking = dict(plant=nominal, nominal=nominal, law=laws3, schedule=sched, t_end_s=n_seg * per * H,
+                    q0_rad=tuple(targets[-1]), record=True, **common)
+
+    d = cfg["disturbance"]
+    t_dist = d["horizon_s"] / scale
+    pulse = S.Pulse(d["joint"] - 1, d["torque_Nm"], d["start_s"] / scale, d["duration_s"])
+    disturbance = dict(plant=nominal, nominal=nominal, law=laws3, schedule=three, t_end_s=t_dist, record=True,
+                       disturbance_Nm=S.disturbance_samples([pulse], int(round(t_dist / H)), H), **common)
+    regulation = dict(plant=nominal, nominal=nominal, law=laws3, schedule=three, t_end_s=5.0 / scale,
+                      record=True, **common)
+    return {"calibration": calib, "montecarlo": mc, "tracking": tracking, "disturbance": disturbance,
+            "regulation": regulation}
+
+
+def identical(a: S.SimResult, b: S.SimResult) -> bool:
+    """Every array of two SimResults equal bit for bit (NaN-aware), with the same dtype and shape."""
+    same = lambda x, y: (x is None and y is None) or (  # noqa: E731
+        x is not None and y is not None and x.dtype == y.dtype and x.shape == y.shape
+        and np.array_equal(x, y, equal_nan=x.dtype.kind == "f"))
+    fields = ("saturated_samples", "t_s", *S.SERIES_FIELDS, *S.BAND_FIELDS)
+    return (a.metrics.keys() == b.metrics.keys() and all(same(a.metrics[k], b.metrics[k]) for k in a.metrics)
+            and all(same(getattr(a, f), getattr(b, f)) for f in fields))
+
+
+def bench_speedups(repeats: int, quick: bool) -> dict:
+    print(f"old (tests/reference_simulate.py) vs new (pdnstudy.simulate), best of {repeats}, interleaved")
+    print(f"{'case':<14}{'N':>6}{'samples':>9}{'old [s]':>10}{'new [s]':>10}{'speedup':>9}  identical")
+    speedups = {}
+    for name, kw in stage_cases(quick).items():
+        t_old, t_new = [], []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            old = reference_simulate(**kw)
+            t1 = time.perf_counter()
+            new = S.simulate(**kw)
+            t2 = time.perf_counter()
+            t_old.append(t1 - t0)
+            t_new.append(t2 - t1)
+        same = identical(old, new)
+        if not same:
+            raise SystemExit(f"{name}: the new simulator's output differs from the frozen reference")
+        speedups[name] = min(t_old) / min(t_new)
+        n = old.saturated_samples.size
+        print(f"{name:<14}{n:>6}{int(round(kw['t_end_s'] / H)):>9}{min(t_old):>10.3f}{min(t_new):>10.3f}"
+              f"{speedups[name]:>8.2f}x  {same}")
+    return speedups
+
+
 def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--part", choices=("all", "throughput", "speedup"), default="all")
+    ap.add_argument("--repeats", type=int, default=REPEATS)
+    ap.add_argument("--quick", action="store_true", help="horizons 10x shorter (smoke run)")
+    args = ap.parse_args()
+    if args.part in ("all", "throughput"):
+        throughput()
+    if args.part in ("all", "speedup"):
+        sp = bench_speedups(args.repeats, args.quick)
+        print(" ".join(f"{k}_speedup={v:.3f}" for k, v in sp.items() if k not in ("calibration", "montecarlo",
+                                                                                   "tracking")))
+        print(f"RESULT calibration_speedup={sp['calibration']:.3f} montecarlo_speedup={sp['montecarlo']:.3f} "
+              f"tracking_speedup={sp['tracking']:.3f}")
+
+
+def throughput() -> None:
     rng = np.random.default_rng(SEED)
     t_all = time.perf_counter()
     sps600, best600 = bench_simulator(600, rng)

@@ -450,3 +450,109 @@ def test_nominal_gravity_compensation_is_the_models_gravity(table1):
                      sample_period_s=H, q0_rad=q0, record=True)
     np.testing.assert_array_equal(res.tau_Nm[0, 0], M.gravity_torque(c, q0))
     np.testing.assert_allclose(res.q_rad[-1, 0], q0, rtol=0, atol=1e-12)  # exact compensation: no motion
+
+
+# ------------------------------------------- bit identity with the frozen reference
+# tests/reference_simulate.py is the simulator as it was before the speed-up (frozen, never
+# edited): the optimized loop must return the very same bits, array for array.
+def _bit_identity_cases(table1):
+    rng = np.random.default_rng(20261214)
+    tau_max = [100.0, 10.0]    # below the first PD torques at (-40, 120) deg: clips
+    kp_any = lambda n: np.exp(rng.uniform(np.log([20.0, 1.0]), np.log([400.0, 30.0]), (n, 2)))  # noqa: E731
+    q_any = lambda n: np.deg2rad(rng.uniform([-70.0, 50.0], [10.0, 150.0], (n, 2)))  # noqa: E731
+    plants = M.perturbed(table1, rng.uniform(0.85, 1.15, (9, 12)))
+    blocks = ["pd"] * 3 + ["tanh"] * 3 + ["pd"] * 3
+    mc_kp = np.repeat(np.stack([PD_KP, TANH_KP, [180.0, 7.1]]), 3, 0)
+    mc_kv = np.repeat(np.stack([PD_KV, TANH_KV, [54.0, 3.2]]), 3, 0)
+    kp8 = kp_any(8)
+    seg_kp = np.stack([np.tile(PD_KP, (20, 1)), np.tile(TANH_KP, (20, 1)), kp_any(20)], 1)
+    kp4 = kp_any(4)
+    three = S.Schedule(np.array([0]), np.repeat(Q_DES[None, None], 3, 1), np.stack([PD_KP, TANH_KP, PD_KP])[None],
+                       np.stack([PD_KV, TANH_KV, PD_KV])[None])
+    return {
+        "calibration":    # nominal plant, pd, per-trajectory set-points and gains
+            dict(plant=table1, nominal=table1, law="pd", t_end_s=1.0,
+                 schedule=S.Schedule(np.array([0]), q_any(8)[None], kp8[None], (kp8 * [0.3, 0.45])[None])),
+        "montecarlo":     # per-trajectory plants, pd/tanh/pd blocks, band_groups
+            dict(plant=plants, nominal=table1, law=blocks, t_end_s=1.0, band_groups=3,
+                 schedule=S.Schedule(np.array([0]), Q_DES[None, None], mc_kp[None], mc_kv[None])),
+        "plant_gravity":  # the plant's own g(q) as the model, interleaved laws, 4 substeps, groups of 1
+            dict(plant=plants, nominal=plants, law=["pd", "tanh", "tanh"] * 3, t_end_s=0.5, substeps=4,
+                 record=True, band_groups=9,
+                 schedule=S.Schedule(np.array([0]), Q_DES[None, None], mc_kp[None], mc_kv[None])),
+        "tracking":       # 20 segments, per-segment gains, a moving start, record
+            dict(plant=table1, nominal=table1, law=["pd", "tanh", "pd"], t_end_s=1.0, record=True,
+                 q0_rad=(-0.3, 1.2), qdot0_rad_s=(0.4, -0.7),
+                 schedule=S.Schedule(np.arange(20) * 20, np.repeat(q_any(20)[:, None], 3, 1), seg_kp,
+                                     seg_kp * [[0.3, 0.45], [0.65, 0.65], [0.3, 0.45]])),
+        "saturation":     # tanh, tight limits, record
+            dict(plant=table1, nominal=table1, law="tanh", t_end_s=0.5, record=True, saturate=True,
+                 tau_max_Nm=[60.0, 4.0], schedule=S.constant_schedule(q_any(4), kp4 * 3, kp4)),
+        "saturation_mc":  # per-trajectory plants, mixed laws, 4 substeps
+            dict(plant=plants, nominal=table1, law=blocks, t_end_s=0.5, saturate=True, tau_max_Nm=tau_max,
+                 substeps=4, schedule=S.Schedule(np.array([0]), Q_DES[None, None], mc_kp[None], mc_kv[None])),
+        "disturbance":    # a torque pulse on joint 2, record
+            dict(plant=table1, nominal=table1, law=["pd", "tanh", "pd"], t_end_s=1.0, record=True, schedule=three,
+                 disturbance_Nm=S.disturbance_samples([S.Pulse(1, 6.0, 0.3, 0.15)], 400, H)),
+        "broadcast":      # one set-point and gain pair broadcast to n_traj trajectories
+            dict(plant=table1, nominal=table1, law="pd", t_end_s=0.5, n_traj=4, band_groups=2,
+                 schedule=S.constant_schedule(Q_DES, PD_KP, PD_KV)),
+    }
+
+
+def assert_bit_identical(new: S.SimResult, old: S.SimResult):
+    assert new.metrics.keys() == old.metrics.keys()
+    pairs = [(f"metrics.{k}", new.metrics[k], old.metrics[k]) for k in old.metrics]
+    pairs += [(f, getattr(new, f), getattr(old, f)) for f in ("saturated_samples", "t_s", *S.SERIES_FIELDS,
+                                                               *S.BAND_FIELDS)]
+    for name, a, b in pairs:
+        assert (a is None) == (b is None), name
+        if b is not None:
+            assert a.dtype == b.dtype and a.shape == b.shape, name
+            assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f"), f"{name} differs from the frozen reference"
+
+
+BIT_IDENTITY_CASES = ("calibration", "montecarlo", "plant_gravity", "tracking", "saturation", "saturation_mc",
+                      "disturbance", "broadcast")
+
+
+@pytest.mark.parametrize("case", BIT_IDENTITY_CASES)
+def test_simulate_is_bit_identical_to_the_frozen_reference(case, table1):
+    from reference_simulate import reference_simulate
+
+    kw = dict(_bit_identity_cases(table1)[case], sample_period_s=H)
+    old = reference_simulate(**kw)
+    assert_bit_identical(S.simulate(**kw), old)
+    # the case exercises what it says (a comparison of idle or trivial runs would prove little)
+    assert np.max(np.abs(old.metrics["e_initial_deg"] - old.metrics["e_final_deg"])) > 1.0
+    if kw.get("saturate"):
+        assert old.saturated_samples.any()
+    if case == "montecarlo":   # unsettled joints: NaN settling times are compared too
+        assert np.isnan(old.metrics["Ts_s"]).any() and not np.isnan(old.metrics["Ts_s"]).all()
+
+
+def test_bit_identity_check_sees_a_one_ulp_change(table1):
+    """The comparison above is exact: one ulp in one gain changes the result it compares."""
+    from reference_simulate import reference_simulate
+
+    kw = dict(plant=table1, nominal=table1, law="pd", t_end_s=0.25, sample_period_s=H)
+    old = reference_simulate(schedule=S.constant_schedule(Q_DES, PD_KP, PD_KV), **kw)
+    new = S.simulate(schedule=S.constant_schedule(Q_DES, np.nextafter(PD_KP, np.inf), PD_KV), **kw)
+    with pytest.raises(AssertionError, match="differs from the frozen reference"):
+        assert_bit_identical(new, old)
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")
+def test_divergence_message_is_the_frozen_references(table1):
+    from reference_simulate import reference_simulate
+
+    kp = np.array([[157.0, 6.3], [-1e6, -1e4], [157.0, 6.3]])
+    kv = np.array([[47.1, 2.8], [-1e4, -1e3], [47.1, 2.8]])
+    kw = dict(plant=table1, nominal=table1, law="pd", schedule=S.constant_schedule(Q_DES, kp, kv), t_end_s=1.0,
+              sample_period_s=H)
+    with np.errstate(all="ignore"):
+        with pytest.raises(S.SimulationDiverged) as old:
+            reference_simulate(**kw)
+        with pytest.raises(S.SimulationDiverged) as new:
+            S.simulate(**kw)
+    assert str(new.value) == str(old.value) and "trajectory 1" in str(new.value)

@@ -100,37 +100,52 @@ class StreamingMetrics:
 
     ``update(k, err_rad, qdot_rad_s, tau_Nm)`` takes per-joint lists/arrays of
     shape ``(2, N)`` for sample ``k`` (called for k = 0, 1, ..., K in order).
+    It keeps ``tau_Nm`` of the last sample as given (the caller must not change it
+    afterwards) and copies the rest into arrays of its own: after sample 0 it allocates
+    nothing (the caller may reuse its error and velocity buffers).
     """
 
     def __init__(self, n: int, sample_period_s: float, settling_band: float, min_step_deg: float = 1.0):
         self.n, self.h, self.band = n, float(sample_period_s), float(settling_band)
         self.min_step_deg = float(min_step_deg)
         self.k_last = -1
+        rows = lambda dtype=float: np.empty((2, n), dtype)  # noqa: E731
+        self.e_last, self.f_last, self.p_last = rows(), np.empty(n), np.empty(n)
+        self._rad2deg = np.asarray(RAD2DEG)     # a 0-d array: faster in a ufunc than a float, same value
+        self._abs_e, self._abs_w, self._abs_tau, self._tmp, self._mask = rows(), rows(), rows(), rows(), rows(bool)
 
     def update(self, k, err_rad, qdot_rad_s, tau_Nm):
-        e = np.asarray(err_rad) * RAD2DEG          # (2, N)
-        wd = np.abs(np.asarray(qdot_rad_s)) * RAD2DEG
-        tau = np.asarray(tau_Nm)
-        f = e[0] * e[0] + e[1] * e[1]
-        p = np.abs(tau[0] * qdot_rad_s[0] + tau[1] * qdot_rad_s[1])
+        e = np.multiply(err_rad, self._rad2deg, out=self.e_last)   # (2, N), degrees
+        tau = self.tau_last = np.asarray(tau_Nm)
+        tmp, mask = self._tmp, self._mask
+        np.multiply(e, e, out=tmp)
+        f = np.add(tmp[0], tmp[1], out=self.f_last)               # ‖q̃‖²
+        np.multiply(tau, qdot_rad_s, out=tmp)
+        p = np.abs(np.add(tmp[0], tmp[1], out=self.p_last), out=self.p_last)   # |τ · q̇|
+        abs_e = np.abs(e, out=self._abs_e)
+        abs_w = np.abs(qdot_rad_s, out=self._abs_w)
+        abs_tau = np.abs(tau, out=self._abs_tau)
         if k == 0:
             self.e0 = e.copy()
-            self.thresh = self.band * np.maximum(np.abs(e), self.min_step_deg)
+            self.thresh = self.band * np.maximum(abs_e, self.min_step_deg)
             self.sign0 = np.sign(e)
-            self.f0, self.sum_f = f, f.copy()
-            self.p0, self.sum_p = p, p.copy()
-            self.tau_peak = tau.copy()
-            self.wmax = wd
-            self.last_out = np.where(np.abs(e) > self.thresh, 0, -1)
+            self.f0, self.sum_f = f.copy(), f.copy()
+            self.p0, self.sum_p = p.copy(), p.copy()
+            self.tau_peak, self.abs_tau_peak = tau.copy(), abs_tau.copy()
+            self.abs_w_max = abs_w.copy()
+            self.last_out = np.where(abs_e > self.thresh, 0, -1)
             self.past = -e * self.sign0
+            self.neg_sign0 = -self.sign0    # (-e) sign0 == e (-sign0) exactly: the sign of a product is exact
         else:
             self.sum_f += f
             self.sum_p += p
-            self.tau_peak = np.where(np.abs(tau) > np.abs(self.tau_peak), tau, self.tau_peak)
-            np.maximum(self.wmax, wd, out=self.wmax)
-            self.last_out = np.where(np.abs(e) > self.thresh, k, self.last_out)
-            np.maximum(self.past, -e * self.sign0, out=self.past)
-        self.f_last, self.p_last, self.e_last, self.tau_last = f, p, e, tau
+            np.greater(abs_tau, self.abs_tau_peak, out=mask)    # a larger |τ|: keep the signed sample
+            np.copyto(self.tau_peak, tau, where=mask)
+            np.copyto(self.abs_tau_peak, abs_tau, where=mask)
+            np.maximum(self.abs_w_max, abs_w, out=self.abs_w_max)
+            np.greater(abs_e, self.thresh, out=mask)
+            np.copyto(self.last_out, k, where=mask)
+            np.maximum(self.past, np.multiply(e, self.neg_sign0, out=tmp), out=self.past)
         self.k_last = k
 
     def finalize(self) -> dict:
@@ -150,7 +165,8 @@ class StreamingMetrics:
             "energy_J": energy,
             "tau_peak_Nm": self.tau_peak.T.copy(),
             "tau_final_Nm": self.tau_last.T.copy(),
-            "qdot_max_dps": self.wmax.T.copy(),
+            # max |q̇| then degrees: x -> x * RAD2DEG is monotone, so this is max(|q̇| * RAD2DEG) exactly
+            "qdot_max_dps": (self.abs_w_max * RAD2DEG).T.copy(),
             "Ts_s": ts.T.copy(),
             "settled": settled.T.copy(),
             "overshoot_pct": os_pct.T.copy(),

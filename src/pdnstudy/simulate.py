@@ -29,10 +29,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .controllers import LAWS, pd_torque, saturate_torque, tanh_torque
+from .controllers import LAWS, pd_torque, saturate_torque
 from .io import write_npz
 from .metrics import RAD2DEG, StreamingMetrics
-from .model import Coefficients, gravity_torque
+from .model import Coefficients
 
 
 class SimulationDiverged(RuntimeError):
@@ -223,56 +223,175 @@ def _layout_problem(data: dict) -> str | None:
     return None
 
 
-def _prepare(p: Coefficients) -> tuple:
-    """Plant constants in the form the inner loop uses (gravity folded in)."""
-    f = lambda x: np.asarray(x, float)  # noqa: E731
-    return (f(p.m11_const), f(p.m11_cos), f(p.m12_const), f(p.m12_cos), f(p.m22), f(p.c11), f(p.c12),
-            f(p.c21), p.gravity_mps2 * f(p.g1), p.gravity_mps2 * f(p.g2), f(p.b1), f(p.b2))
+@dataclass(frozen=True)
+class _Plant:
+    """Plant constants of eq. (1) in the form the inner loop uses (see ``_prepare``).
 
-
-def _accel(k, q1, q2, w1, w2, tau1, tau2):
-    """q̈ of eq. (1) for component arrays, with an explicit 2x2 inverse.
-
-    ``k`` is ``_prepare(plant)``. ``C q̇ = [-s2 w2 (c11 w1 + c12 w2), c21 s2 w1²]`` (Table 1).
+    Scalars (one plant) or ``(N,)`` arrays (one plant per trajectory); ``coriolis``
+    ``[c11, c12]`` and ``friction`` ``[b1, b2]`` are ``(2, N)`` rows that multiply q̇.
     """
-    m11c, m11k, m12c, m12k, m22, c11, c12, c21, gg1, gg2, b1, b2 = k
-    s2, c2 = np.sin(q2), np.cos(q2)
-    m11 = m11c + m11k * c2
-    m12 = m12c + m12k * c2
-    g2 = gg2 * np.sin(q1 + q2)
-    r1 = tau1 + s2 * w2 * (c11 * w1 + c12 * w2) - gg1 * np.sin(q1) - g2 - b1 * w1
-    r2 = tau2 - c21 * s2 * w1 * w1 - g2 - b2 * w2
-    inv = 1.0 / (m11 * m22 - m12 * m12)
-    return (m22 * r1 - m12 * r2) * inv, (m11 * r2 - m12 * r1) * inv
+
+    m11_const: np.ndarray
+    m11_cos: np.ndarray
+    m12_const: np.ndarray
+    m12_cos: np.ndarray
+    m22: np.ndarray
+    coriolis: np.ndarray
+    c21: np.ndarray
+    gg1: np.ndarray          # gravity_mps2 * g1
+    gg2: np.ndarray          # gravity_mps2 * g2
+    friction: np.ndarray
 
 
-def _rk4(k, q1, q2, w1, w2, tau1, tau2, dt):
-    """One classical RK4 step of eq. (1) with the torque held constant (``k = _prepare(plant)``)."""
-    a1, b1 = _accel(k, q1, q2, w1, w2, tau1, tau2)
-    hd = 0.5 * dt
-    k2q1, k2q2 = w1 + hd * a1, w2 + hd * b1
-    a2, b2 = _accel(k, q1 + hd * w1, q2 + hd * w2, k2q1, k2q2, tau1, tau2)
-    k3q1, k3q2 = w1 + hd * a2, w2 + hd * b2
-    a3, b3 = _accel(k, q1 + hd * k2q1, q2 + hd * k2q2, k3q1, k3q2, tau1, tau2)
-    k4q1, k4q2 = w1 + dt * a3, w2 + dt * b3
-    a4, b4 = _accel(k, q1 + dt * k3q1, q2 + dt * k3q2, k4q1, k4q2, tau1, tau2)
-    s = dt / 6.0
-    return (
-        q1 + s * (w1 + 2 * k2q1 + 2 * k3q1 + k4q1),
-        q2 + s * (w2 + 2 * k2q2 + 2 * k3q2 + k4q2),
-        w1 + s * (a1 + 2 * a2 + 2 * a3 + a4),
-        w2 + s * (b1 + 2 * b2 + 2 * b3 + b4),
-    )
+def _prepare(p: Coefficients, n: int = 1) -> _Plant:
+    """Plant constants in the form the inner loop uses (gravity folded in, pairs as ``(2, n)`` rows)."""
+    f = lambda x: np.asarray(x, float)  # noqa: E731
+    pair = lambda a, b: np.array(np.broadcast_arrays(f(a), f(b), np.empty(n))[:2])  # noqa: E731
+    return _Plant(f(p.m11_const), f(p.m11_cos), f(p.m12_const), f(p.m12_cos), f(p.m22), pair(p.c11, p.c12),
+                  f(p.c21), p.gravity_mps2 * f(p.g1), p.gravity_mps2 * f(p.g2), pair(p.b1, p.b2))
+
+
+class _Stage:
+    """One RK4 stage buffer, ``(7, N)``, and named views of its rows.
+
+    Rows: q1 + q2 (scratch for the sines), q1, q2, q̇1, q̇2, q̈1, q̈2. So ``state`` =
+    rows 1-4 = (q, q̇) and ``deriv`` = rows 3-6 = (q̇, q̈), its time derivative: an RK4
+    stage ``y + c k`` is one operation on ``(4, N)`` rows.
+    """
+
+    def __init__(self, n: int):
+        z = self.z = np.zeros((7, n))
+        self.state, self.deriv, self.trig_args = z[1:5], z[3:7], z[0:3]
+        self.q12, self.q1, self.q2, self.w1, self.w2, self.a1, self.a2 = z
+        self.q, self.w, self.a = z[1:3], z[3:5], z[5:7]
+
+
+class _Workspace:
+    """Preallocated scratch arrays of the inner loop (nothing is allocated per step)."""
+
+    def __init__(self, plant: _Plant, n: int):
+        self.y, self.a, self.b = _Stage(n), _Stage(n), _Stage(n)   # the state; stages a, b alternate
+        self.sines = np.empty((3, n))      # sin(q1 + q2), sin q1, sin q2 of the stage being evaluated
+        self.sines3 = tuple(self.sines)
+        self.cos2 = np.empty(n)
+        self.mass = np.empty((3, n))       # rows m22, m11, m12 (m22 does not depend on q)
+        self.mass[0] = plant.m22
+        self.m22_m11, (self.m22, self.m11, self.m12) = self.mass[0:2], self.mass
+        self.r, self.pair = np.empty((2, n)), np.empty((2, n))
+        (self.r1, self.r2), (self.pair1, self.pair2) = self.r, self.pair
+        self.row, self.g2, self.inv = np.empty(n), np.empty(n), np.empty(n)
+        self.sum_k, self.term = np.empty((4, n)), np.empty((4, n))
+        # 0-d arrays: a ufunc takes them faster than Python floats (same values)
+        self.one, self.two = np.asarray(1.0), np.asarray(2.0)
+
+
+# The kernels below write every result into a preallocated buffer (the last, positional,
+# argument of a ufunc is its output): at small N the cost of a step is the number of numpy
+# calls, at large N the memory they touch. Each call keeps the operands of the formula in
+# its comment in the formula's order, so the values are those of the formula, bit for bit.
+_mul, _add, _sub = np.multiply, np.add, np.subtract
+
+
+def _trig(st: _Stage, ws: _Workspace) -> None:
+    """``ws.sines`` = sin(q1 + q2), sin q1, sin q2 and ``ws.cos2`` = cos q2 of the stage ``st``."""
+    _add(st.q1, st.q2, st.q12)
+    np.sin(st.trig_args, ws.sines)
+    np.cos(st.q2, ws.cos2)
+
+
+def _accel_into(p: _Plant, st: _Stage, tau, ws: _Workspace) -> None:
+    """q̈ of eq. (1) at the state of stage ``st``, written to ``st.a``, with an explicit 2x2 inverse.
+
+    ``M q̈ = r``, ``r = τ − C q̇ − g − B q̇`` with ``C q̇ = [-s2 w2 (c11 w1 + c12 w2), c21 s2 w1²]``
+    (Table 1); needs ``_trig(st, ws)`` first. ``tau`` is ``(τ1, τ2)``.
+    """
+    mul, add, sub = _mul, _add, _sub
+    s12, s1, s2 = ws.sines3
+    w1, w2, c2 = st.w1, st.w2, ws.cos2
+    m11, m12, r, r1, r2, pair, row, g2, inv = ws.m11, ws.m12, ws.r, ws.r1, ws.r2, ws.pair, ws.row, ws.g2, ws.inv
+    tau1, tau2 = tau
+    mul(p.m11_cos, c2, m11)
+    add(p.m11_const, m11, m11)          # m11 = m11c + m11k cos q2
+    mul(p.m12_cos, c2, m12)
+    add(p.m12_const, m12, m12)          # m12 = m12c + m12k cos q2
+    mul(p.gg2, s12, g2)                 # g2 = g g2 sin(q1 + q2)
+    mul(p.coriolis, st.w, pair)         # [c11 w1, c12 w2]
+    add(ws.pair1, ws.pair2, row)        # c11 w1 + c12 w2
+    mul(s2, w2, r2)
+    mul(r2, row, row)                   # s2 w2 (c11 w1 + c12 w2)
+    add(tau1, row, r1)                  # r1 = τ1 + s2 w2 (c11 w1 + c12 w2)
+    mul(p.gg1, s1, row)
+    sub(r1, row, r1)                    #      − g g1 sin q1
+    sub(r1, g2, r1)                     #      − g2
+    mul(p.c21, s2, row)
+    mul(row, w1, row)
+    mul(row, w1, row)                   # c21 s2 w1 w1
+    sub(tau2, row, r2)                  # r2 = τ2 − c21 s2 w1²
+    sub(r2, g2, r2)                     #      − g2
+    mul(p.friction, st.w, pair)
+    sub(r, pair, r)                     # [r1, r2] −= [b1 w1, b2 w2]
+    mul(m11, ws.m22, inv)
+    mul(m12, m12, row)
+    sub(inv, row, inv)
+    np.divide(ws.one, inv, inv)         # inv = 1 / (m11 m22 − m12²)
+    mul(ws.m22_m11, r, st.a)            # [m22 r1, m11 r2]
+    mul(m12, r2, ws.pair1)
+    mul(m12, r1, ws.pair2)              # [m12 r2, m12 r1]
+    sub(st.a, pair, st.a)
+    mul(st.a1, inv, st.a1)
+    mul(st.a2, inv, st.a2)              # q̈ = [m22 r1 − m12 r2, m11 r2 − m12 r1] inv
+
+
+def _accel(p: _Plant, q1, q2, w1, w2, tau1, tau2):
+    """q̈ of eq. (1) for component arrays ``(N,)`` (``p = _prepare(plant)``): the loop's kernel, once."""
+    n = np.broadcast(q1, q2, w1, w2, tau1, tau2).size
+    ws = _Workspace(p, n)
+    ws.y.state[:] = np.broadcast_arrays(q1, q2, w1, w2)
+    _trig(ws.y, ws)
+    _accel_into(p, ws.y, tuple(np.array(np.broadcast_arrays(tau1, tau2), float)), ws)
+    return ws.y.a1.copy(), ws.y.a2.copy()
+
+
+def _rk4(p: _Plant, tau, dt, ws: _Workspace, trig_ready: bool = False) -> None:
+    """One classical RK4 step of eq. (1) with the torque ``tau`` (2, N) held constant.
+
+    The state ``y = ws.y.state`` = (q1, q2, q̇1, q̇2) is advanced in place: ``k_i`` is
+    the derivative at stage ``i``, ``y_2 = y + dt/2 k1``, ``y_3 = y + dt/2 k2``,
+    ``y_4 = y + dt k3`` and ``y ← y + dt/6 (k1 + 2 k2 + 2 k3 + k4)``, summed in that order.
+    ``trig_ready``: ``_trig(ws.y, ws)`` was already done (for the control law).
+    """
+    y, total, term, tau = ws.y.state, ws.sum_k, ws.term, tuple(tau)
+    half, full, sixth = np.asarray(0.5 * dt), np.asarray(dt), np.asarray(dt / 6.0)
+
+    def stage(st, coef, k_prev):                 # st = y + coef k_prev, then its derivative
+        _mul(coef, k_prev, st.state)
+        _add(y, st.state, st.state)
+        _trig(st, ws)
+        _accel_into(p, st, tau, ws)
+
+    if not trig_ready:
+        _trig(ws.y, ws)
+    _accel_into(p, ws.y, tau, ws)                # k1 = ws.y.deriv
+    stage(ws.a, half, ws.y.deriv)                # k2 = ws.a.deriv
+    _mul(ws.two, ws.a.deriv, total)
+    _add(ws.y.deriv, total, total)               # k1 + 2 k2
+    stage(ws.b, half, ws.a.deriv)                # k3 = ws.b.deriv
+    _mul(ws.two, ws.b.deriv, term)
+    _add(total, term, total)                     # + 2 k3
+    stage(ws.a, full, ws.b.deriv)                # k4 = ws.a.deriv
+    _add(total, ws.a.deriv, total)               # + k4
+    _mul(sixth, total, total)
+    _add(y, total, y)                            # y + dt/6 (k1 + 2 k2 + 2 k3 + k4)
 
 
 def _check_finite(state, k, sample_period_s):
-    total = sum(float(np.sum(x)) for x in state)
-    if math.isfinite(total):
+    """Raise ``SimulationDiverged`` naming the first trajectory whose state (4, N) is not finite."""
+    if math.isfinite(state.sum()):
         return
-    bad = ~np.isfinite(np.stack(state))
+    bad = ~np.isfinite(state)
     if not bad.any():
         return  # the sum overflowed but every entry is finite
-    traj = int(np.flatnonzero(bad.any(axis=(0, 1)) if bad.ndim == 3 else bad.any(axis=0))[0])
+    traj = int(np.flatnonzero(bad.any(axis=0))[0])
     raise SimulationDiverged(f"trajectory {traj} became non-finite at t = {k * sample_period_s:.4f} s")
 
 
@@ -327,9 +446,11 @@ def simulate(
     if band_groups is not None and n % band_groups:
         raise ValueError(f"band_groups = {band_groups} must divide N = {n}")
 
-    # joint-major state
-    q = [np.full(n, float(q0_rad[0])), np.full(n, float(q0_rad[1]))]
-    w = [np.full(n, float(qdot0_rad_s[0])), np.full(n, float(qdot0_rad_s[1]))]
+    plant_k, model = _prepare(plant, n), _prepare(nominal)
+    ws = _Workspace(plant_k, n)
+    y, q, w, sines = ws.y.state, ws.y.q, ws.y.w, ws.sines   # the state, joint-major: (q1, q2, q̇1, q̇2)
+    q[0], q[1] = float(q0_rad[0]), float(q0_rad[1])
+    w[0], w[1] = float(qdot0_rad_s[0]), float(qdot0_rad_s[1])
     seg_starts = list(np.asarray(schedule.start_sample)) + [n_samples + 1]
     seg = -1
 
@@ -339,53 +460,61 @@ def simulate(
 
     acc = StreamingMetrics(n, h, settling_band, settling_min_step_deg)
     saturated = np.zeros(n, dtype=np.int64)
-    series = [] if record else None
+    err, g_nom = np.empty((2, n)), np.empty((2, n))
+    law_in = np.empty((2, 2, n)) if any_tanh else None    # the law's inputs where it is Tanh
+    pd_mask = ~tanh_mask
+    if disturbance_Nm is not None:
+        dist, tau_plant = np.asarray(disturbance_Nm, float)[:, :, None], np.empty((2, n))  # (K, 2, 1)
+    if record:
+        series = np.empty((n_samples + 1, 8, n))          # q1 q2 q̇1 q̇2 τ1 τ2 qd1 qd2 per sample
     if band_groups:
         mean_b = np.empty((n_samples + 1, band_groups, 2))
         sd_b = np.empty_like(mean_b)
+        err_deg = np.empty((2, n))
     dt = h / substeps
-    plant_k = _prepare(plant)
     for k in range(n_samples + 1):
         if k == seg_starts[seg + 1]:
             seg += 1
             q_des, kp, kv = segment(seg)
-        e = [q_des[0] - q[0], q_des[1] - q[1]]
-        g_nom = gravity_torque(nominal, np.stack(q, -1))  # every law compensates with the nominal model
-        tau = []
-        for j in (0, 1):
-            args = (e[j], w[j], kp[j], kv[j], g_nom[:, j])
-            if all_tanh:
-                tau.append(tanh_torque(*args))
-            elif any_tanh:
-                tau.append(np.where(tanh_mask, tanh_torque(*args), pd_torque(*args)))
-            else:
-                tau.append(pd_torque(*args))
+        np.subtract(q_des, q, out=err)
+        _trig(ws.y, ws)                   # sines of the state: for g_nom here and the first RK4 stage
+        # every law compensates with the nominal model, g = [gg1 sin q1 + g2, g2], g2 = gg2 sin(q1 + q2)
+        np.multiply(model.gg2, sines[0], out=g_nom[1])
+        np.multiply(model.gg1, sines[1], out=g_nom[0])
+        np.add(g_nom[0], g_nom[1], out=g_nom[0])
+        e_in, w_in = err, w               # PD and PDN, eq. (5), (8)
+        if all_tanh:                      # Tanh, eq. (18): the PD law on tanh(q̃), tanh(q̇)
+            e_in, w_in = np.tanh(err, out=law_in[0]), np.tanh(w, out=law_in[1])
+        elif any_tanh:                    # the same on the Tanh trajectories only
+            e_in, w_in = law_in
+            np.tanh(err, out=e_in, where=tanh_mask)
+            np.tanh(w, out=w_in, where=tanh_mask)
+            np.copyto(e_in, err, where=pd_mask)
+            np.copyto(w_in, w, where=pd_mask)
+        tau = pd_torque(e_in, w_in, kp, kv, g_nom)
         if saturate:
-            (tau1, clip1), (tau2, clip2) = (saturate_torque(tau[j], tau_max[j]) for j in (0, 1))
-            saturated += clip1 | clip2
-            tau = [tau1, tau2]
-        acc.update(k, e, w, tau)
+            tau, clipped = saturate_torque(tau, tau_max)
+            saturated += clipped[0] | clipped[1]
+        acc.update(k, err, w, tau)
         if record:
-            series.append((q[0].copy(), q[1].copy(), w[0].copy(), w[1].copy(), tau[0], tau[1], q_des[0], q_des[1]))
+            series[k, 0:4] = y
+            series[k, 4:6] = tau
+            series[k, 6:8] = q_des
         if band_groups:
-            ed = np.stack(e).reshape(2, band_groups, -1) * RAD2DEG
+            ed = np.multiply(err, RAD2DEG, out=err_deg).reshape(2, band_groups, -1)
             mean_b[k] = ed.mean(axis=2).T
             sd_b[k] = ed.std(axis=2, ddof=1 if ed.shape[2] > 1 else 0).T
         if k == n_samples:
             break
-        t1, t2 = tau
         if disturbance_Nm is not None:
-            t1, t2 = t1 + disturbance_Nm[k, 0], t2 + disturbance_Nm[k, 1]
-        q1, q2, w1, w2 = q[0], q[1], w[0], w[1]
-        for _ in range(substeps):
-            q1, q2, w1, w2 = _rk4(plant_k, q1, q2, w1, w2, t1, t2, dt)
-        q, w = [q1, q2], [w1, w2]
-        _check_finite((q1, q2, w1, w2), k + 1, h)
+            tau = np.add(tau, dist[k], out=tau_plant)
+        for i in range(substeps):
+            _rk4(plant_k, tau, dt, ws, trig_ready=i == 0)
+        _check_finite(y, k + 1, h)
 
     result = SimResult(metrics=acc.finalize(), saturated_samples=saturated)
     if record:
-        arr = np.array(series)  # (K+1, 8, N)
-        pair = lambda i: np.moveaxis(arr[:, i:i + 2, :], 1, 2)  # noqa: E731
+        pair = lambda i: np.moveaxis(series[:, i:i + 2, :], 1, 2)  # noqa: E731
         result.t_s = np.arange(n_samples + 1) * h
         result.q_rad, result.qdot_rad_s, result.tau_Nm, result.q_des_rad = pair(0), pair(2), pair(4), pair(6)
     if band_groups:
