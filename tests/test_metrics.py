@@ -200,3 +200,27 @@ def test_constraint_margins_flip_when_tightened():
     m2 = dict(m, Ts_s=np.array([[np.nan, ts[1]]]))
     out = MT.constraint_margins(m2, dict(ok, settling_s=1e9))
     assert out["margin_settling_s"][0, 0] == -np.inf and out["feasible"].tolist() == [False]
+
+
+def test_streaming_metrics_bit_identical_to_the_frozen_reference():
+    """The buffered StreamingMetrics equals the pre-speed-up one (tests/reference_simulate.py) bit for bit,
+    on rough inputs: ties in |τ|, zero errors, NaN and infinite velocities, torques that change sign."""
+    from reference_simulate import StreamingMetrics as Frozen
+
+    rng = np.random.default_rng(7)
+    k_, n = 60, 5
+    err = rng.normal(0.0, 0.3, (k_, 2, n))
+    err[:, 0, 1] = 0.0                                   # a joint with no error at all (sign0 = 0)
+    qdot = rng.normal(0.0, 2.0, (k_, 2, n))
+    qdot[30:, 1, 2] = np.nan                             # NaN from sample 30 on
+    qdot[40, 0, 3] = np.inf
+    tau = rng.choice([-3.0, -1.5, 1.5, 3.0], (k_, 2, n))   # many |τ| ties, both signs
+    new, old = MT.StreamingMetrics(n, H, 0.05), Frozen(n, H, 0.05)
+    for k in range(k_):
+        new.update(k, err[k], qdot[k], tau[k])
+        old.update(k, list(err[k]), list(qdot[k]), list(tau[k]))
+    a, b = new.finalize(), old.finalize()
+    assert a.keys() == b.keys()
+    for key in b:
+        assert a[key].dtype == b[key].dtype and np.array_equal(a[key], b[key], equal_nan=True), key
+    assert np.isnan(a["qdot_max_dps"][2, 1]) and np.isinf(a["qdot_max_dps"][3, 0])

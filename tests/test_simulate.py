@@ -556,3 +556,15 @@ def test_divergence_message_is_the_frozen_references(table1):
         with pytest.raises(S.SimulationDiverged) as new:
             S.simulate(**kw)
     assert str(new.value) == str(old.value) and "trajectory 1" in str(new.value)
+
+
+@pytest.mark.parametrize("n, groups", [(12, 3), (12, 12), (7, 1), (600, 3)])
+def test_group_bands_are_numpys_mean_and_std_bit_for_bit(n, groups):
+    err = np.random.default_rng(n + groups).normal(0.0, 0.5, (3, 2, n))
+    bands = S._GroupBands(2, groups, n)
+    for k in range(3):
+        bands.update(k, err[k])
+        e = (err[k] * RAD2DEG).reshape(2, groups, -1)
+        ddof = 1 if e.shape[2] > 1 else 0
+        assert np.array_equal(bands.mean_deg[k], e.mean(axis=2).T)
+        assert np.array_equal(bands.sd_deg[k], e.std(axis=2, ddof=ddof).T)

@@ -111,20 +111,22 @@ class StreamingMetrics:
         self.k_last = -1
         rows = lambda dtype=float: np.empty((2, n), dtype)  # noqa: E731
         self.e_last, self.f_last, self.p_last = rows(), np.empty(n), np.empty(n)
-        self._rad2deg = np.asarray(RAD2DEG)     # a 0-d array: faster in a ufunc than a float, same value
         self._abs_e, self._abs_w, self._abs_tau, self._tmp, self._mask = rows(), rows(), rows(), rows(), rows(bool)
+        self._rad2deg = np.asarray(RAD2DEG)     # a 0-d array: faster in a ufunc than a float, same value
 
     def update(self, k, err_rad, qdot_rad_s, tau_Nm):
-        e = np.multiply(err_rad, self._rad2deg, out=self.e_last)   # (2, N), degrees
+        # one numpy call per line, results in the arrays kept here (the last positional argument)
+        mul, add, absolute, tmp, mask = np.multiply, np.add, np.abs, self._tmp, self._mask
+        tmp1, tmp2 = tmp
+        e = mul(err_rad, self._rad2deg, self.e_last)         # (2, N), degrees
         tau = self.tau_last = np.asarray(tau_Nm)
-        tmp, mask = self._tmp, self._mask
-        np.multiply(e, e, out=tmp)
-        f = np.add(tmp[0], tmp[1], out=self.f_last)               # ‖q̃‖²
-        np.multiply(tau, qdot_rad_s, out=tmp)
-        p = np.abs(np.add(tmp[0], tmp[1], out=self.p_last), out=self.p_last)   # |τ · q̇|
-        abs_e = np.abs(e, out=self._abs_e)
-        abs_w = np.abs(qdot_rad_s, out=self._abs_w)
-        abs_tau = np.abs(tau, out=self._abs_tau)
+        mul(e, e, tmp)
+        f = add(tmp1, tmp2, self.f_last)                     # ‖q̃‖² = e1 e1 + e2 e2
+        mul(tau, qdot_rad_s, tmp)
+        p = absolute(add(tmp1, tmp2, self.p_last), self.p_last)   # |τ1 q̇1 + τ2 q̇2|
+        abs_e = absolute(e, self._abs_e)
+        abs_w = absolute(qdot_rad_s, self._abs_w)
+        abs_tau = absolute(tau, self._abs_tau)
         if k == 0:
             self.e0 = e.copy()
             self.thresh = self.band * np.maximum(abs_e, self.min_step_deg)
@@ -137,15 +139,15 @@ class StreamingMetrics:
             self.past = -e * self.sign0
             self.neg_sign0 = -self.sign0    # (-e) sign0 == e (-sign0) exactly: the sign of a product is exact
         else:
-            self.sum_f += f
-            self.sum_p += p
-            np.greater(abs_tau, self.abs_tau_peak, out=mask)    # a larger |τ|: keep the signed sample
-            np.copyto(self.tau_peak, tau, where=mask)
-            np.copyto(self.abs_tau_peak, abs_tau, where=mask)
+            add(self.sum_f, f, self.sum_f)
+            add(self.sum_p, p, self.sum_p)
+            np.greater(abs_tau, self.abs_tau_peak, mask)      # a larger |τ|: keep the signed sample
+            np.putmask(self.tau_peak, mask, tau)
+            np.putmask(self.abs_tau_peak, mask, abs_tau)
             np.maximum(self.abs_w_max, abs_w, out=self.abs_w_max)
-            np.greater(abs_e, self.thresh, out=mask)
-            np.copyto(self.last_out, k, where=mask)
-            np.maximum(self.past, np.multiply(e, self.neg_sign0, out=tmp), out=self.past)
+            np.greater(abs_e, self.thresh, mask)              # outside the band: last_out = k
+            np.putmask(self.last_out, mask, k)
+            np.maximum(self.past, mul(e, self.neg_sign0, tmp), out=self.past)
         self.k_last = k
 
     def finalize(self) -> dict:

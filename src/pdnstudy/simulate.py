@@ -16,7 +16,10 @@ One call simulates ``N`` trajectories at once (``N`` from 1 to 10^5):
   standard deviation of the error over groups of trajectories (Fig. 5).
 
 State is kept as ``(2, N)`` arrays (joint-major) so the inner loop works on
-contiguous rows; results are returned trajectory-major, ``(N, 2)``.
+contiguous rows; results are returned trajectory-major, ``(N, 2)``. The loop works
+in preallocated buffers, one numpy call per elementwise operation of the formulas,
+each in the formula's order: it returns bit for bit what the straightforward loop
+kept in ``tests/reference_simulate.py`` returns (``tests/test_simulate.py`` checks it).
 """
 
 from __future__ import annotations
@@ -269,7 +272,7 @@ class _Stage:
 class _Workspace:
     """Preallocated scratch arrays of the inner loop (nothing is allocated per step)."""
 
-    def __init__(self, plant: _Plant, n: int):
+    def __init__(self, plant: _Plant, n: int, dt: float = 0.0):
         self.y, self.a, self.b = _Stage(n), _Stage(n), _Stage(n)   # the state; stages a, b alternate
         self.sines = np.empty((3, n))      # sin(q1 + q2), sin q1, sin q2 of the stage being evaluated
         self.sines3 = tuple(self.sines)
@@ -283,6 +286,7 @@ class _Workspace:
         self.sum_k, self.term = np.empty((4, n)), np.empty((4, n))
         # 0-d arrays: a ufunc takes them faster than Python floats (same values)
         self.one, self.two = np.asarray(1.0), np.asarray(2.0)
+        self.dt, self.half_dt, self.sixth_dt = np.asarray(dt), np.asarray(0.5 * dt), np.asarray(dt / 6.0)
 
 
 # The kernels below write every result into a preallocated buffer (the last, positional,
@@ -352,8 +356,8 @@ def _accel(p: _Plant, q1, q2, w1, w2, tau1, tau2):
     return ws.y.a1.copy(), ws.y.a2.copy()
 
 
-def _rk4(p: _Plant, tau, dt, ws: _Workspace, trig_ready: bool = False) -> None:
-    """One classical RK4 step of eq. (1) with the torque ``tau`` (2, N) held constant.
+def _rk4(p: _Plant, tau, ws: _Workspace, trig_ready: bool = False) -> None:
+    """One classical RK4 step ``dt = ws.dt`` of eq. (1) with the torque ``tau`` (2, N) held constant.
 
     The state ``y = ws.y.state`` = (q1, q2, q̇1, q̇2) is advanced in place: ``k_i`` is
     the derivative at stage ``i``, ``y_2 = y + dt/2 k1``, ``y_3 = y + dt/2 k2``,
@@ -361,7 +365,6 @@ def _rk4(p: _Plant, tau, dt, ws: _Workspace, trig_ready: bool = False) -> None:
     ``trig_ready``: ``_trig(ws.y, ws)`` was already done (for the control law).
     """
     y, total, term, tau = ws.y.state, ws.sum_k, ws.term, tuple(tau)
-    half, full, sixth = np.asarray(0.5 * dt), np.asarray(dt), np.asarray(dt / 6.0)
 
     def stage(st, coef, k_prev):                 # st = y + coef k_prev, then its derivative
         _mul(coef, k_prev, st.state)
@@ -372,16 +375,48 @@ def _rk4(p: _Plant, tau, dt, ws: _Workspace, trig_ready: bool = False) -> None:
     if not trig_ready:
         _trig(ws.y, ws)
     _accel_into(p, ws.y, tau, ws)                # k1 = ws.y.deriv
-    stage(ws.a, half, ws.y.deriv)                # k2 = ws.a.deriv
+    stage(ws.a, ws.half_dt, ws.y.deriv)          # k2 = ws.a.deriv
     _mul(ws.two, ws.a.deriv, total)
     _add(ws.y.deriv, total, total)               # k1 + 2 k2
-    stage(ws.b, half, ws.a.deriv)                # k3 = ws.b.deriv
+    stage(ws.b, ws.half_dt, ws.a.deriv)          # k3 = ws.b.deriv
     _mul(ws.two, ws.b.deriv, term)
     _add(total, term, total)                     # + 2 k3
-    stage(ws.a, full, ws.b.deriv)                # k4 = ws.a.deriv
+    stage(ws.a, ws.dt, ws.b.deriv)               # k4 = ws.a.deriv
     _add(total, ws.a.deriv, total)               # + k4
-    _mul(sixth, total, total)
+    _mul(ws.sixth_dt, total, total)
     _add(y, total, y)                            # y + dt/6 (k1 + 2 k2 + 2 k3 + k4)
+
+
+class _GroupBands:
+    """Per-sample mean and standard deviation of q̃ (degrees) over ``groups`` contiguous blocks of trajectories.
+
+    ``update`` computes ``e.mean(axis=2)`` and ``e.std(axis=2, ddof=1)`` (ddof 0 for blocks of
+    one) of ``e = q̃ RAD2DEG`` reshaped ``(2, G, N / G)`` the way ``numpy`` computes them (the
+    same sums, divisions and square root, in buffers), so the values are numpy's own.
+    """
+
+    def __init__(self, n_samples: int, groups: int, n: int):
+        self.mean_deg = np.empty((n_samples + 1, groups, 2))
+        self.sd_deg = np.empty_like(self.mean_deg)
+        self.size = n // groups
+        self.err_deg = np.empty((2, groups, self.size))
+        self.dev = np.empty_like(self.err_deg)
+        self.mean = np.empty((2, groups, 1))
+        self.ss = np.empty((2, groups))
+        self.count, self.dof = np.asarray(float(self.size)), np.asarray(float(max(self.size - 1, 1)))
+        self.rad2deg = np.asarray(RAD2DEG)
+
+    def update(self, k: int, err_rad) -> None:
+        e = _mul(err_rad.reshape(self.err_deg.shape), self.rad2deg, self.err_deg)
+        np.add.reduce(e, axis=2, keepdims=True, out=self.mean)
+        np.true_divide(self.mean, self.count, self.mean)              # mean = Σ e / m
+        _sub(e, self.mean, self.dev)
+        np.square(self.dev, self.dev)
+        np.add.reduce(self.dev, axis=2, out=self.ss)
+        np.true_divide(self.ss, self.dof, self.ss)
+        np.sqrt(self.ss, self.ss)                                       # sd = sqrt(Σ (e − mean)² / (m − ddof))
+        self.mean_deg[k] = self.mean[..., 0].T
+        self.sd_deg[k] = self.ss.T
 
 
 def _check_finite(state, k, sample_period_s):
@@ -447,8 +482,8 @@ def simulate(
         raise ValueError(f"band_groups = {band_groups} must divide N = {n}")
 
     plant_k, model = _prepare(plant, n), _prepare(nominal)
-    ws = _Workspace(plant_k, n)
-    y, q, w, sines = ws.y.state, ws.y.q, ws.y.w, ws.sines   # the state, joint-major: (q1, q2, q̇1, q̇2)
+    ws = _Workspace(plant_k, n, h / substeps)
+    y, q, w, (s12, s1, _) = ws.y.state, ws.y.q, ws.y.w, ws.sines   # the state, joint-major
     q[0], q[1] = float(q0_rad[0]), float(q0_rad[1])
     w[0], w[1] = float(qdot0_rad_s[0]), float(qdot0_rad_s[1])
     seg_starts = list(np.asarray(schedule.start_sample)) + [n_samples + 1]
@@ -461,36 +496,35 @@ def simulate(
     acc = StreamingMetrics(n, h, settling_band, settling_min_step_deg)
     saturated = np.zeros(n, dtype=np.int64)
     err, g_nom = np.empty((2, n)), np.empty((2, n))
+    g_nom1, g_nom2 = g_nom
     law_in = np.empty((2, 2, n)) if any_tanh else None    # the law's inputs where it is Tanh
-    pd_mask = ~tanh_mask
+    tanh_rows = np.ascontiguousarray(np.broadcast_to(tanh_mask, (2, n)))   # (2, N) masks of the laws
+    pd_rows = ~tanh_rows
     if disturbance_Nm is not None:
         dist, tau_plant = np.asarray(disturbance_Nm, float)[:, :, None], np.empty((2, n))  # (K, 2, 1)
     if record:
         series = np.empty((n_samples + 1, 8, n))          # q1 q2 q̇1 q̇2 τ1 τ2 qd1 qd2 per sample
     if band_groups:
-        mean_b = np.empty((n_samples + 1, band_groups, 2))
-        sd_b = np.empty_like(mean_b)
-        err_deg = np.empty((2, n))
-    dt = h / substeps
+        bands = _GroupBands(n_samples, band_groups, n)
     for k in range(n_samples + 1):
         if k == seg_starts[seg + 1]:
             seg += 1
             q_des, kp, kv = segment(seg)
-        np.subtract(q_des, q, out=err)
+        _sub(q_des, q, err)
         _trig(ws.y, ws)                   # sines of the state: for g_nom here and the first RK4 stage
         # every law compensates with the nominal model, g = [gg1 sin q1 + g2, g2], g2 = gg2 sin(q1 + q2)
-        np.multiply(model.gg2, sines[0], out=g_nom[1])
-        np.multiply(model.gg1, sines[1], out=g_nom[0])
-        np.add(g_nom[0], g_nom[1], out=g_nom[0])
+        _mul(model.gg2, s12, g_nom2)
+        _mul(model.gg1, s1, g_nom1)
+        _add(g_nom1, g_nom2, g_nom1)
         e_in, w_in = err, w               # PD and PDN, eq. (5), (8)
         if all_tanh:                      # Tanh, eq. (18): the PD law on tanh(q̃), tanh(q̇)
-            e_in, w_in = np.tanh(err, out=law_in[0]), np.tanh(w, out=law_in[1])
+            e_in, w_in = np.tanh(err, law_in[0]), np.tanh(w, law_in[1])
         elif any_tanh:                    # the same on the Tanh trajectories only
             e_in, w_in = law_in
-            np.tanh(err, out=e_in, where=tanh_mask)
-            np.tanh(w, out=w_in, where=tanh_mask)
-            np.copyto(e_in, err, where=pd_mask)
-            np.copyto(w_in, w, where=pd_mask)
+            np.tanh(err, out=e_in, where=tanh_rows)
+            np.tanh(w, out=w_in, where=tanh_rows)
+            np.putmask(e_in, pd_rows, err)
+            np.putmask(w_in, pd_rows, w)
         tau = pd_torque(e_in, w_in, kp, kv, g_nom)
         if saturate:
             tau, clipped = saturate_torque(tau, tau_max)
@@ -501,15 +535,13 @@ def simulate(
             series[k, 4:6] = tau
             series[k, 6:8] = q_des
         if band_groups:
-            ed = np.multiply(err, RAD2DEG, out=err_deg).reshape(2, band_groups, -1)
-            mean_b[k] = ed.mean(axis=2).T
-            sd_b[k] = ed.std(axis=2, ddof=1 if ed.shape[2] > 1 else 0).T
+            bands.update(k, err)
         if k == n_samples:
             break
         if disturbance_Nm is not None:
-            tau = np.add(tau, dist[k], out=tau_plant)
+            tau = _add(tau, dist[k], tau_plant)
         for i in range(substeps):
-            _rk4(plant_k, tau, dt, ws, trig_ready=i == 0)
+            _rk4(plant_k, tau, ws, trig_ready=i == 0)
         _check_finite(y, k + 1, h)
 
     result = SimResult(metrics=acc.finalize(), saturated_samples=saturated)
@@ -518,5 +550,5 @@ def simulate(
         result.t_s = np.arange(n_samples + 1) * h
         result.q_rad, result.qdot_rad_s, result.tau_Nm, result.q_des_rad = pair(0), pair(2), pair(4), pair(6)
     if band_groups:
-        result.err_mean_deg, result.err_sd_deg = mean_b, sd_b
+        result.err_mean_deg, result.err_sd_deg = bands.mean_deg, bands.sd_deg
     return result
