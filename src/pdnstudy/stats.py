@@ -10,6 +10,7 @@ from __future__ import annotations
 import itertools
 import warnings
 from collections.abc import Mapping, Sequence
+from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
@@ -30,6 +31,63 @@ TIES_DOMINATE = 0.5
 
 
 BOOTSTRAP_BATCH_VALUES = 4_000_000
+
+
+def _draw_counts(idx, n: int) -> np.ndarray:
+    """``counts[b, j]``: how often resample ``b`` (row ``b`` of the index array ``idx``) draws entry ``j``.
+
+    ``idx`` is a ``(B, m)`` array of indices into a sample of ``n`` entries; the result is
+    ``(B, n)``, int32 when the counts' running total fits (``B * m < 2**31``), else int64.
+    """
+    idx = np.asarray(idx)
+    n_rows, m = idx.shape
+    flat = (idx + (np.arange(n_rows, dtype=np.int64) * n)[:, None]).ravel()
+    counts = np.bincount(flat, minlength=n_rows * n).reshape(n_rows, n)
+    return counts.astype(np.int32) if n_rows * m < 2 ** 31 else counts
+
+
+def _resampled_medians(v, counts, idx) -> np.ndarray:
+    """``np.median(v[idx], axis=1)``, the medians of the bootstrap resamples, from the draw counts.
+
+    ``counts`` is :func:`_draw_counts` of ``idx`` (shared by every ``v`` resampled with the same
+    ``idx``). The median of a resample is an order statistic of ``v``: with ``v`` sorted, a running
+    count of the draws finds the middle draw(s) of each resample without sorting or partitioning
+    the ``(B, m)`` resampled values. The result is bit-identical to :func:`numpy.median` (the same
+    middle values, averaged as ``(lo + hi) / 2``; NaN where a resample draws a NaN). The one case
+    where equal values differ in their bits, ``-0.0`` beside ``+0.0``, falls back to
+    :func:`numpy.median` on ``v[idx]`` (which of two equal middle values it picks is its own).
+    Memory is bounded by processing ``BOOTSTRAP_BATCH_VALUES // n`` resamples at a time.
+    """
+    v = np.asarray(v, dtype=float)
+    zero = v == 0
+    if zero.any() and np.signbit(v[zero]).any() and not np.signbit(v[zero]).all():
+        return np.median(v[idx], axis=1)
+    n_rows, n = counts.shape
+    m = idx.shape[1]
+    order = np.argsort(v, kind="stable")  # NaN last
+    vs = v[order]
+    n_valid = int(np.count_nonzero(~np.isnan(vs)))
+    out = np.empty(n_rows)
+    step = max(1, BOOTSTRAP_BATCH_VALUES // max(n, 1))
+    for s in range(0, n_rows, step):
+        c = np.take(counts[s:s + step], order, axis=1)
+        rows = c.shape[0]
+        flat = c.ravel()
+        cum = flat.cumsum(out=flat)  # in place: c is ours; its dtype holds the total (_draw_counts)
+        # row b's running counts run from b*m to (b+1)*m: one search over the flat array per middle draw
+        base = np.arange(rows, dtype=np.int64) * m
+        start = np.arange(rows, dtype=np.int64) * n
+        hi = vs[np.searchsorted(cum, base + m // 2, side="right") - start]
+        if m % 2:
+            med = hi
+        else:
+            lo = vs[np.searchsorted(cum, base + (m // 2 - 1), side="right") - start]
+            med = (lo + hi) / 2
+        if n_valid < n:  # a resample that draws a NaN has a NaN median
+            drawn_valid = cum[start + n_valid - 1] - base if n_valid else np.zeros(rows, dtype=np.int64)
+            med[drawn_valid < m] = np.nan
+        out[s:s + rows] = med
+    return out
 
 
 def _clean(x) -> np.ndarray:
@@ -159,14 +217,21 @@ def bootstrap_median_ci(x, *, level: float = 0.95, n_resamples: int = 2000, seed
 
     # resamples per batch: bounds memory to ~BOOTSTRAP_BATCH_VALUES floats for large samples
     batch = max(1, min(n_resamples, BOOTSTRAP_BATCH_VALUES // a.size))
+    # The bootstrap distribution is drawn once, exactly as scipy.stats.bootstrap draws it (the same
+    # indices in the same order, _bootstrap_medians); scipy then computes the interval from it
+    # (``bootstrap_result``, no further resamples), so the BCa fallback reuses it. Warnings raised
+    # while drawing count as scipy's would have.
+    with warnings.catch_warnings(record=True) as drawn:
+        warnings.simplefilter("always")
+        dist = _bootstrap_medians(a, n_resamples, batch, np.random.default_rng(seed))
+    previous = SimpleNamespace(bootstrap_distribution=dist)
 
     def run(m):
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            res = _st.bootstrap((a,), np.median, confidence_level=level,
-                                n_resamples=n_resamples, method=m, batch=batch,
-                                rng=np.random.default_rng(seed))
-        return res, caught
+            res = _st.bootstrap((a,), np.median, confidence_level=level, n_resamples=0, method=m,
+                                batch=batch, bootstrap_result=previous)
+        return res, [*drawn, *caught]
 
     res, caught = run(method)
     used = method
@@ -182,6 +247,22 @@ def bootstrap_median_ci(x, *, level: float = 0.95, n_resamples: int = 2000, seed
     if return_distribution:
         out["distribution"] = np.asarray(res.bootstrap_distribution)
     return out
+
+
+def _bootstrap_medians(a, n_resamples: int, batch: int, rng) -> np.ndarray:
+    """The bootstrap medians ``scipy.stats.bootstrap((a,), np.median, batch=batch, rng=rng)`` computes.
+
+    Per batch of ``b`` resamples scipy draws ``rng.integers(0, n, (b, n))`` (``rng_integers`` in
+    ``scipy/stats/_resampling.py``) and takes ``np.median(a[i], axis=-1)``; this draws the same
+    indices in the same order and gets the same medians from the draw counts
+    (:func:`_resampled_medians`). tests/test_stats.py keeps scipy as the oracle.
+    """
+    n = a.size
+    out = []
+    for k in range(0, n_resamples, batch):
+        i = rng.integers(0, n, size=(min(batch, n_resamples - k), n), dtype=np.int64)
+        out.append(_resampled_medians(a, _draw_counts(i, n), i))
+    return np.concatenate(out) if out else np.empty(0)
 
 
 def dunn_holm(groups: Mapping[str, object]) -> pd.DataFrame:
@@ -391,17 +472,31 @@ def paired_bootstrap(columns: Mapping[str, object], strata, pairs, *, n_resample
     rng = np.random.default_rng(seed)
     idx = np.concatenate([rng.choice(np.flatnonzero(strata == s), size=(n_resamples, int((strata == s).sum())))
                           for s in np.unique(strata)], axis=1)
+    # every median below is np.median(v[idx], axis=1) of some per-plant vector v, from one count of the draws
+    counts = _draw_counts(idx, strata.size)
     lo_q, hi_q = 50 * (1 - level), 50 * (1 + level)
-    med = {k: np.median(v[idx], axis=1) for k, v in cols.items()}
+    med = {k: _resampled_medians(v, counts, idx) for k, v in cols.items()}
     out = {}
     for a, b in pairs:
-        x, y = cols[a][idx], cols[b][idx]
+        x, y = cols[a], cols[b]
         both = np.isinf(x) & np.isinf(y) & (np.sign(x) == np.sign(y))
         with np.errstate(invalid="ignore"):
-            d = np.median(np.where(both, 0.0, x - y), axis=1)
+            # the resampled differences are the differences' resamples: (x - y)[idx] == x[idx] - y[idx]
+            d = _resampled_medians(np.where(both, 0.0, x - y), counts, idx)
             pct = 100.0 * (med[b] - med[a]) / med[b]
         pct = np.where(np.isfinite(med[a]) & np.isfinite(med[b]), pct, np.nan)
-        q = lambda v, p: float(np.nanpercentile(v, p)) if (~np.isnan(v)).any() else np.nan  # noqa: E731
-        out[(a, b)] = {"diff_ci_low": q(d, lo_q), "diff_ci_high": q(d, hi_q),
-                       "pct_ci_low": q(pct, lo_q), "pct_ci_high": q(pct, hi_q)}
+        (d_lo, d_hi), (p_lo, p_hi) = _percentiles(d, (lo_q, hi_q)), _percentiles(pct, (lo_q, hi_q))
+        out[(a, b)] = {"diff_ci_low": d_lo, "diff_ci_high": d_hi, "pct_ci_low": p_lo, "pct_ci_high": p_hi}
     return out
+
+
+def _percentiles(v, ps) -> list[float]:
+    """``np.nanpercentile(v, p)`` for each ``p`` in ``ps`` (NaN if ``v`` is all NaN).
+
+    Without NaNs one :func:`numpy.percentile` call gives every ``p`` (nanpercentile of a NaN-free
+    array is percentile of it, the same linear interpolation between the same order statistics).
+    """
+    ok = ~np.isnan(v)
+    if v.size and ok.all():
+        return [float(q) for q in np.percentile(v, ps)]
+    return [float(np.nanpercentile(v, p)) if ok.any() else np.nan for p in ps]
