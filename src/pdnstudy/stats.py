@@ -33,59 +33,69 @@ TIES_DOMINATE = 0.5
 BOOTSTRAP_BATCH_VALUES = 4_000_000
 
 
+#: Width of the blocks of sorted entries in which :func:`_resampled_medians` looks for the middle draws.
+COUNT_BLOCK = 32
+
+
 def _draw_counts(idx, n: int) -> np.ndarray:
     """``counts[b, j]``: how often resample ``b`` (row ``b`` of the index array ``idx``) draws entry ``j``.
 
-    ``idx`` is a ``(B, m)`` array of indices into a sample of ``n`` entries; the result is
-    ``(B, n)``, int32 when the counts' running total fits (``B * m < 2**31``), else int64.
+    ``idx`` is a ``(B, m)`` array of indices into a sample of ``n`` entries. The result has
+    ``(B, n_pad)`` entries, ``n_pad`` the multiple of ``COUNT_BLOCK`` at or above ``n``; the
+    columns from ``n`` on are zero (the padding of the last block).
     """
     idx = np.asarray(idx)
     n_rows, m = idx.shape
-    flat = (idx + (np.arange(n_rows, dtype=np.int64) * n)[:, None]).ravel()
-    counts = np.bincount(flat, minlength=n_rows * n).reshape(n_rows, n)
-    return counts.astype(np.int32) if n_rows * m < 2 ** 31 else counts
+    n_pad = -(-n // COUNT_BLOCK) * COUNT_BLOCK
+    flat = (idx + (np.arange(n_rows, dtype=np.int64) * n_pad)[:, None]).ravel()
+    counts = np.bincount(flat, minlength=n_rows * n_pad).reshape(n_rows, n_pad)
+    return counts.astype(np.int32) if m < 2 ** 31 else counts
 
 
 def _resampled_medians(v, counts, idx) -> np.ndarray:
     """``np.median(v[idx], axis=1)``, the medians of the bootstrap resamples, from the draw counts.
 
     ``counts`` is :func:`_draw_counts` of ``idx`` (shared by every ``v`` resampled with the same
-    ``idx``). The median of a resample is an order statistic of ``v``: with ``v`` sorted, a running
-    count of the draws finds the middle draw(s) of each resample without sorting or partitioning
-    the ``(B, m)`` resampled values. The result is bit-identical to :func:`numpy.median` (the same
-    middle values, averaged as ``(lo + hi) / 2``; NaN where a resample draws a NaN). The one case
-    where equal values differ in their bits, ``-0.0`` beside ``+0.0``, falls back to
-    :func:`numpy.median` on ``v[idx]`` (which of two equal middle values it picks is its own).
-    Memory is bounded by processing ``BOOTSTRAP_BATCH_VALUES // n`` resamples at a time.
+    ``idx``). The median of a resample is an order statistic of ``v``: with ``v`` sorted, the running
+    count of a resample's draws reaches its middle draw(s) at the median's entry, so no ``(B, m)``
+    array of resampled values is built, sorted or partitioned. The running count is taken over
+    blocks of ``COUNT_BLOCK`` sorted entries first, then inside the one block holding the middle
+    draw. The result is bit-identical to :func:`numpy.median` (the same middle values, averaged as
+    its mean does, ``(0.0 + lo + hi) / 2``; NaN where a resample draws a NaN). The one case where equal values differ in
+    their bits, ``-0.0`` beside ``+0.0``, falls back to :func:`numpy.median` on ``v[idx]`` (which of
+    two equal middle values it picks is its own). Memory is bounded by processing
+    ``BOOTSTRAP_BATCH_VALUES // n`` resamples at a time.
     """
     v = np.asarray(v, dtype=float)
     zero = v == 0
     if zero.any() and np.signbit(v[zero]).any() and not np.signbit(v[zero]).all():
         return np.median(v[idx], axis=1)
-    n_rows, n = counts.shape
-    m = idx.shape[1]
+    n_rows, n_pad = counts.shape
+    n, m = v.size, idx.shape[1]
     order = np.argsort(v, kind="stable")  # NaN last
     vs = v[order]
     n_valid = int(np.count_nonzero(~np.isnan(vs)))
+    order = np.concatenate([order, np.arange(n, n_pad)])  # the zero padding stays last
+    middle = (m // 2,) if m % 2 else (m // 2 - 1, m // 2)  # 0-based ranks of the middle draws
     out = np.empty(n_rows)
-    step = max(1, BOOTSTRAP_BATCH_VALUES // max(n, 1))
+    step = max(1, BOOTSTRAP_BATCH_VALUES // max(n_pad, 1))
     for s in range(0, n_rows, step):
-        c = np.take(counts[s:s + step], order, axis=1)
+        c = np.take(counts[s:s + step], order, axis=1)  # draws of each sorted entry
         rows = c.shape[0]
-        flat = c.ravel()
-        cum = flat.cumsum(out=flat)  # in place: c is ours; its dtype holds the total (_draw_counts)
-        # row b's running counts run from b*m to (b+1)*m: one search over the flat array per middle draw
-        base = np.arange(rows, dtype=np.int64) * m
-        start = np.arange(rows, dtype=np.int64) * n
-        hi = vs[np.searchsorted(cum, base + m // 2, side="right") - start]
-        if m % 2:
-            med = hi
-        else:
-            lo = vs[np.searchsorted(cum, base + (m // 2 - 1), side="right") - start]
-            med = (lo + hi) / 2
+        r = np.arange(rows)
+        blocks = c.reshape(rows, n_pad // COUNT_BLOCK, COUNT_BLOCK)
+        before = np.zeros((rows, blocks.shape[1] + 1), dtype=np.int64)  # draws before each block
+        np.cumsum(blocks.sum(axis=2), axis=1, out=before[:, 1:])
+        vals = []
+        for k in middle:
+            blk = np.count_nonzero(before[:, 1:] <= k, axis=1)  # the block holding draw k
+            inner = np.cumsum(blocks[r, blk], axis=1)  # running count inside it
+            pos = np.count_nonzero(inner <= (k - before[r, blk])[:, None], axis=1)
+            vals.append(vs[blk * COUNT_BLOCK + pos])
+        # np.median averages the middle values with np.mean, whose sum starts from +0.0: (0 + lo + hi) / 2
+        med = vals[0] + 0.0 if m % 2 else ((vals[0] + 0.0) + vals[1]) / 2
         if n_valid < n:  # a resample that draws a NaN has a NaN median
-            drawn_valid = cum[start + n_valid - 1] - base if n_valid else np.zeros(rows, dtype=np.int64)
-            med[drawn_valid < m] = np.nan
+            med[c[:, n_valid:n].any(axis=1)] = np.nan
         out[s:s + rows] = med
     return out
 
@@ -476,18 +486,32 @@ def paired_bootstrap(columns: Mapping[str, object], strata, pairs, *, n_resample
     counts = _draw_counts(idx, strata.size)
     lo_q, hi_q = 50 * (1 - level), 50 * (1 + level)
     med = {k: _resampled_medians(v, counts, idx) for k, v in cols.items()}
+    diff_med = {}
     out = {}
     for a, b in pairs:
         x, y = cols[a], cols[b]
         both = np.isinf(x) & np.isinf(y) & (np.sign(x) == np.sign(y))
         with np.errstate(invalid="ignore"):
             # the resampled differences are the differences' resamples: (x - y)[idx] == x[idx] - y[idx]
-            d = _resampled_medians(np.where(both, 0.0, x - y), counts, idx)
+            diff = np.where(both, 0.0, x - y)
+            if (b, a) in diff_med and not _has_negative_zero(diff, diff_med[(b, a)][0]):
+                # b - a is exactly -(a - b) (IEEE rounding is symmetric) but for zeros, +0.0 both ways; so
+                # are its resampled medians (the negated middle values, averaged), with +0.0 for a zero
+                d = np.where(diff_med[(b, a)][1] == 0, 0.0, -diff_med[(b, a)][1])
+                d[np.isnan(d)] = np.nan
+            else:
+                d = _resampled_medians(diff, counts, idx)
+            diff_med[(a, b)] = (diff, d)
             pct = 100.0 * (med[b] - med[a]) / med[b]
         pct = np.where(np.isfinite(med[a]) & np.isfinite(med[b]), pct, np.nan)
         (d_lo, d_hi), (p_lo, p_hi) = _percentiles(d, (lo_q, hi_q)), _percentiles(pct, (lo_q, hi_q))
         out[(a, b)] = {"diff_ci_low": d_lo, "diff_ci_high": d_hi, "pct_ci_low": p_lo, "pct_ci_high": p_hi}
     return out
+
+
+def _has_negative_zero(*arrays) -> bool:
+    """True if any of ``arrays`` holds a ``-0.0``."""
+    return any(bool(np.signbit(a[a == 0]).any()) for a in arrays)
 
 
 def _percentiles(v, ps) -> list[float]:
