@@ -60,10 +60,16 @@ def metric_values(df: pd.DataFrame, metric: str) -> np.ndarray:
 
 def paired_frame(df: pd.DataFrame, metric: str) -> pd.DataFrame:
     """One row per plant (set-point, trial), one column per controller (censored values)."""
+    return paired_frames(df, (metric,))[metric]
+
+
+def paired_frames(df: pd.DataFrame, metrics) -> dict[str, pd.DataFrame]:
+    """:func:`paired_frame` of each metric in ``metrics``, from one pivot of them all."""
     d = df[["setpoint_index", "trial", "controller"]].copy()
-    d["v"] = metric_values(df, metric)
-    wide = d.pivot(index=["setpoint_index", "trial"], columns="controller", values="v")
-    return wide[list(CONTROLLERS)].sort_index()
+    for metric in metrics:
+        d[metric] = metric_values(df, metric)
+    wide = d.pivot(index=["setpoint_index", "trial"], columns="controller", values=list(metrics))
+    return {metric: wide[metric][list(CONTROLLERS)].sort_index() for metric in metrics}
 
 
 def paired_matrix(df: pd.DataFrame, metric: str) -> np.ndarray:
@@ -74,9 +80,11 @@ def paired_matrix(df: pd.DataFrame, metric: str) -> np.ndarray:
 def _scenario_tables(df, scenario, si, metrics, *, seed, ci_level, n_resamples, ci_method):
     rows = {k: [] for k in ("summary", "lilliefors", "kruskal_wallis", "dunn", "paired", "pairwise",
                             "improvement")}
+    by_controller = {c: df[df["controller"] == c] for c in CONTROLLERS}
+    wides = paired_frames(df, metrics)
     for mi, metric in enumerate(metrics):
         key = {"scenario": scenario, "metric": metric}
-        groups = {c: metric_values(df[df["controller"] == c], metric) for c in CONTROLLERS}
+        groups = {c: metric_values(by_controller[c], metric) for c in CONTROLLERS}
         kw = st.kruskal_wallis(list(groups.values()))
         rows["kruskal_wallis"].append({**key, **kw})
         medians, cens = {}, {}
@@ -95,8 +103,9 @@ def _scenario_tables(df, scenario, si, metrics, *, seed, ci_level, n_resamples, 
                                     "ci_method": boot["method"], "n_censored": cens[c]})
         dunn = st.dunn_holm(groups)
         dunn["cliffs_delta"] = [st.cliffs_delta(groups[a], groups[b]) for a, b in zip(dunn["a"], dunn["b"])]
-        rows["dunn"] += [{**key, **r} for r in dunn.to_dict("records")]
-        wide = paired_frame(df, metric)
+        dunn_rows = dunn.to_dict("records")
+        rows["dunn"] += [{**key, **r} for r in dunn_rows]
+        wide = wides[metric]
         mat = wide.to_numpy(float)
         fr = st.friedman_paired(mat)
         rows["paired"].append({**key, "test": "friedman", "a": "", "b": "", "stat": fr["stat"], "df": fr["df"],
@@ -106,7 +115,7 @@ def _scenario_tables(df, scenario, si, metrics, *, seed, ci_level, n_resamples, 
                                    PAIRS + tuple((b, a) for a, b in PAIRS), n_resamples=n_resamples,
                                    level=ci_level,
                                    seed=np.random.SeedSequence(seed, spawn_key=(STATS_STREAM, si, mi, 99)))
-        dunn_p = {frozenset((r["a"], r["b"])): r["p_holm"] for r in dunn.to_dict("records")}
+        dunn_p = {frozenset((r["a"], r["b"])): r["p_holm"] for r in dunn_rows}
         for a, b in PAIRS:
             t = st.paired_test(cols[a], cols[b])
             rows["paired"].append({**key, "test": t["test"], "a": a, "b": b, "stat": t["stat"], "df": np.nan,
