@@ -35,6 +35,9 @@ BOOTSTRAP_BATCH_VALUES = 4_000_000
 
 #: Width of the blocks of sorted entries in which :func:`_resampled_medians` looks for the middle draws.
 COUNT_BLOCK = 32
+#: :func:`_resampled_medians` counts the draws of this many (resample, entry) cells at a time (fits a
+#: core's cache; a larger chunk only costs memory traffic).
+COUNT_CHUNK_VALUES = 2 ** 17
 
 
 def _draw_counts(idx, n: int) -> np.ndarray:
@@ -52,51 +55,65 @@ def _draw_counts(idx, n: int) -> np.ndarray:
     return counts.astype(np.int32) if m < 2 ** 31 else counts
 
 
-def _resampled_medians(v, counts, idx) -> np.ndarray:
-    """``np.median(v[idx], axis=1)``, the medians of the bootstrap resamples, from the draw counts.
+def _has_mixed_zeros(v) -> bool:
+    """True if ``v`` holds both ``-0.0`` and ``+0.0`` (equal values with different bits)."""
+    neg = np.signbit(v[v == 0])
+    return bool(neg.any() and not neg.all())
 
-    ``counts`` is :func:`_draw_counts` of ``idx`` (shared by every ``v`` resampled with the same
-    ``idx``). The median of a resample is an order statistic of ``v``: with ``v`` sorted, the running
-    count of a resample's draws reaches its middle draw(s) at the median's entry, so no ``(B, m)``
-    array of resampled values is built, sorted or partitioned. The running count is taken over
-    blocks of ``COUNT_BLOCK`` sorted entries first, then inside the one block holding the middle
-    draw. The result is bit-identical to :func:`numpy.median` (the same middle values, averaged as
-    its mean does, ``(0.0 + lo + hi) / 2``; NaN where a resample draws a NaN). The one case where equal values differ in
-    their bits, ``-0.0`` beside ``+0.0``, falls back to :func:`numpy.median` on ``v[idx]`` (which of
-    two equal middle values it picks is its own). Memory is bounded by processing
-    ``BOOTSTRAP_BATCH_VALUES // n`` resamples at a time.
+
+def _resampled_medians(vectors, idx) -> list[np.ndarray]:
+    """``np.median(v[idx], axis=1)`` for each ``v`` in ``vectors``: the medians of the bootstrap resamples.
+
+    ``idx`` is the ``(B, m)`` array of resample indices, shared by the vectors (each of one length
+    ``n``). The median of a resample is an order statistic of ``v``: with ``v`` sorted, the running
+    count of a resample's draws (:func:`_draw_counts`, counted once for all vectors) reaches its
+    middle draw(s) at the median's entry, so no ``(B, m)`` array of resampled values is built,
+    sorted or partitioned. The running count is taken over blocks of ``COUNT_BLOCK`` sorted entries
+    first, then inside the one block holding the middle draw. The result is bit-identical to
+    :func:`numpy.median` (the same middle values, averaged as its mean does, ``(0.0 + lo + hi) / 2``;
+    NaN where a resample draws a NaN). The one case where equal values differ in their bits,
+    ``-0.0`` beside ``+0.0``, falls back to :func:`numpy.median` on ``v[idx]`` (which of two equal
+    middle values it picks is its own). Resamples are processed ``COUNT_CHUNK_VALUES // n`` at a
+    time, so memory beyond ``idx`` and the results stays small.
     """
-    v = np.asarray(v, dtype=float)
-    zero = v == 0
-    if zero.any() and np.signbit(v[zero]).any() and not np.signbit(v[zero]).all():
-        return np.median(v[idx], axis=1)
-    n_rows, n_pad = counts.shape
-    n, m = v.size, idx.shape[1]
-    order = np.argsort(v, kind="stable")  # NaN last
-    vs = v[order]
-    n_valid = int(np.count_nonzero(~np.isnan(vs)))
-    order = np.concatenate([order, np.arange(n, n_pad)])  # the zero padding stays last
+    idx = np.asarray(idx)
+    n_rows, m = idx.shape
+    vectors = [np.asarray(v, dtype=float) for v in vectors]
+    out = [np.median(v[idx], axis=1) if _has_mixed_zeros(v) else np.empty(n_rows) for v in vectors]
+    todo = [i for i, v in enumerate(vectors) if not _has_mixed_zeros(v)]
+    if not todo or n_rows == 0:
+        return out
+    n = vectors[todo[0]].size
+    n_pad = -(-n // COUNT_BLOCK) * COUNT_BLOCK
+    sorted_ = {}
+    for i in todo:
+        order = np.argsort(vectors[i], kind="stable")  # NaN last
+        vs = vectors[i][order]
+        # the zero padding of the counts stays last
+        sorted_[i] = (np.concatenate([order, np.arange(n, n_pad)]), vs, int(np.count_nonzero(~np.isnan(vs))))
     middle = (m // 2,) if m % 2 else (m // 2 - 1, m // 2)  # 0-based ranks of the middle draws
-    out = np.empty(n_rows)
-    step = max(1, BOOTSTRAP_BATCH_VALUES // max(n_pad, 1))
+    step = max(1, COUNT_CHUNK_VALUES // n_pad)
     for s in range(0, n_rows, step):
-        c = np.take(counts[s:s + step], order, axis=1)  # draws of each sorted entry
-        rows = c.shape[0]
+        counts = _draw_counts(idx[s:s + step], n)
+        rows = counts.shape[0]
         r = np.arange(rows)
-        blocks = c.reshape(rows, n_pad // COUNT_BLOCK, COUNT_BLOCK)
-        before = np.zeros((rows, blocks.shape[1] + 1), dtype=np.int64)  # draws before each block
-        np.cumsum(blocks.sum(axis=2), axis=1, out=before[:, 1:])
-        vals = []
-        for k in middle:
-            blk = np.count_nonzero(before[:, 1:] <= k, axis=1)  # the block holding draw k
-            inner = np.cumsum(blocks[r, blk], axis=1)  # running count inside it
-            pos = np.count_nonzero(inner <= (k - before[r, blk])[:, None], axis=1)
-            vals.append(vs[blk * COUNT_BLOCK + pos])
-        # np.median averages the middle values with np.mean, whose sum starts from +0.0: (0 + lo + hi) / 2
-        med = vals[0] + 0.0 if m % 2 else ((vals[0] + 0.0) + vals[1]) / 2
-        if n_valid < n:  # a resample that draws a NaN has a NaN median
-            med[c[:, n_valid:n].any(axis=1)] = np.nan
-        out[s:s + rows] = med
+        for i in todo:
+            order, vs, n_valid = sorted_[i]
+            c = np.take(counts, order, axis=1)  # draws of each sorted entry
+            blocks = c.reshape(rows, n_pad // COUNT_BLOCK, COUNT_BLOCK)
+            before = np.zeros((rows, blocks.shape[1] + 1), dtype=np.int64)  # draws before each block
+            np.cumsum(blocks.sum(axis=2), axis=1, out=before[:, 1:])
+            vals = []
+            for k in middle:
+                blk = np.count_nonzero(before[:, 1:] <= k, axis=1)  # the block holding draw k
+                inner = np.cumsum(blocks[r, blk], axis=1)  # running count inside it
+                pos = np.count_nonzero(inner <= (k - before[r, blk])[:, None], axis=1)
+                vals.append(vs[blk * COUNT_BLOCK + pos])
+            # np.median averages the middle values with np.mean, whose sum starts from +0.0: (0 + lo + hi) / 2
+            med = vals[0] + 0.0 if m % 2 else ((vals[0] + 0.0) + vals[1]) / 2
+            if n_valid < n:  # a resample that draws a NaN has a NaN median
+                med[c[:, n_valid:n].any(axis=1)] = np.nan
+            out[i][s:s + rows] = med
     return out
 
 
@@ -271,7 +288,7 @@ def _bootstrap_medians(a, n_resamples: int, batch: int, rng) -> np.ndarray:
     out = []
     for k in range(0, n_resamples, batch):
         i = rng.integers(0, n, size=(min(batch, n_resamples - k), n), dtype=np.int64)
-        out.append(_resampled_medians(a, _draw_counts(i, n), i))
+        out += _resampled_medians([a], i)
     return np.concatenate(out) if out else np.empty(0)
 
 
@@ -482,29 +499,37 @@ def paired_bootstrap(columns: Mapping[str, object], strata, pairs, *, n_resample
     rng = np.random.default_rng(seed)
     idx = np.concatenate([rng.choice(np.flatnonzero(strata == s), size=(n_resamples, int((strata == s).sum())))
                           for s in np.unique(strata)], axis=1)
-    # every median below is np.median(v[idx], axis=1) of some per-plant vector v, from one count of the draws
-    counts = _draw_counts(idx, strata.size)
     lo_q, hi_q = 50 * (1 - level), 50 * (1 + level)
-    med = {k: _resampled_medians(v, counts, idx) for k, v in cols.items()}
-    diff_med = {}
-    out = {}
+    # every median below is np.median(v[idx], axis=1) of a per-plant vector v: the columns' and the
+    # paired differences' (the resampled differences are the differences' resamples, (x - y)[idx]);
+    # a pair whose reverse comes first takes the negated medians of the reverse's differences
+    names = list(cols)
+    diffs, mirrored = {}, {}
     for a, b in pairs:
         x, y = cols[a], cols[b]
         both = np.isinf(x) & np.isinf(y) & (np.sign(x) == np.sign(y))
         with np.errstate(invalid="ignore"):
-            # the resampled differences are the differences' resamples: (x - y)[idx] == x[idx] - y[idx]
             diff = np.where(both, 0.0, x - y)
-            if (b, a) in diff_med and not _has_negative_zero(diff, diff_med[(b, a)][0]):
-                # b - a is exactly -(a - b) (IEEE rounding is symmetric) but for zeros, +0.0 both ways; so
-                # are its resampled medians (the negated middle values, averaged), with +0.0 for a zero
-                d = np.where(diff_med[(b, a)][1] == 0, 0.0, -diff_med[(b, a)][1])
-                d[np.isnan(d)] = np.nan
-            else:
-                d = _resampled_medians(diff, counts, idx)
-            diff_med[(a, b)] = (diff, d)
+        if (b, a) in diffs and (b, a) not in mirrored and not _has_negative_zero(diff, diffs[(b, a)]):
+            mirrored[(a, b)] = (b, a)
+        diffs.setdefault((a, b), diff)
+    direct = [p for p in diffs if p not in mirrored]
+    with np.errstate(invalid="ignore"):
+        meds = _resampled_medians([cols[k] for k in names] + [diffs[p] for p in direct], idx)
+    med = dict(zip(names, meds[:len(names)]))
+    diff_med = dict(zip(direct, meds[len(names):]))
+    for p, q in mirrored.items():
+        # b - a is exactly -(a - b) (IEEE rounding is symmetric) but for zeros, +0.0 both ways; so are
+        # its resampled medians (the negated middle values, averaged), with +0.0 for a zero
+        d = np.where(diff_med[q] == 0, 0.0, -diff_med[q])
+        d[np.isnan(d)] = np.nan
+        diff_med[p] = d
+    out = {}
+    for a, b in pairs:
+        with np.errstate(invalid="ignore"):
             pct = 100.0 * (med[b] - med[a]) / med[b]
         pct = np.where(np.isfinite(med[a]) & np.isfinite(med[b]), pct, np.nan)
-        (d_lo, d_hi), (p_lo, p_hi) = _percentiles(d, (lo_q, hi_q)), _percentiles(pct, (lo_q, hi_q))
+        (d_lo, d_hi), (p_lo, p_hi) = _percentiles(diff_med[(a, b)], (lo_q, hi_q)), _percentiles(pct, (lo_q, hi_q))
         out[(a, b)] = {"diff_ci_low": d_lo, "diff_ci_high": d_hi, "pct_ci_low": p_lo, "pct_ci_high": p_hi}
     return out
 
