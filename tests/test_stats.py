@@ -324,3 +324,143 @@ def test_paired_bootstrap_resamples_plants_within_strata():
     assert out[("b", "a")]["pct_ci_high"] == pytest.approx(-100 / 9)
     lo, hi = out[("a", "b")]["diff_ci_low"], out[("a", "b")]["diff_ci_high"]
     assert lo <= -0.1 * np.median(x) <= hi and lo < hi
+
+
+# ------------------------------------------ the vectorized bootstrap against scipy / numpy as oracles
+def _identical(a, b):
+    """Same values, same NaNs, same signs of zero (what a CSV of them shows)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return a.shape == b.shape and np.array_equal(a, b, equal_nan=True) and \
+        np.array_equal(np.signbit(a[~np.isnan(a)]), np.signbit(b[~np.isnan(b)]))
+
+
+def _samples():
+    rng = np.random.default_rng(11)
+    ties = np.round(rng.normal(size=41), 1)                          # odd n, many ties, -0.0 and +0.0
+    censored = np.r_[rng.lognormal(size=60), np.full(7, np.inf)]     # settling times censored at +inf
+    grid = np.round(rng.uniform(0.5, 1.5, 200) / 0.0025) * 0.0025    # on the sample grid: ties
+    return {"odd_ties": ties, "even_censored": censored, "grid_200": grid,
+            "negative_zeros": -np.abs(np.round(rng.normal(size=30), 0)), "small": np.array([3.0, 1.0, 2.0])}
+
+
+@pytest.mark.parametrize("name", list(_samples()))
+def test_bootstrap_medians_draw_what_scipy_draws(name):
+    a = _samples()[name]
+    for seed, n_resamples, batch in ((0, 500, 500), (1, 500, 7), (np.random.SeedSequence(5), 333, 100)):
+        ours = S._bootstrap_medians(a, n_resamples, batch, np.random.default_rng(seed))
+        with np.errstate(invalid="ignore"):
+            ref = st.bootstrap((a,), np.median, n_resamples=n_resamples, batch=batch, method="percentile",
+                               rng=np.random.default_rng(seed)).bootstrap_distribution
+        assert _identical(ours, ref), (name, n_resamples, batch)
+
+
+@pytest.mark.parametrize("method", ["percentile", "BCa"])
+def test_bootstrap_median_ci_equals_scipy_bootstrap(method):
+    for name, a in _samples().items():
+        if name == "small":
+            continue
+        for seed in (3, 4):
+            res = S.bootstrap_median_ci(a, seed=seed, n_resamples=400, method=method, return_distribution=True)
+            with warnings.catch_warnings(), np.errstate(invalid="ignore"):
+                warnings.simplefilter("ignore")
+                ref = st.bootstrap((a,), np.median, n_resamples=400, batch=400, method=method,
+                                   rng=np.random.default_rng(seed))
+            assert _identical(res["distribution"], ref.bootstrap_distribution)
+            if res["method"] == method:  # else scipy's BCa was degenerate and percentile was used
+                assert _identical([res["ci_low"], res["ci_high"]],
+                                  [ref.confidence_interval.low, ref.confidence_interval.high]), (name, seed)
+            else:
+                assert method == "BCa" and res["method"] == "percentile (BCa degenerate)"
+                assert res["ci_low"] == np.percentile(ref.bootstrap_distribution, 2.5)
+
+
+def test_bootstrap_median_ci_bca_degenerate_case_equals_scipy_percentile():
+    x = [1.0] * 18 + [2.0] * 3
+    res = S.bootstrap_median_ci(x, seed=0, method="BCa", n_resamples=500)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ref = st.bootstrap((np.asarray(x),), np.median, n_resamples=500, batch=500, method="percentile",
+                           rng=np.random.default_rng(0)).confidence_interval
+    assert res["method"] == "percentile (BCa degenerate)"
+    assert (res["ci_low"], res["ci_high"]) == (ref.low, ref.high)
+
+
+def test_resampled_medians_are_numpys_medians(monkeypatch):
+    monkeypatch.setattr(S, "COUNT_CHUNK_VALUES", 1000)  # several chunks of resamples
+    rng = np.random.default_rng(12)
+    for trial in range(60):
+        n = int(rng.integers(1, 90))
+        v = rng.normal(size=n)
+        kind = trial % 6
+        if kind == 1:
+            v = np.round(v, 1)                                            # ties, mixed signed zeros
+        elif kind == 2:
+            v[rng.random(n) < 0.2] = np.inf
+        elif kind == 3:
+            v[rng.random(n) < 0.1] = np.nan
+        elif kind == 4:
+            v[rng.random(n) < 0.3], v[rng.random(n) < 0.3] = -np.inf, np.inf
+        elif kind == 5:
+            v = -np.abs(np.round(v))                                      # -0.0 only
+        idx = rng.integers(0, n, (int(rng.integers(1, 120)), n))
+        with np.errstate(invalid="ignore"):
+            got = S._resampled_medians([v, v[::-1]], idx)
+            assert _identical(got[0], np.median(v[idx], axis=1)), trial
+            assert _identical(got[1], np.median(v[::-1][idx], axis=1)), trial
+
+
+def _paired_bootstrap_reference(columns, strata, pairs, *, n_resamples, level, seed):
+    """paired_bootstrap by its definition: np.median of the resampled columns and differences."""
+    cols = {k: np.asarray(v, dtype=float) for k, v in columns.items()}
+    strata = np.asarray(strata)
+    rng = np.random.default_rng(seed)
+    idx = np.concatenate([rng.choice(np.flatnonzero(strata == s), size=(n_resamples, int((strata == s).sum())))
+                          for s in np.unique(strata)], axis=1)
+    med = {k: np.median(v[idx], axis=1) for k, v in cols.items()}
+    out = {}
+    for a, b in pairs:
+        x, y = cols[a][idx], cols[b][idx]
+        both = np.isinf(x) & np.isinf(y) & (np.sign(x) == np.sign(y))
+        with np.errstate(invalid="ignore"):
+            d = np.median(np.where(both, 0.0, x - y), axis=1)
+            pct = 100.0 * (med[b] - med[a]) / med[b]
+        pct = np.where(np.isfinite(med[a]) & np.isfinite(med[b]), pct, np.nan)
+        q = lambda v, p: float(np.nanpercentile(v, p)) if (~np.isnan(v)).any() else np.nan  # noqa: E731
+        lo, hi = 50 * (1 - level), 50 * (1 + level)
+        out[(a, b)] = {"diff_ci_low": q(d, lo), "diff_ci_high": q(d, hi), "pct_ci_low": q(pct, lo),
+                       "pct_ci_high": q(pct, hi)}
+    return out
+
+
+def test_paired_bootstrap_equals_its_definition():
+    rng = np.random.default_rng(13)
+    n = 45
+    strata = np.repeat([0, 1, 2], [15, 15, 15])
+    base = np.round(rng.uniform(0.5, 1.5, n) / 0.0025) * 0.0025
+    cases = {
+        "grid": {"A": base, "B": base + np.round(rng.normal(0, 0.1, n), 2), "C": 1.1 * base},
+        "censored": {"A": np.where(rng.random(n) < 0.2, np.inf, base), "B": np.where(rng.random(n) < 0.3, np.inf, base),
+                     "C": base[::-1].copy()},
+        "nan": {"A": np.where(rng.random(n) < 0.1, np.nan, base), "B": base, "C": base + 0.01},
+        "signed_zeros": {"A": np.round(rng.normal(size=n), 0), "B": -np.round(rng.normal(size=n), 0),
+                         "C": np.zeros(n)},
+    }
+    pairs = [("A", "B"), ("A", "C"), ("B", "C"), ("B", "A"), ("C", "A"), ("C", "B")]
+    for name, cols in cases.items():
+        for seed, level in ((1, 0.95), (2, 0.9)):
+            kw = dict(n_resamples=301, level=level, seed=seed)
+            got = S.paired_bootstrap(cols, strata, pairs, **kw)
+            ref = _paired_bootstrap_reference(cols, strata, pairs, **kw)
+            assert got.keys() == ref.keys()
+            for p in pairs:
+                assert _identical(list(got[p].values()), list(ref[p].values())), (name, p)
+
+
+def test_percentiles_equal_nanpercentile():
+    rng = np.random.default_rng(14)
+    for v in (rng.normal(size=2000), np.round(rng.normal(size=301), 1), np.r_[rng.normal(size=50), np.nan],
+              np.full(4, np.nan), np.r_[np.inf, rng.normal(size=9)]):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            ref = [np.nanpercentile(v, p) if (~np.isnan(v)).any() else np.nan for p in (2.5, 97.5)]
+            assert _identical(S._percentiles(v, (2.5, 97.5)), ref)

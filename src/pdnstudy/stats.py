@@ -55,12 +55,6 @@ def _draw_counts(idx, n: int) -> np.ndarray:
     return counts.astype(np.int32) if m < 2 ** 31 else counts
 
 
-def _has_mixed_zeros(v) -> bool:
-    """True if ``v`` holds both ``-0.0`` and ``+0.0`` (equal values with different bits)."""
-    neg = np.signbit(v[v == 0])
-    return bool(neg.any() and not neg.all())
-
-
 def _resampled_medians(vectors, idx) -> list[np.ndarray]:
     """``np.median(v[idx], axis=1)`` for each ``v`` in ``vectors``: the medians of the bootstrap resamples.
 
@@ -70,43 +64,41 @@ def _resampled_medians(vectors, idx) -> list[np.ndarray]:
     middle draw(s) at the median's entry, so no ``(B, m)`` array of resampled values is built,
     sorted or partitioned. The running count is taken over blocks of ``COUNT_BLOCK`` sorted entries
     first, then inside the one block holding the middle draw. The result is bit-identical to
-    :func:`numpy.median` (the same middle values, averaged as its mean does, ``(0.0 + lo + hi) / 2``;
-    NaN where a resample draws a NaN). The one case where equal values differ in their bits,
-    ``-0.0`` beside ``+0.0``, falls back to :func:`numpy.median` on ``v[idx]`` (which of two equal
-    middle values it picks is its own). Resamples are processed ``COUNT_CHUNK_VALUES // n`` at a
-    time, so memory beyond ``idx`` and the results stays small.
+    :func:`numpy.median`: the same middle values, averaged as its mean does, ``(0.0 + lo + hi) / 2``
+    (a sum that starts from +0.0, so a zero median is +0.0 whichever signs the middle zeros have:
+    which of two equal middle values is picked never shows); NaN where a resample draws a NaN.
+    Resamples are processed ``COUNT_CHUNK_VALUES // n`` at a time, so memory beyond ``idx`` and the
+    results stays small.
     """
     idx = np.asarray(idx)
     n_rows, m = idx.shape
     vectors = [np.asarray(v, dtype=float) for v in vectors]
-    out = [np.median(v[idx], axis=1) if _has_mixed_zeros(v) else np.empty(n_rows) for v in vectors]
-    todo = [i for i, v in enumerate(vectors) if not _has_mixed_zeros(v)]
-    if not todo or n_rows == 0:
+    out = [np.empty(n_rows) for _ in vectors]
+    if not vectors or n_rows == 0:
         return out
-    n = vectors[todo[0]].size
+    n = vectors[0].size
     n_pad = -(-n // COUNT_BLOCK) * COUNT_BLOCK
-    sorted_ = {}
-    for i in todo:
-        order = np.argsort(vectors[i], kind="stable")  # NaN last
-        vs = vectors[i][order]
-        # the zero padding of the counts stays last
-        sorted_[i] = (np.concatenate([order, np.arange(n, n_pad)]), vs, int(np.count_nonzero(~np.isnan(vs))))
+    sorted_ = []  # per vector: its entries in sorted order (then the counts' zero padding), values, non-NaNs
+    for v in vectors:
+        order = np.argsort(v, kind="stable")  # NaN last
+        vs = v[order]
+        sorted_.append((np.concatenate([order, np.arange(n, n_pad)]), vs, int(np.count_nonzero(~np.isnan(vs)))))
     middle = (m // 2,) if m % 2 else (m // 2 - 1, m // 2)  # 0-based ranks of the middle draws
     step = max(1, COUNT_CHUNK_VALUES // n_pad)
     for s in range(0, n_rows, step):
         counts = _draw_counts(idx[s:s + step], n)
         rows = counts.shape[0]
         r = np.arange(rows)
-        for i in todo:
-            order, vs, n_valid = sorted_[i]
+        for i, (order, vs, n_valid) in enumerate(sorted_):
             c = np.take(counts, order, axis=1)  # draws of each sorted entry
             blocks = c.reshape(rows, n_pad // COUNT_BLOCK, COUNT_BLOCK)
             before = np.zeros((rows, blocks.shape[1] + 1), dtype=np.int64)  # draws before each block
-            np.cumsum(blocks.sum(axis=2), axis=1, out=before[:, 1:])
-            vals = []
+            np.cumsum(blocks.sum(axis=2, dtype=counts.dtype), axis=1, out=before[:, 1:])
+            vals, blk = [], None
             for k in middle:
-                blk = np.count_nonzero(before[:, 1:] <= k, axis=1)  # the block holding draw k
-                inner = np.cumsum(blocks[r, blk], axis=1)  # running count inside it
+                prev, blk = blk, np.count_nonzero(before[:, 1:] <= k, axis=1)  # the block holding draw k
+                if prev is None or not np.array_equal(blk, prev):  # the second middle draw: mostly the same block
+                    inner = np.cumsum(blocks[r, blk], axis=1)  # running count inside it
                 pos = np.count_nonzero(inner <= (k - before[r, blk])[:, None], axis=1)
                 vals.append(vs[blk * COUNT_BLOCK + pos])
             # np.median averages the middle values with np.mean, whose sum starts from +0.0: (0 + lo + hi) / 2
@@ -510,7 +502,7 @@ def paired_bootstrap(columns: Mapping[str, object], strata, pairs, *, n_resample
         both = np.isinf(x) & np.isinf(y) & (np.sign(x) == np.sign(y))
         with np.errstate(invalid="ignore"):
             diff = np.where(both, 0.0, x - y)
-        if (b, a) in diffs and (b, a) not in mirrored and not _has_negative_zero(diff, diffs[(b, a)]):
+        if (b, a) in diffs and (b, a) not in mirrored:
             mirrored[(a, b)] = (b, a)
         diffs.setdefault((a, b), diff)
     direct = [p for p in diffs if p not in mirrored]
@@ -519,8 +511,8 @@ def paired_bootstrap(columns: Mapping[str, object], strata, pairs, *, n_resample
     med = dict(zip(names, meds[:len(names)]))
     diff_med = dict(zip(direct, meds[len(names):]))
     for p, q in mirrored.items():
-        # b - a is exactly -(a - b) (IEEE rounding is symmetric) but for zeros, +0.0 both ways; so are
-        # its resampled medians (the negated middle values, averaged), with +0.0 for a zero
+        # b - a is -(a - b) (IEEE rounding is symmetric) up to the signs of zeros, which np.median never
+        # shows (_resampled_medians); so its resampled medians are the negated ones, with +0.0 for a zero
         d = np.where(diff_med[q] == 0, 0.0, -diff_med[q])
         d[np.isnan(d)] = np.nan
         diff_med[p] = d
@@ -532,11 +524,6 @@ def paired_bootstrap(columns: Mapping[str, object], strata, pairs, *, n_resample
         (d_lo, d_hi), (p_lo, p_hi) = _percentiles(diff_med[(a, b)], (lo_q, hi_q)), _percentiles(pct, (lo_q, hi_q))
         out[(a, b)] = {"diff_ci_low": d_lo, "diff_ci_high": d_hi, "pct_ci_low": p_lo, "pct_ci_high": p_hi}
     return out
-
-
-def _has_negative_zero(*arrays) -> bool:
-    """True if any of ``arrays`` holds a ``-0.0``."""
-    return any(bool(np.signbit(a[a == 0]).any()) for a in arrays)
 
 
 def _percentiles(v, ps) -> list[float]:
