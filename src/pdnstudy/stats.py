@@ -40,6 +40,14 @@ COUNT_BLOCK = 32
 COUNT_CHUNK_VALUES = 2 ** 17
 
 
+def _count_dtype(m: int, smallest=np.int32):
+    """The smallest of ``smallest``, int32, int64 that holds the integers up to ``m``."""
+    for dt in (smallest, np.int32, np.int64):
+        if m <= np.iinfo(dt).max:
+            return dt
+    raise ValueError(f"{m} draws per resample do not fit int64")
+
+
 def _draw_counts(idx, n: int) -> np.ndarray:
     """``counts[b, j]``: how often resample ``b`` (row ``b`` of the index array ``idx``) draws entry ``j``.
 
@@ -52,7 +60,7 @@ def _draw_counts(idx, n: int) -> np.ndarray:
     n_pad = -(-n // COUNT_BLOCK) * COUNT_BLOCK
     flat = (idx + (np.arange(n_rows, dtype=np.int64) * n_pad)[:, None]).ravel()
     counts = np.bincount(flat, minlength=n_rows * n_pad).reshape(n_rows, n_pad)
-    return counts.astype(np.int32) if m < 2 ** 31 else counts
+    return counts.astype(_count_dtype(m, np.int16))  # a count is at most m
 
 
 def _resampled_medians(vectors, idx) -> list[np.ndarray]:
@@ -93,7 +101,7 @@ def _resampled_medians(vectors, idx) -> list[np.ndarray]:
             c = np.take(counts, order, axis=1)  # draws of each sorted entry
             blocks = c.reshape(rows, n_pad // COUNT_BLOCK, COUNT_BLOCK)
             before = np.zeros((rows, blocks.shape[1] + 1), dtype=np.int64)  # draws before each block
-            np.cumsum(blocks.sum(axis=2, dtype=counts.dtype), axis=1, out=before[:, 1:])
+            np.cumsum(blocks.sum(axis=2, dtype=_count_dtype(m)), axis=1, out=before[:, 1:])
             vals, blk = [], None
             for k in middle:
                 prev, blk = blk, np.count_nonzero(before[:, 1:] <= k, axis=1)  # the block holding draw k
