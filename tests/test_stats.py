@@ -410,26 +410,31 @@ def test_resampled_medians_are_numpys_medians(monkeypatch):
 
 
 def _paired_bootstrap_reference(columns, strata, pairs, *, n_resamples, level, seed):
-    """paired_bootstrap by its definition: np.median of the resampled columns and differences."""
-    cols = {k: np.asarray(v, dtype=float) for k, v in columns.items()}
+    """paired_bootstrap by its definition, one resample at a time: each resample draws, stratum by
+    stratum, as many plants as the stratum has (rng.choice, all resamples of a stratum in one call);
+    the statistics are np.median of the resampled columns and of their differences."""
     strata = np.asarray(strata)
     rng = np.random.default_rng(seed)
-    idx = np.concatenate([rng.choice(np.flatnonzero(strata == s), size=(n_resamples, int((strata == s).sum())))
-                          for s in np.unique(strata)], axis=1)
-    med = {k: np.median(v[idx], axis=1) for k, v in cols.items()}
-    out = {}
-    for a, b in pairs:
-        x, y = cols[a][idx], cols[b][idx]
-        both = np.isinf(x) & np.isinf(y) & (np.sign(x) == np.sign(y))
-        with np.errstate(invalid="ignore"):
-            d = np.median(np.where(both, 0.0, x - y), axis=1)
-            pct = 100.0 * (med[b] - med[a]) / med[b]
-        pct = np.where(np.isfinite(med[a]) & np.isfinite(med[b]), pct, np.nan)
-        q = lambda v, p: float(np.nanpercentile(v, p)) if (~np.isnan(v)).any() else np.nan  # noqa: E731
-        lo, hi = 50 * (1 - level), 50 * (1 + level)
-        out[(a, b)] = {"diff_ci_low": q(d, lo), "diff_ci_high": q(d, hi), "pct_ci_low": q(pct, lo),
-                       "pct_ci_high": q(pct, hi)}
-    return out
+    draws = [rng.choice(np.flatnonzero(strata == s), size=(n_resamples, int((strata == s).sum())))
+             for s in np.unique(strata)]
+    per = {p: {"d": [], "pct": []} for p in pairs}
+    for r in range(n_resamples):
+        rows = np.concatenate([d[r] for d in draws])
+        res = {k: np.asarray(v, dtype=float)[rows] for k, v in columns.items()}
+        m = {k: np.median(v) for k, v in res.items()}
+        for a, b in pairs:
+            tie = np.isinf(res[a]) & np.isinf(res[b]) & (np.sign(res[a]) == np.sign(res[b]))
+            with np.errstate(invalid="ignore"):
+                per[(a, b)]["d"].append(np.median(np.where(tie, 0.0, res[a] - res[b])))
+                finite = np.isfinite(m[a]) and np.isfinite(m[b])
+                per[(a, b)]["pct"].append(100.0 * (m[b] - m[a]) / m[b] if finite else np.nan)
+    lo, hi = 50 * (1 - level), 50 * (1 + level)
+
+    def ci(v):
+        v = np.asarray(v, dtype=float)
+        return [float(np.nanpercentile(v, q)) if (~np.isnan(v)).any() else np.nan for q in (lo, hi)]
+    return {p: dict(zip(("diff_ci_low", "diff_ci_high", "pct_ci_low", "pct_ci_high"), ci(v["d"]) + ci(v["pct"])))
+            for p, v in per.items()}
 
 
 def test_paired_bootstrap_equals_its_definition():

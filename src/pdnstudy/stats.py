@@ -204,7 +204,11 @@ def kruskal_wallis(groups: Sequence) -> dict:
 def bootstrap_median_ci(x, *, level: float = 0.95, n_resamples: int = 2000, seed,
                         method: str = "percentile",
                         return_distribution: bool = False) -> dict:
-    """Bootstrap confidence interval of the median.
+    """Bootstrap confidence interval of the median (Section 4.2: "bootstrap 95 % confidence intervals
+    for the medians").
+
+    The resamples are ``scipy.stats.bootstrap``'s (same draws, same medians, same interval:
+    :func:`_bootstrap_medians` draws them, scipy computes the interval from them).
 
     Parameters
     ----------
@@ -483,7 +487,8 @@ def paired_test(a, b, *, ties_dominate: float = TIES_DOMINATE) -> dict:
 
 def paired_bootstrap(columns: Mapping[str, object], strata, pairs, *, n_resamples: int, level: float,
                      seed) -> dict:
-    """Paired bootstrap over plants (rows), resampled within each stratum (set-point).
+    """Paired bootstrap over plants (rows), resampled within each stratum (set-point); the CIs of the
+    paired effects beside Section 4.2's medians and "x % better than" percentages.
 
     For each ``(a, b)`` in ``pairs``: percentile CIs of the median of the paired differences
     ``a - b`` (:func:`paired_differences` per row) and of ``pct = 100 (median_b - median_a) /
