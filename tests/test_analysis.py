@@ -243,6 +243,37 @@ def test_paired_matrix_pairs_by_setpoint_and_trial(trials):
     np.testing.assert_array_equal(A.paired_matrix(trials, "L2_deg")[0], [first[c] for c in CONTROLLERS])
 
 
+def test_paired_frames_one_pivot_for_all_metrics(trials):
+    shuffled = trials.sample(frac=1.0, random_state=np.random.RandomState(10)).reset_index(drop=True)
+    frames = A.paired_frames(shuffled, FEW)
+    assert list(frames) == list(FEW)
+    for metric, wide in frames.items():
+        assert list(wide.columns) == list(CONTROLLERS)
+        np.testing.assert_array_equal(wide.to_numpy(float), paired_oracle(trials, metric))
+        assert wide.index.is_monotonic_increasing
+
+
+def test_summary_cis_are_scipy_bootstrap_cis(trials, tables):
+    s = tables["summary"]
+    for si, scenario in enumerate(A.scenarios(trials)):
+        if scenario in A.ALIAS:
+            continue
+        df = A.scenario_rows(trials, scenario)
+        for mi, metric in enumerate(A.METRICS):
+            if metric not in ("Ts2_s", "L2_deg"):
+                continue
+            for ci, c in enumerate(CONTROLLERS):
+                x = censored(df[df["controller"] == c], metric)
+                x = x[~np.isnan(x)]
+                seed = np.random.SeedSequence(KW["seed"], spawn_key=(A.STATS_STREAM, si, mi, ci))
+                with np.errstate(invalid="ignore"):
+                    ref = stats.bootstrap((x,), np.median, n_resamples=KW["n_resamples"], batch=KW["n_resamples"],
+                                          confidence_level=KW["ci_level"], method="percentile",
+                                          rng=np.random.default_rng(seed)).confidence_interval
+                row = s[(s["scenario"] == scenario) & (s["metric"] == metric) & (s["controller"] == c)].iloc[0]
+                assert (row["ci_low"], row["ci_high"]) == (ref.low, ref.high), (scenario, metric, c)
+
+
 def test_same_seed_same_cis_other_seed_other_cis(trials):
     one = A.analyze(trials, metrics=("L2_deg",), **KW)["summary"]
     again = A.analyze(trials, metrics=("L2_deg",), **KW)["summary"]
