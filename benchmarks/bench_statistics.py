@@ -4,9 +4,9 @@ Run on demand (not collected by pytest):
 
     PYTHONPATH=src python benchmarks/bench_statistics.py [--trials results/montecarlo/<key>/trials.csv]
 
-Workload: the Section 4.2 statistics of one Monte Carlo trial table, 2000 bootstrap resamples, 95 %
-intervals, seed 20251005 (config/config.yaml's defaults), for the percentile and the BCa interval
-(the ``bca`` sensitivity variant). Without ``--trials`` the table is synthetic and the size of the
+Workload: the Section 4.2 statistics of one Monte Carlo trial table with config/config.yaml's seed
+and ``statistics`` settings (2000 bootstrap resamples, 95 % intervals), for the percentile and the
+BCa interval (the ``bca`` sensitivity variant). Without ``--trials`` the table is synthetic and the size of the
 default run's (3 set-points x 200 plants x 3 controllers = 1800 rows, settling times on the 2.5 ms
 sample grid, a few censored); with ``--trials`` it is the given table (the default run's is
 ``results/montecarlo/<key>/trials.csv``, ``<key>`` in ``logs/variants.tsv``, row ``default``,
@@ -35,6 +35,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import yaml
 from scipy import stats as _st
 
 from pdnstudy import stats as st
@@ -43,8 +44,10 @@ from pdnstudy.controllers import CONTROLLERS
 from pdnstudy.io import write_csv
 from pdnstudy.stats import BOOTSTRAP_BATCH_VALUES, _clean
 
-SEED = 20251005
-KW = dict(seed=SEED, alpha=0.05, ci_level=0.95, n_resamples=2000)
+CONFIG = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
+_CFG = yaml.safe_load(CONFIG.read_text())
+KW = dict(seed=_CFG["seed"], alpha=_CFG["statistics"]["alpha"], ci_level=_CFG["statistics"]["ci_level"],
+          n_resamples=_CFG["statistics"]["bootstrap_resamples"])
 REPEATS = 3
 N_SETPOINTS, N_PLANTS, SAMPLE_S, HORIZON_S = 3, 200, 0.0025, 3.0
 
