@@ -469,3 +469,13 @@ def test_percentiles_equal_nanpercentile():
             warnings.simplefilter("ignore", RuntimeWarning)
             ref = [np.nanpercentile(v, p) if (~np.isnan(v)).any() else np.nan for p in (2.5, 97.5)]
             assert _identical(S._percentiles(v, (2.5, 97.5)), ref)
+
+
+@pytest.mark.parametrize("m", [2 ** 15 - 1, 2 ** 15])
+def test_resampled_medians_counts_fit_their_dtype(m):
+    # every draw of a resample on one entry: a count (and its block's sum) of m, at int16's edge
+    rng = np.random.default_rng(15)
+    v = rng.normal(size=m)
+    idx = np.vstack([np.zeros(m, dtype=np.int64), np.full(m, m - 1), rng.integers(0, m, m)])
+    assert S._draw_counts(idx, m).max() == m
+    assert _identical(S._resampled_medians([v], idx)[0], np.median(v[idx], axis=1))

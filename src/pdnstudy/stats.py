@@ -40,9 +40,9 @@ COUNT_BLOCK = 32
 COUNT_CHUNK_VALUES = 2 ** 18
 
 
-def _count_dtype(m: int, smallest=np.int32):
-    """The smallest of ``smallest``, int32, int64 that holds the integers up to ``m``."""
-    for dt in (smallest, np.int32, np.int64):
+def _count_dtype(m: int):
+    """The smallest of int16, int32, int64 that holds the integers up to ``m``."""
+    for dt in (np.int16, np.int32, np.int64):
         if m <= np.iinfo(dt).max:
             return dt
     raise ValueError(f"{m} draws per resample do not fit int64")
@@ -60,7 +60,7 @@ def _draw_counts(idx, n: int) -> np.ndarray:
     n_pad = -(-n // COUNT_BLOCK) * COUNT_BLOCK
     flat = (idx + (np.arange(n_rows, dtype=np.int64) * n_pad)[:, None]).ravel()
     counts = np.bincount(flat, minlength=n_rows * n_pad).reshape(n_rows, n_pad)
-    return counts.astype(_count_dtype(m, np.int16))  # a count is at most m
+    return counts.astype(_count_dtype(m))  # a count, and a block's sum of counts, is at most m
 
 
 def _resampled_medians(vectors, idx) -> list[np.ndarray]:
