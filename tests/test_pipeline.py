@@ -129,6 +129,13 @@ def test_chunk_size_does_not_change_the_results(completed, tmp_path):
 
 # --- incremental reruns -------------------------------------------------------------------------
 
+def _ordinary_keys(run, stage):
+    """The number of distinct ``stage`` keys of the default and the variants (logs/variants.tsv), whose
+    jobs are ordinary rule jobs (readings' other keys run in batches)."""
+    variants = pd.read_csv(run / "logs/variants.tsv", sep="\t")
+    return variants.loc[~variants["variant"].str.startswith("reading:"), stage].nunique()
+
+
 def test_complete_run_has_nothing_to_do(completed):
     plan = dry_run(completed, "--configfile", TEST_CONFIG)
     assert "Nothing to be done" in plan.text and not plan.rules
@@ -139,9 +146,10 @@ def test_config_change_reruns_only_the_affected_stages(completed, tmp_path):
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(override))
     assert {"statistics", "audit", "sensitivity", "tables", "report_readme"} <= plan.rules
     assert plan.rules.isdisjoint(UPSTREAM), plan.jobs
-    # a new statistics key for each statistics key of the run (the default, the variants, the readings)
-    variants = pd.read_csv(completed / "logs/variants.tsv", sep="\t")
-    assert plan.jobs["statistics"] == variants["statistics"].nunique() >= 3
+    # a new statistics key for each statistics key of the default and the variants (a job each), and the
+    # readings' other ones in their batches
+    assert plan.jobs["statistics"] == _ordinary_keys(completed, "statistics") >= 2
+    assert plan.jobs["readings_batch"] >= 1
     new = stage_file("statistics", "summary", override)
     assert any("Missing output files" in r and new in r for r in plan.reasons["statistics"])
     assert not any("Params have changed" in r for rs in plan.reasons.values() for r in rs)
@@ -170,8 +178,9 @@ def test_editing_analysis_reruns_statistics_not_calibration(completed, tmp_path)
     run = copy_run(completed, tmp_path / "project")
     _append_comment(run / "src/pdnstudy/analysis.py")
     plan = dry_run(run, "--configfile", TEST_CONFIG)
-    # every statistics key of the run: the default, the variants and the readings of .test
-    assert plan.jobs.get("statistics") == pd.read_csv(completed / "logs/variants.tsv", sep="\t")["statistics"].nunique()
+    # every statistics key of the default and the variants (the readings' others rerun in their batches)
+    assert plan.jobs.get("statistics") == _ordinary_keys(completed, "statistics")
+    assert "readings_batch" in plan.rules
     assert {"audit", "tables", "report_readme"} <= plan.rules
     assert plan.rules.isdisjoint(UPSTREAM), plan.jobs
     assert all("src/pdnstudy/analysis.py" in r for r in plan.reasons["statistics"])
@@ -281,8 +290,7 @@ def _readings_axes(tmp_path, *axes):
 def test_a_reading_sharing_the_default_calibration_runs_no_calibration_job(completed, tmp_path):
     """A new axis of the Monte Carlo only: its readings run the Monte Carlo and after, never the calibration."""
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(_readings_axes(tmp_path, "mc_distribution")))
-    assert {"montecarlo_chunk", "statistics", "audit", "readings_search_step", "readings_tables"} <= plan.rules, \
-        plan.jobs
+    assert {"readings_batch", "readings_search_step", "readings_tables"} <= plan.rules, plan.jobs
     assert plan.rules.isdisjoint({"workspace", "calibrate_chunk", "gather_calibration", "fit_rbf"}), plan.jobs
 
 
@@ -292,6 +300,24 @@ def test_a_reading_of_the_calibration_objective_recalibrates(completed, tmp_path
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(_readings_axes(tmp_path, "calibration_objective")))
     assert plan.jobs["calibrate_chunk"] == 3 * 2 and plan.jobs["gather_calibration"] == 3, plan.jobs
     assert "workspace" not in plan.rules
+
+
+def test_a_batched_stage_is_byte_for_byte_what_its_rule_writes(completed, tmp_path):
+    """A stage key run in a readings batch, run again by its own rule (--force), gives the same files."""
+    import json
+
+    run = copy_run(completed, tmp_path / "project")
+    markers = sorted((run / "results/readings/batches").glob("*.json"))
+    assert markers, "the .test reading space ran no batch"
+    pairs = [p for m in markers for p in json.loads(m.read_text())["ran"]]
+    stage, key = next(p.split() for p in pairs if p.startswith("statistics "))
+    folder = run / "results" / stage / key
+    before = {f.name: f.read_bytes() for f in folder.iterdir()}
+    written = (folder / "manifest.json").stat().st_mtime_ns
+    hp.check(snakemake(run, "--cores", "2", "--configfile", TEST_CONFIG, "--force", "--",
+                       f"results/{stage}/{key}/manifest.json"), f"the statistics rule for {key}")
+    assert (folder / "manifest.json").stat().st_mtime_ns != written  # the rule did run
+    assert {f.name: f.read_bytes() for f in folder.iterdir()} == before
 
 
 def test_readings_tables_and_figures_from_the_run(completed):
