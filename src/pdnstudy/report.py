@@ -275,7 +275,8 @@ def reading_space_section(*, readings: pd.DataFrame, claim_robustness: pd.DataFr
              f"{int(search['n_search_extra'])} more. The headline verdicts above are the default reading's.", "",
              f"- Default reading: {count_text('default')}.",
              f"- Best-fitting reading `{search['best_id']}` ({labels.get(search['best_id'], '')}): "
-             f"{count_text(search['best_id'])}. It is a fit to the paper's numbers, not a finding: the "
+             f"{count_text(search['best_id'])} (its audit: `tables/best_reading_audit.csv`). It is a fit to the "
+             "paper's numbers, not a finding: the "
              f"{search['method']} search started from the design's best reading `{search['start_id']}` "
              f"({int(search['start_score'])} reproduced), ran {int(search['rounds'])} round(s) (at most "
              f"{int(search['max_rounds'])}) and scored {int(search['n_evaluated'])} readings; it ends at a reading no "

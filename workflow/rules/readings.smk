@@ -47,7 +47,8 @@ checkpoint readings_search_step:
 
 import shutil
 
-READING_TABLES = ("readings", "claim_robustness", "joint_inconsistency", "refutations", "readings_search")
+READING_TABLES = ("readings", "claim_robustness", "joint_inconsistency", "refutations", "readings_search",
+                  "best_reading_audit")
 READING_FIGURES = ("figR1_readings_spec_curve", "figR2_readings_axis_effects")
 
 

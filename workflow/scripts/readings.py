@@ -2,7 +2,7 @@
 
 ``reports/tables/readings.csv``, ``claim_robustness.csv``, ``joint_inconsistency.csv``,
 ``refutations.csv`` (``pdnstudy.readings.report_tables``), ``readings_search.csv`` (the search for the
-best-fitting reading, one row) and the figures ``figR1_readings_spec_curve`` (specification curve) and
+best-fitting reading, one row), ``best_reading_audit.csv`` (that reading's whole audit) and the figures ``figR1_readings_spec_curve`` (specification curve) and
 ``figR2_readings_axis_effects`` (axis effects).
 """
 import json
@@ -42,6 +42,7 @@ tables["readings_search"] = pd.DataFrame([{
     "n_search_extra": len(rows) - n_design, "n_evaluated": len(result["evaluated"]),
     "n_invalid": len(plan["invalid"]), "path": " > ".join(result["path"]),
     "best_label": best["label"] if best is not None else ""}])
+tables["best_reading_audit"] = audits[result["best_id"]]  # the best-fitting reading's whole audit
 for name, df in tables.items():
     write_csv(df, getattr(sm.output, name))
 design_ids = [r["reading_id"] for r in rows]
