@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import resource
 import shutil
 import subprocess
 import sys
@@ -68,14 +69,20 @@ def overrides(sets: list[str]) -> dict:
     return out
 
 
-def run(root: Path, configfiles: list[Path], cores: int) -> float:
+def _children_cpu_s() -> float:
+    ru = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return ru.ru_utime + ru.ru_stime
+
+
+def run(root: Path, configfiles: list[Path], cores: int) -> tuple[float, float]:
+    """Wall time and CPU time (user + system, every process of the run) of ``snakemake`` from nothing."""
     args = [sys.executable, "-m", "snakemake", "--cores", str(cores), "--configfile", *map(str, configfiles)]
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), _children_cpu_s()
     proc = subprocess.run(args, cwd=root, capture_output=True, text=True)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, _children_cpu_s() - c0
     if proc.returncode:
         sys.exit(f"bench_readings: snakemake failed in {root}:\n{proc.stderr[-3000:]}")
-    return wall
+    return wall, cpu
 
 
 def main() -> None:
@@ -93,9 +100,9 @@ def main() -> None:
     files = [REPO / "config/config.yaml", *(Path(f).resolve() for f in a.configfile), extra]
     cfg = load_config(*files)
     try:
-        default_wall = run(copy_project(tmp / "default"), [*files[1:], alone], a.cores)
+        default_wall, default_cpu = run(copy_project(tmp / "default"), [*files[1:], alone], a.cores)
         root = copy_project(tmp / "readings")
-        wall = run(root, files[1:], a.cores)
+        wall, cpu = run(root, files[1:], a.cores)
         space = restrict_space(yaml.safe_load((REPO / "data/readings.yaml").read_text()), cfg["readings"]["axes"])
         rows = design_rows(cfg, space)
         for step in sorted(root.glob("results/readings/*/search/step*.json")):
@@ -108,6 +115,8 @@ def main() -> None:
         print(f"design {len(rows) - sum(r['role'] == 'search' for r in rows)} readings, search "
               f"{sum(r['role'] == 'search' for r in rows)} more; {len(new)} stage jobs added for {pairs} "
               f"(reading, stage) pairs; marginal cost {(wall - default_wall) / max(n - 1, 1):.2f} s per reading")
+        print(f"default alone: {default_wall:.1f} s wall, {default_cpu:.0f} CPU-s; with the reading space: "
+              f"{wall:.1f} s wall, {cpu:.0f} CPU-s ({a.cores} cores)")
         print(f"RESULT readings={n} wall_s={wall:.1f} default_wall_s={default_wall:.1f} "
               f"reused_stage_fraction={reused:.3f}")
     finally:

@@ -42,7 +42,7 @@ calibration:                      # Section 4.1 criteria for the 100 gains
   coarse_grid: [16, 16]           # candidate gain pairs per point, log-spaced
   refine_grid: [9, 9]             # second pass around the best candidate
   limits: {overshoot_pct: 1.0, settling_s: 2.5, tau_Nm: [150.0, 15.0], qdot_dps: [135.0, 270.0]}
-  chunks: 4                       # Snakemake jobs
+  chunks: 1                       # jobs per calibration (the results do not depend on it; more for a cluster)
   objective: min_L2               # min_L2 | max_gain | min_gain | min_settling among the feasible gains
 
 rbf:                              # eq. (9), (11), (12)
@@ -95,11 +95,9 @@ statistics:
   ci_method: percentile           # percentile | BCa
 
 readings:                         # the reading space of data/readings.yaml (pdnstudy.readings)
-  # Off by default: the full design (96 readings + one search round) takes about 20 min of 2 cores, far over the
-  # 5-minute budget of the default run; turn it on with
-  # `snakemake --cores 2 --configfile config/reading_space.yaml`. The .test config runs a 7-reading design,
-  # so the tests exercise the whole reading space.
-  run: false                      # run the design and the search with the default (false: the default alone)
+  # On in the default run: 96 readings and one search round, about 10 min of 2 cores from nothing
+  # (docs/reading_space.md, "The budget"); config/default_only.yaml turns it off (about 1 min).
+  run: true                       # run the design and the search with the default (false: the default alone)
   axes: []                        # the axes of data/readings.yaml to vary (empty: every axis)
   n_sample: 64                    # seeded sample of the full factorial, beyond the one-at-a-time set
   robust_fraction: 0.9            # a claim is robust when this share of readings gives the default's verdict

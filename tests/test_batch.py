@@ -1,8 +1,10 @@
 """The reading space's batches (pdnstudy.batch): each stage key runs in exactly one batch, a batch
 waits for the batches whose keys it reads, and the runner leaves nothing half-written."""
 
+import hashlib
 import json
 import logging
+import os
 
 import pytest
 
@@ -106,16 +108,26 @@ def test_runner_reuses_a_complete_stage_unless_an_input_is_newer(tmp_path, monke
     job = _job(tmp_path, WRITER)
     folder = tmp_path / "results" / "toy" / "k1"
     folder.mkdir(parents=True)
-    (folder / "out.txt").write_text("old")
-    (folder / "manifest.json").write_text(json.dumps({"files": {"out.txt": {"bytes": 3}}}))
+    sha = hashlib.sha256(b"old").hexdigest()
+    manifest = folder / "manifest.json"
+
+    def write(text):
+        (folder / "out.txt").write_text(text)
+        manifest.write_text(json.dumps({"files": {"out.txt": {"bytes": 3, "sha256": sha}}}))
+
+    write("old")
     stages = [{"stage": "toy", "key": "k1", "jobs": [job]}]
     monkeypatch.chdir(tmp_path)
     assert B.run_jobs(stages, logging.getLogger("t"))["reused"] == ["toy k1"]
     assert (folder / "out.txt").read_text() == "old"
-    # a damaged file (size differs from the manifest) is not complete: the stage runs again
-    (folder / "out.txt").write_text("damaged")
+    # a damaged file (same size, other bytes) is not complete: the stage runs again
+    write("odd")
     assert B.run_jobs(stages, logging.getLogger("t"))["ran"] == ["toy k1"]
     assert (folder / "out.txt").read_text().startswith("ababab")
+    # an input newer than the manifest (an edited library file): the stage runs again
+    write("old")
+    os.utime(manifest, (1, 1))
+    assert B.run_jobs(stages, logging.getLogger("t"))["ran"] == ["toy k1"]
 
 
 def test_a_failing_job_leaves_no_output_and_names_its_log(tmp_path):

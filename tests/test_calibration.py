@@ -204,3 +204,13 @@ def test_refine_pass_never_worse_than_coarse_with_even_refine_grid(cfg):
     best_coarse = _independent_search(cfg, pt[0])[3]
     assert res["feasible"][0]
     assert res["L2_deg"][0] <= best_coarse * (1 + 1e-9)
+
+
+def test_chunking_the_points_changes_no_number(cfg):
+    """`calibration.chunks` cuts the points into jobs: each point's gains are the same bits whether it is
+    calibrated alone or beside others (the batch is elementwise)."""
+    points = np.array([[-40.0, 120.0], [-20.0, 90.0], [0.0, 60.0], [-60.0, 140.0]])
+    together = run_calibrate(cfg, points)
+    apart = [run_calibrate(cfg, points[i:i + 1]) for i in range(len(points))]
+    for name, values in together.items():
+        assert np.array_equal(values, np.concatenate([a[name] for a in apart]), equal_nan=True), name

@@ -221,3 +221,16 @@ def test_the_test_config_itself_is_valid(tmp_path):
                      ".test/config/config.yaml", "--quiet", "all", timeout=120)
     assert proc.returncode == 0, output(proc)[-3000:]
     assert HEADER not in output(proc)
+
+
+@pytest.mark.parametrize("path", ["config/config.yaml", ".test/config/config.yaml", "config/default_only.yaml",
+                                  "workflow/schemas/config.schema.yaml", "workflow/schemas/readings.schema.yaml",
+                                  "data/readings.yaml", "data/claims.yaml"])
+def test_the_fast_yaml_loader_reads_every_project_file_as_safe_load_does(path):
+    """pdnstudy.config.load_yaml (libyaml's parser) gives exactly yaml.safe_load's objects."""
+    import yaml
+
+    from pdnstudy.config import load_yaml
+
+    text = (REPO / path).read_text()
+    assert load_yaml(text) == yaml.safe_load(text)

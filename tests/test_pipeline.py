@@ -312,12 +312,16 @@ def test_a_batched_stage_is_byte_for_byte_what_its_rule_writes(completed, tmp_pa
     pairs = [p for m in markers for p in json.loads(m.read_text())["ran"]]
     stage, key = next(p.split() for p in pairs if p.startswith("statistics "))
     folder = run / "results" / stage / key
-    before = {f.name: f.read_bytes() for f in folder.iterdir()}
-    written = (folder / "manifest.json").stat().st_mtime_ns
+    def contents():
+        files = {f.name: f.read_bytes() for f in folder.iterdir() if f.name != "manifest.json"}
+        manifest = json.loads((folder / "manifest.json").read_text())
+        return files, manifest.pop("written_by"), manifest
+
+    files, writer, manifest = contents()
+    assert writer == "readings_batch"  # what to --forcerun if one of its files is damaged
     hp.check(snakemake(run, "--cores", "2", "--configfile", TEST_CONFIG, "--force", "--",
                        f"results/{stage}/{key}/manifest.json"), f"the statistics rule for {key}")
-    assert (folder / "manifest.json").stat().st_mtime_ns != written  # the rule did run
-    assert {f.name: f.read_bytes() for f in folder.iterdir()} == before
+    assert contents() == (files, "statistics", manifest)
 
 
 def test_readings_tables_and_figures_from_the_run(completed):
@@ -395,6 +399,20 @@ def test_a_damaged_input_stops_with_one_line_naming_it(completed, tmp_path, stag
     assert len(lines) == 1, out[-3000:]
     assert damaged in lines[0] and "expected" in lines[0] and "found" in lines[0]
     assert f"--forcerun {producer}" in lines[0]
+
+
+def test_a_damaged_stage_file_stops_a_figure_with_one_line_naming_it(completed, tmp_path):
+    """The figures read the default's stage files; one cut at a line stops the figure rule in one line."""
+    run = copy_run(completed, tmp_path / "project")
+    damaged = stage_file("regulation", "table")
+    _truncate_lines(run / damaged)
+    proc = snakemake(run, "--cores", "1", "--configfile", TEST_CONFIG, "--forcerun", "figure", "--",
+                     f"{TEST_REPORTS}/figures/fig03_regulation.png")
+    out = hp.output(proc)
+    assert proc.returncode != 0 and "Traceback" not in out
+    lines = [line for line in out.splitlines() if line.startswith("pdnstudy [")]
+    assert len(lines) == 1 and damaged in lines[0] and "expected" in lines[0], out[-3000:]
+    assert "--forcerun regulation" in lines[0]
 
 
 # --- execution profiles -------------------------------------------------------------------------

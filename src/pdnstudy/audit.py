@@ -29,10 +29,10 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-import yaml
 from scipy.stats import norm
 
 from . import verdicts as V
+from .config import load_yaml
 
 __all__ = ["TABLE_COLUMNS", "CONTRACT_COLUMNS", "COLUMNS", "VERDICTS", "KINDS", "CHECKS", "safe_eval",
            "validate_claim", "load_claims", "run_audit", "verdict_counts", "counts_line",
@@ -279,7 +279,7 @@ def validate_claim(c: Any) -> None:
 def load_claims(path) -> list[dict]:
     """Read a claims YAML file (a list of mappings), validate every claim, check ids are unique."""
     with open(path, encoding="utf-8") as fh:
-        claims = yaml.safe_load(fh)
+        claims = load_yaml(fh)
     if not isinstance(claims, list):
         raise ValueError(f"{path}: expected a list of claims")
     seen: set[str] = set()

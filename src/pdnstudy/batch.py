@@ -26,6 +26,7 @@ from .config import config_hash
 from .io import QUIET_CONSOLE_ENV
 from .keys import STAGES
 from .layout import MANIFEST
+from .verify import sha256_of
 
 STAGE_ORDER = list(STAGES)  # a stage comes after the stages it reads
 
@@ -96,10 +97,14 @@ class Files(dict):
 
 
 class JobContext:
-    """The ``snakemake`` object a script reads: input, output, params, wildcards, log and rule name."""
+    """The ``snakemake`` object a script reads: input, output, params, wildcards, log and rule name.
 
-    def __init__(self, job: Mapping):
-        self.rule = job["rule"]
+    ``rule`` is the rule the job runs in, which the stage's manifest records as its writer (what to
+    ``--forcerun`` when one of its files is damaged): the batch's, not the stage's own rule.
+    """
+
+    def __init__(self, job: Mapping, rule: str):
+        self.rule = rule
         self.input = Files(job["input"])
         self.output = Files(job["output"])
         self.params = Files(job["params"])
@@ -108,31 +113,32 @@ class JobContext:
 
 
 def stage_complete(folder, inputs: Sequence[str]) -> bool:
-    """Whether a stage folder already holds a whole result newer than every input of its jobs
-    (its manifest lists files that exist with the sizes it gives; the same rule as Snakemake's
-    modification-time trigger). The scripts downstream still check each file's sha256."""
+    """Whether a stage folder already holds a whole result newer than every input of its jobs: its
+    manifest lists files that exist with the sizes and sha256 it gives, and it is newer than every
+    input (Snakemake's modification-time trigger)."""
     manifest = Path(folder) / MANIFEST
     if not manifest.is_file():
         return False
     try:
         files = json.loads(manifest.read_text())["files"]
-    except (OSError, ValueError, KeyError, TypeError):
+        for name, entry in files.items():
+            p = Path(folder) / name
+            if not p.is_file() or p.stat().st_size != entry["bytes"] or sha256_of(p) != entry["sha256"]:
+                return False
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
         return False
-    for name, entry in files.items():
-        p = Path(folder) / name
-        if not p.is_file() or p.stat().st_size != entry.get("bytes"):
-            return False
     newest = max((Path(f).stat().st_mtime for f in inputs if Path(f).exists()), default=0.0)
     return manifest.stat().st_mtime >= newest
 
 
-def run_jobs(stages: Sequence[Mapping], log, root: str | os.PathLike = ".") -> dict:
+def run_jobs(stages: Sequence[Mapping], log, root: str | os.PathLike = ".", rule: str = "readings_batch") -> dict:
     """Run each stage's jobs (``{"stage", "key", "jobs": [job, ...]}``) in order, in this process.
 
     A job is ``{"rule", "script", "input", "output", "params", "wildcards", "log"}`` with concrete
-    paths. A stage already complete (``stage_complete``) is skipped. A failing job leaves none of its
-    outputs behind and raises ``BatchJobError`` naming it and its log. Returns ``{"ran": [...],
-    "reused": [...]}`` of ``"stage key"`` labels.
+    paths; ``rule`` is the rule the batch runs in (its manifests' writer). A stage already complete
+    (``stage_complete``) is skipped. A failing job leaves none of its outputs behind and raises
+    ``BatchJobError`` naming it and its log. Returns ``{"ran": [...], "reused": [...]}`` of
+    ``"stage key"`` labels.
     """
     os.environ[QUIET_CONSOLE_ENV] = "1"  # a job's progress lines go to its log only
     done = {"ran": [], "reused": []}
@@ -147,7 +153,7 @@ def run_jobs(stages: Sequence[Mapping], log, root: str | os.PathLike = ".") -> d
             continue
         t0 = time.perf_counter()
         for job in st["jobs"]:
-            _run_job(job, root)
+            _run_job(job, root, rule)
         done["ran"].append(label)
         log.info("%d/%d %s: %d job(s) in %.2f s", n, len(stages), label, len(st["jobs"]),
                  time.perf_counter() - t0)
@@ -158,14 +164,14 @@ def _outputs(job) -> list[Path]:
     return [Path(p) for p in job["output"].values()]
 
 
-def _run_job(job: Mapping, root) -> None:
+def _run_job(job: Mapping, root, rule: str) -> None:
     for p in [*_outputs(job), Path(job["log"])]:
         p.parent.mkdir(parents=True, exist_ok=True)
     for p in _outputs(job):
         p.unlink(missing_ok=True)  # as Snakemake does before a job: no stale file can pass for its output
     hook = sys.excepthook  # a script's logger sets its own; the batch keeps the batch's
     try:
-        runpy.run_path(str(Path(root, job["script"])), init_globals={"snakemake": JobContext(job)},
+        runpy.run_path(str(Path(root, job["script"])), init_globals={"snakemake": JobContext(job, rule)},
                        run_name="__main__")
         missing = [str(p) for p in _outputs(job) if not p.is_file()]
         if missing:

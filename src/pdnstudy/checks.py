@@ -19,14 +19,13 @@ from functools import lru_cache
 from importlib.resources import files
 
 import numpy as np
-import yaml
 
-from .config import ConfigError, variant_config
+from .config import ConfigError, load_yaml, variant_config
 
 
 def load_schema() -> dict:
     """The config schema shipped with the package (works for non-editable installs too)."""
-    return yaml.safe_load(files("pdnstudy").joinpath("config.schema.yaml").read_text())
+    return load_yaml(files("pdnstudy").joinpath("config.schema.yaml").read_text())
 
 
 def nonfinite_errors(node, key: str = "") -> list[str]:

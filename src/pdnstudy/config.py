@@ -34,15 +34,21 @@ def deep_merge(base: dict, override: dict) -> dict:
     return out
 
 
+def load_yaml(stream):
+    """``yaml.safe_load`` with libyaml's parser when PyYAML has it (the same objects, ~10x faster on the
+    schema and the axis file, which every Snakemake invocation reads)."""
+    import yaml
+
+    return yaml.load(stream, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))  # noqa: S506 - a safe loader
+
+
 def load_config(*paths) -> dict:
     """The config Snakemake builds from ``config/config.yaml`` and ``--configfile`` files: each file
     merged over the ones before (dicts recursively, lists replaced)."""
-    import yaml
-
     cfg: dict = {}
     for p in paths:
         with open(p) as fh:
-            cfg = deep_merge(cfg, yaml.safe_load(fh) or {})
+            cfg = deep_merge(cfg, load_yaml(fh) or {})
     return cfg
 
 

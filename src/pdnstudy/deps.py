@@ -30,8 +30,18 @@ def _package_of(src: Path, path: Path) -> str:
     return ".".join(path.relative_to(src).parts[:-1])
 
 
-def _imported_modules(src: Path, path: Path) -> set[str]:
-    """``pdnstudy`` modules one file imports (``import``, ``from ... import``, relative imports)."""
+def _imported_modules(src: Path, path: Path) -> frozenset[str]:
+    """``pdnstudy`` modules one file imports (``import``, ``from ... import``, relative imports).
+
+    Parsed once per version of the file (its size and modification time): the workflow asks for the
+    import graph of every script, and the scripts share most of the library."""
+    st = path.stat()
+    return _parsed_imports(str(src), str(path), st.st_mtime_ns, st.st_size)
+
+
+@cache
+def _parsed_imports(src_dir: str, file: str, _mtime_ns: int, _size: int) -> frozenset[str]:
+    src, path = Path(src_dir), Path(file)
     tree = ast.parse(path.read_text(), filename=str(path))
     pkg = _package_of(src, path) if path.is_relative_to(src) else ""
     found: set[str] = set()
@@ -46,7 +56,7 @@ def _imported_modules(src: Path, path: Path) -> set[str]:
                 mod = node.module or ""
             found.add(mod)
             found.update(f"{mod}.{a.name}" for a in node.names)  # `from pkg import submodule`
-    return {m for m in found if m == PACKAGE or m.startswith(PACKAGE + ".")}
+    return frozenset(m for m in found if m == PACKAGE or m.startswith(PACKAGE + "."))
 
 
 @cache

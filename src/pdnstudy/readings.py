@@ -172,10 +172,10 @@ def validate_readings(space: dict, cfg: dict, schema: dict, config_schema: dict 
 
 def load_readings(path, cfg: dict, schema: dict, config_schema: dict | None = None) -> dict:
     """Read and validate ``data/readings.yaml`` (see :func:`validate_readings`)."""
-    import yaml
+    from .config import load_yaml
 
     with open(path) as fh:
-        space = yaml.safe_load(fh)
+        space = load_yaml(fh)
     validate_readings(space, cfg, schema, config_schema)
     return space
 

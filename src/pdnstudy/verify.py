@@ -38,7 +38,8 @@ def fail(path, expected: str, found: str, rule: str | None) -> StageInputError:
     return StageInputError(f"{path}: expected {expected}, found {found}; {recovery(path, rule)}")
 
 
-def _sha256(path) -> str:
+def sha256_of(path) -> str:
+    """The hex SHA-256 of a file's bytes."""
     h = hashlib.sha256()
     with open(path, "rb") as fh:
         for block in iter(lambda: fh.read(1 << 20), b""):
@@ -49,7 +50,7 @@ def _sha256(path) -> str:
 def describe(path) -> dict:
     """Size, sha256 and counts of a file (raises on an unreadable CSV/npz/JSON)."""
     path = Path(path)
-    out = {"bytes": path.stat().st_size, "sha256": _sha256(path)}
+    out = {"bytes": path.stat().st_size, "sha256": sha256_of(path)}
     if path.suffix == ".csv":
         df = pd.read_csv(path)
         out.update(rows=len(df), columns=list(map(str, df.columns)))
@@ -110,7 +111,7 @@ def check_file(path, manifest: dict, manifest_path) -> None:
     p = Path(path)
     if not p.is_file():
         raise fail(path, _counts_text(entry), "no file", rule)
-    if p.stat().st_size != entry["bytes"] or _sha256(p) != entry["sha256"]:
+    if p.stat().st_size != entry["bytes"] or sha256_of(p) != entry["sha256"]:
         raise fail(path, f"{_counts_text(entry)} as written by {rule}", _found_text(p), rule)
 
 
@@ -135,6 +136,16 @@ def check_inputs(inputs, expect: dict[str, str]) -> dict[str, dict]:
             if Path(p).parent == folder and Path(p).name != MANIFEST:
                 check_file(p, manifests[stage], manifest_path)
     return manifests
+
+
+def stage_keys_of(paths) -> dict[str, str]:
+    """``{stage: key}`` of the stage folders ``results/<stage>/<key>/`` that ``paths`` lie in (other
+    paths are left out): what ``check_inputs`` expects of a rule that reads fixed stage files."""
+    from .keys import STAGES
+
+    flat = [x for p in paths for x in (p if isinstance(p, list) else [p])]
+    parts = [Path(p).parts for p in flat]
+    return {q[1]: q[2] for q in parts if len(q) == 4 and q[0] == "results" and q[1] in STAGES}
 
 
 def require_table(df: pd.DataFrame, path, rule: str | None, *, rows: int | None = None, columns=(),

@@ -4,7 +4,7 @@
 import json
 
 from pdnstudy.batch import ownership, plan_batches
-from pdnstudy.config import config_hash, sections
+from pdnstudy.config import config_hash, load_yaml, sections
 from pdnstudy.deps import script_deps
 from pdnstudy.figures import FIGURE_NAMES, FIGURE_STAGE, FIGURES
 from pdnstudy.keys import STAGES, select, variant_records
@@ -29,8 +29,6 @@ def add_records(recs):
 # join BY_KEY, so a stage two readings (or a reading and the default) share is one job.
 READINGS_ON = bool(config["readings"]["run"])
 if READINGS_ON:
-    import yaml as _yaml
-
     from pdnstudy.checks import load_schema as _load_schema
     from pdnstudy.readings import validate_readings
     from pdnstudy.readings_dag import design_key, design_rows, reading_records, restrict_space
@@ -39,8 +37,8 @@ if READINGS_ON:
     READING_SPACE_FILE = "data/readings.yaml"
     try:
         # only the axes varied are checked against this config (another config may differ on the others)
-        SPACE = restrict_space(_yaml.safe_load((ROOT / READING_SPACE_FILE).read_text()), config["readings"]["axes"])
-        validate_readings(SPACE, config, _yaml.safe_load((ROOT / "workflow/schemas/readings.schema.yaml").read_text()),
+        SPACE = restrict_space(load_yaml((ROOT / READING_SPACE_FILE).read_text()), config["readings"]["axes"])
+        validate_readings(SPACE, config, load_yaml((ROOT / "workflow/schemas/readings.schema.yaml").read_text()),
                           _schema)
     except ValueError as _exc:
         sys.exit(f"pdnstudy: {READING_SPACE_FILE}: {_exc}")
