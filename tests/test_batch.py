@@ -144,3 +144,12 @@ def test_a_job_that_writes_nothing_fails(tmp_path):
     job = _job(tmp_path, "pass\n")
     with pytest.raises(B.BatchJobError, match="did not write"):
         B.run_jobs([{"stage": "toy", "key": "k1", "jobs": [job]}], logging.getLogger("t"), root="/")
+
+
+def test_stage_keys_of_paths_and_mappings():
+    from pdnstudy.verify import stage_keys_of
+
+    paths = ["results/rbf/abc/network.json", "data/claims.yaml", ["results/regulation/def/timeseries.npz"],
+             "results/readings/k/tables/x.csv"]
+    assert stage_keys_of(paths) == {"rbf": "abc", "regulation": "def"}
+    assert stage_keys_of({"a": paths[0], "b": paths[2]}) == {"rbf": "abc", "regulation": "def"}

@@ -143,6 +143,7 @@ def stage_keys_of(paths) -> dict[str, str]:
     paths are left out): what ``check_inputs`` expects of a rule that reads fixed stage files."""
     from .keys import STAGES
 
+    paths = paths.values() if hasattr(paths, "values") else paths  # a mapping, or Snakemake's flat input list
     flat = [x for p in paths for x in (p if isinstance(p, list) else [p])]
     parts = [Path(p).parts for p in flat]
     return {q[1]: q[2] for q in parts if len(q) == 4 and q[0] == "results" and q[1] in STAGES}

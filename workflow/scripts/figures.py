@@ -30,7 +30,7 @@ READ = {"table": read_csv, "network": GainNetwork.from_json, "series": SimResult
 sm = snakemake  # noqa: F821
 name = sm.wildcards.figure
 log = get_logger(sm.log[0])
-check_inputs(sm.input, stage_keys_of(sm.input.values()))  # each stage file is the one its manifest describes
+check_inputs(sm.input, stage_keys_of(sm.input))  # each stage file is the one its manifest describes
 data = {k: READ[INPUT_KINDS[k]](getattr(sm.input, k)) for k in FIGURES[name].inputs}
 with matplotlib.style.context(str(sm.input.style)):  # the style's savefig/pdf settings apply to saving too
     cfg = json.loads(Path(sm.input.cfg).read_text())
