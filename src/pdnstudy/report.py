@@ -234,7 +234,7 @@ def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.Dat
         lines += ["## Reading space", "",
                   "Not run for this report (`readings.run: false`): every verdict above rests on the default reading "
                   "of what the paper leaves open. The design of `data/readings.yaml` (method: `docs/reading_space.md`) "
-                  "runs with `readings.run: true`, the default config (about 10 min on 2 cores).", ""]
+                  "runs with `readings.run: true`, the default config (about 11 min on 2 cores).", ""]
     lines += ["## What could not be reproduced, and why", ""]
     bad = audit[audit["verdict"].isin(NOT_HOLDING)]
     lines += [f"- **{r.claim_id}** ({r.verdict}): paper {r.paper_value}, "
