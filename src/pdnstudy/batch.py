@@ -42,7 +42,8 @@ def plan_batches(rows: Sequence[Mapping], records: Mapping[str, Mapping[str, Map
     """Group the stage keys that ``rows``' readings need into batches of ``size`` readings.
 
     ``records``: ``{reading_id: {stage: record}}`` (``pdnstudy.keys.stage_records``); ``base``: the
-    ``(stage, key)`` pairs the ordinary rules produce (the default's and the variants'); ``owned``:
+    ``(stage, key)`` pairs the ordinary rules produce (the default's and the variants', and the
+    stages that are not batched); ``owned``:
     pairs already assigned to earlier batches (``{(stage, key): batch_id}``). Each pair is assigned to
     exactly one batch, the first whose readings need it, so a stage shared by readings runs once.
 

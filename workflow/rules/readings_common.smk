@@ -1,7 +1,9 @@
-# Helpers of the reading-space rules (workflow/rules/readings.smk): the search plan and the inputs.
+# Helpers of the reading-space rules (workflow/rules/readings.smk): the batches, the search plan and the inputs.
 # The reading space (docs/reading_space.md): the design's readings are variants in BY_KEY (common.smk), so
-# their stages are the ordinary keyed jobs. Here: the search for the best-fitting reading (a checkpoint per
-# batch of the search, pdnstudy.readings.search_frontier) and the tables and figures of every reading's audit.
+# their stages have the ordinary keys; their workspace, calibration and network run as the ordinary keyed
+# jobs, their other new keys in batches (readings_batch). Here: the batches, the search for the best-fitting
+# reading (a checkpoint per step of the search, pdnstudy.readings.search_frontier) and the inputs of the
+# tables and figures of every reading's audit.
 SEARCH_STEP = f"results/readings/{READINGS_KEY}/search/step{{n}}.json"
 # The search can take at most this many batches (coordinate: one per axis and round; steepest: one per round).
 MAX_SEARCH_STEPS = config["readings"]["search_max_rounds"] * (len(SPACE["axes"]) + 1) + 1
