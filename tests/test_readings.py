@@ -381,7 +381,9 @@ def test_coordinate_ascent_finds_the_optimum_of_a_separable_score():
     assert len(calls) == len(set(calls))                                 # nothing evaluated twice
     assert R.reading_id(space, start) not in calls                       # the known audit was reused
     assert res["path"][0] == res["start_id"] and res["path"][-1] == res["best_id"]
-    assert res["rounds"] == 2                                            # one round of moves, one to confirm
+    assert res["rounds"] == 2 and res["converged"]                       # one round of moves, one to confirm
+    limited = R.coordinate_ascent(space, start, evaluate, known=known, max_rounds=1)
+    assert limited["rounds"] == 1 and not limited["converged"]           # moved in its only round
     assert set(res["audits"]) == set(res["evaluated"])
 
 

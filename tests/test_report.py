@@ -230,7 +230,7 @@ def reading_tables():
                                           "start_id": rows[1]["reading_id"], "start_score": 2,
                                           "best_id": rows[1]["reading_id"], "best_score": 2, "n_design": 2,
                                           "n_search_extra": 1, "n_evaluated": 3, "n_invalid": 0, "path": "",
-                                          "best_label": "x=x1"}])
+                                          "best_label": "x=x1", "converged": True}])
     t.pop("refutations")
     return t, rows
 
@@ -253,6 +253,16 @@ def test_reading_space_section_by_hand():
     assert "0 pairs of result claims" in text          # b and a are reproduced together by x1; c by none
     assert "Refuted by the paper's own numbers: 0 of 2 readings." in text
     assert "robust (the default's verdict in at least 90 % of the design's readings)" in text
+
+
+def test_reading_space_section_says_whether_the_search_converged():
+    t, _ = reading_tables()
+    text = "\n".join(RP.reading_space_section(**t, n_axes=1, robust_fraction=0.9))
+    assert "no single-axis change improves" in text and "round limit" not in text
+    t["readings_search"]["converged"] = False
+    text = "\n".join(RP.reading_space_section(**t, n_axes=1, robust_fraction=0.9))
+    assert "no single-axis change improves" not in text
+    assert "stopped at the round limit, so a single-axis change may still improve it" in text
 
 
 def test_reading_space_section_lists_refuted_readings_by_check():

@@ -418,7 +418,7 @@ def _ascent(space: dict, start: Mapping[str, int], scores: Callable[[list[dict]]
         if not moved:
             break
     return {"best": current, "best_id": reading_id(space, current), "score": cur, "start_id": start_id,
-            "start_score": start_score, "rounds": rounds, "path": path}
+            "start_score": start_score, "rounds": rounds, "path": path, "converged": not moved}
 
 
 def coordinate_ascent(space: dict, start: Mapping[str, int], evaluate: Callable[[dict], pd.DataFrame], *,
@@ -434,13 +434,14 @@ def coordinate_ascent(space: dict, start: Mapping[str, int], evaluate: Callable[
     order wins, so the search is deterministic and terminates). ``method="steepest"``: each
     round evaluates every one-axis neighbour of the current reading at once and moves to the
     best; fewer sequential steps, so better suited to a workflow that runs each round as one
-    batch (see :func:`search_frontier`). Both stop after a round without a move, or after
-    ``max_rounds``; both find a reading no single-axis change improves, not necessarily the
-    global best. ``evaluate(reading) -> audit`` runs a reading; ``known`` (``reading_id ->
-    audit``) are audits already run, never run again.
+    batch (see :func:`search_frontier`). Both stop after a round without a move (``converged``:
+    a reading no single-axis change improves, not necessarily the global best), or after
+    ``max_rounds`` rounds that all moved (``converged`` false: a further round might improve
+    it). ``evaluate(reading) -> audit`` runs a reading; ``known`` (``reading_id -> audit``) are
+    audits already run, never run again.
 
     Returns ``{"best": reading, "best_id", "score", "start_id", "start_score", "rounds",
-    "path": [reading ids moved through], "evaluated": {reading_id: score}, "audits": {reading_id:
+    "path": [reading ids moved through], "converged", "evaluated": {reading_id: score}, "audits": {reading_id:
     audit}}`` (``evaluated`` includes the known readings the search looked at).
     """
     audits = dict(known or {})

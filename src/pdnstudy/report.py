@@ -279,8 +279,11 @@ def reading_space_section(*, readings: pd.DataFrame, claim_robustness: pd.DataFr
              "paper's numbers, not a finding: the "
              f"{search['method']} search started from the design's best reading `{search['start_id']}` "
              f"({int(search['start_score'])} reproduced), ran {int(search['rounds'])} round(s) (at most "
-             f"{int(search['max_rounds'])}) and scored {int(search['n_evaluated'])} readings; it ends at a reading no "
-             "single-axis change improves, which need not be the global best.",
+             f"{int(search['max_rounds'])}) and scored {int(search['n_evaluated'])} readings; "
+             + ("it ends at a reading no single-axis change improves, which need not be the global best."
+                if bool(search["converged"]) else
+                "it moved in every round and stopped at the round limit, so a single-axis change may still "
+                "improve it (more rounds: `readings.search_max_rounds`)."),
              f"- Robustness: {len(claim_robustness) - n_depends} of {len(claim_robustness)} result claims are "
              f"robust (the default's verdict in at least {100 * robust_fraction:g} % of the design's readings); "
              f"{n_depends} depend on the reading.", ""]

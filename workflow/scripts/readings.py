@@ -41,7 +41,7 @@ tables["readings_search"] = pd.DataFrame([{
     "best_id": result["best_id"], "best_score": result["score"], "n_design": n_design,
     "n_search_extra": len(rows) - n_design, "n_evaluated": len(result["evaluated"]),
     "n_invalid": len(plan["invalid"]), "path": " > ".join(result["path"]),
-    "best_label": best["label"] if best is not None else ""}])
+    "best_label": best["label"] if best is not None else "", "converged": bool(result["converged"])}])
 tables["best_reading_audit"] = audits[result["best_id"]]  # the best-fitting reading's whole audit
 for name, df in tables.items():
     write_csv(df, getattr(sm.output, name))
