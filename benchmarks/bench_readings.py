@@ -39,7 +39,7 @@ sys.path.insert(0, str(REPO / "src"))
 from pdnstudy.config import load_config  # noqa: E402
 from pdnstudy.keys import stage_records  # noqa: E402
 from pdnstudy.readings import reading_config  # noqa: E402
-from pdnstudy.readings_dag import added_stage_keys, design_rows, restrict_space, reused_stage_fraction  # noqa: E402
+from pdnstudy.readings_dag import added_stage_keys, design_rows, load_space, reused_stage_fraction  # noqa: E402
 
 ITEMS = ("Snakefile", "profiles", "workflow", "config", "data", "src", ".test", ".gitignore")
 
@@ -103,7 +103,7 @@ def main() -> None:
         default_wall, default_cpu = run(copy_project(tmp / "default"), [*files[1:], alone], a.cores)
         root = copy_project(tmp / "readings")
         wall, cpu = run(root, files[1:], a.cores)
-        space = restrict_space(yaml.safe_load((REPO / "data/readings.yaml").read_text()), cfg["readings"]["axes"])
+        space = load_space(REPO / "data/readings.yaml", cfg["readings"]["axes"])
         rows = design_rows(cfg, space)
         for step in sorted(root.glob("results/readings/*/search/step*.json")):
             rows += json.loads(step.read_text())["to_run"]

@@ -10,10 +10,11 @@ rules live in ``workflow/rules/readings.smk``.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 
 from . import readings as R
 from .checks import check_config
-from .config import ConfigError, config_hash
+from .config import ConfigError, config_hash, load_yaml
 from .keys import STAGES, stage_records
 
 #: The stages whose config sections decide the blocking of the sample: a reading that changes one
@@ -31,6 +32,25 @@ def restrict_space(space: dict, axes: Sequence[str]) -> dict:
     if unknown:
         raise R.ReadingsError(f"readings.axes: unknown axis id(s) {unknown}; known: {R.axis_ids(space)}")
     return {**space, "axes": [a for a in space["axes"] if a["id"] in set(axes)]}
+
+
+def load_space(path, axes: Sequence[str]) -> dict:
+    """``data/readings.yaml`` restricted to ``axes`` (config ``readings.axes``; see ``restrict_space``)."""
+    return restrict_space(load_yaml(Path(path).read_text()), axes)
+
+
+def read_row_audits(rows: Sequence[Mapping]) -> dict:
+    """``{reading_id: audit}`` of the rows (``{"reading_id", "audit_key", ...}``), each audit read from
+    ``results/audit/<key>/audit.csv`` after checking it against its manifest (a job's inputs are these
+    files or the markers of the batches that wrote them)."""
+    from .io import read_csv
+    from .layout import stage_path
+    from .verify import check_inputs
+
+    paths = [stage_path("audit", r["audit_key"], "audit") for r in rows]
+    for key in {r["audit_key"] for r in rows}:
+        check_inputs(paths, {"audit": key})
+    return {r["reading_id"]: read_csv(p) for r, p in zip(rows, paths, strict=True)}
 
 
 def blocked_sections() -> list[str]:
@@ -73,8 +93,8 @@ def reading_records(cfg: dict, space: dict, rows: Sequence[Mapping]) -> dict[str
 
 
 def added_stage_keys(records: Mapping[str, Mapping[str, Mapping]], baseline: str = "default") -> set:
-    """The ``(stage, key)`` pairs the readings other than ``baseline`` need beyond the baseline's: one job
-    (or one chunked set of jobs) each, however many readings share it."""
+    """The ``(stage, key)`` pairs the readings other than ``baseline`` need beyond the baseline's: each runs
+    once (its jobs, or its part of a batch), however many readings share it."""
     base = {(s, rec["key"]) for s, rec in records[baseline].items()}
     return {(s, rec["key"]) for rid, r in records.items() if rid != baseline for s, rec in r.items()} - base
 

@@ -9,6 +9,7 @@ from pdnstudy.deps import script_deps
 from pdnstudy.figures import FIGURE_NAMES, FIGURE_STAGE, FIGURES
 from pdnstudy.keys import STAGES, select, variant_records
 from pdnstudy.layout import STAGE_FILES, STAT_TABLES, audit_table_paths, stage_outputs, stage_path
+from pdnstudy.readings_dag import READING_PREFIX
 
 RECORDS = variant_records(config)  # {variant: {stage: record}}
 VARIANTS = list(RECORDS)
@@ -31,13 +32,13 @@ READINGS_ON = bool(config["readings"]["run"])
 if READINGS_ON:
     from pdnstudy.checks import load_schema as _load_schema
     from pdnstudy.readings import validate_readings
-    from pdnstudy.readings_dag import design_key, design_rows, reading_records, restrict_space
+    from pdnstudy.readings_dag import design_key, design_rows, load_space, reading_records
 
     _schema = _load_schema()
     READING_SPACE_FILE = "data/readings.yaml"
     try:
         # only the axes varied are checked against this config (another config may differ on the others)
-        SPACE = restrict_space(load_yaml((ROOT / READING_SPACE_FILE).read_text()), config["readings"]["axes"])
+        SPACE = load_space(ROOT / READING_SPACE_FILE, config["readings"]["axes"])
         validate_readings(SPACE, config, load_yaml((ROOT / "workflow/schemas/readings.schema.yaml").read_text()),
                           _schema)
     except ValueError as _exc:
@@ -101,7 +102,8 @@ def write_variant_table():
     stages = list(STAGES)
     rows = ["variant\t" + "\t".join(stages)]
     rows += ["\t".join([v, *(RECORDS[v][s]["key"] for s in stages)]) for v in VARIANTS]
-    rows += ["\t".join([f"reading:{r}", *(recs[s]["key"] for s in stages)]) for r, recs in READING_RECORDS.items()]
+    rows += ["\t".join([f"{READING_PREFIX}{r}", *(recs[s]["key"] for s in stages)])
+             for r, recs in READING_RECORDS.items()]
     path.write_text("\n".join(rows) + "\n")
     return path
 

@@ -10,24 +10,18 @@ from pathlib import Path
 
 import matplotlib.style
 import pandas as pd
-import yaml
 
 from pdnstudy import readings as R
-from pdnstudy.io import get_logger, read_csv, write_csv
-from pdnstudy.layout import stage_path
+from pdnstudy.io import get_logger, write_csv
 from pdnstudy.plots.output import save
-from pdnstudy.readings_dag import restrict_space
+from pdnstudy.readings_dag import load_space, read_row_audits
 from pdnstudy.readings_plots import axis_effects, specification_curve
-from pdnstudy.verify import check_inputs
 
 sm = snakemake  # noqa: F821
 log = get_logger(sm.log[0])
 rows = sm.params.rows
-space = restrict_space(yaml.safe_load(Path(sm.input.space).read_text()), sm.params.settings["axes"])
-paths = [stage_path("audit", r["audit_key"], "audit") for r in rows]  # inputs: these or their batches' markers
-for key in {r["audit_key"] for r in rows}:
-    check_inputs(paths, {"audit": key})
-audits = {r["reading_id"]: read_csv(p) for r, p in zip(rows, paths, strict=True)}
+space = load_space(sm.input.space, sm.params.settings["axes"])
+audits = read_row_audits(rows)  # checked against their manifests
 plan = json.loads(Path(sm.input.plan).read_text())
 if not plan["done"]:
     raise ValueError(f"{sm.input.plan}: the search is not complete")

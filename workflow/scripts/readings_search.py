@@ -9,23 +9,17 @@ import json
 from pathlib import Path
 
 import pandas as pd
-import yaml
 
 from pdnstudy import readings as R
-from pdnstudy.io import get_logger, read_csv, write_json
-from pdnstudy.layout import stage_path
-from pdnstudy.readings_dag import json_reading, reading_valid, restrict_space, without_variants
-from pdnstudy.verify import check_inputs
+from pdnstudy.io import get_logger, write_json
+from pdnstudy.readings_dag import json_reading, load_space, read_row_audits, reading_valid, without_variants
 
 sm = snakemake  # noqa: F821
 log = get_logger(sm.log[0])
 rows, settings = sm.params.rows, sm.params.settings
-space = restrict_space(yaml.safe_load(Path(sm.input.space).read_text()), sm.params.settings["axes"])
+space = load_space(sm.input.space, sm.params.settings["axes"])
 cfg = without_variants(json.loads(Path(sm.input.cfg).read_text()))  # the snapshot leaves them out
-paths = [stage_path("audit", r["audit_key"], "audit") for r in rows]  # inputs: these or their batches' markers
-for key in {r["audit_key"] for r in rows}:
-    check_inputs(paths, {"audit": key})
-audits = {r["reading_id"]: read_csv(p) for r, p in zip(rows, paths, strict=True)}
+audits = read_row_audits(rows)  # checked against their manifests
 empty = pd.DataFrame(columns=["claim_id", "verdict", "kind"])
 design = {r["reading_id"]: audits[r["reading_id"]] for r in rows if r["role"] != "search"}
 start_id = R.best_reading(design)
