@@ -44,6 +44,7 @@ calibration:                      # Section 4.1 criteria for the 100 gains
   limits: {overshoot_pct: 1.0, settling_s: 2.5, tau_Nm: [150.0, 15.0], qdot_dps: [135.0, 270.0]}
   chunks: 1                       # jobs per calibration (the results do not depend on it; more for a cluster)
   objective: min_L2               # min_L2 | max_gain | min_gain | min_settling among the feasible gains
+  settling_bank: {bands: [0.02, 0.05], min_step_deg: [0.1, 1.0, 20.0]}  # settling definitions the sweep keeps
 
 rbf:                              # eq. (9), (11), (12)
   sigma_deg: [7.8, 13.8]

@@ -16,7 +16,7 @@ from pdnstudy.io import write_csv, write_npz
 from pdnstudy.keys import STAGES, stage_keys, stage_records, variant_records
 from pdnstudy.verify import StageInputError, check_inputs, describe, read_table, write_manifest
 
-BEFORE_RBF = {"workspace", "calibration"}
+BEFORE_RBF = {"workspace", "calibration_sweep", "calibration"}
 
 
 @pytest.fixture(scope="module")
@@ -66,11 +66,17 @@ def test_identical_effective_variants_share_keys(cfg):
 
 
 def test_a_record_holds_exactly_the_entries_the_stage_reads(cfg):
-    rec = stage_records(cfg)["calibration"]
-    assert set(rec["config"]) == {"simulation", "metrics", "calibration", "plant", "controllers"}
+    recs, keys = stage_records(cfg), stage_keys(cfg)
+    rec = recs["calibration_sweep"]
+    assert set(rec["config"]) == {"simulation", "calibration", "plant", "controllers"}
     assert set(rec["config"]["plant"]) == {"coefficients", "gravity_mps2", "tau_max_Nm"}
     assert rec["config"]["controllers"] == {"pdn": {"rho": cfg["controllers"]["pdn"]["rho"]}}
-    assert rec["inputs"] == {"workspace": stage_keys(cfg)["workspace"]}
+    assert "objective" not in rec["config"]["calibration"]
+    assert rec["inputs"] == {"workspace": keys["workspace"]}
+    rec = recs["calibration"]
+    assert set(rec["config"]) == {"metrics", "calibration"}
+    assert set(rec["config"]["calibration"]) == {"objective", "limits"}
+    assert rec["inputs"] == {"workspace": keys["workspace"], "calibration_sweep": keys["calibration_sweep"]}
 
 
 # --- library inputs from the import graph ---------------------------------------------------------
@@ -88,7 +94,7 @@ def test_statistics_depends_on_analysis_and_stats_transitively_not_on_calibratio
 def test_calibration_module_reaches_only_the_calibration_script():
     users = {s.name for s in (REPO / "workflow/scripts").glob("*.py")
              if "calibration.py" in _names(script_deps(s.relative_to(REPO), root=REPO))}
-    assert users == {"calibrate_chunk.py"}
+    assert users == {"sweep_chunk.py", "gather_sweep.py", "calibrate.py"}
 
 
 def test_import_graph_follows_relative_imports_and_packages(tmp_path):

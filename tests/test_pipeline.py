@@ -35,7 +35,7 @@ from pdnstudy.layout import STAT_TABLES
 pytestmark = pytest.mark.pipeline
 
 REPORT_CSVS = (f"{TEST_REPORTS}/tables/*.csv", f"{TEST_REPORTS}/claims_audit.csv")
-UPSTREAM = {"workspace", "calibrate_chunk", "gather_calibration", "fit_rbf", "regulation", "disturbance", "tracking",
+UPSTREAM = {"workspace", "sweep_chunk", "gather_sweep", "calibrate", "fit_rbf", "regulation", "disturbance", "tracking",
             "montecarlo_chunk", "montecarlo_gather"}
 
 
@@ -159,7 +159,7 @@ def test_more_trials_rerun_the_monte_carlo_but_not_the_calibration(completed, tm
     override = write_yaml(tmp_path / "trials.yaml", {"montecarlo": {"trials": 8}})
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(override))
     assert {"montecarlo_chunk", "montecarlo_gather", "statistics", "tables"} <= plan.rules
-    assert plan.rules.isdisjoint({"workspace", "calibrate_chunk", "fit_rbf", "regulation"}), plan.jobs
+    assert plan.rules.isdisjoint({"workspace", "sweep_chunk", "calibrate", "fit_rbf", "regulation"}), plan.jobs
 
 
 def test_statistics_change_does_not_redraw_figures(completed, tmp_path):
@@ -186,14 +186,15 @@ def test_editing_analysis_reruns_statistics_not_calibration(completed, tmp_path)
     assert all("src/pdnstudy/analysis.py" in r for r in plan.reasons["statistics"])
 
 
-def test_editing_calibration_reruns_calibrate_chunk(completed, tmp_path):
+def test_editing_calibration_reruns_the_sweep_and_the_selections(completed, tmp_path):
     run = copy_run(completed, tmp_path / "project")
     _append_comment(run / "src/pdnstudy/calibration.py")
     plan = dry_run(run, "--configfile", TEST_CONFIG)
-    assert plan.jobs.get("calibrate_chunk") == 4  # 2 chunks each of the default's and band_2pct's calibration
-    assert {"gather_calibration", "fit_rbf", "montecarlo_chunk", "statistics", "tables"} <= plan.rules
+    assert plan.jobs.get("sweep_chunk") == 2  # the 2 chunks of the one sweep the default and band_2pct share
+    assert plan.jobs.get("calibrate") == 2  # the default's and band_2pct's selections
+    assert {"gather_sweep", "fit_rbf", "montecarlo_chunk", "statistics", "tables"} <= plan.rules
     assert "workspace" not in plan.rules
-    assert all("src/pdnstudy/calibration.py" in r for r in plan.reasons["calibrate_chunk"])
+    assert all("src/pdnstudy/calibration.py" in r for r in plan.reasons["sweep_chunk"])
 
 
 # --- failures -----------------------------------------------------------------------------------
@@ -262,13 +263,13 @@ def test_sigma_variant_reruns_fit_rbf_and_after_not_before(completed, tmp_path):
     assert plan.jobs["fit_rbf"] == 1
     assert {"regulation", "montecarlo_chunk", "montecarlo_gather", "disturbance", "tracking", "statistics", "audit",
             "sensitivity", "tables"} <= plan.rules
-    assert plan.rules.isdisjoint({"workspace", "calibrate_chunk", "gather_calibration"}), plan.jobs
+    assert plan.rules.isdisjoint({"workspace", "sweep_chunk", "gather_sweep", "calibrate"}), plan.jobs
 
 
 def test_rho_variant_reruns_the_calibration_that_uses_it(completed, tmp_path):
     extra = _variant_config(tmp_path, rho={"controllers": {"pdn": {"rho": [0.35, 0.45]}}})
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(extra))
-    assert plan.jobs["calibrate_chunk"] == 2 and plan.jobs["fit_rbf"] == 1
+    assert plan.jobs["sweep_chunk"] == 2 and plan.jobs["calibrate"] == 1 and plan.jobs["fit_rbf"] == 1
     assert "workspace" not in plan.rules
 
 
@@ -291,15 +292,15 @@ def test_a_reading_sharing_the_default_calibration_runs_no_calibration_job(compl
     """A new axis of the Monte Carlo only: its readings run the Monte Carlo and after, never the calibration."""
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(_readings_axes(tmp_path, "mc_distribution")))
     assert {"readings_batch", "readings_search_step", "readings_tables"} <= plan.rules, plan.jobs
-    assert plan.rules.isdisjoint({"workspace", "calibrate_chunk", "gather_calibration", "fit_rbf"}), plan.jobs
+    assert plan.rules.isdisjoint({"workspace", "sweep_chunk", "gather_sweep", "calibrate", "fit_rbf"}), plan.jobs
 
 
-def test_a_reading_of_the_calibration_objective_recalibrates(completed, tmp_path):
-    """The counterpart: each of the 3 other objectives is a new calibration (2 chunks each in .test); the
-    sample (one block: the default's calibration) adds none."""
+def test_a_reading_of_the_calibration_objective_reselects_without_simulating(completed, tmp_path):
+    """The counterpart: each of the 3 other objectives is a new selection (the sample, one block: the default's
+    calibration, adds none), chosen from the default's sweep: no sweep job runs."""
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(_readings_axes(tmp_path, "calibration_objective")))
-    assert plan.jobs["calibrate_chunk"] == 3 * 2 and plan.jobs["gather_calibration"] == 3, plan.jobs
-    assert "workspace" not in plan.rules
+    assert plan.jobs["calibrate"] == 3, plan.jobs
+    assert plan.rules.isdisjoint({"workspace", "sweep_chunk", "gather_sweep"}), plan.jobs
 
 
 def test_a_batched_stage_is_byte_for_byte_what_its_rule_writes(completed, tmp_path):
@@ -382,10 +383,11 @@ def _truncate_bytes(path):
 
 @pytest.mark.parametrize("stage, name, cut, reader, producer", [
     ("montecarlo", "trials", _truncate_lines, "statistics", "montecarlo_gather"),
-    ("calibration", "gains", _truncate_bytes, "rbf", "gather_calibration"),
+    ("calibration", "gains", _truncate_bytes, "rbf", "calibrate"),
+    ("calibration_sweep", "sweep", _truncate_bytes, "calibration", "gather_sweep"),
     ("montecarlo", "bands", _truncate_bytes, "statistics", "montecarlo_gather"),
     ("rbf", "network", _truncate_bytes, "regulation", "fit_rbf"),
-], ids=["csv-at-a-line", "csv-at-a-byte", "npz", "json"])
+], ids=["csv-at-a-line", "csv-at-a-byte", "sweep-npz", "npz", "json"])
 def test_a_damaged_input_stops_with_one_line_naming_it(completed, tmp_path, stage, name, cut, reader, producer):
     run = copy_run(completed, tmp_path / "project")
     damaged = stage_file(stage, name)

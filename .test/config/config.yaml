@@ -49,6 +49,7 @@ calibration:
   limits: {overshoot_pct: 1.0, settling_s: 2.5, tau_Nm: [150.0, 15.0], qdot_dps: [135.0, 270.0]}
   chunks: 2
   objective: min_L2
+  settling_bank: {bands: [0.02, 0.05], min_step_deg: [0.1, 1.0, 20.0]}  # settling definitions the sweep keeps
 
 rbf:
   sigma_deg: [7.8, 13.8]

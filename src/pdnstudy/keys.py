@@ -19,8 +19,15 @@ from .config import DEFAULT_VARIANT, config_hash, variant_config, variant_names
 # stage -> (config entries it reads, stages whose outputs it reads). Order: a stage comes after its inputs.
 STAGES: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "workspace": (("seed", "workspace", "plant.l_m"), ()),
-    "calibration": (("simulation", "metrics", "calibration", "plant.coefficients", "plant.gravity_mps2",
-                     "plant.tau_max_Nm", "controllers.pdn.rho"), ("workspace",)),
+    # the calibration's simulations (pdnstudy.calibration_sweep.sweep): what changes a trajectory, the
+    # candidates and the selections whose refine blocks it simulates (criteria and settling bank)
+    "calibration_sweep": (("simulation", "calibration.horizon_s", "calibration.kp1_bounds",
+                           "calibration.kp2_bounds", "calibration.coarse_grid", "calibration.refine_grid",
+                           "calibration.limits", "calibration.settling_bank", "calibration.chunks",
+                           "plant.coefficients", "plant.gravity_mps2", "plant.tau_max_Nm", "controllers.pdn.rho"),
+                          ("workspace",)),
+    # the choice among the swept candidates (pdnstudy.calibration_sweep.select): no simulation
+    "calibration": (("metrics", "calibration.objective", "calibration.limits"), ("workspace", "calibration_sweep")),
     "rbf": (("rbf", "workspace", "controllers.pdn.rho"), ("calibration",)),
     "regulation": (("simulation", "plant", "controllers", "metrics", "regulation"), ("rbf",)),
     "montecarlo": (("seed", "simulation", "plant", "controllers", "metrics", "montecarlo"), ("rbf",)),
@@ -31,7 +38,7 @@ STAGES: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
 }
 
 # The rule that writes a stage's manifest (what to --forcerun when one of its files is damaged).
-PRODUCER = {"workspace": "workspace", "calibration": "gather_calibration", "rbf": "fit_rbf",
+PRODUCER = {"workspace": "workspace", "calibration_sweep": "gather_sweep", "calibration": "calibrate", "rbf": "fit_rbf",
             "regulation": "regulation", "montecarlo": "montecarlo_gather", "disturbance": "disturbance",
             "tracking": "tracking", "statistics": "statistics", "audit": "audit"}
 

@@ -13,6 +13,7 @@ MANIFEST = "manifest.json"
 # The files of each stage, relative to its folder results/<stage>/<key>/ (chunks are not listed).
 STAGE_FILES = {
     "workspace": {"points": "points.csv"},
+    "calibration_sweep": {"sweep": "sweep.npz"},
     "calibration": {"gains": "gains.csv"},
     "rbf": {"network": "network.json", "validation": "validation.csv", "fit": "rbf_fit.csv"},
     "regulation": {"series": "timeseries.npz", "table": "regulation.csv", "stability": "stability.csv",

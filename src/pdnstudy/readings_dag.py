@@ -19,7 +19,7 @@ from .keys import STAGES, stage_records
 
 #: The stages whose config sections decide the blocking of the sample: a reading that changes one
 #: of them recalibrates, so the sample shares few combinations of them (``readings.design``).
-BLOCKED_STAGES = ("workspace", "calibration")
+BLOCKED_STAGES = ("workspace", "calibration_sweep", "calibration")
 READING_PREFIX = "reading:"  # readings' names among the variants (logs/variants.tsv)
 
 

@@ -1,35 +1,64 @@
-rule calibrate_chunk:
-    """Section 4.1: PD gains per workspace point that minimize L2 under the paper's criteria."""
+# Section 4.1 in two stages (pdnstudy.calibration_sweep): the sweep simulates every candidate gain at every
+# workspace point (keyed by what changes a trajectory); the calibration chooses among them (objective,
+# criteria, settling definition) without simulating, so readings that differ only there share one sweep.
+
+
+rule sweep_chunk:
+    """Section 4.1: every candidate PD gain simulated at one chunk of the workspace points."""
     input:
-        unpack(job_input("calibrate_chunk")),
+        points=upstream("calibration_sweep", "workspace", "points"),
+        manifests=upstream_manifests("calibration_sweep"),
+        lib=lib("sweep_chunk"),
     output:
-        **JOBS["calibrate_chunk"]["output"],
+        chunk="results/calibration_sweep/{key}/chunks/{chunk}.npz",
     params:
-        record=record("calibration"),
+        record=record("calibration_sweep"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        JOBS["calibrate_chunk"]["log"],
+        "logs/sweep_chunk/{key}/chunk{chunk}.log",
     benchmark:
-        "results/benchmarks/calibrate_chunk/{key}/chunk{chunk}.tsv"
+        "results/benchmarks/sweep_chunk/{key}/chunk{chunk}.tsv"
     resources:
         mem_mb=2000,
         runtime=30,
     script:
-        job_script("calibrate_chunk")
+        "../scripts/sweep_chunk.py"
 
 
-rule gather_calibration:
-    """All calibrated points in one table, each chunk checked."""
+rule gather_sweep:
+    """The sweep of all points in one file, each chunk checked."""
     input:
-        unpack(job_input("gather_calibration")),
+        chunks=sweep_chunks,
+        points=upstream("calibration_sweep", "workspace", "points"),
+        manifests=upstream_manifests("calibration_sweep"),
+        lib=lib("gather_sweep"),
     output:
-        **JOBS["gather_calibration"]["output"],
+        **stage_outputs("calibration_sweep"),
+    params:
+        record=record("calibration_sweep"),
+    conda:
+        "../envs/pdnstudy.yaml"
+    log:
+        "logs/gather_sweep/{key}.log",
+    script:
+        "../scripts/gather_sweep.py"
+
+
+rule calibrate:
+    """Section 4.1: the gains per workspace point, chosen among the swept candidates (no simulation)."""
+    input:
+        sweep=upstream("calibration", "calibration_sweep", "sweep"),
+        points=upstream("calibration", "workspace", "points"),
+        manifests=upstream_manifests("calibration"),
+        lib=lib("calibrate"),
+    output:
+        **stage_outputs("calibration"),
     params:
         record=record("calibration"),
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        JOBS["gather_calibration"]["log"],
+        "logs/calibrate/{key}.log",
     script:
-        job_script("gather_calibration")
+        "../scripts/calibrate.py"

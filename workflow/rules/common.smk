@@ -108,9 +108,9 @@ def write_variant_table():
     return path
 
 
-def calibration_chunks(wildcards):
-    n = BY_KEY["calibration"][wildcards.key]["config"]["calibration"]["chunks"]
-    return [f"results/calibration/{wildcards.key}/chunks/{c}.csv" for c in range(n)]
+def sweep_chunks(wildcards):
+    n = BY_KEY["calibration_sweep"][wildcards.key]["config"]["calibration"]["chunks"]
+    return [f"results/calibration_sweep/{wildcards.key}/chunks/{c}.npz" for c in range(n)]
 
 
 def mc_chunk_files(wildcards):
@@ -169,18 +169,6 @@ def figure_caption(wildcards):
 JOBS = {
     "workspace": {"stage": "workspace", "script": "workspace", "log": "logs/workspace/{key}.log",
                   "input": {"lib": lib("workspace")}, "output": stage_outputs("workspace")},
-    "calibrate_chunk": {"stage": "calibration", "script": "calibrate_chunk",
-                        "log": "logs/calibrate_chunk/{key}/chunk{chunk}.log",
-                        "input": {"points": upstream("calibration", "workspace", "points"),
-                                  "manifests": upstream_manifests("calibration"), "lib": lib("calibrate_chunk")},
-                        "output": {"gains": "results/calibration/{key}/chunks/{chunk}.csv"}},
-    "gather_calibration": {"stage": "calibration", "script": "gather_calibration",
-                           "log": "logs/gather_calibration/{key}.log",
-                           "input": {"chunks": calibration_chunks,
-                                     "points": upstream("calibration", "workspace", "points"),
-                                     "manifests": upstream_manifests("calibration"),
-                                     "lib": lib("gather_calibration")},
-                           "output": stage_outputs("calibration")},
     "fit_rbf": {"stage": "rbf", "script": "fit_rbf", "log": "logs/fit_rbf/{key}.log",
                 "input": {"gains": upstream("rbf", "calibration", "gains"), "manifests": upstream_manifests("rbf"),
                           "lib": lib("fit_rbf")},
@@ -232,10 +220,7 @@ def stage_jobs(stage, key):
     from types import SimpleNamespace
 
     rec = BY_KEY[stage][key]
-    if stage == "calibration":
-        cuts = [("calibrate_chunk", {"chunk": str(c)}) for c in range(rec["config"]["calibration"]["chunks"])]
-        rules = [*cuts, ("gather_calibration", {})]
-    elif stage == "montecarlo":
+    if stage == "montecarlo":
         mc = rec["config"]["montecarlo"]
         rules = [("montecarlo_chunk", {"sp": str(sp), "chunk": str(c)}) for sp in range(len(mc["setpoints_deg"]))
                  for c in range(-(-mc["trials"] // mc["chunk_size"]))] + [("montecarlo_gather", {})]

@@ -106,7 +106,7 @@ properties:
   calibration:
     type: object
     additionalProperties: false
-    required: [horizon_s, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, limits, chunks, objective]
+    required: [horizon_s, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, limits, chunks, objective, settling_bank]
     properties:
       horizon_s: {type: number, exclusiveMinimum: 0, maximum: 60}
       kp1_bounds: {$ref: "#/$defs/bounds"}
@@ -115,6 +115,14 @@ properties:
       refine_grid: {$ref: "#/$defs/grid"}
       chunks: {type: integer, minimum: 1, maximum: 1000, description: "Snakemake jobs"}
       objective: {enum: [min_L2, max_gain, min_gain, min_settling], description: "which feasible gain pair is chosen"}
+      settling_bank:
+        type: object
+        additionalProperties: false
+        required: [bands, min_step_deg]
+        description: "settling definitions (metrics.settling_band x metrics.settling_min_step_deg) the calibration sweep keeps; the selection needs the configured one among them"
+        properties:
+          bands: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1, uniqueItems: true}
+          min_step_deg: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, uniqueItems: true}
       limits:
         type: object
         additionalProperties: false

@@ -1,0 +1,23 @@
+"""Gather the sweep chunks (each checked: its arrays and its points) into one file."""
+import numpy as np
+
+from pdnstudy.calibration_sweep import SWEEP_ARRAYS, gather
+from pdnstudy.io import read_csv, write_npz
+from pdnstudy.verify import fail, finish_job, load_npz, start_job
+
+cfg, log = start_job(snakemake)  # noqa: F821
+points = read_csv(snakemake.input.points)  # noqa: F821
+chunks = list(snakemake.input.chunks)  # noqa: F821
+parts = np.array_split(np.arange(len(points)), len(chunks))
+arrays = []
+for path, idx in zip(chunks, parts, strict=True):
+    z = load_npz(path, "sweep_chunk", keys=SWEEP_ARRAYS)
+    want = points[["q_des1_deg", "q_des2_deg"]].to_numpy(float)[idx]
+    if z["q_des_deg"].shape != want.shape or not np.array_equal(z["q_des_deg"], want):
+        raise fail(path, f"the {len(idx)} points of its chunk", f"{len(z['q_des_deg'])} other points", "sweep_chunk")
+    arrays.append(z)
+sw = gather(arrays)
+write_npz(snakemake.output.sweep, **sw)  # noqa: F821
+finish_job(snakemake, {"points": len(points), "candidates_simulated": int(sw["simulated"]),  # noqa: F821
+                       "refine_blocks": len(sw["fine_cell"]), "chunks": len(chunks)})
+log.info("gathered %d points (%d trajectories) from chunks 0-%d", len(points), int(sw["simulated"]), len(chunks) - 1)
