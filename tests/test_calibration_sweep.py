@@ -85,7 +85,15 @@ def test_the_sweep_simulates_once_what_the_selections_visit(swept):
     p_, c_ = len(POINTS), COARSE[0] * COARSE[1]
     blocks = len(swept["fine_cell"])
     assert p_ <= blocks <= p_ * c_
-    assert int(swept["simulated"]) == p_ * c_ + blocks * (REFINE[0] * REFINE[1] + 1)
+    # each distinct (point, gains) once: the coarse grid, then the blocks' candidates not run yet
+    distinct = {(p, *k) for p in range(p_) for k in map(tuple, swept["coarse_kp"])}
+    distinct |= {(int(p), *k) for p, block in zip(swept["fine_point"], swept["fine_kp"]) for k in map(tuple, block)}
+    assert int(swept["prefix_runs"]) == len(distinct)   # a short run each (the bounds), a full run if needed
+    ran = {(int(p), *swept["coarse_kp"][c]) for p, c in np.argwhere(swept["coarse_run"])}
+    ran |= {(int(p), *k) for p, block, flags in zip(swept["fine_point"], swept["fine_kp"], swept["fine_run"])
+            for k, r in zip(map(tuple, block), flags) if r}
+    runs = len(ran)
+    assert int(swept["simulated"]) == runs < len(distinct) < p_ * c_ + blocks * (REFINE[0] * REFINE[1] + 1)
     assert sorted(swept) == sorted(SW.SWEEP_ARRAYS)
 
 
@@ -102,22 +110,36 @@ def test_a_definition_outside_the_bank_is_a_one_line_miss(cfg, swept):
     assert "\n" not in str(exc.value) and SW.SweepMiss.one_line
 
 
-def test_other_criteria_are_served_exactly_or_refused(cfg, swept):
-    """The refine blocks are those of the sweep's criteria: other limits either find their block (and then
-    choose what calibrate chooses) or stop with SweepMiss, never a silent other answer."""
+def test_other_criteria_than_the_sweeps_are_refused(cfg, swept):
+    """The refine blocks and the pruning are those of the sweep's criteria (in its key): other limits stop."""
     limits = copy.deepcopy(cfg["calibration"]["limits"])
-    outcomes = []
-    for tau1 in (150.0, 60.0, 30.0):
-        limits["tau_Nm"] = [tau1, limits["tau_Nm"][1]]
-        try:
-            got = SW.select(swept, objective="max_gain", settling_band=0.05, settling_min_step_deg=1.0,
-                            limits=limits)
-        except SW.SweepMiss:
-            outcomes.append("miss")
-            continue
-        assert_same(got, run_calibrate(cfg, "max_gain", 0.05, 1.0, limits))
-        outcomes.append("served")
-    assert outcomes[0] == "served"
+    limits["tau_Nm"] = [60.0, limits["tau_Nm"][1]]
+    with pytest.raises(SW.SweepMiss, match="calibration.limits"):
+        SW.select(swept, objective="max_gain", settling_band=0.05, settling_min_step_deg=1.0, limits=limits)
+
+
+def test_pruned_candidates_are_infeasible_and_the_rest_is_simulated(cfg, swept):
+    """The short runs skip candidates (the torque at t = 0 grows with k_p), and only infeasible ones."""
+    assert not swept["coarse_run"].all() and swept["coarse_run"].any()
+    limits = cfg["calibration"]["limits"]
+    skipped = np.argwhere(~swept["coarse_run"])[:6]
+    for p, c in skipped:   # re-simulated in full: each breaks a torque or velocity limit
+        m, _ = CAL.evaluate(POINTS[p:p + 1], swept["coarse_kp"][c][None, None], cfg["controllers"]["pdn"]["rho"],
+                            sim_for(cfg, 0.05, 1.0), limits)
+        over = np.any(np.abs(m["tau_peak_Nm"][0, 0]) >= limits["tau_Nm"]) or np.any(
+            m["qdot_max_dps"][0, 0] >= limits["qdot_dps"])
+        assert over, (p, c)
+
+
+def test_a_point_where_nothing_is_feasible_is_simulated_whole_and_ranked_by_violation(cfg):
+    limits = copy.deepcopy(cfg["calibration"]["limits"])
+    limits["qdot_dps"] = [1.0, 1.0]   # nothing moves that slowly and settles in time
+    sw = run_sweep(cfg, limits=limits)
+    assert sw["coarse_run"].all()
+    for objective in ("min_L2", "max_gain"):
+        got = SW.select(sw, objective=objective, settling_band=0.05, settling_min_step_deg=1.0, limits=limits)
+        assert not got["feasible"].any()
+        assert_same(got, run_calibrate(cfg, objective, 0.05, 1.0, limits))
 
 
 # --- keys: which readings share a sweep -----------------------------------------------------------

@@ -18,8 +18,16 @@ docs/interpretations.md §8) re-simulated the same trajectories. Here the two ar
   (the same candidates in the same order, the same simulated numbers, the same choice); it runs no
   simulation and costs milliseconds.
 
-A definition outside the bank, or criteria whose coarse choice has no refine block in the sweep,
-raise :class:`SweepMiss` (one line naming what is missing).
+The sweep simulates each distinct candidate of a point once (a refine candidate equal to a coarse one,
+or to one of an overlapping block, reuses its run), and not at all in full where a short run of its
+first :data:`PREFIX_SAMPLES` samples already puts its peak torque or velocity at a limit: the torque at
+t = 0 is ``k_p q̃(0) + g(q(0))``, growing with ``k_p``, and a peak only grows with the run, so such a
+candidate is infeasible under every definition and objective, and no selection can choose it. Where a
+banked selection finds no feasible coarse candidate at a point, the least violation ranks them all, so
+that point is simulated whole.
+
+A definition outside the bank, or criteria other than the sweep's (``calibration.limits`` is in the
+sweep's key), raise :class:`SweepMiss` (one line naming what is missing).
 """
 
 from __future__ import annotations
@@ -38,11 +46,17 @@ FINAL = ("e_final_deg", "e_initial_deg")
 MAX_BATCH = 2048  # trajectories per recorded simulate call (the series of one call: ~130 kB per trajectory)
 
 
+SCALARS = ("L2_deg", "ISE_deg2s", "ISE_over_T_deg2", "energy_J")     # (N,); the other metrics are (N, 2)
 RAW = (*PLAIN, *FINAL, "last_out", "past_deg")
 #: The arrays of a sweep file (``sweep``'s result).
-SWEEP_ARRAYS = ("q_des_deg", "coarse_kp", *(f"coarse_{k}" for k in RAW), "fine_point", "fine_cell", "fine_kp",
-                *(f"fine_{k}" for k in RAW), "rho", "bands", "min_step_deg", "n_samples", "h_s", "simulated")
-SHARED = ("coarse_kp", "rho", "bands", "min_step_deg", "n_samples", "h_s")   # equal in every chunk
+SWEEP_ARRAYS = ("q_des_deg", "coarse_kp", *(f"coarse_{k}" for k in RAW), "coarse_run", "fine_point", "fine_cell",
+                "fine_kp", *(f"fine_{k}" for k in RAW), "fine_run", "rho", "bands", "min_step_deg", "limits_vec",
+                "n_samples", "h_s", "simulated", "prefix_runs")
+SHARED = ("coarse_kp", "rho", "bands", "min_step_deg", "limits_vec", "n_samples", "h_s")   # equal in every chunk
+COUNTS = ("simulated", "prefix_runs")                                                        # summed over chunks
+#: Samples of the short runs that bound each candidate's peak torque and velocity from below (0.1 s at 2.5 ms:
+#: the torque peaks at t = 0 for most candidates; more samples catch more velocity peaks, at their cost).
+PREFIX_SAMPLES = 40
 
 
 class SweepMiss(ValueError):
@@ -74,7 +88,7 @@ def gather(parts) -> dict:
     for name in SWEEP_ARRAYS:
         if name in SHARED:
             continue
-        if name == "simulated":
+        if name in COUNTS:
             out[name] = np.array(sum(int(p[name]) for p in parts))
         elif name == "fine_point":
             out[name] = np.concatenate([p[name] + o for p, o in zip(parts, offsets, strict=True)])
@@ -95,11 +109,22 @@ def settling_raw(q_des_rad, q_rad, entries) -> dict:
     e = np.multiply(np.subtract(q_des_rad, q_rad), np.asarray(RAD2DEG))     # (K+1, N, 2), degrees
     abs_e = np.abs(e)
     k_last = e.shape[0] - 1
+    # the suffix maximum of |e| is non-increasing in k: the last sample outside a band is one before the
+    # first k where it is within, found for every trajectory and joint at once by bisection
+    suffix = np.empty_like(abs_e)
+    suffix[k_last] = abs_e[k_last]
+    for k in range(k_last - 1, -1, -1):
+        np.maximum(suffix[k + 1], abs_e[k], out=suffix[k])
+    cols = np.indices(abs_e.shape[1:])
     last_out = np.empty((e.shape[1], len(entries), 2), np.int64)
     for b, (band, min_step) in enumerate(entries):
-        outside = abs_e > band * np.maximum(abs_e[0], min_step)
-        last = k_last - np.argmax(outside[::-1], axis=0)
-        last_out[:, b] = np.where(outside.any(axis=0), last, -1)
+        thresh = band * np.maximum(abs_e[0], min_step)
+        lo, hi = np.zeros(thresh.shape, np.int64), np.full(thresh.shape, k_last + 1)
+        while np.any(lo < hi):
+            mid = (lo + hi) // 2
+            within = suffix[np.minimum(mid, k_last), cols[0], cols[1]] <= thresh
+            hi, lo = np.where(within, mid, hi), np.where(within, lo, np.minimum(mid + 1, hi))
+        last_out[:, b] = lo - 1
     sign0 = np.sign(e[0])
     neg_sign0, past = -sign0, -e[0] * sign0
     for k in range(1, k_last + 1):      # sample by sample, as the streaming maximum (signed zeros included)
@@ -140,28 +165,88 @@ def _take(raw: dict, idx) -> dict:
     return {k: v[idx] for k, v in raw.items()}
 
 
-def sweep(q_des_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, limits, sim: dict,
-          settling_bank: dict, max_batch: int = MAX_BATCH) -> dict:
-    """Simulate every candidate any selection of the bank can visit at the points ``q_des_deg`` (P, 2).
+def limits_vector(limits) -> np.ndarray:
+    """The criteria as one vector (overshoot %, settling s, τ1, τ2 N m, q̇1, q̇2 deg/s), as a sweep stores them."""
+    return np.array([limits["overshoot_pct"], limits["settling_s"], *limits["tau_Nm"], *limits["qdot_dps"]], float)
 
-    ``sim``: as for ``calibration.evaluate`` (its settling arguments are not used). Returns the arrays of
-    the sweep file: ``q_des_deg``, ``coarse_kp`` (C, 2), the coarse raw metrics ``coarse_<name>``
-    (P, C, ...), the refine blocks (``fine_point``, ``fine_cell`` (F,), ``fine_kp`` (F, R, 2) and
-    ``fine_<name>`` (F, R, ...)), the bank (``bands``, ``min_step_deg``), ``n_samples``, ``h_s`` and
-    ``simulated`` (trajectories run).
+
+def prefix_bounds(q_des_deg, kp, rho, sim: dict, limits, prefix_samples: int, max_batch: int = MAX_BATCH):
+    """Lower bounds of the peak |τ| and |q̇| from the first ``prefix_samples`` samples of each run (the same
+    arithmetic as the full run's first samples, so its peaks are at least these): ``doomed`` (N,) marks the
+    candidates these already put at or over a torque or velocity limit, infeasible whatever the rest of the
+    run (a margin must be > 0). The torque at t = 0 is k_p q̃(0) + g(q(0)), growing with k_p."""
+    from .simulate import Schedule, simulate
+
+    kwargs = {k: v for k, v in sim.items() if k not in ("plant", "nominal", "horizon_s")}
+    tau, qdot = [], []
+    for lo in range(0, len(kp), max_batch):
+        k = kp[lo:lo + max_batch]
+        sched = Schedule(np.array([0]), np.deg2rad(q_des_deg[lo:lo + max_batch])[None], k[None],
+                         pd_gains(k, rho)[None])
+        m = simulate(sim["plant"], sim["nominal"], "pd", sched, t_end_s=prefix_samples * sim["sample_period_s"],
+                     **kwargs).metrics
+        tau.append(m["tau_peak_Nm"])
+        qdot.append(m["qdot_max_dps"])
+    tau = np.concatenate(tau) if tau else np.empty((0, 2))
+    qdot = np.concatenate(qdot) if qdot else np.empty((0, 2))
+    doomed = np.any(np.abs(tau) >= np.asarray(limits["tau_Nm"], float), axis=-1)
+    doomed |= np.any(qdot >= np.asarray(limits["qdot_dps"], float), axis=-1)
+    return doomed, tau, qdot
+
+
+def run_some(q_des_deg, kp, run, tau_bound, qdot_bound, rho, sim, entries, n_samples, max_batch) -> dict:
+    """The raw metrics of the rows ``run`` simulated in full; the other rows (infeasible by their prefix bounds)
+    keep the bounds as peaks (so their margins stay ≤ 0) and NaN metrics, never settled."""
+    n, b = len(kp), len(entries)
+    out = {k: np.full((n,) if k in SCALARS else (n, 2), np.nan) for k in (*PLAIN, *FINAL, "past_deg")}
+    out["tau_peak_Nm"][:], out["qdot_max_dps"][:] = tau_bound, qdot_bound
+    out["last_out"] = np.full((n, b, 2), n_samples, np.int64)
+    rows = np.flatnonzero(run)
+    if rows.size:
+        done = simulate_candidates(q_des_deg[rows], kp[rows], rho, sim, entries, max_batch)
+        for k, v in done.items():
+            out[k][rows] = v
+    return {k: out[k] for k in RAW}
+
+
+def sweep(q_des_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, limits, sim: dict,
+          settling_bank: dict, max_batch: int = MAX_BATCH, prefix_samples: int = PREFIX_SAMPLES) -> dict:
+    """Simulate every candidate any selection of the bank can pick at the points ``q_des_deg`` (P, 2).
+
+    ``sim``: as for ``calibration.evaluate`` (its settling arguments are not used). A candidate whose
+    first ``prefix_samples`` already break a torque or velocity limit (``prefix_bounds``) is infeasible and
+    is not simulated in full, except at the points where some banked selection finds no feasible coarse
+    candidate (there the least violation ranks them all). Returns the arrays of the sweep file
+    (``SWEEP_ARRAYS``): ``q_des_deg``, ``coarse_kp`` (C, 2), the coarse raw metrics ``coarse_<name>``
+    (P, C, ...) and ``coarse_run`` (simulated in full), the refine blocks (``fine_point``, ``fine_cell`` (F,),
+    ``fine_kp`` (F, R, 2), ``fine_<name>`` (F, R, ...), ``fine_run``), the bank (``bands``,
+    ``min_step_deg``), ``limits_vec``, ``n_samples``, ``h_s``, ``simulated`` (full runs: each distinct
+    candidate of a point once) and ``prefix_runs`` (short runs).
     """
     q_des_deg = np.atleast_2d(np.asarray(q_des_deg, float))
     p_ = q_des_deg.shape[0]
     entries = bank_entries(settling_bank)
     h = float(sim["sample_period_s"])
     n_samples = int(round(sim["horizon_s"] / h))
+    prefix_samples = min(int(prefix_samples), n_samples)
     a, b = log_grid(kp1_bounds, coarse_grid[0]), log_grid(kp2_bounds, coarse_grid[1])
     coarse_kp = _pairs(a, b)
     c_ = len(coarse_kp)
-    flat = simulate_candidates(np.repeat(q_des_deg, c_, axis=0), np.tile(coarse_kp, (p_, 1)), rho, sim, entries,
-                               max_batch)
-    coarse = {k: v.reshape((p_, c_) + v.shape[1:]) for k, v in flat.items()}
+    cq, ck = np.repeat(q_des_deg, c_, axis=0), np.tile(coarse_kp, (p_, 1))
+    doomed, tau0, qdot0 = prefix_bounds(cq, ck, rho, sim, limits, prefix_samples, max_batch)
+    flat = run_some(cq, ck, ~doomed, tau0, qdot0, rho, sim, entries, n_samples, max_batch)
+    run = ~doomed
+    shaped = lambda d: {k: v.reshape((p_, c_) + v.shape[1:]) for k, v in d.items()}  # noqa: E731
     kp_b = np.broadcast_to(coarse_kp, (p_, c_, 2))
+    full = np.zeros(p_, bool)            # points where some banked definition has no feasible coarse candidate
+    for e, entry in enumerate(entries):
+        full |= ~constraint_margins(metrics_at(shaped(flat), e, entry, n_samples, h), limits)["feasible"].any(axis=1)
+    rest = doomed & np.repeat(full, c_)
+    if rest.any():
+        more = run_some(cq, ck, rest, tau0, qdot0, rho, sim, entries, n_samples, max_batch)
+        flat = {k: np.where(_rows(rest, v), more[k], v) for k, v in flat.items()}
+        run |= rest
+    coarse = shaped(flat)
     cells = [set() for _ in range(p_)]    # the coarse cells some selection of the bank picks, per point
     for e, entry in enumerate(entries):
         met = metrics_at(coarse, e, entry, n_samples, h)
@@ -169,25 +254,50 @@ def sweep(q_des_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, l
         for objective in OBJECTIVES:
             for p, i in enumerate(_best(met, mar, limits, objective, kp_b)):
                 cells[p].add(int(i))
-    fine_point, fine_cell, fine_kp = [], [], []
-    for p in range(p_):
-        for i in sorted(cells[p]):
-            fine_point.append(p)
-            fine_cell.append(i)
-            fine_kp.append(refine_candidates(a, b, i, refine_grid))
-    fine_kp = np.array(fine_kp)                                   # (F, R, 2)
-    f_, r_ = fine_kp.shape[:2]
-    # the kept coarse candidate (last of each block) is simulated again, as calibrate does: the same bits
-    qd = np.repeat(q_des_deg[np.array(fine_point)], r_, axis=0)
-    flat = simulate_candidates(qd, fine_kp.reshape(-1, 2), rho, sim, entries, max_batch)
-    fine = {k: v.reshape((f_, r_) + v.shape[1:]) for k, v in flat.items()}
+    fine_point = np.array([p for p in range(p_) for _ in sorted(cells[p])], np.int64)
+    fine_cell = np.array([i for p in range(p_) for i in sorted(cells[p])], np.int64)
+    fine_kp = np.array([refine_candidates(a, b, i, refine_grid) for i in fine_cell])      # (F, R, 2)
+    # a candidate already simulated at its point (a coarse one, or one of an overlapping block: the same
+    # floats) is not simulated again: each trajectory's numbers do not depend on the others in its batch
+    source, new = unique_candidates(fine_point, fine_kp, coarse_kp, p_)
+    nq, nk = q_des_deg[new[:, 0].astype(np.int64)], new[:, 1:]
+    n_doomed, n_tau, n_qdot = prefix_bounds(nq, nk, rho, sim, limits, prefix_samples, max_batch)
+    n_doomed &= ~full[new[:, 0].astype(np.int64)]
+    fresh = run_some(nq, nk, ~n_doomed, n_tau, n_qdot, rho, sim, entries, n_samples, max_batch)
+    pool = {k: np.concatenate([flat[k], fresh[k]]) for k in RAW}
+    fine = {k: v[source] for k, v in pool.items()}                # (F, R, ...)
+    fine_run = np.concatenate([run, ~n_doomed])[source]
     return {"q_des_deg": q_des_deg, "coarse_kp": coarse_kp, **{f"coarse_{k}": v for k, v in coarse.items()},
-            "fine_point": np.array(fine_point, np.int64), "fine_cell": np.array(fine_cell, np.int64),
-            "fine_kp": fine_kp, **{f"fine_{k}": v for k, v in fine.items()},
-            "rho": np.asarray(rho, float),
-            "bands": np.asarray(settling_bank["bands"], float),
-            "min_step_deg": np.asarray(settling_bank["min_step_deg"], float),
-            "n_samples": np.array(n_samples), "h_s": np.array(h), "simulated": np.array(p_ * c_ + f_ * r_)}
+            "coarse_run": run.reshape(p_, c_), "fine_point": fine_point, "fine_cell": fine_cell,
+            "fine_kp": fine_kp, **{f"fine_{k}": v for k, v in fine.items()}, "fine_run": fine_run,
+            "rho": np.asarray(rho, float), "bands": np.asarray(settling_bank["bands"], float),
+            "min_step_deg": np.asarray(settling_bank["min_step_deg"], float), "limits_vec": limits_vector(limits),
+            "n_samples": np.array(n_samples), "h_s": np.array(h),
+            "simulated": np.array(int(run.sum()) + int((~n_doomed).sum())),
+            "prefix_runs": np.array(len(ck) + len(nk))}
+
+
+def _rows(mask, v):
+    """``mask`` (N,) broadcast against an (N, ...) array."""
+    return mask.reshape((-1,) + (1,) * (v.ndim - 1))
+
+
+def unique_candidates(fine_point, fine_kp, coarse_kp, n_points: int) -> tuple[np.ndarray, np.ndarray]:
+    """Where each refine candidate's numbers come from: ``source`` (F, R) indexes the pool of the coarse
+    runs (point-major, ``p C + c``) followed by the ``new`` runs, ``new`` (U, 3) = (point, k_p1, k_p2) of the
+    candidates not simulated yet, each once (equal floats at the same point are the same run)."""
+    c_ = len(coarse_kp)
+    index = {(p, float(k1), float(k2)): p * c_ + c for p in range(n_points) for c, (k1, k2) in enumerate(coarse_kp)}
+    new = []
+    source = np.empty(fine_kp.shape[:2], np.int64)
+    for f, p in enumerate(fine_point):
+        for r, (k1, k2) in enumerate(fine_kp[f]):
+            key = (int(p), float(k1), float(k2))
+            if key not in index:
+                index[key] = n_points * c_ + len(new)
+                new.append(key)
+            source[f, r] = index[key]
+    return source, np.array(new, float).reshape(-1, 3)
 
 
 def refine_candidates(a, b, i: int, refine_grid) -> np.ndarray:
@@ -212,7 +322,7 @@ def bank_index(sw: dict, band: float, min_step_deg: float) -> tuple[int, tuple[f
 
 def _raw(sw: dict, prefix: str) -> dict:
     n = len(prefix)
-    return {k[n:]: v for k, v in sw.items() if k.startswith(prefix) and k[n:] not in ("kp", "point", "cell")}
+    return {k[n:]: sw[k] for k in sw if k.startswith(prefix) and k[n:] in RAW}
 
 
 def select(sw: dict, *, objective: str, settling_band: float, settling_min_step_deg: float, limits) -> dict:
@@ -220,6 +330,9 @@ def select(sw: dict, *, objective: str, settling_band: float, settling_min_step_
     ``kp``, ``kv``, the metrics and margins of the chosen gains and ``feasible``, (P, ...) arrays."""
     if objective not in OBJECTIVES:
         raise ValueError(f"unknown calibration objective {objective!r}; expected one of {OBJECTIVES}")
+    if not np.array_equal(limits_vector(limits), sw["limits_vec"]):
+        raise SweepMiss(f"criteria {limits_vector(limits).tolist()} are not the sweep's {sw['limits_vec'].tolist()} "
+                        f"(calibration.limits is in the sweep's key)")
     e, entry = bank_index(sw, settling_band, settling_min_step_deg)
     n_samples, h = int(sw["n_samples"]), float(sw["h_s"])
     coarse = metrics_at(_raw(sw, "coarse_"), e, entry, n_samples, h)
@@ -237,6 +350,8 @@ def select(sw: dict, *, objective: str, settling_band: float, settling_min_step_
     fine_kp = sw["fine_kp"][rows]
     mar = constraint_margins(fine, limits)
     j = _best(fine, mar, limits, objective, fine_kp)
+    if not sw["fine_run"][rows, j].all():   # cannot happen: a pruned candidate is infeasible and never chosen
+        raise SweepMiss("the chosen candidate of some point was not simulated in full")
     pick = lambda d: {k: v[np.arange(p_), j] for k, v in d.items()}  # noqa: E731
     kp = fine_kp[np.arange(p_), j]
     return {"kp": kp, "kv": pd_gains(kp, sw["rho"]), **pick(fine), **pick(mar)}
