@@ -24,7 +24,8 @@ first :data:`PREFIX_SAMPLES` samples already puts its peak torque or velocity at
 t = 0 is ``k_p q̃(0) + g(q(0))``, growing with ``k_p``, and a peak only grows with the run, so such a
 candidate is infeasible under every definition and objective, and no selection can choose it. Where a
 banked selection finds no feasible coarse candidate at a point, the least violation ranks them all, so
-that point is simulated whole.
+that point is simulated whole. A refine block that only gain-scored objectives use skips the candidates
+that cannot beat its own feasible coarse candidate (:func:`wanted_candidates`).
 
 A definition outside the bank, or criteria other than the sweep's (``calibration.limits`` is in the
 sweep's key), raise :class:`SweepMiss` (one line naming what is missing).
@@ -36,7 +37,7 @@ import itertools
 
 import numpy as np
 
-from .calibration import OBJECTIVES, _best, _pairs, log_grid
+from .calibration import OBJECTIVES, _best, _pairs, log_grid, objective_score
 from .controllers import pd_gains
 from .metrics import RAD2DEG, constraint_margins
 
@@ -57,6 +58,7 @@ COUNTS = ("simulated", "prefix_runs")                                           
 #: Samples of the short runs that bound each candidate's peak torque and velocity from below (0.1 s at 2.5 ms:
 #: the torque peaks at t = 0 for most candidates; more samples catch more velocity peaks, at their cost).
 PREFIX_SAMPLES = 40
+GAIN_ONLY = {"max_gain", "min_gain"}   # objectives that score a candidate by its gains alone
 
 
 class SweepMiss(ValueError):
@@ -247,21 +249,26 @@ def sweep(q_des_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, l
         flat = {k: np.where(_rows(rest, v), more[k], v) for k, v in flat.items()}
         run |= rest
     coarse = shaped(flat)
-    cells = [set() for _ in range(p_)]    # the coarse cells some selection of the bank picks, per point
+    cells = [{} for _ in range(p_)]    # per point: the coarse cells some selection of the bank picks -> objectives
     for e, entry in enumerate(entries):
         met = metrics_at(coarse, e, entry, n_samples, h)
         mar = constraint_margins(met, limits)
         for objective in OBJECTIVES:
             for p, i in enumerate(_best(met, mar, limits, objective, kp_b)):
-                cells[p].add(int(i))
+                cells[p].setdefault(int(i), set()).add(objective)
     fine_point = np.array([p for p in range(p_) for _ in sorted(cells[p])], np.int64)
     fine_cell = np.array([i for p in range(p_) for i in sorted(cells[p])], np.int64)
     fine_kp = np.array([refine_candidates(a, b, i, refine_grid) for i in fine_cell])      # (F, R, 2)
+    wanted = wanted_candidates(fine_kp, [cells[p][i] for p, i in zip(fine_point, fine_cell, strict=True)])
     # a candidate already simulated at its point (a coarse one, or one of an overlapping block: the same
     # floats) is not simulated again: each trajectory's numbers do not depend on the others in its batch
     source, new = unique_candidates(fine_point, fine_kp, coarse_kp, p_)
     nq, nk = q_des_deg[new[:, 0].astype(np.int64)], new[:, 1:]
     n_doomed, n_tau, n_qdot = prefix_bounds(nq, nk, rho, sim, limits, prefix_samples, max_batch)
+    new_wanted = np.zeros(len(new), bool)
+    fresh_rows = source >= p_ * c_
+    np.logical_or.at(new_wanted, source[fresh_rows] - p_ * c_, wanted[fresh_rows])
+    n_doomed |= ~new_wanted
     n_doomed &= ~full[new[:, 0].astype(np.int64)]
     fresh = run_some(nq, nk, ~n_doomed, n_tau, n_qdot, rho, sim, entries, n_samples, max_batch)
     pool = {k: np.concatenate([flat[k], fresh[k]]) for k in RAW}
@@ -275,6 +282,24 @@ def sweep(q_des_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, l
             "n_samples": np.array(n_samples), "h_s": np.array(h),
             "simulated": np.array(int(run.sum()) + int((~n_doomed).sum())),
             "prefix_runs": np.array(len(ck) + len(nk))}
+
+
+def wanted_candidates(fine_kp, users) -> np.ndarray:
+    """Which candidates of each refine block (F, R) a selection using it can choose. A block's last candidate
+    is its coarse cell's, feasible for every selection that picked the cell; where all of them score by the
+    gains alone (``max_gain``, ``min_gain``: ``objective_score`` without a simulation), a candidate that
+    scores strictly worse than that one for each of them is never chosen (a tie goes to the earlier index,
+    so equal scores are kept). ``users``: the objectives that picked each block's cell."""
+    wanted = np.ones(fine_kp.shape[:2], bool)
+    for f, objectives in enumerate(users):
+        if not objectives <= GAIN_ONLY:
+            continue
+        keep = np.zeros(fine_kp.shape[1], bool)
+        for objective in objectives:
+            score = objective_score(objective, None, fine_kp[f])
+            keep |= score <= score[-1]
+        wanted[f] = keep
+    return wanted
 
 
 def _rows(mask, v):
