@@ -142,6 +142,15 @@ def test_a_point_where_nothing_is_feasible_is_simulated_whole_and_ranked_by_viol
         assert_same(got, run_calibrate(cfg, objective, 0.05, 1.0, limits))
 
 
+def test_a_config_whose_settling_definition_is_not_banked_stops_before_any_job(full_cfg):
+    from pdnstudy.checks import check_config
+    from pdnstudy.config import ConfigError
+
+    check_config(deep_merge(full_cfg, {"metrics": {"settling_band": 0.02}}))     # banked: fine
+    with pytest.raises(ConfigError, match="calibration.settling_bank.bands"):
+        check_config(deep_merge(full_cfg, {"metrics": {"settling_band": 0.1}}))
+
+
 # --- keys: which readings share a sweep -----------------------------------------------------------
 
 @pytest.fixture(scope="module")

@@ -112,6 +112,11 @@ def semantic_errors(cfg: dict, overrides: dict | None = None) -> list[str]:
     n_points = ws["grid"][0] * ws["grid"][1]
     if cfg["calibration"]["chunks"] > n_points:
         errs.append(f"calibration.chunks: value {cfg['calibration']['chunks']} exceeds the {n_points} workspace points")
+    bank = cfg["calibration"]["settling_bank"]   # the calibration sweep keeps these settling definitions only
+    for key, bank_key in (("settling_band", "bands"), ("settling_min_step_deg", "min_step_deg")):
+        if float(cfg["metrics"][key]) not in [float(v) for v in bank[bank_key]]:
+            errs.append(f"metrics.{key}: value {cfg['metrics'][key]} is not in calibration.settling_bank.{bank_key} "
+                        f"{bank[bank_key]} (the settling definitions the calibration sweep keeps)")
     h = cfg["simulation"]["sample_period_s"]
     for key, t in [("regulation.horizon_s", cfg["regulation"]["horizon_s"]),
                    ("montecarlo.horizon_s", mc["horizon_s"]),
