@@ -103,7 +103,6 @@ readings:                         # the reading space of data/readings.yaml (pdn
   robust_fraction: 0.9            # a claim is robust when this share of readings gives the default's verdict
   search_method: steepest         # coordinate | steepest: search for the best-fitting reading (steepest: one batch per round)
   search_max_rounds: 1            # the default run searches one round (every one-axis neighbour of the sample's best)
-  batch_size: 8                   # readings whose small stages (Monte Carlo to audit) run in one job
   n_blocks: 4                     # sampled readings share at most this many combinations of the axes
                                   # that change the calibration (0: an unblocked sample)
 

@@ -107,7 +107,6 @@ readings:
   search_method: coordinate
   search_max_rounds: 1
   n_blocks: 1
-  batch_size: 3
 
 sensitivity:                      # two variants: one reruns the Monte Carlo, one reuses the default's
   run: [band_2pct, bca]

@@ -93,44 +93,25 @@ def job_label(log_path) -> str:
     return " ".join(parts)
 
 
-class _OneLine(logging.Filter):
-    """Console: progress lines only; tables and other multi-line messages stay in the rule log."""
-
-    def filter(self, record):
-        return record.levelno >= logging.WARNING or "\n" not in record.getMessage()
-
-
-QUIET_CONSOLE_ENV = "PDNSTUDY_QUIET_CONSOLE"  # set: job logs go to their files only
-
-
-def get_logger(log_path, name="pdnstudy") -> logging.Logger:
-    """A logger writing to the rule's ``log:`` file, and its one-line messages to stderr.
-
-    Every line names the job (``job_label``). An uncaught exception is written with its
-    traceback to the rule log only; the console gets one line (the message of a
-    ``pdnstudy.verify.StageInputError`` says which file is wrong and how to recover).
+def script_logger(log_path) -> logging.Logger:
+    """The logger of a bare stage script, one that does not run through
+    ``pdnstudy.stages.job.run_script`` (the calibration's ``calibrate_chunk.py`` and
+    ``gather_calibration.py``): its rule log, and for an uncaught exception the traceback there and
+    one line on stderr (``stages.job.failure_line``). It lives as long as the script's process, whose
+    only job it is; every other job logs through ``stages.job.job_log``, which touches nothing global.
     """
+    from .stages.job import failure_line
+
     label = job_label(log_path)
-    logger = logging.getLogger(name)
-    logger.handlers.clear()
-    logger.setLevel(logging.INFO)
-    fmt = logging.Formatter(f"%(asctime)s %(levelname)s [{label}] %(message)s")
+    logger = logging.Logger(f"pdnstudy.script [{label}]", logging.INFO)
     to_file = logging.FileHandler(log_path, mode="w")
-    to_console = logging.StreamHandler()
-    to_console.addFilter(_OneLine())
-    # a job run inside a batch (pdnstudy.batch) logs to its file only; the batch prints the progress
-    for h in (to_file,) if os.environ.get(QUIET_CONSOLE_ENV) else (to_file, to_console):
-        h.setFormatter(fmt)
-        logger.addHandler(h)
-    logger.propagate = False
+    to_file.setFormatter(logging.Formatter(f"%(asctime)s %(levelname)s [{label}] %(message)s"))
+    logger.addHandler(to_file)
 
     def log_uncaught(exc_type, exc, tb):
-        to_file.handle(logger.makeRecord(name, logging.ERROR, __file__, 0, "job failed", None, (exc_type, exc, tb)))
-        to_file.flush()
-        if getattr(exc_type, "one_line", False):
-            print(f"pdnstudy [{label}]: {exc}", file=sys.stderr)
-        else:
-            print(f"pdnstudy [{label}]: {exc_type.__name__}: {exc} (traceback in {log_path})", file=sys.stderr)
+        logger.error("job failed", exc_info=(exc_type, exc, tb))
+        to_file.close()
+        print(failure_line(label, exc, log_path), file=sys.stderr)
 
-    sys.excepthook = log_uncaught
+    sys.excepthook = log_uncaught  # this process runs this one script only
     return logger

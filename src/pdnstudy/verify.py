@@ -189,11 +189,14 @@ def load_npz(path, rule: str | None, keys=()) -> dict:
 
 
 def start_job(sm):
-    """The start of a stage script: its logger, its config entries (the key's record) and its inputs
-    checked against their manifests. ``sm`` is the script's ``snakemake`` object."""
-    from .io import get_logger
+    """The start of a stage: its logger, its config entries (the key's record) and its inputs checked
+    against their manifests. ``sm``: the job (``pdnstudy.stages.job.job_namespace``, whose ``logger`` is
+    the job's own), or a bare script's ``snakemake`` object (the calibration's: ``io.script_logger``)."""
+    log = getattr(sm, "logger", None)
+    if log is None:
+        from .io import script_logger
 
-    log = get_logger(sm.log[0])
+        log = script_logger(sm.log[0])
     rec = sm.params.record
     check_inputs(sm.input, rec["inputs"])
     log.info("stage %s key %s reads %s; serves variant(s) %s", rec["stage"], rec["key"],

@@ -6,17 +6,19 @@ SENSITIVITY_KEY = config_hash(SENSITIVITY)
 rule audit:
     """Every claim of data/claims.yaml held against one key's results."""
     input:
-        unpack(job_input("audit")),
+        unpack(audit_tables),  # the tables of layout.audit_table_paths, by the names the audit reads
+        manifests=upstream_manifests("audit"),
+        claims="data/claims.yaml",
+        lib=stage_lib("audit"),
     output:
-        **JOBS["audit"]["output"],
+        audit="results/audit/{key}/audit.csv",
+        manifest="results/audit/{key}/manifest.json",
     params:
         record=record("audit"),
-    conda:
-        "../envs/pdnstudy.yaml"
     log:
-        JOBS["audit"]["log"],
-    script:
-        job_script("audit")
+        "logs/audit/{key}.log",
+    run:
+        run_stage("audit", input, output, params, wildcards, log, rule)
 
 
 rule sensitivity:

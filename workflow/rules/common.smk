@@ -3,12 +3,11 @@
 # record (config entries read + input keys) from BY_KEY, so one job serves every variant with that key.
 import json
 
-from pdnstudy.batch import ownership, plan_batches
 from pdnstudy.config import config_hash, load_yaml, sections
 from pdnstudy.deps import script_deps
 from pdnstudy.figures import FIGURE_NAMES, FIGURE_STAGE, FIGURES
 from pdnstudy.keys import STAGES, select, variant_records
-from pdnstudy.layout import STAGE_FILES, STAT_TABLES, audit_table_paths, stage_outputs, stage_path
+from pdnstudy.layout import STAT_TABLES, audit_table_paths, stage_outputs, stage_path
 from pdnstudy.readings_dag import READING_PREFIX
 
 RECORDS = variant_records(config)  # {variant: {stage: record}}
@@ -164,89 +163,52 @@ def figure_caption(wildcards):
     return Path(ROOT, "workflow/report", f"{wildcards.figure}.rst").read_text()
 
 
-# --- the keyed stage jobs: one spec per rule, read by the rule and by the reading-space batches ---
-# input: name -> a path, a list of paths, or a function of the wildcards; "*" -> a function giving a dict.
-JOBS = {
-    "workspace": {"stage": "workspace", "script": "workspace", "log": "logs/workspace/{key}.log",
-                  "input": {"lib": lib("workspace")}, "output": stage_outputs("workspace")},
-    "calibrate_chunk": {"stage": "calibration", "script": "calibrate_chunk",
-                        "log": "logs/calibrate_chunk/{key}/chunk{chunk}.log",
+# --- the keyed stage jobs: the stage function pdnstudy.stages.<name>.run, called from the run block ---
+
+STAGE_LIB_ROOT = "src/pdnstudy/stages"
+
+
+def stage_lib(name):
+    """The code a stage job runs: its module pdnstudy.stages.<name>, the job runner, and the library files
+    they import (pdnstudy.deps, transitively): editing one reruns the rule."""
+    files = [f"{STAGE_LIB_ROOT}/{name}.py", f"{STAGE_LIB_ROOT}/job.py", f"{STAGE_LIB_ROOT}/__init__.py"]
+    deps = {d for f in files[:2] for d in script_deps(f, root=ROOT)}
+    return sorted(deps | set(files))
+
+
+def run_stage(name, input, output, params, wildcards, log, rule):
+    """A `run:` block's job: pdnstudy.stages.<name>.run in this process (a thread of Snakemake's with the
+    default profile), its log for its duration, its failure in one line (pdnstudy.stages.job.run_job)."""
+    from importlib import import_module
+
+    from pdnstudy.stages.job import run_job
+
+    run_job(import_module(f"pdnstudy.stages.{name}").run, input, output, params, wildcards, log, rule)
+
+
+# --- the calibration's two rules (workflow/rules/calibration.smk, a sweep + selection on another branch) still
+# read their files from these specs and run as scripts; the other rules name their files themselves ---
+CALIBRATION_JOBS = {
+    "calibrate_chunk": {"log": "logs/calibrate_chunk/{key}/chunk{chunk}.log",
                         "input": {"points": upstream("calibration", "workspace", "points"),
                                   "manifests": upstream_manifests("calibration"), "lib": lib("calibrate_chunk")},
                         "output": {"gains": "results/calibration/{key}/chunks/{chunk}.csv"}},
-    "gather_calibration": {"stage": "calibration", "script": "gather_calibration",
-                           "log": "logs/gather_calibration/{key}.log",
+    "gather_calibration": {"log": "logs/gather_calibration/{key}.log",
                            "input": {"chunks": calibration_chunks,
                                      "points": upstream("calibration", "workspace", "points"),
                                      "manifests": upstream_manifests("calibration"),
                                      "lib": lib("gather_calibration")},
                            "output": stage_outputs("calibration")},
-    "fit_rbf": {"stage": "rbf", "script": "fit_rbf", "log": "logs/fit_rbf/{key}.log",
-                "input": {"gains": upstream("rbf", "calibration", "gains"), "manifests": upstream_manifests("rbf"),
-                          "lib": lib("fit_rbf")},
-                "output": stage_outputs("rbf")},
-    **{name: {"stage": name, "script": name, "log": f"logs/{name}/{{key}}.log",
-              "input": {"network": upstream(name, "rbf", "network"), "manifests": upstream_manifests(name),
-                        "lib": lib(name)},
-              "output": stage_outputs(name)} for name in ("regulation", "disturbance", "tracking")},
-    "montecarlo_chunk": {"stage": "montecarlo", "script": "montecarlo_chunk",
-                         "log": "logs/montecarlo_chunk/{key}/sp{sp}_chunk{chunk}.log",
-                         "input": {"network": upstream("montecarlo", "rbf", "network"),
-                                   "manifests": upstream_manifests("montecarlo"), "lib": lib("montecarlo_chunk")},
-                         "output": {"chunk": "results/montecarlo/{key}/sp{sp}/chunk{chunk}.npz"}},
-    "montecarlo_gather": {"stage": "montecarlo", "script": "montecarlo_gather",
-                          "log": "logs/montecarlo_gather/{key}.log",
-                          "input": {"chunks": mc_chunk_files, "lib": lib("montecarlo_gather")},
-                          "output": stage_outputs("montecarlo")},
-    "statistics": {"stage": "statistics", "script": "statistics", "log": "logs/statistics/{key}.log",
-                   "input": {"trials": upstream("statistics", "montecarlo", "trials"),
-                             "bands": upstream("statistics", "montecarlo", "bands"),
-                             "manifests": upstream_manifests("statistics"), "lib": lib("statistics")},
-                   "output": stage_outputs("statistics")},
-    "audit": {"stage": "audit", "script": "audit", "log": "logs/audit/{key}.log",
-              "input": {"*": audit_tables, "manifests": upstream_manifests("audit"), "claims": "data/claims.yaml",
-                        "lib": lib("audit")},
-              "output": stage_outputs("audit")},
 }
+JOBS = CALIBRATION_JOBS  # the name calibration.smk reads
 
 
 def job_input(rule):
-    """The rule's input as a function of its wildcards (for `input: unpack(job_input(rule))`)."""
+    """The input of a calibration job as a function of its wildcards (for `unpack`)."""
     def inputs(wildcards):
-        out = {}
-        for name, value in JOBS[rule]["input"].items():
-            if name == "*":
-                out.update(value(wildcards))
-            else:
-                out[name] = value(wildcards) if callable(value) else value
-        return out
+        return {n: v(wildcards) if callable(v) else v for n, v in CALIBRATION_JOBS[rule]["input"].items()}
     return inputs
 
 
 def job_script(rule):
-    return f"../scripts/{JOBS[rule]['script']}.py"
-
-
-def stage_jobs(stage, key):
-    """The concrete jobs (input, output, params, log, wildcards) the rules run for one stage key, in order."""
-    from types import SimpleNamespace
-
-    rec = BY_KEY[stage][key]
-    if stage == "calibration":
-        cuts = [("calibrate_chunk", {"chunk": str(c)}) for c in range(rec["config"]["calibration"]["chunks"])]
-        rules = [*cuts, ("gather_calibration", {})]
-    elif stage == "montecarlo":
-        mc = rec["config"]["montecarlo"]
-        rules = [("montecarlo_chunk", {"sp": str(sp), "chunk": str(c)}) for sp in range(len(mc["setpoints_deg"]))
-                 for c in range(-(-mc["trials"] // mc["chunk_size"]))] + [("montecarlo_gather", {})]
-    else:
-        rules = [({"rbf": "fit_rbf"}.get(stage, stage), {})]
-    jobs = []
-    for rule, extra in rules:
-        wc = {"key": key, **extra}
-        spec = JOBS[rule]
-        jobs.append({"rule": rule, "script": f"workflow/scripts/{spec['script']}.py",
-                     "input": job_input(rule)(SimpleNamespace(**wc)),
-                     "output": {n: p.format(**wc) for n, p in spec["output"].items()},
-                     "params": {"record": rec}, "wildcards": wc, "log": spec["log"].format(**wc)})
-    return jobs
+    return f"../scripts/{rule}.py"

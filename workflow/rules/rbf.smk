@@ -1,14 +1,17 @@
 rule fit_rbf:
     """Eq. (9), (11), (12): one Gaussian interpolation network per joint."""
     input:
-        unpack(job_input("fit_rbf")),
+        gains=upstream("rbf", "calibration", "gains"),
+        manifests=upstream_manifests("rbf"),
+        lib=stage_lib("fit_rbf"),
     output:
-        **JOBS["fit_rbf"]["output"],
+        network="results/rbf/{key}/network.json",
+        validation="results/rbf/{key}/validation.csv",
+        fit="results/rbf/{key}/rbf_fit.csv",
+        manifest="results/rbf/{key}/manifest.json",
     params:
         record=record("rbf"),
-    conda:
-        "../envs/pdnstudy.yaml"
     log:
-        JOBS["fit_rbf"]["log"],
-    script:
-        job_script("fit_rbf")
+        "logs/fit_rbf/{key}.log",
+    run:
+        run_stage("fit_rbf", input, output, params, wildcards, log, rule)

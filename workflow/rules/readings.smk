@@ -3,31 +3,8 @@ localrules:
     readings_search_step,  # light (reads the audits, writes a plan); on a cluster each step would wait in the queue
 
 
-rule readings_batch:
-    """The small stages (Monte Carlo, statistics, audit, ...) of a batch of readings in one process
-    (pdnstudy.batch): the scripts of their rules, with the rules' inputs, outputs and logs."""
-    input:
-        unpack(batch_inputs),
-    output:
-        marker=BATCH_MARKER,
-    params:
-        stages=batch_stages,
-        readings=lambda w: BATCHES[w.batch]["readings"],
-    wildcard_constraints:
-        batch=r"(s\d+-)?[0-9a-f]{12}",
-    conda:
-        "../envs/pdnstudy.yaml"
-    log:
-        "logs/readings_batch/{batch}.log",
-    resources:
-        mem_mb=2000,
-        runtime=60,
-    script:
-        "../scripts/readings_batch.py"
-
-
 checkpoint readings_search_step:
-    """One batch of the search for the best-fitting reading: the readings it needs next, or its result."""
+    """One step of the search for the best-fitting reading: the readings it needs next, or its result."""
     input:
         unpack(search_step_inputs),
     output:

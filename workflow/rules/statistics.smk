@@ -1,16 +1,25 @@
 rule statistics:
     """Lilliefors, Kruskal–Wallis, bootstrap CIs, Dunn–Holm, Friedman/Wilcoxon, improvement over the worst."""
     input:
-        unpack(job_input("statistics")),
+        trials=upstream("statistics", "montecarlo", "trials"),
+        bands=upstream("statistics", "montecarlo", "bands"),
+        manifests=upstream_manifests("statistics"),
+        lib=stage_lib("statistics"),
     output:
-        **JOBS["statistics"]["output"],
+        summary="results/statistics/{key}/summary.csv",
+        lilliefors="results/statistics/{key}/lilliefors.csv",
+        kruskal_wallis="results/statistics/{key}/kruskal_wallis.csv",
+        dunn="results/statistics/{key}/dunn.csv",
+        paired="results/statistics/{key}/paired.csv",
+        improvement="results/statistics/{key}/improvement.csv",
+        robustness="results/statistics/{key}/robustness.csv",
+        pairwise="results/statistics/{key}/pairwise.csv",
+        manifest="results/statistics/{key}/manifest.json",
     params:
         record=record("statistics"),
-    conda:
-        "../envs/pdnstudy.yaml"
     log:
-        JOBS["statistics"]["log"],
+        "logs/statistics/{key}.log",
     benchmark:
         "results/benchmarks/statistics/{key}.tsv"
-    script:
-        job_script("statistics")
+    run:
+        run_stage("statistics", input, output, params, wildcards, log, rule)

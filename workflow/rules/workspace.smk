@@ -1,14 +1,13 @@
 rule workspace:
     """Fig. 1b: the desired positions, half training / half held-out."""
     input:
-        unpack(job_input("workspace")),
+        lib=stage_lib("workspace"),
     output:
-        **JOBS["workspace"]["output"],
+        points="results/workspace/{key}/points.csv",
+        manifest="results/workspace/{key}/manifest.json",
     params:
         record=record("workspace"),
-    conda:
-        "../envs/pdnstudy.yaml"
     log:
-        JOBS["workspace"]["log"],
-    script:
-        job_script("workspace")
+        "logs/workspace/{key}.log",
+    run:
+        run_stage("workspace", input, output, params, wildcards, log, rule)

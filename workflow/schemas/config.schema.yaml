@@ -196,7 +196,7 @@ properties:
     type: object
     additionalProperties: false
     description: "the reading space (data/readings.yaml): design size, robustness threshold, search"
-    required: [run, axes, n_sample, robust_fraction, search_method, search_max_rounds, n_blocks, batch_size]
+    required: [run, axes, n_sample, robust_fraction, search_method, search_max_rounds, n_blocks]
     properties:
       run: {type: boolean, description: "run the reading space with the default (false: the default reading alone)"}
       axes: {type: array, items: {type: string}, uniqueItems: true, description: "axes of data/readings.yaml to vary; empty: every axis"}
@@ -205,7 +205,6 @@ properties:
       search_method: {enum: [coordinate, steepest]}
       search_max_rounds: {type: integer, minimum: 1, maximum: 100}
       n_blocks: {type: integer, minimum: 0, description: "combinations of the calibration's axes in the sample; 0 = unblocked"}
-      batch_size: {type: integer, minimum: 1, description: "readings whose small stages run in one job (pdnstudy.batch)"}
   sensitivity:
     type: object
     additionalProperties: false

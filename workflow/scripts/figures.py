@@ -13,9 +13,10 @@ import numpy as np
 from pdnstudy import plots
 from pdnstudy.audit import load_claims
 from pdnstudy.figures import FIGURES, INPUT_KINDS
-from pdnstudy.io import get_logger, read_csv
+from pdnstudy.io import read_csv
 from pdnstudy.rbf import GainNetwork
 from pdnstudy.simulate import SimResult
+from pdnstudy.stages.job import run_script
 from pdnstudy.verify import check_inputs, stage_keys_of
 
 
@@ -27,14 +28,17 @@ def read_arrays(path):
 READ = {"table": read_csv, "network": GainNetwork.from_json, "series": SimResult.load, "arrays": read_arrays,
         "claims": load_claims}
 
-sm = snakemake  # noqa: F821
-name = sm.wildcards.figure
-log = get_logger(sm.log[0])
-check_inputs(sm.input, stage_keys_of(sm.input))  # each stage file is the one its manifest describes
-data = {k: READ[INPUT_KINDS[k]](getattr(sm.input, k)) for k in FIGURES[name].inputs}
-with matplotlib.style.context(str(sm.input.style)):  # the style's savefig/pdf settings apply to saving too
-    cfg = json.loads(Path(sm.input.cfg).read_text())
-    png, pdf = plots.save(plots.build(name, data, cfg), Path(sm.output.png).with_suffix(""))
-if (str(png), str(pdf)) != (sm.output.png, sm.output.pdf):
-    raise ValueError(f"{name}: wrote {png} and {pdf}, the rule declares {sm.output.png} and {sm.output.pdf}")
-log.info("wrote %s and %s from %s", png, pdf, ", ".join(FIGURES[name].inputs) or "the config alone")
+
+def main(sm, log):
+    name = sm.wildcards.figure
+    check_inputs(sm.input, stage_keys_of(sm.input))  # each stage file is the one its manifest describes
+    data = {k: READ[INPUT_KINDS[k]](getattr(sm.input, k)) for k in FIGURES[name].inputs}
+    with matplotlib.style.context(str(sm.input.style)):  # the style's savefig/pdf settings apply to saving too
+        cfg = json.loads(Path(sm.input.cfg).read_text())
+        png, pdf = plots.save(plots.build(name, data, cfg), Path(sm.output.png).with_suffix(""))
+    if (str(png), str(pdf)) != (sm.output.png, sm.output.pdf):
+        raise ValueError(f"{name}: wrote {png} and {pdf}, the rule declares {sm.output.png} and {sm.output.pdf}")
+    log.info("wrote %s and %s from %s", png, pdf, ", ".join(FIGURES[name].inputs) or "the config alone")
+
+
+run_script(snakemake, main)  # noqa: F821

@@ -12,41 +12,45 @@ import matplotlib.style
 import pandas as pd
 
 from pdnstudy import readings as R
-from pdnstudy.io import get_logger, write_csv
+from pdnstudy.io import write_csv
 from pdnstudy.plots.output import save
 from pdnstudy.readings_dag import load_space, read_row_audits
 from pdnstudy.readings_plots import axis_effects, specification_curve
+from pdnstudy.stages.job import run_script
 
-sm = snakemake  # noqa: F821
-log = get_logger(sm.log[0])
-rows = sm.params.rows
-space = load_space(sm.input.space, sm.params.settings["axes"])
-audits = read_row_audits(rows)  # checked against their manifests
-plan = json.loads(Path(sm.input.plan).read_text())
-if not plan["done"]:
-    raise ValueError(f"{sm.input.plan}: the search is not complete")
-result = plan["result"]
-tables = R.report_tables(space, rows, audits, threshold=sm.params.threshold)
-n_design = sum(r["role"] != "search" for r in rows)
-best = tables["readings"].set_index("reading_id").loc[result["best_id"]] if result["best_id"] in audits else None
-tables["readings_search"] = pd.DataFrame([{
-    "method": sm.params.settings["search_method"], "max_rounds": sm.params.settings["search_max_rounds"],
-    "rounds": result["rounds"], "start_id": result["start_id"], "start_score": result["start_score"],
-    "best_id": result["best_id"], "best_score": result["score"], "n_design": n_design,
-    "n_search_extra": len(rows) - n_design, "n_evaluated": len(result["evaluated"]),
-    "n_invalid": len(plan["invalid"]), "path": " > ".join(result["path"]),
-    "best_label": best["label"] if best is not None else "", "converged": bool(result["converged"])}])
-tables["best_reading_audit"] = audits[result["best_id"]]  # the best-fitting reading's whole audit
-for name, df in tables.items():
-    write_csv(df, getattr(sm.output, name))
-design_ids = [r["reading_id"] for r in rows]
-with matplotlib.style.context(str(sm.input.style)):
-    fig = specification_curve(R.verdict_matrix({rid: audits[rid] for rid in dict.fromkeys(design_ids)}),
-                              best_id=result["best_id"])
-    save(fig, Path(sm.output.figR1_readings_spec_curve).with_suffix(""))
-    fig = axis_effects(space, tables["readings"][tables["readings"]["role"] != "search"])
-    save(fig, Path(sm.output.figR2_readings_axis_effects).with_suffix(""))
-rob = tables["claim_robustness"]
-log.info("%d readings (%d searched beyond the design); best %s with %d reproduced; %d of %d claims depend on the "
-         "reading", len(audits), len(rows) - n_design, result["best_id"], result["score"],
-         int((rob["robustness"] != "robust").sum()), len(rob))
+
+def main(sm, log):
+    rows = sm.params.rows
+    space = load_space(sm.input.space, sm.params.settings["axes"])
+    audits = read_row_audits(rows)  # checked against their manifests
+    plan = json.loads(Path(sm.input.plan).read_text())
+    if not plan["done"]:
+        raise ValueError(f"{sm.input.plan}: the search is not complete")
+    result = plan["result"]
+    tables = R.report_tables(space, rows, audits, threshold=sm.params.threshold)
+    n_design = sum(r["role"] != "search" for r in rows)
+    best = tables["readings"].set_index("reading_id").loc[result["best_id"]] if result["best_id"] in audits else None
+    tables["readings_search"] = pd.DataFrame([{
+        "method": sm.params.settings["search_method"], "max_rounds": sm.params.settings["search_max_rounds"],
+        "rounds": result["rounds"], "start_id": result["start_id"], "start_score": result["start_score"],
+        "best_id": result["best_id"], "best_score": result["score"], "n_design": n_design,
+        "n_search_extra": len(rows) - n_design, "n_evaluated": len(result["evaluated"]),
+        "n_invalid": len(plan["invalid"]), "path": " > ".join(result["path"]),
+        "best_label": best["label"] if best is not None else "", "converged": bool(result["converged"])}])
+    tables["best_reading_audit"] = audits[result["best_id"]]  # the best-fitting reading's whole audit
+    for name, df in tables.items():
+        write_csv(df, getattr(sm.output, name))
+    design_ids = [r["reading_id"] for r in rows]
+    with matplotlib.style.context(str(sm.input.style)):
+        fig = specification_curve(R.verdict_matrix({rid: audits[rid] for rid in dict.fromkeys(design_ids)}),
+                                  best_id=result["best_id"])
+        save(fig, Path(sm.output.figR1_readings_spec_curve).with_suffix(""))
+        fig = axis_effects(space, tables["readings"][tables["readings"]["role"] != "search"])
+        save(fig, Path(sm.output.figR2_readings_axis_effects).with_suffix(""))
+    rob = tables["claim_robustness"]
+    log.info("%d readings (%d searched beyond the design); best %s with %d reproduced; %d of %d claims depend on the "
+             "reading", len(audits), len(rows) - n_design, result["best_id"], result["score"],
+             int((rob["robustness"] != "robust").sum()), len(rob))
+
+
+run_script(snakemake, main)  # noqa: F821

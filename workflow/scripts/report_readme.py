@@ -7,32 +7,37 @@ from pathlib import Path
 from pdnstudy import __version__
 from pdnstudy.config import config_hash
 from pdnstudy.engine_check import engine_check_line, read_engine_table
-from pdnstudy.io import get_logger, read_csv, write_text
+from pdnstudy.io import read_csv, write_text
 from pdnstudy.report import render, report_settings
+from pdnstudy.stages.job import run_script
 
 READING_TABLES = ("readings", "claim_robustness", "joint_inconsistency", "readings_search")
 
-inp = snakemake.input  # noqa: F821
-log = get_logger(snakemake.log[0])  # noqa: F821
-cfg = json.loads(Path(inp.cfg).read_text())
-# The committed report names the package version and the config hash; the exact commit goes to
-# Snakemake's own log (the Snakefile's onstart), so a run never makes the checkout look dirty.
-packages = ["numpy", "scipy", "pandas", "statsmodels", "scikit-posthocs", "snakemake", "matplotlib"]
-run_info = {"config hash": config_hash(cfg), "seed": cfg["seed"], "pdnstudy version": __version__,
-            "python": platform.python_version(), **{p: version(p) for p in packages},
-            "independent engines": engine_check_line(read_engine_table(inp.engines)),
-            "Monte Carlo": f"{cfg['montecarlo']['trials']} trials x "
-                           f"{len(cfg['montecarlo']['setpoints_deg'])} set-points, "
-                           f"{cfg['montecarlo']['mode']} mode, sd {cfg['montecarlo']['rel_sd']}, "
-                           f"bound {cfg['montecarlo']['rel_bound']}, horizon {cfg['montecarlo']['horizon_s']} s"}
-readings = None
-if "readings_readings" in inp.keys():  # the reading space ran (config readings.run)
-    readings = {t: read_csv(inp[f"readings_{t}"]) for t in READING_TABLES}
-    readings.update(n_axes=snakemake.params.n_axes, robust_fraction=cfg["readings"]["robust_fraction"])  # noqa: F821
-text = render(audit=read_csv(inp.audit), sensitivity=read_csv(inp.sensitivity), regulation=read_csv(inp.regulation),
-              tracking=read_csv(inp.tracking), rbf_fit=read_csv(inp.rbf_fit), run_info=run_info,
-              figures=list(snakemake.params.figures), tables=list(snakemake.params.tables),  # noqa: F821
-              settings=report_settings(cfg),
-              variants={v: cfg["sensitivity"]["variants"][v] for v in cfg["sensitivity"]["run"]}, readings=readings)
-write_text(text, snakemake.output.readme)  # noqa: F821
-log.info("wrote %s (%d lines)", snakemake.output.readme, text.count("\n"))  # noqa: F821
+
+def main(sm, log):
+    inp = sm.input
+    cfg = json.loads(Path(inp.cfg).read_text())
+    # The committed report names the package version and the config hash; the exact commit goes to
+    # Snakemake's own log (the Snakefile's onstart), so a run never makes the checkout look dirty.
+    packages = ["numpy", "scipy", "pandas", "statsmodels", "scikit-posthocs", "snakemake", "matplotlib"]
+    run_info = {"config hash": config_hash(cfg), "seed": cfg["seed"], "pdnstudy version": __version__,
+                "python": platform.python_version(), **{p: version(p) for p in packages},
+                "independent engines": engine_check_line(read_engine_table(inp.engines)),
+                "Monte Carlo": f"{cfg['montecarlo']['trials']} trials x "
+                               f"{len(cfg['montecarlo']['setpoints_deg'])} set-points, "
+                               f"{cfg['montecarlo']['mode']} mode, sd {cfg['montecarlo']['rel_sd']}, "
+                               f"bound {cfg['montecarlo']['rel_bound']}, horizon {cfg['montecarlo']['horizon_s']} s"}
+    readings = None
+    if "readings_readings" in inp.keys():  # the reading space ran (config readings.run)
+        readings = {t: read_csv(inp[f"readings_{t}"]) for t in READING_TABLES}
+        readings.update(n_axes=sm.params.n_axes, robust_fraction=cfg["readings"]["robust_fraction"])
+    text = render(audit=read_csv(inp.audit), sensitivity=read_csv(inp.sensitivity), regulation=read_csv(inp.regulation),
+                  tracking=read_csv(inp.tracking), rbf_fit=read_csv(inp.rbf_fit), run_info=run_info,
+                  figures=list(sm.params.figures), tables=list(sm.params.tables),
+                  settings=report_settings(cfg),
+                  variants={v: cfg["sensitivity"]["variants"][v] for v in cfg["sensitivity"]["run"]}, readings=readings)
+    write_text(text, sm.output.readme)
+    log.info("wrote %s (%d lines)", sm.output.readme, text.count("\n"))
+
+
+run_script(snakemake, main)  # noqa: F821

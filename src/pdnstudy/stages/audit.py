@@ -1,0 +1,18 @@
+"""Stage `audit`: hold every claim of the paper against one key's results."""
+
+from __future__ import annotations
+
+from ..audit import load_claims, run_audit, verdict_counts
+from ..io import read_csv, write_csv
+from ..verify import finish_job, start_job
+
+
+def run(job) -> None:
+    _, log = start_job(job)
+    inp = job.input
+    skip = {"claims", "lib", "manifests"}
+    tables = {name: read_csv(path) for name, path in inp.items() if name not in skip}
+    audit = run_audit(load_claims(inp.claims), tables)
+    write_csv(audit, job.output.audit)
+    finish_job(job, {"claims": len(audit)})
+    log.info("%s", verdict_counts(audit))

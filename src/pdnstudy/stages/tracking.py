@@ -1,0 +1,32 @@
+"""Stage `tracking` (Fig. 8): point-to-point tracking of our owl."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from ..experiments import CONTROLLERS, tracking
+from ..io import write_csv
+from ..model import inverse_kinematics
+from ..owl import owl_outline
+from ..rbf import GainNetwork
+from ..tables import tracking_table
+from ..verify import finish_job, start_job
+
+
+def run(job) -> None:
+    cfg, log = start_job(job)
+    out = job.output
+    tr = cfg["tracking"]
+    xy = owl_outline(tr["n_points"], center_xy_m=tuple(tr["owl_center_m"]), height_m=tr["owl_height_m"])
+    q_deg = np.rad2deg(inverse_kinematics(xy, *cfg["plant"]["l_m"]))
+    log.info("owl: %d points, q1 in [%.1f, %.1f] deg, q2 in [%.1f, %.1f] deg", len(xy), q_deg[:, 0].min(),
+             q_deg[:, 0].max(), q_deg[:, 1].min(), q_deg[:, 1].max())
+    res = tracking(cfg, GainNetwork.from_json(job.input.network), q_deg)
+    table = tracking_table(res)
+    log.info("tracking:\n%s", table.to_string(index=False))
+    write_csv(pd.DataFrame({"point": np.arange(len(xy)), "x_m": xy[:, 0], "y_m": xy[:, 1],
+                            "q_des1_deg": q_deg[:, 0], "q_des2_deg": q_deg[:, 1]}), out.owl)
+    res.save(out.series)
+    write_csv(table, out.table)
+    finish_job(job, {"owl_points": len(xy), "controllers": len(CONTROLLERS), "samples": len(res.t_s)})
