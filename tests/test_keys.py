@@ -80,14 +80,15 @@ def _names(files):
 
 
 def test_statistics_depends_on_analysis_and_stats_transitively_not_on_calibration():
-    deps = _names(script_deps("workflow/scripts/statistics.py", root=REPO))
+    deps = _names(script_deps("src/pdnstudy/stages/statistics.py", root=REPO))
     assert {"analysis.py", "stats.py", "__init__.py", "io.py", "verify.py"} <= deps  # stats only via analysis
     assert deps.isdisjoint({"calibration.py", "owl.py", "plots.py", "audit.py"})
 
 
 def test_calibration_module_reaches_only_the_calibration_script():
-    users = {s.name for s in (REPO / "workflow/scripts").glob("*.py")
-             if "calibration.py" in _names(script_deps(s.relative_to(REPO), root=REPO))}
+    """No other script or stage function imports the calibration (editing it reruns its jobs alone)."""
+    code = [*(REPO / "workflow/scripts").glob("*.py"), *(REPO / "src/pdnstudy/stages").glob("*.py")]
+    users = {s.name for s in code if "calibration.py" in _names(script_deps(s.relative_to(REPO), root=REPO))}
     assert users == {"calibrate_chunk.py"}
 
 

@@ -6,6 +6,7 @@ executor (``cluster``) are made once and shared; tests that change a run work on
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import signal
@@ -129,11 +130,24 @@ def test_chunk_size_does_not_change_the_results(completed, tmp_path):
 
 # --- incremental reruns -------------------------------------------------------------------------
 
-def _ordinary_keys(run, stage):
-    """The number of distinct ``stage`` keys of the default and the variants (logs/variants.tsv), whose
-    jobs are ordinary rule jobs (readings' other keys run in batches)."""
+def _keys(run, stage, searched=True):
+    """The distinct ``stage`` keys of the default, the variants and the readings (logs/variants.tsv); without
+    the readings the search added (``searched=False``: a dry run cannot know them before its checkpoint)."""
     variants = pd.read_csv(run / "logs/variants.tsv", sep="\t")
-    return variants.loc[~variants["variant"].str.startswith("reading:"), stage].nunique()
+    if not searched:
+        plans = [json.loads(p.read_text()) for p in (run / "results/readings").glob("*/search/step*.json")]
+        extra = {f"reading:{r['reading_id']}" for plan in plans for r in plan["to_run"]}
+        variants = variants[~variants["variant"].isin(extra)]
+    return variants[stage].nunique()
+
+
+def _reading_only_key(run, stage):
+    """A key of ``stage`` that only readings use (no default's or variant's job serves it)."""
+    variants = pd.read_csv(run / "logs/variants.tsv", sep="\t")
+    readings = variants["variant"].str.startswith("reading:")
+    keys = sorted(set(variants.loc[readings, stage]) - set(variants.loc[~readings, stage]))
+    assert keys, f"no {stage} key of the .test readings beyond the default's and the variants'"
+    return keys[0]
 
 
 def test_complete_run_has_nothing_to_do(completed):
@@ -146,10 +160,8 @@ def test_config_change_reruns_only_the_affected_stages(completed, tmp_path):
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(override))
     assert {"statistics", "audit", "sensitivity", "tables", "report_readme"} <= plan.rules
     assert plan.rules.isdisjoint(UPSTREAM), plan.jobs
-    # a new statistics key for each statistics key of the default and the variants (a job each), and the
-    # readings' other ones in their batches
-    assert plan.jobs["statistics"] == _ordinary_keys(completed, "statistics") >= 2
-    assert plan.jobs["readings_batch"] >= 1
+    # a new statistics key, one job, for each statistics key of the default, the variants and the design's readings
+    assert plan.jobs["statistics"] == _keys(completed, "statistics", searched=False) > 3
     new = stage_file("statistics", "summary", override)
     assert any("Missing output files" in r and new in r for r in plan.reasons["statistics"])
     assert not any("Params have changed" in r for rs in plan.reasons.values() for r in rs)
@@ -178,12 +190,23 @@ def test_editing_analysis_reruns_statistics_not_calibration(completed, tmp_path)
     run = copy_run(completed, tmp_path / "project")
     _append_comment(run / "src/pdnstudy/analysis.py")
     plan = dry_run(run, "--configfile", TEST_CONFIG)
-    # every statistics key of the default and the variants (the readings' others rerun in their batches)
-    assert plan.jobs.get("statistics") == _ordinary_keys(completed, "statistics")
-    assert "readings_batch" in plan.rules
+    # every statistics key of the default, the variants and the readings: one job each
+    assert plan.jobs.get("statistics") == _keys(completed, "statistics") > 3
     assert {"audit", "tables", "report_readme"} <= plan.rules
     assert plan.rules.isdisjoint(UPSTREAM), plan.jobs
     assert all("src/pdnstudy/analysis.py" in r for r in plan.reasons["statistics"])
+
+
+def test_editing_a_stage_module_reruns_its_rule_alone(completed, tmp_path):
+    """A stage function's module is an input of its rule (stage_lib): an edit reruns every key of that stage,
+    the readings' too, and what reads it, nothing upstream or beside it."""
+    run = copy_run(completed, tmp_path / "project")
+    _append_comment(run / "src/pdnstudy/stages/tracking.py")
+    plan = dry_run(run, "--configfile", TEST_CONFIG)
+    assert plan.jobs.get("tracking") == _keys(completed, "tracking") > 1
+    assert plan.rules.isdisjoint(UPSTREAM - {"tracking"}), plan.jobs
+    assert "statistics" not in plan.rules
+    assert all("src/pdnstudy/stages/tracking.py" in r for r in plan.reasons["tracking"])
 
 
 def test_editing_calibration_reruns_calibrate_chunk(completed, tmp_path):
@@ -290,7 +313,8 @@ def _readings_axes(tmp_path, *axes):
 def test_a_reading_sharing_the_default_calibration_runs_no_calibration_job(completed, tmp_path):
     """A new axis of the Monte Carlo only: its readings run the Monte Carlo and after, never the calibration."""
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(_readings_axes(tmp_path, "mc_distribution")))
-    assert {"readings_batch", "readings_search_step", "readings_tables"} <= plan.rules, plan.jobs
+    assert {"montecarlo_chunk", "statistics", "audit", "readings_search_step", "readings_tables"} <= plan.rules, \
+        plan.jobs
     assert plan.rules.isdisjoint({"workspace", "calibrate_chunk", "gather_calibration", "fit_rbf"}), plan.jobs
 
 
@@ -302,26 +326,42 @@ def test_a_reading_of_the_calibration_objective_recalibrates(completed, tmp_path
     assert "workspace" not in plan.rules
 
 
-def test_a_batched_stage_is_byte_for_byte_what_its_rule_writes(completed, tmp_path):
-    """A stage key run in a readings batch, run again by its own rule (--force), gives the same files."""
-    import json
+def test_summary_lists_every_result_file_with_its_one_rule(completed):
+    """Snakemake's own metadata knows every file under results/: each is an output of exactly one rule of the
+    DAG (`--summary`); the benchmark files are each of a rule of that DAG (`benchmark:`)."""
+    declared = {}
+    for f, rule in hp.summary_outputs(completed, "--configfile", TEST_CONFIG):
+        declared.setdefault(f, set()).add(rule)
+    assert all(len(rules) == 1 for rules in declared.values())
+    rules = {r for rs in declared.values() for r in rs}
+    files = [str(p.relative_to(completed)) for p in (completed / "results").rglob("*") if p.is_file()]
+    benchmarks = [f for f in files if f.startswith("results/benchmarks/")]
+    assert sorted(f for f in files if f not in benchmarks and f not in declared) == []
+    assert benchmarks and {f.split("/")[2] for f in benchmarks} <= rules
+    # the readings' stages among them, by the stages' own rules
+    key = _reading_only_key(completed, "statistics")
+    assert declared[f"results/statistics/{key}/summary.csv"] == {"statistics"}
 
+
+def test_forcerun_reaches_a_readings_stage(completed, tmp_path):
+    """`--forcerun statistics` reruns every statistics key, the readings' too; rerun, a reading's statistics
+    key writes the same files, and its manifest names the rule to force."""
+    key = _reading_only_key(completed, "statistics")
+    plan = dry_run(completed, "--configfile", TEST_CONFIG, "--forcerun", "statistics")
+    assert plan.jobs["statistics"] == _keys(completed, "statistics")
+    assert f"results/statistics/{key}/summary.csv" in plan.text
     run = copy_run(completed, tmp_path / "project")
-    markers = sorted((run / "results/readings/batches").glob("*.json"))
-    assert markers, "the .test reading space ran no batch"
-    pairs = [p for m in markers for p in json.loads(m.read_text())["ran"]]
-    stage, key = next(p.split() for p in pairs if p.startswith("statistics "))
-    folder = run / "results" / stage / key
-    def contents():
-        files = {f.name: f.read_bytes() for f in folder.iterdir() if f.name != "manifest.json"}
-        manifest = json.loads((folder / "manifest.json").read_text())
-        return files, manifest.pop("written_by"), manifest
+    folder = run / "results/statistics" / key
 
-    files, writer, manifest = contents()
-    assert writer == "readings_batch"  # what to --forcerun if one of its files is damaged
-    hp.check(snakemake(run, "--cores", "2", "--configfile", TEST_CONFIG, "--force", "--",
-                       f"results/{stage}/{key}/manifest.json"), f"the statistics rule for {key}")
-    assert contents() == (files, "statistics", manifest)
+    def contents():
+        return {f.name: f.read_bytes() for f in folder.iterdir()}
+
+    before = contents()
+    assert json.loads(before["manifest.json"])["written_by"] == "statistics"
+    proc = hp.check(snakemake(run, "--cores", "2", "--configfile", TEST_CONFIG, "--forcerun", "statistics", "--",
+                              f"results/statistics/{key}/manifest.json"), f"the statistics rule for {key}")
+    assert hp.parse_plan(hp.output(proc)).jobs.get("statistics") == 1
+    assert contents() == before
 
 
 def test_readings_tables_and_figures_from_the_run(completed):
@@ -359,8 +399,6 @@ def test_the_test_run_leaves_git_status_clean(completed):
 
 
 def test_manifests_record_the_key_and_the_counts(completed):
-    import json
-
     manifest = json.loads((completed / stage_file("montecarlo", "manifest")).read_text())
     cfg = hp.run_config()["montecarlo"]
     assert manifest["stage"] == "montecarlo" and manifest["written_by"] == "montecarlo_gather"
