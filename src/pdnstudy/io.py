@@ -9,9 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import json
-import logging
 import os
-import sys
 import tempfile
 from pathlib import Path
 
@@ -91,27 +89,3 @@ def job_label(log_path) -> str:
     if "logs" in parts:
         parts = parts[parts.index("logs") + 1:]
     return " ".join(parts)
-
-
-def script_logger(log_path) -> logging.Logger:
-    """The logger of a bare stage script, one that does not run through
-    ``pdnstudy.stages.job.run_script`` (the calibration's ``calibrate_chunk.py`` and
-    ``gather_calibration.py``): its rule log, and for an uncaught exception the traceback there and
-    one line on stderr (``stages.job.failure_line``). It lives as long as the script's process, whose
-    only job it is; every other job logs through ``stages.job.job_log``, which touches nothing global.
-    """
-    from .stages.job import failure_line
-
-    label = job_label(log_path)
-    logger = logging.Logger(f"pdnstudy.script [{label}]", logging.INFO)
-    to_file = logging.FileHandler(log_path, mode="w")
-    to_file.setFormatter(logging.Formatter(f"%(asctime)s %(levelname)s [{label}] %(message)s"))
-    logger.addHandler(to_file)
-
-    def log_uncaught(exc_type, exc, tb):
-        logger.error("job failed", exc_info=(exc_type, exc, tb))
-        to_file.close()
-        print(failure_line(label, exc, log_path), file=sys.stderr)
-
-    sys.excepthook = log_uncaught  # this process runs this one script only
-    return logger

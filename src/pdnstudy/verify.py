@@ -188,15 +188,12 @@ def load_npz(path, rule: str | None, keys=()) -> dict:
     return data
 
 
-def start_job(sm):
+def start_job(sm, log=None):
     """The start of a stage: its logger, its config entries (the key's record) and its inputs checked
     against their manifests. ``sm``: the job (``pdnstudy.stages.job.job_namespace``, whose ``logger`` is
-    the job's own), or a bare script's ``snakemake`` object (the calibration's: ``io.script_logger``)."""
-    log = getattr(sm, "logger", None)
-    if log is None:
-        from .io import script_logger
-
-        log = script_logger(sm.log[0])
+    the job's own), or a script job's ``snakemake`` object with its logger ``log``
+    (``pdnstudy.stages.job.run_script``)."""
+    log = log if log is not None else sm.logger
     rec = sm.params.record
     check_inputs(sm.input, rec["inputs"])
     log.info("stage %s key %s reads %s; serves variant(s) %s", rec["stage"], rec["key"],

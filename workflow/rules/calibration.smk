@@ -32,17 +32,15 @@ rule gather_sweep:
         chunks=sweep_chunks,
         points=upstream("calibration_sweep", "workspace", "points"),
         manifests=upstream_manifests("calibration_sweep"),
-        lib=lib("gather_sweep"),
+        lib=stage_lib("gather_sweep"),
     output:
         **stage_outputs("calibration_sweep"),
     params:
         record=record("calibration_sweep"),
-    conda:
-        "../envs/pdnstudy.yaml"
     log:
         "logs/gather_sweep/{key}.log",
-    script:
-        "../scripts/gather_sweep.py"
+    run:
+        run_stage("gather_sweep", input, output, params, wildcards, log, rule)
 
 
 rule calibrate:
@@ -51,14 +49,12 @@ rule calibrate:
         sweep=upstream("calibration", "calibration_sweep", "sweep"),
         points=upstream("calibration", "workspace", "points"),
         manifests=upstream_manifests("calibration"),
-        lib=lib("calibrate"),
+        lib=stage_lib("calibrate"),
     output:
         **stage_outputs("calibration"),
     params:
         record=record("calibration"),
-    conda:
-        "../envs/pdnstudy.yaml"
     log:
         "logs/calibrate/{key}.log",
-    script:
-        "../scripts/calibrate.py"
+    run:
+        run_stage("calibrate", input, output, params, wildcards, log, rule)
