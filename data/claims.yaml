@@ -170,6 +170,7 @@
   section: '4.1'
   quote: 'The condition in (11) is satisfied with $\sigma_1 = 7.8$'
   kind: result
+  family: rbf_cond11
   check: bound
   unit: '-'
   value: < 0.5
@@ -180,6 +181,7 @@
   section: '4.1'
   quote: '$\sigma_2 = 13.8$'
   kind: result
+  family: rbf_cond11
   check: bound
   unit: '-'
   value: < 0.5
@@ -190,6 +192,7 @@
   section: '4.1'
   quote: 'the obtained functions $k_{p1}(q_d) > 0$'
   kind: result
+  family: rbf_kp_positive
   check: bound
   unit: Nm/rad
   value: '> 0'
@@ -201,6 +204,7 @@
   section: '4.1'
   quote: '$k_{p2}(q_d) > 0$'
   kind: result
+  family: rbf_kp_positive
   check: bound
   unit: Nm/rad
   value: '> 0'
@@ -242,6 +246,7 @@
   section: '4.1'
   quote: 'less than 1% overshoot'
   kind: result
+  family: reg_overshoot_PDN
   check: bound
   unit: '%'
   value: < 1
@@ -253,6 +258,7 @@
   section: '4.1'
   quote: 'less than 1% overshoot'
   kind: result
+  family: reg_overshoot_PDN
   check: bound
   unit: '%'
   value: < 1
@@ -264,6 +270,7 @@
   section: '3.2'
   quote: 'Thus, global stability of the equilibrium point'
   kind: result
+  family: stab_lyapunov
   check: bound
   unit: '-'
   value: V-dot <= 0
@@ -275,6 +282,8 @@
   section: '4.2'
   quote: 'with values of 99.62% and 96.1%'
   kind: result
+  family: reg_L2_PD_pct
+  cause: 'stand-in input: PDN''s gains at the set-point are interpolated from gains calibrated on our stand-in workspace points (the paper''s 100 points are not published, docs/interpretations.md §10, §19)'
   check: value
   unit: '% of PDN'
   value: 99.62
@@ -285,6 +294,8 @@
   section: '4.2'
   quote: 'with values of 99.62% and 96.1%'
   kind: result
+  family: reg_L2_Tanh_pct
+  cause: 'stand-in input: PDN''s gains at the set-point are interpolated from gains calibrated on our stand-in workspace points (the paper''s 100 points are not published, docs/interpretations.md §10, §19)'
   check: value
   unit: '% of PDN'
   value: 96.1
@@ -295,6 +306,7 @@
   section: '4.2'
   quote: 'the Tanh controller offers a slight advantage by minimizing the \mathcal{L}_2 norm'
   kind: result
+  family: reg_L2_ranking
   check: ranking
   unit: deg
   value: [Tanh, PD, PDN]
@@ -305,28 +317,34 @@
   section: '4.2'
   quote: 'reaching a steady state in around 2.5 seconds'
   kind: result
-  check: bound
+  family: reg_Ts1_max
+  check: value
   unit: s
-  value: about 2.5
+  value: 2.5
+  paper_text: around 2.5
   quantity: {table: regulation, column: Ts1_s, reduce: max, label: 'settling time of q1, slowest controller'}
-  rule: {op: <=, limit: 2.5}
-  caveat: read as an upper limit, as in the Section 4.1 criterion 'a response time under 2.5 second'
+  rule: {half_width: 0.5}
+  caveat: '''around 2.5 seconds'' read two-sided, 2.0 to 3.0 s (the nearest values one would call ''around 2'' or ''around 3'' are excluded); a faster response does not pass'
 
 - id: reg_Ts2_max
   section: '4.2'
   quote: 'reaching a steady state also around 2.5 seconds'
   kind: result
-  check: bound
+  family: reg_Ts2_max
+  cause: 'interpretation: the settling band is not stated; ours is 5 % of the initial error (docs/interpretations.md §8)'
+  check: value
   unit: s
-  value: about 2.5
+  value: 2.5
+  paper_text: around 2.5
   quantity: {table: regulation, column: Ts2_s, reduce: max, label: 'settling time of q2, slowest controller'}
-  rule: {op: <=, limit: 2.5}
-  caveat: read as an upper limit, as in the Section 4.1 criterion 'a response time under 2.5 second'
+  rule: {half_width: 0.5}
+  caveat: '''around 2.5 seconds'' read two-sided, 2.0 to 3.0 s (the nearest values one would call ''around 2'' or ''around 3'' are excluded); a faster response does not pass'
 
 - id: reg_tau1_peak_PD
   section: '4.2'
   quote: '(-107.46 Nm and -102.48 Nm, respectively)'
   kind: result
+  family: reg_tau1_peak
   check: value
   unit: Nm
   value: -107.46
@@ -337,6 +355,7 @@
   section: '4.2'
   quote: '(-107.46 Nm and -102.48 Nm, respectively)'
   kind: result
+  family: reg_tau1_peak
   check: value
   unit: Nm
   value: -102.48
@@ -347,6 +366,7 @@
   section: '4.2'
   quote: '(12.69 Nm in the PD and 11.51 Nm in the PDN'
   kind: result
+  family: reg_tau2_peak
   check: value
   unit: Nm
   value: 12.69
@@ -357,6 +377,7 @@
   section: '4.2'
   quote: '(12.69 Nm in the PD and 11.51 Nm in the PDN'
   kind: result
+  family: reg_tau2_peak
   check: value
   unit: Nm
   value: 11.51
@@ -367,6 +388,7 @@
   section: '4.2'
   quote: 'still within actuator limit of 150 Nm'
   kind: result
+  family: reg_tau1_limit
   check: bound
   unit: Nm
   value: < 150
@@ -377,6 +399,8 @@
   section: '4.2'
   quote: 'still within actuator limit of 15 Nm'
   kind: result
+  family: reg_tau2_limit
+  cause: 'stand-in input: PDN''s gains at the set-point are interpolated from gains calibrated on our stand-in workspace points (the paper''s 100 points are not published, docs/interpretations.md §10, §19); the 15.21 Nm peak is PDN''s'
   check: bound
   unit: Nm
   value: < 15
@@ -387,6 +411,7 @@
   section: '4.2'
   quote: 'initial of -58.74 Nm'
   kind: result
+  family: reg_tau1_initial_Tanh
   check: value
   unit: Nm
   value: -58.74
@@ -397,6 +422,8 @@
   section: '4.2'
   quote: 'initial of 5.75 Nm'
   kind: result
+  family: reg_tau2_initial_Tanh
+  cause: 'interpretation: Tanh''s torque at t = 0 follows from eq. (18) as read and the initial state at rest, q(0) = 0 (docs/interpretations.md §2, §3)'
   check: value
   unit: Nm
   value: 5.75
@@ -407,6 +434,7 @@
   section: '4.2'
   quote: 'The Tanh regulator generates lower torques than the PD and PDN controllers'
   kind: result
+  family: reg_tau1_lower_Tanh
   check: ranking
   unit: Nm
   value: {best: Tanh}
@@ -417,6 +445,7 @@
   section: '4.2'
   quote: 'The Tanh regulator generates lower torques than the PD and PDN controllers'
   kind: result
+  family: reg_tau2_lower_Tanh
   check: ranking
   unit: Nm
   value: {best: Tanh}
@@ -427,6 +456,8 @@
   section: '4.2'
   quote: 'stabilizing near to $\tau_1 = -2.9$ Nm'
   kind: result
+  family: reg_tau1_final_PD_PDN
+  cause: 'inconsistent in paper: -2.9 Nm contradicts the paper''s own Table 1 gravity term (consistency claim reg_tau1_final_vs_gravity)'
   check: value
   unit: Nm
   value: -2.9
@@ -438,6 +469,7 @@
   section: '4.2'
   quote: 'stabilizes more slowly to $\tau_1 = -22.9$ Nm'
   kind: result
+  family: reg_tau1_final_Tanh
   check: value
   unit: Nm
   value: -22.9
@@ -448,6 +480,7 @@
   section: '4.2'
   quote: 'stabilizes to $\tau_2 = 1.79$ Nm'
   kind: result
+  family: reg_tau2_final
   check: value
   unit: Nm
   value: 1.79
@@ -458,6 +491,7 @@
   section: '4.2'
   quote: 'stabilizes to $\tau_2 = 1.79$ Nm'
   kind: result
+  family: reg_tau2_final
   check: value
   unit: Nm
   value: 1.79
@@ -468,6 +502,7 @@
   section: '4.2'
   quote: 'stabilizes to $\tau_2 = 1.79$ Nm'
   kind: result
+  family: reg_tau2_final
   check: value
   unit: Nm
   value: 1.79
@@ -512,6 +547,7 @@
   section: '4.2'
   quote: 'the angular velocities remain within the maximum limits'
   kind: result
+  family: reg_qdot1_limit
   check: bound
   unit: deg/s
   value: < 135
@@ -522,6 +558,7 @@
   section: '4.2'
   quote: 'the angular velocities remain within the maximum limits'
   kind: result
+  family: reg_qdot2_limit
   check: bound
   unit: deg/s
   value: < 270
@@ -540,30 +577,34 @@
 
 - id: mc1_all_settled
   section: '5'
-  quote: 'confirming its reliability in realistic operating conditions'
+  quote: 'the proposed control law explicitly evaluates performance under parametric uncertainties and external perturbations, confirming its reliability in realistic operating conditions'
   kind: result
+  family: mc1_all_settled
   check: bound
   unit: '-'
-  value: every trial converges
-  quantity: {table: robustness, where: {scenario: single}, column: fraction_settled, reduce: min, label: 'fraction of trials with both joints settled by the horizon, worst controller'}
+  value: the proposed law (PDN) converges in every trial
+  quantity: {table: robustness, where: {scenario: single, controller: PDN}, column: fraction_settled, reduce: min, label: 'fraction of trials with both joints settled by the horizon, PDN (the proposed law)'}
   rule: {op: '>=', limit: 1}
-  caveat: settled = both joints inside the settling band by the Monte Carlo horizon
+  caveat: 'the reliability claimed is the proposed control law''s (PDN), not every controller''s (audit v2 read it as every trial of every controller); settled = both joints inside the settling band by the Monte Carlo horizon'
 
 - id: mcp_all_settled
   section: '5'
-  quote: 'confirming its reliability in realistic operating conditions'
+  quote: 'the proposed control law explicitly evaluates performance under parametric uncertainties and external perturbations, confirming its reliability in realistic operating conditions'
   kind: result
+  family: mcp_all_settled
   check: bound
   unit: '-'
-  value: every trial converges
-  quantity: {table: robustness, where: {scenario: pooled}, column: fraction_settled, reduce: min, label: 'fraction of pooled trials (three set-points) settled by the horizon, worst controller'}
+  value: the proposed law (PDN) converges in every trial
+  quantity: {table: robustness, where: {scenario: pooled, controller: PDN}, column: fraction_settled, reduce: min, label: 'fraction of pooled trials (three set-points) settled by the horizon, PDN (the proposed law)'}
   rule: {op: '>=', limit: 1}
-  caveat: settled = both joints inside the settling band by the Monte Carlo horizon
+  caveat: 'the reliability claimed is the proposed control law''s (PDN), not every controller''s (audit v2 read it as every trial of every controller); settled = both joints inside the settling band by the Monte Carlo horizon'
 
 - id: mc1_normality
   section: '4.2'
   quote: 'normality rejected by a Lilliefors/Kolmogorov-Smirnov test'
   kind: result
+  family: mc1_normality
+  cause: 'interpretation: the perturbation''s standard deviation is not stated (docs/interpretations.md §9); how non-normal the metrics are depends on it'
   check: bound
   unit: cells
   value: normality rejected
@@ -575,6 +616,7 @@
   section: '4.2'
   quote: 'PD exhibits the tightest dispersion'
   kind: result
+  family: mc1_q1_dispersion_PD
   check: ranking
   unit: deg
   value: {best: PD}
@@ -585,6 +627,8 @@
   section: '4.2'
   quote: 'quickest convergence in the q_1 error'
   kind: result
+  family: mc1_q1_quickest_PD
+  cause: 'inconsistent in paper: the same section names PDN fastest in Ts(q1) (mc1_Ts1_ranking, reproduced); both cannot hold'
   check: ranking
   unit: s
   value: {best: PD}
@@ -596,16 +640,30 @@
   section: '4.2'
   quote: 'Tanh is visibly poorer and with larger spread'
   kind: result
+  family: mc1_q2_spread_Tanh
   check: ranking
   unit: deg
   value: {worst: Tanh}
   quantity: {table: robustness, where: {scenario: single}, by: controller, column: q2_band_sd_mean_deg, label: Fig. 5 band width of q2 (mean across-trial sd)}
   rule: {evidence: dispersion, lower_is_better: true, alpha: 0.05}
 
+- id: mc1_q2_poorer_Tanh
+  section: '4.2'
+  quote: 'For q_2 , all controllers decay rapidly, but Tanh is visibly poorer'
+  kind: result
+  family: mc1_q2_poorer_Tanh
+  check: ranking
+  unit: deg
+  value: {worst: Tanh}
+  quantity: {table: pairwise, where: {scenario: single, metric: e2_final_deg}, column: p_holm, label: 'median, paired differences: e2(t_s) ranking (Tanh worst)'}
+  rule: {evidence: paired, lower_is_better: true, alpha: 0.05}
+  caveat: '''visibly poorer'' in Fig. 5 read as the largest final error of q2; the figure''s curves are not published, and Tanh is the fastest in Ts(q2) (mc1_Ts2_ranking)'
+
 - id: mc1_Ts1_kw
   section: '4.2'
   quote: 'settling time $T_s(q_1)$ (significance $p < 0.05$)'
   kind: result
+  family: mc1_Ts1_kw
   check: significance
   unit: '-'
   value: p < 0.05
@@ -616,6 +674,7 @@
   section: '4.2'
   quote: 'PDN attains the smallest median $T_s(q_1) = 0.773$ s'
   kind: result
+  family: mc1_Ts1
   check: value
   unit: s
   value: 0.773
@@ -626,6 +685,8 @@
   section: '4.2'
   quote: 'confidence interval $[0.768, 0.779]$'
   kind: result
+  family: mc1_Ts1
+  role: bound
   check: value
   unit: s
   value: 0.768
@@ -636,6 +697,8 @@
   section: '4.2'
   quote: 'confidence interval $[0.768, 0.779]$'
   kind: result
+  family: mc1_Ts1
+  role: bound
   check: value
   unit: s
   value: 0.779
@@ -657,6 +720,7 @@
   section: '4.2'
   quote: 'a 56.1% improvement over the worst case (Tanh)'
   kind: result
+  family: mc1_Ts1
   check: value
   unit: '%'
   value: 56.1
@@ -667,6 +731,7 @@
   section: '4.2'
   quote: 'PDN attains the smallest median $T_s(q_1) = 0.773$ s'
   kind: result
+  family: mc1_Ts1_ranking
   check: ranking
   unit: s
   value: {best: PDN, worst: Tanh}
@@ -677,6 +742,8 @@
   section: '4.2'
   quote: 'a 56.1% improvement over the worst case (Tanh)'
   kind: result
+  family: mc1_Ts1
+  role: implied
   check: value
   unit: s
   value: {expr: best / (1 - pct / 100), inputs: {best: 0.773, pct: 56.1}}
@@ -687,6 +754,7 @@
   section: '4.2'
   quote: 'For $T_s(q_2)$ ($p < 0.05$)'
   kind: result
+  family: mc1_Ts2_kw
   check: significance
   unit: '-'
   value: p < 0.05
@@ -697,6 +765,7 @@
   section: '4.2'
   quote: 'Tanh is fastest with median 1.117 s [1.068, 1.150]'
   kind: result
+  family: mc1_Ts2
   check: value
   unit: s
   value: 1.117
@@ -707,6 +776,8 @@
   section: '4.2'
   quote: 'Tanh is fastest with median 1.117 s [1.068, 1.150]'
   kind: result
+  family: mc1_Ts2
+  role: bound
   check: value
   unit: s
   value: 1.068
@@ -717,6 +788,8 @@
   section: '4.2'
   quote: 'Tanh is fastest with median 1.117 s [1.068, 1.150]'
   kind: result
+  family: mc1_Ts2
+  role: bound
   check: value
   unit: s
   value: 1.15
@@ -739,6 +812,7 @@
   section: '4.2'
   quote: '19.0% better than the worst (PDN)'
   kind: result
+  family: mc1_Ts2
   check: value
   unit: '%'
   value: 19.0
@@ -750,6 +824,8 @@
   section: '4.2'
   quote: 'Tanh is fastest with median 1.117 s'
   kind: result
+  family: mc1_Ts2_ranking
+  cause: 'stand-in input: PDN''s gains at the set-point are interpolated from gains calibrated on our stand-in workspace points (the paper''s 100 points are not published, docs/interpretations.md §10, §19); PD and PDN differ by two samples'
   check: ranking
   unit: s
   value: {best: Tanh, worst: PDN}
@@ -760,6 +836,8 @@
   section: '4.2'
   quote: '19.0% better than the worst (PDN)'
   kind: result
+  family: mc1_Ts2
+  role: implied
   check: value
   unit: s
   value: {expr: best / (1 - pct / 100), inputs: {best: 1.117, pct: 19.0}}
@@ -770,6 +848,8 @@
   section: '4.2'
   quote: 'shows no significant differences ($p = 0.068$)'
   kind: result
+  family: mc1_e1_kw
+  cause: 'interpretation: e(t_s) is the error at the end of a 3 s run (docs/interpretations.md §18) under an unstated perturbation sd (§9); even the paper''s Kruskal-Wallis is significant on our data'
   check: significance
   unit: '-'
   value: 0.068
@@ -780,6 +860,7 @@
   section: '4.2'
   quote: 'whereas $e_2(t_s)$ does ($p < 0.05$)'
   kind: result
+  family: mc1_e2_kw
   check: significance
   unit: '-'
   value: p < 0.05
@@ -790,6 +871,8 @@
   section: '4.2'
   quote: 'PD yields the lowest median $e_2(t_s) = 0.185$ deg [0.068, 0.260]'
   kind: result
+  family: mc1_e2
+  cause: 'interpretation: e(t_s) is the error at the end of a 3 s run (docs/interpretations.md §18) under an unstated perturbation sd (§9)'
   check: value
   unit: deg
   value: 0.185
@@ -800,6 +883,8 @@
   section: '4.2'
   quote: 'PD yields the lowest median $e_2(t_s) = 0.185$ deg [0.068, 0.260]'
   kind: result
+  family: mc1_e2
+  role: bound
   check: value
   unit: deg
   value: 0.068
@@ -810,6 +895,8 @@
   section: '4.2'
   quote: 'PD yields the lowest median $e_2(t_s) = 0.185$ deg [0.068, 0.260]'
   kind: result
+  family: mc1_e2
+  role: bound
   check: value
   unit: deg
   value: 0.26
@@ -832,6 +919,7 @@
   section: '4.2'
   quote: 'a 32.8% reduction relative to Tanh'
   kind: result
+  family: mc1_e2
   check: value
   unit: '%'
   value: 32.8
@@ -842,6 +930,7 @@
   section: '4.2'
   quote: 'PD yields the lowest median $e_2(t_s) = 0.185$ deg'
   kind: result
+  family: mc1_e2_ranking
   check: ranking
   unit: deg
   value: {best: PD}
@@ -852,6 +941,8 @@
   section: '4.2'
   quote: 'a 32.8% reduction relative to Tanh'
   kind: result
+  family: mc1_e2
+  role: implied
   check: value
   unit: deg
   value: {expr: best / (1 - pct / 100), inputs: {best: 0.185, pct: 32.8}}
@@ -862,6 +953,7 @@
   section: '4.2'
   quote: 'Integrated error measures also differ markedly ($p < 0.05$)'
   kind: result
+  family: mc1_ISE_kw
   check: significance
   unit: '-'
   value: p < 0.05
@@ -872,6 +964,8 @@
   section: '4.2'
   quote: 'Tanh achieves the smallest ISE (median 3573)'
   kind: result
+  family: mc1_ISE
+  cause: 'interpretation: the perturbation''s standard deviation is not stated (docs/interpretations.md §9); Tanh''s ISE median is 1.7 % below the paper''s'
   check: value
   unit: deg^2 s
   value: 3573
@@ -882,6 +976,7 @@
   section: '4.2'
   quote: 'Tanh achieves the smallest ISE (median 3573)'
   kind: result
+  family: mc1_ISE_ranking
   check: ranking
   unit: deg^2 s
   value: {best: Tanh}
@@ -892,6 +987,8 @@
   section: '4.2'
   quote: 'Integrated error measures also differ markedly ($p < 0.05$)'
   kind: result
+  family: mc1_ISE_kw
+  role: twin
   check: significance
   unit: '-'
   value: p < 0.05
@@ -902,6 +999,8 @@
   section: '4.2'
   quote: 'the lowest time-normalized error \mathcal{L}_2 (median 1191)'
   kind: result
+  family: mc1_ISE
+  role: twin
   check: value
   unit: deg^2
   value: 1191
@@ -913,6 +1012,8 @@
   section: '4.2'
   quote: 'the lowest time-normalized error \mathcal{L}_2 (median 1191)'
   kind: result
+  family: mc1_ISE
+  role: probe
   check: value
   unit: deg
   value: 1191
@@ -924,6 +1025,8 @@
   section: '4.2'
   quote: 'about 8.2% better than PDN'
   kind: result
+  family: mc1_ISE
+  role: twin
   check: value
   unit: '%'
   value: 8.2
@@ -934,6 +1037,7 @@
   section: '4.2'
   quote: 'about 8.2% better than PDN'
   kind: result
+  family: mc1_ISE_ranking
   check: ranking
   unit: deg^2
   value: {best: Tanh, worst: PDN}
@@ -944,6 +1048,8 @@
   section: '4.2'
   quote: 'about 8.2% better than PDN'
   kind: result
+  family: mc1_ISE
+  role: implied
   check: value
   unit: deg^2
   value: {expr: best / (1 - pct / 100), inputs: {best: 1191, pct: 8.2}}
@@ -966,6 +1072,7 @@
   section: '4.2'
   quote: 'For settling time $T_s(q_1)$, groups differ ($p < 0.05$)'
   kind: result
+  family: mcp_Ts1_kw
   check: significance
   unit: '-'
   value: p < 0.05
@@ -976,6 +1083,8 @@
   section: '4.2'
   quote: 'PDN attains the lowest median 0.7725 s'
   kind: result
+  family: mcp_Ts1
+  cause: 'interpretation: at (0°, 90°) joint 1 is not commanded to move and its settling band is 5 % of the 1° floor (docs/interpretations.md §17)'
   check: value
   unit: s
   value: 0.7725
@@ -986,6 +1095,7 @@
   section: '4.2'
   quote: 'improving by 56.2% over the worst (Tanh)'
   kind: result
+  family: mcp_Ts1
   check: value
   unit: '%'
   value: 56.2
@@ -996,6 +1106,7 @@
   section: '4.2'
   quote: 'improving by 56.2% over the worst (Tanh)'
   kind: result
+  family: mcp_Ts1_ranking
   check: ranking
   unit: s
   value: {best: PDN, worst: Tanh}
@@ -1006,6 +1117,8 @@
   section: '4.2'
   quote: 'improving by 56.2% over the worst (Tanh)'
   kind: result
+  family: mcp_Ts1
+  role: implied
   check: value
   unit: s
   value: {expr: best / (1 - pct / 100), inputs: {best: 0.7725, pct: 56.2}}
@@ -1016,6 +1129,7 @@
   section: '4.2'
   quote: 'For $T_s(q_2)$, groups differ ($p < 0.05$)'
   kind: result
+  family: mcp_Ts2_kw
   check: significance
   unit: '-'
   value: p < 0.05
@@ -1026,6 +1140,8 @@
   section: '4.2'
   quote: 'Tanh is best with median 1.100 s'
   kind: result
+  family: mcp_Ts2
+  cause: 'interpretation: the settling band is not stated; ours is 5 % of the initial error (docs/interpretations.md §8)'
   check: value
   unit: s
   value: 1.1
@@ -1037,6 +1153,7 @@
   section: '4.2'
   quote: 'a 19.1% improvement over the worst (PDN)'
   kind: result
+  family: mcp_Ts2
   check: value
   unit: '%'
   value: 19.1
@@ -1047,6 +1164,7 @@
   section: '4.2'
   quote: 'a 19.1% improvement over the worst (PDN)'
   kind: result
+  family: mcp_Ts2_ranking
   check: ranking
   unit: s
   value: {best: Tanh, worst: PDN}
@@ -1057,6 +1175,8 @@
   section: '4.2'
   quote: 'a 19.1% improvement over the worst (PDN)'
   kind: result
+  family: mcp_Ts2
+  role: implied
   check: value
   unit: s
   value: {expr: best / (1 - pct / 100), inputs: {best: '1.100', pct: 19.1}}
@@ -1067,6 +1187,8 @@
   section: '4.2'
   quote: 'differences are not significant ($p \geq 0.05$)'
   kind: result
+  family: mcp_e1_kw
+  cause: 'interpretation: e(t_s) is the error at the end of a 3 s run (docs/interpretations.md §18) under an unstated perturbation sd (§9)'
   check: significance
   unit: '-'
   value: p >= 0.05
@@ -1077,6 +1199,7 @@
   section: '4.2'
   quote: 'For $e_2(t_s)$, groups differ ($p < 0.05$)'
   kind: result
+  family: mcp_e2_kw
   check: significance
   unit: '-'
   value: p < 0.05
@@ -1087,6 +1210,8 @@
   section: '4.2'
   quote: 'PDN is best with median 0.1163 deg'
   kind: result
+  family: mcp_e2
+  cause: 'interpretation: e(t_s) is the error at the end of a 3 s run (docs/interpretations.md §18) under an unstated perturbation sd (§9)'
   check: value
   unit: deg
   value: 0.1163
@@ -1097,6 +1222,7 @@
   section: '4.2'
   quote: 'a 55.9% reduction relative to the worst (Tanh)'
   kind: result
+  family: mcp_e2
   check: value
   unit: '%'
   value: 55.9
@@ -1107,6 +1233,7 @@
   section: '4.2'
   quote: 'a 55.9% reduction relative to the worst (Tanh)'
   kind: result
+  family: mcp_e2_ranking
   check: ranking
   unit: deg
   value: {best: PDN, worst: Tanh}
@@ -1117,6 +1244,8 @@
   section: '4.2'
   quote: 'a 55.9% reduction relative to the worst (Tanh)'
   kind: result
+  family: mcp_e2
+  role: implied
   check: value
   unit: deg
   value: {expr: best / (1 - pct / 100), inputs: {best: 0.1163, pct: 55.9}}
@@ -1127,6 +1256,7 @@
   section: '4.2'
   quote: 'For the integral metrics, ISE and \mathcal{L}_2 , groups differ ($p < 0.05$)'
   kind: result
+  family: mcp_ISE_kw
   check: significance
   unit: '-'
   value: p < 0.05
@@ -1137,6 +1267,8 @@
   section: '4.2'
   quote: 'For the integral metrics, ISE and \mathcal{L}_2 , groups differ ($p < 0.05$)'
   kind: result
+  family: mcp_ISE_kw
+  role: twin
   check: significance
   unit: '-'
   value: p < 0.05
@@ -1147,6 +1279,7 @@
   section: '4.2'
   quote: '(ISE = 3529, $\mathcal{L}_2 = 1176$)'
   kind: result
+  family: mcp_ISE
   check: value
   unit: deg^2 s
   value: 3529
@@ -1157,6 +1290,8 @@
   section: '4.2'
   quote: '(ISE = 3529, $\mathcal{L}_2 = 1176$)'
   kind: result
+  family: mcp_ISE
+  role: twin
   check: value
   unit: deg^2
   value: 1176
@@ -1168,6 +1303,8 @@
   section: '4.2'
   quote: '(ISE = 3529, $\mathcal{L}_2 = 1176$)'
   kind: result
+  family: mcp_ISE
+  role: probe
   check: value
   unit: deg
   value: 1176
@@ -1179,6 +1316,7 @@
   section: '4.2'
   quote: 'each 9.3% better than the worst (PDN)'
   kind: result
+  family: mcp_ISE
   check: value
   unit: '%'
   value: 9.3
@@ -1189,6 +1327,8 @@
   section: '4.2'
   quote: 'each 9.3% better than the worst (PDN)'
   kind: result
+  family: mcp_ISE
+  role: twin
   check: value
   unit: '%'
   value: 9.3
@@ -1199,6 +1339,7 @@
   section: '4.2'
   quote: 'Tanh achieves the lowest medians'
   kind: result
+  family: mcp_ISE_ranking
   check: ranking
   unit: deg^2 s
   value: {best: Tanh, worst: PDN}
@@ -1209,6 +1350,8 @@
   section: '4.2'
   quote: 'Tanh achieves the lowest medians'
   kind: result
+  family: mcp_ISE_ranking
+  role: twin
   check: ranking
   unit: deg^2
   value: {best: Tanh, worst: PDN}
@@ -1219,6 +1362,8 @@
   section: '4.2'
   quote: 'each 9.3% better than the worst (PDN)'
   kind: result
+  family: mcp_ISE
+  role: implied
   check: value
   unit: deg^2 s
   value: {expr: best / (1 - pct / 100), inputs: {best: 3529, pct: 9.3}}
@@ -1229,6 +1374,8 @@
   section: '4.2'
   quote: 'each 9.3% better than the worst (PDN)'
   kind: result
+  family: mcp_ISE
+  role: implied
   check: value
   unit: deg^2
   value: {expr: best / (1 - pct / 100), inputs: {best: 1176, pct: 9.3}}
@@ -1261,6 +1408,8 @@
   section: '4.2'
   quote: '(about -20 to -25 degrees)'
   kind: result
+  family: dist_q2_min
+  cause: 'unexplained: all three controllers dip 12-17 deg against the paper''s 20-25 deg under the same 6 Nm, 0.15 s pulse'
   check: value
   unit: deg
   value: -22.5
@@ -1272,6 +1421,7 @@
   section: '4.2'
   quote: '(about -20 to -25 degrees)'
   kind: result
+  family: dist_q2_min
   check: value
   unit: deg
   value: -22.5
@@ -1283,6 +1433,7 @@
   section: '4.2'
   quote: '(about -20 to -25 degrees)'
   kind: result
+  family: dist_q2_min
   check: value
   unit: deg
   value: -22.5
@@ -1294,6 +1445,8 @@
   section: '4.2'
   quote: 'PD shows the smallest excursion and the fastest recovery'
   kind: result
+  family: dist_excursion_ranking
+  cause: 'stand-in input: PDN''s gains at the set-point are interpolated from gains calibrated on our stand-in workspace points (the paper''s 100 points are not published, docs/interpretations.md §10, §19)'
   check: ranking
   unit: deg
   value: [PD, PDN, Tanh]
@@ -1304,6 +1457,8 @@
   section: '4.2'
   quote: 'PD shows the smallest excursion and the fastest recovery'
   kind: result
+  family: dist_recovery_ranking
+  cause: 'stand-in input: PDN''s gains at the set-point are interpolated from gains calibrated on our stand-in workspace points (the paper''s 100 points are not published, docs/interpretations.md §10, §19)'
   check: ranking
   unit: s
   value: [PD, PDN, Tanh]
@@ -1314,6 +1469,8 @@
   section: '4.3'
   quote: 'with the lowest \mathcal{L}_2 norm (73.48%)'
   kind: result
+  family: trk_L2_PDN_pct
+  stand_in: owl
   check: value
   unit: '% of PD'
   value: 73.48
@@ -1325,6 +1482,8 @@
   section: '4.3'
   quote: 'followed by the Tanh controller (74.12%)'
   kind: result
+  family: trk_L2_Tanh_pct
+  stand_in: owl
   check: value
   unit: '% of PD'
   value: 74.12
@@ -1346,6 +1505,8 @@
   section: '4.3'
   quote: 'the PDN controller shows the best performance in terms of accumulated position error'
   kind: result
+  family: trk_L2_ranking
+  stand_in: owl
   check: ranking
   unit: deg
   value: [PDN, Tanh, PD]
@@ -1357,6 +1518,8 @@
   section: '4.3'
   quote: 'the PDN controller also stands out with the best performance (80.58%)'
   kind: result
+  family: trk_energy_PDN_pct
+  stand_in: owl
   check: value
   unit: '% of Tanh'
   value: 80.58
@@ -1368,6 +1531,8 @@
   section: '4.3'
   quote: 'followed by the PD (83.98%)'
   kind: result
+  family: trk_energy_PD_pct
+  stand_in: owl
   check: value
   unit: '% of Tanh'
   value: 83.98
@@ -1389,6 +1554,8 @@
   section: '4.3'
   quote: 'the PDN controller also stands out with the best performance (80.58%)'
   kind: result
+  family: trk_energy_ranking
+  stand_in: owl
   check: ranking
   unit: J
   value: [PDN, PD, Tanh]
@@ -1421,6 +1588,8 @@
   section: '4.3'
   quote: 'the velocities of joints q_1 and q_2 remain near the saturation limits'
   kind: result
+  family: trk_speeds_near_limits
+  stand_in: owl
   check: bound
   unit: deg/s
   value: near 135
@@ -1432,12 +1601,36 @@
   section: '4.3'
   quote: 'the velocities of joints q_1 and q_2 remain near the saturation limits'
   kind: result
+  family: trk_speeds_near_limits
+  stand_in: owl
   check: bound
   unit: deg/s
   value: near 270
   quantity: {table: tracking, where: {controller: [Tanh, PDN]}, column: qdot2_max_dps, label: peak |qdot2| of Tanh and PDN (the smaller) while tracking, reduce: min}
   rule: {op: '>=', limit: 216}
   caveat: '''near'' read as at least 80 % of the 270 deg/s limit; owl points are not published; checked against our owl; ''in both cases'': Tanh and PDN'
+
+- id: trk_Tanh_stabilizes_quicker
+  section: '4.3'
+  quote: 'However, the Tanh controller achieves higher velocity values, although it stabilizes more quickly'
+  kind: result
+  family: trk_Tanh_stabilizes_quicker
+  stand_in: owl
+  check: not_checkable
+  unit: s
+  value: Tanh stabilizes more quickly
+  quantity: time for the tracking velocities to stabilize, Tanh vs PDN
+  reason: the tracking table has no stabilization time (the owl reference moves for the whole 25 s, so there is no settling to time), and the owl points are not published
+
+- id: mc_perturbation
+  section: '4.2'
+  quote: 'we ran a 200-trial Monte Carlo with truncated Gaussian perturbations ($\pm 15\%$) applied to all the Tab. 1 coefficients'
+  kind: setup
+  check: not_checkable
+  unit: '-'
+  value: truncated Gaussian, +-15 %, sd not stated
+  quantity: distribution of the relative perturbation of the Table 1 coefficients
+  reason: the paper states the truncation (+-15 %, config montecarlo.rel_bound 0.15) but not the standard deviation; ours is montecarlo.rel_sd (0.05, truncation at 3 sd; 10 % is the sd_10pct variant), docs/interpretations.md §9
 
 - id: pdn_rho1
   section: '4.1'
@@ -1463,6 +1656,8 @@
   section: '4.1'
   quote: 'The tuning process aimed to optimize the 100 gains to meet the following criteria: less than 1% overshoot'
   kind: result
+  family: calib_overshoot
+  stand_in: points
   check: bound
   unit: points
   value: all 100 points
@@ -1473,6 +1668,8 @@
   section: '4.1'
   quote: 'a response time under 2.5 second'
   kind: result
+  family: calib_response
+  stand_in: points
   check: bound
   unit: points
   value: all 100 points
@@ -1483,6 +1680,8 @@
   section: '4.1'
   quote: '$\tau_1 < 150 \text{ Nm}$, $\tau_2 < 15 \text{ Nm}$'
   kind: result
+  family: calib_torque
+  stand_in: points
   check: bound
   unit: points
   value: all 100 points
@@ -1493,6 +1692,8 @@
   section: '4.1'
   quote: '$\dot{q}_1 < 135 \text{ degrees/s}$, and $\dot{q}_2 < 270 \text{ degrees/s}$'
   kind: result
+  family: calib_speed
+  stand_in: points
   check: bound
   unit: points
   value: all 100 points
@@ -1503,6 +1704,7 @@
   section: '4.2'
   quote: 'The Tanh controller results in a more damped response, especially for q_1'
   kind: result
+  family: reg_Tanh_damped_q1
   check: ranking
   unit: deg/s
   value: {best: Tanh}
@@ -1514,6 +1716,7 @@
   section: '4.2'
   quote: 'the torque τ_1 in Tanh stabilizes more slowly'
   kind: result
+  family: reg_tau1_Tanh_slower
   check: ranking
   unit: s
   value: {worst: Tanh}
@@ -1525,6 +1728,7 @@
   section: '4.2'
   quote: 'In q_1 the impact is minor and short-lived'
   kind: result
+  family: dist_q1_minor
   check: bound
   unit: deg
   value: minor
@@ -1536,6 +1740,8 @@
   section: '4.3'
   quote: 'However, the Tanh controller achieves higher velocity values'
   kind: result
+  family: trk_Tanh_higher_speed
+  stand_in: owl
   check: ranking
   unit: deg/s
   value: [Tanh, PDN]
@@ -1547,6 +1753,8 @@
   section: '4.3'
   quote: 'However, the Tanh controller achieves higher velocity values'
   kind: result
+  family: trk_Tanh_higher_speed
+  stand_in: owl
   check: ranking
   unit: deg/s
   value: [Tanh, PDN]
@@ -1558,6 +1766,7 @@
   section: '4.2'
   quote: 'normality rejected by a Lilliefors/Kolmogorov-Smirnov test'
   kind: result
+  family: mcp_normality
   check: bound
   unit: cells
   value: normality rejected
@@ -1569,6 +1778,7 @@
   section: '4.2'
   quote: 'about 8.2% better than PDN'
   kind: result
+  family: mc1_ISE
   check: value
   unit: '%'
   value: 8.2

@@ -29,7 +29,7 @@ PROJECT_ITEMS = ("Snakefile", "profiles", "workflow", "config", "data", "src", "
 TEST_CONFIG = ".test/config/config.yaml"
 TEST_REPORTS = ".test/reports"  # the .test config's reports_dir (git-ignored; never the committed reports/)
 AUDIT_COLUMNS = ["claim_id", "section", "quantity", "paper_value", "reproduced_value", "unit", "verdict", "note",
-                 "kind"]
+                 "kind", "family", "quote", "cause", "family_verdict", "role"]
 VERDICTS = {"reproduced", "partly", "not reproduced", "consistent", "inconsistent in paper", "as configured",
             "differs", "not checkable"}
 CLUSTER_PROFILE = "workflow/profiles/cluster-generic-local"

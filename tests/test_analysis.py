@@ -170,6 +170,7 @@ def test_pairwise_tests_match_scipy(trials, tables):
     p = tables["paired"][tables["paired"]["test"] != "friedman"].set_index(["scenario", "metric", "a", "b"])
     for metric in ("ISE_deg2s", "Ts2_s"):
         m = paired_oracle(subset(trials, "pooled"), metric)
+        strata = np.sort(subset(trials, "pooled").query("controller == 'PD'")["setpoint_index"].to_numpy())
         col = dict(zip(CONTROLLERS, m.T))
         for a, b in PAIRS:
             with np.errstate(invalid="ignore"):
@@ -181,10 +182,21 @@ def test_pairwise_tests_match_scipy(trials, tables):
                 assert row["test"] == "sign"
                 k = int((nz > 0).sum())
                 assert row["p"] == pytest.approx(stats.binomtest(k, nz.size).pvalue, rel=1e-12)
-            else:
-                assert row["test"] == "wilcoxon"
-                res = stats.wilcoxon(nz)
-                assert row["stat"] == pytest.approx(res.statistic) and row["p"] == pytest.approx(res.pvalue, rel=1e-9)
+            else:   # pooled: stratified by set-point (van Elteren), scipy's signed-rank variance per set-point
+                assert row["test"] == "wilcoxon_stratified"
+                num = var = 0.0
+                for k in np.unique(strata):
+                    x = d[strata == k]
+                    x = x[x != 0]
+                    res = stats.wilcoxon(x, method="approx", correction=False)
+                    t_minus_e = stats.rankdata(np.abs(x))[x > 0].sum() - x.size * (x.size + 1) / 4
+                    w = 1.0 / (x.size + 1)
+                    num += w * t_minus_e
+                    var += w * w * (t_minus_e / res.zstatistic) ** 2
+                z = num / np.sqrt(var)
+                assert row["stat"] == pytest.approx(z, rel=1e-9)
+                assert row["p"] == pytest.approx(2 * stats.norm.sf(abs(z)), rel=1e-9)
+                assert row["p"] != pytest.approx(stats.wilcoxon(nz).pvalue, rel=1e-3)   # not the unstratified test
             assert row["median_diff"] == pytest.approx(np.median(d))
             assert row["n"] == d.size
             assert row["diff_ci_low"] <= row["median_diff"] <= row["diff_ci_high"]
@@ -264,13 +276,23 @@ def test_summary_cis_are_scipy_bootstrap_cis(trials, tables):
                 continue
             for ci, c in enumerate(CONTROLLERS):
                 x = censored(df[df["controller"] == c], metric)
+                strata = df.loc[df["controller"] == c, "setpoint_index"].to_numpy()[~np.isnan(x)]
                 x = x[~np.isnan(x)]
                 seed = np.random.SeedSequence(KW["seed"], spawn_key=(A.STATS_STREAM, si, mi, ci))
+                row = s[(s["scenario"] == scenario) & (s["metric"] == metric) & (s["controller"] == c)].iloc[0]
+                if scenario == "pooled":   # resampled within set-points: np.median of the stratified draws
+                    rng = np.random.default_rng(seed)
+                    idx = np.concatenate([rng.choice(np.flatnonzero(strata == k), size=(KW["n_resamples"],
+                                                                                       int((strata == k).sum())))
+                                          for k in np.unique(strata)], axis=1)
+                    with np.errstate(invalid="ignore"):
+                        lo, hi = np.percentile(np.median(x[idx], axis=1), [2.5, 97.5])
+                    assert (row["ci_low"], row["ci_high"]) == pytest.approx((lo, hi), rel=1e-12), (scenario, metric, c)
+                    continue
                 with np.errstate(invalid="ignore"):
                     ref = stats.bootstrap((x,), np.median, n_resamples=KW["n_resamples"], batch=KW["n_resamples"],
                                           confidence_level=KW["ci_level"], method="percentile",
                                           rng=np.random.default_rng(seed)).confidence_interval
-                row = s[(s["scenario"] == scenario) & (s["metric"] == metric) & (s["controller"] == c)].iloc[0]
                 assert (row["ci_low"], row["ci_high"]) == (ref.low, ref.high), (scenario, metric, c)
 
 

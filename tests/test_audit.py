@@ -156,20 +156,27 @@ def test_bound_fraction_above_over_several_columns():
 def test_ranking_numerical_list(tables):
     q = {"table": "regulation", "by": "controller", "column": "L2_deg"}
     rule = {"evidence": "numerical", "lower_is_better": True}
+    # PD 30.0 and PDN 30.1 differ by 0.33 %, inside the 1 % margin of an integral error: a tie
+    row = one(claim("ranking", ["Tanh", "PD", "PDN"], q, rule), tables)
+    assert row.verdict == "partly" and row.reproduced_value == "Tanh < PD = PDN"
+    assert "PD-PDN -0.1, margin 0.3005: tie" in row.note
+    assert row.paper_value == "Tanh < PD < PDN"
+    # a tie within the margin is not a reversal either way
+    assert one(claim("ranking", ["Tanh", "PDN", "PD"], q, rule), tables).verdict == "partly"
+    tables["regulation"].loc[2, "L2_deg"] = 31.0   # PDN 3.3 % worse: the order holds beyond the margin
     row = one(claim("ranking", ["Tanh", "PD", "PDN"], q, rule), tables)
     assert row.verdict == "reproduced" and row.reproduced_value == "Tanh < PD < PDN"
-    assert row.paper_value == "Tanh < PD < PDN"
     assert one(claim("ranking", ["Tanh", "PDN", "PD"], q, rule), tables).verdict == "not reproduced"
-    tables["regulation"].loc[2, "L2_deg"] = 30.0   # PD and PDN equal: a tie
-    row = one(claim("ranking", ["Tanh", "PD", "PDN"], q, rule), tables)
-    assert row.verdict == "partly" and row.reproduced_value in ("Tanh < PD = PDN", "Tanh < PDN = PD")
     row = one(claim("ranking", ["PDN", "PD", "Tanh"], q, {**rule, "lower_is_better": False}), tables)
-    assert row.verdict == "partly" and row.reproduced_value.startswith("P")
+    assert row.verdict == "reproduced" and row.reproduced_value == "PDN > PD > Tanh"
 
 
 def test_ranking_by_magnitude(tables):
     q = {"table": "disturbance", "by": "controller", "column": "q2_min_deg", "key": "abs"}
     rule = {"evidence": "numerical", "lower_is_better": True}
+    # |-20.5| vs |-21.0|: 2.4 %, inside the 5 % model margin of an amplitude: a tie, so partly
+    assert one(claim("ranking", ["PD", "PDN", "Tanh"], q, rule), tables).verdict == "partly"
+    tables["disturbance"]["q2_min_deg"] = [-18.0, -21.0, -26.0]
     assert one(claim("ranking", ["PD", "PDN", "Tanh"], q, rule), tables).verdict == "reproduced"
     q.pop("key")  # without abs the signed order is reversed
     assert one(claim("ranking", ["PD", "PDN", "Tanh"], q, rule), tables).verdict == "not reproduced"
@@ -182,22 +189,25 @@ def test_ranking_dispersion_ties_within_sampling_error():
     rule = {"evidence": "dispersion", "lower_is_better": True, "alpha": 0.05}
     row = one(claim("ranking", {"best": "PD"}, q, rule), {"robustness": rob})
     # 2 sd estimates from 200 trials: 1.96 * sqrt(2) / sqrt(398) = 13.9 %; PD vs PDN 6.6 % -> tie
-    assert row.verdict == "partly" and row.reproduced_value == "PD = PDN < Tanh" and "13.9%" in row.note
+    assert row.verdict == "partly" and row.reproduced_value == "PD <? PDN < Tanh" and "13.9%" in row.note
     assert one(claim("ranking", {"worst": "Tanh"}, q, rule), {"robustness": rob}).verdict == "reproduced"
 
 
 # ------------------------------------------------------------------ significance
-def test_significance(tables):
-    q = {"table": "kruskal_wallis", "where": {"scenario": "single", "metric": "Ts1_s"}, "column": "p"}
-    assert one(claim("significance", "p < 0.05", q, {"alpha": 0.05}), tables).verdict == "reproduced"
-    assert one(claim("significance", "p >= 0.05", q, {"alpha": 0.05}), tables).verdict == "not reproduced"
+def test_significance_is_decided_by_the_paired_test_never_by_kruskal_wallis(tables):
     q = {"table": "kruskal_wallis", "where": {"scenario": "single", "metric": "e1_final_deg"}, "column": "p"}
+    # Kruskal-Wallis p = 0.21 (not significant), the paired Friedman p = 1e-6 (significant): Friedman decides
     row = one(claim("significance", 0.068, q, {"alpha": 0.05}), tables)
-    assert row.verdict == "reproduced" and row.paper_value == "p = 0.068" and row.reproduced_value == "p = 0.21"
-    assert "0.068" in row.note and "0.21" in row.note and "the paper's test" in row.note
-    assert "Holm over the metric family p = 0.42" in row.note
-    assert "paired Friedman p = 1e-06: the paired test disagrees" in row.note
-    assert one(claim("significance", "p < 0.05", q, {"alpha": 0.05}), tables).verdict == "not reproduced"
+    assert row.verdict == "not reproduced" and row.paper_value == "p = 0.068" and row.reproduced_value == "p = 1e-06"
+    assert "decided by the paired Friedman test" in row.note
+    assert "the paper's Kruskal-Wallis (independent samples, not deciding): p = 0.21 (on the other side" in row.note
+    assert one(claim("significance", "p < 0.05", q, {"alpha": 0.05}), tables).verdict == "reproduced"
+    tables["paired"].loc[0, "p"] = 0.3
+    assert one(claim("significance", 0.068, q, {"alpha": 0.05}), tables).verdict == "reproduced"
+    # no paired test: not checkable, however small the Kruskal-Wallis p
+    q = {"table": "kruskal_wallis", "where": {"scenario": "single", "metric": "Ts1_s"}, "column": "p"}
+    row = one(claim("significance", "p < 0.05", q, {"alpha": 0.05}), tables)
+    assert row.verdict == "not checkable" and "no paired Friedman p" in row.note
 
 
 # ------------------------------------------------------------------ consistency / not_checkable
@@ -380,7 +390,9 @@ def test_real_audit_without_tables_is_all_not_checkable_except_consistency(real)
     assert set(by_kind["setup"]) == {"as configured", "differs", "not checkable"}
     md = A.audit_markdown(df)
     n_res = sum(by_kind["result"].values())
-    assert md.startswith(f"**{n_res} result claims**") and md.count("\n") >= len(df) + 3
+    n_fam = df.loc[df["kind"] == "result", "family"].nunique()
+    assert md.startswith(f"**{n_fam} result families (independent findings)**")
+    assert f"Members: **{n_res} result claims**" in md and md.count("\n") >= len(df) + 3
 
 
 def test_censored_ci_bound(tables):

@@ -479,3 +479,41 @@ def test_resampled_medians_counts_fit_their_dtype(m):
     idx = np.vstack([np.zeros(m, dtype=np.int64), np.full(m, m - 1), rng.integers(0, m, m)])
     assert S._draw_counts(idx, m).max() == m
     assert _identical(S._resampled_medians([v], idx)[0], np.median(v[idx], axis=1))
+
+
+# ----------------------------------------------------------------- stratified pooling
+def test_stratified_ci_differs_from_unstratified_when_strata_do_not_overlap():
+    """Two set-points whose values do not overlap (the pooled ISE case): the unstratified bootstrap
+    redraws the mixture and moves the median across the gap; the stratified one keeps 100 + 100 and
+    its CI stays at the gap's edges. With overlapping strata the two agree closely."""
+    rng = np.random.default_rng(3)
+    x = np.r_[rng.normal(0.0, 1.0, 100), rng.normal(10.0, 1.0, 100)]
+    g = np.r_[np.zeros(100), np.ones(100)]
+    strat = S.stratified_bootstrap_median_ci(x, g, n_resamples=2000, seed=1)
+    plain = S.bootstrap_median_ci(x, n_resamples=2000, seed=1)
+    assert strat["median"] == plain["median"]
+    assert strat["method"] == "percentile (stratified)"
+    gap = (np.sort(x)[99], np.sort(x)[100])   # the largest of stratum 0, the smallest of stratum 1
+    assert gap[0] - 1e-12 <= strat["ci_low"] and strat["ci_high"] <= gap[1] + 1e-12
+    assert plain["ci_high"] - plain["ci_low"] > 3 * (strat["ci_high"] - strat["ci_low"])
+    y = rng.normal(0.0, 1.0, 200)
+    a = S.stratified_bootstrap_median_ci(y, g, n_resamples=4000, seed=2)
+    b = S.bootstrap_median_ci(y, n_resamples=4000, seed=2)
+    assert abs((a["ci_high"] - a["ci_low"]) - (b["ci_high"] - b["ci_low"])) < 0.35 * (b["ci_high"] - b["ci_low"])
+
+
+def test_stratified_signed_rank_one_stratum_is_scipys_and_weights_strata():
+    rng = np.random.default_rng(5)
+    d = np.round(rng.normal(0.1, 1.0, 150), 1)   # ties and zeros
+    res = S.stratified_signed_rank(d, np.zeros(d.size))
+    ref = st.wilcoxon(d, method="approx", correction=False)
+    assert res["p"] == pytest.approx(ref.pvalue, rel=1e-12)
+    # a stratum of 20 strongly positive differences beside 400 balanced ones: van Elteren weighs each
+    # stratum alike per plant, so the small stratum moves the stratified test more than the pooled one
+    big = rng.normal(0.0, 1.0, 400)
+    small = rng.normal(2.0, 1.0, 20)
+    dd, ss = np.r_[big, small], np.r_[np.zeros(400), np.ones(20)]
+    strat = S.stratified_signed_rank(dd, ss)
+    assert strat["direction"] == 1 and strat["p"] != pytest.approx(st.wilcoxon(dd).pvalue, rel=1e-2)
+    assert S.paired_test(dd, np.zeros(dd.size), strata=ss)["test"] == "wilcoxon_stratified"
+    assert S.paired_test(dd, np.zeros(dd.size))["test"] == "wilcoxon"

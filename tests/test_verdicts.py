@@ -36,6 +36,8 @@ def synthetic_tables() -> dict[str, pd.DataFrame]:
                 pairs = itertools.permutations(CONTROLLERS, 2) if name == "pairwise" else \
                     itertools.combinations(CONTROLLERS, 2)
                 rows += [base | {"a": a, "b": b, "direction": 0, "test": "wilcoxon"} for a, b in pairs]
+                if name == "paired":  # the omnibus row that decides significance claims
+                    rows.append(base | {"a": "", "b": "", "test": "friedman"})
             else:
                 rows.append(base)
         if name == "calibration":
@@ -73,7 +75,7 @@ def test_every_claim_has_a_kind_and_results_dominate(claims):
 def test_every_result_claim_can_fail(claims, tables):
     """For EVERY result claim: the cells it reads, moved to just either side of each decision
     boundary, give the verdicts of the rule (so the verdict changes across each boundary)."""
-    results = [c for c in claims if c["kind"] == "result"]
+    results = [c for c in claims if c["kind"] == "result" and c["check"] != "not_checkable"]
     assert len(results) > 80
     for c in results:
         cases = A.probe_tables(c, tables)
@@ -86,8 +88,8 @@ def test_every_result_claim_can_fail(claims, tables):
 def test_no_result_claim_is_exempt(claims):
     """Result claims read a table (a formula or not_checkable claim cannot fail on results)."""
     for c in claims:
-        if c["kind"] == "result":
-            assert c["check"] in ("value", "bound", "ranking", "significance"), c["id"]
+        if c["kind"] == "result":  # only a claim on an unpublished input may be not checkable
+            assert c["check"] in ("value", "bound", "ranking", "significance") or c.get("stand_in"), c["id"]
         if c["kind"] == "consistency":
             assert c["check"] in ("formula", "not_checkable"), c["id"]
 
@@ -143,6 +145,52 @@ def test_deterministic_and_limit_hand_computed():
     assert V.limit_verdict(2.5, operator.le, "<=", 2.5, 0.0025)[0] == "partly"     # on the grid
 
 
+def test_pair_relation_holds_tie_undecided_reversed_on_synthetic_paired_data():
+    """Synthetic paired plants, the paired bootstrap CI of the median difference, the equivalence rule."""
+    from pdnstudy import stats as st
+    rng = np.random.default_rng(7)
+    base = rng.normal(1.0, 0.2, 400)
+    margin = 0.01
+    cases = {"holds": base - 0.05 + rng.normal(0, 0.01, 400),      # clearly better, far beyond the margin
+             "tie": base + rng.normal(0, 0.01, 400),               # the same within noise: CI inside +-margin
+             "undecided": base + 0.01 + rng.normal(0, 0.05, 400),  # CI straddles the margin
+             "reversed": base + 0.05 + rng.normal(0, 0.01, 400)}   # clearly worse
+    for want, a in cases.items():
+        ci = st.paired_bootstrap({"a": a, "b": base}, np.zeros(400), [("a", "b")], n_resamples=2000, level=0.95,
+                                 seed=1)[("a", "b")]
+        got = V.pair_relation(ci["diff_ci_low"], ci["diff_ci_high"], margin)
+        assert got == want, (want, ci)
+    assert V.equivalence_ranking_verdict(["holds", "holds"]) == "reproduced"
+    assert V.equivalence_ranking_verdict(["holds", "tie"]) == "partly"
+    assert V.equivalence_ranking_verdict(["holds", "undecided"]) == "partly"
+    assert V.equivalence_ranking_verdict(["holds", "reversed"]) == "not reproduced"
+    # the boundaries: a CI touching the margin is not beyond it
+    assert V.pair_relation(-0.02, -0.01, 0.01) == "undecided"
+    assert V.pair_relation(-0.02, -0.0100001, 0.01) == "holds"
+    assert V.pair_relation(-0.01, 0.01, 0.01) == "tie"
+
+
+def test_same_quantity_type_same_margin():
+    """One margin per quantity type, whatever the family (Monte Carlo or deterministic)."""
+    assert V.ranking_margin("Ts2_s", 1.0, 1.2, 0.0025)[0] == V.ranking_margin("recovery_s", 5.0, 9.0, 0.0025)[0]
+    assert V.ranking_margin("ISE_deg2s", 100.0, 100.0, 0.0)[0] == pytest.approx(1.0)
+    assert V.ranking_margin("L2_deg", 100.0, 100.0, 0.0)[0] == pytest.approx(1.0)
+    assert V.ranking_margin("e2_final_deg", 0.1, 5.0, 0.0)[0] == V.MC_MARGINS["e2_final_deg"][1]
+    assert V.ranking_margin("tau1_peak_Nm", 100.0, 100.0, 0.0)[0] == pytest.approx(100 * V.MODEL_MARGIN_REL)
+
+
+def test_family_rule():
+    P, R, N = "partly", "reproduced", "not reproduced"
+    assert V.family_verdict([("primary", R), ("bound", N), ("implied", N)]) == R   # only primaries decide
+    assert V.family_verdict([("primary", R), ("primary", N)]) == P
+    assert V.family_verdict([("primary", N), ("primary", N), ("twin", R)]) == N
+    assert V.family_verdict([("primary", P)]) == P
+    assert V.family_verdict([("primary", "not checkable"), ("primary", R)]) == R
+    assert V.family_verdict([("duplicate", R), ("twin", R), ("implied", N)]) == "duplicate"
+    assert V.family_verdict([("primary", R)], stand_in=True) == "not checkable: stand-in input"
+    assert V.family_verdict([("bound", R)]) == "not checkable"
+
+
 def test_ranking_verdict():
     stated = [("PDN", "PD"), ("PDN", "Tanh")]
     assert V.ranking_verdict(stated, {("PDN", "PD"): -1, ("PDN", "Tanh"): -1}) == "reproduced"
@@ -150,23 +198,58 @@ def test_ranking_verdict():
     assert V.ranking_verdict(stated, {("PDN", "PD"): 1, ("PDN", "Tanh"): -1}) == "not reproduced"
 
 
-def test_paired_ranking_reads_ties_from_the_tests(claims, tables):
-    """Non-significant pairs are ties and the reproduced value says so (PDN < PD = Tanh)."""
-    c = next(c for c in claims if c["id"] == "mc1_Ts1_ranking")
+def test_paired_ranking_decided_by_the_paired_differences_and_the_margin(claims, tables):
+    """The order is decided by the median of the paired differences and its CI against the margin of
+    the quantity type (one sample period for Ts); the marginal medians are shown but do not decide."""
+    c = next(c for c in claims if c["id"] == "mc1_Ts1_ranking")   # best PDN, worst Tanh
     t = {k: v.copy() for k, v in tables.items()}
     pw = t["pairwise"]
     m = (pw["scenario"] == "single") & (pw["metric"] == "Ts1_s")
     med = {"PDN": 0.84, "PD": 0.845, "Tanh": 1.86}
-    for i in pw.index[m]:
-        a, b = pw.loc[i, "a"], pw.loc[i, "b"]
-        pw.loc[i, "median_a"] = med[a]
-        pw.loc[i, "direction"] = int(np.sign(med[a] - med[b]))
-        pw.loc[i, "p_holm"] = 0.5 if {a, b} == {"PD", "Tanh"} else 1e-9
-    row = A.audit_claim(c, t)   # "worst Tanh" states PD < Tanh, which is a tie here
-    assert row["verdict"] == "partly" and row["reproduced_value"] == "PDN < PD = Tanh"
-    assert "PD<Tanh tie" in row["note"]
-    pw.loc[m, "p_holm"] = 1e-9
+    ci = {("PDN", "PD"): (-0.006, -0.003), ("PDN", "Tanh"): (-1.1, -0.9), ("PD", "Tanh"): (-0.004, 0.001)}
+
+    def fill():
+        for i in pw.index[m]:
+            a, b = pw.loc[i, "a"], pw.loc[i, "b"]
+            lo, hi = ci[(a, b)] if (a, b) in ci else (-ci[(b, a)][1], -ci[(b, a)][0])
+            pw.loc[i, ["median_a", "median_b", "median_diff", "diff_ci_low", "diff_ci_high"]] = \
+                [med[a], med[b], 0.5 * (lo + hi), lo, hi]
+    fill()
+    row = A.audit_claim(c, t)   # PD-Tanh's CI [-0.004, 0.001] straddles 0 and the margin: undecided
+    assert row["verdict"] == "partly" and row["reproduced_value"] == "PDN < PD <? Tanh"
+    assert "PD-Tanh -0.0015 [-0.004, 0.001], margin 0.0025: undecided" in row["note"]
+    ci[("PD", "Tanh")] = (-0.002, 0.002)   # inside +-one sample period: equivalent, a tie
+    fill()
+    row = A.audit_claim(c, t)
+    assert row["verdict"] == "partly" and row["reproduced_value"] == "PDN < PD = Tanh" and ": tie" in row["note"]
+    ci[("PD", "Tanh")] = (-0.9, -0.8)
+    fill()
     row = A.audit_claim(c, t)
     assert row["verdict"] == "reproduced" and row["reproduced_value"] == "PDN < PD < Tanh"
-    pw.loc[m & (pw["a"] == "PDN") & (pw["b"] == "PD"), "direction"] = 1   # significantly reversed
+    ci[("PDN", "Tanh")] = (0.003, 0.01)   # PDN significantly slower than Tanh beyond the margin: reversed
+    fill()
     assert A.audit_claim(c, t)["verdict"] == "not reproduced"
+    ci[("PDN", "Tanh")] = (0.001, 0.002)  # slower, CI excludes 0, but inside the margin: a tie, not a reversal
+    fill()
+    assert A.audit_claim(c, t)["verdict"] == "partly"
+
+
+def test_paired_ranking_value_and_note_agree_when_marginal_medians_disagree(claims, tables):
+    """mc1_e2_ranking's split: marginal medians PD 0.6406 > Tanh 0.6260, but the paired differences say
+    PD < Tanh. The value text follows the deciding quantity (the paired differences), as the note does."""
+    c = next(c for c in claims if c["id"] == "mc1_e2_ranking")   # best PD
+    t = {k: v.copy() for k, v in tables.items()}
+    pw = t["pairwise"]
+    m = (pw["scenario"] == "single") & (pw["metric"] == "e2_final_deg")
+    med = {"PD": 0.6406, "Tanh": 0.6260, "PDN": 0.40}
+    d = {("PD", "Tanh"): -0.3, ("PDN", "PD"): -0.5, ("PDN", "Tanh"): -0.6}
+    for i in pw.index[m]:
+        a, b = pw.loc[i, "a"], pw.loc[i, "b"]
+        x = d[(a, b)] if (a, b) in d else -d[(b, a)]
+        pw.loc[i, ["median_a", "median_b", "median_diff", "diff_ci_low", "diff_ci_high"]] = \
+            [med[a], med[b], x, x - 0.05, x + 0.05]
+    row = A.audit_claim(c, t)
+    assert row["reproduced_value"] == "PDN < PD < Tanh" and row["verdict"] == "not reproduced"
+    assert "PD-Tanh -0.3 [-0.35, -0.25], margin 0.096: holds" in row["note"]
+    assert "PD-PDN 0.5 [0.45, 0.55], margin 0.096: reversed" in row["note"]
+    assert "marginal medians" in row["note"]

@@ -9,8 +9,10 @@ statistics are paired by plant: Friedman across the controllers blocked by plant
 Wilcoxon signed-rank (sign test where ties dominate) with Holm over the scenario's family of
 metrics and pairs, and paired bootstrap CIs (resampling plants within set-point) of the median
 difference and of the paper's "x % better than" percentage. For ``pooled`` every block is one plant
-at one set-point, so these are stratified by set-point; the paper's naive pooled Kruskal–Wallis /
-Dunn (independent samples) is kept beside them as the paper's test.
+at one set-point, so these are stratified by set-point: the pooled signed-rank test is stratified
+(``stats.stratified_signed_rank``, van Elteren's weights) and the pooled medians' CIs resample within
+set-points (``stats.stratified_bootstrap_median_ci``, percentile whatever ``ci_method``); the paper's
+naive pooled Kruskal–Wallis / Dunn (independent samples) is kept beside them as the paper's test.
 
 Settling times of trials that never settle are right-censored at the horizon (``+inf``, ranked
 last), never dropped; ``n_censored`` counts them.
@@ -89,12 +91,16 @@ def _scenario_tables(df, scenario, si, metrics, *, seed, ci_level, n_resamples, 
         rows["kruskal_wallis"].append({**key, **kw})
         medians, cens = {}, {}
         for ci, (c, x) in enumerate(groups.items()):
+            strata = by_controller[c]["setpoint_index"].to_numpy()[~np.isnan(x)]
             x = x[~np.isnan(x)]
             lil = st.lilliefors_normality(x[np.isfinite(x)])
-            boot = st.bootstrap_median_ci(
-                x, level=ci_level, n_resamples=n_resamples, method=ci_method,
-                seed=np.random.SeedSequence(seed, spawn_key=(STATS_STREAM, si, mi, ci))) if x.size else \
-                {"median": np.nan, "ci_low": np.nan, "ci_high": np.nan, "method": "n/a (no values)"}
+            ss = np.random.SeedSequence(seed, spawn_key=(STATS_STREAM, si, mi, ci))
+            if not x.size:
+                boot = {"median": np.nan, "ci_low": np.nan, "ci_high": np.nan, "method": "n/a (no values)"}
+            elif np.unique(strata).size > 1:  # pooled: resample within set-points (stratified bootstrap)
+                boot = st.stratified_bootstrap_median_ci(x, strata, level=ci_level, n_resamples=n_resamples, seed=ss)
+            else:
+                boot = st.bootstrap_median_ci(x, level=ci_level, n_resamples=n_resamples, method=ci_method, seed=ss)
             medians[c], cens[c] = boot["median"], int(np.isinf(x).sum())
             rows["lilliefors"].append({**key, "controller": c, "n": int(np.isfinite(x).sum()), **lil})
             rows["summary"].append({**key, "controller": c, "n": int(x.size), "median": boot["median"],
@@ -111,13 +117,14 @@ def _scenario_tables(df, scenario, si, metrics, *, seed, ci_level, n_resamples, 
         rows["paired"].append({**key, "test": "friedman", "a": "", "b": "", "stat": fr["stat"], "df": fr["df"],
                                "p": fr["p"], "p_holm": np.nan, "n": fr["n"]})
         cols = dict(zip(CONTROLLERS, mat.T))
-        boot = st.paired_bootstrap(cols, wide.index.get_level_values("setpoint_index").to_numpy(),
+        strata_p = wide.index.get_level_values("setpoint_index").to_numpy()
+        boot = st.paired_bootstrap(cols, strata_p,
                                    PAIRS + tuple((b, a) for a, b in PAIRS), n_resamples=n_resamples,
                                    level=ci_level,
                                    seed=np.random.SeedSequence(seed, spawn_key=(STATS_STREAM, si, mi, 99)))
         dunn_p = {frozenset((r["a"], r["b"])): r["p_holm"] for r in dunn_rows}
         for a, b in PAIRS:
-            t = st.paired_test(cols[a], cols[b])
+            t = st.paired_test(cols[a], cols[b], strata=strata_p)
             rows["paired"].append({**key, "test": t["test"], "a": a, "b": b, "stat": t["stat"], "df": np.nan,
                                    "p": t["p"], "p_holm": np.nan, "n": t["n"], "median_diff": t["median_diff"],
                                    "diff_ci_low": boot[(a, b)]["diff_ci_low"],

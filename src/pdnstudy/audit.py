@@ -16,6 +16,12 @@ Every claim has a ``kind`` (what is being checked) and a ``check`` (how):
   (``as configured`` / ``differs``). Any kind may be ``not checkable``.
 * check ``value``, ``bound``, ``ranking``, ``significance`` (read a table), ``formula`` (the
   paper's own numbers through the small safe evaluator :func:`safe_eval`), ``not_checkable``.
+
+A result claim belongs to a ``family`` (one quantity or statement of the paper) with a ``role``;
+:func:`family_table` derives one verdict per family (:func:`verdicts.family_verdict`), the headline
+(:func:`counts_line`) counts families first, and :func:`why_markdown` groups the families not
+reproduced by ``cause``. Rankings are decided by paired differences against equivalence margins,
+significance by the paired Friedman test (docs/verdict_rules.md).
 """
 
 from __future__ import annotations
@@ -35,7 +41,8 @@ from . import verdicts as V
 from .config import load_yaml
 
 __all__ = ["TABLE_COLUMNS", "CONTRACT_COLUMNS", "COLUMNS", "VERDICTS", "KINDS", "CHECKS", "safe_eval",
-           "validate_claim", "load_claims", "run_audit", "verdict_counts", "counts_line",
+           "validate_claim", "load_claims", "run_audit", "verdict_counts", "counts_line", "FAMILY_COLUMNS",
+           "family_table", "family_counts", "why_markdown",
            "audit_markdown", "probe_tables"]
 
 #: Tables the audit may read, with their columns (the pipeline checks its outputs against this).
@@ -70,7 +77,10 @@ TABLE_COLUMNS: dict[str, tuple[str, ...]] = {name: tuple(cols.split()) for name,
 }.items()}
 CONTRACT_COLUMNS = ["claim_id", "section", "quantity", "paper_value", "reproduced_value", "unit",
                     "verdict", "note"]
-COLUMNS = CONTRACT_COLUMNS + ["kind"]
+#: After the contract columns: the claim's kind, its family (one quantity or statement of the paper),
+#: the paper's own words, the cause of a family not reproduced, the family's verdict and the member's role.
+FAMILY_COLUMNS = ["family", "quote", "cause", "family_verdict", "role"]
+COLUMNS = CONTRACT_COLUMNS + ["kind"] + FAMILY_COLUMNS
 KINDS = ("result", "consistency", "setup")
 KIND_VERDICTS = {"result": ("reproduced", "partly", "not reproduced"),
                  "consistency": ("consistent", "inconsistent in paper"),
@@ -78,7 +88,8 @@ KIND_VERDICTS = {"result": ("reproduced", "partly", "not reproduced"),
 VERDICTS = (*KIND_VERDICTS["result"], *KIND_VERDICTS["consistency"], *KIND_VERDICTS["setup"], "not checkable")
 CHECKS = ("value", "bound", "ranking", "significance", "formula", "not_checkable")
 _TABLE_CHECKS = CHECKS[:4]
-_FIELDS = set("id section quote kind check unit value rule quantity inputs reason caveat paper_text".split())
+_FIELDS = set("id section quote kind check unit value rule quantity inputs reason caveat paper_text "
+              "family role stand_in cause".split())
 _QFIELDS = set("table where column by reduce key threshold label ci per".split())
 _OPS = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge}
 _REDUCE = ("min", "max", "all", "fraction_below", "fraction_above", "each")
@@ -212,6 +223,15 @@ def validate_claim(c: Any) -> None:
          "a consistency claim reads the paper's own numbers (check formula)")
     need(kind == "consistency" or check != "formula", "check formula is for consistency claims")
     need(isinstance(rule, Mapping), "rule must be a mapping")
+    need(isinstance(c.get("family", cid), str) and re.fullmatch(r"[A-Za-z0-9_]+", str(c.get("family", cid))),
+         "family must be a slug")
+    need(c.get("role", "primary") in V.ROLES, f"unknown role {c.get('role')!r} (known: {', '.join(V.ROLES)})")
+    need(c.get("stand_in") in (None, *V.STAND_IN), f"unknown stand_in {c.get('stand_in')!r} "
+         f"(known: {', '.join(V.STAND_IN)})")
+    need(c.get("cause") is None or str(c["cause"]).startswith(V.CAUSES),
+         f"cause must start with one of: {', '.join(V.CAUSES)}")
+    need(kind == "result" or not any(k in c for k in ("family", "role", "stand_in", "cause")),
+         "family, role, stand_in and cause are for result claims")
     if check in _TABLE_CHECKS:
         q = c["quantity"]
         need(isinstance(q, Mapping) and "table" in q and "column" in q,
@@ -234,7 +254,10 @@ def validate_claim(c: Any) -> None:
             need(fam != "mc" or (c["quantity"]["column"] == "pct" or
                                  c["quantity"].get("where", {}).get("metric") in V.MC_MARGINS),
                  "a Monte Carlo value needs a metric with a declared margin (verdicts.MC_MARGINS)")
-            need(c["quantity"].get("reduce") in (None, "each"), "a value claim reduces only with 'each'")
+            need(c["quantity"].get("reduce") in (None, "each", "min", "max"),
+                 "a value claim reduces only with 'each', 'min' or 'max'")
+            need(fam == "deterministic" or c["quantity"].get("reduce") in (None, "each"),
+                 "a Monte Carlo value reduces only with 'each'")
             need(all(k in ("family", "paper_ci", "half_width", "reference") for k in rule),
                  f"unknown value rule field(s) in {sorted(rule)}")
             _paper_interval(c)
@@ -397,7 +420,11 @@ def _eval_value(c, tables):
     q, rule = c["quantity"], c["rule"]
     fam = rule.get("family", "deterministic")
     paper = _paper_interval(c)
-    sub, vals = _rows(tables, q, one=q.get("reduce") != "each")
+    red = q.get("reduce")
+    sub, vals = _rows(tables, q, one=red is None)
+    if red in ("min", "max"):  # one value: the extreme row
+        i = vals.idxmax() if red == "max" else vals.idxmin()
+        sub, vals = sub.loc[[i]], vals.loc[[i]]
     results = []
     for i in vals.index:
         ours = float(vals[i])
@@ -485,38 +512,85 @@ def _all_names(c) -> list[str]:
     return list(CONTROLLERS)
 
 
-def _relation_numeric(vals: Mapping[str, float], lower: bool, tie) -> dict:
-    rel = {}
-    for a in vals:
-        for b in vals:
-            if a != b:
-                d = (vals[a] - vals[b]) * (1 if lower else -1)
-                rel[(a, b)] = 0 if tie(vals[a], vals[b]) else (-1 if d < 0 else 1)
-    return rel
+_SYMBOL = {"holds": "<", "tie": "=", "undecided": "<?", "reversed": ">"}
 
 
-def _order_text(vals: Mapping[str, float], rel: Mapping, lower: bool) -> str:
-    names = sorted(vals, key=lambda k: vals[k], reverse=not lower)
-    out = names[0]
-    for a, b in zip(names, names[1:]):
-        out += (" = " if rel[(a, b)] == 0 else " < " if lower else " > ") + b
+def _order_text(names, relation, score, lower: bool) -> str:
+    """The order the evidence gives: controllers sorted by ``score`` (lower first), each separator the
+    relation of the neighbours (``<`` holds, ``=`` equivalent within the margin, ``<?`` undecided); with
+    higher-is-better the signs are mirrored."""
+    order = sorted(names, key=lambda k: score[k])
+    out = order[0]
+    for a, b in zip(order, order[1:]):
+        sym = _SYMBOL[relation[(a, b)]]
+        out += " " + (sym if lower else sym.replace("<", ">")) + " " + b
     return out
+
+
+def _pair_note(a, b, lo, hi, d, margin, rel, unit="") -> str:
+    return (f"{a}-{b} {_fmt(d)} [{_fmt(lo)}, {_fmt(hi)}]{unit}, margin {_fmt(margin)}: {rel}")
+
+
+def _paired_relations(df, mask, lower, h):
+    """From the ``pairwise`` rows of one (scenario, metric): per ordered pair (a, b) the relation of
+    "a better than b" (:func:`verdicts.pair_relation` on the paired bootstrap CI of the median of the
+    paired differences), the oriented median difference, its CI and the margin; the marginal medians."""
+    sub = df[mask]
+    meds, rel = {}, {}
+    for r in sub.itertuples():
+        meds[r.a] = float(r.median_a)
+        d, lo, hi = float(r.median_diff), float(r.diff_ci_low), float(r.diff_ci_high)
+        if not lower:
+            d, lo, hi = -d, -hi, -lo
+        margin, why = V.ranking_margin(r.metric, float(r.median_a), float(r.median_b), h)
+        rel[(r.a, r.b)] = (V.pair_relation(lo, hi, margin), d, lo, hi, margin, why,
+                           float(r.p_holm), str(r.test), float(getattr(r, "dunn_p_holm", np.nan)))
+    return meds, rel
 
 
 def _eval_ranking(c, tables):
     q, rule = c["quantity"], c["rule"]
     lower, ev = rule["lower_is_better"], rule["evidence"]
+    stated = _stated_pairs(c)
+    extra_note = ""
     if ev == "paired":
-        df, mask = _mask(tables, q, extra=("a", "b", "median_a", "direction", "p_holm"))
-        sub = df[mask]
-        vals, rel, ps = {}, {}, {}
-        for r in sub.itertuples():
-            vals[r.a] = float(r.median_a)
-            sig = bool(np.isfinite(r.p_holm) and r.p_holm < rule["alpha"])
-            d = int(r.direction) * (1 if lower else -1)
-            rel[(r.a, r.b)] = d if sig and d != 0 else 0
-            ps[(r.a, r.b)] = (r.test, float(r.p_holm), float(r.dunn_p_holm) if "dunn_p_holm" in sub.columns else None)
-        how = "paired test (Holm) per pair"
+        h = _sample_period(tables) if q["where"]["metric"].endswith("_s") else 0.0
+        df, mask = _mask(tables, q, extra=("a", "b", "median_a", "median_b", "median_diff", "diff_ci_low",
+                                           "diff_ci_high", "p_holm", "test"))
+        vals, full = _paired_relations(df, mask, lower, h)
+        if miss := sorted({x for p in stated for x in p} - set(vals)):
+            raise _NotCheckable(f"{', '.join(miss)} not in table {q['table']!r}")
+        relation = {k: v[0] for k, v in full.items()}
+        # the deciding quantity: the median of the paired differences (Copeland score over the pairs)
+        score = {n: sum(np.sign(full[(n, m)][1]) for m in vals if m != n) for n in vals}
+        score = {n: (score[n], vals[n] if lower else -vals[n]) for n in vals}
+        parts = []
+        for a, b in stated:
+            rel, d, lo, hi, margin, why, p, test, dunn = full[(a, b)]
+            txt = _pair_note(a, b, lo, hi, d, margin, rel)
+            dunn_txt = f"; the paper's Dunn p_holm {dunn:.3g}" if np.isfinite(dunn) else ""
+            txt += f" ({test} p_holm {p:.3g}{dunn_txt})"
+            parts.append(txt)
+        why = full[stated[0]][5]
+        how = (f"decided by the median of the paired differences and its paired bootstrap CI against the "
+               f"equivalence margin ({why})")
+        if q["where"].get("scenario") == "pooled":
+            rev = []
+            for sp in sorted({s for s in df["scenario"].astype(str) if re.fullmatch(r"sp\d+", s)}):
+                qs = {**q, "where": {**q["where"], "scenario": sp}}
+                try:
+                    dfs, ms = _mask(tables, qs)
+                except _NotCheckable:
+                    continue
+                _, f_sp = _paired_relations(dfs, ms, lower, h)
+                for a, b in stated:
+                    if (a, b) in f_sp and f_sp[(a, b)][0] == "reversed":
+                        r_, d_, lo_, hi_, m_ = f_sp[(a, b)][:5]
+                        pair = _pair_note(a, b, lo_, hi_, d_, m_, r_)
+                        rev.append(f"{a}{_sep(c).strip()}{b} reversed at {sp} ({pair})")
+            if rev:
+                extra_note = "; the pooled order reverses at a single set-point: " + "; ".join(rev) + \
+                    " (a pooled ranking that reverses at a set-point is at most partly)"
     else:
         sub, v = _rows(tables, q)
         by = sub[q["by"]].astype(str)
@@ -524,71 +598,89 @@ def _eval_ranking(c, tables):
             raise _NotCheckable(f"several rows per {q['by']} in table {q['table']!r} "
                                 f"where {_where_text(q.get('where') or {})}")
         vals = {by[i]: float(v[i]) for i in v.index}
-        if ev == "numerical":
-            col = _columns(q)[0]
-            h = _sample_period(tables) if col.endswith("_s") else 0.0
-            tie = lambda x, y: abs(x - y) <= V.numerical_error(col, max(abs(x), abs(y)), h)  # noqa: E731
-            how = "ties within the numerical error"
-        else:
+        if miss := sorted({x for p in stated for x in p} - set(vals)):
+            raise _NotCheckable(f"{', '.join(miss)} not in table {q['table']!r}")
+        col = _columns(q)[0]
+        h = _sample_period(tables) if col.endswith("_s") else 0.0
+        if ev == "dispersion":
             n = int(sub["n_trials"].min()) if "n_trials" in sub.columns else 0
             if n < 2:
                 raise _NotCheckable("dispersion ranking needs n_trials")
             z = float(norm.ppf(1 - rule["alpha"] / 2))
             rel_se = z * math.sqrt(2.0) / math.sqrt(2.0 * (n - 1))  # two sd estimates, each rel. SE 1/sqrt(2(n-1))
-            tie = lambda x, y: abs(x - y) <= rel_se * 0.5 * (abs(x) + abs(y))  # noqa: E731
-            how = f"ties within {rel_se:.1%} (two sd estimates from {n} trials, alpha {rule['alpha']:g})"
-        rel = _relation_numeric(vals, lower, tie)
-        ps = {}
-    stated = _stated_pairs(c)
-    if miss := sorted({x for p in stated for x in p} - set(vals)):
-        raise _NotCheckable(f"{', '.join(miss)} not in table {q['table']!r}")
-    verdict = V.ranking_verdict(stated, rel)
-    ours = _order_text(vals, rel, lower)
-    parts = []
-    for a, b in stated:
-        word = {-1: "holds", 0: "tie", 1: "reversed"}[rel[(a, b)]]
-        extra = ""
-        if (a, b) in ps:
-            test, p, dunn = ps[(a, b)]
-            extra = f" ({test} p_holm {p:.3g}" + (f"; paper's test Dunn p_holm {dunn:.3g}" if dunn is not None else "")
-            if dunn is not None and (p < rule["alpha"]) != (dunn < rule["alpha"]):
-                extra += ", the two disagree"
-            extra += ")"
-        parts.append(f"{a}{_sep(c).strip()}{b} {word}{extra}")
-    what = "median" if ev == "paired" else q["column"]
-    note = f"{what} ({'lower' if lower else 'higher'} is better; {how}): " + \
-        ", ".join(f"{k} {_fmt(x)}" for k, x in vals.items()) + "; stated: " + "; ".join(parts)
+            how = (f"an order holds beyond {rel_se:.1%}, else undecided (two sd estimates from {n} trials, "
+                   f"alpha {rule['alpha']:g})")
+        else:
+            how = "deterministic differences against the equivalence margin of the quantity type"
+        full = {}
+        for a in vals:
+            for b in vals:
+                if a == b:
+                    continue
+                d = (vals[a] - vals[b]) * (1 if lower else -1)
+                if ev == "dispersion":
+                    margin, why = rel_se * 0.5 * (abs(vals[a]) + abs(vals[b])), "sd standard error"
+                    r = "holds" if d < -margin else "reversed" if d > margin else "undecided"
+                else:
+                    margin, why = V.ranking_margin(col, vals[a], vals[b], h)
+                    margin = max(margin, V.numerical_error(col, max(abs(vals[a]), abs(vals[b])), h))
+                    r = V.pair_relation(d, d, margin)
+                full[(a, b)] = (r, d, d, d, margin, why)
+        relation = {k: x[0] for k, x in full.items()}
+        score = {n: vals[n] if lower else -vals[n] for n in vals}
+        parts = [f"{a}-{b} {_fmt(full[(a, b)][1])}, margin {_fmt(full[(a, b)][4])}: {full[(a, b)][0]}"
+                 for a, b in stated]
+        if ev == "numerical":
+            how += f" ({full[stated[0]][5]})"
+    verdict = V.equivalence_ranking_verdict(relation[p] for p in stated)
+    if extra_note and verdict == V.REPRODUCED:
+        verdict = V.PARTLY
+    ours = _order_text(list(vals), relation, score, lower)
+    what = "marginal medians" if ev == "paired" else q["column"]
+    note = (f"{how}; {what} ({'lower' if lower else 'higher'} is better): "
+            + ", ".join(f"{k} {_fmt(x)}" for k, x in vals.items())
+            + "; stated (difference oriented so that negative favours the statement): " + "; ".join(parts)
+            + extra_note)
     return ours, verdict, note
 
 
+def _friedman_row(tables, where):
+    """The paired Friedman row (table ``paired``) of ``where``'s scenario and metric."""
+    paired = tables.get("paired")
+    if paired is None or not {"scenario", "metric", "test", "p"} <= set(paired.columns):
+        raise _NotCheckable("the paired Friedman test (table 'paired') is not available: Kruskal-Wallis never decides")
+    fr = paired[(paired["scenario"].astype(str) == str(where.get("scenario")))
+                & (paired["metric"].astype(str) == str(where.get("metric"))) & (paired["test"] == "friedman")]
+    if len(fr) != 1 or not np.isfinite(float(fr["p"].iloc[0])):
+        raise _NotCheckable(f"no paired Friedman p for {_where_text(where)}")
+    return fr.index[0], float(fr["p"].iloc[0])
+
+
 def _eval_significance(c, tables):
+    """Decided by the paired Friedman test (blocked by plant; for the pooled scenario every block is one
+    plant at one set-point, so stratified by set-point); the paper's Kruskal-Wallis is shown beside it."""
     alpha = c["rule"]["alpha"]
     paper_sig, paper_txt, exact = _paper_p(c["value"], alpha)
-    sub, vals = _rows(tables, c["quantity"], one=True)
-    p = float(vals.iloc[0])
-    ours_sig = bool(p < alpha)
-    side = lambda s: "significant" if s else "not significant"  # noqa: E731
-    test = {"kruskal_wallis": "Kruskal-Wallis (the paper's test)"}.get(c["quantity"]["table"], "test")
-    note = (f"{test}: p = {p:.3g} {'<' if ours_sig else '>='} alpha = {alpha:g} ({side(ours_sig)}); "
-            f"paper {paper_txt} ({side(paper_sig)})")
-    if exact is not None and ours_sig == paper_sig:
-        note += f"; same side of alpha, exact p: paper {exact:g}, ours {p:.3g}"
-    if "p_holm" in sub.columns and np.isfinite(sub["p_holm"].iloc[0]):
-        ph = float(sub["p_holm"].iloc[0])
-        note += f"; Holm over the metric family p = {ph:.3g}" + (
-            " (changes the side of alpha)" if (ph < alpha) != ours_sig else "")
-    paired = tables.get("paired")
     where = c["quantity"].get("where") or {}
-    if paired is not None and {"scenario", "metric", "test", "p"} <= set(paired.columns) and \
-            {"scenario", "metric"} <= set(where):
-        fr = paired[(paired["scenario"] == where["scenario"]) & (paired["metric"] == where["metric"])
-                    & (paired["test"] == "friedman")]
-        if len(fr):
-            pf = float(fr["p"].iloc[0])
-            strat = " (blocked by plant, so stratified by set-point)" if where["scenario"] == "pooled" else ""
-            note += f"; paired Friedman{strat} p = {pf:.3g}" + (
-                ": the paired test disagrees" if (pf < alpha) != ours_sig else ": the paired test agrees")
-    return f"p = {p:.4g}", "reproduced" if ours_sig == paper_sig else "not reproduced", note
+    _, pf = _friedman_row(tables, where)
+    ours_sig = bool(pf < alpha)
+    side = lambda s: "significant" if s else "not significant"  # noqa: E731
+    strat = " (blocked by plant" + (", so stratified by set-point)" if where.get("scenario") == "pooled" else ")")
+    note = (f"decided by the paired Friedman test{strat}: p = {pf:.3g} {'<' if ours_sig else '>='} alpha = "
+            f"{alpha:g} ({side(ours_sig)}); paper {paper_txt} ({side(paper_sig)})")
+    if exact is not None and ours_sig == paper_sig:
+        note += f"; same side of alpha, exact p: paper {exact:g}, ours {pf:.3g}"
+    try:
+        sub, vals = _rows(tables, c["quantity"], one=True)
+        p = float(vals.iloc[0])
+        note += f"; the paper's Kruskal-Wallis (independent samples, not deciding): p = {p:.3g}"
+        if (p < alpha) != ours_sig:
+            note += " (on the other side of alpha)"
+        if "p_holm" in sub.columns and np.isfinite(sub["p_holm"].iloc[0]):
+            note += f", Holm over the metric family p = {float(sub['p_holm'].iloc[0]):.3g}"
+    except _NotCheckable:
+        pass
+    return f"p = {pf:.4g}", "reproduced" if ours_sig == paper_sig else "not reproduced", note
 
 
 def _eval_formula(c, tables):
@@ -610,8 +702,29 @@ _SETUP = {"reproduced": "as configured", "partly": "differs", "not reproduced": 
 
 
 # ----------------------------------------------------------------- audit
+def _pooled_duplicate(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> str | None:
+    """The set-point whose value a pooled value claim's reproduced value equals arithmetically (the
+    pooled median is one set-point's when the set-points' ranges do not overlap), else None."""
+    q = c.get("quantity")
+    if c["check"] != "value" or not isinstance(q, Mapping) or (q.get("where") or {}).get("scenario") != "pooled":
+        return None
+    try:
+        ours = float(_rows(tables, q, one=True)[1].iloc[0])
+        scen = tables[q["table"]]["scenario"].astype(str)
+    except (_NotCheckable, KeyError):
+        return None
+    for sp in sorted({s for s in scen if re.fullmatch(r"sp\d+", s)}):
+        try:
+            v = float(_rows(tables, {**q, "where": {**q["where"], "scenario": sp}}, one=True)[1].iloc[0])
+        except _NotCheckable:
+            continue
+        if math.isfinite(ours) and math.isclose(v, ours, rel_tol=1e-12, abs_tol=1e-12):
+            return sp
+    return None
+
+
 def audit_claim(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> dict:
-    """One audit row (:data:`COLUMNS`) for one claim."""
+    """One audit row (:data:`COLUMNS`; ``cause`` and ``family_verdict`` are filled by :func:`run_audit`)."""
     validate_claim(c)
     try:
         ours, verdict, note = _EVAL[c["check"]](c, tables)
@@ -619,15 +732,61 @@ def audit_claim(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> dict:
         ours, verdict, note = "", "not checkable", str(e)
     if c["kind"] == "setup":
         verdict = _SETUP.get(verdict, verdict)
+    role = c.get("role", "primary")
+    if (sp := _pooled_duplicate(c, tables)) is not None:
+        role = "duplicate"
+        note += (f"; pooled value equals {sp}'s arithmetically (the set-points' ranges do not overlap): "
+                 "not counted twice")
+    if c.get("stand_in"):
+        note += f"; rests on a stand-in input ({V.STAND_IN[c['stand_in']]}): this verdict is the stand-in's"
     note += f"; caveat: {c['caveat']}" if c.get("caveat") else ""
     return dict(zip(COLUMNS, [c["id"], str(c["section"]), _quantity_text(c), _paper_text(c), ours,
-                              str(c["unit"]), verdict, note, c["kind"]]))
+                              str(c["unit"]), verdict, note, c["kind"], c.get("family", c["id"]),
+                              " ".join(str(c["quote"]).split()), "", "", role]))
+
+
+def family_table(df: pd.DataFrame, claims: Sequence[Mapping] | None = None) -> pd.DataFrame:
+    """One row per family of result claims: ``family``, ``verdict`` (:func:`verdicts.family_verdict`),
+    ``cause`` (declared in the claims, ``stand-in input`` for a stand-in family, ``unexplained`` when a
+    family not reproduced declares none), ``n_members``, ``members`` (claim: role verdict)."""
+    by_id = {c["id"]: c for c in claims or ()}
+    res = df[df["kind"] == "result"] if "kind" in df.columns else df
+    rows = []
+    for fam, sub in res.groupby("family", sort=False):
+        cs = [by_id.get(i, {}) for i in sub["claim_id"]]
+        stand_in = any(c.get("stand_in") for c in cs)
+        verdict = V.family_verdict(list(zip(sub["role"], sub["verdict"])), stand_in=stand_in)
+        declared = [str(c["cause"]) for c in cs if c.get("cause")]
+        if verdict == V.STAND_IN_VERDICT:
+            cause = "stand-in input"
+        elif verdict in (V.NOT, V.PARTLY):
+            cause = declared[0] if declared else ("unexplained" if verdict == V.NOT else "")
+        else:
+            cause = ""
+        rows.append({"family": fam, "verdict": verdict, "cause": cause, "n_members": len(sub),
+                     "members": "; ".join(f"{i} ({r}: {v})" for i, r, v in
+                                          zip(sub["claim_id"], sub["role"], sub["verdict"]))})
+    return pd.DataFrame(rows, columns=["family", "verdict", "cause", "n_members", "members"])
 
 
 def run_audit(claims: Sequence[Mapping], tables: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
-    """One row per claim (file order) with :data:`COLUMNS` (the contract columns, then ``kind``).
-    A missing table, column or row makes that claim ``not checkable``; it never stops the audit."""
-    return pd.DataFrame([audit_claim(c, tables) for c in claims], columns=COLUMNS)
+    """One row per claim (file order) with :data:`COLUMNS` (the contract columns, then ``kind``, then
+    :data:`FAMILY_COLUMNS`). A missing table, column or row makes that claim ``not checkable``; it
+    never stops the audit. A result claim's ``family_verdict`` and ``cause`` are its family's
+    (:func:`family_table`); another kind's family is itself."""
+    df = pd.DataFrame([audit_claim(c, tables) for c in claims], columns=COLUMNS)
+    fams = family_table(df, claims).set_index("family")
+    res = df["kind"] == "result"
+    df.loc[res, "family_verdict"] = df.loc[res, "family"].map(fams["verdict"])
+    df.loc[res, "cause"] = df.loc[res, "family"].map(fams["cause"])
+    df.loc[~res, "family_verdict"] = df.loc[~res, "verdict"]
+    return df
+
+
+def family_counts(df: pd.DataFrame) -> dict[str, int]:
+    """Number of result families per family verdict (:data:`verdicts.FAMILY_VERDICTS`, zeros included)."""
+    res = df[df["kind"] == "result"].drop_duplicates("family")
+    return {v: int((res["family_verdict"] == v).sum()) for v in V.FAMILY_VERDICTS}
 
 
 def verdict_counts(df: pd.DataFrame, kind: str | None = None) -> dict[str, int]:
@@ -639,10 +798,22 @@ def verdict_counts(df: pd.DataFrame, kind: str | None = None) -> dict[str, int]:
 
 
 def counts_line(df: pd.DataFrame, kind: str, bold: bool = False) -> str:
-    """``"N result claims: a reproduced, b partly, ..."`` for one kind."""
+    """``"N result claims: a reproduced, b partly, ..."`` for one kind; for ``result`` (with family
+    columns) the independent findings first: ``"F result families: ...; pooled duplicates ...; members: N
+    result claims: ..."``."""
     counts = verdict_counts(df, kind)
     head = f"{sum(counts.values())} {kind} claims"
-    return (f"**{head}**" if bold else head) + ": " + ", ".join(f"{n} {v}" for v, n in counts.items())
+    line = (f"**{head}**" if bold else head) + ": " + ", ".join(f"{n} {v}" for v, n in counts.items())
+    if kind != "result" or "family_verdict" not in df.columns or not (df["kind"] == "result").any():
+        return line
+    fc = family_counts(df)
+    dup = fc.pop("duplicate")
+    n = sum(fc.values())
+    fam = f"{n} result families (independent findings)"
+    fam = (f"**{fam}**" if bold else fam) + ": " + ", ".join(f"{k} {v}" for v, k in fc.items())
+    fam += (f"; {dup} pooled famil{'y' if dup == 1 else 'ies'} arithmetically a single set-point's value, "
+            "counted once (under the set-point)") if dup else ""
+    return f"{fam}. Members: {line}"
 
 
 def audit_markdown(df: pd.DataFrame) -> str:
@@ -653,6 +824,36 @@ def audit_markdown(df: pd.DataFrame) -> str:
     lines = ["\n\n".join(heads), "", "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     lines += ["| " + " | ".join(cell(r[col]) for col in cols) + " |" for _, r in df.iterrows()]
     return "\n".join(lines) + "\n"
+
+
+def why_markdown(df: pd.DataFrame) -> list[str]:
+    """*What could not be reproduced, and why*, as Markdown lines: the result families that are not
+    reproduced, partly reproduced or rest on a stand-in input, grouped by cause (the fixed list
+    :data:`verdicts.CAUSES`), each with its members; then the other kinds' failing rows."""
+    res = df[df["kind"] == "result"]
+    bad = res[res["family_verdict"].isin([V.NOT, V.PARTLY, V.STAND_IN_VERDICT])]
+    lines = []
+    for cause in V.CAUSES:
+        fams = bad[bad["cause"].astype(str).str.startswith(cause)]
+        fams_p = bad[(bad["cause"].astype(str) == "") & (cause == "unexplained")]
+        fams = pd.concat([fams, fams_p])
+        if not len(fams):
+            continue
+        lines += [f"### Cause: {cause}", ""]
+        for fam, sub in fams.groupby("family", sort=False):
+            r0 = sub.iloc[0]
+            detail = str(r0["cause"])[len(cause):].strip(" :;,-") if str(r0["cause"]).startswith(cause) else ""
+            shown = lambda x: x if str(x).strip() not in ("", "nan", "None") else "none"  # noqa: E731
+            members = "; ".join(f"{r.claim_id} ({r.role}, {r.verdict}): paper {r.paper_value}, ours "
+                                f"{shown(r.reproduced_value)}" for r in sub.itertuples())
+            lines.append(f"- **{fam}** ({r0['family_verdict']}{'; ' + detail if detail else ''}): {members}.")
+        lines.append("")
+    other = df[(df["kind"] != "result") & df["verdict"].isin(["inconsistent in paper", "differs", "not checkable"])]
+    if len(other):
+        lines += ["### Consistency and setup rows that do not hold", ""]
+        lines += [f"- **{r.claim_id}** ({r.verdict}): paper {r.paper_value}. {r.note}" for r in other.itertuples()]
+        lines.append("")
+    return lines
 
 
 # ----------------------------------------------------------------- decision boundaries (tests)
@@ -742,23 +943,33 @@ def probe_tables(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> list[tuple[d
         order = sorted(names, key=lambda n: -wins[n])
         first = stated[0]
         if rule["evidence"] == "paired":
-            def paired(rank, sig_pairs):
-                rows = []
-                df, mask = _mask(tables, q, extra=("a", "b"))
-                for i in df.index[mask]:
-                    a, b = df.loc[i, "a"], df.loc[i, "b"]
-                    d = int(np.sign(rank[a] - rank[b])) * (1 if lower else -1)
-                    sig = frozenset((a, b)) in sig_pairs
-                    rows.append({"direction": d, "p_holm": 1e-6 if sig else 0.9,
-                                 "median_a": float(rank[a] if lower else -rank[a])})
-                return _set(tables, q, {}, rows)
-            allp = {frozenset(p) for p in _pairs(names)}
+            # paired differences a - b far beyond any margin (1 unit), or a tie CI well inside it (1e-4)
+            def paired(rank, tie_pair=None):
+                sign = 1 if lower else -1
+                out = tables
+                scen = [q["where"]["scenario"]]
+                if scen[0] == "pooled":  # the set-points agree with the pooled order
+                    scen += sorted({s for s in tables[q["table"]]["scenario"].astype(str) if re.fullmatch(r"sp\d+", s)})
+                for sc in scen:
+                    qs = {**q, "where": {**q["where"], "scenario": sc}}
+                    df, mask = _mask(out, qs, extra=("a", "b"))
+                    rows = []
+                    for i in df.index[mask]:
+                        a, b = df.loc[i, "a"], df.loc[i, "b"]
+                        d = sign * float(rank[a] - rank[b])
+                        w = 1e-4
+                        if tie_pair is not None and frozenset((a, b)) == tie_pair:
+                            d, w = 0.0, 1e-4
+                        rows.append({"median_diff": d, "diff_ci_low": d - w, "diff_ci_high": d + w,
+                                     "median_a": 1.0 + rank[a], "median_b": 1.0 + rank[b],
+                                     "direction": int(np.sign(d)), "p_holm": 1e-6 if d else 0.9})
+                    out = _set(out, qs, {}, rows)
+                return out
             rank = {n: i for i, n in enumerate(order)}
             rev = dict(rank)
             rev[first[0]], rev[first[1]] = rank[first[1]], rank[first[0]]
-            return [(paired(rank, allp), "reproduced"),
-                    (paired(rank, allp - {frozenset(first)}), "partly"),
-                    (paired(rev, allp), "not reproduced")]
+            return [(paired(rank), "reproduced"), (paired(rank, frozenset(first)), "partly"),
+                    (paired(rev), "not reproduced")]
         col = cols[0]
         df, mask = _mask(tables, q)
         spread = 10.0
@@ -772,12 +983,18 @@ def probe_tables(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> list[tuple[d
         rev = dict(base)
         rev[first[0]], rev[first[1]] = base[first[1]], base[first[0]]
         return [(numeric(base), "reproduced"), (numeric(tied), "partly"), (numeric(rev), "not reproduced")]
-    if check == "significance":
+    if check == "significance":  # decided by the paired Friedman p (table paired)
         alpha = rule["alpha"]
         paper_sig = _paper_p(c["value"], alpha)[0]
         below, above = alpha * (1 - 1e-6), alpha * (1 + 1e-6)
-        return [(_set(tables, q, {cols[0]: below}), "reproduced" if paper_sig else "not reproduced"),
-                (_set(tables, q, {cols[0]: above}), "not reproduced" if paper_sig else "reproduced")]
+        i, _ = _friedman_row(tables, q.get("where") or {})
+
+        def friedman(p):
+            out = {k: v.copy() for k, v in tables.items()}
+            out["paired"].loc[i, "p"] = p
+            return out
+        return [(friedman(below), "reproduced" if paper_sig else "not reproduced"),
+                (friedman(above), "not reproduced" if paper_sig else "reproduced")]
     raise ValueError(f"claim {c['id']!r}: no decision boundary for check {check!r}")
 
 

@@ -11,7 +11,7 @@ import re
 import pandas as pd
 
 from .audit import COLUMNS as AUDIT_COLUMNS
-from .audit import KIND_VERDICTS, KINDS, counts_line
+from .audit import KIND_VERDICTS, KINDS, counts_line, why_markdown
 from .figures import FIGURE_CLAIMS, FIGURE_TITLES  # figure -> report heading, claim-id prefixes shown
 from .io import markdown_table
 
@@ -236,6 +236,8 @@ def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.Dat
                   "of what the paper leaves open. The design of `data/readings.yaml` (method: `docs/reading_space.md`) "
                   "runs with `readings.run: true`, the default config (about 11 min on 2 cores).", ""]
     lines += ["## What could not be reproduced, and why", ""]
+    if "family_verdict" in audit.columns:  # families grouped by cause (docs/verdict_rules.md, "Causes")
+        return "\n".join(lines + why_markdown(audit)) + "\n"
     bad = audit[audit["verdict"].isin(NOT_HOLDING)]
     lines += [f"- **{r.claim_id}** ({r.verdict}): paper {r.paper_value}, "
               + (f"ours {r.reproduced_value}" if _present(r.reproduced_value) else "no reproduced value")

@@ -21,7 +21,7 @@ __all__ = [
     "lilliefors_normality", "kruskal_wallis", "bootstrap_median_ci", "dunn_holm",
     "cliffs_delta", "friedman_paired", "wilcoxon_holm", "improvement_over_worst",
     "significance_text", "holm", "censor", "paired_differences", "paired_test",
-    "paired_bootstrap", "TIES_DOMINATE",
+    "paired_bootstrap", "TIES_DOMINATE", "stratified_bootstrap_median_ci", "stratified_signed_rank",
 ]
 
 #: A paired comparison uses the sign test instead of Wilcoxon's signed-rank test when at least this
@@ -439,16 +439,72 @@ def censor(x, settled) -> np.ndarray:
     return a
 
 
-def paired_differences(a, b) -> np.ndarray:
-    """``a - b`` per plant; two censored values (``inf - inf``) are a tie (0); NaN pairs dropped."""
+def _paired_raw(a, b) -> np.ndarray:
+    """``a - b`` per plant, two censored values a tie (0), NaN pairs kept as NaN."""
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     both = np.isinf(a) & np.isinf(b) & (np.sign(a) == np.sign(b))
     with np.errstate(invalid="ignore"):
-        d = np.where(both, 0.0, a - b)
+        return np.where(both, 0.0, a - b)
+
+
+def paired_differences(a, b) -> np.ndarray:
+    """``a - b`` per plant; two censored values (``inf - inf``) are a tie (0); NaN pairs dropped."""
+    d = _paired_raw(a, b)
     return d[~np.isnan(d)]
 
 
-def paired_test(a, b, *, ties_dominate: float = TIES_DOMINATE) -> dict:
+def stratified_signed_rank(d, strata) -> dict:
+    """Stratified Wilcoxon signed-rank test of paired differences ``d`` (van Elteren's weighting).
+
+    Per stratum ``s`` (zeros dropped, scipy's default): ``T_s`` the sum of the ranks of ``|d|`` of the
+    positive differences, ``E_s = n_s (n_s + 1) / 4``, ``V_s = n_s (n_s + 1)(2 n_s + 1) / 24 -
+    Σ (t³ − t) / 48`` (ties of ``|d|``); ``Z = Σ w_s (T_s − E_s) / sqrt(Σ w_s² V_s)`` with
+    ``w_s = 1 / (n_s + 1)`` (van Elteren 1960: strata of different sizes weigh alike per plant),
+    two-sided normal p. With one stratum this is ``scipy.stats.wilcoxon(d, method="approx",
+    correction=False)``. Returns ``stat`` (Z), ``p``, ``direction`` (sign of Z).
+    """
+    d, strata = np.asarray(d, dtype=float), np.asarray(strata)
+    num = var = 0.0
+    for s in np.unique(strata):
+        x = d[(strata == s) & ~np.isnan(d)]
+        x = x[x != 0]
+        n = x.size
+        if n == 0:
+            continue
+        r = _st.rankdata(np.abs(x))
+        _, t = np.unique(np.abs(x), return_counts=True)
+        w = 1.0 / (n + 1)
+        num += w * (float(r[x > 0].sum()) - n * (n + 1) / 4.0)
+        var += w * w * (n * (n + 1) * (2 * n + 1) / 24.0 - float(np.sum(t.astype(float) ** 3 - t)) / 48.0)
+    if var <= 0:
+        return {"stat": np.nan, "p": 1.0, "direction": 0}
+    z = num / np.sqrt(var)
+    return {"stat": float(z), "p": float(2.0 * _st.norm.sf(abs(z))), "direction": int(np.sign(z))}
+
+
+def stratified_bootstrap_median_ci(x, strata, *, level: float = 0.95, n_resamples: int = 2000, seed) -> dict:
+    """Percentile bootstrap CI of the median of ``x`` with every resample drawn within the strata
+    (the pooled Monte Carlo: each set-point keeps its number of trials, so the mixture of set-points is
+    the design's, not a random one). NaNs are dropped with their stratum labels. Returns ``median``,
+    ``ci_low``, ``ci_high``, ``method`` ("percentile (stratified)" or "degenerate (constant)")."""
+    x, strata = np.asarray(x, dtype=float).ravel(), np.asarray(strata).ravel()
+    ok = ~np.isnan(x)
+    x, strata = x[ok], strata[ok]
+    if x.size == 0:
+        raise ValueError("empty sample")
+    med = float(np.median(x))
+    if np.all(x == x[0]):
+        return {"median": med, "ci_low": med, "ci_high": med, "method": "degenerate (constant)"}
+    rng = np.random.default_rng(seed)
+    idx = np.concatenate([rng.choice(np.flatnonzero(strata == s), size=(n_resamples, int((strata == s).sum())))
+                          for s in np.unique(strata)], axis=1)
+    with np.errstate(invalid="ignore"):
+        meds = _resampled_medians([x], idx)[0]
+    lo, hi = _percentiles(meds, (50 * (1 - level), 50 * (1 + level)))
+    return {"median": med, "ci_low": lo, "ci_high": hi, "method": "percentile (stratified)"}
+
+
+def paired_test(a, b, *, ties_dominate: float = TIES_DOMINATE, strata=None) -> dict:
     """Two-sided paired comparison of ``a`` and ``b`` (same plants, same order).
 
     Wilcoxon signed-rank (zeros dropped, scipy's default) unless at least ``ties_dominate`` of
@@ -477,6 +533,11 @@ def paired_test(a, b, *, ties_dominate: float = TIES_DOMINATE) -> dict:
         k = int((nz > 0).sum())
         out.update(test="sign", stat=float(k), p=float(_st.binomtest(k, nz.size, 0.5).pvalue),
                    direction=int(np.sign(2 * k - nz.size)))
+        return out
+    if strata is not None and np.unique(strata).size > 1:
+        sa = np.asarray(strata)[~np.isnan(_paired_raw(a, b))]
+        res = stratified_signed_rank(d, sa)
+        out.update(test="wilcoxon_stratified", stat=res["stat"], p=res["p"], direction=res["direction"])
         return out
     r = _st.rankdata(np.abs(nz))
     r_plus, r_minus = float(r[nz > 0].sum()), float(r[nz < 0].sum())

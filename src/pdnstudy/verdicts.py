@@ -22,6 +22,10 @@ Families
 ``limit``
     "< 15 Nm" and the like: holds / fails, and ``partly`` when our value is within the simulator's
     numerical error of the limit (neither a clean pass nor a clean fail).
+
+Rankings: a stated pair holds / ties / is undecided / is reversed by the CI of its (paired)
+difference against the equivalence margin of its quantity type (:data:`RANKING_MARGINS`,
+:func:`pair_relation`). Families: :func:`family_verdict` derives one verdict from a family's members.
 """
 
 from __future__ import annotations
@@ -33,7 +37,9 @@ from collections.abc import Mapping
 
 __all__ = ["REPRODUCED", "PARTLY", "NOT", "NUMERICAL_REL_ERR", "MODEL_MARGIN_REL", "MC_MARGINS",
            "half_unit", "printed_interval", "mc_margin", "mc_verdict", "mc_bound_verdict",
-           "deterministic_verdict", "numerical_error", "limit_verdict", "ranking_verdict", "worst"]
+           "deterministic_verdict", "numerical_error", "limit_verdict", "ranking_verdict", "worst",
+           "RANKING_MARGINS", "ranking_margin", "pair_relation", "equivalence_ranking_verdict", "RELATION_SIGN",
+           "STAND_IN", "CAUSES", "ROLES", "DECIDING_ROLES", "family_verdict", "FAMILY_VERDICTS", "BOOTSTRAP_ERROR"]
 
 REPRODUCED, PARTLY, NOT = "reproduced", "partly", "not reproduced"
 _ORDER = {REPRODUCED: 0, PARTLY: 1, NOT: 2}
@@ -190,6 +196,107 @@ def ranking_verdict(stated: list[tuple[str, str]], relation: Mapping[tuple[str, 
     if any(r > 0 for r in rel):
         return NOT
     return REPRODUCED if all(r < 0 for r in rel) else PARTLY
+
+
+# ----------------------------------------------------------------- rankings with equivalence margins
+#: Equivalence margin of a pairwise order, one per quantity type (every ranking family of that type
+#: uses it): (kind, size, reason). ``sample`` = sample periods, ``abs`` = absolute in the unit,
+#: ``rel`` = relative to the mean of the two marginal values. docs/verdict_rules.md, "Rankings".
+RANKING_MARGINS: dict[str, tuple[str, float, str]] = {
+    "time": ("sample", 1.0, "one sample period: times live on the 2.5 ms sample grid"),
+    "final_error": ("abs", MC_MARGINS["e2_final_deg"][1], MC_MARGINS["e2_final_deg"][2]),
+    "integral_error": ("rel", 0.01, "1 % of an integral error (ISE, ISE/T, L2), as for its medians"),
+    "amplitude": ("rel", MODEL_MARGIN_REL, ("the model margin of deterministic amplitudes (torques, speeds, "
+                                            "excursions, energy): what the paper leaves unstated moves "
+                                            "them by up to 5 %")),
+}
+
+
+def quantity_type(column: str) -> str:
+    """The quantity type of a table column or Monte Carlo metric (:data:`RANKING_MARGINS`)."""
+    if column.endswith("_s"):
+        return "time"
+    if column.startswith(("e1_final", "e2_final")):
+        return "final_error"
+    if column.startswith(("ISE", "L2")):
+        return "integral_error"
+    return "amplitude"
+
+
+def ranking_margin(column: str, a: float, b: float, sample_period_s: float) -> tuple[float, str]:
+    """(margin, reason) of a pairwise order between marginal values ``a`` and ``b`` of ``column``."""
+    kind, size, reason = RANKING_MARGINS[quantity_type(column)]
+    ref = 0.5 * (abs(a) + abs(b)) if math.isfinite(a) and math.isfinite(b) else 0.0
+    return {"sample": size * sample_period_s, "abs": size, "rel": size * ref}[kind], reason
+
+
+#: A stated pair's relation: sign convention of :func:`ranking_verdict` (holds -1, reversed +1, else 0).
+RELATION_SIGN = {"holds": -1, "tie": 0, "undecided": 0, "reversed": 1}
+
+
+def pair_relation(lo: float, hi: float, margin: float) -> str:
+    """A stated order "a better than b" from the CI ``[lo, hi]`` of the difference oriented so that a
+    negative value favours the statement (a − b when lower is better): ``holds`` when the CI excludes 0
+    and lies beyond ``-margin``; ``tie`` when it lies inside ``[-margin, margin]`` (two one-sided tests:
+    equivalent within the margin); ``reversed`` when it lies beyond ``+margin``; ``undecided`` otherwise.
+    A deterministic difference is the CI ``[d, d]``."""
+    if any(math.isnan(x) for x in (lo, hi)):
+        return "undecided"
+    if hi < -margin and hi < 0:
+        return "holds"
+    if lo > margin and lo > 0:
+        return "reversed"
+    if -margin <= lo and hi <= margin:
+        return "tie"
+    return "undecided"
+
+
+def equivalence_ranking_verdict(relations) -> str:
+    """Every stated pair holds -> reproduced; one reversed beyond the margin -> not reproduced;
+    otherwise (ties, undecided) -> partly."""
+    rel = list(relations)
+    if any(r == "reversed" for r in rel):
+        return NOT
+    return REPRODUCED if rel and all(r == "holds" for r in rel) else PARTLY
+
+
+# ----------------------------------------------------------------- claim families
+#: Inputs the paper does not publish; a claim whose outcome rests on one is not checkable in the headline.
+STAND_IN = {"owl": "the 200 owl points of Fig. 8a (ours are generated from the config)",
+            "points": "the 100 workspace points of Fig. 1b and their calibrated gains (ours are a grid)"}
+STAND_IN_VERDICT = "not checkable: stand-in input"
+#: Why a family is not reproduced: the fixed list (docs/verdict_rules.md, "Causes").
+CAUSES = ("stand-in input", "interpretation", "inconsistent in paper", "model difference", "statistical",
+          "unexplained")
+#: Roles of a family's members. ``primary``: a number or statement the paper makes about the quantity;
+#: ``bound``: a bound of the paper's CI of a primary; ``implied``: a value the paper implies from
+#: primaries; ``twin``: the same table value under another name (ISE/T of ISE); ``probe``: an
+#: alternative reading kept to show it fails; ``duplicate`` (set by the audit): a pooled value that is
+#: arithmetically a single set-point's.
+ROLES = ("primary", "bound", "implied", "twin", "probe")
+DECIDING_ROLES = ("primary",)
+FAMILY_VERDICTS = (REPRODUCED, PARTLY, NOT, STAND_IN_VERDICT, "duplicate", "not checkable")
+#: Note of a verdict whose rule sits within the bootstrap error (docs/verdict_rules.md).
+BOOTSTRAP_ERROR = "within bootstrap error"
+
+
+def family_verdict(members, stand_in: bool = False) -> str:
+    """One verdict per family from ``members``: ``[(role, verdict), ...]`` (roles :data:`ROLES`, or
+    ``duplicate``). The deciding members are the primaries (a bound, an implied value, a twin or a
+    probe re-tests a number already counted): all reproduced -> reproduced, all not reproduced -> not
+    reproduced, otherwise partly. ``not checkable`` members do not decide; a family whose primaries are
+    all pooled duplicates is ``duplicate`` (counted once, under the set-point); a family on a stand-in
+    input is ``not checkable: stand-in input`` whatever its members give."""
+    if stand_in:
+        return STAND_IN_VERDICT
+    deciding = [v for r, v in members if r in DECIDING_ROLES and v in _ORDER]
+    if not deciding:
+        return "duplicate" if any(r == "duplicate" for r, _ in members) else "not checkable"
+    if all(v == REPRODUCED for v in deciding):
+        return REPRODUCED
+    if all(v == NOT for v in deciding):
+        return NOT
+    return PARTLY
 
 
 def _f(x) -> str:
