@@ -12,6 +12,11 @@
 #
 # kind: result (decided by what the pipeline simulated), consistency (the paper's own numbers
 #       against each other or physics), setup (a value the study is configured with).
+# A result claim also names its family (one quantity or statement of the paper; default its id),
+# its role in it (primary | bound | implied | twin | probe; default primary), stand_in (owl |
+# points) when its outcome rests on an input the paper does not publish, and, on a primary of a
+# family that is not reproduced, its cause ("<one of the fixed causes>: <why>"). The family rule,
+# the roles and the causes are in docs/verdict_rules.md ("Families", "Causes").
 # check: value | bound | ranking | significance | formula | not_checkable.
 #
 # The verdict rules (families mc / mc_bound / deterministic, limits, rankings by paired evidence,

@@ -405,3 +405,74 @@ def test_censored_ci_bound(tables):
     q = {**MC_Q, "column": "ci_low"}   # our bound 0.770 +- |0.770 - 0.773|
     assert one(claim("value", 0.768, q, {"family": "mc_bound"}), tables).verdict == "reproduced"
     assert one(claim("value", 0.755, q, {"family": "mc_bound"}), tables).verdict == "not reproduced"
+
+
+def test_a_monte_carlo_verdict_within_bootstrap_error_is_partly(tables):
+    """mc1_Ts2_Tanh_median's case: the paper's 1.117 s sits at our CI's lower end [1.117, 1.164], within
+    one sample period (the endpoints' bootstrap error on the sample grid) of the boundary: partly, and
+    says so; without the resample count (no error known) the rule alone says reproduced, and an overlap
+    far inside the CI stays reproduced."""
+    mc = pd.DataFrame({"scenario": ["single"], "metric": ["Ts2_s"], "controller": ["Tanh"], "median": [1.145],
+                       "ci_low": [1.117], "ci_high": [1.164], "n": [200], "n_censored": [0],
+                       "n_resamples": [2000]})
+    t = {**tables, "montecarlo_summary": mc}
+    q = {"table": "montecarlo_summary", "where": {"scenario": "single", "metric": "Ts2_s", "controller": "Tanh"},
+         "column": "median", "ci": ["ci_low", "ci_high"]}
+    c = claim("value", 1.117, q, {"family": "mc"})
+    row = one(c, t)   # overlaps by 0.5 ms: reproduced by the rule, but within the bootstrap error
+    assert row.verdict == "partly" and "within bootstrap error" in row.note
+    t["montecarlo_summary"] = mc.assign(ci_low=1.05)
+    row = one(c, t)
+    assert row.verdict == "reproduced" and "within bootstrap error" not in row.note
+    t["montecarlo_summary"] = mc.drop(columns=["n_resamples"])
+    assert one(c, t).verdict == "reproduced"
+
+
+def _summary(pooled_from_sp1: bool):
+    rows = []
+    for sc, base in (("sp1", 3500.0), ("sp2", 2000.0), ("pooled", 3500.0 if pooled_from_sp1 else 3300.0)):
+        for k, c in enumerate(("PD", "Tanh", "PDN")):
+            m = base + 100 * k if sc != "pooled" or pooled_from_sp1 else base + 100 * k
+            if sc == "pooled" and not pooled_from_sp1 and c == "Tanh":
+                m = 3600.0   # one value that happens to equal sp1's
+            rows.append({"scenario": sc, "metric": "ISE_deg2s", "controller": c, "median": m, "ci_low": m - 50,
+                         "ci_high": m + 50, "n": 200, "n_censored": 0})
+    return pd.DataFrame(rows)
+
+
+def test_pooled_value_equal_to_a_set_points_is_a_duplicate_counted_once():
+    q = {"table": "montecarlo_summary", "where": {"scenario": "pooled", "metric": "ISE_deg2s", "controller": "Tanh"},
+         "column": "median", "ci": ["ci_low", "ci_high"]}
+    c = {**claim("value", 3600, q, {"family": "mc"}), "id": "mcp_x", "family": "mcp_x"}
+    c1 = {**claim("value", 3600, {**q, "where": {**q["where"], "scenario": "sp1"}}, {"family": "mc"}),
+          "id": "mc1_x", "family": "mc1_x"}
+    df = A.run_audit([c1, c], {"montecarlo_summary": _summary(True)}).set_index("claim_id")
+    assert df.loc["mcp_x", "role"] == "duplicate" and "equals sp1's arithmetically" in df.loc["mcp_x", "note"]
+    assert df.loc["mcp_x", "family_verdict"] == "duplicate" and df.loc["mc1_x", "family_verdict"] == "reproduced"
+    line = A.counts_line(df.reset_index(), "result")
+    assert line.startswith("1 result families (independent findings): 1 reproduced") and "1 pooled family" in line
+    # one controller's pooled median coinciding with sp1's (a settling time on the grid) is no duplicate
+    df = A.run_audit([c1, c], {"montecarlo_summary": _summary(False)}).set_index("claim_id")
+    assert df.loc["mcp_x", "role"] == "primary" and df.loc["mcp_x", "family_verdict"] == "reproduced"
+
+
+def test_family_columns_stand_in_and_cause(tables):
+    q = {"table": "regulation", "where": {"controller": "PD"}, "column": "L2_deg"}
+    a = {**claim("value", 30.0, q, {}), "id": "a", "family": "f"}
+    b = {**claim("value", 99.0, q, {}), "id": "b", "family": "f", "cause": "model difference: why"}
+    d = {**claim("value", 99.0, q, {}), "id": "d", "family": "g", "role": "bound"}
+    e = {**claim("value", 30.0, q, {}), "id": "e", "family": "h"}
+    s = {**claim("value", 30.0, q, {}), "id": "s", "stand_in": "owl"}
+    df = A.run_audit([a, b, d, e, s], tables).set_index("claim_id")
+    assert list(df.columns[-5:]) == ["family", "quote", "cause", "family_verdict", "role"]
+    assert df.loc["a", "family_verdict"] == df.loc["b", "family_verdict"] == "partly"   # mixed primaries
+    assert df.loc["a", "cause"] == "model difference: why"
+    assert df.loc["d", "family_verdict"] == "not checkable"   # a bound alone does not decide
+    assert df.loc["s", "verdict"] == "reproduced" and df.loc["s", "family_verdict"] == "not checkable: stand-in input"
+    assert df.loc["s", "cause"] == "stand-in input" and "this verdict is the stand-in's" in df.loc["s", "note"]
+    fams = A.family_table(df.reset_index(), [a, b, d, e, s]).set_index("family")
+    assert fams.loc["f", "n_members"] == 2 and fams.loc["h", "verdict"] == "reproduced"
+    with pytest.raises(ValueError, match="cause must start"):
+        A.validate_claim({**b, "cause": "bad luck"})
+    with pytest.raises(ValueError, match="unknown role"):
+        A.validate_claim({**b, "role": "sidekick"})

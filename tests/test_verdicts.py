@@ -253,3 +253,22 @@ def test_paired_ranking_value_and_note_agree_when_marginal_medians_disagree(clai
     assert "PD-Tanh -0.3 [-0.35, -0.25], margin 0.096: holds" in row["note"]
     assert "PD-PDN 0.5 [0.45, 0.55], margin 0.096: reversed" in row["note"]
     assert "marginal medians" in row["note"]
+
+
+def test_bootstrap_error_matches_the_spread_of_ci_endpoints_over_seeds():
+    """The analytic Monte Carlo error of a CI endpoint against the measured spread of the endpoint over
+    40 bootstrap seeds (median of a normal sample): about two standard deviations, conservative."""
+    from pdnstudy import stats as st
+    x = np.random.default_rng(11).normal(0.0, 1.0, 400)
+    lows = [st.bootstrap_median_ci(x, n_resamples=2000, seed=s)["ci_low"] for s in range(40)]
+    ci = st.bootstrap_median_ci(x, n_resamples=2000, seed=0)
+    err = V.bootstrap_error((ci["ci_low"], ci["ci_high"]), 2000)
+    assert 1.0 < err / np.std(lows) < 4.0
+    assert V.bootstrap_error((0.0, 1.0), 8000) == pytest.approx(V.bootstrap_error((0.0, 1.0), 2000) / 2)
+    assert V.bootstrap_error((1.0, 1.001), 2000, grid=0.0025) == 0.0025   # a grid step at least
+    # within the error of a boundary: a thin overlap, a thin gap, a gap next to the margin
+    assert V.within_bootstrap_error((0.99, 1.0), (0.999, 2.0), 0.1, 0.01)
+    assert V.within_bootstrap_error((0.99, 1.0), (1.005, 2.0), 0.1, 0.01)
+    assert V.within_bootstrap_error((0.79, 0.8), (0.905, 2.0), 0.1, 0.01)
+    assert not V.within_bootstrap_error((0.99, 1.0), (0.5, 2.0), 0.1, 0.01)
+    assert not V.within_bootstrap_error((0.5, 0.6), (1.0, 2.0), 0.1, 0.01)

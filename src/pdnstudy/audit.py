@@ -441,6 +441,12 @@ def _eval_value(c, tables):
             raise _NotCheckable(f"no CI in {q['table']}.{q['ci']} where {_where_text(q.get('where') or {})}")
         if fam == "mc":
             verdict, note = V.mc_verdict(paper, (lo, hi), margin, censored_median=math.isinf(ours))
+            if "n_resamples" in sub.columns and not math.isinf(ours):
+                grid = _sample_period(tables) if V.MC_MARGINS[key][0] == "sample" else 0.0
+                err = V.bootstrap_error((lo, hi), int(sub.loc[i, "n_resamples"]), grid=grid)
+                if math.isfinite(hi) and V.within_bootstrap_error(paper, (lo, hi), margin, err):
+                    verdict = V.PARTLY
+                    note += f"; {V.BOOTSTRAP_ERROR} ({_fmt(err)}: the verdict moves with the bootstrap seed)"
         elif math.isinf(ours):
             verdict, note = V.NOT, f"our {q['column']} is censored at the horizon (+inf)"
         else:
@@ -703,22 +709,27 @@ _SETUP = {"reproduced": "as configured", "partly": "differs", "not reproduced": 
 
 # ----------------------------------------------------------------- audit
 def _pooled_duplicate(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> str | None:
-    """The set-point whose value a pooled value claim's reproduced value equals arithmetically (the
-    pooled median is one set-point's when the set-points' ranges do not overlap), else None."""
+    """The set-point whose value a pooled value claim's reproduced value equals arithmetically, else
+    None. It is a duplicate only when every controller's pooled median of the metric is that
+    set-point's (the set-points' ranges do not overlap, so the pooled median is one set-point's), not
+    when one value coincides on the sample grid."""
     q = c.get("quantity")
-    if c["check"] != "value" or not isinstance(q, Mapping) or (q.get("where") or {}).get("scenario") != "pooled":
+    where = (q.get("where") or {}) if isinstance(q, Mapping) else {}
+    summ = tables.get("montecarlo_summary")
+    if c["check"] != "value" or where.get("scenario") != "pooled" or summ is None or "metric" not in where:
         return None
     try:
         ours = float(_rows(tables, q, one=True)[1].iloc[0])
-        scen = tables[q["table"]]["scenario"].astype(str)
-    except (_NotCheckable, KeyError):
+    except _NotCheckable:
         return None
-    for sp in sorted({s for s in scen if re.fullmatch(r"sp\d+", s)}):
+    med = summ[summ["metric"].astype(str) == str(where["metric"])].set_index(["scenario", "controller"])["median"]
+    for sp in sorted({s for s in summ["scenario"].astype(str) if re.fullmatch(r"sp\d+", s)}):
         try:
-            v = float(_rows(tables, {**q, "where": {**q["where"], "scenario": sp}}, one=True)[1].iloc[0])
-        except _NotCheckable:
+            v = float(_rows(tables, {**q, "where": {**where, "scenario": sp}}, one=True)[1].iloc[0])
+            same = all(med[("pooled", k)] == med[(sp, k)] for k in med.loc["pooled"].index)
+        except (_NotCheckable, KeyError):
             continue
-        if math.isfinite(ours) and math.isclose(v, ours, rel_tol=1e-12, abs_tol=1e-12):
+        if same and math.isfinite(ours) and math.isclose(v, ours, rel_tol=1e-12, abs_tol=1e-12):
             return sp
     return None
 
@@ -900,10 +911,13 @@ def probe_tables(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> list[tuple[d
                                 tuple(rule["paper_ci"]) if "paper_ci" in rule else None)
         eps = 1e-3 * margin
         lo_c, hi_c = q["ci"]
-        if fam == "mc":  # a degenerate CI at x
+        if fam == "mc":  # a degenerate CI at x; the rule's own boundaries (the bootstrap error is not probed)
             pts = [(hi - eps, "reproduced"), (hi + eps, "partly"), (hi + margin - eps, "partly"),
                    (hi + margin + eps, "not reproduced")]
-            return [(_set(tables, q, {cols[0]: x, lo_c: x, hi_c: x}), v) for x, v in pts]
+            out = [_set(tables, q, {cols[0]: x, lo_c: x, hi_c: x}) for x, _ in pts]
+            for t in out:
+                t[q["table"]] = t[q["table"]].drop(columns=["n_resamples"], errors="ignore")
+            return list(zip(out, [v for _, v in pts]))
         w = 1.0  # our bound x with a CI of width 2w around it: compatible while x - w <= hi
         pts = [(hi + w - eps, "reproduced"), (hi + w + eps, "partly"), (hi + w + margin - eps, "partly"),
                (hi + w + margin + eps, "not reproduced")]

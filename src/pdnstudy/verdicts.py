@@ -34,12 +34,15 @@ import itertools
 import math
 import re
 from collections.abc import Mapping
+from statistics import NormalDist
 
 __all__ = ["REPRODUCED", "PARTLY", "NOT", "NUMERICAL_REL_ERR", "MODEL_MARGIN_REL", "MC_MARGINS",
            "half_unit", "printed_interval", "mc_margin", "mc_verdict", "mc_bound_verdict",
            "deterministic_verdict", "numerical_error", "limit_verdict", "ranking_verdict", "worst",
            "RANKING_MARGINS", "ranking_margin", "pair_relation", "equivalence_ranking_verdict", "RELATION_SIGN",
-           "STAND_IN", "CAUSES", "ROLES", "DECIDING_ROLES", "family_verdict", "FAMILY_VERDICTS", "BOOTSTRAP_ERROR"]
+           "STAND_IN", "CAUSES", "bootstrap_error", "within_bootstrap_error",
+           "ROLES", "DECIDING_ROLES", "family_verdict", "FAMILY_VERDICTS", "BOOTSTRAP_ERROR", "quantity_type",
+           "STAND_IN_VERDICT"]
 
 REPRODUCED, PARTLY, NOT = "reproduced", "partly", "not reproduced"
 _ORDER = {REPRODUCED: 0, PARTLY: 1, NOT: 2}
@@ -146,6 +149,31 @@ def mc_verdict(paper: tuple[float, float], ci: tuple[float, float], margin: floa
     if g <= margin:
         return PARTLY, f"{where}: apart by {_f(g)} <= margin {_f(margin)}"
     return NOT, f"{where}: apart by {_f(g)} > margin {_f(margin)}"
+
+
+def bootstrap_error(ci: tuple[float, float], n_resamples: int, level: float = 0.95, grid: float = 0.0) -> float:
+    """Monte Carlo error of a percentile-bootstrap CI endpoint from ``n_resamples`` resamples: the
+    standard error of the (1 − level)/2 quantile of a normal bootstrap distribution,
+    ``sqrt(p (1 − p) / B) / φ(z_p) · σ`` with σ = CI width / (2 z_p) (for a median, whose bootstrap
+    distribution sits on a few order statistics, about two measured standard deviations of the
+    endpoint over seeds: tests/test_verdicts.py); at least one ``grid`` step (a quantity on a grid,
+    e.g. a settling time on the sample grid, moves its endpoints by a step)."""
+    p = 0.5 * (1 - level)
+    z = NormalDist().inv_cdf(1 - p)
+    sigma = (ci[1] - ci[0]) / (2 * z)
+    se = math.sqrt(p * (1 - p) / n_resamples) / NormalDist().pdf(z) * sigma
+    return max(se, grid) if math.isfinite(se) else grid
+
+
+def within_bootstrap_error(paper: tuple[float, float], ci: tuple[float, float], margin: float, err: float) -> bool:
+    """Whether the mc rule's decision sits within ``err`` of a boundary: an endpoint of our CI within
+    ``err`` of leaving the paper's interval behind (overlapping), or their gap, or the gap's distance
+    to the margin, at most ``err``."""
+    lo, hi = ci
+    g = _gap(paper[0], paper[1], lo, hi)
+    if g == 0:
+        return min(paper[1] - lo, hi - paper[0]) <= err
+    return g <= err or abs(g - margin) <= err
 
 
 def mc_bound_verdict(paper: tuple[float, float], ours: float, half_width: float, margin: float):
