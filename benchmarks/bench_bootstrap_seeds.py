@@ -13,6 +13,9 @@ resamples; every other table is the run's own. For each seed the whole audit
 the bootstrap error of a decision boundary. The bootstrap only moves CIs, so only claims reading a
 CI (Monte Carlo values, paired rankings) can move.
 
+``--without-error-rule`` measures the verdicts without the "within bootstrap error" rule of
+docs/verdict_rules.md (how many would move by the seed alone).
+
 Printed: one line per claim (and per family) whose verdict moves, with the share of seeds giving each
 verdict, then a machine-readable last line
 ``RESULT seeds=<n> resamples=<B> moving_claims=<k> moving_families=<f>``.
@@ -40,6 +43,8 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=20)
     ap.add_argument("--resamples", type=int, default=None, help="default: config statistics.bootstrap_resamples")
     ap.add_argument("--configfile", default="config/default_only.yaml")
+    ap.add_argument("--without-error-rule", action="store_true",
+                    help="drop montecarlo_summary.n_resamples, so the 'within bootstrap error' rule is off")
     args = ap.parse_args()
     from pdnstudy.cli import _load_config
 
@@ -61,6 +66,8 @@ def main() -> None:
         st = analyze(trials, seed=cfg["seed"] + i, alpha=s["alpha"], ci_level=s["ci_level"], n_resamples=n_res,
                      ci_method=s["ci_method"])
         st["montecarlo_summary"] = st.pop("summary")
+        if args.without_error_rule:
+            st["montecarlo_summary"] = st["montecarlo_summary"].drop(columns=["n_resamples"])
         assert {"montecarlo_summary", "pairwise", "paired"} <= set(st) and set(st) <= set(tables)
         audit = run_audit(claims, {**tables, **st})
         for r in audit.itertuples():

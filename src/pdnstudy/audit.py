@@ -874,9 +874,11 @@ def _set(tables, q, values: Mapping[str, Any], row_values=None):
     out = {k: v.copy() for k, v in tables.items()}
     df, mask = _mask(out, q)
     df = df.copy()
+    cols = set(values) | {k for vals in (row_values or []) for k in vals}
+    for col in cols:  # a probe's value need not fit the column's dtype (a count read as int, a flag)
+        if col in df.columns and (df[col].dtype == bool or pd.api.types.is_integer_dtype(df[col])):
+            df[col] = df[col].astype(object if df[col].dtype == bool else float)
     for col, val in values.items():
-        if df[col].dtype == bool:
-            df[col] = df[col].astype(object)
         df.loc[mask, col] = val
     if row_values is not None:
         for i, vals in zip(df.index[mask], row_values):
@@ -986,8 +988,9 @@ def probe_tables(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> list[tuple[d
                     (paired(rev), "not reproduced")]
         col = cols[0]
         df, mask = _mask(tables, q)
-        spread = 10.0
-        base = {n: (1.0 + spread * i) if lower else (1.0 + spread * (len(order) - i)) for i, n in enumerate(order)}
+        # a factor 10 between neighbours: beyond every margin, and beyond the sd standard error of a
+        # dispersion ranking from as few as 4 trials (2 (10 - 1) / (10 + 1) = 164 % relative)
+        base = {n: 10.0 ** i if lower else 10.0 ** (len(order) - i) for i, n in enumerate(order)}
 
         def numeric(vals):
             rows = [{col: vals[str(df.loc[i, q["by"]])]} for i in df.index[mask]]
