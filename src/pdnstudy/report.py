@@ -221,7 +221,7 @@ def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.Dat
     lines += ["## Tables", "", "Each as CSV and Markdown under `tables/`: "
               + ", ".join(f"[{t}](tables/{t}.md)" for t in tables) + ".", ""]
     lines += ["## Claims audit", "", "One row per claim in `data/claims.yaml`; the note gives the reason.", "",
-              markdown_table(audit[AUDIT_COLUMNS]), "",
+              markdown_table(audit[[c for c in AUDIT_COLUMNS if c in audit.columns]]), "",
               "## Sensitivity", "",
               "Each variant changes one analysis choice and reruns only what depends on it: "
               + "; ".join(f"`{name}`: `{override}`" for name, override in variants.items())
