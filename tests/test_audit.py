@@ -156,20 +156,27 @@ def test_bound_fraction_above_over_several_columns():
 def test_ranking_numerical_list(tables):
     q = {"table": "regulation", "by": "controller", "column": "L2_deg"}
     rule = {"evidence": "numerical", "lower_is_better": True}
+    # PD 30.0 and PDN 30.1 differ by 0.33 %, inside the 1 % margin of an integral error: a tie
+    row = one(claim("ranking", ["Tanh", "PD", "PDN"], q, rule), tables)
+    assert row.verdict == "partly" and row.reproduced_value == "Tanh < PD = PDN"
+    assert "PD-PDN -0.1, margin 0.3005: tie" in row.note
+    assert row.paper_value == "Tanh < PD < PDN"
+    # a tie within the margin is not a reversal either way
+    assert one(claim("ranking", ["Tanh", "PDN", "PD"], q, rule), tables).verdict == "partly"
+    tables["regulation"].loc[2, "L2_deg"] = 31.0   # PDN 3.3 % worse: the order holds beyond the margin
     row = one(claim("ranking", ["Tanh", "PD", "PDN"], q, rule), tables)
     assert row.verdict == "reproduced" and row.reproduced_value == "Tanh < PD < PDN"
-    assert row.paper_value == "Tanh < PD < PDN"
     assert one(claim("ranking", ["Tanh", "PDN", "PD"], q, rule), tables).verdict == "not reproduced"
-    tables["regulation"].loc[2, "L2_deg"] = 30.0   # PD and PDN equal: a tie
-    row = one(claim("ranking", ["Tanh", "PD", "PDN"], q, rule), tables)
-    assert row.verdict == "partly" and row.reproduced_value in ("Tanh < PD = PDN", "Tanh < PDN = PD")
     row = one(claim("ranking", ["PDN", "PD", "Tanh"], q, {**rule, "lower_is_better": False}), tables)
-    assert row.verdict == "partly" and row.reproduced_value.startswith("P")
+    assert row.verdict == "reproduced" and row.reproduced_value == "PDN > PD > Tanh"
 
 
 def test_ranking_by_magnitude(tables):
     q = {"table": "disturbance", "by": "controller", "column": "q2_min_deg", "key": "abs"}
     rule = {"evidence": "numerical", "lower_is_better": True}
+    # |-20.5| vs |-21.0|: 2.4 %, inside the 5 % model margin of an amplitude: a tie, so partly
+    assert one(claim("ranking", ["PD", "PDN", "Tanh"], q, rule), tables).verdict == "partly"
+    tables["disturbance"]["q2_min_deg"] = [-18.0, -21.0, -26.0]
     assert one(claim("ranking", ["PD", "PDN", "Tanh"], q, rule), tables).verdict == "reproduced"
     q.pop("key")  # without abs the signed order is reversed
     assert one(claim("ranking", ["PD", "PDN", "Tanh"], q, rule), tables).verdict == "not reproduced"
@@ -182,22 +189,25 @@ def test_ranking_dispersion_ties_within_sampling_error():
     rule = {"evidence": "dispersion", "lower_is_better": True, "alpha": 0.05}
     row = one(claim("ranking", {"best": "PD"}, q, rule), {"robustness": rob})
     # 2 sd estimates from 200 trials: 1.96 * sqrt(2) / sqrt(398) = 13.9 %; PD vs PDN 6.6 % -> tie
-    assert row.verdict == "partly" and row.reproduced_value == "PD = PDN < Tanh" and "13.9%" in row.note
+    assert row.verdict == "partly" and row.reproduced_value == "PD <? PDN < Tanh" and "13.9%" in row.note
     assert one(claim("ranking", {"worst": "Tanh"}, q, rule), {"robustness": rob}).verdict == "reproduced"
 
 
 # ------------------------------------------------------------------ significance
-def test_significance(tables):
-    q = {"table": "kruskal_wallis", "where": {"scenario": "single", "metric": "Ts1_s"}, "column": "p"}
-    assert one(claim("significance", "p < 0.05", q, {"alpha": 0.05}), tables).verdict == "reproduced"
-    assert one(claim("significance", "p >= 0.05", q, {"alpha": 0.05}), tables).verdict == "not reproduced"
+def test_significance_is_decided_by_the_paired_test_never_by_kruskal_wallis(tables):
     q = {"table": "kruskal_wallis", "where": {"scenario": "single", "metric": "e1_final_deg"}, "column": "p"}
+    # Kruskal-Wallis p = 0.21 (not significant), the paired Friedman p = 1e-6 (significant): Friedman decides
     row = one(claim("significance", 0.068, q, {"alpha": 0.05}), tables)
-    assert row.verdict == "reproduced" and row.paper_value == "p = 0.068" and row.reproduced_value == "p = 0.21"
-    assert "0.068" in row.note and "0.21" in row.note and "the paper's test" in row.note
-    assert "Holm over the metric family p = 0.42" in row.note
-    assert "paired Friedman p = 1e-06: the paired test disagrees" in row.note
-    assert one(claim("significance", "p < 0.05", q, {"alpha": 0.05}), tables).verdict == "not reproduced"
+    assert row.verdict == "not reproduced" and row.paper_value == "p = 0.068" and row.reproduced_value == "p = 1e-06"
+    assert "decided by the paired Friedman test" in row.note
+    assert "the paper's Kruskal-Wallis (independent samples, not deciding): p = 0.21 (on the other side" in row.note
+    assert one(claim("significance", "p < 0.05", q, {"alpha": 0.05}), tables).verdict == "reproduced"
+    tables["paired"].loc[0, "p"] = 0.3
+    assert one(claim("significance", 0.068, q, {"alpha": 0.05}), tables).verdict == "reproduced"
+    # no paired test: not checkable, however small the Kruskal-Wallis p
+    q = {"table": "kruskal_wallis", "where": {"scenario": "single", "metric": "Ts1_s"}, "column": "p"}
+    row = one(claim("significance", "p < 0.05", q, {"alpha": 0.05}), tables)
+    assert row.verdict == "not checkable" and "no paired Friedman p" in row.note
 
 
 # ------------------------------------------------------------------ consistency / not_checkable
@@ -380,7 +390,9 @@ def test_real_audit_without_tables_is_all_not_checkable_except_consistency(real)
     assert set(by_kind["setup"]) == {"as configured", "differs", "not checkable"}
     md = A.audit_markdown(df)
     n_res = sum(by_kind["result"].values())
-    assert md.startswith(f"**{n_res} result claims**") and md.count("\n") >= len(df) + 3
+    n_fam = df.loc[df["kind"] == "result", "family"].nunique()
+    assert md.startswith(f"**{n_fam} result families (independent findings)**")
+    assert f"Members: **{n_res} result claims**" in md and md.count("\n") >= len(df) + 3
 
 
 def test_censored_ci_bound(tables):
@@ -393,3 +405,74 @@ def test_censored_ci_bound(tables):
     q = {**MC_Q, "column": "ci_low"}   # our bound 0.770 +- |0.770 - 0.773|
     assert one(claim("value", 0.768, q, {"family": "mc_bound"}), tables).verdict == "reproduced"
     assert one(claim("value", 0.755, q, {"family": "mc_bound"}), tables).verdict == "not reproduced"
+
+
+def test_a_monte_carlo_verdict_within_bootstrap_error_is_partly(tables):
+    """mc1_Ts2_Tanh_median's case: the paper's 1.117 s sits at our CI's lower end [1.117, 1.164], within
+    one sample period (the endpoints' bootstrap error on the sample grid) of the boundary: partly, and
+    says so; without the resample count (no error known) the rule alone says reproduced, and an overlap
+    far inside the CI stays reproduced."""
+    mc = pd.DataFrame({"scenario": ["single"], "metric": ["Ts2_s"], "controller": ["Tanh"], "median": [1.145],
+                       "ci_low": [1.117], "ci_high": [1.164], "n": [200], "n_censored": [0],
+                       "n_resamples": [2000]})
+    t = {**tables, "montecarlo_summary": mc}
+    q = {"table": "montecarlo_summary", "where": {"scenario": "single", "metric": "Ts2_s", "controller": "Tanh"},
+         "column": "median", "ci": ["ci_low", "ci_high"]}
+    c = claim("value", 1.117, q, {"family": "mc"})
+    row = one(c, t)   # overlaps by 0.5 ms: reproduced by the rule, but within the bootstrap error
+    assert row.verdict == "partly" and "within bootstrap error" in row.note
+    t["montecarlo_summary"] = mc.assign(ci_low=1.05)
+    row = one(c, t)
+    assert row.verdict == "reproduced" and "within bootstrap error" not in row.note
+    t["montecarlo_summary"] = mc.drop(columns=["n_resamples"])
+    assert one(c, t).verdict == "reproduced"
+
+
+def _summary(pooled_from_sp1: bool):
+    rows = []
+    for sc, base in (("sp1", 3500.0), ("sp2", 2000.0), ("pooled", 3500.0 if pooled_from_sp1 else 3300.0)):
+        for k, c in enumerate(("PD", "Tanh", "PDN")):
+            m = base + 100 * k if sc != "pooled" or pooled_from_sp1 else base + 100 * k
+            if sc == "pooled" and not pooled_from_sp1 and c == "Tanh":
+                m = 3600.0   # one value that happens to equal sp1's
+            rows.append({"scenario": sc, "metric": "ISE_deg2s", "controller": c, "median": m, "ci_low": m - 50,
+                         "ci_high": m + 50, "n": 200, "n_censored": 0})
+    return pd.DataFrame(rows)
+
+
+def test_pooled_value_equal_to_a_set_points_is_a_duplicate_counted_once():
+    q = {"table": "montecarlo_summary", "where": {"scenario": "pooled", "metric": "ISE_deg2s", "controller": "Tanh"},
+         "column": "median", "ci": ["ci_low", "ci_high"]}
+    c = {**claim("value", 3600, q, {"family": "mc"}), "id": "mcp_x", "family": "mcp_x"}
+    c1 = {**claim("value", 3600, {**q, "where": {**q["where"], "scenario": "sp1"}}, {"family": "mc"}),
+          "id": "mc1_x", "family": "mc1_x"}
+    df = A.run_audit([c1, c], {"montecarlo_summary": _summary(True)}).set_index("claim_id")
+    assert df.loc["mcp_x", "role"] == "duplicate" and "equals sp1's arithmetically" in df.loc["mcp_x", "note"]
+    assert df.loc["mcp_x", "family_verdict"] == "duplicate" and df.loc["mc1_x", "family_verdict"] == "reproduced"
+    line = A.counts_line(df.reset_index(), "result")
+    assert line.startswith("1 result families (independent findings): 1 reproduced") and "1 pooled family" in line
+    # one controller's pooled median coinciding with sp1's (a settling time on the grid) is no duplicate
+    df = A.run_audit([c1, c], {"montecarlo_summary": _summary(False)}).set_index("claim_id")
+    assert df.loc["mcp_x", "role"] == "primary" and df.loc["mcp_x", "family_verdict"] == "reproduced"
+
+
+def test_family_columns_stand_in_and_cause(tables):
+    q = {"table": "regulation", "where": {"controller": "PD"}, "column": "L2_deg"}
+    a = {**claim("value", 30.0, q, {}), "id": "a", "family": "f"}
+    b = {**claim("value", 99.0, q, {}), "id": "b", "family": "f", "cause": "model difference: why"}
+    d = {**claim("value", 99.0, q, {}), "id": "d", "family": "g", "role": "bound"}
+    e = {**claim("value", 30.0, q, {}), "id": "e", "family": "h"}
+    s = {**claim("value", 30.0, q, {}), "id": "s", "stand_in": "owl"}
+    df = A.run_audit([a, b, d, e, s], tables).set_index("claim_id")
+    assert list(df.columns[-5:]) == ["family", "quote", "cause", "family_verdict", "role"]
+    assert df.loc["a", "family_verdict"] == df.loc["b", "family_verdict"] == "partly"   # mixed primaries
+    assert df.loc["a", "cause"] == "model difference: why"
+    assert df.loc["d", "family_verdict"] == "not checkable"   # a bound alone does not decide
+    assert df.loc["s", "verdict"] == "reproduced" and df.loc["s", "family_verdict"] == "not checkable: stand-in input"
+    assert df.loc["s", "cause"] == "stand-in input" and "this verdict is the stand-in's" in df.loc["s", "note"]
+    fams = A.family_table(df.reset_index(), [a, b, d, e, s]).set_index("family")
+    assert fams.loc["f", "n_members"] == 2 and fams.loc["h", "verdict"] == "reproduced"
+    with pytest.raises(ValueError, match="cause must start"):
+        A.validate_claim({**b, "cause": "bad luck"})
+    with pytest.raises(ValueError, match="unknown role"):
+        A.validate_claim({**b, "role": "sidekick"})
