@@ -4,14 +4,16 @@ Every test works in a copy of the project under pytest's tmp_path, never in the 
 repository's results/, reports/ and .snakemake/ are never touched. Snakemake is always the one of
 the running interpreter (``python -m snakemake``), with that interpreter's bin/ first on PATH.
 
-The completed ``.test`` runs are expensive (a minute or more), so they are made once per pytest
-process and cached here (``completed_run``, ``cluster_run``); test modules wrap them in fixtures.
+The completed ``.test`` runs are expensive (a minute or more), so they are made once per test session
+and cached here (``completed_run``, ``cluster_run``, shared by pytest-xdist workers through a file lock);
+tests get them through the session fixtures of ``tests/conftest.py``.
 Tests that change a run copy it first (``copy_run``) and never modify the cached tree.
 """
 
 from __future__ import annotations
 
 import ast
+import fcntl
 import hashlib
 import os
 import re
@@ -212,16 +214,37 @@ def stray_temp_files(root: Path) -> list[str]:
 
 # --- the expensive runs, once per pytest process -------------------------------------------------
 
+def shared_run(tmp_path_factory, name: str, build) -> Path:
+    """``build(root)`` once per test session: cached in this process, and under pytest-xdist made by the
+    first worker that asks (a file lock in the session's shared temporary folder) and reused by the others."""
+    if name in _CACHE:
+        return _CACHE[name]
+    if os.environ.get("PYTEST_XDIST_WORKER") is None:
+        root = tmp_path_factory.mktemp(name) / "project"
+        build(root)
+    else:
+        base = tmp_path_factory.getbasetemp().parent / f"shared_{name}"
+        base.mkdir(exist_ok=True)
+        root, done = base / "project", base / "done"
+        with open(base / "lock", "w") as lock:
+            fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes
+            if not done.exists():
+                shutil.rmtree(root, ignore_errors=True)  # a worker that failed earlier left it half-made
+                build(root)
+                done.write_text("made\n")
+    _CACHE[name] = root
+    return root
+
+
 def completed_run(tmp_path_factory) -> Path:
     """A copy of the project where ``snakemake --cores 2 --configfile .test/...`` ran from nothing."""
-    if "local" not in _CACHE:
-        root = copy_project(tmp_path_factory.mktemp("local_run") / "project")
+    def build(root):
+        copy_project(root)
         git_init(root)  # a clean checkout: the run must leave `git status` clean
         t0 = time.perf_counter()
         check(snakemake(root, "--cores", "2", "--configfile", TEST_CONFIG), "the .test pipeline (local)")
         TIMINGS["local .test run"] = time.perf_counter() - t0
-        _CACHE["local"] = root
-    return _CACHE["local"]
+    return shared_run(tmp_path_factory, "local_run", build)
 
 
 # Monte Carlo chunks, statistics and audits are many tiny jobs; on a real cluster one would bundle
@@ -238,24 +261,23 @@ def cluster_run(tmp_path_factory) -> Path:
     whose search steps are checkpoints that a job in its own process must find; the paper's figures and
     the README, which the local run covers, are left out to keep the suite fast).
     """
-    if "cluster" not in _CACHE:
-        root = copy_project(tmp_path_factory.mktemp("cluster_run") / "project")
+    def build(root):
+        copy_project(root)
         t0 = time.perf_counter()
         check(snakemake(root, "--profile", CLUSTER_PROFILE, "--jobs", "2", "--configfile", TEST_CONFIG,
                         *CLUSTER_GROUPS, "--", "tables", "readings"),
               "the .test pipeline up to `tables` and `readings` (cluster-generic)")
         TIMINGS["cluster-generic .test run"] = time.perf_counter() - t0
-        _CACHE["cluster"] = root
-    return _CACHE["cluster"]
+    return shared_run(tmp_path_factory, "cluster_run", build)
 
 
 def network_run(tmp_path_factory) -> Path:
     """A project copy holding the network of the .test config (the completed run if any)."""
-    if "local" in _CACHE:
-        return _CACHE["local"]
-    if "network" not in _CACHE:
-        root = copy_project(tmp_path_factory.mktemp("network_run") / "project")
+    if "local_run" in _CACHE:
+        return _CACHE["local_run"]
+
+    def build(root):
+        copy_project(root)
         target = stage_file("rbf", "network")
         check(snakemake(root, "--cores", "2", "--configfile", TEST_CONFIG, "--", target), f"snakemake {target}")
-        _CACHE["network"] = root
-    return _CACHE["network"]
+    return shared_run(tmp_path_factory, "network_run", build)

@@ -156,7 +156,7 @@ def _check_in_process(mutate):
 
 
 @pytest.fixture(scope="module")
-def refused(tmp_path_factory):
+def refused(subprocesses, tmp_path_factory):
     """The Snakemake cases at once, as many in parallel as there are cores; the others in-process."""
     via_snakemake, in_process = CASES[:SNAKEMAKE_CASES], CASES[SNAKEMAKE_CASES:]
     roots = {c.id: tmp_path_factory.mktemp(c.id) for c in via_snakemake}
@@ -216,8 +216,8 @@ def test_the_training_hull_check_agrees_with_scipy_delaunay():
     np.testing.assert_array_equal(ours, in_hull(probe, pts["q_des_deg"][pts["train"]]))
 
 
-def test_the_test_config_itself_is_valid(tmp_path):
-    proc = snakemake(copy_project(tmp_path / "project"), "-n", "--cores", "1", "--configfile",
+def test_the_test_config_itself_is_valid(project_copy):
+    proc = snakemake(project_copy, "-n", "--cores", "1", "--configfile",
                      ".test/config/config.yaml", "--quiet", "all", timeout=120)
     assert proc.returncode == 0, output(proc)[-3000:]
     assert HEADER not in output(proc)

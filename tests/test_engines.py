@@ -141,18 +141,19 @@ def test_pinocchio_tree_is_independent_of_the_model(pinocchio, physical, paper_c
 
 # ---------------------------------------------------------- committed table
 def test_committed_table_is_current(table):
-    """data/engine_check.csv is what benchmarks/engine_check.py writes today (not stale, not typed)."""
+    """data/engine_check.csv is what benchmarks/engine_check.py writes today (not stale, not typed).
+
+    The engines' versions are recorded in the table but not compared: a newer MuJoCo or Pinocchio that
+    gives the same numbers within tolerance leaves the committed table current."""
     committed = pd.read_csv(TABLE, keep_default_na=False)
     assert list(committed.columns) == list(E.COLUMNS)
-    key = ["engine", "engine_version", "quantity", "controller"]
-    new = table.astype({"engine_version": str})
-    committed = committed.astype({"engine_version": str})
-    assert committed[key].values.tolist() == new[key].values.tolist(), \
+    key = ["engine", "quantity", "controller"]
+    assert committed[key].values.tolist() == table[key].values.tolist(), \
         "data/engine_check.csv is stale: run PYTHONPATH=src python benchmarks/engine_check.py"
     for col in ("ours", "engine_value", "tolerance"):
-        np.testing.assert_allclose(committed[col], new[col], rtol=CSV_RTOL, atol=0, err_msg=col)
+        np.testing.assert_allclose(committed[col], table[col], rtol=CSV_RTOL, atol=0, err_msg=col)
     assert np.all(committed["rel_diff"] <= committed["tolerance"])
-    assert committed["passes"].astype(str).tolist() == new["passes"].astype(str).tolist()
+    assert committed["passes"].astype(str).tolist() == table["passes"].astype(str).tolist()
 
 
 # ------------------------------------------------------- the report's line

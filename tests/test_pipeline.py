@@ -32,7 +32,7 @@ from helpers_pipeline import (
 from pdnstudy.figures import FIGURE_NAMES
 from pdnstudy.layout import STAT_TABLES
 
-pytestmark = pytest.mark.pipeline
+pytestmark = [pytest.mark.pipeline, pytest.mark.usefixtures("subprocesses")]
 
 REPORT_CSVS = (f"{TEST_REPORTS}/tables/*.csv", f"{TEST_REPORTS}/claims_audit.csv")
 UPSTREAM = {"workspace", "calibrate_chunk", "gather_calibration", "fit_rbf", "regulation", "disturbance", "tracking",
@@ -40,13 +40,13 @@ UPSTREAM = {"workspace", "calibrate_chunk", "gather_calibration", "fit_rbf", "re
 
 
 @pytest.fixture(scope="session")
-def completed(tmp_path_factory):
-    return hp.completed_run(tmp_path_factory)
+def completed(completed_run):
+    return completed_run
 
 
 @pytest.fixture(scope="session")
-def cluster(tmp_path_factory):
-    return hp.cluster_run(tmp_path_factory)
+def cluster(cluster_run):
+    return cluster_run
 
 
 def _append_comment(path):

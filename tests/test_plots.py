@@ -284,10 +284,10 @@ def test_registry_inputs_are_all_mapped_to_files_by_the_rule():
         FIG.FigureSpec("figX", "Fig. X", "9 X", "arm", paper={"a": "reg_L2_PD_pct"})
 
 
-def test_figure_rule_makes_exactly_the_registry_figures(tmp_path):
+def test_figure_rule_makes_exactly_the_registry_figures(project_copy):
     import helpers_pipeline as hp
 
-    proj = hp.copy_project(tmp_path / "p")
+    proj = project_copy
     targets = [f"{hp.TEST_REPORTS}/figures/{n}.{ext}" for n in FIG.FIGURE_NAMES for ext in ("png", "pdf")]
     plan = hp.dry_run(proj, *targets, "--configfile", hp.TEST_CONFIG)  # --configfile takes several values
     assert plan.jobs.get("figure") == len(FIG.FIGURE_NAMES)
@@ -381,10 +381,10 @@ def _figure_jobs(plan):
 
 
 @pytest.mark.pipeline
-def test_a_changed_figure_reruns_alone(tmp_path_factory, tmp_path):
+def test_a_changed_figure_reruns_alone(completed_run, tmp_path):
     import helpers_pipeline as hp
 
-    completed = hp.completed_run(tmp_path_factory)
+    completed = completed_run
     # more Monte Carlo trials: only the two Monte Carlo figures are redrawn (Fig. 1b reads only the set-points)
     override = hp.write_yaml(tmp_path / "trials.yaml", {"montecarlo": {"trials": 8}})
     plan = hp.dry_run(completed, "--configfile", hp.TEST_CONFIG, str(override))
