@@ -298,8 +298,13 @@ def test_combine_bands_equals_direct_pooling():
 # ------------------------------------------------------- config and variants
 def test_tiny_config_is_valid_and_variants_reach_the_montecarlo(base_cfg, tiny_cfg):
     from pdnstudy.checks import check_config
-    from pdnstudy.config import variant_config
-    from pdnstudy.keys import effective_variant
+    from pdnstudy.config import variant_config, variant_names
+    from pdnstudy.keys import stage_keys
+
+    def effective_variant(cfg, variant, stage):
+        """The first variant (the default first) whose ``stage`` key ``variant`` shares."""
+        mine = stage_keys(variant_config(cfg, variant))[stage]
+        return next(v for v in variant_names(cfg) if stage_keys(variant_config(cfg, v))[stage] == mine)
 
     schema_path = CONFIG.parents[1] / "workflow" / "schemas" / "config.schema.yaml"
     with open(schema_path) as fh:

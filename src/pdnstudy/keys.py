@@ -14,7 +14,7 @@ library files its script imports, ``pdnstudy.deps``).
 
 from __future__ import annotations
 
-from .config import DEFAULT_VARIANT, config_hash, variant_config, variant_names
+from .config import config_hash, variant_config, variant_names
 
 # stage -> (config entries it reads, stages whose outputs it reads). Order: a stage comes after its inputs.
 STAGES: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
@@ -81,18 +81,3 @@ def stage_records(cfg: dict) -> dict[str, dict]:
 def variant_records(cfg: dict) -> dict[str, dict[str, dict]]:
     """``{variant: {stage: record}}`` for the default and every variant of ``sensitivity.run``."""
     return {v: stage_records(variant_config(cfg, v)) for v in variant_names(cfg)}
-
-
-def effective_variant(cfg: dict, variant: str, stage: str) -> str:
-    """The first variant (the default first) whose ``stage`` output ``variant`` shares."""
-    if variant == DEFAULT_VARIANT:
-        return variant
-    mine = stage_keys(variant_config(cfg, variant))[stage]
-    for v in variant_names(cfg):
-        if stage_keys(variant_config(cfg, v))[stage] == mine:
-            return v
-    return variant
-
-
-def stage_dir(stage: str, key: str) -> str:
-    return f"results/{stage}/{key}"

@@ -254,8 +254,8 @@ def _prepare(p: Coefficients, n: int = 1) -> _Plant:
                   f(p.c21), p.gravity_mps2 * f(p.g1), p.gravity_mps2 * f(p.g2), pair(p.b1, p.b2))
 
 
-class _Stage:
-    """One RK4 stage buffer, ``(7, N)``, and named views of its rows.
+class _RK4Buffer:
+    """The buffer of one Runge–Kutta stage (not a pipeline stage), ``(7, N)``, and named views of its rows.
 
     Rows: q1 + q2 (scratch for the sines), q1, q2, q̇1, q̇2, q̈1, q̈2. So ``state`` =
     rows 1-4 = (q, q̇) and ``deriv`` = rows 3-6 = (q̇, q̈), its time derivative: an RK4
@@ -269,11 +269,11 @@ class _Stage:
         self.q, self.w, self.a = z[1:3], z[3:5], z[5:7]
 
 
-class _Workspace:
+class _Scratch:
     """Preallocated scratch arrays of the inner loop (nothing is allocated per step)."""
 
     def __init__(self, plant: _Plant, n: int, dt: float = 0.0):
-        self.y, self.a, self.b = _Stage(n), _Stage(n), _Stage(n)   # the state; stages a, b alternate
+        self.y, self.a, self.b = _RK4Buffer(n), _RK4Buffer(n), _RK4Buffer(n)  # the state; stages a, b alternate
         self.sines = np.empty((3, n))      # sin(q1 + q2), sin q1, sin q2 of the stage being evaluated
         self.sines3 = tuple(self.sines)
         self.cos2 = np.empty(n)
@@ -296,14 +296,14 @@ class _Workspace:
 _mul, _add, _sub = np.multiply, np.add, np.subtract
 
 
-def _trig(st: _Stage, ws: _Workspace) -> None:
+def _trig(st: _RK4Buffer, ws: _Scratch) -> None:
     """``ws.sines`` = sin(q1 + q2), sin q1, sin q2 and ``ws.cos2`` = cos q2 of the stage ``st``."""
     _add(st.q1, st.q2, st.q12)
     np.sin(st.trig_args, ws.sines)
     np.cos(st.q2, ws.cos2)
 
 
-def _accel_into(p: _Plant, st: _Stage, tau, ws: _Workspace) -> None:
+def _accel_into(p: _Plant, st: _RK4Buffer, tau, ws: _Scratch) -> None:
     """q̈ of eq. (1) at the state of stage ``st``, written to ``st.a``, with an explicit 2x2 inverse.
 
     ``M q̈ = r``, ``r = τ − C q̇ − g − B q̇`` with ``C q̇ = [-s2 w2 (c11 w1 + c12 w2), c21 s2 w1²]``
@@ -349,14 +349,14 @@ def _accel_into(p: _Plant, st: _Stage, tau, ws: _Workspace) -> None:
 def _accel(p: _Plant, q1, q2, w1, w2, tau1, tau2):
     """q̈ of eq. (1) for component arrays ``(N,)`` (``p = _prepare(plant)``): the loop's kernel, once."""
     n = np.broadcast(q1, q2, w1, w2, tau1, tau2).size
-    ws = _Workspace(p, n)
+    ws = _Scratch(p, n)
     ws.y.state[:] = np.broadcast_arrays(q1, q2, w1, w2)
     _trig(ws.y, ws)
     _accel_into(p, ws.y, tuple(np.array(np.broadcast_arrays(tau1, tau2), float)), ws)
     return ws.y.a1.copy(), ws.y.a2.copy()
 
 
-def _rk4(p: _Plant, tau, ws: _Workspace, trig_ready: bool = False) -> None:
+def _rk4(p: _Plant, tau, ws: _Scratch, trig_ready: bool = False) -> None:
     """One classical RK4 step ``dt = ws.dt`` of eq. (1) with the torque ``tau`` (2, N) held constant.
 
     The state ``y = ws.y.state`` = (q1, q2, q̇1, q̇2) is advanced in place: ``k_i`` is
@@ -482,7 +482,7 @@ def simulate(
         raise ValueError(f"band_groups = {band_groups} must divide N = {n}")
 
     plant_k, model = _prepare(plant, n), _prepare(nominal)
-    ws = _Workspace(plant_k, n, h / substeps)
+    ws = _Scratch(plant_k, n, h / substeps)
     y, q, w, (s12, s1, _) = ws.y.state, ws.y.q, ws.y.w, ws.sines   # the state, joint-major
     q[0], q[1] = float(q0_rad[0]), float(q0_rad[1])
     w[0], w[1] = float(qdot0_rad_s[0]), float(qdot0_rad_s[1])
