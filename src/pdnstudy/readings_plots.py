@@ -18,13 +18,11 @@ from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
+from .plots.style import VERDICT_COLORS
 from .readings import DEFAULT_READING_ID, RESULT_VERDICTS, VERDICT_RANK, axis_ids
 
 __all__ = ["VERDICT_COLORS", "axis_effects", "specification_curve"]
 
-#: Okabe–Ito colours, best verdict darkest-blue; missing (claim not audited) light grey.
-VERDICT_COLORS = {"reproduced": "#0072B2", "partly": "#56B4E9", "not reproduced": "#D55E00",
-                  "not checkable": "#999999"}
 _MISSING = "#EEEEEE"
 
 

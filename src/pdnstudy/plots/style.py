@@ -29,6 +29,10 @@ PAPER_GID = "paper"
 TRAIN_STYLE = {"marker": "o", "color": "#0072B2"}    # Fig. 1b: marker shape and colour both differ
 HELDOUT_STYLE = {"marker": "^", "color": "#E69F00"}
 DEG = "deg"
+#: Result verdicts (Okabe–Ito), best darkest-blue; a claim resting on an input the paper never published
+#: is reddish purple, one not checkable at all grey.
+VERDICT_COLORS = {"reproduced": "#0072B2", "partly": "#56B4E9", "not reproduced": "#D55E00",
+                  "not checkable: stand-in input": "#CC79A7", "not checkable": "#999999"}
 _TWO_COLUMN_IN = 7.2
 
 

@@ -1,0 +1,136 @@
+"""The audit at a glance: the verdict dashboard and the forest plot of the Monte Carlo medians.
+
+* :func:`verdict_dashboard`: one row per claim family, grouped by experiment, with the default
+  reading's verdict (a coloured cell), its cause when it is not reproduced, the share of admissible
+  readings that reproduce it and how stable the verdict is over bootstrap or simulation seeds;
+* :func:`forest`: the paper's medians against ours with their 95 % CIs, one panel per metric.
+
+Pure functions over DataFrames returning ``Figure`` (object-oriented Matplotlib, no pyplot); the
+rows are built from the pipeline's tables by ``pdnstudy.summary``. Verdict colours: ``VERDICT_COLORS``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+from matplotlib.patches import Patch
+
+from .style import OURS_LABEL, PAPER_GID, PAPER_LABEL, VERDICT_COLORS, new_figure
+
+DASHBOARD_COLUMNS = ("experiment", "family", "verdict", "cause", "share_admissible", "seed_stability")
+FOREST_COLUMNS = ("panel", "label", "paper", "paper_low", "paper_high", "ours", "ours_low", "ours_high", "verdict")
+_ROW_IN = 0.19       # height of one family row
+_HEADER_IN = 0.26    # height of an experiment's header row
+
+
+def _check(df: pd.DataFrame, columns, what: str) -> None:
+    missing = [c for c in columns if c not in df.columns]
+    if missing:
+        raise ValueError(f"{what}: missing columns {missing}")
+    if df.empty:
+        raise ValueError(f"{what}: no rows")
+
+
+def _bar(ax, y, share, color):
+    """A bar of ``share`` (0..1) in row ``y`` of a share column, with its percentage; '—' for NaN."""
+    if share is None or not np.isfinite(share):
+        ax.text(0.5, y, "—", ha="center", va="center", fontsize=7, color="0.5")
+        return
+    ax.barh(y, share, height=0.62, color=color, edgecolor="none")
+    ax.barh(y, 1.0, height=0.62, color="none", edgecolor="0.75", linewidth=0.5)
+    ax.text(1.03, y, f"{100 * share:.0f} %", ha="left", va="center", fontsize=6.5)
+
+
+def verdict_dashboard(families: pd.DataFrame, *, title: str | None = None) -> Figure:
+    """The verdict of every claim family at a glance (``families``: ``DASHBOARD_COLUMNS``, one row per
+    family, in the order to show; ``experiment`` groups consecutive rows under a header)."""
+    _check(families, DASHBOARD_COLUMNS, "verdict dashboard")
+    rows = []  # (kind, payload): headers and families, top to bottom
+    for experiment, group in families.groupby("experiment", sort=False):
+        rows.append(("header", experiment))
+        rows += [("family", r) for r in group.itertuples(index=False)]
+    height = sum(_HEADER_IN if k == "header" else _ROW_IN for k, _ in rows) + 1.1
+    fig = new_figure(height)
+    grid = fig.add_gridspec(1, 4, width_ratios=[4.2, 2.3, 1.5, 1.5])
+    ax_name, ax_cause, ax_share, ax_seed = (fig.add_subplot(grid[0, i]) for i in range(4))
+    n = len(rows)
+    for ax, head in zip((ax_name, ax_cause, ax_share, ax_seed),
+                        ("claim family — default reading's verdict", "cause (when not reproduced)",
+                         "admissible readings\nthat reproduce it", "same verdict\nover seeds")):
+        ax.set_ylim(n - 0.5, -0.5)
+        ax.set_axis_off()
+        ax.set_title(head, fontsize=7.5, loc="left", pad=4)
+    ax_share.set_xlim(0, 1.35)
+    ax_seed.set_xlim(0, 1.35)
+    ax_name.set_xlim(0, 1)
+    for y, (kind, payload) in enumerate(rows):
+        if kind == "header":
+            ax_name.text(0.0, y, str(payload), ha="left", va="center", fontsize=7.5, fontweight="bold")
+            continue
+        color = VERDICT_COLORS.get(payload.verdict, "#EEEEEE")
+        ax_name.add_patch(_cell(y, color))
+        ax_name.text(0.085, y, str(payload.family), ha="left", va="center", fontsize=6.5)
+        cause = "" if pd.isna(payload.cause) else str(payload.cause)
+        ax_cause.text(0.0, y, cause, ha="left", va="center", fontsize=6.5, color="0.25")
+        _bar(ax_share, y, _float(payload.share_admissible), VERDICT_COLORS["reproduced"])
+        _bar(ax_seed, y, _float(payload.seed_stability), "0.55")
+    counts = families["verdict"].value_counts()
+    handles = [Patch(color=c, label=f"{v} ({counts.get(v, 0)})") for v, c in VERDICT_COLORS.items()
+               if counts.get(v, 0)]
+    fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=7, frameon=False)
+    fig.suptitle(title or f"The paper's claims, {len(families)} families: verdicts of the default reading",
+                 fontsize=9)
+    return fig
+
+
+def _cell(y, color):
+    from matplotlib.patches import Rectangle
+
+    return Rectangle((0.0, y - 0.36), 0.07, 0.72, color=color, linewidth=0)
+
+
+def _float(v) -> float:
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def forest(rows: pd.DataFrame, *, title: str | None = None) -> Figure:
+    """The paper's values against ours with their intervals, one panel per ``panel`` value (a metric
+    and its unit), one row per ``label``. The paper's points (open, ``gid='paper'``) and ours
+    (filled, coloured by verdict); a NaN bound draws the point without its interval."""
+    _check(rows, FOREST_COLUMNS, "forest plot")
+    panels = list(dict.fromkeys(rows["panel"]))
+    heights = [max(len(rows[rows["panel"] == p]), 1) for p in panels]
+    fig = new_figure(0.3 * sum(heights) + 0.45 * len(panels) + 0.9)
+    grid = fig.add_gridspec(len(panels), 1, height_ratios=heights)
+    for i, panel in enumerate(panels):
+        ax = fig.add_subplot(grid[i, 0])
+        part = rows[rows["panel"] == panel].reset_index(drop=True)
+        y = np.arange(len(part))
+        for j, r in part.iterrows():
+            color = VERDICT_COLORS.get(r["verdict"], "0.4")
+            _interval(ax, j - 0.14, r["paper"], r["paper_low"], r["paper_high"], "0.2",
+                      dict(marker="o", mfc="white", mec="0.2"), gid=PAPER_GID)
+            _interval(ax, j + 0.14, r["ours"], r["ours_low"], r["ours_high"], color,
+                      dict(marker="s", mfc=color, mec=color))
+        ax.set_yticks(y, part["label"], fontsize=7)
+        ax.set_ylim(len(part) - 0.5, -0.5)
+        ax.set_title(str(panel), fontsize=8, loc="left")
+        ax.tick_params(axis="x", labelsize=7)
+        ax.grid(axis="x", linewidth=0.4, alpha=0.5)
+    handles = [Patch(facecolor="white", edgecolor="0.2", label=f"{PAPER_LABEL}, its 95 % CI where printed"),
+               Patch(color=VERDICT_COLORS["reproduced"], label=f"{OURS_LABEL} (colour: verdict), bootstrap 95 % CI")]
+    fig.legend(handles=handles, loc="outside lower center", ncols=2, fontsize=7, frameon=False)
+    fig.suptitle(title or "Monte Carlo medians: the paper's against ours", fontsize=9)
+    return fig
+
+
+def _interval(ax, y, value, low, high, color, marker, gid=None):
+    if not np.isfinite(_float(value)):
+        return
+    if np.isfinite(_float(low)) and np.isfinite(_float(high)):
+        ax.plot([low, high], [y, y], color=color, linewidth=1.2, gid=gid)
+    ax.plot([value], [y], linestyle="none", markersize=4.5, gid=gid, **marker)

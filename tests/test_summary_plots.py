@@ -1,0 +1,72 @@
+"""The verdict dashboard and the forest plot (pdnstudy.plots.summary) on constructed rows."""
+
+import numpy as np
+import pandas as pd
+import pytest
+from matplotlib.colors import to_hex
+
+from pdnstudy.plots import summary as S
+from pdnstudy.plots.style import PAPER_GID, VERDICT_COLORS
+
+
+def _families():
+    return pd.DataFrame({
+        "experiment": ["Regulation", "Regulation", "Monte Carlo"],
+        "family": ["L2 of PD in % of PDN", "tau1 peak of PD", "Ts(q1) of PDN"],
+        "verdict": ["reproduced", "not reproduced", "partly"],
+        "cause": [np.nan, "interpretation", np.nan],
+        "share_admissible": [0.9, 0.25, np.nan],
+        "seed_stability": [1.0, 0.8, 0.55],
+    })
+
+
+def _texts(fig):
+    return [t.get_text() for ax in fig.axes for t in ax.texts]
+
+
+def test_dashboard_shows_every_family_under_its_experiment_with_its_verdict_colour():
+    fig = S.verdict_dashboard(_families())
+    texts = _texts(fig)
+    for name in [*_families()["family"], "Regulation", "Monte Carlo", "interpretation"]:
+        assert name in texts
+    assert texts.index("Regulation") < texts.index("L2 of PD in % of PDN") < texts.index("Monte Carlo")
+    cells = [to_hex(p.get_facecolor()) for p in fig.axes[0].patches]
+    assert cells == [VERDICT_COLORS[v].lower() for v in _families()["verdict"]]
+    assert "90 %" in texts and "25 %" in texts and "—" in texts  # a share not measured is a dash, not 0 %
+    legend = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert legend == ["reproduced (1)", "partly (1)", "not reproduced (1)"]
+
+
+def test_dashboard_refuses_missing_columns_and_empty_tables():
+    with pytest.raises(ValueError, match="missing columns"):
+        S.verdict_dashboard(_families().drop(columns="cause"))
+    with pytest.raises(ValueError, match="no rows"):
+        S.verdict_dashboard(_families().iloc[:0])
+
+
+def _forest_rows():
+    return pd.DataFrame({
+        "panel": ["Ts(q1) [s]", "Ts(q1) [s]", "ISE [deg²·s]"],
+        "label": ["PDN (−40°, 120°)", "PDN pooled", "Tanh (−40°, 120°)"],
+        "paper": [0.773, 0.7725, 3573.0], "paper_low": [0.768, np.nan, np.nan],
+        "paper_high": [0.779, np.nan, np.nan],
+        "ours": [0.84, 0.875, 3511.0], "ours_low": [0.83, 0.86, 3400.0], "ours_high": [0.85, 0.89, 3600.0],
+        "verdict": ["not reproduced", "not reproduced", "partly"],
+    })
+
+
+def test_forest_draws_the_paper_and_ours_with_their_intervals_per_panel():
+    fig = S.forest(_forest_rows())
+    assert [ax.get_title(loc="left") for ax in fig.axes] == ["Ts(q1) [s]", "ISE [deg²·s]"]
+    top = fig.axes[0]
+    paper = [ln for ln in top.lines if ln.get_gid() == PAPER_GID]
+    # two paper points, one with its printed CI: 3 paper artists; ours: 2 points + 2 intervals
+    assert len(paper) == 3 and len(top.lines) - len(paper) == 4
+    ci = next(ln for ln in paper if len(ln.get_xdata()) == 2)
+    assert list(ci.get_xdata()) == [0.768, 0.779]
+    assert [t.get_text() for t in top.get_yticklabels()] == ["PDN (−40°, 120°)", "PDN pooled"]
+
+
+def test_forest_refuses_missing_columns():
+    with pytest.raises(ValueError, match="missing columns"):
+        S.forest(_forest_rows().drop(columns="ours_low"))
