@@ -90,8 +90,9 @@ def view_page(path: Path, clicks: Sequence[str] = (), show: str | None = None) -
             try:
                 wait.until(lambda d, x=xpath: d.find_elements(By.XPATH, x))
             except TimeoutException:
+                shown = driver.find_element(By.TAG_NAME, "body").text[:300]
                 raise AssertionError(f"{path}: no element shows {text!r} after clicking {list(clicks)}; "
-                                     f"the page shows: {driver.find_element(By.TAG_NAME, 'body').text[:300]!r}") from None
+                                     f"the page shows: {shown!r}") from None
             driver.find_elements(By.XPATH, xpath)[0].click()
         if steps:
             time.sleep(SETTLE_S)  # the page renders the entry's content after the click
