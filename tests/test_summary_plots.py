@@ -70,3 +70,59 @@ def test_forest_draws_the_paper_and_ours_with_their_intervals_per_panel():
 def test_forest_refuses_missing_columns():
     with pytest.raises(ValueError, match="missing columns"):
         S.forest(_forest_rows().drop(columns="ours_low"))
+
+
+# --- the rows, from the claims and the tables ---------------------------------------------------
+from pdnstudy import summary as R  # noqa: E402
+
+SETPOINTS = [[-40.0, 120.0], [0.0, 90.0]]
+
+
+def _claims():
+    med = {"kind": "result", "check": "value", "unit": "s"}
+    return [
+        {**med, "id": "a", "value": 0.773, "rule": {"family": "mc", "paper_ci": [0.768, 0.779]},
+         "quantity": {"table": "montecarlo_summary", "column": "median",
+                      "where": {"scenario": "single", "metric": "Ts1_s", "controller": "PDN"}}},
+        {**med, "id": "a_rms", "value": 0.773, "rule": {"family": "mc"},  # the same printed number, another metric
+         "quantity": {"table": "montecarlo_summary", "column": "median",
+                      "where": {"scenario": "single", "metric": "Ts2_s", "controller": "PDN"}}},
+        {**med, "id": "b", "value": 1.1, "rule": {"family": "mc"},
+         "quantity": {"table": "montecarlo_summary", "column": "median",
+                      "where": {"scenario": "pooled", "metric": "Ts2_s", "controller": "Tanh"}}},
+        {**med, "id": "implied", "value": {"expr": "x", "inputs": {"x": 1}}, "rule": {},
+         "quantity": {"table": "montecarlo_summary", "column": "median",
+                      "where": {"scenario": "pooled", "metric": "Ts2_s", "controller": "PD"}}},
+        {**med, "id": "ci", "value": 0.768, "rule": {},
+         "quantity": {"table": "montecarlo_summary", "column": "ci_low",
+                      "where": {"scenario": "single", "metric": "Ts1_s", "controller": "PDN"}}},
+    ]
+
+
+def _summary():
+    return pd.DataFrame({"scenario": ["single", "single", "pooled", "pooled"],
+                         "metric": ["Ts1_s", "Ts2_s", "Ts2_s", "Ts2_s"], "controller": ["PDN", "PDN", "Tanh", "PD"],
+                         "median": [0.84, 1.2, 1.145, 1.3], "ci_low": [0.83, 1.1, 1.10, 1.2],
+                         "ci_high": [0.85, 1.3, 1.19, 1.4]})
+
+
+def test_forest_rows_are_the_printed_medians_once_each_with_our_row_and_verdict():
+    audit = pd.DataFrame({"claim_id": ["a", "b"], "verdict": ["not reproduced", "partly"]})
+    rows = R.forest_rows(_claims(), _summary(), audit, SETPOINTS)
+    assert list(rows["claim_id"]) == ["a", "b"]  # no implied value, no CI bound, the probe once
+    a, b = rows.iloc[0], rows.iloc[1]
+    assert (a["paper"], a["paper_low"], a["paper_high"]) == (0.773, 0.768, 0.779)
+    assert (a["ours"], a["ours_low"], a["ours_high"]) == (0.84, 0.83, 0.85)
+    assert a["label"] == "PDN (−40°, 120°)" and a["panel"] == "Ts(q1) [s]" and a["verdict"] == "not reproduced"
+    assert b["label"] == "Tanh pooled (2 set-points)" and np.isnan(b["paper_low"]) and b["ours"] == 1.145
+
+
+def test_forest_rows_refuse_an_ambiguous_table_row():
+    doubled = pd.concat([_summary(), _summary().iloc[:1]])
+    with pytest.raises(ValueError, match="claim a: 2 montecarlo_summary rows"):
+        R.forest_rows(_claims(), doubled, pd.DataFrame({"claim_id": [], "verdict": []}), SETPOINTS)
+
+
+def test_scenario_labels():
+    assert R.scenario_label("sp2", SETPOINTS) == "(0°, 90°)"
+    assert R.scenario_label("single", SETPOINTS) == "(−40°, 120°)"

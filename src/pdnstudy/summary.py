@@ -1,0 +1,71 @@
+"""The rows of the at-a-glance figures (``pdnstudy.plots.summary``), built from the pipeline's tables.
+
+* :func:`forest_rows`: every Monte Carlo median the paper prints (a ``value`` claim on a
+  ``montecarlo_summary`` median), its printed CI where it gives one, our median and bootstrap CI
+  from the same table row the audit read, and the audit's verdict;
+* :func:`dashboard_families`: one row per claim family of the audit's result claims.
+
+Pure functions over DataFrames and the claims list; the paper's numbers are only shown.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+
+# How the metrics of montecarlo_summary are named on a panel (name [unit]).
+METRIC_PANELS = {"Ts1_s": "Ts(q1) [s]", "Ts2_s": "Ts(q2) [s]", "e1_final_deg": "e1(ts) [deg]",
+                 "e2_final_deg": "e2(ts) [deg]", "ISE_deg2s": "ISE [deg²·s]", "ISE_over_T_deg2": "ISE/T [deg²]",
+                 "L2_deg": "L2 (RMS) [deg]"}
+
+
+def scenario_label(scenario: str, setpoints_deg: Sequence[Sequence[float]]) -> str:
+    """``single``/``sp<i>`` -> the set-point ``(q1°, q2°)``; ``pooled`` -> ``pooled``."""
+    if scenario == "pooled":
+        return f"pooled ({len(setpoints_deg)} set-points)"
+    i = 0 if scenario == "single" else int(scenario.removeprefix("sp")) - 1
+    q1, q2 = setpoints_deg[i]
+    return f"({q1:g}°, {q2:g}°)".replace("-", "−")
+
+
+def _is_printed_median(claim: Mapping) -> bool:
+    q = claim.get("quantity")
+    return (claim.get("kind") == "result" and claim.get("check") == "value" and isinstance(q, Mapping)
+            and q.get("table") == "montecarlo_summary" and q.get("column") == "median"
+            and isinstance(claim.get("value"), (int, float)) and not isinstance(claim.get("value"), bool))
+
+
+def forest_rows(claims: Sequence[Mapping], summary: pd.DataFrame, audit: pd.DataFrame,
+                setpoints_deg: Sequence[Sequence[float]]) -> pd.DataFrame:
+    """One row per Monte Carlo median the paper prints: ``pdnstudy.plots.summary.FOREST_COLUMNS``.
+
+    Our value and CI come from the ``montecarlo_summary`` row the claim's ``quantity.where`` names
+    (exactly one row, else ``ValueError``); the verdict from the audit row of the claim. A printed
+    number that several claims hold against different metrics (a probe of another reading, e.g. the
+    RMS beside ISE/T) is shown once, with the first claim that states it.
+    """
+    verdicts = audit.set_index("claim_id")["verdict"]
+    rows, shown = [], set()
+    for c in filter(_is_printed_median, claims):
+        where = c["quantity"]["where"]
+        number = (float(c["value"]), where["scenario"], where["controller"])
+        if number in shown:
+            continue
+        shown.add(number)
+        hit = summary
+        for k, v in where.items():
+            hit = hit[hit[k].astype(str) == str(v)]
+        if len(hit) != 1:
+            raise ValueError(f"claim {c['id']}: {len(hit)} montecarlo_summary rows match {dict(where)}")
+        r = hit.iloc[0]
+        paper_ci = (c.get("rule") or {}).get("paper_ci") or [np.nan, np.nan]
+        rows.append({"panel": METRIC_PANELS.get(where["metric"], where["metric"]),
+                     "label": f"{where['controller']} {scenario_label(where['scenario'], setpoints_deg)}",
+                     "paper": float(c["value"]), "paper_low": float(paper_ci[0]), "paper_high": float(paper_ci[1]),
+                     "ours": float(r["median"]), "ours_low": float(r["ci_low"]), "ours_high": float(r["ci_high"]),
+                     "verdict": verdicts.get(c["id"], "not audited"), "claim_id": c["id"]})
+    if not rows:
+        raise ValueError("no claim states a Monte Carlo median")
+    return pd.DataFrame(rows)
