@@ -43,6 +43,7 @@ class PageView:
     console: list[dict] = field(default_factory=list)
     title: str = ""
     text: str = ""
+    images: list[int] = field(default_factory=list)  # natural widths of the page's loaded images at the end
 
     def errors(self) -> list[str]:
         """Console messages of level SEVERE (uncaught exceptions, failed loads)."""
@@ -98,6 +99,8 @@ def view_page(path: Path, clicks: Sequence[str] = (), show: str | None = None) -
             time.sleep(SETTLE_S)  # the page renders the entry's content after the click
             view.screenshots["clicked"] = driver.get_screenshot_as_png()
             view.text = driver.find_element(By.TAG_NAME, "body").text
+        view.images = driver.execute_script(
+            "return Array.from(document.images).filter(i => i.complete).map(i => i.naturalWidth)")
         view.console = driver.get_log("browser")
         return view
     finally:

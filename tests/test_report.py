@@ -141,9 +141,29 @@ def render_inputs():
                 run_info={"config_hash": "abc123", "trials": 200}, figures=figures)
 
 
+def render(**kw) -> str:
+    """Every page of the report, headline first (for checks that do not care which page holds a line)."""
+    return "\n".join(RP.render_pages(**kw).values())
+
+
+def test_render_pages_puts_the_headline_first_and_the_details_behind_it():
+    pages = RP.render_pages(**render_inputs())
+    assert list(pages) == list(RP.PAGES)
+    head = pages["README.md"]
+    assert "**6 result claims**" in head and "1. The text's steady torque" in head
+    assert "([details](audit.md))" in head
+    for page in RP.PAGES:
+        if page != "README.md":
+            assert f"[{page}]({page})" in head
+            assert pages[page].splitlines()[2].startswith("[← headline](README.md)")
+    assert "| reg_L2_PD |" not in head and "| reg_L2_PD |" in pages["audit.md"]
+    assert "![fig03_regulation](figures/fig03_regulation.png)" in pages["figures.md"]
+    assert "## 3 Regulation" in pages["audit.md"]  # one table per experiment
+
+
 def test_render_contains_figures_counts_and_claims():
     kw = render_inputs()
-    md = RP.render(**kw)
+    md = render(**kw)
     for fig in kw["figures"]:
         assert f"![{fig}](figures/{fig}.png)" in md
         assert RP.FIGURE_TITLES[fig] in md
@@ -154,7 +174,7 @@ def test_render_contains_figures_counts_and_claims():
     for cid in AUDIT["claim_id"]:
         assert cid in md
     assert "2 of 9 claims change verdict" in md
-    assert "- config_hash: `abc123`" in md
+    assert "| config_hash | `abc123` |" in md
     # PDN gains and the tracking percentages are taken from the tables
     assert "k_p1 = 171.3" in md and "k_p2 = 9.87" in md
     assert "PDN 101.25 %" in md and "PDN 91.50 %" in md
@@ -165,7 +185,7 @@ def test_render_contains_figures_counts_and_claims():
 
 
 def test_render_lists_what_was_not_reproduced():
-    md = RP.render(**render_inputs())
+    md = render(**render_inputs())
     tail = md.split("## What could not be reproduced, and why", 1)[1]
     bad = AUDIT[AUDIT["verdict"].isin(["not reproduced", "inconsistent in paper", "differs", "not checkable"])]
     for r in bad.itertuples():
@@ -180,18 +200,18 @@ def test_render_says_so_when_a_claim_has_no_reproduced_value():
     kw = render_inputs()
     kw["audit"] = AUDIT.astype({"reproduced_value": object})
     kw["audit"].loc[kw["audit"]["claim_id"] == "trk_L2_PDN_pct", "reproduced_value"] = float("nan")
-    tail = RP.render(**kw).split("## What could not be reproduced, and why", 1)[1]
+    tail = render(**kw).split("## What could not be reproduced, and why", 1)[1]
     line = next(x for x in tail.splitlines() if "**trk_L2_PDN_pct**" in x)
     assert "no reproduced value" in line and "nan" not in line
     assert "ours -22.9" in tail  # a claim with a value still shows it
 
 
 def test_render_figure_claims_beside_figures():
-    md = RP.render(**render_inputs())
-    sec = md.split("### " + RP.FIGURE_TITLES["fig03_regulation"], 1)[1].split("### ", 1)[0]
+    md = render(**render_inputs())
+    sec = md.split("## " + RP.FIGURE_TITLES["fig03_regulation"], 1)[1].split("## ", 1)[0]
     assert "| reg_L2_PD |" in sec
     assert "trk_L2_PDN_pct" not in sec
-    sec8 = md.split("### " + RP.FIGURE_TITLES["fig08_tracking"], 1)[1].split("## ", 1)[0]
+    sec8 = md.split("## " + RP.FIGURE_TITLES["fig08_tracking"], 1)[1].split("## ", 1)[0]
     assert "| trk_L2_PDN_pct |" in sec8
 
 
@@ -199,9 +219,9 @@ def test_render_figure_claims_beside_figures():
 def test_render_counts_follow_the_audit(drop):
     kw = render_inputs()
     kw["audit"] = AUDIT[AUDIT["claim_id"] != drop].reset_index(drop=True)
-    md = RP.render(**kw)
+    md = render(**kw)
     assert "**5 result claims**: 2 reproduced, 0 partly," in md
-    assert f"| {drop} |" not in md.split("## Claims audit", 1)[1].split("## Sensitivity", 1)[0]
+    assert f"| {drop} |" not in RP.render_pages(**kw)["audit.md"]
 
 
 def test_findings_drop_a_conclusion_the_audit_no_longer_supports():
@@ -248,7 +268,7 @@ def test_reading_space_section_by_hand():
             f"e.g. `{x1}`") in text
     # c: not reproduced in both design readings (robust), only partly under the searched one
     assert "**c** (not reproduced; robust): reproduced by no reading (best: partly)" in text
-    assert "**a**" not in text.split("under every reading", 1)[1].split("###", 1)[0]   # a is reproduced by default
+    assert "**a**" not in text.split("under every reading", 1)[1].split("##", 1)[0]   # a is reproduced by default
     assert "2 of 3 result claims are robust" in text              # a and c: 2 of 2 give the default's verdict
     assert "0 pairs of result claims" in text          # b and a are reproduced together by x1; c by none
     assert "Refuted by the paper's own numbers: 0 of 2 readings." in text
@@ -276,15 +296,15 @@ def test_reading_space_section_lists_refuted_readings_by_check():
     assert "2 of 2 readings (`w1` 2, `w2` 1)." in short
 
 
-def test_render_places_the_reading_space_after_the_default_headline():
+def test_render_places_the_reading_space_on_its_own_page():
     t, _ = reading_tables()
-    md = RP.render(**render_inputs(), readings={**t, "n_axes": 1, "robust_fraction": 0.9})
-    assert md.index("## Verdicts") < md.index("## Reading space") < md.index("## What could not be reproduced")
-    assert "Not run for this report" not in md
-    assert "Not run for this report" in RP.render(**render_inputs())  # without the tables, the section says so
+    pages = RP.render_pages(**render_inputs(), readings={**t, "n_axes": 1, "robust_fraction": 0.9})
+    assert pages["readings.md"].startswith("# Reading space") and "Default reading: " in pages["readings.md"]
+    assert "Default reading: " not in pages["README.md"]
+    assert "Not run for this report" not in pages["readings.md"]
+    assert "Not run for this report" in RP.render_pages(**render_inputs())["readings.md"]  # without the tables
 
 
 def test_render_says_when_the_reading_space_was_not_run():
-    md = RP.render(**render_inputs())
-    section = md.split("## Reading space", 1)[1].split("\n## ", 1)[0]
+    section = RP.render_pages(**render_inputs())["readings.md"]
     assert "Not run for this report" in section and "readings.run: false" in section

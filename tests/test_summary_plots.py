@@ -126,3 +126,37 @@ def test_forest_rows_refuse_an_ambiguous_table_row():
 def test_scenario_labels():
     assert R.scenario_label("sp2", SETPOINTS) == "(0°, 90°)"
     assert R.scenario_label("single", SETPOINTS) == "(−40°, 120°)"
+
+
+def _audit_v3():
+    return pd.DataFrame({
+        "claim_id": ["trk_L2_PDN_pct", "reg_L2_PD_pct", "reg_L2_ranking", "cfg_PD_kp1"],
+        "kind": ["result", "result", "result", "setup"],
+        "family": ["trk_L2", "reg_L2", "reg_L2", "cfg_PD_kp1"],
+        "family_verdict": ["not checkable: stand-in input", "not reproduced", "not reproduced", "as configured"],
+        "cause": ["stand-in input", "interpretation (§9)", "interpretation (§9)", np.nan],
+        "verdict": ["not reproduced", "not reproduced", "reproduced", "as configured"]})
+
+
+def test_dashboard_families_one_row_per_result_family_by_experiment():
+    rob = pd.DataFrame({"claim_id": ["reg_L2_PD_pct", "reg_L2_ranking", "trk_L2_PDN_pct"],
+                        "fraction_reproduced": [0.2, 0.6, 0.0]})
+    seeds = pd.DataFrame({"claim_id": ["reg_L2_PD_pct"] * 4, "seed": range(4),
+                          "verdict": ["partly", "partly", "partly", "not reproduced"]})
+    fam = R.dashboard_families(_audit_v3(), rob, seeds)
+    assert list(fam["family"]) == ["reg_L2", "trk_L2"]  # experiments in order; setup claims are not families
+    reg = fam.iloc[0]
+    assert reg["experiment"] == "3 Regulation" and reg["verdict"] == "not reproduced"
+    assert reg["share_admissible"] == pytest.approx(0.4) and reg["seed_stability"] == pytest.approx(0.75)
+    assert fam.iloc[1]["cause"] == "stand-in input" and fam.iloc[1]["share_admissible"] == 0.0
+    assert np.isnan(fam.iloc[1]["seed_stability"])  # no seed replicate of that family
+    none = R.dashboard_families(_audit_v3())
+    assert none["share_admissible"].isna().all() and none["seed_stability"].isna().all()
+
+
+def test_dashboard_families_prefer_admissible_readings_and_refuse_an_old_audit():
+    rob = pd.DataFrame({"claim_id": ["reg_L2_PD_pct"], "fraction_reproduced": [0.9],
+                        "fraction_reproduced_admissible": [0.1]})
+    assert R.dashboard_families(_audit_v3(), rob).iloc[0]["share_admissible"] == pytest.approx(0.1)
+    with pytest.raises(ValueError, match="audit v3"):
+        R.dashboard_families(_audit_v3().drop(columns="family_verdict"))

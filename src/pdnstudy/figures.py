@@ -131,6 +131,20 @@ FIGURE_TITLES = MappingProxyType({n: s.title for n, s in FIGURES.items()})
 FIGURE_CLAIMS = MappingProxyType({n: s.claims for n, s in FIGURES.items() if s.claims})
 FIGURE_STAGE = MappingProxyType({n: s.category for n, s in FIGURES.items()})
 
+# The experiment of a claim, for the report's pages and the dashboard: the category of the first figure
+# that shows it, else the category its id prefix names here (claims no figure shows).
+_EXPERIMENT_PREFIXES = (("tune_", "1 Model"), ("cfg_", "1 Model"), ("mc1_", "4 Monte Carlo"),
+                        ("mcp_", "4 Monte Carlo"))
+OTHER_EXPERIMENT = "7 Other"
+
+
+def experiment_of(claim_id: str) -> str:
+    """The report category (``FigureSpec.category``) a claim belongs to."""
+    for name, prefixes in FIGURE_CLAIMS.items():
+        if str(claim_id).startswith(prefixes):
+            return FIGURE_STAGE[name]
+    return next((cat for prefix, cat in _EXPERIMENT_PREFIXES if str(claim_id).startswith(prefix)), OTHER_EXPERIMENT)
+
 
 # --- the paper's values drawn on a figure ------------------------------------------------------
 

@@ -1,7 +1,8 @@
-"""The reproduction report, ``reports/README.md``, rendered from the pipeline's files.
+"""The reproduction report's pages (``PAGES``: the headline ``reports/README.md`` and its detail pages),
+rendered from the pipeline's files.
 
-Every number in it is read from a table the pipeline wrote; the prose around
-them is fixed text. ``render`` takes already-loaded tables (no file I/O).
+Every number in them is read from a table the pipeline wrote; the prose around them is fixed text.
+``render_pages`` takes already-loaded tables (no file I/O).
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import pandas as pd
 
 from .audit import COLUMNS as AUDIT_COLUMNS
 from .audit import KIND_VERDICTS, KINDS, counts_line
-from .figures import FIGURE_CLAIMS, FIGURE_TITLES  # figure -> report heading, claim-id prefixes shown
+from .figures import FIGURE_CLAIMS, FIGURE_TITLES, experiment_of  # figure -> heading, claim-id prefixes shown
 from .io import markdown_table
 
 INTERPRETATIONS = [
@@ -31,6 +32,7 @@ INTERPRETATIONS = [
 ]
 
 # The headline findings: fixed sentences whose numbers are filled from the audit rows named in them.
+# A leading "[see page.md]" names the detail page the finding links to (default: the audit page).
 # "{id}" gives our value, "{id:paper}" the paper's, "{id:verdict}" the verdict. A leading
 # "[when id=verdict; ...]" keeps the sentence only while the audit still says so, so a rerun with
 # another config never prints a conclusion its own audit contradicts.
@@ -67,6 +69,7 @@ FINDINGS = [
     "The Section 4.1 criteria do not all hold on our calibrated points themselves (`tables/calibration.csv`): "
     "points with a positive margin to both speed limits, {calib_speed}; to the {overshoot_pct} % overshoot, {calib_overshoot} "
     "(paper: all 100 gains meet every criterion; ours: {n_points_ws} points).",
+    "[see figures.md] "
     "[when trk_L2_PDN_pct=not reproduced] "
     "Owl tracking is where the paper claims PDN's advantage, and it does not reproduce on our owl: L2 of PDN "
     "{trk_L2_PDN_pct} % of PD (paper {trk_L2_PDN_pct:paper} %), Tanh {trk_L2_Tanh_pct} % (paper "
@@ -75,6 +78,7 @@ FINDINGS = [
     "({trk_speeds_near_limits_q1:verdict} against the paper's \"near the saturation limits\"), which suggests "
     "the paper's owl spanned much more of the workspace than ours (kept inside the region the RBF training "
     "points cover).",
+    "[see figures.md] "
     "[when reg_tau2_peak_PDN=not reproduced] "
     "The Gaussian network does not preserve the calibration criteria between its centres: at {setpoint} the PDN "
     "gains drive τ2 to {reg_tau2_peak_PDN} N m (limit {tau2_max_Nm} N m, paper {reg_tau2_peak_PDN:paper} N m), and the held-out "
@@ -83,10 +87,13 @@ FINDINGS = [
     "Steady-state errors under perturbed gravity are larger than the paper's: e2(ts) median of PD "
     "{mc1_e2_PD_median}° (paper {mc1_e2_PD_median:paper}°), and e1(ts) differs between controllers "
     "({mc1_e1_kw}; paper {mc1_e1_kw:paper}).",
+    "[see sensitivity.md] "
     "Settling-time claims depend on the band: Ts(q2) of Tanh, median {mc1_Ts2_Tanh_median} s, is "
     "{mc1_Ts2_Tanh_median:verdict} with the default band; *Sensitivity* shows the verdicts under the other bands.",
 ]
 
+
+SEE = re.compile(r"^\[see ([\w.]+)\]\s*")
 
 #: verdicts listed under "What could not be reproduced": every kind's failing verdict, and not checkable
 NOT_HOLDING = (*(v for k in KINDS for v in KIND_VERDICTS[k][-1:]), "not checkable")
@@ -117,6 +124,7 @@ def findings(audit: pd.DataFrame, templates=FINDINGS, settings=None) -> list[str
 
     out = []
     for text in templates:
+        text = SEE.sub("", text, count=1)
         when = re.match(r"\[when ([^\]]*)\]\s*", text)
         if when:
             text = text[when.end():]
@@ -128,6 +136,15 @@ def findings(audit: pd.DataFrame, templates=FINDINGS, settings=None) -> list[str
             out.append(re.sub(r"\{(\w+)(?::(\w+))?\}", value, text))
         except KeyError:
             continue
+    return out
+
+
+def findings_with_pages(audit: pd.DataFrame, settings=None, templates=FINDINGS) -> list[tuple[str, str]]:
+    """``(detail page, sentence)`` of every finding that ``findings`` keeps, in template order."""
+    out = []
+    for text in templates:
+        see = SEE.match(text)
+        out += [(see.group(1) if see else "audit.md", kept) for kept in findings(audit, [text], settings)]
     return out
 
 
@@ -161,40 +178,102 @@ def _fill(template: str, settings: dict) -> str:
         return template
 
 
-def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.DataFrame, tracking: pd.DataFrame,
-           rbf_fit: pd.DataFrame, run_info: dict, figures: list[str], tables=(), settings=None,
-           variants=None, readings: dict | None = None) -> str:
-    """The Markdown report.
+# The report's pages (file names under the reports folder): the headline first, then the details.
+PAGES = {"README.md": "the headline", "audit.md": "every claim by experiment, and what could not be reproduced",
+         "figures.md": "each paper figure beside ours, with the claims it shows",
+         "sensitivity.md": "the verdicts under each alternative analysis choice",
+         "readings.md": "the verdicts across the readings of what the paper leaves open"}
+TITLE = "Reproduction report: PD control with RBF-network gains (PDN)"
+DASHBOARD_FIGURES = {"dashboard_verdicts": "The verdicts at a glance",
+                     "forest_montecarlo_medians": "The paper's Monte Carlo medians against ours"}
 
-    ``settings`` fills the interpretation lines (``band_pct``, ``rel_sd_pct``, ``rel_bound_pct``,
-    ``mode``, ``n_points``, ``duration_s``; see ``report_settings``); ``variants`` maps each
-    sensitivity variant to its config override. ``readings`` (optional): the reading space's tables
-    (``readings``, ``claim_robustness``, ``joint_inconsistency``, ``readings_search``; see
-    ``reading_space_section``), rendered after *Sensitivity*; the headline stays the default's.
+
+def _nav(page: str) -> list[str]:
+    """The line under a detail page's title: back to the headline, and the other pages."""
+    links = [f"[{p.removesuffix('.md')}]({p})" for p in PAGES if p not in ("README.md", page)]
+    return [f"[← headline](README.md) · {' · '.join(links)}", ""]
+
+
+def render_pages(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.DataFrame,
+                 tracking: pd.DataFrame, rbf_fit: pd.DataFrame, run_info: dict, figures: list[str], tables=(),
+                 settings=None, variants=None, readings: dict | None = None) -> dict[str, str]:
+    """The report's Markdown pages, ``{file name: text}`` for every page of ``PAGES``.
+
+    ``README.md`` is the headline (what was run, the verdict dashboard, the counts, the findings and the
+    pages behind them); the detail pages hold everything else. ``figures`` are the figure names the run
+    drew (the dashboard figures among them are shown on the headline); ``settings`` fills the prose
+    (``report_settings``); ``variants`` maps each sensitivity variant to its config override;
+    ``readings`` (optional): the reading space's tables (``reading_space_section``).
     """
     settings = settings or {}
-    variants = variants or {}
-    lines = ["# Reproduction report: PD control with RBF-network gains (PDN)", "",
+    pages = {"README.md": headline_page(audit=audit, sensitivity=sensitivity, run_info=run_info, figures=figures,
+                                        settings=settings),
+             "audit.md": audit_page(audit, settings),
+             "figures.md": figures_page(audit=audit, regulation=regulation, tracking=tracking, rbf_fit=rbf_fit,
+                                        figures=[f for f in figures if f not in DASHBOARD_FIGURES],
+                                        tables=tables, settings=settings),
+             "sensitivity.md": sensitivity_page(sensitivity, variants or {}),
+             "readings.md": readings_page(readings)}
+    return {name: "\n".join(lines) + "\n" for name, lines in pages.items()}
+
+
+def headline_page(*, audit, sensitivity, run_info, figures, settings) -> list[str]:
+    lines = [f"# {TITLE}", "",
              "Muñiz-Montero, Sánchez-Gaspariano, Lemus-López (2025), re-run end to end by `snakemake --cores 2`. "
-             "Every number below is read from a file the pipeline wrote.", "",
-             "## What was run", ""]
-    lines += [f"- {k}: `{v}`" for k, v in run_info.items()]
-    lines += ["", "## Verdicts", "",
+             "Every number on these pages is read from a file the pipeline wrote.", "",
+             "## What was run", "", "| | |", "|---|---|", *[f"| {k} | `{v}` |" for k, v in run_info.items()], ""]
+    lines += ["## Verdicts", "",
               "Result claims (decided by what the pipeline simulated; rules in `docs/verdict_rules.md`):", "",
               counts_line(audit, "result", bold=True), "",
               "Checked on their own line, not counted as results: the paper's numbers against each other "
               "(consistency) and values the study is configured with (setup).", "",
               *[f"- {counts_line(audit, k)}" for k in KINDS if k != "result"], ""]
+    if "dashboard_verdicts" in figures:
+        lines += [f"![{DASHBOARD_FIGURES['dashboard_verdicts']}](figures/dashboard_verdicts.png)", ""]
     flips = sensitivity[sensitivity["flips"] > 0]
-    lines += ["## Main findings", ""] + [f"{i}. {t}" for i, t in enumerate(findings(audit, settings=settings), 1)] + [""]
-    lines += [f"{len(flips)} of {len(sensitivity)} claims change verdict under at least one alternative analysis "
-              "choice (see *Sensitivity*).", "",
-              "## Interpretations of the paper used here", ""]
-    lines += [f"{i}. {_fill(t, settings)}" for i, t in enumerate(INTERPRETATIONS, 1)]
-    lines += ["", "## Figures, with our numbers beside the paper's", ""]
+    lines += ["## Findings that matter", ""]
+    lines += [f"{i}. {t} ([details]({page}))" for i, (page, t) in enumerate(findings_with_pages(audit, settings), 1)]
+    lines += ["", f"{len(flips)} of {len(sensitivity)} claims change verdict under at least one alternative "
+              "analysis choice ([sensitivity](sensitivity.md)).", ""]
+    if "forest_montecarlo_medians" in figures:
+        lines += [f"## {DASHBOARD_FIGURES['forest_montecarlo_medians']}", "",
+                  f"![{DASHBOARD_FIGURES['forest_montecarlo_medians']}](figures/forest_montecarlo_medians.png)", ""]
+    lines += ["## Detail pages", ""]
+    lines += [f"- [{p}]({p}): {what}." for p, what in PAGES.items() if p != "README.md"]
+    lines += ["- `tables/`: every table as CSV and Markdown (listed in [figures.md](figures.md#tables)); "
+              "`claims_audit.csv`: one row per claim.", ""]
+    return lines
+
+
+def audit_page(audit: pd.DataFrame, settings: dict) -> list[str]:
+    """Every claim, one table per experiment, the interpretations used, and what could not be reproduced."""
+    lines = ["# Claims audit", "", *_nav("audit.md"),
+             "One row per claim of `data/claims.yaml`, grouped by experiment; the note gives the reason "
+             "(rules: `docs/verdict_rules.md`).", "", "## Interpretations of the paper used here", ""]
+    lines += [f"{i}. {_fill(t, settings)}" for i, t in enumerate(INTERPRETATIONS, 1)] + [""]
+    extra = [c for c in ("cause", "quote") if c in audit.columns]
+    experiments = audit["claim_id"].map(experiment_of)
+    for experiment in sorted(experiments.unique()):
+        part = audit[experiments == experiment]
+        lines += [f"## {experiment}", "", markdown_table(part[[*AUDIT_COLUMNS, *extra]]), ""]
+    lines += ["## What could not be reproduced, and why", ""]
+    if "family_verdict" in audit.columns:  # families grouped by cause (docs/verdict_rules.md, "Causes")
+        from .audit import why_markdown  # audit v3
+
+        return lines + why_markdown(audit)
+    bad = audit[audit["verdict"].isin(NOT_HOLDING)]
+    lines += [f"- **{r.claim_id}** ({r.verdict}): paper {r.paper_value}, "
+              + (f"ours {r.reproduced_value}" if _present(r.reproduced_value) else "no reproduced value")
+              + f". {r.note}" for r in bad.itertuples()]
+    return lines
+
+
+def figures_page(*, audit, regulation, tracking, rbf_fit, figures, tables, settings) -> list[str]:
+    """Each paper figure as we drew it, with the numbers and the claims beside it, then the tables."""
+    lines = ["# Figures, with our numbers beside the paper's", "", *_nav("figures.md")]
     pdn = regulation.set_index("controller")
     for fig in figures:
-        lines += [f"### {_fill(FIGURE_TITLES.get(fig, fig), settings)}", "", f"![{fig}](figures/{fig}.png)", ""]
+        lines += [f"## {_fill(FIGURE_TITLES.get(fig, fig), settings)}", "", f"![{fig}](figures/{fig}.png)", ""]
         if fig == "fig01b_workspace":
             grid = settings.get("grid", ("?", "?"))
             lines += [f"The points are a {grid[0]} x {grid[1]} joint-space grid below the shoulder (a stand-in: the paper's are not "
@@ -220,34 +299,32 @@ def render(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.Dat
             lines += [markdown_table(rows), ""]
     lines += ["## Tables", "", "Each as CSV and Markdown under `tables/`: "
               + ", ".join(f"[{t}](tables/{t}.md)" for t in tables) + ".", ""]
-    lines += ["## Claims audit", "", "One row per claim in `data/claims.yaml`; the note gives the reason.", "",
-              markdown_table(audit[AUDIT_COLUMNS]), "",
-              "## Sensitivity", "",
-              "Each variant changes one analysis choice and reruns only what depends on it: "
-              + "; ".join(f"`{name}`: `{override}`" for name, override in variants.items())
-              + ". Claims whose verdict flips come first.", ""]
+    return lines
+
+
+def sensitivity_page(sensitivity: pd.DataFrame, variants: dict) -> list[str]:
+    lines = ["# Sensitivity", "", *_nav("sensitivity.md"),
+             "Each variant changes one analysis choice and reruns only what depends on it: "
+             + "; ".join(f"`{name}`: `{override}`" for name, override in variants.items())
+             + ". Claims whose verdict flips come first.", ""]
     verdict_cols = [c for c in sensitivity.columns if not c.endswith("_value") and c not in ("section", "quantity")]
-    lines += [markdown_table(sensitivity[verdict_cols]), ""]
-    if readings is not None:
-        lines += reading_space_section(**readings)
-    else:
-        lines += ["## Reading space", "",
-                  "Not run for this report (`readings.run: false`): every verdict above rests on the default reading "
-                  "of what the paper leaves open. The design of `data/readings.yaml` (method: `docs/reading_space.md`) "
-                  "runs with `readings.run: true`, the default config (about 11 min on 2 cores).", ""]
-    lines += ["## What could not be reproduced, and why", ""]
-    bad = audit[audit["verdict"].isin(NOT_HOLDING)]
-    lines += [f"- **{r.claim_id}** ({r.verdict}): paper {r.paper_value}, "
-              + (f"ours {r.reproduced_value}" if _present(r.reproduced_value) else "no reproduced value")
-              + f". {r.note}" for r in bad.itertuples()]
-    return "\n".join(lines) + "\n"
+    return lines + [markdown_table(sensitivity[verdict_cols]), ""]
+
+
+def readings_page(readings: dict | None) -> list[str]:
+    lines = ["# Reading space", "", *_nav("readings.md")]
+    if readings is None:
+        return lines + ["Not run for this report (`readings.run: false`): every verdict rests on the default reading "
+                        "of what the paper leaves open. The design of `data/readings.yaml` (method: "
+                        "`docs/reading_space.md`) runs with `readings.run: true`, the default config.", ""]
+    return lines + reading_space_section(**readings)
 
 
 def reading_space_section(*, readings: pd.DataFrame, claim_robustness: pd.DataFrame,
                           joint_inconsistency: pd.DataFrame, readings_search: pd.DataFrame,
                           n_axes: int, robust_fraction: float, max_listed: int = 10,
                           figures=("figR1_readings_spec_curve", "figR2_readings_axis_effects")) -> list[str]:
-    """The *Reading space* section (``docs/reading_space.md``) as Markdown lines.
+    """The body of the reading-space page (``docs/reading_space.md``) as Markdown lines.
 
     ``readings``, ``claim_robustness``, ``joint_inconsistency`` and ``readings_search`` are the tables
     of the ``readings`` rule (``readings_search``: one row, the search for the best-fitting reading);
@@ -268,8 +345,7 @@ def reading_space_section(*, readings: pd.DataFrame, claim_robustness: pd.DataFr
 
     labels = by_id["label"].to_dict()
     n_depends = int((claim_robustness["robustness"] != "robust").sum())
-    lines = ["## Reading space", "",
-             f"The paper leaves open what {n_axes} axes of `data/readings.yaml` declare (method: "
+    lines = [f"The paper leaves open what {n_axes} axes of `data/readings.yaml` declare (method: "
              f"`docs/reading_space.md`). The audit was run under {len(design)} readings (the default, every axis one "
              "at a time, and a seeded sample), and the search for the best-fitting reading ran "
              f"{int(search['n_search_extra'])} more. The headline verdicts above are the default reading's.", "",
@@ -294,7 +370,7 @@ def reading_space_section(*, readings: pd.DataFrame, claim_robustness: pd.DataFr
               + (": " + ", ".join(f"`{r}`" for r in refuted["reading_id"]) if 0 < len(refuted) <= max_listed else "")
               + ".", ""]
     nr = claim_robustness[claim_robustness["verdict_default"] == "not reproduced"]
-    lines += ["### Claims the default does not reproduce, under every reading", ""]
+    lines += ["## Claims the default does not reproduce, under every reading", ""]
     for r in nr.itertuples():
         if r.verdict_best == "reproduced":
             how = (f"reproduced by {int(r.n_reproduced)} of {int(r.n_readings)} readings of the design"
@@ -305,7 +381,7 @@ def reading_space_section(*, readings: pd.DataFrame, claim_robustness: pd.DataFr
         lines.append(f"- **{r.claim_id}** ({r.verdict_default}; {r.robustness}): {how}.")
     depends = claim_robustness[claim_robustness["robustness"] != "robust"].sort_values(
         ["fraction_same_as_default", "claim_id"])
-    lines += ["", "### The claims whose verdict depends most on the reading", "",
+    lines += ["", "## The claims whose verdict depends most on the reading", "",
               markdown_table(depends[["claim_id", "verdict_default", "fraction_same_as_default", "n_reproduced",
                                       "n_readings", "verdict_best", "best_reading_id"]].head(10)) if len(depends)
               else "None: every result claim is robust.", ""]

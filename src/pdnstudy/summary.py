@@ -15,6 +15,8 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
+from .figures import experiment_of
+
 # How the metrics of montecarlo_summary are named on a panel (name [unit]).
 METRIC_PANELS = {"Ts1_s": "Ts(q1) [s]", "Ts2_s": "Ts(q2) [s]", "e1_final_deg": "e1(ts) [deg]",
                  "e2_final_deg": "e2(ts) [deg]", "ISE_deg2s": "ISE [deg²·s]", "ISE_over_T_deg2": "ISE/T [deg²]",
@@ -69,3 +71,49 @@ def forest_rows(claims: Sequence[Mapping], summary: pd.DataFrame, audit: pd.Data
     if not rows:
         raise ValueError("no claim states a Monte Carlo median")
     return pd.DataFrame(rows)
+
+
+def dashboard_families(audit: pd.DataFrame, robustness: pd.DataFrame | None = None,
+                       seeds: pd.DataFrame | None = None) -> pd.DataFrame:
+    """One row per family of result claims, in audit order: ``pdnstudy.plots.summary.DASHBOARD_COLUMNS``.
+
+    ``audit``: the claims audit (``family``, ``family_verdict``, ``cause``; the family's verdict and cause
+    are on every member row). ``robustness`` (the reading space's ``claim_robustness``, optional): a
+    family's share of readings that reproduce it is the mean over its members of
+    ``fraction_reproduced_admissible`` (all readings' ``fraction_reproduced`` where the table has no
+    admissibility yet). ``seeds`` (optional, ``claim_id, seed, verdict``): the share of seeds whose
+    verdict is the most common one, averaged over the members. Without them the columns are NaN.
+    """
+    missing = [c for c in ("claim_id", "kind", "family", "family_verdict", "cause") if c not in audit.columns]
+    if missing:
+        raise ValueError(f"the claims audit has no columns {missing} (audit v3: docs/verdict_rules.md)")
+    result = audit[audit["kind"] == "result"]
+    share = _per_claim(robustness, ("fraction_reproduced_admissible", "fraction_reproduced"))
+    stable = None
+    if seeds is not None and len(seeds):
+        stable = seeds.groupby("claim_id")["verdict"].agg(lambda v: v.value_counts().iloc[0] / len(v))
+    rows = []
+    for family, members in result.groupby("family", sort=False):
+        first = members.iloc[0]
+        ids = members["claim_id"]
+        rows.append({"experiment": experiment_of(first["claim_id"]), "family": family,
+                     "verdict": first["family_verdict"], "cause": first["cause"],
+                     "share_admissible": _mean_of(share, ids), "seed_stability": _mean_of(stable, ids)})
+    out = pd.DataFrame(rows)
+    return out.sort_values("experiment", kind="stable").reset_index(drop=True)
+
+
+def _per_claim(table: pd.DataFrame | None, columns) -> pd.Series | None:
+    if table is None or not len(table):
+        return None
+    column = next((c for c in columns if c in table.columns), None)
+    if column is None:
+        raise ValueError(f"claim_robustness has none of the columns {list(columns)}")
+    return table.set_index("claim_id")[column].astype(float)
+
+
+def _mean_of(values: pd.Series | None, ids) -> float:
+    if values is None:
+        return float("nan")
+    hit = values.reindex(ids).dropna()
+    return float(hit.mean()) if len(hit) else float("nan")

@@ -10,6 +10,7 @@ from pdnstudy.figures import FIGURE_NAMES, FIGURE_STAGE, FIGURES
 from pdnstudy.keys import STAGES, select, variant_records
 from pdnstudy.layout import STAGE_FILES, STAT_TABLES, audit_table_paths, stage_outputs, stage_path
 from pdnstudy.readings_dag import READING_PREFIX
+from pdnstudy.report import PAGES as REPORT_PAGES
 
 RECORDS = variant_records(config)  # {variant: {stage: record}}
 VARIANTS = list(RECORDS)

@@ -61,7 +61,8 @@ rule figure:
 
 
 rule report_readme:
-    """The reproduction report (README.md of the reports folder), every number read from the files above."""
+    """The reproduction report's pages (README.md, the headline, and the detail pages), every number read
+    from the files above."""
     input:
         audit=f"{REPORTS}/claims_audit.csv",
         sensitivity=f"{REPORTS}/tables/sensitivity.csv",
@@ -74,7 +75,8 @@ rule report_readme:
         cfg=snapshot(),
         lib=lib("report_readme"),
     output:
-        readme=f"{REPORTS}/README.md",
+        # in the order of pdnstudy.report.PAGES: the headline, then the detail pages
+        **{page.removesuffix(".md").lower(): f"{REPORTS}/{page}" for page in REPORT_PAGES},
     params:
         figures=FIGURE_NAMES,
         tables=TABLES,

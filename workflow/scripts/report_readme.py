@@ -8,7 +8,7 @@ from pdnstudy import __version__
 from pdnstudy.config import config_hash
 from pdnstudy.engine_check import engine_check_line, read_engine_table
 from pdnstudy.io import get_logger, read_csv, write_text
-from pdnstudy.report import render, report_settings
+from pdnstudy.report import PAGES, render_pages, report_settings
 
 READING_TABLES = ("readings", "claim_robustness", "joint_inconsistency", "readings_search")
 
@@ -29,10 +29,12 @@ readings = None
 if "readings_readings" in inp.keys():  # the reading space ran (config readings.run)
     readings = {t: read_csv(inp[f"readings_{t}"]) for t in READING_TABLES}
     readings.update(n_axes=snakemake.params.n_axes, robust_fraction=cfg["readings"]["robust_fraction"])  # noqa: F821
-text = render(audit=read_csv(inp.audit), sensitivity=read_csv(inp.sensitivity), regulation=read_csv(inp.regulation),
-              tracking=read_csv(inp.tracking), rbf_fit=read_csv(inp.rbf_fit), run_info=run_info,
-              figures=list(snakemake.params.figures), tables=list(snakemake.params.tables),  # noqa: F821
-              settings=report_settings(cfg),
-              variants={v: cfg["sensitivity"]["variants"][v] for v in cfg["sensitivity"]["run"]}, readings=readings)
-write_text(text, snakemake.output.readme)  # noqa: F821
-log.info("wrote %s (%d lines)", snakemake.output.readme, text.count("\n"))  # noqa: F821
+pages = render_pages(audit=read_csv(inp.audit), sensitivity=read_csv(inp.sensitivity),
+                     regulation=read_csv(inp.regulation), tracking=read_csv(inp.tracking), rbf_fit=read_csv(inp.rbf_fit),
+                     run_info=run_info, figures=list(snakemake.params.figures),  # noqa: F821
+                     tables=list(snakemake.params.tables), settings=report_settings(cfg),  # noqa: F821
+                     variants={v: cfg["sensitivity"]["variants"][v] for v in cfg["sensitivity"]["run"]},
+                     readings=readings)
+for name, path in zip(PAGES, snakemake.output):  # noqa: F821
+    write_text(pages[name], path)
+    log.info("wrote %s (%d lines)", path, pages[name].count("\n"))
