@@ -30,7 +30,8 @@ if "readings_readings" in inp.keys():  # the reading space ran (config readings.
     readings = {t: read_csv(inp[f"readings_{t}"]) for t in READING_TABLES}
     readings.update(n_axes=snakemake.params.n_axes, robust_fraction=cfg["readings"]["robust_fraction"])  # noqa: F821
 pages = render_pages(audit=read_csv(inp.audit), sensitivity=read_csv(inp.sensitivity),
-                     regulation=read_csv(inp.regulation), tracking=read_csv(inp.tracking), rbf_fit=read_csv(inp.rbf_fit),
+                     regulation=read_csv(inp.regulation), tracking=read_csv(inp.tracking),
+                     rbf_fit=read_csv(inp.rbf_fit),
                      run_info=run_info, figures=list(snakemake.params.figures),  # noqa: F821
                      tables=list(snakemake.params.tables), settings=report_settings(cfg),  # noqa: F821
                      variants={v: cfg["sensitivity"]["variants"][v] for v in cfg["sensitivity"]["run"]},
