@@ -138,7 +138,15 @@ def render_inputs():
                             "floor_fraction": [0.0, 0.125]})
     figures = ["fig01b_workspace", "fig02_gains", "fig03_regulation", "fig08_tracking"]
     return dict(audit=AUDIT, sensitivity=sens, regulation=regulation, tracking=tracking, rbf_fit=rbf_fit,
-                run_info={"config_hash": "abc123", "trials": 200}, figures=figures)
+                run_info={"config_hash": "abc123", "trials": 200}, figures=figures, settings=_settings())
+
+
+def _settings():
+    import yaml
+
+    from helpers_pipeline import REPO
+
+    return RP.report_settings(yaml.safe_load((REPO / "config" / "config.yaml").read_text()))
 
 
 def render(**kw) -> str:
@@ -166,7 +174,7 @@ def test_render_contains_figures_counts_and_claims():
     md = render(**kw)
     for fig in kw["figures"]:
         assert f"![{fig}](figures/{fig}.png)" in md
-        assert RP.FIGURE_TITLES[fig] in md
+        assert RP.FIGURE_TITLES[fig].format(**kw["settings"]) in md
     # the headline counts result claims only; the other kinds have their own lines
     assert "**6 result claims**: 2 reproduced, 1 partly, 3 not reproduced, 0 not checkable" in md
     assert "- 1 consistency claims: 0 consistent, 1 inconsistent in paper, 0 not checkable" in md
@@ -207,8 +215,9 @@ def test_render_says_so_when_a_claim_has_no_reproduced_value():
 
 
 def test_render_figure_claims_beside_figures():
-    md = render(**render_inputs())
-    sec = md.split("## " + RP.FIGURE_TITLES["fig03_regulation"], 1)[1].split("## ", 1)[0]
+    kw = render_inputs()
+    md = render(**kw)
+    sec = md.split("## " + RP.FIGURE_TITLES["fig03_regulation"].format(**kw["settings"]), 1)[1].split("## ", 1)[0]
     assert "| reg_L2_PD |" in sec
     assert "trk_L2_PDN_pct" not in sec
     sec8 = md.split("## " + RP.FIGURE_TITLES["fig08_tracking"], 1)[1].split("## ", 1)[0]
@@ -308,3 +317,41 @@ def test_render_places_the_reading_space_on_its_own_page():
 def test_render_says_when_the_reading_space_was_not_run():
     section = RP.render_pages(**render_inputs())["readings.md"]
     assert "Not run for this report" in section and "readings.run: false" in section
+
+
+# ------------------------------------------------------------------ the headline's numbers
+def _literal_numbers(text: str) -> list[str]:
+    """Numbers typed into a template: what is left after placeholders, code, references (eq. (19),
+    Fig. 2, Table 1, Section 4.1, §7), the paper's year and identifiers with an index (τ1, k_p1, L2, sp1)."""
+    for pattern in (r"\{[^}]*\}", r"\[(when|see) [^\]]*\]", r"`[^`]*`", r"\((?:19|20)\d\d\)",
+                    r"\b(eq|Eq|Fig|Table|Section|Sections)\.? ?\(?\d+(\.\d+)?[a-z]?\)?", r"§\d+",
+                    r"[A-Za-zτσκ_()/]+\d+[a-z]?"):
+        text = re.sub(pattern, " ", text)
+    return re.findall(r"\d+(?:\.\d+)?", text)
+
+
+def _headline_literals() -> list[str]:
+    """Every string literal of the headline's templates (FINDINGS) and of the code writing the headline."""
+    import ast
+    import inspect
+
+    tree = ast.parse(inspect.getsource(RP.headline_page))
+    parts = [n.value for n in ast.walk(tree) if isinstance(n, ast.Constant) and isinstance(n.value, str)]
+    return parts + list(RP.FINDINGS)
+
+
+def test_no_number_is_typed_into_the_headline():
+    typed = {t: _literal_numbers(t) for t in _headline_literals()}
+    assert not {t: n for t, n in typed.items() if n}
+
+
+def test_the_typed_number_check_can_fail():
+    assert _literal_numbers("settles within 3 s, near −2.9 N m") == ["3", "2.9"]
+    assert _literal_numbers("τ1 at {setpoint} (eq. (19), Fig. 2, Section 4.1, §7, `tables/x.csv`, 2025)") == ["2025"]
+
+
+def test_the_headline_page_is_short():
+    """The headline stays one screen of reading: at most HEADLINE_MAX_LINES lines, whatever the audit."""
+    t, _ = reading_tables()
+    head = RP.render_pages(**render_inputs(), readings={**t, "n_axes": 1, "robust_fraction": 0.9})["README.md"]
+    assert head.count("\n") <= RP.HEADLINE_MAX_LINES

@@ -38,15 +38,15 @@ INTERPRETATIONS = [
 # another config never prints a conclusion its own audit contradicts.
 FINDINGS = [
     "[when mc1_ISE_L2_ratio=consistent; mc1_L2_Tanh_median_rms=not reproduced] "
-    "The paper's Monte Carlo \"L2\" is ISE/T over a 3 s run, not the RMS of eq. (19): its medians give "
+    "The paper's Monte Carlo \"L2\" is ISE/T over a {mc_horizon_s} s run, not the RMS of eq. (19): its medians give "
     "ISE/L2 = {mc1_ISE_L2_ratio} and {mcp_ISE_L2_ratio} ({mc1_ISE_L2_ratio:verdict}). Read that way, our Tanh "
     "median of ISE/T is {mc1_L2_Tanh_median} deg² at {setpoint} (paper {mc1_L2_Tanh_median:paper}: "
     "{mc1_L2_Tanh_median:verdict} against our bootstrap CI) and {mcp_L2_Tanh_median} deg² pooled (paper "
     "{mcp_L2_Tanh_median:paper}: {mcp_L2_Tanh_median:verdict}); as an RMS in degrees the same claim is "
     "{mc1_L2_Tanh_median_rms:verdict} ({mc1_L2_Tanh_median_rms}).",
     "[when reg_tau1_final_vs_gravity=inconsistent in paper] "
-    "The text's steady torque τ1 \"near −2.9 N m\" for PD/PDN contradicts Table 1: at rest τ = g(q_d) and "
-    "g1(−40°, 120°) = {reg_tau1_final_vs_gravity} N m ({reg_tau1_final_vs_gravity:verdict}); every simulated "
+    "The text's steady torque τ1 \"near {reg_tau1_final_PD_PDN:paper} N m\" for PD/PDN contradicts Table 1: at "
+    "rest τ = g(q_d) and g1 at {setpoint} is {reg_tau1_final_vs_gravity} N m ({reg_tau1_final_vs_gravity:verdict}); every simulated "
     "controller settles there ({reg_tau1_final_PD_PDN}; Tanh {reg_tau1_final_Tanh} N m), so the result claim "
     "is {reg_tau1_final_PD_PDN:verdict}.",
     "[when mc1_Ts1_ranking=reproduced; mc1_q1_quickest_PD=not reproduced] "
@@ -55,7 +55,7 @@ FINDINGS = [
     "the paired one), so its \"PD ... quickest convergence in the q1 error\" is {mc1_q1_quickest_PD:verdict}. For Ts(q2) the paper's "
     "\"worst (PDN)\" is {mc1_Ts2_ranking:verdict}: {mc1_Ts2_ranking}.",
     "[when mc1_Ts1_PDN_median=not reproduced] "
-    "Held against our 95 % bootstrap CIs (widened by the paper's printed precision and a declared margin), "
+    "Held against our {ci_pct} % bootstrap CIs (widened by the paper's printed precision and a declared margin), "
     "most of the paper's Monte Carlo medians are not reproduced: PDN's Ts(q1) is {mc1_Ts1_PDN_median} s "
     "(paper {mc1_Ts1_PDN_median:paper} s), Tanh's ISE {mc1_ISE_Tanh_median} deg² s (paper "
     "{mc1_ISE_Tanh_median:paper}: {mc1_ISE_Tanh_median:verdict}), Tanh's Ts(q2) {mc1_Ts2_Tanh_median} s (paper "
@@ -68,7 +68,7 @@ FINDINGS = [
     "[when calib_speed=not reproduced] "
     "The Section 4.1 criteria do not all hold on our calibrated points themselves (`tables/calibration.csv`): "
     "points with a positive margin to both speed limits, {calib_speed}; to the {overshoot_pct} % overshoot, {calib_overshoot} "
-    "(paper: all 100 gains meet every criterion; ours: {n_points_ws} points).",
+    "(paper: every gain meets every criterion; ours: {n_points_ws} points).",
     "[see figures.md] "
     "[when trk_L2_PDN_pct=not reproduced] "
     "Owl tracking is where the paper claims PDN's advantage, and it does not reproduce on our owl: L2 of PDN "
@@ -168,7 +168,8 @@ def report_settings(cfg: dict) -> dict:
             "mc_horizon_s": f"{mc['horizon_s']:g}", "n_setpoints": len(mc["setpoints_deg"]),
             "tau2_max_Nm": f"{cfg['plant']['tau_max_Nm'][1]:g}",
             "sigma1_deg": f"{cfg['rbf']['sigma_deg'][0]:g}",
-            "overshoot_pct": f"{cfg['calibration']['limits']['overshoot_pct']:g}"}
+            "overshoot_pct": f"{cfg['calibration']['limits']['overshoot_pct']:g}",
+            "ci_pct": f"{100 * cfg['statistics']['ci_level']:g}"}
 
 
 def _fill(template: str, settings: dict) -> str:
@@ -183,6 +184,7 @@ PAGES = {"README.md": "the headline", "audit.md": "every claim by experiment, an
          "figures.md": "each paper figure beside ours, with the claims it shows",
          "sensitivity.md": "the verdicts under each alternative analysis choice",
          "readings.md": "the verdicts across the readings of what the paper leaves open"}
+HEADLINE_MAX_LINES = 150  # the headline is read in five minutes; the details live on the other pages
 TITLE = "Reproduction report: PD control with RBF-network gains (PDN)"
 DASHBOARD_FIGURES = {"dashboard_verdicts": "The verdicts at a glance",
                      "forest_montecarlo_medians": "The paper's Monte Carlo medians against ours"}
