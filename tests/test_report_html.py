@@ -1,6 +1,6 @@
-"""Snakemake's HTML report of a completed .test run, as a reviewer opens it: it builds, it lists every
-registered figure with its caption, and in a real headless Chromium its first view and the verdict
-dashboard's entry render (not blank) without a JavaScript error.
+"""The report of a completed .test run as a reviewer opens it: every link of its Markdown pages resolves;
+Snakemake's HTML report builds, lists every registered figure with its caption, and in a real headless
+Chromium its first view and the verdict dashboard's entry render (not blank) without a JavaScript error.
 
 Without Chromium the browser test skips with the reason; under CI=true it is an error (.ci/run installs
 Debian's chromium and chromium-driver)."""
@@ -69,3 +69,16 @@ def test_the_report_renders_in_a_browser_without_errors(browser, html_report, tm
     assert not view.errors(), f"the page's JavaScript reported errors: {view.errors()}"
     assert any(w > 100 for w in view.images), f"the dashboard's image did not load: {view.images}"
     assert "Results" in view.text and spec.category in view.text
+
+
+def test_every_link_of_every_report_page_resolves_to_a_file_the_run_wrote(completed_run):
+    from pdnstudy.report import PAGES
+    from test_docs import LINK
+
+    reports = completed_run / hp.TEST_REPORTS
+    for page in PAGES:
+        text = (reports / page).read_text()
+        targets = [t for t in LINK.findall(text) if "://" not in t]
+        assert targets or page != "README.md", "the headline links to nothing"
+        missing = [t for t in targets if not (reports / t).exists()]
+        assert not missing, f"{page} links to files the run did not write: {missing}"
