@@ -56,7 +56,7 @@ def _forest_rows():
 
 
 def test_forest_draws_the_paper_and_ours_with_their_intervals_per_panel():
-    fig = S.forest(_forest_rows())
+    fig = S.forest(_forest_rows(), ci_pct=95)
     assert [ax.get_title(loc="left") for ax in fig.axes] == ["Ts(q1) [s]", "ISE [deg²·s]"]
     top = fig.axes[0]
     paper = [ln for ln in top.lines if ln.get_gid() == PAPER_GID]
@@ -69,7 +69,7 @@ def test_forest_draws_the_paper_and_ours_with_their_intervals_per_panel():
 
 def test_forest_refuses_missing_columns():
     with pytest.raises(ValueError, match="missing columns"):
-        S.forest(_forest_rows().drop(columns="ours_low"))
+        S.forest(_forest_rows().drop(columns="ours_low"), ci_pct=95)
 
 
 # --- the rows, from the claims and the tables ---------------------------------------------------

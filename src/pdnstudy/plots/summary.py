@@ -97,7 +97,7 @@ def _float(v) -> float:
         return float("nan")
 
 
-def forest(rows: pd.DataFrame, *, title: str | None = None) -> Figure:
+def forest(rows: pd.DataFrame, *, ci_pct: float, title: str | None = None) -> Figure:
     """The paper's values against ours with their intervals, one panel per ``panel`` value (a metric
     and its unit), one row per ``label``. The paper's points (open, ``gid='paper'``) and ours
     (filled, coloured by verdict); a NaN bound draws the point without its interval."""
@@ -121,8 +121,9 @@ def forest(rows: pd.DataFrame, *, title: str | None = None) -> Figure:
         ax.set_title(str(panel), fontsize=8, loc="left")
         ax.tick_params(axis="x", labelsize=7)
         ax.grid(axis="x", linewidth=0.4, alpha=0.5)
-    handles = [Patch(facecolor="white", edgecolor="0.2", label=f"{PAPER_LABEL}, its 95 % CI where printed"),
-               Patch(color=VERDICT_COLORS["reproduced"], label=f"{OURS_LABEL} (colour: verdict), bootstrap 95 % CI")]
+    handles = [Patch(facecolor="white", edgecolor="0.2", label=f"{PAPER_LABEL}, its CI where printed"),
+               Patch(color=VERDICT_COLORS["reproduced"],
+                     label=f"{OURS_LABEL} (colour: verdict), bootstrap {ci_pct:g} % CI")]
     fig.legend(handles=handles, loc="outside lower center", ncols=2, fontsize=7, frameon=False)
     fig.suptitle(title or "Monte Carlo medians: the paper's against ours", fontsize=9)
     return fig
@@ -134,3 +135,21 @@ def _interval(ax, y, value, low, high, color, marker, gid=None):
     if np.isfinite(_float(low)) and np.isfinite(_float(high)):
         ax.plot([low, high], [y, y], color=color, linewidth=1.2, gid=gid)
     ax.plot([value], [y], linestyle="none", markersize=4.5, gid=gid, **marker)
+
+
+def build_dashboard_verdicts(data: dict, cfg: dict) -> Figure:
+    """The dashboard from the claims audit and, when the reading space ran, its claim robustness."""
+    from ..summary import dashboard_families
+
+    return verdict_dashboard(dashboard_families(data["audit"], data.get("claim_robustness")))
+
+
+def build_forest_montecarlo_medians(data: dict, cfg: dict) -> Figure:
+    """The forest plot from the claims, the Monte Carlo summary table and the audit's verdicts."""
+    from ..summary import forest_rows
+
+    rows = forest_rows(data["claims"], data["montecarlo_summary"], data["audit"],
+                       cfg["montecarlo"]["setpoints_deg"])
+    n = int(data["montecarlo_summary"]["n"].max())
+    return forest(rows, ci_pct=100 * cfg["statistics"]["ci_level"],
+                  title=f"Monte Carlo medians: the paper's against ours ({n} trials per controller and set-point)")
