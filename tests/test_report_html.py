@@ -72,8 +72,9 @@ def test_the_report_renders_in_a_browser_without_errors(browser, html_report, tm
 
 
 def test_every_link_of_every_report_page_resolves_to_a_file_the_run_wrote(completed_run):
-    from pdnstudy.report import PAGES
     from test_docs import LINK
+
+    from pdnstudy.report import PAGES
 
     reports = completed_run / hp.TEST_REPORTS
     for page in PAGES:
