@@ -8,13 +8,14 @@ from pdnstudy import drift
 
 
 def _table():
-    return pd.DataFrame({"controller": ["PD", "Tanh", "PDN"], "median": [0.5, 1.25, np.nan], "n": [200, 200, 200]})
+    return pd.DataFrame({"controller": ["PD", "Tanh", "PDN"], "median": [0.5, 1.25, np.nan], "n": [200, 200, 200],
+                         "b": ["PD", np.nan, np.nan]})
 
 
 def test_identical_tables():
     row = drift.table_drift(_table(), _table())
     assert row["status"] == "identical" and row["max_abs_diff"] == 0 and row["other_cells_differing"] == 0
-    assert row["numeric_cells"] == 6
+    assert row["numeric_cells"] == 6  # two missing text cells are equal, not "differing"
 
 
 def test_numeric_drift_measured_against_the_committed_value():

@@ -40,11 +40,16 @@ def table_drift(committed: pd.DataFrame, new: pd.DataFrame) -> dict:
     scale = np.abs(a)
     rel = np.divide(diff, scale, out=np.zeros_like(diff), where=scale > 0)
     others = [c for c in committed.columns if c not in numeric]
-    other = int((committed[others].astype(str).to_numpy() != new[others].astype(str).to_numpy()).sum())
+    other = int((_text(committed[others]) != _text(new[others])).sum())
     max_abs = float(diff.max()) if diff.size else 0.0
     status = "differs" if other else ("numeric drift" if max_abs > 0 else "identical")
     return {"status": status, "rows": str(len(committed)), "numeric_cells": int(a.size), "max_abs_diff": max_abs,
             "max_rel_diff": float(rel.max()) if rel.size else 0.0, "other_cells_differing": other}
+
+
+def _text(df: pd.DataFrame) -> np.ndarray:
+    """The cells as plain strings, a missing cell as one marker (so two missing cells are equal)."""
+    return df.astype(object).where(df.notna(), "<missing>").astype(str).to_numpy(dtype=object)
 
 
 def folder_drift(committed_dir: Path, new_dir: Path) -> pd.DataFrame:
