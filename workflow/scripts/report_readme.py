@@ -1,4 +1,4 @@
-"""Stage `report`: render reports/README.md from the pipeline's tables."""
+"""Stage `report`: the report's pages (reports/README.md, the headline, and its detail pages) from the pipeline's tables."""
 import json
 import platform
 from importlib.metadata import version
@@ -8,7 +8,7 @@ from pdnstudy import __version__
 from pdnstudy.config import config_hash
 from pdnstudy.engine_check import engine_check_line, read_engine_table
 from pdnstudy.io import read_csv, write_text
-from pdnstudy.report import render, report_settings
+from pdnstudy.report import PAGES, render_pages, report_settings
 from pdnstudy.stages.job import run_script
 
 READING_TABLES = ("readings", "claim_robustness", "joint_inconsistency", "readings_search")
@@ -31,13 +31,15 @@ def main(sm, log):
     if "readings_readings" in inp.keys():  # the reading space ran (config readings.run)
         readings = {t: read_csv(inp[f"readings_{t}"]) for t in READING_TABLES}
         readings.update(n_axes=sm.params.n_axes, robust_fraction=cfg["readings"]["robust_fraction"])
-    text = render(audit=read_csv(inp.audit), sensitivity=read_csv(inp.sensitivity), regulation=read_csv(inp.regulation),
-                  tracking=read_csv(inp.tracking), rbf_fit=read_csv(inp.rbf_fit), run_info=run_info,
-                  figures=list(sm.params.figures), tables=list(sm.params.tables),
-                  settings=report_settings(cfg),
-                  variants={v: cfg["sensitivity"]["variants"][v] for v in cfg["sensitivity"]["run"]}, readings=readings)
-    write_text(text, sm.output.readme)
-    log.info("wrote %s (%d lines)", sm.output.readme, text.count("\n"))
+    pages = render_pages(audit=read_csv(inp.audit), sensitivity=read_csv(inp.sensitivity),
+                         regulation=read_csv(inp.regulation), tracking=read_csv(inp.tracking),
+                         rbf_fit=read_csv(inp.rbf_fit), run_info=run_info, figures=list(sm.params.figures),
+                         tables=list(sm.params.tables), settings=report_settings(cfg),
+                         variants={v: cfg["sensitivity"]["variants"][v] for v in cfg["sensitivity"]["run"]},
+                         readings=readings)
+    for name, path in zip(PAGES, sm.output):
+        write_text(pages[name], path)
+        log.info("wrote %s (%d lines)", path, pages[name].count("\n"))
 
 
 run_script(snakemake, main)  # noqa: F821
