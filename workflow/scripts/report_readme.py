@@ -1,4 +1,4 @@
-"""Stage `report`: the report's pages (reports/README.md, the headline, and its detail pages) from the pipeline's tables."""
+"""Stage `report`: the report's pages (README.md, the headline, and its detail pages) from the tables."""
 import json
 import platform
 from importlib.metadata import version
