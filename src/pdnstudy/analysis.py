@@ -106,8 +106,8 @@ def _scenario_tables(df, scenario, si, metrics, *, seed, ci_level, n_resamples, 
             rows["summary"].append({**key, "controller": c, "n": int(x.size), "median": boot["median"],
                                     "ci_low": boot["ci_low"], "ci_high": boot["ci_high"],
                                     "lilliefors_p": lil["p"], "kw_H": kw["H"], "kw_p": kw["p"],
-                                    "ci_method": boot["method"], "n_censored": cens[c],
-                                    "n_resamples": n_resamples})
+                                    "ci_method": boot["method"], "n_resamples": n_resamples,
+                                    "n_censored": cens[c]})
         dunn = st.dunn_holm(groups)
         dunn["cliffs_delta"] = [st.cliffs_delta(groups[a], groups[b]) for a, b in zip(dunn["a"], dunn["b"])]
         dunn_rows = dunn.to_dict("records")
