@@ -253,11 +253,11 @@ def audit_page(audit: pd.DataFrame, settings: dict) -> list[str]:
              "One row per claim of `data/claims.yaml`, grouped by experiment; the note gives the reason "
              "(rules: `docs/verdict_rules.md`).", "", "## Interpretations of the paper used here", ""]
     lines += [f"{i}. {_fill(t, settings)}" for i, t in enumerate(INTERPRETATIONS, 1)] + [""]
-    extra = [c for c in ("cause", "quote") if c in audit.columns]
+    columns = [c for c in AUDIT_COLUMNS if c in audit.columns]  # an audit before v3 has no family columns
     experiments = audit["claim_id"].map(experiment_of)
     for experiment in sorted(experiments.unique()):
         part = audit[experiments == experiment]
-        lines += [f"## {experiment}", "", markdown_table(part[[*AUDIT_COLUMNS, *extra]]), ""]
+        lines += [f"## {experiment}", "", markdown_table(part[columns]), ""]
     lines += ["## What could not be reproduced, and why", ""]
     if "family_verdict" in audit.columns:  # families grouped by cause (docs/verdict_rules.md, "Causes")
         return lines + why_markdown(audit)
