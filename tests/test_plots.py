@@ -248,14 +248,15 @@ def test_registry_figures_have_captions_builders_and_known_config_keys():
     import yaml
 
     cfg = yaml.safe_load((REPO / "config/config.yaml").read_text())
-    assert len(FIG.FIGURE_NAMES) == 9 and len(set(FIG.FIGURE_NAMES)) == 9
+    assert len(FIG.PAPER_FIGURE_NAMES) == 9 and len(set(FIG.FIGURE_NAMES)) == len(FIG.FIGURE_NAMES)
+    assert set(FIG.FIGURE_NAMES) - set(FIG.PAPER_FIGURE_NAMES) == {"dashboard_verdicts", "forest_montecarlo_medians"}
     for name, spec in FIG.FIGURES.items():
         caption = REPO / "workflow/report" / f"{name}.rst"
         assert caption.is_file() and caption.read_text().strip(), f"no caption {caption}"
         assert callable(plots.builder(name)), name
         sub = select(cfg, spec.config)  # every key exists (else KeyError) ...
         assert set(sub) < set(cfg), name  # ... and is a part of the config, not all of it
-        assert spec.title.startswith("Fig. ") and spec.category[0].isdigit(), name
+        assert spec.title.startswith("Fig. ") == (spec.kind == "paper") and spec.category[0].isdigit(), name
     # the rule's one caption template hands each figure its own caption
     assert "snakemake.params.caption" in (REPO / "workflow/report/figure.rst").read_text()
     with pytest.raises(ValueError, match="unknown figure"):

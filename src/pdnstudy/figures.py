@@ -35,7 +35,12 @@ INPUT_KINDS = MappingProxyType({
     "tracking_table": "table",      # tracking.csv (L2_pct_of_PD, energy_pct_of_Tanh)
     "owl": "table",                 # owl points: x_m, y_m, q_des1_deg, q_des2_deg
     "claims": "claims",             # data/claims.yaml
+    "audit": "table",               # the default's claims audit (audit.csv: the family columns of audit v3)
+    "montecarlo_summary": "table",  # statistics summary.csv (median, ci_low, ci_high per scenario x metric)
+    "claim_robustness": "table",    # the reading space's claim_robustness.csv (when the reading space runs)
 })
+#: Figure kinds: the paper's own figures, and the summaries of the audit shown first on the report's pages.
+FIGURE_KINDS = ("paper", "summary")
 
 
 @dataclass(frozen=True)
@@ -49,7 +54,9 @@ class FigureSpec:
     the config keys it reads (dotted paths, ``pdnstudy.keys.select``), so that no
     other change reruns it; ``claims`` the claim-id prefixes whose audit
     rows the report shows beside it; ``paper`` maps each marker to the claim id
-    whose value it draws (nested by panel where a figure has several).
+    whose value it draws (nested by panel where a figure has several); ``optional``
+    the inputs it draws without when the run has none (e.g. the reading space's tables);
+    ``kind`` ``paper`` (a figure of the paper) or ``summary`` (the audit at a glance).
     """
 
     name: str
@@ -60,8 +67,14 @@ class FigureSpec:
     config: tuple[str, ...] = ()
     claims: tuple[str, ...] = ()
     paper: Mapping = field(default_factory=dict)
+    optional: tuple[str, ...] = ()
+    kind: str = "paper"
 
     def __post_init__(self):
+        if self.kind not in FIGURE_KINDS:
+            raise ValueError(f"figure {self.name}: kind {self.kind!r} is not one of {FIGURE_KINDS}")
+        if not set(self.optional) <= set(self.inputs):
+            raise ValueError(f"figure {self.name}: optional inputs {self.optional} are not among its inputs")
         unknown = [i for i in self.inputs if i not in INPUT_KINDS]
         if unknown:
             raise ValueError(f"figure {self.name}: unknown input(s) {unknown}; known: {sorted(INPUT_KINDS)}")
@@ -82,6 +95,11 @@ def _flatten(mapping):
 
 
 _SPECS = (
+    FigureSpec("dashboard_verdicts", "The verdicts at a glance", "0 Verdicts", "summary",
+               inputs=("audit", "claim_robustness"), optional=("claim_robustness",), kind="summary"),
+    FigureSpec("forest_montecarlo_medians", "The paper's Monte Carlo medians against ours", "0 Verdicts",
+               "summary", inputs=("audit", "montecarlo_summary", "claims"),
+               config=("montecarlo.setpoints_deg", "statistics.ci_level"), kind="summary"),
     FigureSpec("fig01a_arm", "Fig. 1a — the two-link arm at {setpoint}", "1 Model", "arm",
                config=("plant.l_m", "regulation.setpoint_deg")),
     FigureSpec("fig01b_workspace", "Fig. 1b — desired positions (training / held-out) and the owl",
@@ -127,6 +145,7 @@ _SPECS = (
 
 FIGURES: Mapping[str, FigureSpec] = MappingProxyType({s.name: s for s in _SPECS})
 FIGURE_NAMES = tuple(FIGURES)
+PAPER_FIGURE_NAMES = tuple(n for n, s in FIGURES.items() if s.kind == "paper")
 FIGURE_TITLES = MappingProxyType({n: s.title for n, s in FIGURES.items()})
 FIGURE_CLAIMS = MappingProxyType({n: s.claims for n, s in FIGURES.items() if s.claims})
 FIGURE_STAGE = MappingProxyType({n: s.category for n, s in FIGURES.items()})

@@ -13,7 +13,7 @@ import pandas as pd
 
 from .audit import COLUMNS as AUDIT_COLUMNS
 from .audit import KIND_VERDICTS, KINDS, counts_line, why_markdown
-from .figures import FIGURE_CLAIMS, FIGURE_TITLES, experiment_of  # figure -> heading, claim-id prefixes shown
+from .figures import FIGURE_CLAIMS, FIGURE_TITLES, FIGURES, experiment_of  # figure -> heading, claim prefixes
 from .io import markdown_table
 
 INTERPRETATIONS = [
@@ -184,10 +184,10 @@ PAGES = {"README.md": "the headline", "audit.md": "every claim by experiment, an
          "figures.md": "each paper figure beside ours, with the claims it shows",
          "sensitivity.md": "the verdicts under each alternative analysis choice",
          "readings.md": "the verdicts across the readings of what the paper leaves open"}
+SUMMARY_FIGURES = {n for n, spec in FIGURES.items() if spec.kind == "summary"}  # on the headline, not figures.md
 HEADLINE_MAX_LINES = 150  # the headline is read in five minutes; the details live on the other pages
 TITLE = "Reproduction report: PD control with RBF-network gains (PDN)"
-DASHBOARD_FIGURES = {"dashboard_verdicts": "The verdicts at a glance",
-                     "forest_montecarlo_medians": "The paper's Monte Carlo medians against ours"}
+DASHBOARD, FOREST = "dashboard_verdicts", "forest_montecarlo_medians"  # summary figures of the registry
 
 
 def _nav(page: str) -> list[str]:
@@ -212,7 +212,7 @@ def render_pages(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: 
                                         settings=settings),
              "audit.md": audit_page(audit, settings),
              "figures.md": figures_page(audit=audit, regulation=regulation, tracking=tracking, rbf_fit=rbf_fit,
-                                        figures=[f for f in figures if f not in DASHBOARD_FIGURES],
+                                        figures=[f for f in figures if f not in SUMMARY_FIGURES],
                                         tables=tables, settings=settings),
              "sensitivity.md": sensitivity_page(sensitivity, variants or {}),
              "readings.md": readings_page(readings)}
@@ -230,16 +230,15 @@ def headline_page(*, audit, sensitivity, run_info, figures, settings) -> list[st
               "Checked on their own line, not counted as results: the paper's numbers against each other "
               "(consistency) and values the study is configured with (setup).", "",
               *[f"- {counts_line(audit, k)}" for k in KINDS if k != "result"], ""]
-    if "dashboard_verdicts" in figures:
-        lines += [f"![{DASHBOARD_FIGURES['dashboard_verdicts']}](figures/dashboard_verdicts.png)", ""]
+    if DASHBOARD in figures:
+        lines += [f"![{FIGURE_TITLES[DASHBOARD]}](figures/{DASHBOARD}.png)", ""]
     flips = sensitivity[sensitivity["flips"] > 0]
     lines += ["## Findings that matter", ""]
     lines += [f"{i}. {t} ([details]({page}))" for i, (page, t) in enumerate(findings_with_pages(audit, settings), 1)]
     lines += ["", f"{len(flips)} of {len(sensitivity)} claims change verdict under at least one alternative "
               "analysis choice ([sensitivity](sensitivity.md)).", ""]
-    if "forest_montecarlo_medians" in figures:
-        lines += [f"## {DASHBOARD_FIGURES['forest_montecarlo_medians']}", "",
-                  f"![{DASHBOARD_FIGURES['forest_montecarlo_medians']}](figures/forest_montecarlo_medians.png)", ""]
+    if FOREST in figures:
+        lines += [f"## {FIGURE_TITLES[FOREST]}", "", f"![{FIGURE_TITLES[FOREST]}](figures/{FOREST}.png)", ""]
     lines += ["## Detail pages", ""]
     lines += [f"- [{p}]({p}): {what}." for p, what in PAGES.items() if p != "README.md"]
     lines += ["- `tables/`: every table as CSV and Markdown (listed in [figures.md](figures.md#tables)); "

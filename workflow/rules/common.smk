@@ -140,6 +140,10 @@ FIGURE_INPUT_PATHS = {
     "tracking_table": default_file("tracking", "table"),
     "owl": default_file("tracking", "owl"),
     "claims": "data/claims.yaml",
+    "audit": default_file("audit", "audit"),
+    "montecarlo_summary": default_file("statistics", "summary"),
+    # the reading space's (an optional input: without the reading space the dashboard draws without it)
+    "claim_robustness": f"results/readings/{READINGS_KEY}/tables/claim_robustness.csv" if READINGS_ON else None,
 }
 # Each figure's config entries travel in a snapshot file (a change shows as a new input, not a params dump).
 FIGURE_CONFIG = {name: snapshot(*spec.config) for name, spec in FIGURES.items()}
@@ -154,7 +158,8 @@ def figure_inputs(wildcards):
     (the figure script's imports, less the other figure families: editing one family reruns its figures)."""
     spec = FIGURES[wildcards.figure]
     others = FAMILY_FILES - {f"src/pdnstudy/plots/{spec.module}.py"}
-    return {**{k: FIGURE_INPUT_PATHS[k] for k in spec.inputs}, "cfg": FIGURE_CONFIG[wildcards.figure],
+    return {**{k: FIGURE_INPUT_PATHS[k] for k in spec.inputs if FIGURE_INPUT_PATHS[k] is not None},
+            "cfg": FIGURE_CONFIG[wildcards.figure],
             "style": "workflow/report/pdnstudy.mplstyle",
             "lib": [f for f in lib("figures") if f not in others]}
 

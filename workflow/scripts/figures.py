@@ -1,4 +1,5 @@
-"""Stage `figure`: one of the paper's figures, ``reports/figures/{figure}.png`` and ``.pdf``.
+"""Stage `figure`: one figure of the registry (the paper's, or a summary of the audit),
+``reports/figures/{figure}.png`` and ``.pdf``.
 
 The registry ``pdnstudy.figures`` names each figure's inputs (read here by their kind), its config
 entries (a config snapshot, ``input.cfg``) and the ``pdnstudy.plots`` function that draws it; paper values are only
@@ -32,7 +33,7 @@ READ = {"table": read_csv, "network": GainNetwork.from_json, "series": SimResult
 def main(sm, log):
     name = sm.wildcards.figure
     check_inputs(sm.input, stage_keys_of(sm.input))  # each stage file is the one its manifest describes
-    data = {k: READ[INPUT_KINDS[k]](getattr(sm.input, k)) for k in FIGURES[name].inputs}
+    data = {k: READ[INPUT_KINDS[k]](getattr(sm.input, k)) for k in FIGURES[name].inputs if k in sm.input.keys()}
     with matplotlib.style.context(str(sm.input.style)):  # the style's savefig/pdf settings apply to saving too
         cfg = json.loads(Path(sm.input.cfg).read_text())
         png, pdf = plots.save(plots.build(name, data, cfg), Path(sm.output.png).with_suffix(""))

@@ -76,7 +76,8 @@ def builder(name: str):
 
 def build(name: str, data: dict, cfg: dict) -> Figure:
     """Draw registry figure ``name`` from loaded inputs ``data`` (every name in its ``inputs``) and ``cfg``."""
-    missing = [k for k in FIGURES[name].inputs if k not in data] if name in FIGURES else []
+    spec = FIGURES.get(name)
+    missing = [k for k in spec.inputs if k not in data and k not in spec.optional] if spec else []
     if missing:
         raise ValueError(f"figure {name} needs the inputs {missing}")
     return builder(name)(data, cfg)
