@@ -37,6 +37,18 @@ def test_dashboard_shows_every_family_under_its_experiment_with_its_verdict_colo
     assert legend == ["reproduced (1)", "partly (1)", "not reproduced (1)"]
 
 
+def test_dashboard_shows_a_cause_by_its_category_and_a_duplicate_as_not_counted():
+    fam = _families()
+    fam.loc[1, "cause"] = "interpretation: the band is not stated (docs/interpretations.md §8)"
+    fam.loc[2, "verdict"] = S.DUPLICATE
+    fig = S.verdict_dashboard(fam, share_of="admissible readings")
+    texts = _texts(fig)
+    assert "interpretation" in texts and not any("§8" in t for t in texts)
+    assert "repeats another family: not counted" in texts
+    assert fig._suptitle.get_text().startswith("The paper's claims, 2 families")
+    assert any("admissible readings" in ax.get_title(loc="left") for ax in fig.axes)
+
+
 def test_dashboard_refuses_missing_columns_and_empty_tables():
     with pytest.raises(ValueError, match="missing columns"):
         S.verdict_dashboard(_families().drop(columns="cause"))

@@ -99,8 +99,9 @@ def dashboard_families(audit: pd.DataFrame, robustness: pd.DataFrame | None = No
         rows.append({"experiment": experiment_of(first["claim_id"]), "family": family,
                      "verdict": first["family_verdict"], "cause": first["cause"],
                      "share_admissible": _mean_of(share, ids), "seed_stability": _mean_of(stable, ids)})
-    out = pd.DataFrame(rows)
-    return out.sort_values("experiment", kind="stable").reset_index(drop=True)
+    out = pd.DataFrame(rows).sort_values("experiment", kind="stable").reset_index(drop=True)
+    out.attrs["share_of"] = share.attrs.get("of", "readings") if share is not None else "readings"
+    return out
 
 
 def _per_claim(table: pd.DataFrame | None, columns) -> pd.Series | None:
@@ -109,7 +110,9 @@ def _per_claim(table: pd.DataFrame | None, columns) -> pd.Series | None:
     column = next((c for c in columns if c in table.columns), None)
     if column is None:
         raise ValueError(f"claim_robustness has none of the columns {list(columns)}")
-    return table.set_index("claim_id")[column].astype(float)
+    values = table.set_index("claim_id")[column].astype(float)
+    values.attrs["of"] = "admissible readings" if column.endswith("_admissible") else "readings"
+    return values
 
 
 def _mean_of(values: pd.Series | None, ids) -> float:

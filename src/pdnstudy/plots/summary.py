@@ -21,6 +21,9 @@ from .style import OURS_LABEL, PAPER_GID, PAPER_LABEL, VERDICT_COLORS, new_figur
 DASHBOARD_COLUMNS = ("experiment", "family", "verdict", "cause", "share_admissible", "seed_stability")
 FOREST_COLUMNS = ("panel", "label", "paper", "paper_low", "paper_high", "ours", "ours_low", "ours_high", "verdict")
 _ROW_IN = 0.19       # height of one family row
+#: A family that repeats another one arithmetically (a pooled value equal to one set-point's): shown, not counted.
+DUPLICATE = "duplicate"
+_FAMILY_COLORS = {**VERDICT_COLORS, DUPLICATE: "#E5E5E5"}
 _HEADER_IN = 0.26    # height of an experiment's header row
 
 
@@ -42,9 +45,11 @@ def _bar(ax, y, share, color):
     ax.text(1.03, y, f"{100 * share:.0f} %", ha="left", va="center", fontsize=6.5)
 
 
-def verdict_dashboard(families: pd.DataFrame, *, title: str | None = None) -> Figure:
+def verdict_dashboard(families: pd.DataFrame, *, share_of: str = "readings", title: str | None = None) -> Figure:
     """The verdict of every claim family at a glance (``families``: ``DASHBOARD_COLUMNS``, one row per
-    family, in the order to show; ``experiment`` groups consecutive rows under a header)."""
+    family, in the order to show; ``experiment`` groups consecutive rows under a header). The cause
+    column shows the cause's category (its text up to the first colon); ``share_of`` names what the
+    share column counts (e.g. "admissible readings")."""
     _check(families, DASHBOARD_COLUMNS, "verdict dashboard")
     rows = []  # (kind, payload): headers and families, top to bottom
     for experiment, group in families.groupby("experiment", sort=False):
@@ -57,7 +62,7 @@ def verdict_dashboard(families: pd.DataFrame, *, title: str | None = None) -> Fi
     n = len(rows)
     for ax, head in zip((ax_name, ax_cause, ax_share, ax_seed),
                         ("claim family — default reading's verdict", "cause (when not reproduced)",
-                         "admissible readings\nthat reproduce it", "same verdict\nover seeds")):
+                         f"{share_of}\nthat reproduce it", "same verdict\nover seeds")):
         ax.set_ylim(n - 0.5, -0.5)
         ax.set_axis_off()
         ax.set_title(head, fontsize=7.5, loc="left", pad=4)
@@ -68,19 +73,21 @@ def verdict_dashboard(families: pd.DataFrame, *, title: str | None = None) -> Fi
         if kind == "header":
             ax_name.text(0.0, y, str(payload), ha="left", va="center", fontsize=7.5, fontweight="bold")
             continue
-        color = VERDICT_COLORS.get(payload.verdict, "#EEEEEE")
+        color = _FAMILY_COLORS.get(payload.verdict, "#FFFFFF")
         ax_name.add_patch(_cell(y, color))
         ax_name.text(0.085, y, str(payload.family), ha="left", va="center", fontsize=6.5)
-        cause = "" if pd.isna(payload.cause) else str(payload.cause)
+        cause = "" if pd.isna(payload.cause) else str(payload.cause).split(":", 1)[0]
+        if payload.verdict == DUPLICATE:
+            cause = "repeats another family: not counted"
         ax_cause.text(0.0, y, cause, ha="left", va="center", fontsize=6.5, color="0.25")
         _bar(ax_share, y, _float(payload.share_admissible), VERDICT_COLORS["reproduced"])
         _bar(ax_seed, y, _float(payload.seed_stability), "0.55")
     counts = families["verdict"].value_counts()
-    handles = [Patch(color=c, label=f"{v} ({counts.get(v, 0)})") for v, c in VERDICT_COLORS.items()
+    handles = [Patch(color=c, label=f"{v} ({counts.get(v, 0)})") for v, c in _FAMILY_COLORS.items()
                if counts.get(v, 0)]
-    fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=7, frameon=False)
-    fig.suptitle(title or f"The paper's claims, {len(families)} families: verdicts of the default reading",
-                 fontsize=9)
+    fig.legend(handles=handles, loc="outside lower center", ncols=3, fontsize=7, frameon=False)
+    counted = int((families["verdict"] != DUPLICATE).sum())
+    fig.suptitle(title or f"The paper's claims, {counted} families: verdicts of the default reading", fontsize=9)
     return fig
 
 
@@ -141,7 +148,8 @@ def build_dashboard_verdicts(data: dict, cfg: dict) -> Figure:
     """The dashboard from the claims audit and, when the reading space ran, its claim robustness."""
     from ..summary import dashboard_families
 
-    return verdict_dashboard(dashboard_families(data["audit"], data.get("claim_robustness")))
+    families = dashboard_families(data["audit"], data.get("claim_robustness"))
+    return verdict_dashboard(families, share_of=families.attrs["share_of"])
 
 
 def build_forest_montecarlo_medians(data: dict, cfg: dict) -> Figure:
