@@ -30,7 +30,7 @@ from helpers_pipeline import (
     stage_file,
     write_yaml,
 )
-from pdnstudy.figures import FIGURE_NAMES
+from pdnstudy.figures import FIGURE_NAMES, SUMMARY_FIGURE_NAMES
 from pdnstudy.layout import STAT_TABLES
 
 pytestmark = [pytest.mark.pipeline, pytest.mark.usefixtures("subprocesses")]
@@ -174,9 +174,11 @@ def test_more_trials_rerun_the_monte_carlo_but_not_the_calibration(completed, tm
     assert plan.rules.isdisjoint({"workspace", "sweep_chunk", "calibrate", "fit_rbf", "regulation"}), plan.jobs
 
 
-def test_statistics_change_does_not_redraw_figures(completed, tmp_path):
+def test_statistics_change_redraws_only_the_summary_figures(completed, tmp_path):
+    """The paper's figures do not read the statistics; the dashboard and the forest plot (the audit's) do."""
     override = write_yaml(tmp_path / "boot.yaml", {"statistics": {"bootstrap_resamples": 300}})
-    assert "figure" not in dry_run(completed, "--configfile", TEST_CONFIG, str(override)).rules
+    plan = dry_run(completed, "--configfile", TEST_CONFIG, str(override))
+    assert sorted(re.findall(r"wildcards: figure=(\w+)", plan.text)) == sorted(SUMMARY_FIGURE_NAMES)
 
 
 def test_touching_a_library_file_without_change_reruns_nothing(completed, tmp_path):
@@ -303,7 +305,8 @@ def test_variants_with_identical_effective_inputs_share_their_outputs(completed,
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(extra))
     assert plan.jobs["statistics"] == 1 and plan.jobs["audit"] == 1, plan.jobs  # one job serves a and b
     assert plan.rules.isdisjoint(UPSTREAM), plan.jobs
-    assert plan.rules == {"statistics", "audit", "sensitivity", "tables", "report_readme", "config_snapshot"}
+    assert plan.rules == {"statistics", "audit", "sensitivity", "tables", "report_readme", "config_snapshot"}, \
+        plan.jobs  # the variants' audits are not the default's: no figure, not even the dashboard, is redrawn
 
 
 def _readings_axes(tmp_path, *axes):
@@ -382,7 +385,7 @@ def test_readings_tables_and_figures_from_the_run(completed):
     assert search["best_score"] >= readings.set_index("reading_id").loc["default", "n_reproduced"]
     for fig in ("figR1_readings_spec_curve", "figR2_readings_axis_effects"):
         assert (completed / TEST_REPORTS / f"figures/{fig}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert "## Reading space" in (completed / TEST_REPORTS / "README.md").read_text()
+    assert "Default reading: " in (completed / TEST_REPORTS / "readings.md").read_text()
 
 
 def test_readings_off_runs_the_default_alone(completed, tmp_path):

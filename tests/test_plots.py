@@ -386,10 +386,12 @@ def test_a_changed_figure_reruns_alone(completed_run, tmp_path):
     import helpers_pipeline as hp
 
     completed = completed_run
-    # more Monte Carlo trials: only the two Monte Carlo figures are redrawn (Fig. 1b reads only the set-points)
+    # more Monte Carlo trials: of the paper's figures only the two Monte Carlo ones are redrawn (Fig. 1b reads
+    # only the set-points), and the summary figures, which show the audit
     override = hp.write_yaml(tmp_path / "trials.yaml", {"montecarlo": {"trials": 8}})
     plan = hp.dry_run(completed, "--configfile", hp.TEST_CONFIG, str(override))
-    assert _figure_jobs(plan) == ["fig05_montecarlo_bands", "fig06_boxplots"]
+    assert _figure_jobs(plan) == sorted(["fig05_montecarlo_bands", "fig06_boxplots",
+                                         "dashboard_verdicts", "forest_montecarlo_medians"])
     # an edit of one figure family's module redraws that figure and nothing upstream
     run = hp.copy_run(completed, tmp_path / "run")
     with open(run / "src/pdnstudy/plots/tracking.py", "a") as fh:

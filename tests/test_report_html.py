@@ -61,7 +61,7 @@ def browser(subprocesses):
 
 def test_the_report_renders_in_a_browser_without_errors(browser, html_report, tmp_path):
     spec = FIGURES[DASHBOARD]
-    view = hb.view_page(html_report, clicks=["Results", spec.category], show=f"{DASHBOARD}.png")
+    view = hb.view_page(html_report, clicks=["Results", spec.category], show=DASHBOARD)  # listed by its label
     for name, png in view.screenshots.items():
         (tmp_path / f"{name}.png").write_bytes(png)
         assert hb.blank_fraction(png) < 0.97, f"the {name} screenshot is blank ({tmp_path / name}.png)"

@@ -96,7 +96,8 @@ def _flatten(mapping):
 
 _SPECS = (
     FigureSpec("dashboard_verdicts", "The verdicts at a glance", "0 Verdicts", "summary",
-               inputs=("audit", "claim_robustness"), optional=("claim_robustness",), kind="summary"),
+               inputs=("audit", "claim_robustness"), optional=("claim_robustness",), config=("readings.run",),
+               kind="summary"),
     FigureSpec("forest_montecarlo_medians", "The paper's Monte Carlo medians against ours", "0 Verdicts",
                "summary", inputs=("audit", "montecarlo_summary", "claims"),
                config=("montecarlo.setpoints_deg", "statistics.ci_level"), kind="summary"),
@@ -146,6 +147,7 @@ _SPECS = (
 FIGURES: Mapping[str, FigureSpec] = MappingProxyType({s.name: s for s in _SPECS})
 FIGURE_NAMES = tuple(FIGURES)
 PAPER_FIGURE_NAMES = tuple(n for n, s in FIGURES.items() if s.kind == "paper")
+SUMMARY_FIGURE_NAMES = tuple(n for n, s in FIGURES.items() if s.kind == "summary")
 FIGURE_TITLES = MappingProxyType({n: s.title for n, s in FIGURES.items()})
 FIGURE_CLAIMS = MappingProxyType({n: s.claims for n, s in FIGURES.items() if s.claims})
 FIGURE_STAGE = MappingProxyType({n: s.category for n, s in FIGURES.items()})

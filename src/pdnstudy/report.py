@@ -13,7 +13,7 @@ import pandas as pd
 
 from .audit import COLUMNS as AUDIT_COLUMNS
 from .audit import KIND_VERDICTS, KINDS, counts_line, why_markdown
-from .figures import FIGURE_CLAIMS, FIGURE_TITLES, FIGURES, experiment_of  # figure -> heading, claim prefixes
+from .figures import FIGURE_CLAIMS, FIGURE_TITLES, SUMMARY_FIGURE_NAMES, experiment_of
 from .io import markdown_table
 
 INTERPRETATIONS = [
@@ -184,7 +184,7 @@ PAGES = {"README.md": "the headline", "audit.md": "every claim by experiment, an
          "figures.md": "each paper figure beside ours, with the claims it shows",
          "sensitivity.md": "the verdicts under each alternative analysis choice",
          "readings.md": "the verdicts across the readings of what the paper leaves open"}
-SUMMARY_FIGURES = {n for n, spec in FIGURES.items() if spec.kind == "summary"}  # on the headline, not figures.md
+SUMMARY_FIGURES = set(SUMMARY_FIGURE_NAMES)  # on the headline, not on figures.md
 HEADLINE_MAX_LINES = 150  # the headline is read in five minutes; the details live on the other pages
 TITLE = "Reproduction report: PD control with RBF-network gains (PDN)"
 DASHBOARD, FOREST = "dashboard_verdicts", "forest_montecarlo_medians"  # summary figures of the registry
