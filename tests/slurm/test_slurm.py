@@ -48,7 +48,7 @@ SLOW_RUNTIME = "1 if attempt == 1 else 60"
 # The plugin waits at most 180 s between two status checks (max_sleep_time in its check_active_jobs), so
 # squeue needs finished jobs kept longer than that: MinJobAge >= 300 s, SLURM's default.
 SQUEUE_MIN_JOB_AGE_S = 300
-SUBMITTED = re.compile(r"Job (\d+) has been submitted with SLURM jobid (\d+) \(log: (\S+)\)")
+SUBMITTED = re.compile(r"Job (\S+) has been submitted with SLURM jobid (\d+) \(log: (\S+)\)")
 
 
 # --- helpers -------------------------------------------------------------------------------------
