@@ -269,3 +269,49 @@ def test_a_job_killed_at_its_time_limit_is_resubmitted(slurm_run):
              if rule == SLOW_RULE and Path(log).parent == Path(killed_log).parent and slurm_id != killed]
     assert len(again) == 1 and scontrol_job(again[0])["JobState"] == "COMPLETED"
     assert minutes(scontrol_job(again[0])["TimeLimit"]) > 1  # the retry got its time back (attempt 2)
+
+
+# --- scancel of a whole run ------------------------------------------------------------------------
+
+def _cancel_the_run_once_a_job_of(rule: str, main: subprocess.Popen, timeout_s: float = 600) -> str:
+    """Wait for a running job of ``rule``, then ``scancel`` every job of its run until the run gives up."""
+    t0, name = time.monotonic(), None
+    while name is None:
+        if main.poll() is not None or time.monotonic() - t0 > timeout_s:
+            raise AssertionError(f"no {rule} job was seen running (run exit code {main.returncode})")
+        rows = subprocess.run(["squeue", "-h", "-t", "RUNNING", "-o", "%j|%k"], capture_output=True,
+                              text=True).stdout.split()
+        name = next((row.split("|")[0] for row in rows if f"rule_{rule}_" in row), None)
+        time.sleep(0.5)
+    while main.poll() is None:  # the profile's retry resubmits a cancelled job: cancel that one too
+        if time.monotonic() - t0 > timeout_s:
+            main.kill()
+            raise AssertionError("the run did not stop after scancel")
+        subprocess.run(["scancel", "--name", name], capture_output=True)
+        time.sleep(1)
+    return name
+
+
+def test_scancel_of_the_whole_run_is_recovered_by_the_same_command(slurm_cluster, tmp_path):
+    """All jobs of a run cancelled mid-way: the run stops; the same command again finishes it, same network."""
+    target = hp.stage_file("rbf", "network")
+    local, root = hp.copy_project(tmp_path / "local"), hp.copy_project(tmp_path / "project")
+    reference = subprocess.Popen([sys.executable, "-m", "snakemake", "--cores", "2", "--configfile", TEST_CONFIG,
+                                  "--", target], cwd=local, env=hp.env(), stdout=subprocess.DEVNULL,
+                                 stderr=subprocess.DEVNULL)
+    cmd = [sys.executable, "-m", "snakemake", "--profile", SLURM_PROFILE, "--configfile", TEST_CONFIG, "--", target]
+    t0 = time.perf_counter()
+    with (tmp_path / "first.log").open("w") as log:
+        first = subprocess.Popen(cmd, cwd=root, env=hp.env(), stdout=log, stderr=subprocess.STDOUT, text=True)
+        name = _cancel_the_run_once_a_job_of("calibrate_chunk", first)
+    out_first = (tmp_path / "first.log").read_text()
+    assert first.returncode != 0 and "CANCELLED" in out_first, out_first[-3000:]
+    assert not (root / target).exists()
+    assert not subprocess.run(["squeue", "-h", "--name", name], capture_output=True, text=True).stdout.strip()
+    second = subprocess.run(cmd, cwd=root, env=hp.env(), text=True, capture_output=True, timeout=hp.RUN_TIMEOUT_S)
+    print(f"\nscancel and recovery: {time.perf_counter() - t0:.0f} s")
+    assert second.returncode == 0, (second.stdout + second.stderr)[-3000:]
+    assert "calibrate_chunk" in second.stdout + second.stderr  # the cancelled jobs ran again
+    assert reference.wait(timeout=hp.RUN_TIMEOUT_S) == 0
+    assert (root / target).read_bytes() == (local / target).read_bytes()
+    assert hp.stray_temp_files(root) == []
