@@ -35,7 +35,7 @@ bash "$cluster" start
 eval "$(bash "$cluster" env)"
 echo "CI: the slurm profile on a one-node SLURM ($(sinfo -h -N -o '%N: %c CPUs, %m MB'))"
 # in the background and waited for, so that an INT/TERM runs the traps at once, not after the tests
-CI=true setsid "${PYTHON:-python}" -m pytest -q -p no:cacheprovider -m slurm tests/slurm &
+CI=true setsid "${PYTHON:-python}" -m pytest -q -p no:cacheprovider -n 0 -m slurm tests/slurm &
 tests_pid=$!
 wait "$tests_pid"
 echo "CI: slurm step wall time $(( $(date +%s) - start )) s"

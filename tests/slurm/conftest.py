@@ -33,7 +33,7 @@ def cluster_problem() -> str | None:
 
 
 @pytest.fixture(scope="session")
-def slurm_cluster():
+def slurm_cluster(subprocesses):
     problem = cluster_problem()
     if problem:
         if os.environ.get("CI") == "true":
