@@ -355,3 +355,10 @@ def test_the_headline_page_is_short():
     t, _ = reading_tables()
     head = RP.render_pages(**render_inputs(), readings={**t, "n_axes": 1, "robust_fraction": 0.9})["README.md"]
     assert head.count("\n") <= RP.HEADLINE_MAX_LINES
+
+
+def test_each_finding_is_one_sentence():
+    """A finding is one sentence with its numbers (the details are a link away)."""
+    for template in RP.FINDINGS:
+        text = re.sub(r"\b(eq|Fig|Section)\. ", "", RP.SEE.sub("", template).split("] ", 1)[-1])
+        assert len(re.split(r"(?<=[.!?])\s+(?=[A-Z])", text.strip())) == 1, template[:80]

@@ -38,59 +38,56 @@ INTERPRETATIONS = [
 # another config never prints a conclusion its own audit contradicts.
 FINDINGS = [
     "[when mc1_ISE_L2_ratio=consistent; mc1_L2_Tanh_median_rms=not reproduced] "
-    "The paper's Monte Carlo \"L2\" is ISE/T over a {mc_horizon_s} s run, not the RMS of eq. (19): its medians give "
-    "ISE/L2 = {mc1_ISE_L2_ratio} and {mcp_ISE_L2_ratio} ({mc1_ISE_L2_ratio:verdict}). Read that way, our Tanh "
-    "median of ISE/T is {mc1_L2_Tanh_median} deg² at {setpoint} (paper {mc1_L2_Tanh_median:paper}: "
-    "{mc1_L2_Tanh_median:verdict} against our bootstrap CI) and {mcp_L2_Tanh_median} deg² pooled (paper "
-    "{mcp_L2_Tanh_median:paper}: {mcp_L2_Tanh_median:verdict}); as an RMS in degrees the same claim is "
-    "{mc1_L2_Tanh_median_rms:verdict} ({mc1_L2_Tanh_median_rms}).",
+    "The paper's Monte Carlo \"L2\" is ISE/T over a {mc_horizon_s} s run, not the RMS of eq. (19) (its medians "
+    "give ISE/L2 = {mc1_ISE_L2_ratio}, {mc1_ISE_L2_ratio:verdict}): read so, Tanh's median is "
+    "{mc1_L2_Tanh_median} deg² at {setpoint} against the paper's {mc1_L2_Tanh_median:paper} "
+    "({mc1_L2_Tanh_median:verdict}), while as an RMS in degrees ({mc1_L2_Tanh_median_rms}) the claim is "
+    "{mc1_L2_Tanh_median_rms:verdict}.",
     "[when reg_tau1_final_vs_gravity=inconsistent in paper] "
-    "The text's steady torque τ1 \"near {reg_tau1_final_PD_PDN:paper} N m\" for PD/PDN contradicts Table 1: at "
-    "rest τ = g(q_d) and g1 at {setpoint} is {reg_tau1_final_vs_gravity} N m ({reg_tau1_final_vs_gravity:verdict}); every simulated "
-    "controller settles there ({reg_tau1_final_PD_PDN}; Tanh {reg_tau1_final_Tanh} N m), so the result claim "
-    "is {reg_tau1_final_PD_PDN:verdict}.",
+    "The text's steady torque τ1 \"near {reg_tau1_final_PD_PDN:paper} N m\" for PD/PDN contradicts Table 1, "
+    "whose gravity term at {setpoint} is {reg_tau1_final_vs_gravity} N m ({reg_tau1_final_vs_gravity:verdict}), "
+    "where every simulated controller settles ({reg_tau1_final_PD_PDN}; Tanh {reg_tau1_final_Tanh} N m), so "
+    "the result claim is {reg_tau1_final_PD_PDN:verdict}.",
     "[when mc1_Ts1_ranking=reproduced; mc1_q1_quickest_PD=not reproduced] "
-    "Paired by plant (the three controllers of a trial share one perturbed plant), PDN settles q1 faster than PD "
-    "in our Monte Carlo ({mc1_Ts1_ranking}; the audit note gives the paper's independent-sample Dunn test beside "
-    "the paired one), so its \"PD ... quickest convergence in the q1 error\" is {mc1_q1_quickest_PD:verdict}. For Ts(q2) the paper's "
-    "\"worst (PDN)\" is {mc1_Ts2_ranking:verdict}: {mc1_Ts2_ranking}.",
+    "Paired by plant (a trial's three controllers share one perturbed plant), PDN settles q1 faster than PD in "
+    "our Monte Carlo ({mc1_Ts1_ranking}), so the paper's \"PD ... quickest convergence in the q1 error\" is "
+    "{mc1_q1_quickest_PD:verdict}.",
     "[when mc1_Ts1_PDN_median=not reproduced] "
-    "Held against our {ci_pct} % bootstrap CIs (widened by the paper's printed precision and a declared margin), "
-    "most of the paper's Monte Carlo medians are not reproduced: PDN's Ts(q1) is {mc1_Ts1_PDN_median} s "
-    "(paper {mc1_Ts1_PDN_median:paper} s), Tanh's ISE {mc1_ISE_Tanh_median} deg² s (paper "
-    "{mc1_ISE_Tanh_median:paper}: {mc1_ISE_Tanh_median:verdict}), Tanh's Ts(q2) {mc1_Ts2_Tanh_median} s (paper "
-    "{mc1_Ts2_Tanh_median:paper}: {mc1_Ts2_Tanh_median:verdict}).",
+    "Most of the paper's Monte Carlo medians lie outside our {ci_pct} % bootstrap CIs (widened by the paper's "
+    "printed precision and a declared margin): PDN's Ts(q1) is {mc1_Ts1_PDN_median} s against the paper's "
+    "{mc1_Ts1_PDN_median:paper} s, Tanh's ISE {mc1_ISE_Tanh_median} deg² s against "
+    "{mc1_ISE_Tanh_median:paper} ({mc1_ISE_Tanh_median:verdict}).",
     "[when mcp_all_settled=not reproduced] "
-    "Not every perturbed plant settles within the {mc_horizon_s} s horizon: pooled over the {n_setpoints} set-points the worst "
-    "controller settles in a fraction {mcp_all_settled} of the trials (paper: every trial converges); the sp1-sp3 "
-    "rows of `tables/robustness.csv` show which set-point fails. Unsettled trials are censored at the horizon "
-    "and ranked last, never dropped.",
+    "Not every perturbed plant settles within the {mc_horizon_s} s horizon: pooled over the {n_setpoints} "
+    "set-points the worst controller settles in a fraction {mcp_all_settled} of the trials (unsettled trials "
+    "are censored at the horizon and ranked last, never dropped).",
     "[when calib_speed=not reproduced] "
-    "The Section 4.1 criteria do not all hold on our calibrated points themselves (`tables/calibration.csv`): "
-    "points with a positive margin to both speed limits, {calib_speed}; to the {overshoot_pct} % overshoot, {calib_overshoot} "
-    "(paper: every gain meets every criterion; ours: {n_points_ws} points).",
+    "The Section 4.1 criteria do not all hold on our stand-in calibration points (`tables/calibration.csv`): "
+    "{calib_speed} have a positive margin to both speed limits and {calib_overshoot} to the {overshoot_pct} % "
+    "overshoot, where the paper says every gain meets every criterion.",
     "[see figures.md] "
     "[when trk_L2_PDN_pct=not reproduced] "
-    "Owl tracking is where the paper claims PDN's advantage, and it does not reproduce on our owl: L2 of PDN "
+    "Owl tracking, where the paper claims PDN's advantage, does not reproduce on our stand-in owl: L2 of PDN "
     "{trk_L2_PDN_pct} % of PD (paper {trk_L2_PDN_pct:paper} %), Tanh {trk_L2_Tanh_pct} % (paper "
-    "{trk_L2_Tanh_pct:paper} %); energy of PDN {trk_energy_PDN_pct} % of Tanh (paper {trk_energy_PDN_pct:paper} %). "
-    "Joint speeds peak at {trk_speeds_near_limits_q1} and {trk_speeds_near_limits_q2} deg/s "
-    "({trk_speeds_near_limits_q1:verdict} against the paper's \"near the saturation limits\"), which suggests "
-    "the paper's owl spanned much more of the workspace than ours (kept inside the region the RBF training "
-    "points cover).",
+    "{trk_L2_Tanh_pct:paper} %), energy of PDN {trk_energy_PDN_pct} % of Tanh (paper "
+    "{trk_energy_PDN_pct:paper} %), with joint speeds peaking at {trk_speeds_near_limits_q1} and "
+    "{trk_speeds_near_limits_q2} deg/s ({trk_speeds_near_limits_q1:verdict} against \"near the saturation "
+    "limits\").",
     "[see figures.md] "
     "[when reg_tau2_peak_PDN=not reproduced] "
     "The Gaussian network does not preserve the calibration criteria between its centres: at {setpoint} the PDN "
-    "gains drive τ2 to {reg_tau2_peak_PDN} N m (limit {tau2_max_Nm} N m, paper {reg_tau2_peak_PDN:paper} N m), and the held-out "
-    "relative error of k_p1 is large with σ1 = {sigma1_deg}° (see Fig. 2 and `tables/rbf_fit.csv`).",
+    "gains drive τ2 to {reg_tau2_peak_PDN} N m (limit {tau2_max_Nm} N m, paper {reg_tau2_peak_PDN:paper} N m), "
+    "with the held-out error of k_p1 large at σ1 = {sigma1_deg}° (Fig. 2, `tables/rbf_fit.csv`).",
     "[when mc1_e2_PD_median=not reproduced; mc1_e1_kw=not reproduced] "
-    "Steady-state errors under perturbed gravity are larger than the paper's: e2(ts) median of PD "
+    "Steady-state errors under perturbed gravity are larger than the paper's: the median e2(ts) of PD is "
     "{mc1_e2_PD_median}° (paper {mc1_e2_PD_median:paper}°), and e1(ts) differs between controllers "
     "({mc1_e1_kw}; paper {mc1_e1_kw:paper}).",
     "[see sensitivity.md] "
-    "Settling-time claims depend on the band: Ts(q2) of Tanh, median {mc1_Ts2_Tanh_median} s, is "
-    "{mc1_Ts2_Tanh_median:verdict} with the default band; *Sensitivity* shows the verdicts under the other bands.",
+    "The settling-time claims depend on the band: Tanh's median Ts(q2) of {mc1_Ts2_Tanh_median} s is "
+    "{mc1_Ts2_Tanh_median:verdict} with the default band, and the sensitivity page gives the verdicts under the "
+    "other bands.",
 ]
+
 
 
 SEE = re.compile(r"^\[see ([\w.]+)\]\s*")
