@@ -13,6 +13,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -251,14 +252,16 @@ def test_interrupted_run_recovers_with_the_readme_command(completed, tmp_path):
     """SIGKILL of Snakemake mid-job leaves a lock and an incomplete output: the message names the one
     command (`snakemake --unlock`), and after it the plain command reruns the job (profile: rerun-incomplete)."""
     run = copy_run(completed, tmp_path / "project")
-    target = stage_file("tracking", "table")
-    cmd = [sys.executable, "-m", "snakemake", "--cores", "1", "--configfile", TEST_CONFIG, "--forcerun", "tracking",
-           "--", target]
+    # a script job (its own process, seconds of imports and simulation), not a run: job that may end in
+    # the fraction of a second between its start and the kill
+    target = str(Path(stage_file("calibration_sweep", "sweep")).parent / "chunks" / "0.npz")
+    cmd = [sys.executable, "-m", "snakemake", "--cores", "1", "--configfile", TEST_CONFIG, "--forcerun",
+           "sweep_chunk", "--", target]
     proc = subprocess.Popen(cmd, cwd=run, env=hp.env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             start_new_session=True)
     deadline = time.time() + 120
     for line in proc.stdout:
-        if "rule tracking:" in line or time.time() > deadline:
+        if "rule sweep_chunk:" in line or time.time() > deadline:
             break
     time.sleep(0.3)  # the job has started (its output is marked incomplete), its script is still importing
     os.killpg(proc.pid, signal.SIGKILL)
@@ -270,7 +273,7 @@ def test_interrupted_run_recovers_with_the_readme_command(completed, tmp_path):
     assert "snakemake --unlock" in hp.output(locked)
     hp.check(snakemake(run, "--unlock", "--configfile", TEST_CONFIG), "snakemake --unlock")
     resumed = hp.check(snakemake(run, "--cores", "2", "--configfile", TEST_CONFIG, "--", target), "resumed run")
-    assert "tracking" in hp.parse_plan(hp.output(resumed)).rules
+    assert "sweep_chunk" in hp.parse_plan(hp.output(resumed)).rules
     assert (run / target).read_bytes() == (completed / target).read_bytes()
 
 
