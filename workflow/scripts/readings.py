@@ -1,6 +1,7 @@
 """Stage `readings`: the reading space's tables and figures from every reading's audit.
 
-``reports/tables/readings.csv``, ``claim_robustness.csv``, ``joint_inconsistency.csv``,
+Under ``results/readings/<key>/`` (copied to the reports folder by the rule ``readings``):
+``tables/readings.csv``, ``claim_robustness.csv``, ``joint_inconsistency.csv``,
 ``refutations.csv`` (``pdnstudy.readings.report_tables``), ``readings_search.csv`` (the search for the
 best-fitting reading, one row), ``best_reading_audit.csv`` (that reading's whole audit) and the figures
 ``figR1_readings_spec_curve`` (specification curve) and ``figR2_readings_axis_effects`` (axis effects).
