@@ -399,3 +399,9 @@ def test_a_changed_figure_reruns_alone(completed_run, tmp_path):
     plan = hp.dry_run(run, "--configfile", hp.TEST_CONFIG)
     assert _figure_jobs(plan) == ["fig08_tracking"]
     assert plan.rules <= {"figure", "report_readme", "all"}, plan.jobs
+    # the summary figures' family, imported by name (not by the figure script), is their input too
+    summary = hp.copy_run(completed, tmp_path / "summary")
+    with open(summary / "src/pdnstudy/plots/summary.py", "a") as fh:
+        fh.write("\n# edited by tests/test_plots.py\n")
+    assert _figure_jobs(hp.dry_run(summary, "--configfile", hp.TEST_CONFIG)) == [
+        "dashboard_verdicts", "forest_montecarlo_medians"]

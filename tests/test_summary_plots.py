@@ -126,7 +126,7 @@ def test_forest_rows_are_the_printed_medians_once_each_with_our_row_and_verdict(
     assert (a["paper"], a["paper_low"], a["paper_high"]) == (0.773, 0.768, 0.779)
     assert (a["ours"], a["ours_low"], a["ours_high"]) == (0.84, 0.83, 0.85)
     assert a["label"] == "PDN (−40°, 120°)" and a["panel"] == "Ts(q1) [s]" and a["verdict"] == "not reproduced"
-    assert b["label"] == "Tanh pooled (2 set-points)" and np.isnan(b["paper_low"]) and b["ours"] == 1.145
+    assert b["label"] == "Tanh pooled" and np.isnan(b["paper_low"]) and b["ours"] == 1.145
 
 
 def test_forest_rows_refuse_an_ambiguous_table_row():
@@ -172,3 +172,11 @@ def test_dashboard_families_prefer_admissible_readings_and_refuse_an_old_audit()
     assert R.dashboard_families(_audit_v3(), rob).iloc[0]["share_admissible"] == pytest.approx(0.1)
     with pytest.raises(ValueError, match="audit v3"):
         R.dashboard_families(_audit_v3().drop(columns="family_verdict"))
+
+
+def test_forest_title_counts_the_trials_of_one_set_point_not_the_pooled_ones():
+    summary = _summary().assign(n=[200, 200, 400, 400])  # pooled over 2 set-points: twice the trials
+    audit = pd.DataFrame({"claim_id": ["a", "b"], "verdict": ["not reproduced", "partly"]})
+    cfg = {"montecarlo": {"setpoints_deg": SETPOINTS}, "statistics": {"ci_level": 0.95}}
+    fig = S.build_forest_montecarlo_medians({"claims": _claims(), "montecarlo_summary": summary, "audit": audit}, cfg)
+    assert "(200 trials per controller and set-point; pooled: 2 set-points)" in fig._suptitle.get_text()

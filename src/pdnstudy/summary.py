@@ -26,7 +26,7 @@ METRIC_PANELS = {"Ts1_s": "Ts(q1) [s]", "Ts2_s": "Ts(q2) [s]", "e1_final_deg": "
 def scenario_label(scenario: str, setpoints_deg: Sequence[Sequence[float]]) -> str:
     """``single``/``sp<i>`` -> the set-point ``(q1°, q2°)``; ``pooled`` -> ``pooled``."""
     if scenario == "pooled":
-        return f"pooled ({len(setpoints_deg)} set-points)"
+        return "pooled"
     i = 0 if scenario == "single" else int(scenario.removeprefix("sp")) - 1
     q1, q2 = setpoints_deg[i]
     return f"({q1:g}°, {q2:g}°)".replace("-", "−")

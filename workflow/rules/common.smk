@@ -155,13 +155,15 @@ FAMILY_FILES = {f"src/pdnstudy/plots/{spec.module}.py" for spec in FIGURES.value
 
 def figure_inputs(wildcards):
     """What one figure reads (its registry entry's inputs), its config entries, its style, and its code
-    (the figure script's imports, less the other figure families: editing one family reruns its figures)."""
+    (the figure script's imports and its own family's, which the script imports by name, less the other
+    figure families: editing one family reruns its figures)."""
     spec = FIGURES[wildcards.figure]
-    others = FAMILY_FILES - {f"src/pdnstudy/plots/{spec.module}.py"}
+    own = f"src/pdnstudy/plots/{spec.module}.py"
+    code = {*lib("figures"), own, *script_deps(own, root=ROOT)}
     return {**{k: FIGURE_INPUT_PATHS[k] for k in spec.inputs if FIGURE_INPUT_PATHS[k] is not None},
             "cfg": FIGURE_CONFIG[wildcards.figure],
             "style": "workflow/report/pdnstudy.mplstyle",
-            "lib": [f for f in lib("figures") if f not in others]}
+            "lib": sorted(code - (FAMILY_FILES - {own}))}
 
 
 def figure_caption(wildcards):

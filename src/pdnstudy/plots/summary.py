@@ -112,6 +112,7 @@ def forest(rows: pd.DataFrame, *, ci_pct: float, title: str | None = None) -> Fi
     panels = list(dict.fromkeys(rows["panel"]))
     heights = [max(len(rows[rows["panel"] == p]), 1) for p in panels]
     fig = new_figure(0.3 * sum(heights) + 0.45 * len(panels) + 0.9)
+    fig.get_layout_engine().set(w_pad=0.12)  # room for the row labels at any dpi (the default pad is a few px)
     grid = fig.add_gridspec(len(panels), 1, height_ratios=heights)
     for i, panel in enumerate(panels):
         ax = fig.add_subplot(grid[i, 0])
@@ -158,6 +159,9 @@ def build_forest_montecarlo_medians(data: dict, cfg: dict) -> Figure:
 
     rows = forest_rows(data["claims"], data["montecarlo_summary"], data["audit"],
                        cfg["montecarlo"]["setpoints_deg"])
-    n = int(data["montecarlo_summary"]["n"].max())
+    summary = data["montecarlo_summary"]
+    n = int(summary.loc[summary["scenario"] != "pooled", "n"].max())
+    n_sp = len(cfg["montecarlo"]["setpoints_deg"])
     return forest(rows, ci_pct=100 * cfg["statistics"]["ci_level"],
-                  title=f"Monte Carlo medians: the paper's against ours ({n} trials per controller and set-point)")
+                  title=f"Monte Carlo medians: the paper's against ours\n({n} trials per controller and set-point; "
+                        f"pooled: {n_sp} set-points)")
