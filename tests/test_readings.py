@@ -244,10 +244,10 @@ REP, PART, NOT, NC = "reproduced", "partly", "not reproduced", "not checkable"
 def test_verdict_counts_and_kind():
     a = audit({"a": REP, "b": PART, "c": NOT, "d": REP, "k": "consistent"},
               kinds={"k": "consistency", "d": None})
-    assert R.verdict_counts(a) == {"n_result": 4, "n_reproduced": 2, "n_partly": 1, "n_not_reproduced": 1,
+    assert R.result_counts(a) == {"n_result": 4, "n_reproduced": 2, "n_partly": 1, "n_not_reproduced": 1,
                                    "n_not_checkable": 0}
     no_kind = audit({"a": REP, "b": NC})
-    assert R.verdict_counts(no_kind)["n_result"] == 2 and R.score(no_kind) == 1
+    assert R.result_counts(no_kind)["n_result"] == 2 and R.score(no_kind) == 1
 
 
 @pytest.fixture
@@ -375,14 +375,14 @@ def test_coordinate_ascent_finds_the_optimum_of_a_separable_score():
     start = {"x0": 0, "x1": 3, "x2": 2}
     known = {R.reading_id(space, start): evaluate(start)}
     calls.clear()
-    res = R.coordinate_ascent(space, start, evaluate, known=known, max_rounds=10)
+    res = R.hill_climb(space, start, evaluate, known=known, max_rounds=10)
     assert res["best"] == target and res["score"] == 30
     assert res["start_score"] == 30 - (2 + 2 * 2 + 3 * 2)
     assert len(calls) == len(set(calls))                                 # nothing evaluated twice
     assert R.reading_id(space, start) not in calls                       # the known audit was reused
     assert res["path"][0] == res["start_id"] and res["path"][-1] == res["best_id"]
     assert res["rounds"] == 2 and res["converged"]                       # one round of moves, one to confirm
-    limited = R.coordinate_ascent(space, start, evaluate, known=known, max_rounds=1)
+    limited = R.hill_climb(space, start, evaluate, known=known, max_rounds=1)
     assert limited["rounds"] == 1 and not limited["converged"]           # moved in its only round
     assert set(res["audits"]) == set(res["evaluated"])
 
@@ -394,13 +394,13 @@ def test_coordinate_ascent_stops_at_a_coordinatewise_optimum():
     def evaluate(reading):
         return _audit_with_score({(0, 0): 10, (1, 0): 5, (0, 1): 5, (1, 1): 20}[(reading["x0"], reading["x1"])])
 
-    res = R.coordinate_ascent(space, {"x0": 0, "x1": 0}, evaluate, max_rounds=10)
+    res = R.hill_climb(space, {"x0": 0, "x1": 0}, evaluate, max_rounds=10)
     assert res["best"] == {"x0": 0, "x1": 0} and res["score"] == 10 and res["rounds"] == 1
     # axes are visited in file order: from (1, 0), x0 moves back to (0, 0) first and stays there
-    res = R.coordinate_ascent(space, {"x0": 1, "x1": 0}, evaluate, max_rounds=10)
+    res = R.hill_climb(space, {"x0": 1, "x1": 0}, evaluate, max_rounds=10)
     assert res["best"] == {"x0": 0, "x1": 0} and res["path"] == [res["start_id"], "default"]
     # from (0, 1), x0 reaches the optimum (1, 1)
-    res = R.coordinate_ascent(space, {"x0": 0, "x1": 1}, evaluate, max_rounds=10)
+    res = R.hill_climb(space, {"x0": 0, "x1": 1}, evaluate, max_rounds=10)
     assert res["best"] == {"x0": 1, "x1": 1} and res["score"] == 20
 
 
@@ -437,7 +437,7 @@ def test_search_frontier_replays_the_search_batch_by_batch(method):
                                  + 3 * (reading["x0"] == 1 and reading["x1"] == 3))
 
     start = {"x0": 0, "x1": 0, "x2": 2, "x3": 0}
-    direct = R.coordinate_ascent(space, start, evaluate, method=method, max_rounds=10)
+    direct = R.hill_climb(space, start, evaluate, method=method, max_rounds=10)
     audits, batches = {}, 0
     while True:
         to_run, result = R.search_frontier(space, start, audits, method=method, max_rounds=10)
@@ -454,7 +454,7 @@ def test_search_frontier_replays_the_search_batch_by_batch(method):
         assert batches == 1 + len(result["path"])
         assert len(R.neighbours(space, start)) == 2 + 3 + 2 + 1
     with pytest.raises(R.ReadingsError, match="method"):
-        R.coordinate_ascent(space, start, evaluate, method="annealing", max_rounds=10)
+        R.hill_climb(space, start, evaluate, method="annealing", max_rounds=10)
 
 
 def test_best_reading_is_the_first_of_the_top_scores():

@@ -17,7 +17,7 @@ Pure functions, no file paths and no simulation:
   a stable id that depends only on the reading's non-default choices;
 * :func:`design`: the default, every axis one at a time around it, and a seeded sample of the
   full factorial (deduplicated);
-* :func:`coordinate_ascent`: the documented search for the best-fitting reading;
+* :func:`hill_climb`: the documented search for the best-fitting reading;
 * :func:`readings_table`, :func:`claim_robustness`, :func:`joint_inconsistency`,
   :func:`refutations`: the report tables.
 
@@ -39,6 +39,7 @@ from collections.abc import Callable, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
+from .audit import KIND_VERDICTS, verdict_counts
 from .checks import check_config, schema_errors
 from .config import ConfigError, deep_merge
 
@@ -55,7 +56,7 @@ __all__ = [
     "canonical_reading",
     "changed_keys",
     "claim_robustness",
-    "coordinate_ascent",
+    "hill_climb",
     "design",
     "design_table",
     "full_reading",
@@ -72,16 +73,17 @@ __all__ = [
     "refuted_by",
     "report_tables",
     "result_claims",
+    "result_counts",
     "score",
     "search_frontier",
     "validate_readings",
-    "verdict_counts",
     "verdict_matrix",
 ]
 
 READINGS_STREAM = 4  # spawn-key entry reserved for the sample of the reading space
 DEFAULT_READING_ID = "default"
-RESULT_VERDICTS = ("reproduced", "partly", "not reproduced", "not checkable")
+#: The verdicts a result claim can get (``audit.KIND_VERDICTS``), then ``not checkable``.
+RESULT_VERDICTS = (*KIND_VERDICTS["result"], "not checkable")
 #: Order of result verdicts, best first, for "the best verdict any reading gives".
 VERDICT_RANK = {"reproduced": 3, "partly": 2, "not reproduced": 1, "not checkable": 0}
 ROBUST, DEPENDS = "robust", "depends on reading"
@@ -362,19 +364,18 @@ def result_claims(audit: pd.DataFrame) -> pd.DataFrame:
     return audit[kind == "result"]
 
 
-def verdict_counts(audit: pd.DataFrame) -> dict[str, int]:
-    """Counts of the result verdicts: ``n_result``, ``n_reproduced``, ``n_partly``, ``n_not_reproduced``,
-    ``n_not_checkable``."""
-    v = result_claims(audit)["verdict"].value_counts()
-    out = {"n_result": len(result_claims(audit))}
-    for name in RESULT_VERDICTS:
-        out["n_" + name.replace(" ", "_")] = int(v.get(name, 0))
-    return out
+def result_counts(audit: pd.DataFrame) -> dict[str, int]:
+    """One reading's result verdicts as the columns of the reading tables: ``n_result``, then
+    ``n_reproduced``, ``n_partly``, ``n_not_reproduced``, ``n_not_checkable`` (``audit.verdict_counts``
+    of its result claims)."""
+    res = result_claims(audit).assign(kind="result")
+    counts = verdict_counts(res, "result")
+    return {"n_result": len(res), **{"n_" + v.replace(" ", "_"): n for v, n in counts.items()}}
 
 
 def score(audit: pd.DataFrame) -> int:
     """Fit of a reading to the paper: the number of ``result`` claims it reproduces."""
-    return verdict_counts(audit)["n_reproduced"]
+    return result_counts(audit)["n_reproduced"]
 
 
 SEARCH_METHODS = ("coordinate", "steepest")
@@ -398,18 +399,19 @@ def neighbours(space: dict, reading: Mapping[str, int], axis: str | None = None)
 
 def _ascent(space: dict, start: Mapping[str, int], scores: Callable[[list[dict]], list[int]], method: str,
             max_rounds: int) -> dict:
-    """The search itself; ``scores(batch)`` scores a batch of readings (or raises ``_Pending``)."""
+    """The search itself; ``scores(readings)`` scores a list of readings (or raises ``_Pending``). A round
+    moves along each axis in turn (``coordinate``) or to the best neighbour over all axes (``steepest``)."""
     if method not in SEARCH_METHODS:
         raise ReadingsError(f"unknown search method {method!r}; expected one of {SEARCH_METHODS}")
     current = canonical_reading(space, start)
     cur = scores([current])[0]
     start_id, start_score = reading_id(space, current), cur
     path, rounds = [start_id], 0
-    batches = [[a["id"]] for a in space["axes"]] if method == "coordinate" else [None]
+    moves = [a["id"] for a in space["axes"]] if method == "coordinate" else [None]  # the axis moved, or any
     for rounds in range(1, max_rounds + 1):  # noqa: B007 (the number of rounds run is returned)
         moved = False
-        for batch in batches:
-            cand = neighbours(space, current, batch[0] if batch else None)
+        for axis in moves:
+            cand = neighbours(space, current, axis)
             got = scores(cand)
             if got and max(got) > cur:                      # strict: ties keep the current reading
                 k = int(np.argmax(got))                     # first best in file order
@@ -421,7 +423,7 @@ def _ascent(space: dict, start: Mapping[str, int], scores: Callable[[list[dict]]
             "start_score": start_score, "rounds": rounds, "path": path, "converged": not moved}
 
 
-def coordinate_ascent(space: dict, start: Mapping[str, int], evaluate: Callable[[dict], pd.DataFrame], *,
+def hill_climb(space: dict, start: Mapping[str, int], evaluate: Callable[[dict], pd.DataFrame], *,
                       max_rounds: int, known: Mapping[str, pd.DataFrame] | None = None,
                       method: str = "coordinate") -> dict:
     """Search for the best-fitting reading, the one whose audit reproduces most result claims
@@ -463,13 +465,13 @@ def coordinate_ascent(space: dict, start: Mapping[str, int], evaluate: Callable[
 
 def search_frontier(space: dict, start: Mapping[str, int], audits: Mapping[str, pd.DataFrame], *,
                     max_rounds: int, method: str) -> tuple[list[dict], dict | None]:
-    """The search of :func:`coordinate_ascent` replayed on the audits run so far.
+    """The search of :func:`hill_climb` replayed on the audits run so far.
 
     Returns ``(to_run, result)``: the readings whose audits the search needs next (one batch:
     all neighbours for ``steepest``, one axis's values for ``coordinate``) and ``None``; or
-    ``([], result)`` once the search is complete (``result`` as :func:`coordinate_ascent`
+    ``([], result)`` once the search is complete (``result`` as :func:`hill_climb`
     returns it, without ``audits``). A workflow loops: run ``to_run``, add their audits, call
-    again; with the same audits it gives the same answer as :func:`coordinate_ascent`.
+    again; with the same audits it gives the same answer as :func:`hill_climb`.
     """
     evaluated: dict[str, int] = {}
 
@@ -518,7 +520,7 @@ def readings_table(space: dict, rows: Sequence[dict], audits: Mapping[str, pd.Da
     then ``role``, ``label`` and ``refuted_by`` (check ids, ``;``-joined). Readings without an
     audit are left out."""
     base = design_table(space, [r for r in rows if r["reading_id"] in audits])
-    counts = pd.DataFrame([verdict_counts(audits[rid]) for rid in base["reading_id"]])
+    counts = pd.DataFrame([result_counts(audits[rid]) for rid in base["reading_id"]])
     refuted = refuted or {}
     out = pd.concat([base[["reading_id", *axis_ids(space)]], counts, base[["role", "label"]]], axis=1)
     out["refuted_by"] = [";".join(refuted.get(rid, ())) for rid in out["reading_id"]]

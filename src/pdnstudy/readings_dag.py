@@ -41,8 +41,7 @@ def load_space(path, axes: Sequence[str]) -> dict:
 
 def read_row_audits(rows: Sequence[Mapping]) -> dict:
     """``{reading_id: audit}`` of the rows (``{"reading_id", "audit_key", ...}``), each audit read from
-    ``results/audit/<key>/audit.csv`` after checking it against its manifest (a job's inputs are these
-    files or the markers of the batches that wrote them)."""
+    ``results/audit/<key>/audit.csv`` after checking it against its manifest."""
     from .io import read_csv
     from .layout import stage_path
     from .verify import check_inputs
@@ -94,7 +93,7 @@ def reading_records(cfg: dict, space: dict, rows: Sequence[Mapping]) -> dict[str
 
 def added_stage_keys(records: Mapping[str, Mapping[str, Mapping]], baseline: str = "default") -> set:
     """The ``(stage, key)`` pairs the readings other than ``baseline`` need beyond the baseline's: each runs
-    once (its jobs, or its part of a batch), however many readings share it."""
+    once (its jobs), however many readings share it."""
     base = {(s, rec["key"]) for s, rec in records[baseline].items()}
     return {(s, rec["key"]) for rid, r in records.items() if rid != baseline for s, rec in r.items()} - base
 

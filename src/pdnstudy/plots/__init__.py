@@ -54,7 +54,7 @@ from .style import (
     TRAIN_STYLE,
     controller_style,
     num,
-    setpoint_text,
+    setpoint_mathtext,
 )
 from .tracking import fig08_tracking
 
@@ -62,7 +62,7 @@ __all__ = [
     "CONTROLLER_STYLE", "DEG", "FIG06_METRICS", "HELDOUT_STYLE", "JOINT_STYLE", "LIMIT_STYLE", "OURS_LABEL",
     "PAPER_GID", "PAPER_LABEL", "TRAIN_STYLE", "build", "builder", "controller_style", "fig01a_arm",
     "fig01b_workspace", "fig02_gains", "fig03_regulation", "fig04_torques_speeds", "fig05_montecarlo_bands",
-    "fig06_boxplots", "fig07_disturbance", "fig08_tracking", "num", "pct_bars", "save", "setpoint_text",
+    "fig06_boxplots", "fig07_disturbance", "fig08_tracking", "num", "pct_bars", "save", "setpoint_mathtext",
     "settle_layout",
 ]
 

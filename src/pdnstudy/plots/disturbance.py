@@ -9,7 +9,7 @@ from matplotlib.patches import Patch, Rectangle
 from ..experiments import CONTROLLERS
 from ..figures import FIGURES, paper_range
 from .panels import check_series, controller_legend, empty_side, time_xlim, zoom_inset
-from .style import DEG, PAPER_GID, controller_style, new_figure, num, setpoint_text
+from .style import DEG, PAPER_GID, controller_style, new_figure, num, setpoint_mathtext
 
 
 def fig07_disturbance(t, err_deg, pulse_start, pulse_end, *, controllers=CONTROLLERS, pulse_label=None,
@@ -72,5 +72,5 @@ def build_fig07_disturbance(data: dict, cfg: dict) -> Figure:
     return fig07_disturbance(
         dist.t_s, dist.err_deg, d["start_s"], d["start_s"] + d["duration_s"],
         pulse_label=f"{d['torque_Nm']:g} N m, {d['duration_s']:g} s pulse at joint {d['joint']}",
-        title=f"Disturbance rejection, {setpoint_text(d['setpoint_deg'])}",
+        title=f"Disturbance rejection, {setpoint_mathtext(d['setpoint_deg'])}",
         paper_q2_range_deg=paper_range(data["claims"], FIGURES["fig07_disturbance"].paper["q2_dip"]))

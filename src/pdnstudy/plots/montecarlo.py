@@ -12,7 +12,7 @@ from matplotlib.patches import Patch
 from ..experiments import CONTROLLERS
 from ..figures import FIGURES, paper_values
 from .panels import check_series, empty_side, time_xlim, zoom_inset
-from .style import DEG, OURS_LABEL, PAPER_GID, controller_style, new_figure, setpoint_text
+from .style import DEG, OURS_LABEL, PAPER_GID, controller_style, new_figure, setpoint_mathtext
 
 log = logging.getLogger(__name__)
 
@@ -56,7 +56,7 @@ def fig05_montecarlo_bands(t, nominal_err_deg, mean_deg, sd_deg, *, controllers=
                Line2D([], [], color="0.45", linewidth=1.0, label="Monte Carlo mean (controller colour)"),
                Patch(facecolor="0.45", alpha=0.35, label=f"mean ± 1 sd{n_txt}")]
     fig.legend(handles=handles, loc="outside lower center", ncol=3)
-    sp = f", {setpoint_text(setpoint_deg)}" if setpoint_deg is not None else ""
+    sp = f", {setpoint_mathtext(setpoint_deg)}" if setpoint_deg is not None else ""
     fig.suptitle(f"Monte Carlo robustness under parametric uncertainty{sp}")
     return fig
 
@@ -138,7 +138,7 @@ def build_fig06_boxplots(data: dict, cfg: dict) -> Figure:
     trials = data["trials"]
     single = trials[trials["setpoint_index"] == 0]
     n_per = single.groupby("controller").size()
-    title = (f"Boxplots of robustness metrics, {setpoint_text(mc['setpoints_deg'][0])}\n"
+    title = (f"Boxplots of robustness metrics, {setpoint_mathtext(mc['setpoints_deg'][0])}\n"
              f"±{100 * mc['rel_bound']:g} % parametric uncertainty, {int(n_per.min())} Monte Carlo trials per "
              "controller")
     return fig06_boxplots(single, paper_values(data["claims"], FIGURES["fig06_boxplots"].paper), title=title)

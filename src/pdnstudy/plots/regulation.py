@@ -9,7 +9,7 @@ from matplotlib.lines import Line2D
 from ..experiments import CONTROLLERS
 from ..figures import FIGURES, paper_values
 from .panels import bar_legend_handles, check_series, controller_legend, pct_bars, time_xlim
-from .style import CONTROLLER_STYLE, DEG, LIMIT_STYLE, PAPER_GID, controller_style, new_figure, setpoint_text
+from .style import CONTROLLER_STYLE, DEG, LIMIT_STYLE, PAPER_GID, controller_style, new_figure, setpoint_mathtext
 
 
 def fig03_regulation(t, err_deg, table_df, paper_pct, *, setpoint_deg=None, controllers=CONTROLLERS) -> Figure:
@@ -33,7 +33,7 @@ def fig03_regulation(t, err_deg, table_df, paper_pct, *, setpoint_deg=None, cont
     axd["bar"].set_title("(b) Comparison of $L_2$ norms")
     controller_legend(fig, controllers, bar_legend_handles(with_paper))
     if setpoint_deg is not None:
-        fig.suptitle(f"Responses for {setpoint_text(setpoint_deg)}")
+        fig.suptitle(f"Responses for {setpoint_mathtext(setpoint_deg)}")
     return fig
 
 
@@ -83,7 +83,7 @@ def fig04_torques_speeds(t, tau, qdot_dps, tau_max, qdot_max, *, setpoint_deg=No
                             markeredgewidth=0.6, linestyle="none", label="paper: initial/peak torque"))
     controller_legend(fig, controllers, extra)
     if setpoint_deg is not None:
-        fig.suptitle(f"Responses for {setpoint_text(setpoint_deg)}")
+        fig.suptitle(f"Responses for {setpoint_mathtext(setpoint_deg)}")
     return fig
 
 

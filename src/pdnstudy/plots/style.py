@@ -51,7 +51,7 @@ def num(v, fmt="g") -> str:
     return format(float(v), fmt).replace("-", "−")
 
 
-def setpoint_text(setpoint_deg) -> str:
+def setpoint_mathtext(setpoint_deg) -> str:
     """``q_d1 = −40°, q_d2 = 120°`` (mathtext)."""
     q1, q2 = (float(v) for v in setpoint_deg)
     return f"$q_{{d1}}$ = {num(q1)}°, $q_{{d2}}$ = {num(q2)}°"
