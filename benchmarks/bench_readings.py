@@ -15,6 +15,11 @@ of the readings' (reading, stage) pairs that no job of their own serves, counted
 (``pdnstudy.readings_dag``) of every reading run. The marginal cost per reading is
 (wall_s − default_wall_s) / (readings − 1).
 
+Per stage (rule), for each run: the jobs Snakemake finished (its log) and the seconds their bodies took
+(first to last line of each job's log; process start-up, imports and Snakemake's own scheduling are the
+rest of wall × cores). The table is printed and written to ``benchmarks/results/bench_readings.csv``
+(git-ignored). ``--from-run DIR`` prints it for a run already made in DIR (no new run).
+
 The last line printed is machine-readable:
 ``RESULT readings=<int> wall_s=<float> default_wall_s=<float> reused_stage_fraction=<float>``
 """
@@ -22,7 +27,10 @@ The last line printed is machine-readable:
 from __future__ import annotations
 
 import argparse
+import collections
+import datetime
 import json
+import re
 import resource
 import shutil
 import subprocess
@@ -69,6 +77,47 @@ def overrides(sets: list[str]) -> dict:
     return out
 
 
+_STAMP = re.compile(r"^(\d{4}-\d\d-\d\d \d\d:\d\d:\d\d,\d{3}) ")
+_FINISHED = re.compile(r"Finished jobid: \d+ \(Rule: (\w+)\)")
+
+
+def _body_s(log: Path) -> float | None:
+    """Seconds from a job log's first to its last time-stamped line (``pdnstudy.stages.job.job_log``)."""
+    stamps = [m.group(1) for line in log.read_text(errors="replace").splitlines() if (m := _STAMP.match(line))]
+    if not stamps:
+        return None
+    t0, t1 = (datetime.datetime.strptime(t, "%Y-%m-%d %H:%M:%S,%f") for t in (stamps[0], stamps[-1]))
+    return (t1 - t0).total_seconds()
+
+
+def stage_breakdown(root: Path) -> list[dict]:
+    """One row per rule of the run in ``root``: ``jobs`` (finished, from Snakemake's newest log),
+    ``body_s`` (the job logs' seconds under ``logs/<rule>/``), sorted by ``body_s``, largest first."""
+    logs = sorted((root / ".snakemake/log").glob("*.snakemake.log"))
+    jobs = collections.Counter(_FINISHED.findall(logs[-1].read_text())) if logs else collections.Counter()
+    body = collections.Counter()
+    for f in (root / "logs").rglob("*.log"):
+        rule = f.relative_to(root / "logs").parts[0].removesuffix(".log")
+        if (t := _body_s(f)) is not None:
+            body[rule] += t
+    rows = [{"rule": r, "jobs": jobs.get(r, 0), "body_s": round(body.get(r, 0.0), 1)} for r in set(jobs) | set(body)
+            if jobs.get(r) or body.get(r)]  # a log folder named otherwise than its rule, with one line per job
+    return sorted(rows, key=lambda r: (-r["body_s"], r["rule"]))
+
+
+def print_breakdown(title: str, rows: list[dict]) -> None:
+    print(f"{title}: jobs and job-body seconds per rule")
+    for r in rows:
+        print(f"  {r['rule']:<22}{r['jobs']:>6} jobs{r['body_s']:>9.1f} s")
+
+
+def write_breakdown(path: Path, runs: dict[str, list[dict]]) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    lines = ["run,rule,jobs,body_s"] + [f"{run},{r['rule']},{r['jobs']},{r['body_s']}" for run, rows in runs.items()
+                                        for r in rows]
+    path.write_text("\n".join(lines) + "\n")
+
+
 def _children_cpu_s() -> float:
     ru = resource.getrusage(resource.RUSAGE_CHILDREN)
     return ru.ru_utime + ru.ru_stime
@@ -91,7 +140,11 @@ def main() -> None:
     ap.add_argument("--set", action="append", default=[], help="dotted.key=value overrides, e.g. readings.n_sample=16")
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument("--keep", action="store_true", help="keep the temporary copies")
+    ap.add_argument("--from-run", type=Path, help="print the per-rule breakdown of a run made in this folder")
     a = ap.parse_args()
+    if a.from_run:
+        print_breakdown(str(a.from_run), stage_breakdown(a.from_run))
+        return
     tmp = Path(tempfile.mkdtemp(prefix="bench_readings_"))
     extra = tmp / "overrides.yaml"
     extra.write_text(yaml.safe_dump(overrides(a.set)))
@@ -100,9 +153,14 @@ def main() -> None:
     files = [REPO / "config/config.yaml", *(Path(f).resolve() for f in a.configfile), extra]
     cfg = load_config(*files)
     try:
-        default_wall, default_cpu = run(copy_project(tmp / "default"), [*files[1:], alone], a.cores)
+        default_root = copy_project(tmp / "default")
+        default_wall, default_cpu = run(default_root, [*files[1:], alone], a.cores)
         root = copy_project(tmp / "readings")
         wall, cpu = run(root, files[1:], a.cores)
+        runs = {"default": stage_breakdown(default_root), "readings": stage_breakdown(root)}
+        for name, rows in runs.items():
+            print_breakdown(name, rows)
+        write_breakdown(REPO / "benchmarks/results/bench_readings.csv", runs)
         space = load_space(REPO / "data/readings.yaml", cfg["readings"]["axes"])
         rows = design_rows(cfg, space)
         for step in sorted(root.glob("results/readings/*/search/step*.json")):
