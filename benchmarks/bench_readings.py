@@ -12,7 +12,7 @@ In one invocation, two temporary copies of the project (no results, logs or Snak
 design plus the readings the search ran (``results/readings/<key>/search/step*.json``).
 ``reused_stage_fraction`` is 1 − (stage jobs the reading space adds) / (readings × stages): the share
 of the readings' (reading, stage) pairs that no job of their own serves, counted from the keys
-(``pdnstudy.readings_dag``) of every reading run. The marginal cost per reading is
+(``pdnstudy.readings.jobs``) of every reading run. The marginal cost per reading is
 (wall_s − default_wall_s) / (readings − 1).
 
 The last line printed is machine-readable:
@@ -39,7 +39,7 @@ sys.path.insert(0, str(REPO / "src"))
 from pdnstudy.config import load_config  # noqa: E402
 from pdnstudy.keys import stage_records  # noqa: E402
 from pdnstudy.readings import reading_config  # noqa: E402
-from pdnstudy.readings_dag import added_stage_keys, design_rows, load_space, reused_stage_fraction  # noqa: E402
+from pdnstudy.readings.jobs import added_stage_keys, design_rows, load_space, reused_stage_fraction  # noqa: E402
 
 ITEMS = ("Snakefile", "profiles", "workflow", "config", "data", "src", ".test", ".gitignore")
 

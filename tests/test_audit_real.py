@@ -4,6 +4,7 @@ result claim's real verdict flips when its real cells cross a boundary (tests/te
 the same on synthetic tables)."""
 
 import pytest
+from helpers_probes import probe_tables
 
 import helpers_pipeline as hp
 from pdnstudy import audit as A
@@ -26,7 +27,7 @@ def test_every_result_claim_flips_on_the_real_tables(real_tables):
     assert len(claims) > 80
     real = A.run_audit(claims, real_tables).set_index("claim_id")
     for c in claims:
-        cases = A.probe_tables(c, real_tables)
+        cases = probe_tables(c, real_tables)
         got = [A.audit_claim(c, t)["verdict"] for t, _ in cases]
         want = [v for _, v in cases]
         assert got == want, (c["id"], got, want)

@@ -187,7 +187,7 @@ def test_the_reading_design_needs_fewer_sweeps_than_selections(full_cfg):
     default's workspace reuse the default's sweep (docs/reading_space.md)."""
     from pdnstudy.checks import load_schema
     from pdnstudy.keys import variant_records
-    from pdnstudy.readings_dag import design_rows, load_space, reading_records
+    from pdnstudy.readings.jobs import design_rows, load_space, reading_records
 
     space = load_space(ROOT / "data/readings.yaml", full_cfg["readings"]["axes"])
     recs = {**variant_records(full_cfg), **reading_records(full_cfg, space, design_rows(full_cfg, space,

@@ -86,9 +86,11 @@ def _names(files):
 
 
 def test_statistics_depends_on_analysis_and_stats_transitively_not_on_calibration():
-    deps = _names(script_deps("src/pdnstudy/stages/statistics.py", root=REPO))
+    files = script_deps("src/pdnstudy/stages/statistics.py", root=REPO)
+    deps = _names(files)
     assert {"analysis.py", "stats.py", "__init__.py", "io.py", "verify.py"} <= deps  # stats only via analysis
-    assert deps.isdisjoint({"calibration.py", "owl.py", "plots.py", "audit.py"})
+    assert deps.isdisjoint({"calibration.py", "owl.py"})
+    assert not [f for f in files if f.startswith(("src/pdnstudy/audit/", "src/pdnstudy/plots/"))]
 
 
 def test_calibration_module_reaches_only_the_calibration_script():

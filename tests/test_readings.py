@@ -69,7 +69,7 @@ def test_axis_file_is_valid_and_every_value_gives_a_valid_config(cfg, schema, co
     """load_readings runs check_config on every non-default value (counted here) and the default
     is the first value of every axis."""
     checked = []
-    monkeypatch.setattr(R, "check_config", lambda c, s: (checked.append(c), check_config(c, s)))
+    monkeypatch.setattr(R.space, "check_config", lambda c, s: (checked.append(c), check_config(c, s)))
     space = R.load_readings(REPO / "data" / "readings.yaml", cfg, schema, config_schema)
     assert len(checked) == sum(len(a["values"]) - 1 for a in space["axes"])
     for axis in space["axes"]:
@@ -406,7 +406,7 @@ def test_coordinate_ascent_stops_at_a_coordinatewise_optimum():
 
 # ------------------------------------------------------------------ figures
 def test_figures_draw_every_reading_and_axis_value(toy, ten_audits):
-    from pdnstudy import readings_plots as P
+    from pdnstudy.plots import readings as P
 
     m = R.verdict_matrix(ten_audits)
     assert m.shape == (3, 10)
@@ -560,7 +560,7 @@ def test_searched_readings_can_be_best_but_do_not_count(toy):
 
 # ------------------------------------------------------------------ readings as DAG variants
 def test_reused_stage_fraction_by_hand():
-    from pdnstudy.readings_dag import added_stage_keys, reused_stage_fraction
+    from pdnstudy.readings.jobs import added_stage_keys, reused_stage_fraction
 
     rec = {"default": {"cal": {"key": "c0"}, "mc": {"key": "m0"}},
            "r1": {"cal": {"key": "c0"}, "mc": {"key": "m1"}},      # shares the calibration
@@ -572,7 +572,7 @@ def test_reused_stage_fraction_by_hand():
 
 def test_design_readings_share_the_default_calibration_unless_they_change_its_inputs(cfg, space):
     from pdnstudy.keys import STAGES
-    from pdnstudy.readings_dag import blocked_sections, design_rows, reading_records
+    from pdnstudy.readings.jobs import blocked_sections, design_rows, reading_records
 
     rows = design_rows(cfg, space)
     rec = reading_records(cfg, space, rows)

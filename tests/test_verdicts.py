@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from helpers_probes import probe_tables
 
 from pdnstudy import audit as A
 from pdnstudy import verdicts as V
@@ -78,7 +79,7 @@ def test_every_result_claim_can_fail(claims, tables):
     results = [c for c in claims if c["kind"] == "result" and c["check"] != "not_checkable"]
     assert len(results) > 80
     for c in results:
-        cases = A.probe_tables(c, tables)
+        cases = probe_tables(c, tables)
         got = [A.audit_claim(c, t)["verdict"] for t, _ in cases]
         want = [v for _, v in cases]
         assert got == want, (c["id"], got, want, [A.audit_claim(c, t)["note"] for t, _ in cases])

@@ -8,7 +8,7 @@ from pdnstudy.deps import script_deps
 from pdnstudy.figures import FIGURE_NAMES, FIGURE_STAGE, FIGURES
 from pdnstudy.keys import STAGES, select, variant_records
 from pdnstudy.layout import STAT_TABLES, audit_table_paths, stage_outputs, stage_path
-from pdnstudy.readings_dag import READING_PREFIX
+from pdnstudy.readings.jobs import READING_PREFIX
 from pdnstudy.report import PAGES as REPORT_PAGES
 
 RECORDS = variant_records(config)  # {variant: {stage: record}}
@@ -32,7 +32,7 @@ READINGS_ON = bool(config["readings"]["run"])
 if READINGS_ON:
     from pdnstudy.checks import load_schema as _load_schema
     from pdnstudy.readings import validate_readings
-    from pdnstudy.readings_dag import design_key, design_rows, load_space, reading_records
+    from pdnstudy.readings.jobs import design_key, design_rows, load_space, reading_records
 
     _schema = _load_schema()
     READING_SPACE_FILE = "data/readings.yaml"

@@ -15,8 +15,8 @@ import pandas as pd
 from pdnstudy import readings as R
 from pdnstudy.io import write_csv
 from pdnstudy.plots.output import save
-from pdnstudy.readings_dag import load_space, read_row_audits
-from pdnstudy.readings_plots import axis_effects, specification_curve
+from pdnstudy.plots.readings import axis_effects, specification_curve
+from pdnstudy.readings.jobs import load_space, read_row_audits
 from pdnstudy.stages.job import run_script
 
 

@@ -1,7 +1,8 @@
 """The paper's figures (Fig. 1-8) as pure functions returning ``matplotlib.figure.Figure``.
 
 One module per figure family: ``arm`` (Fig. 1a, 1b, 2), ``regulation`` (Fig. 3-4),
-``montecarlo`` (Fig. 5-6), ``disturbance`` (Fig. 7), ``tracking`` (Fig. 8); shared
+``montecarlo`` (Fig. 5-6), ``disturbance`` (Fig. 7), ``tracking`` (Fig. 8), ``summary`` (the
+verdict dashboard, the forest plot), ``readings`` (the reading space's figures); shared
 defaults in ``style`` and ``panels``, writing in ``output``. What each figure is,
 shows and reads is in the registry ``pdnstudy.figures``.
 

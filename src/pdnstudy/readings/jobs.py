@@ -1,10 +1,11 @@
-"""The reading space as variants of the content-addressed DAG (``docs/reading_space.md``).
+"""The readings' stage jobs: each reading's stage records among the workflow's (``docs/reading_space.md``).
 
 Each reading of ``data/readings.yaml`` is a partial config over the default
 (``pdnstudy.readings.reading_config``); its stage records (``pdnstudy.keys.stage_records``)
 join the workflow's records, so a stage whose inputs two readings (or a reading and the
-default) share has one key and runs once. Pure functions over configs and records; the
-rules live in ``workflow/rules/readings.smk``.
+default) share has one key and runs once. Functions over configs and records, and the reading of
+the readings' audits back from their files (``read_row_audits``, ``load_space``); the rules live in
+``workflow/rules/readings.smk``.
 """
 
 from __future__ import annotations
@@ -12,10 +13,11 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-from . import readings as R
-from .checks import check_config
-from .config import ConfigError, config_hash, load_yaml
-from .keys import STAGES, stage_records
+from ..checks import check_config
+from ..config import ConfigError, config_hash, load_yaml
+from ..keys import STAGES, stage_records
+from .design import design
+from .space import ReadingsError, axes_touching, axis_ids, reading_config
 
 #: The stages whose config sections decide the blocking of the sample: a reading that changes one
 #: of them recalibrates, so the sample shares few combinations of them (``readings.design``).
@@ -28,9 +30,9 @@ def restrict_space(space: dict, axes: Sequence[str]) -> dict:
     depend only on non-default choices, so a reading keeps its id in the restricted space."""
     if not axes:
         return space
-    unknown = sorted(set(axes) - set(R.axis_ids(space)))
+    unknown = sorted(set(axes) - set(axis_ids(space)))
     if unknown:
-        raise R.ReadingsError(f"readings.axes: unknown axis id(s) {unknown}; known: {R.axis_ids(space)}")
+        raise ReadingsError(f"readings.axes: unknown axis id(s) {unknown}; known: {axis_ids(space)}")
     return {**space, "axes": [a for a in space["axes"] if a["id"] in set(axes)]}
 
 
@@ -42,9 +44,9 @@ def load_space(path, axes: Sequence[str]) -> dict:
 def read_row_audits(rows: Sequence[Mapping]) -> dict:
     """``{reading_id: audit}`` of the rows (``{"reading_id", "audit_key", ...}``), each audit read from
     ``results/audit/<key>/audit.csv`` after checking it against its manifest."""
-    from .io import read_csv
-    from .layout import stage_path
-    from .verify import check_inputs
+    from ..io import read_csv
+    from ..layout import stage_path
+    from ..verify import check_inputs
 
     paths = [stage_path("audit", r["audit_key"], "audit") for r in rows]
     for key in {r["audit_key"] for r in rows}:
@@ -66,7 +68,7 @@ def without_variants(cfg: dict) -> dict:
 def reading_valid(cfg: dict, space: dict, reading: Mapping[str, int], schema: dict | None = None) -> bool:
     """Whether the reading's merged config passes ``check_config`` (its own config, not the variants')."""
     try:
-        check_config(R.reading_config(without_variants(cfg), space, reading), schema)
+        check_config(reading_config(without_variants(cfg), space, reading), schema)
     except ConfigError:
         return False
     return True
@@ -82,13 +84,13 @@ def design_rows(cfg: dict, space: dict, schema: dict | None = None) -> list[dict
     def valid(reading: dict) -> bool:
         return reading_valid(cfg, space, reading, schema)
 
-    return R.design(space, cfg["seed"], rc["n_sample"], valid,
-                    blocked_axes=R.axes_touching(space, blocked_sections()), n_blocks=rc["n_blocks"])
+    return design(space, cfg["seed"], rc["n_sample"], valid,
+                    blocked_axes=axes_touching(space, blocked_sections()), n_blocks=rc["n_blocks"])
 
 
 def reading_records(cfg: dict, space: dict, rows: Sequence[Mapping]) -> dict[str, dict[str, dict]]:
     """``{reading_id: {stage: record}}`` of the readings ``rows`` (each ``{"reading_id", "reading"}``)."""
-    return {r["reading_id"]: stage_records(R.reading_config(cfg, space, r["reading"])) for r in rows}
+    return {r["reading_id"]: stage_records(reading_config(cfg, space, r["reading"])) for r in rows}
 
 
 def added_stage_keys(records: Mapping[str, Mapping[str, Mapping]], baseline: str = "default") -> set:
@@ -115,3 +117,40 @@ def design_key(cfg: dict, rows: Sequence[Mapping], records: Mapping[str, Mapping
 def json_reading(reading: Mapping[str, int]) -> dict[str, int]:
     """A reading as plain ints (JSON)."""
     return {k: int(v) for k, v in reading.items()}
+
+
+def search_step(cfg: dict, space: dict, rows: Sequence[Mapping], audits: Mapping, *, step: int, max_rounds: int,
+                method: str, log=None) -> dict:
+    """One step of the search for the best-fitting reading (``readings_search_step``): the search
+    (:func:`pdnstudy.readings.search.search_frontier`) replayed from the design's best reading on every
+    audit run so far, as the plan the checkpoint writes: the readings it needs next (``to_run``) or its
+    result (``done``). A candidate whose merged config fails ``check_config`` cannot run: it enters the
+    search with an empty audit (it reproduces nothing) and is listed under ``invalid``."""
+    import pandas as pd
+
+    from .search import best_reading, search_frontier
+    from .space import canonical_reading, reading_id
+
+    empty = pd.DataFrame(columns=["claim_id", "verdict", "kind"])
+    start_id = best_reading({r["reading_id"]: audits[r["reading_id"]] for r in rows if r["role"] != "search"})
+    start = next(r["reading"] for r in rows if r["reading_id"] == start_id)
+    invalid: dict[str, dict] = {}
+    while True:   # each pass either finishes or meets only candidates that cannot run
+        to_run, result = search_frontier(space, start, {**audits, **{k: empty for k in invalid}},
+                                         max_rounds=max_rounds, method=method)
+        runnable = {}
+        for reading in to_run:
+            canon = canonical_reading(space, reading)
+            rid = reading_id(space, canon)
+            if reading_valid(cfg, space, canon):
+                runnable[rid] = canon
+            else:
+                invalid[rid] = canon
+                if log is not None:
+                    log.info("search candidate %s cannot run: its config fails check_config", rid)
+        if runnable or result is not None:
+            break
+    return {"step": int(step), "start_id": start_id, "done": result is not None,
+            "to_run": [{"reading_id": rid, "role": "search", "reading": json_reading(r)}
+                       for rid, r in runnable.items()],
+            "invalid": sorted(invalid), "result": result and {**result, "best": json_reading(result["best"])}}

@@ -18,8 +18,8 @@ from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
-from .plots.style import VERDICT_COLORS
-from .readings import DEFAULT_READING_ID, RESULT_VERDICTS, VERDICT_RANK, axis_ids
+from ..readings import DEFAULT_READING_ID, RESULT_VERDICTS, VERDICT_RANK, axis_ids
+from .style import VERDICT_COLORS
 
 __all__ = ["VERDICT_COLORS", "axis_effects", "specification_curve"]
 

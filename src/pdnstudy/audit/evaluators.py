@@ -1,0 +1,307 @@
+"""One evaluator per check (value, bound, ranking, significance, formula): ``(ours, verdict, note)`` for a
+claim against the tables, by the rules of :mod:`pdnstudy.verdicts` (docs/verdict_rules.md)."""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Mapping
+
+import numpy as np
+from scipy.stats import norm
+
+from .. import verdicts as V
+from .claims import _EPS, _OPS, _columns, _NotCheckable, _paper_interval, _paper_p, safe_eval
+from .lookup import _fmt, _mask, _rows, _sample_period, _sep, _where_text
+
+
+# ----------------------------------------------------------------- evaluators: (ours, verdict, note)
+def _eval_value(c, tables):
+    q, rule = c["quantity"], c["rule"]
+    fam = rule.get("family", "deterministic")
+    paper = _paper_interval(c)
+    red = q.get("reduce")
+    sub, vals = _rows(tables, q, one=red is None)
+    if red in ("min", "max"):  # one value: the extreme row
+        i = vals.idxmax() if red == "max" else vals.idxmin()
+        sub, vals = sub.loc[[i]], vals.loc[[i]]
+    results = []
+    for i in vals.index:
+        ours = float(vals[i])
+        if fam == "deterministic":
+            if not math.isfinite(ours):
+                raise _NotCheckable(f"non-finite value {ours} in {q['table']}.{q['column']}")
+            results.append((ours, *V.deterministic_verdict(paper, ours, reference=rule.get("reference"))))
+            continue
+        lo, hi = (float(sub.loc[i, col]) for col in q["ci"])
+        key = "pct" if q["column"] == "pct" else q["where"]["metric"]
+        margin, why = V.mc_margin(key, paper, _sample_period(tables) if V.MC_MARGINS[key][0] == "sample" else 0.0,
+                                  tuple(rule["paper_ci"]) if "paper_ci" in rule else None)
+        if math.isnan(lo) or math.isnan(hi):
+            raise _NotCheckable(f"no CI in {q['table']}.{q['ci']} where {_where_text(q.get('where') or {})}")
+        if fam == "mc":
+            verdict, note = V.mc_verdict(paper, (lo, hi), margin, censored_median=math.isinf(ours))
+            if "n_resamples" in sub.columns and not math.isinf(ours):
+                grid = _sample_period(tables) if V.MC_MARGINS[key][0] == "sample" else 0.0
+                err = V.bootstrap_error((lo, hi), int(sub.loc[i, "n_resamples"]), grid=grid)
+                if math.isfinite(hi) and V.within_bootstrap_error(paper, (lo, hi), margin, err):
+                    verdict = V.PARTLY
+                    note += f"; {V.BOOTSTRAP_ERROR} ({_fmt(err)}: the verdict moves with the bootstrap seed)"
+        elif math.isinf(ours):
+            verdict, note = V.NOT, f"our {q['column']} is censored at the horizon (+inf)"
+        else:
+            w = 0.5 * (hi - lo)
+            if not math.isfinite(w) and "median" in sub.columns and math.isfinite(float(sub.loc[i, "median"])):
+                w = abs(ours - float(sub.loc[i, "median"]))  # the CI is open at the horizon: use our side
+            verdict, note = V.mc_bound_verdict(paper, ours, w, margin)
+            note = note.replace("our 95 % CI", f"our {q['column']} ± our CI half-width")
+        note += f" (margin: {why})"
+        if "n_censored" in sub.columns and "n" in sub.columns and sub.loc[i, "n_censored"] > 0:
+            note += f"; {int(sub.loc[i, 'n_censored'])} of {int(sub.loc[i, 'n'])} trials censored at the horizon"
+        if {"n_censored_a", "n_censored_b", "a", "b"} <= set(sub.columns) and \
+                sub.loc[i, "n_censored_a"] + sub.loc[i, "n_censored_b"] > 0:
+            note += (f"; censored at the horizon: {sub.loc[i, 'a']} {int(sub.loc[i, 'n_censored_a'])}, "
+                     f"{sub.loc[i, 'b']} {int(sub.loc[i, 'n_censored_b'])} of {int(sub.loc[i, 'n'])} plants")
+        results.append((ours, verdict, note))
+    if isinstance(c["value"], Mapping):
+        ins = ", ".join(f"{k}={x}" for k, x in c["value"]["inputs"].items())
+        implied = f"paper value implied by {c['value']['expr']} with {ins}; "
+    else:
+        implied = ""
+    if len(results) == 1:
+        ours, verdict, note = results[0]
+        return _fmt(ours), verdict, implied + note
+    label = sub[q.get("by", "controller")].astype(str) if q.get("by", "controller") in sub.columns else vals.index
+    shown = "; ".join(f"{label[i]} {_fmt(r[0])}" for i, r in zip(vals.index, results))
+    return shown, V.worst(r[1] for r in results), implied + "; ".join(
+        f"{label[i]}: {r[2]}" for i, r in zip(vals.index, results))
+
+
+def _eval_bound(c, tables):
+    q, rule, red = c["quantity"], c["rule"], c["quantity"].get("reduce")
+    vals = _rows(tables, q, one=red is None)[1]
+    n = len(vals)
+    op = _OPS[rule["op"]]
+    if red in ("all", "fraction_below", "fraction_above"):
+        thr = q.get("threshold")
+        hit = (vals != 0) if red == "all" else (vals < thr) if red == "fraction_below" else (vals > thr)
+        k = int(hit.sum())
+        ours = float(k == n) if red == "all" else k / n
+        shown = f"{k} of {n} " + ("true" if red == "all" else
+                                  f"{'below' if red == 'fraction_below' else 'above'} {_fmt(thr)}")
+        holds = op(ours, rule["limit"])
+        note = f"{shown}; {_fmt(ours)} {rule['op']} {_fmt(rule['limit'])} " + ("holds" if holds else "does not hold")
+        return shown, "reproduced" if holds else "not reproduced", note
+    ours = float(getattr(vals, red)() if red else vals.iloc[0])
+    col = _columns(q)[0]
+    err = V.numerical_error(col, rule["limit"], _sample_period(tables) if col.endswith("_s") else 0.0)
+    verdict, note = V.limit_verdict(ours, op, rule["op"], rule["limit"], err)
+    return _fmt(ours), verdict, (f"{red} over {n} row(s): " if red else "") + note
+
+
+def _stated_pairs(c) -> list[tuple[str, str]]:
+    """(better, worse) pairs the ranking claim states."""
+    v = c["value"]
+    if isinstance(v, list):
+        return [(v[i], v[j]) for i in range(len(v)) for j in range(i + 1, len(v))]
+    others = [x for x in _all_names(c) if x not in v.values()]
+    pairs = []
+    if "best" in v:
+        pairs += [(v["best"], o) for o in [*others, v.get("worst")] if o]
+    if "worst" in v:
+        pairs += [(o, v["worst"]) for o in others]
+    return pairs
+
+
+def _all_names(c) -> list[str]:
+    from ..controllers import CONTROLLERS  # the claims rank the study's controllers
+    return list(CONTROLLERS)
+
+
+_SYMBOL = {"holds": "<", "tie": "=", "undecided": "<?", "reversed": ">"}
+
+
+def _order_text(names, relation, score, lower: bool) -> str:
+    """The order the evidence gives: controllers sorted by ``score`` (lower first), each separator the
+    relation of the neighbours (``<`` holds, ``=`` equivalent within the margin, ``<?`` undecided); with
+    higher-is-better the signs are mirrored."""
+    order = sorted(names, key=lambda k: score[k])
+    out = order[0]
+    for a, b in zip(order, order[1:]):
+        sym = _SYMBOL[relation[(a, b)]]
+        out += " " + (sym if lower else sym.replace("<", ">")) + " " + b
+    return out
+
+
+def _pair_note(a, b, lo, hi, d, margin, rel, unit="") -> str:
+    return (f"{a}-{b} {_fmt(d)} [{_fmt(lo)}, {_fmt(hi)}]{unit}, margin {_fmt(margin)}: {rel}")
+
+
+def _paired_relations(df, mask, lower, h):
+    """From the ``pairwise`` rows of one (scenario, metric): per ordered pair (a, b) the relation of
+    "a better than b" (:func:`verdicts.pair_relation` on the paired bootstrap CI of the median of the
+    paired differences), the oriented median difference, its CI and the margin; the marginal medians."""
+    sub = df[mask]
+    meds, rel = {}, {}
+    for r in sub.itertuples():
+        meds[r.a] = float(r.median_a)
+        d, lo, hi = float(r.median_diff), float(r.diff_ci_low), float(r.diff_ci_high)
+        if not lower:
+            d, lo, hi = -d, -hi, -lo
+        margin, why = V.ranking_margin(r.metric, float(r.median_a), float(r.median_b), h)
+        rel[(r.a, r.b)] = (V.pair_relation(lo, hi, margin), d, lo, hi, margin, why,
+                           float(r.p_holm), str(r.test), float(getattr(r, "dunn_p_holm", np.nan)))
+    return meds, rel
+
+
+def _eval_ranking(c, tables):
+    q, rule = c["quantity"], c["rule"]
+    lower, ev = rule["lower_is_better"], rule["evidence"]
+    stated = _stated_pairs(c)
+    extra_note = ""
+    if ev == "paired":
+        h = _sample_period(tables) if q["where"]["metric"].endswith("_s") else 0.0
+        df, mask = _mask(tables, q, extra=("a", "b", "median_a", "median_b", "median_diff", "diff_ci_low",
+                                           "diff_ci_high", "p_holm", "test"))
+        vals, full = _paired_relations(df, mask, lower, h)
+        if miss := sorted({x for p in stated for x in p} - set(vals)):
+            raise _NotCheckable(f"{', '.join(miss)} not in table {q['table']!r}")
+        relation = {k: v[0] for k, v in full.items()}
+        # the deciding quantity: the median of the paired differences (Copeland score over the pairs)
+        score = {n: sum(np.sign(full[(n, m)][1]) for m in vals if m != n) for n in vals}
+        score = {n: (score[n], vals[n] if lower else -vals[n]) for n in vals}
+        parts = []
+        for a, b in stated:
+            rel, d, lo, hi, margin, why, p, test, dunn = full[(a, b)]
+            txt = _pair_note(a, b, lo, hi, d, margin, rel)
+            dunn_txt = f"; the paper's Dunn p_holm {dunn:.3g}" if np.isfinite(dunn) else ""
+            txt += f" ({test} p_holm {p:.3g}{dunn_txt})"
+            parts.append(txt)
+        why = full[stated[0]][5]
+        how = (f"decided by the median of the paired differences and its paired bootstrap CI against the "
+               f"equivalence margin ({why})")
+        if q["where"].get("scenario") == "pooled":
+            rev = []
+            for sp in sorted({s for s in df["scenario"].astype(str) if re.fullmatch(r"sp\d+", s)}):
+                qs = {**q, "where": {**q["where"], "scenario": sp}}
+                try:
+                    dfs, ms = _mask(tables, qs)
+                except _NotCheckable:
+                    continue
+                _, f_sp = _paired_relations(dfs, ms, lower, h)
+                for a, b in stated:
+                    if (a, b) in f_sp and f_sp[(a, b)][0] == "reversed":
+                        r_, d_, lo_, hi_, m_ = f_sp[(a, b)][:5]
+                        pair = _pair_note(a, b, lo_, hi_, d_, m_, r_)
+                        rev.append(f"{a}{_sep(c).strip()}{b} reversed at {sp} ({pair})")
+            if rev:
+                extra_note = "; the pooled order reverses at a single set-point: " + "; ".join(rev) + \
+                    " (a pooled ranking that reverses at a set-point is at most partly)"
+    else:
+        sub, v = _rows(tables, q)
+        by = sub[q["by"]].astype(str)
+        if by.duplicated().any():
+            raise _NotCheckable(f"several rows per {q['by']} in table {q['table']!r} "
+                                f"where {_where_text(q.get('where') or {})}")
+        vals = {by[i]: float(v[i]) for i in v.index}
+        if miss := sorted({x for p in stated for x in p} - set(vals)):
+            raise _NotCheckable(f"{', '.join(miss)} not in table {q['table']!r}")
+        col = _columns(q)[0]
+        h = _sample_period(tables) if col.endswith("_s") else 0.0
+        if ev == "dispersion":
+            n = int(sub["n_trials"].min()) if "n_trials" in sub.columns else 0
+            if n < 2:
+                raise _NotCheckable("dispersion ranking needs n_trials")
+            z = float(norm.ppf(1 - rule["alpha"] / 2))
+            rel_se = z * math.sqrt(2.0) / math.sqrt(2.0 * (n - 1))  # two sd estimates, each rel. SE 1/sqrt(2(n-1))
+            how = (f"an order holds beyond {rel_se:.1%}, else undecided (two sd estimates from {n} trials, "
+                   f"alpha {rule['alpha']:g})")
+        else:
+            how = "deterministic differences against the equivalence margin of the quantity type"
+        full = {}
+        for a in vals:
+            for b in vals:
+                if a == b:
+                    continue
+                d = (vals[a] - vals[b]) * (1 if lower else -1)
+                if ev == "dispersion":
+                    margin, why = rel_se * 0.5 * (abs(vals[a]) + abs(vals[b])), "sd standard error"
+                    r = "holds" if d < -margin else "reversed" if d > margin else "undecided"
+                else:
+                    margin, why = V.ranking_margin(col, vals[a], vals[b], h)
+                    margin = max(margin, V.numerical_error(col, max(abs(vals[a]), abs(vals[b])), h))
+                    r = V.pair_relation(d, d, margin)
+                full[(a, b)] = (r, d, d, d, margin, why)
+        relation = {k: x[0] for k, x in full.items()}
+        score = {n: vals[n] if lower else -vals[n] for n in vals}
+        parts = [f"{a}-{b} {_fmt(full[(a, b)][1])}, margin {_fmt(full[(a, b)][4])}: {full[(a, b)][0]}"
+                 for a, b in stated]
+        if ev == "numerical":
+            how += f" ({full[stated[0]][5]})"
+    verdict = V.equivalence_ranking_verdict(relation[p] for p in stated)
+    if extra_note and verdict == V.REPRODUCED:
+        verdict = V.PARTLY
+    ours = _order_text(list(vals), relation, score, lower)
+    what = "marginal medians" if ev == "paired" else q["column"]
+    note = (f"{how}; {what} ({'lower' if lower else 'higher'} is better): "
+            + ", ".join(f"{k} {_fmt(x)}" for k, x in vals.items())
+            + "; stated (difference oriented so that negative favours the statement): " + "; ".join(parts)
+            + extra_note)
+    return ours, verdict, note
+
+
+def _friedman_row(tables, where):
+    """The paired Friedman row (table ``paired``) of ``where``'s scenario and metric."""
+    paired = tables.get("paired")
+    if paired is None or not {"scenario", "metric", "test", "p"} <= set(paired.columns):
+        raise _NotCheckable("the paired Friedman test (table 'paired') is not available: Kruskal-Wallis never decides")
+    fr = paired[(paired["scenario"].astype(str) == str(where.get("scenario")))
+                & (paired["metric"].astype(str) == str(where.get("metric"))) & (paired["test"] == "friedman")]
+    if len(fr) != 1 or not np.isfinite(float(fr["p"].iloc[0])):
+        raise _NotCheckable(f"no paired Friedman p for {_where_text(where)}")
+    return fr.index[0], float(fr["p"].iloc[0])
+
+
+def _eval_significance(c, tables):
+    """Decided by the paired Friedman test (blocked by plant; for the pooled scenario every block is one
+    plant at one set-point, so stratified by set-point); the paper's Kruskal-Wallis is shown beside it."""
+    alpha = c["rule"]["alpha"]
+    paper_sig, paper_txt, exact = _paper_p(c["value"], alpha)
+    where = c["quantity"].get("where") or {}
+    _, pf = _friedman_row(tables, where)
+    ours_sig = bool(pf < alpha)
+    side = lambda s: "significant" if s else "not significant"  # noqa: E731
+    strat = " (blocked by plant" + (", so stratified by set-point)" if where.get("scenario") == "pooled" else ")")
+    note = (f"decided by the paired Friedman test{strat}: p = {pf:.3g} {'<' if ours_sig else '>='} alpha = "
+            f"{alpha:g} ({side(ours_sig)}); paper {paper_txt} ({side(paper_sig)})")
+    if exact is not None and ours_sig == paper_sig:
+        note += f"; same side of alpha, exact p: paper {exact:g}, ours {pf:.3g}"
+    try:
+        sub, vals = _rows(tables, c["quantity"], one=True)
+        p = float(vals.iloc[0])
+        note += f"; the paper's Kruskal-Wallis (independent samples, not deciding): p = {p:.3g}"
+        if (p < alpha) != ours_sig:
+            note += " (on the other side of alpha)"
+        if "p_holm" in sub.columns and np.isfinite(sub["p_holm"].iloc[0]):
+            note += f", Holm over the metric family p = {float(sub['p_holm'].iloc[0]):.3g}"
+    except _NotCheckable:
+        pass
+    return f"p = {pf:.4g}", "reproduced" if ours_sig == paper_sig else "not reproduced", note
+
+
+def _eval_formula(c, tables):
+    rule = c["rule"]
+    got = safe_eval(rule["expr"], c["inputs"])
+    d = abs(got - rule["expect"])
+    ok = d <= rule["tol"] + _EPS
+    ins = ", ".join(f"{k}={_fmt(x)}" for k, x in c["inputs"].items())
+    note = (f"from the paper's own numbers ({ins}): {rule['expr']} = {_fmt(got)}; expected "
+            f"{_fmt(rule['expect'])}, |difference| {_fmt(d)} {'<=' if ok else '>'} tolerance "
+            f"{_fmt(rule['tol'])}")
+    return _fmt(got), "consistent" if ok else "inconsistent in paper", note
+
+
+_EVAL = {"value": _eval_value, "bound": _eval_bound, "ranking": _eval_ranking,
+         "significance": _eval_significance, "formula": _eval_formula,
+         "not_checkable": lambda c, tables: ("", "not checkable", str(c["reason"]))}
+_SETUP = {"reproduced": "as configured", "partly": "differs", "not reproduced": "differs"}

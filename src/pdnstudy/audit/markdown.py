@@ -1,0 +1,68 @@
+"""The audit as Markdown: the headline's counts line, the claims table and "why not reproduced" by cause."""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from .. import verdicts as V
+from .claims import COLUMNS, KINDS
+from .evaluate import family_counts, verdict_counts
+
+
+def counts_line(df: pd.DataFrame, kind: str, bold: bool = False) -> str:
+    """``"N result claims: a reproduced, b partly, ..."`` for one kind; for ``result`` (with family
+    columns) the independent findings first: ``"F result families: ...; pooled duplicates ...; members: N
+    result claims: ..."``."""
+    counts = verdict_counts(df, kind)
+    head = f"{sum(counts.values())} {kind} claims"
+    line = (f"**{head}**" if bold else head) + ": " + ", ".join(f"{n} {v}" for v, n in counts.items())
+    if kind != "result" or "family_verdict" not in df.columns or not (df["kind"] == "result").any():
+        return line
+    fc = family_counts(df)
+    dup = fc.pop("duplicate")
+    n = sum(fc.values())
+    fam = f"{n} result families (independent findings)"
+    fam = (f"**{fam}**" if bold else fam) + ": " + ", ".join(f"{k} {v}" for v, k in fc.items())
+    fam += (f"; {dup} pooled famil{'y' if dup == 1 else 'ies'} arithmetically a single set-point's value, "
+            "counted once (under the set-point)") if dup else ""
+    return f"{fam}. Members: {line}"
+
+
+def audit_markdown(df: pd.DataFrame) -> str:
+    """A Markdown report: one counts line per kind (results first), then the audit table."""
+    heads = [counts_line(df, k, bold=True) for k in KINDS]
+    cell = lambda x: str(x).replace("|", "\\|").replace("\n", " ")  # noqa: E731
+    cols = [c for c in COLUMNS if c in df.columns]
+    lines = ["\n\n".join(heads), "", "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    lines += ["| " + " | ".join(cell(r[col]) for col in cols) + " |" for _, r in df.iterrows()]
+    return "\n".join(lines) + "\n"
+
+
+def why_markdown(df: pd.DataFrame) -> list[str]:
+    """*What could not be reproduced, and why*, as Markdown lines: the result families that are not
+    reproduced, partly reproduced or rest on a stand-in input, grouped by cause (the fixed list
+    :data:`verdicts.CAUSES`), each with its members; then the other kinds' failing rows."""
+    res = df[df["kind"] == "result"]
+    bad = res[res["family_verdict"].isin([V.NOT, V.PARTLY, V.STAND_IN_VERDICT])]
+    lines = []
+    for cause in V.CAUSES:
+        fams = bad[bad["cause"].astype(str).str.startswith(cause)]
+        fams_p = bad[(bad["cause"].astype(str) == "") & (cause == "unexplained")]
+        fams = pd.concat([fams, fams_p])
+        if not len(fams):
+            continue
+        lines += [f"### Cause: {cause}", ""]
+        for fam, sub in fams.groupby("family", sort=False):
+            r0 = sub.iloc[0]
+            detail = str(r0["cause"])[len(cause):].strip(" :;,-") if str(r0["cause"]).startswith(cause) else ""
+            shown = lambda x: x if str(x).strip() not in ("", "nan", "None") else "none"  # noqa: E731
+            members = "; ".join(f"{r.claim_id} ({r.role}, {r.verdict}): paper {r.paper_value}, ours "
+                                f"{shown(r.reproduced_value)}" for r in sub.itertuples())
+            lines.append(f"- **{fam}** ({r0['family_verdict']}{'; ' + detail if detail else ''}): {members}.")
+        lines.append("")
+    other = df[(df["kind"] != "result") & df["verdict"].isin(["inconsistent in paper", "differs", "not checkable"])]
+    if len(other):
+        lines += ["### Consistency and setup rows that do not hold", ""]
+        lines += [f"- **{r.claim_id}** ({r.verdict}): paper {r.paper_value}. {r.note}" for r in other.itertuples()]
+        lines.append("")
+    return lines

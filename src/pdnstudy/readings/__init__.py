@@ -1,0 +1,87 @@
+"""The reading space: every verdict across every plausible reading of the paper.
+
+The paper leaves much unpublished or ambiguous (the workspace points, the calibration objective,
+the owl, the Monte Carlo spread, how some metrics are defined). ``data/readings.yaml`` declares
+each ambiguity as an *axis* of plausible *values*, the first being the default reading
+(``config/config.yaml`` as it is). A *reading* picks one value per axis; it is a partial config
+merged over the default, so it runs through the same pipeline (a multiverse / specification-curve
+analysis, Steegen et al. 2016, Simonsohn et al. 2020, applied to what a paper leaves open).
+
+Pure functions, no file paths and no simulation:
+
+* :func:`load_readings` / :func:`validate_readings`: the axis file against its schema, and what a
+  schema cannot say (unique ids, no key set by two axes, the first value equal to the default,
+  every value giving a valid config);
+* :func:`reading_overrides`, :func:`reading_config`, :func:`reading_id`: a reading
+  (``{axis id: value index}``, missing axes at their default) as a partial and a full config, and
+  a stable id that depends only on the reading's non-default choices;
+* :func:`design`: the default, every axis one at a time around it, and a seeded sample of the
+  full factorial (deduplicated);
+* :func:`hill_climb`: the documented search for the best-fitting reading;
+* :func:`readings_table`, :func:`claim_robustness`, :func:`joint_inconsistency`,
+  :func:`refutations`: the report tables.
+
+The method, the axes and the tables are described in ``docs/reading_space.md``.
+
+Audits are DataFrames with columns ``claim_id``, ``verdict`` and ``kind`` (``result``,
+``consistency``, ``setup``); a missing ``kind`` column or value counts as ``result``. Only
+``result`` claims are counted and scored.
+
+The package's modules: :mod:`.space` (the axis file, readings, ids), :mod:`.design`, :mod:`.search`
+(scores and the search), :mod:`.tables` (the report tables) and :mod:`.jobs` (the readings' stage
+records among the workflow's, their audits read back).
+"""
+
+from ..config import deep_merge  # the merge a reading's config is made with (tests compare with it)
+from .design import design, design_table
+from .search import (
+    SEARCH_METHODS,
+    best_reading,
+    hill_climb,
+    neighbours,
+    result_claims,
+    result_counts,
+    score,
+    search_frontier,
+)
+from .space import (
+    DEFAULT_READING_ID,
+    DEPENDS,
+    EXHAUSTED_AFTER,
+    READINGS_STREAM,
+    RESULT_VERDICTS,
+    ROBUST,
+    VERDICT_RANK,
+    ReadingsError,
+    axes_touching,
+    axis_ids,
+    canonical_reading,
+    changed_keys,
+    full_reading,
+    leaf_paths,
+    load_readings,
+    reading_config,
+    reading_id,
+    reading_label,
+    reading_overrides,
+    validate_readings,
+)
+from .tables import (
+    claim_robustness,
+    joint_inconsistency,
+    readings_table,
+    refutations,
+    refuted_by,
+    report_tables,
+    verdict_matrix,
+)
+
+__all__ = [
+    "DEFAULT_READING_ID", "DEPENDS", "EXHAUSTED_AFTER", "READINGS_STREAM", "RESULT_VERDICTS", "ROBUST",
+    "ReadingsError", "SEARCH_METHODS", "VERDICT_RANK", "axes_touching", "axis_ids", "best_reading",
+    "canonical_reading", "changed_keys", "claim_robustness", "deep_merge", "design", "design_table",
+    "full_reading", "hill_climb", "joint_inconsistency", "leaf_paths", "load_readings", "neighbours",
+    "reading_config", "reading_id", "reading_label", "reading_overrides", "readings_table", "refutations",
+    "refuted_by", "report_tables", "result_claims", "result_counts", "score", "search_frontier",
+    "validate_readings", "verdict_matrix",
+]

@@ -1,0 +1,168 @@
+"""Decision boundaries of the result claims, for the tests that every result claim can fail:
+``probe_tables`` moves the cells a claim reads (real or synthetic tables) to just either side of
+each boundary of its rule (docs/verdict_rules.md), with the verdict each side must give."""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from pdnstudy import verdicts as V
+from pdnstudy.audit.claims import _columns, _paper_interval, _paper_p
+from pdnstudy.audit.evaluators import _all_names, _friedman_row, _stated_pairs
+from pdnstudy.audit.lookup import _mask, _sample_period
+
+
+def _set(tables, q, values: Mapping[str, Any], row_values=None):
+    """A deep copy of ``tables`` with the cells of the rows ``q`` selects set to ``values``
+    (column -> value) or, per row, to ``row_values`` (list of column -> value, in row order)."""
+    out = {k: v.copy() for k, v in tables.items()}
+    df, mask = _mask(out, q)
+    df = df.copy()
+    cols = set(values) | {k for vals in (row_values or []) for k in vals}
+    for col in cols:  # a probe's value need not fit the column's dtype (a count read as int, a flag)
+        if col in df.columns and (df[col].dtype == bool or pd.api.types.is_integer_dtype(df[col])):
+            df[col] = df[col].astype(object if df[col].dtype == bool else float)
+    for col, val in values.items():
+        df.loc[mask, col] = val
+    if row_values is not None:
+        for i, vals in zip(df.index[mask], row_values):
+            for col, val in vals.items():
+                df.loc[i, col] = val
+    out[q["table"]] = df
+    return out
+
+
+def probe_tables(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> list[tuple[dict, str]]:
+    """For a result claim, table sets whose cells (the ones the claim reads) sit just on either
+    side of each decision boundary, with the verdict each must give: ``[(tables, verdict), ...]``.
+    Built from the claim's rule alone (docs/verdict_rules.md); the test runs the audit on each."""
+    check, q, rule = c["check"], c.get("quantity"), c.get("rule") or {}
+    cols = _columns(q) if q else []
+    if check == "value":
+        lo, hi = _paper_interval(c)
+        fam = rule.get("family", "deterministic")
+        if fam == "deterministic":
+            centre = 0.5 * (lo + hi)
+            num = V.NUMERICAL_REL_ERR * abs(centre)
+            scale = abs(centre - rule["reference"]) if "reference" in rule else abs(centre)
+            margin = V.MODEL_MARGIN_REL * scale
+            eps = 1e-3 * min(num, margin) if num > 0 else 1e-9
+            pts = [(hi + num - eps, "reproduced"), (hi + num + eps, "partly"),
+                   (hi + margin - eps, "partly"), (hi + margin + eps, "not reproduced")]
+            if "reference" in rule and margin <= num:
+                pts = [(hi + num - eps, "reproduced"), (hi + num + eps, "not reproduced")]
+            return [(_set(tables, q, {cols[0]: x}), v) for x, v in pts]
+        key = "pct" if q["column"] == "pct" else q["where"]["metric"]
+        margin, _ = V.mc_margin(key, (lo, hi), _sample_period(tables) if V.MC_MARGINS[key][0] == "sample" else 0.0,
+                                tuple(rule["paper_ci"]) if "paper_ci" in rule else None)
+        eps = 1e-3 * margin
+        lo_c, hi_c = q["ci"]
+        if fam == "mc":  # a degenerate CI at x; the rule's own boundaries (the bootstrap error is not probed)
+            pts = [(hi - eps, "reproduced"), (hi + eps, "partly"), (hi + margin - eps, "partly"),
+                   (hi + margin + eps, "not reproduced")]
+            out = [_set(tables, q, {cols[0]: x, lo_c: x, hi_c: x}) for x, _ in pts]
+            for t in out:
+                t[q["table"]] = t[q["table"]].drop(columns=["n_resamples"], errors="ignore")
+            return list(zip(out, [v for _, v in pts]))
+        w = 1.0  # our bound x with a CI of width 2w around it: compatible while x - w <= hi
+        pts = [(hi + w - eps, "reproduced"), (hi + w + eps, "partly"), (hi + w + margin - eps, "partly"),
+               (hi + w + margin + eps, "not reproduced")]
+        other = hi_c if cols[0] == lo_c else lo_c
+        sign = 1 if other == hi_c else -1
+        return [(_set(tables, q, {cols[0]: x, other: x + sign * 2 * w}), v) for x, v in pts]
+    if check == "bound":
+        red, op, limit = q.get("reduce"), rule["op"], rule["limit"]
+        if red in ("all", "fraction_below", "fraction_above"):
+            thr = q.get("threshold", 0)
+            good = {"all": 1, "fraction_below": thr - 1, "fraction_above": thr + 1}[red]
+            bad = {"all": 0, "fraction_below": thr + 1, "fraction_above": thr - 1}[red]
+            n = int(_mask(tables, q)[1].sum())
+            return [(_set(tables, q, {col: good for col in cols}), "reproduced"),
+                    (_set(tables, q, {}, [{col: bad for col in cols}] + [{col: good for col in cols}] * (n - 1)),
+                     "not reproduced")]
+        col = cols[0]
+        num = V.numerical_error(col, limit, _sample_period(tables) if col.endswith("_s") else 0.0)
+        sign = -1 if op in ("<", "<=") else 1  # the holding side of the limit
+        if num > 0:
+            pts = [(limit + sign * 2 * num, "reproduced"), (limit + sign * 0.5 * num, "partly"),
+                   (limit - sign * 0.5 * num, "partly"), (limit - sign * 2 * num, "not reproduced")]
+        else:  # no numerical error (a count, a closed form): the limit itself is the boundary
+            eps = 1e-9 * max(1.0, abs(limit))
+            pts = [(limit + sign * eps, "reproduced"), (limit - sign * eps, "not reproduced")]
+        out = []
+        for x, v in pts:
+            val = abs(x) if q.get("key") == "abs" and x < 0 and limit >= 0 else x
+            out.append((_set(tables, q, {col: val}), v))
+        return out
+    if check == "ranking":
+        lower = rule["lower_is_better"]
+        stated = _stated_pairs(c)
+        names = _all_names(c)
+        # an order consistent with every statement: sort by how many stated pairs each wins
+        wins = {n: sum(1 for a, _ in stated if a == n) - sum(1 for _, b in stated if b == n) for n in names}
+        order = sorted(names, key=lambda n: -wins[n])
+        first = stated[0]
+        if rule["evidence"] == "paired":
+            # paired differences a - b far beyond any margin (1 unit), or a tie CI well inside it (1e-4)
+            def paired(rank, tie_pair=None):
+                sign = 1 if lower else -1
+                out = tables
+                scen = [q["where"]["scenario"]]
+                if scen[0] == "pooled":  # the set-points agree with the pooled order
+                    scen += sorted({s for s in tables[q["table"]]["scenario"].astype(str) if re.fullmatch(r"sp\d+", s)})
+                for sc in scen:
+                    qs = {**q, "where": {**q["where"], "scenario": sc}}
+                    df, mask = _mask(out, qs, extra=("a", "b"))
+                    rows = []
+                    for i in df.index[mask]:
+                        a, b = df.loc[i, "a"], df.loc[i, "b"]
+                        d = sign * float(rank[a] - rank[b])
+                        w = 1e-4
+                        if tie_pair is not None and frozenset((a, b)) == tie_pair:
+                            d, w = 0.0, 1e-4
+                        rows.append({"median_diff": d, "diff_ci_low": d - w, "diff_ci_high": d + w,
+                                     "median_a": 1.0 + rank[a], "median_b": 1.0 + rank[b],
+                                     "direction": int(np.sign(d)), "p_holm": 1e-6 if d else 0.9})
+                    out = _set(out, qs, {}, rows)
+                return out
+            rank = {n: i for i, n in enumerate(order)}
+            rev = dict(rank)
+            rev[first[0]], rev[first[1]] = rank[first[1]], rank[first[0]]
+            return [(paired(rank), "reproduced"), (paired(rank, frozenset(first)), "partly"),
+                    (paired(rev), "not reproduced")]
+        col = cols[0]
+        df, mask = _mask(tables, q)
+        # a factor 10 between neighbours: beyond every margin, and beyond the sd standard error of a
+        # dispersion ranking from as few as 4 trials (2 (10 - 1) / (10 + 1) = 164 % relative)
+        base = {n: 10.0 ** i if lower else 10.0 ** (len(order) - i) for i, n in enumerate(order)}
+
+        def numeric(vals):
+            rows = [{col: vals[str(df.loc[i, q["by"]])]} for i in df.index[mask]]
+            return _set(tables, q, {}, rows)
+        tied = dict(base)
+        tied[first[0]] = tied[first[1]]
+        rev = dict(base)
+        rev[first[0]], rev[first[1]] = base[first[1]], base[first[0]]
+        return [(numeric(base), "reproduced"), (numeric(tied), "partly"), (numeric(rev), "not reproduced")]
+    if check == "significance":  # decided by the paired Friedman p (table paired)
+        alpha = rule["alpha"]
+        paper_sig = _paper_p(c["value"], alpha)[0]
+        below, above = alpha * (1 - 1e-6), alpha * (1 + 1e-6)
+        i, _ = _friedman_row(tables, q.get("where") or {})
+
+        def friedman(p):
+            out = {k: v.copy() for k, v in tables.items()}
+            out["paired"].loc[i, "p"] = p
+            return out
+        return [(friedman(below), "reproduced" if paper_sig else "not reproduced"),
+                (friedman(above), "not reproduced" if paper_sig else "reproduced")]
+    raise ValueError(f"claim {c['id']!r}: no decision boundary for check {check!r}")
+
+
+def _pairs(names):
+    return [(a, b) for i, a in enumerate(names) for b in names[i + 1:]]
