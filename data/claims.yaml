@@ -1,6 +1,6 @@
 # Claims of Muñiz-Montero, Sánchez-Gaspariano & Lemus-López (2025), one claim per number.
 # This file is the ONLY place where the paper's numbers live. They are compared against the
-# pipeline's tables by src/pdnstudy/audit.py and never feed a reproduced value.
+# pipeline's tables by the audit package (src/pdnstudy/audit/) and never feed a reproduced value.
 #
 # Format: a list of mappings with id, section, quote (exact, short), kind, check, unit, value,
 # rule, quantity (table checks: {table, where, column, by?, reduce?, key?, threshold?, ci?, per?,

@@ -4,9 +4,9 @@ result claim's real verdict flips when its real cells cross a boundary (tests/te
 the same on synthetic tables)."""
 
 import pytest
-from helpers_probes import probe_tables
 
 import helpers_pipeline as hp
+from helpers_probes import probe_tables
 from pdnstudy import audit as A
 from pdnstudy.config import variant_config
 from pdnstudy.io import read_csv

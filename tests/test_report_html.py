@@ -11,9 +11,9 @@ import html
 import re
 from pathlib import Path
 
-import helpers_browser as hb
 import pytest
 
+import helpers_browser as hb
 import helpers_pipeline as hp
 from pdnstudy.figures import FIGURE_NAMES, FIGURES
 

@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from helpers_probes import probe_tables
 
+from helpers_probes import probe_tables
 from pdnstudy import audit as A
 from pdnstudy import verdicts as V
 from pdnstudy.analysis import METRICS

@@ -28,22 +28,21 @@ probes of the "every result claim can fail" tests are in ``tests/helpers_probes.
 """
 
 from .claims import (
-                     CHECKS,
-                     COLUMNS,
-                     CONTRACT_COLUMNS,
-                     FAMILY_COLUMNS,
-                     KIND_VERDICTS,
-                     KINDS,
-                     TABLE_COLUMNS,
-                     VERDICTS,
-                     _columns,
-                     load_claims,
-                     safe_eval,
-                     validate_claim,
+    CHECKS,
+    COLUMNS,
+    CONTRACT_COLUMNS,
+    FAMILY_COLUMNS,
+    KIND_VERDICTS,
+    KINDS,
+    TABLE_COLUMNS,
+    VERDICTS,
+    load_claims,
+    safe_eval,
+    validate_claim,
 )
 from .evaluate import audit_claim, family_counts, family_table, run_audit, verdict_counts
 from .markdown import audit_markdown, counts_line, why_markdown
 
 __all__ = ["TABLE_COLUMNS", "CONTRACT_COLUMNS", "COLUMNS", "FAMILY_COLUMNS", "VERDICTS", "KIND_VERDICTS", "KINDS",
            "CHECKS", "safe_eval", "validate_claim", "load_claims", "audit_claim", "run_audit", "family_table",
-           "family_counts", "verdict_counts", "counts_line", "why_markdown", "audit_markdown", "_columns"]
+           "family_counts", "verdict_counts", "counts_line", "why_markdown", "audit_markdown"]

@@ -1,10 +1,12 @@
-"""The paper's figures (Fig. 1-8) as pure functions returning ``matplotlib.figure.Figure``.
+"""The figures (the paper's Fig. 1-8, the summary and reading-space figures) as pure functions returning
+``matplotlib.figure.Figure``.
 
 One module per figure family: ``arm`` (Fig. 1a, 1b, 2), ``regulation`` (Fig. 3-4),
 ``montecarlo`` (Fig. 5-6), ``disturbance`` (Fig. 7), ``tracking`` (Fig. 8), ``summary`` (the
 verdict dashboard, the forest plot), ``readings`` (the reading space's figures); shared
-defaults in ``style`` and ``panels``, writing in ``output``. What each figure is,
-shows and reads is in the registry ``pdnstudy.figures``.
+defaults in ``style`` and ``panels``, writing in ``output``. What each registered figure is,
+shows and reads is in the registry ``pdnstudy.figures`` (the reading space's two figures are drawn by
+its own rule, ``readings_tables``).
 
 Conventions:
 

@@ -7,7 +7,7 @@ each ambiguity as an *axis* of plausible *values*, the first being the default r
 merged over the default, so it runs through the same pipeline (a multiverse / specification-curve
 analysis, Steegen et al. 2016, Simonsohn et al. 2020, applied to what a paper leaves open).
 
-Pure functions, no file paths and no simulation:
+Pure functions, no file paths and no simulation (all but :mod:`.jobs`, which reads the audits):
 
 * :func:`load_readings` / :func:`validate_readings`: the axis file against its schema, and what a
   schema cannot say (unique ids, no key set by two axes, the first value equal to the default,

@@ -4,8 +4,8 @@ Each reading of ``data/readings.yaml`` is a partial config over the default
 (``pdnstudy.readings.reading_config``); its stage records (``pdnstudy.keys.stage_records``)
 join the workflow's records, so a stage whose inputs two readings (or a reading and the
 default) share has one key and runs once. Functions over configs and records, and the reading of
-the readings' audits back from their files (``read_row_audits``, ``load_space``); the rules live in
-``workflow/rules/readings.smk``.
+the readings' audits back from their files (``read_row_audits``, ``load_space``), and one step of the
+search (``search_step``, the plan the checkpoint writes); the rules live in ``workflow/rules/readings.smk``.
 """
 
 from __future__ import annotations
@@ -13,11 +13,14 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
+import pandas as pd
+
 from ..checks import check_config
 from ..config import ConfigError, config_hash, load_yaml
 from ..keys import STAGES, stage_records
 from .design import design
-from .space import ReadingsError, axes_touching, axis_ids, reading_config
+from .search import best_reading, search_frontier
+from .space import ReadingsError, axes_touching, axis_ids, canonical_reading, reading_config, reading_id
 
 #: The stages whose config sections decide the blocking of the sample: a reading that changes one
 #: of them recalibrates, so the sample shares few combinations of them (``readings.design``).
@@ -85,7 +88,7 @@ def design_rows(cfg: dict, space: dict, schema: dict | None = None) -> list[dict
         return reading_valid(cfg, space, reading, schema)
 
     return design(space, cfg["seed"], rc["n_sample"], valid,
-                    blocked_axes=axes_touching(space, blocked_sections()), n_blocks=rc["n_blocks"])
+                  blocked_axes=axes_touching(space, blocked_sections()), n_blocks=rc["n_blocks"])
 
 
 def reading_records(cfg: dict, space: dict, rows: Sequence[Mapping]) -> dict[str, dict[str, dict]]:
@@ -126,11 +129,6 @@ def search_step(cfg: dict, space: dict, rows: Sequence[Mapping], audits: Mapping
     audit run so far, as the plan the checkpoint writes: the readings it needs next (``to_run``) or its
     result (``done``). A candidate whose merged config fails ``check_config`` cannot run: it enters the
     search with an empty audit (it reproduces nothing) and is listed under ``invalid``."""
-    import pandas as pd
-
-    from .search import best_reading, search_frontier
-    from .space import canonical_reading, reading_id
-
     empty = pd.DataFrame(columns=["claim_id", "verdict", "kind"])
     start_id = best_reading({r["reading_id"]: audits[r["reading_id"]] for r in rows if r["role"] != "search"})
     start = next(r["reading"] for r in rows if r["reading_id"] == start_id)
