@@ -49,8 +49,11 @@ SEARCH_CONFIG = snapshot(*(k for k in config if k != "sensitivity"))
 
 
 def search_step_inputs(wildcards):
-    return {**row_audits(READING_ROWS + searched_rows(int(wildcards.n))), "space": READING_SPACE_FILE,
-            "cfg": SEARCH_CONFIG, "lib": lib("readings_search")}
+    n = int(wildcards.n)
+    # the plans of the steps before it: read through the checkpoint, and inputs too, so that every step's
+    # plan is a file of the DAG (`--summary`, `--forcerun readings_search_step` see them all)
+    return {**row_audits(READING_ROWS + searched_rows(n)), "plans": [SEARCH_STEP.format(n=k) for k in range(n)],
+            "space": READING_SPACE_FILE, "cfg": SEARCH_CONFIG, "lib": lib("readings_search")}
 
 
 def final_search_step():
