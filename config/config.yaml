@@ -96,8 +96,8 @@ statistics:
   ci_method: percentile           # percentile | BCa
 
 readings:                         # the reading space of data/readings.yaml (pdnstudy.readings)
-  # On in the default run: 96 readings and one search round, about 11 min of 2 cores from nothing
-  # (docs/reading_space.md, "The budget"); config/default_only.yaml turns it off (about 1 min 15 s).
+  # On in the default run: the design's readings and the search (docs/reading_space.md; its cost is what
+  # benchmarks/bench_readings.py measures); config/default_only.yaml turns it off.
   run: true                       # run the design and the search with the default (false: the default alone)
   axes: []                        # the axes of data/readings.yaml to vary (empty: every axis)
   n_sample: 64                    # seeded sample of the full factorial, beyond the one-at-a-time set
