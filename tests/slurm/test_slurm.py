@@ -36,7 +36,7 @@ REPORT_CSVS = (f"{TEST_REPORTS}/tables/*.csv", f"{TEST_REPORTS}/claims_audit.csv
 # statistics and montecarlo_gather stay single jobs: their profile resources are checked on them. A group
 # job asks for the threads of all its parallel parts; --cores caps that at what one node has (else a group
 # wider than the node waits in the queue forever, Reason=PartitionConfig).
-GROUPS = ("--groups", "montecarlo_chunk=mc", "calibrate_chunk=cal", "regulation=exp", "disturbance=exp",
+GROUPS = ("--groups", "montecarlo_chunk=mc", "sweep_chunk=cal", "regulation=exp", "disturbance=exp",
           "tracking=exp", "audit=audit", "--group-components", "mc=30", "cal=8", "exp=9", "audit=6",
           "--cores")  # + the smallest node's CPUs (node_cores)
 # Resources the command line gives one job, to see them arrive in SLURM (the profile's defaults differ).
@@ -303,7 +303,7 @@ def test_scancel_of_the_whole_run_is_recovered_by_the_same_command(slurm_cluster
     t0 = time.perf_counter()
     with (tmp_path / "first.log").open("w") as log:
         first = subprocess.Popen(cmd, cwd=root, env=hp.env(), stdout=log, stderr=subprocess.STDOUT, text=True)
-        name = _cancel_the_run_once_a_job_of("calibrate_chunk", first)
+        name = _cancel_the_run_once_a_job_of("sweep_chunk", first)
     out_first = (tmp_path / "first.log").read_text()
     assert first.returncode != 0 and "CANCELLED" in out_first, out_first[-3000:]
     assert not (root / target).exists()
@@ -311,7 +311,7 @@ def test_scancel_of_the_whole_run_is_recovered_by_the_same_command(slurm_cluster
     second = subprocess.run(cmd, cwd=root, env=hp.env(), text=True, capture_output=True, timeout=hp.RUN_TIMEOUT_S)
     print(f"\nscancel and recovery: {time.perf_counter() - t0:.0f} s")
     assert second.returncode == 0, (second.stdout + second.stderr)[-3000:]
-    assert "calibrate_chunk" in second.stdout + second.stderr  # the cancelled jobs ran again
+    assert "sweep_chunk" in second.stdout + second.stderr  # the cancelled jobs ran again
     assert reference.wait(timeout=hp.RUN_TIMEOUT_S) == 0
     assert (root / target).read_bytes() == (local / target).read_bytes()
     assert hp.stray_temp_files(root) == []

@@ -26,7 +26,7 @@ slurm-init-seconds-before-status-checks: 10
 
 # Resources are declared generically; the plugin maps them to sbatch options:
 #   threads -> --cpus-per-task, mem_mb -> --mem, runtime (minutes) -> -t.
-# A rule's own resources: (calibrate_chunk, montecarlo_chunk declare mem_mb/runtime) win over these.
+# A rule's own resources: (sweep_chunk, montecarlo_chunk declare mem_mb/runtime) win over these.
 default-resources:
   mem_mb: 2000
   runtime: 30
