@@ -21,7 +21,7 @@ plant:                            # Table 1
 
 controllers:                      # Section 4.1
   pd:   {kp: [157.0, 6.3], rho: [0.3, 0.45]}
-  tanh: {kp: [100.0, 6.3], rho: [0.65, 0.65]}
+  tanh: {kp: [100.0, 6.3], rho: [0.65, 0.65], velocity: saturated}  # velocity: saturated tanh(q_dot) (18) | linear
   pdn:  {rho: [0.3, 0.45]}
 
 metrics:
@@ -83,6 +83,7 @@ disturbance:                      # Fig. 7
   horizon_s: 6.0
   recovery_band_deg: 1.0
   window: held_sample             # held_sample (pulse rounded to the sample grid) | exact (its overlap with each sample)
+  initial_state: hanging          # hanging (at simulation.initial_q_deg, as Fig. 3) | setpoint (at rest on the set-point)
 
 tracking:                         # Fig. 8, Section 4.3
   n_points: 200
@@ -101,6 +102,11 @@ statistics:
 definitions:                      # which measured definition the audit reads (pdnstudy.metric_bank; docs/reading_space.md)
   settling: last_exit             # last_exit (band of the initial error) | stepinfo | stepinfo_peak (MATLAB's)
   e_final: abs_at_T               # abs_at_T |q~(T)| | signed_at_T | final_window (mean |q~| over the last final_window_s)
+  torque_instant: first_sample    # first_sample (tau at t = 0) | after_first_step (the first sample after t = 0)
+  L2: rms                         # rms: eq. (19) | mean_square (the square of (19), Fig. 6's "L2 - i.e. ||e||^2")
+  tracking_error: held_step       # held_step (against the commanded point) | path (against the owl path between points)
+  energy: eq20                    # eq20 |tau . q_dot| | no_gravity (tau - g(q)) | net_work (signed tau . q_dot)
+  ranking: paired                 # paired (median of paired differences and its CI) | medians (the marginal medians)
 
 readings:                         # the reading space of data/readings.yaml (pdnstudy.readings)
   # On in the default run: the design's readings and the search (docs/reading_space.md; its cost is what

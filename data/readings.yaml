@@ -136,6 +136,24 @@ axes:
          set: {statistics: {ci_method: percentile}}}
       - {id: bca, text: allows, reason: "MATLAB's bootci default is BCa (the paper ran MATLAB)",
          set: {statistics: {ci_method: BCa}}}
+  - id: torque_instant
+    what: the instant at which the "initial" and "peak" torques of Fig. 4 are read (the regulation stage writes both)
+    paper: {section: "4.2", says: silent,
+            quote: "torque τ_1 shows a sharp negative peak at the start (-107.46 Nm and -102.48 Nm, respectively)"}
+    values:
+      - {id: first_sample, text: allows, reason: "the control sample at t = 0, the torque the law applies to the initial error",
+         set: {definitions: {torque_instant: first_sample}}}
+      - {id: after_first_step, text: allows, reason: "the first sample after t = 0, as a plot of a variable-step solver's output after its first step shows it",
+         set: {definitions: {torque_instant: after_first_step}}}
+  - id: ranking_rule
+    what: how a Monte Carlo ranking between controllers is decided
+    paper: {section: "4.2", says: states,
+            quote: "PDN attains the smallest median $T_s(q_1) = 0.773$ s"}
+    values:
+      - {id: paired, text: allows, reason: "the median of the paired differences (same plant) and its bootstrap CI, against the equivalence margin",
+         set: {definitions: {ranking: paired}}}
+      - {id: medians, text: states, reason: "the marginal medians against the equivalence margin, as the paper ranks (the smallest median)",
+         set: {definitions: {ranking: medians}}}
   - id: regulation_horizon
     what: T of the regulation runs (Fig. 3-4), hence of the L2 percentages of Fig. 3b
     paper: {section: "4.2", says: silent,
@@ -228,6 +246,35 @@ axes:
          set: {tracking: {owl_center_m: [0.20, -0.51], owl_height_m: 0.15}}}
       - {id: owl30cm_low, text: allows, reason: "a 0.30 m owl placed lower and nearer the shoulder's vertical",
          set: {tracking: {owl_center_m: [0.10, -0.60], owl_height_m: 0.30}}}
+  - id: tanh_velocity
+    what: the velocity term of the Tanh law (18)
+    paper: {section: "4.1", says: ambiguous,
+            quote: "\\tau = \\text{diag}\\{\\tanh(k_{pi})\\} \\tilde{q} - \\text{diag}\\{\\tanh(k_{vi})\\} \\dot{q} + g(q)"}
+    values:
+      - {id: saturated, text: allows, reason: "both actions bounded, -Kv tanh(qdot) (docs/interpretations.md §2; 'soft-limits the proportional and derivative actions')",
+         set: {controllers: {tanh: {velocity: saturated}}}}
+      - {id: linear, text: allows, reason: "the printed (18) leaves qdot outside the tanh: a saturated proportional action and a linear damping",
+         set: {controllers: {tanh: {velocity: linear}}}}
+  - id: disturbance_setpoint
+    what: the set-point of the disturbance experiment (Fig. 7)
+    paper: {section: "4.2", says: silent,
+            quote: "an external disturbance was applied at joint 2: a 6 Nm torque starting at $t = 3$ s and lasting 0.15 s"}
+    values:
+      - {id: sp_m40_120, text: allows, reason: "the regulation set-point of Fig. 3-6",
+         set: {disturbance: {setpoint_deg: [-40.0, 120.0]}}}
+      - {id: sp_0_90, text: allows, reason: "the Monte Carlo's second set-point",
+         set: {disturbance: {setpoint_deg: [0.0, 90.0]}}}
+      - {id: sp_m20_140, text: allows, reason: "the Monte Carlo's third set-point",
+         set: {disturbance: {setpoint_deg: [-20.0, 140.0]}}}
+  - id: disturbance_start
+    what: the initial state of the disturbance run
+    paper: {section: "4.2", says: silent,
+            quote: "Disturbance Rejection to a 6 Nm, 0.15 s Torque Pulse at Joint 2 ($t = 3$ s)"}
+    values:
+      - {id: hanging, text: allows, reason: "at rest hanging, as the regulation runs, settled well before the pulse at 3 s",
+         set: {disturbance: {initial_state: hanging}}}
+      - {id: at_setpoint, text: allows, reason: "at rest on the set-point, the usual start of a disturbance-rejection test",
+         set: {disturbance: {initial_state: setpoint}}}
   - id: tracking_start
     what: initial state of the tracking run
     paper: {section: "1", says: ambiguous,
@@ -246,6 +293,35 @@ axes:
          set: {tracking: {reference: steps}}}
       - {id: interpolated, text: allows, reason: "the set-point moves linearly between points at every sample",
          set: {tracking: {reference: interpolated}}}
+  - id: tracking_L2
+    what: which L2 the tracking percentages of Fig. 8e compare
+    paper: {section: "4.3", says: ambiguous,
+            quote: "the PDN controller shows the best performance in terms of accumulated position error, with the lowest \\mathcal{L}_2 norm (73.48%)"}
+    values:
+      - {id: rms, text: allows, reason: "eq. (19), the RMS error the regulation section names",
+         set: {definitions: {L2: rms}}}
+      - {id: mean_square, text: allows, reason: "its square, as Fig. 6 uses 'L2 - i.e., ||e||^2' for the time-normalised error",
+         set: {definitions: {L2: mean_square}}}
+  - id: tracking_error
+    what: the error the tracking L2 accumulates
+    paper: {section: "4.3", says: silent,
+            quote: "Fig. 8a shows the ideal trajectory that the robot should follow"}
+    values:
+      - {id: held_step, text: allows, reason: "q_d - q with q_d the owl point the controller is given, held for 25 s / 200",
+         set: {definitions: {tracking_error: held_step}}}
+      - {id: path, text: allows, reason: "against the ideal trajectory of Fig. 8a, the owl path interpolated between the points",
+         set: {definitions: {tracking_error: path}}}
+  - id: tracking_energy
+    what: the energy of Fig. 8f
+    paper: {section: "4.3", says: states,
+            quote: "E(\\tau, \\dot{q}) = \\int_0^T |\\tau_1(t)\\dot{q}_1(t) + \\tau_2(t)\\dot{q}_2(t)| dt"}
+    values:
+      - {id: eq20, text: states, reason: "eq. (20) with the whole applied torque",
+         set: {definitions: {energy: eq20}}}
+      - {id: no_gravity, text: allows, reason: "eq. (20) with the feedback torque only, tau - g(q): the gravity compensation is the same for every law",
+         set: {definitions: {energy: no_gravity}}}
+      - {id: net_work, text: contradicts, reason: "the net mechanical work, the integral without the absolute value; (20) takes |.|",
+         set: {definitions: {energy: net_work}}}
 checks:
   - id: ci_Ts1_PDN_width
     what: "width of the 95 % CI of PDN's median Ts(q1), single set-point (paper [0.768, 0.779])"

@@ -99,7 +99,8 @@ def test_bank_columns_equal_a_separate_run_with_each_definition(cfg):
 def test_definitions_schema_lists_the_bank():
     schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
     props = schema["properties"]["definitions"]["properties"]
-    assert {k: props[k]["enum"] for k in props} == {k: list(v) for k, v in MB.DEFINITIONS.items()}
+    assert {k: props[k]["enum"] for k in props} == {k: list(v) for k, v in AD.AXES.items()}
+    assert set(MB.DEFINITIONS) | set(MB.TABLE_DEFINITIONS) | {"ranking"} == set(AD.AXES)
 
 
 def _stats_tables(seed=1):

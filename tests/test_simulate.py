@@ -56,6 +56,8 @@ def oracle_run(law, kp, kv, q_des, t_end, h):
         g1, g2 = table1_g(y[0], y[1])
         if law == "tanh":
             e1, e2, v1, v2 = math.tanh(e1), math.tanh(e2), math.tanh(y[2]), math.tanh(y[3])
+        elif law == "tanh_p":
+            e1, e2, v1, v2 = math.tanh(e1), math.tanh(e2), y[2], y[3]
         else:
             v1, v2 = y[2], y[3]
         tau1 = kp[0] * e1 - kv[0] * v1 + g1
@@ -67,7 +69,8 @@ def oracle_run(law, kp, kv, q_des, t_end, h):
     return np.array(out)
 
 
-@pytest.mark.parametrize("law, kp, kv", [("pd", PD_KP, PD_KV), ("tanh", TANH_KP, TANH_KV)])
+@pytest.mark.parametrize("law, kp, kv", [("pd", PD_KP, PD_KV), ("tanh", TANH_KP, TANH_KV),
+                                         ("tanh_p", TANH_KP, TANH_KV)])
 def test_rk4_matches_dop853_oracle(law, kp, kv, table1):
     c = table1
     res = S.simulate(c, c, law, S.constant_schedule(Q_DES, kp, kv), t_end_s=5.0, sample_period_s=H, record=True)
@@ -203,6 +206,22 @@ def test_batch_equals_individual_runs(table1):
 
 
 # --------------------------------------------------------------- schedules
+def test_a_batch_of_mixed_laws_equals_each_law_alone(table1):
+    """Tanh, Tanh-P (velocity term linear) and PD in one batch: each trajectory is its law's own run,
+    and Tanh-P differs from Tanh (the velocity input is not saturated)."""
+    c = table1
+    kp, kv = np.stack([TANH_KP, TANH_KP, PD_KP]), np.stack([TANH_KV, TANH_KV, PD_KV])
+    sched = S.Schedule(np.array([0]), np.broadcast_to(Q_DES, (1, 3, 2)), kp[None], kv[None])
+    laws = ["tanh", "tanh_p", "pd"]
+    both = S.simulate(c, c, laws, sched, t_end_s=1.0, sample_period_s=H, record=True)
+    for i, law in enumerate(laws):
+        alone = S.simulate(c, c, law, S.constant_schedule(Q_DES, kp[i], kv[i]), t_end_s=1.0, sample_period_s=H,
+                           record=True)
+        np.testing.assert_array_equal(both.q_rad[:, i], alone.q_rad[:, 0])
+        np.testing.assert_array_equal(both.tau_Nm[:, i], alone.tau_Nm[:, 0])
+    assert np.max(np.abs(both.q_rad[:, 0] - both.q_rad[:, 1])) > 1e-3
+
+
 def test_two_segment_schedule_switches_at_given_sample(table1):
     c = table1
     k_sw = 300

@@ -26,7 +26,7 @@ plant:
 
 controllers:
   pd:   {kp: [157.0, 6.3], rho: [0.3, 0.45]}
-  tanh: {kp: [100.0, 6.3], rho: [0.65, 0.65]}
+  tanh: {kp: [100.0, 6.3], rho: [0.65, 0.65], velocity: saturated}
   pdn:  {rho: [0.3, 0.45]}
 
 metrics:
@@ -88,6 +88,7 @@ disturbance:
   horizon_s: 3.0
   recovery_band_deg: 1.0
   window: held_sample
+  initial_state: hanging
 
 tracking:
   n_points: 40                    # 5 s / 2.5 ms = 2000 samples, 50 per owl point
@@ -106,6 +107,11 @@ statistics:
 definitions:                      # which measured definition the audit reads (pdnstudy.metric_bank; docs/reading_space.md)
   settling: last_exit             # last_exit (band of the initial error) | stepinfo | stepinfo_peak (MATLAB's)
   e_final: abs_at_T               # abs_at_T |q~(T)| | signed_at_T | final_window (mean |q~| over the last final_window_s)
+  torque_instant: first_sample
+  L2: rms
+  tracking_error: held_step
+  energy: eq20
+  ranking: paired
 
 readings:
   run: true

@@ -2,7 +2,9 @@
 
 * PD of Takegaki–Arimoto, eq. (5): ``τ = Kp q̃ − Kv q̇ + g(q)``.
 * Tanh, eq. (18) read as docs/interpretations.md §2 says: ``τ = Kp tanh(q̃) − Kv tanh(q̇) + g(q)``
-  (printed literally, ``tanh(k_pi)`` would make every gain ≈ 1).
+  (printed literally, ``tanh(k_pi)`` would make every gain ≈ 1); with config
+  ``controllers.tanh.velocity: linear`` the law ``"tanh_p"``, ``τ = Kp tanh(q̃) − Kv q̇ + g(q)`` (the
+  printed (18) leaves ``q̇`` outside the tanh).
 * PDN, eq. (8) with ``q̃`` in place of the misprinted ``q̈`` (docs/interpretations.md §1): the PD
   law whose gains ``Kp(q_d) = diag{k_pi(q_d)}``, ``Kv = diag{ρ_i k_pi(q_d)}``
   come from a gain map evaluated at the desired position.
@@ -17,7 +19,11 @@ from collections.abc import Callable
 
 import numpy as np
 
-LAWS = ("pd", "tanh")
+LAWS = ("pd", "tanh", "tanh_p")
+#: Per law, whether it saturates (``tanh``) its error input and its velocity input.
+SATURATED_INPUTS = {"pd": (False, False), "tanh": (True, True), "tanh_p": (True, False)}
+#: ``controllers.tanh.velocity`` -> the Tanh controller's law.
+TANH_LAWS = {"saturated": "tanh", "linear": "tanh_p"}
 CONTROLLERS = ("PD", "Tanh", "PDN")  # the compared controllers, in the order of every table and array
 
 
@@ -29,6 +35,14 @@ def pd_torque(err_rad, qdot_rad_s, kp, kv, g_nom_Nm):
 def tanh_torque(err_rad, qdot_rad_s, kp, kv, g_nom_Nm):
     """Eq. (18) as docs/interpretations.md §2 reads it: ``Kp tanh(q̃) − Kv tanh(q̇) + g(q)``."""
     return kp * np.tanh(err_rad) - kv * np.tanh(qdot_rad_s) + g_nom_Nm
+
+
+def tanh_p_torque(err_rad, qdot_rad_s, kp, kv, g_nom_Nm):
+    """Eq. (18) with the velocity term outside the tanh: ``Kp tanh(q̃) − Kv q̇ + g(q)``."""
+    return kp * np.tanh(err_rad) - kv * qdot_rad_s + g_nom_Nm
+
+
+TORQUE_LAWS = {"pd": pd_torque, "tanh": tanh_torque, "tanh_p": tanh_p_torque}
 
 
 def saturate_torque(tau_Nm, tau_max_Nm):

@@ -32,7 +32,7 @@ import numpy as np
 import pandas as pd
 
 from .config import nominal_coefficients, physical_params, sim_kwargs
-from .controllers import pd_gains, pd_torque, saturate_torque, tanh_torque
+from .controllers import TORQUE_LAWS, pd_gains, saturate_torque
 from .metrics import series_metrics
 from .model import PhysicalParams, coriolis_vector, gravity_torque, mass_matrix
 from .simulate import constant_schedule, simulate
@@ -40,7 +40,6 @@ from .simulate import constant_schedule, simulate
 COLUMNS = ("engine", "engine_version", "quantity", "controller", "ours", "engine_value", "rel_diff",
            "tolerance", "passes")
 ENGINE_CONTROLLERS = {"PD": ("pd", "pd"), "Tanh": ("tanh", "tanh")}   # name -> (config key, law)
-TORQUE_LAWS = {"pd": pd_torque, "tanh": tanh_torque}
 # Regulation quantities: (table name, key of metrics.series_metrics, joint index or None).
 REGULATION_QUANTITIES = (
     ("L2_deg", "L2_deg", None),

@@ -13,11 +13,15 @@ from __future__ import annotations
 import numpy as np
 
 from .config import nominal_coefficients, sim_kwargs
-from .controllers import CONTROLLERS, pd_gains, pdn_gains
+from .controllers import CONTROLLERS, TANH_LAWS, pd_gains, pdn_gains
 from .owl import interpolated_setpoints
 from .simulate import Pulse, Schedule, disturbance_samples, disturbance_samples_exact, simulate
 
-LAW = {"PD": "pd", "Tanh": "tanh", "PDN": "pd"}
+
+def control_laws(cfg: dict) -> dict[str, str]:
+    """``{controller: law of simulate}``: PD and PDN the PD law (5), (8); Tanh eq. (18) with its
+    velocity term as ``controllers.tanh.velocity`` says (``controllers.TANH_LAWS``)."""
+    return {"PD": "pd", "Tanh": TANH_LAWS[cfg["controllers"]["tanh"]["velocity"]], "PDN": "pd"}
 
 
 def controller_gains(cfg: dict, kp_map, q_des_deg) -> dict:
@@ -38,14 +42,17 @@ def _batch(cfg, kp_map, q_des_deg_per_segment, starts, controllers=CONTROLLERS):
     q_des = np.deg2rad(np.asarray(q_des_deg_per_segment, float))
     stack = lambda i: np.stack([gains[c][i] for c in controllers], 1)   # (S, C, 2)  # noqa: E731
     sched = Schedule(np.asarray(starts), np.repeat(q_des[:, None, :], len(controllers), 1), stack(0), stack(1))
-    return sched, [LAW[c] for c in controllers], gains
+    law = control_laws(cfg)
+    return sched, [law[c] for c in controllers], gains
 
 
-def regulation(cfg: dict, kp_map, setpoint_deg=None, horizon_s=None, pulses=(), window="held_sample"):
+def regulation(cfg: dict, kp_map, setpoint_deg=None, horizon_s=None, pulses=(), window="held_sample",
+               start_at_setpoint=False):
     """Simulate the three regulators on the nominal plant with full series.
 
     ``window`` (``held_sample`` | ``exact``) says how ``pulses`` map to samples
-    (``simulate.disturbance_samples`` / ``disturbance_samples_exact``).
+    (``simulate.disturbance_samples`` / ``disturbance_samples_exact``). The arm starts at rest at
+    ``simulation.initial_q_deg``, or at rest on the set-point with ``start_at_setpoint``.
 
     Returns ``(SimResult, gains)`` where trajectory ``i`` is ``CONTROLLERS[i]`` (``SimResult.controllers``).
     """
@@ -54,6 +61,8 @@ def regulation(cfg: dict, kp_map, setpoint_deg=None, horizon_s=None, pulses=(), 
     sched, laws, gains = _batch(cfg, kp_map, sp[None], [0])
     nominal = nominal_coefficients(cfg)
     kw = sim_kwargs(cfg)
+    if start_at_setpoint:
+        kw["q0_rad"], kw["qdot0_rad_s"] = tuple(np.deg2rad(sp)), (0.0, 0.0)
     n_samples = int(round(t_end / kw["sample_period_s"]))
     sampler = {"held_sample": disturbance_samples, "exact": disturbance_samples_exact}[window]
     dist = sampler(pulses, n_samples, kw["sample_period_s"]) if pulses else None
@@ -68,10 +77,13 @@ def disturbance_pulse(cfg: dict) -> Pulse:
 
 
 def disturbance(cfg: dict, kp_map):
-    """Fig. 7: regulation to the disturbance set-point with the configured torque pulse."""
+    """Fig. 7: regulation to the disturbance set-point with the configured torque pulse, from rest hanging
+    or (``disturbance.initial_state: setpoint``) from rest on the set-point."""
     d = cfg["disturbance"]
+    if d["initial_state"] not in ("hanging", "setpoint"):
+        raise ValueError(f"unknown disturbance.initial_state {d['initial_state']!r}; expected hanging or setpoint")
     return regulation(cfg, kp_map, d["setpoint_deg"], d["horizon_s"], pulses=[disturbance_pulse(cfg)],
-                      window=d["window"])
+                      window=d["window"], start_at_setpoint=d["initial_state"] == "setpoint")
 
 
 def tracking(cfg: dict, kp_map, owl_q_deg):
@@ -106,3 +118,16 @@ def tracking(cfg: dict, kp_map, owl_q_deg):
     res = simulate(nominal, nominal, laws, sched, t_end_s=tr["duration_s"], record=True, **kw)
     res.controllers = CONTROLLERS
     return res
+
+
+def owl_path_rad(owl_q_deg, n_samples: int) -> np.ndarray:
+    """The ideal owl trajectory at each of ``n_samples`` samples, radians ``(n_samples, 1, 2)``: from the
+    first point at t = 0 linearly through the points and back to the first (Fig. 8a "interpolated from 200
+    points and completed in 25 seconds"; the set-point of ``tracking.reference: interpolated``, which
+    :func:`tracking` moves for ``(n_samples - 1) // n`` samples per point), then on the first point to the
+    horizon; an error against it is the error against the path, not against the held point."""
+    owl_q_deg = np.asarray(owl_q_deg, float)
+    per = (n_samples - 1) // len(owl_q_deg)
+    moving = interpolated_setpoints(owl_q_deg, per)
+    path = np.vstack([moving, np.repeat(owl_q_deg[:1], n_samples - len(moving), axis=0)])
+    return np.deg2rad(path)[:, None, :]

@@ -20,6 +20,13 @@ sample after the last one outside; MATLAB interpolates between samples).
 
 Final error (``e_i(t_s)``): ``signed_at_T`` is ``q̃_i(T)`` with its sign; ``final_window`` the mean of
 ``|q̃_i|`` over the last ``montecarlo.final_window_s`` seconds.
+
+The regulation and tracking stages likewise write their other definitions as extra columns of their
+tables (:data:`TABLE_DEFINITIONS`, :func:`table_substitutions`): when the peak and initial torques of
+Fig. 4 are read (at t = 0, or after the first integration step), the tracking's L2 (eq. (19)'s RMS or
+its square, against the held point or the owl path) and its energy (eq. (20), without the gravity
+torque, or without the absolute value). How a ranking is decided (:data:`RANKING_DEFINITIONS`) is read
+from the pairwise table the statistics stage writes.
 """
 
 from __future__ import annotations
@@ -36,6 +43,40 @@ DEFINITIONS: dict[str, dict[str, str | None]] = {
 }
 #: The canonical metric each definition axis replaces.
 CANONICAL = {"settling": "Ts{j}_s", "e_final": "e{j}_final_deg"}
+#: The definitions the experiments' own tables carry (one row per controller; ``pdnstudy.tables``'s
+#: ``regulation_bank`` and ``tracking_bank``), per axis its values, the study's own first.
+TABLE_DEFINITIONS = {
+    "torque_instant": ("first_sample", "after_first_step"),
+    "L2": ("rms", "mean_square"),
+    "tracking_error": ("held_step", "path"),
+    "energy": ("eq20", "no_gravity", "net_work"),
+}
+#: How a ranking by paired evidence is decided (``pdnstudy.audit.definitions``): the median of the paired
+#: differences with its CI, or the marginal medians (the paper's "attains the smallest median").
+RANKING_DEFINITIONS = ("paired", "medians")
+_ENERGY = {"eq20": "energy", "no_gravity": "energy_nograv", "net_work": "energy_net"}
+
+
+def table_substitutions(definitions) -> dict[str, dict[str, str]]:
+    """``{table: {canonical column: bank column}}`` that config ``definitions`` ask of the regulation
+    and tracking tables (:data:`TABLE_DEFINITIONS`): the torques after the first step; the tracking's
+    L2 as a mean square and/or against the owl path; its energy without gravity or without the
+    absolute value. Empty for the study's own definitions."""
+    out: dict[str, dict[str, str]] = {}
+    if definitions.get("torque_instant", "first_sample") == "after_first_step":
+        out["regulation"] = {f"tau{j}_{w}_Nm": f"tau{j}_{w}_step_Nm" for j in (1, 2) for w in ("initial", "peak")}
+    ms = definitions.get("L2", "rms") == "mean_square"
+    path = definitions.get("tracking_error", "held_step") == "path"
+    trk = {}
+    if ms or path:
+        name = "L2" + ("ms" if ms else "") + ("_path" if path else "")
+        trk.update({"L2_deg": f"{name}_{'deg2' if ms else 'deg'}", "L2_pct_of_PD": f"{name}_pct_of_PD"})
+    energy = _ENERGY[definitions.get("energy", "eq20")]
+    if energy != "energy":
+        trk.update({"energy_J": f"{energy}_J", "energy_pct_of_Tanh": f"{energy}_pct_of_Tanh"})
+    if trk:
+        out["tracking"] = trk
+    return out
 #: Every bank column, per joint, in a fixed order (the columns the Monte Carlo adds and the statistics
 #: stage summarises).
 BANK_METRICS = tuple(col.format(j=j) for axis in DEFINITIONS.values() for col in axis.values() if col

@@ -37,7 +37,7 @@ import numpy as np
 from scipy.special import ndtr, ndtri
 
 from .config import nominal_coefficients, physical_params, sim_kwargs, study_entropy
-from .experiments import CONTROLLERS, LAW, controller_gains
+from .experiments import CONTROLLERS, control_laws, controller_gains
 from .metric_bank import bank_columns
 from .metrics import per_joint_columns
 from .model import COEFFICIENT_NAMES, Coefficients, PhysicalParams, perturbed
@@ -142,7 +142,8 @@ def run_chunk(cfg: dict, kp_map, setpoint_index: int, trials) -> tuple[dict, dic
     kp = np.concatenate([np.repeat(gains[k][0], n, 0) for k in CONTROLLERS])
     kv = np.concatenate([np.repeat(gains[k][1], n, 0) for k in CONTROLLERS])
     sched = Schedule(np.array([0]), np.deg2rad(q_des_deg)[None, None, :], kp[None], kv[None])
-    laws = [LAW[k] for k in CONTROLLERS for _ in range(n)]
+    law = control_laws(cfg)
+    laws = [law[k] for k in CONTROLLERS for _ in range(n)]
     res = simulate(plant3, model, laws, sched, t_end_s=mc["horizon_s"], band_groups=c, record=True, **sim_kwargs(cfg))
     cols = {
         "setpoint_index": np.full(n * c, setpoint_index),

@@ -32,7 +32,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .controllers import LAWS, pd_torque, saturate_torque
+from .controllers import LAWS, SATURATED_INPUTS, pd_torque, saturate_torque
 from .io import write_npz
 from .metrics import RAD2DEG, StreamingMetrics
 from .model import Coefficients
@@ -430,6 +430,25 @@ def _check_finite(state, k, sample_period_s):
     raise SimulationDiverged(f"trajectory {traj} became non-finite at t = {k * sample_period_s:.4f} s")
 
 
+class _SaturatedInput:
+    """One input of the control law (q̃ or q̇) as the trajectories' laws see it: ``tanh`` of it on the
+    rows of ``mask`` (``(N,)``), the input itself elsewhere; writes into ``out`` (``(2, N)``) when mixed."""
+
+    def __init__(self, mask: np.ndarray, out: np.ndarray | None):
+        self.all, self.any, self.out = bool(mask.all()), bool(mask.any()), out
+        self.rows = np.ascontiguousarray(np.broadcast_to(mask, (2, mask.size)))
+        self.linear_rows = ~self.rows
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        if self.all:
+            return np.tanh(x, self.out)
+        if not self.any:
+            return x
+        np.tanh(x, out=self.out, where=self.rows)
+        np.putmask(self.out, self.linear_rows, x)
+        return self.out
+
+
 def simulate(
     plant: Coefficients,
     nominal: Coefficients,
@@ -452,7 +471,8 @@ def simulate(
 ) -> SimResult:
     """Simulate ``N`` closed loops for ``t_end_s`` seconds.
 
-    ``law`` is ``"pd"`` (PD and PDN), ``"tanh"``, or one of those per trajectory.
+    ``law`` is ``"pd"`` (PD and PDN), ``"tanh"`` (eq. 18), ``"tanh_p"`` (eq. 18 with a linear velocity
+    term), or one of those per trajectory (``controllers.LAWS``).
     ``N`` is inferred from the schedule, the plant and ``law`` (or given as
     ``n_traj``). ``disturbance_Nm`` is ``(K, 2)`` torque per sample (see
     ``disturbance_samples``). ``tau_max_Nm`` is needed with ``saturate=True``.
@@ -471,8 +491,10 @@ def simulate(
     n = max(sizes)
     if sizes - {1, n}:
         raise ValueError(f"inconsistent batch sizes {sorted(sizes)}")
-    tanh_mask = np.broadcast_to(np.array([x == "tanh" for x in laws]), (n,))
-    all_tanh, any_tanh = bool(tanh_mask.all()), bool(tanh_mask.any())
+    # the laws' saturated inputs: Tanh saturates q̃ and q̇ (eq. 18), Tanh-P q̃ only (SATURATED_INPUTS)
+    sat_e = np.broadcast_to(np.array([SATURATED_INPUTS[x][0] for x in laws]), (n,))
+    sat_w = np.broadcast_to(np.array([SATURATED_INPUTS[x][1] for x in laws]), (n,))
+    any_tanh = bool(sat_e.any() or sat_w.any())
     if saturate and tau_max_Nm is None:
         raise ValueError("saturate=True needs tau_max_Nm")
     tau_max = None if tau_max_Nm is None else np.asarray(tau_max_Nm, float).reshape(2, 1)
@@ -497,9 +519,8 @@ def simulate(
     saturated = np.zeros(n, dtype=np.int64)
     err, g_nom = np.empty((2, n)), np.empty((2, n))
     g_nom1, g_nom2 = g_nom
-    law_in = np.empty((2, 2, n)) if any_tanh else None    # the law's inputs where it is Tanh
-    tanh_rows = np.ascontiguousarray(np.broadcast_to(tanh_mask, (2, n)))   # (2, N) masks of the laws
-    pd_rows = ~tanh_rows
+    law_in = np.empty((2, 2, n)) if any_tanh else None    # the law's inputs where it saturates them
+    inputs = [_SaturatedInput(mask, law_in[i] if any_tanh else None) for i, mask in enumerate((sat_e, sat_w))]
     if disturbance_Nm is not None:
         dist, tau_plant = np.asarray(disturbance_Nm, float)[:, :, None], np.empty((2, n))  # (K, 2, 1)
     if record:
@@ -516,16 +537,8 @@ def simulate(
         _mul(model.gg2, s12, g_nom2)
         _mul(model.gg1, s1, g_nom1)
         _add(g_nom1, g_nom2, g_nom1)
-        e_in, w_in = err, w               # PD and PDN, eq. (5), (8)
-        if all_tanh:                      # Tanh, eq. (18): the PD law on tanh(q̃), tanh(q̇)
-            e_in, w_in = np.tanh(err, law_in[0]), np.tanh(w, law_in[1])
-        elif any_tanh:                    # the same on the Tanh trajectories only
-            e_in, w_in = law_in
-            np.tanh(err, out=e_in, where=tanh_rows)
-            np.tanh(w, out=w_in, where=tanh_rows)
-            np.putmask(e_in, pd_rows, err)
-            np.putmask(w_in, pd_rows, w)
-        tau = pd_torque(e_in, w_in, kp, kv, g_nom)
+        # PD and PDN, eq. (5), (8) on q̃, q̇; Tanh, eq. (18), the PD law on tanh(q̃), tanh(q̇)
+        tau = pd_torque(inputs[0](err), inputs[1](w), kp, kv, g_nom)
         if saturate:
             tau, clipped = saturate_torque(tau, tau_max)
             saturated += clipped[0] | clipped[1]

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 
 from .controllers import CONTROLLERS
-from .metrics import disturbance_metrics, per_joint_columns
+from .metrics import RAD2DEG, disturbance_metrics, l2_rms_deg, per_joint_columns, signed_peak
 from .model import tuning_rule_kp
 
 REGULATION_COLUMNS = [
@@ -29,7 +29,8 @@ def torque_settling_s(t_s, tau_Nm, band: float) -> np.ndarray:
 
 def regulation_table(res, gains: dict, settling_band: float | None = None) -> pd.DataFrame:
     """Fig. 3-4 numbers per controller; contract columns first, then the initial torques, the
-    settling time of tau1 (when ``settling_band`` is given) and the sample period."""
+    settling time of tau1 (when ``settling_band`` is given), the sample period and the torques after
+    the first step (:func:`regulation_bank`)."""
     df = pd.DataFrame(per_joint_columns(res.metrics))
     df.insert(0, "controller", list(CONTROLLERS))
     for i in (1, 2):
@@ -42,21 +43,75 @@ def regulation_table(res, gains: dict, settling_band: float | None = None) -> pd
         df["tau1_settle_s"] = torque_settling_s(res.t_s, res.tau_Nm[:, :, 0], settling_band)
         extra.append("tau1_settle_s")
     df["sample_period_s"] = float(res.t_s[1] - res.t_s[0])
-    return df[REGULATION_COLUMNS + extra + ["sample_period_s"]]
+    bank = regulation_bank(res.tau_Nm)
+    for name, values in bank.items():
+        df[name] = values
+    return df[REGULATION_COLUMNS + extra + ["sample_period_s", *bank]]
 
 
-def tracking_table(res) -> pd.DataFrame:
+def regulation_bank(tau_Nm) -> dict[str, np.ndarray]:
+    """The regulation's torques read after the first integration step (config ``definitions.torque_instant:
+    after_first_step``, ``pdnstudy.metric_bank``): ``tau{j}_initial_step_Nm``, the torque at the first
+    sample after t = 0, and ``tau{j}_peak_step_Nm``, the signed peak over the samples after t = 0;
+    ``tau_Nm`` is ``(K+1, N, 2)``."""
+    tau = np.asarray(tau_Nm)
+    out = {f"tau{j}_initial_step_Nm": tau[1, :, j - 1] for j in (1, 2)}
+    out.update({f"tau{j}_peak_step_Nm": signed_peak(tau[1:, :, j - 1]) for j in (1, 2)})
+    return out
+
+
+def _pct_of(values, controller: str) -> np.ndarray:
+    """``values`` (one per controller, ``CONTROLLERS`` order) in % of ``controller``'s."""
+    values = np.asarray(values, float)
+    return 100 * values / values[CONTROLLERS.index(controller)]
+
+
+def tracking_table(res, g_nom_Nm=None, path_q_des_rad=None) -> pd.DataFrame:
     """Fig. 8e-f: L2 with PD = 100 % and energy with Tanh = 100 %, as the paper normalizes.
 
-    Contract columns first, then the peak joint speeds (Fig. 8c-d) and torques.
+    Contract columns first, then the peak joint speeds (Fig. 8c-d) and torques, then, with the
+    controllers' gravity torques ``g_nom_Nm`` and the owl path ``path_q_des_rad`` (both ``(K+1, N, 2)``),
+    the other definitions of L2 and energy (:func:`tracking_bank`).
     """
     m = res.metrics
     df = pd.DataFrame({"controller": list(CONTROLLERS), "L2_deg": m["L2_deg"], "energy_J": m["energy_J"]})
-    df["L2_pct_of_PD"] = 100 * df["L2_deg"] / float(df.loc[df.controller == "PD", "L2_deg"].iloc[0])
-    df["energy_pct_of_Tanh"] = 100 * df["energy_J"] / float(df.loc[df.controller == "Tanh", "energy_J"].iloc[0])
+    df["L2_pct_of_PD"] = _pct_of(df["L2_deg"], "PD")
+    df["energy_pct_of_Tanh"] = _pct_of(df["energy_J"], "Tanh")
     extra = pd.DataFrame({k: v for k, v in per_joint_columns(m).items()
                           if k.startswith(("qdot1_max", "qdot2_max", "tau1_peak", "tau2_peak"))})
-    return pd.concat([df[TRACKING_COLUMNS], extra], axis=1)
+    parts = [df[TRACKING_COLUMNS], extra]
+    if g_nom_Nm is not None:
+        parts.append(pd.DataFrame(tracking_bank(res, g_nom_Nm, path_q_des_rad)))
+    return pd.concat(parts, axis=1)
+
+
+def tracking_bank(res, g_nom_Nm, path_q_des_rad) -> dict[str, np.ndarray]:
+    """The tracking's other definitions of its metrics, from the recorded series of ``res``
+    (``pdnstudy.metric_bank``, config ``definitions``), each with its percentage column:
+
+    * L2 (``definitions.L2``, ``tracking_error``): ``L2{ms}{_path}``: ``ms`` the mean square (the square
+      of eq. (19), deg²) instead of the RMS; ``_path`` the error against the owl path between the points
+      (``path_q_des_rad``) instead of against the commanded point; in % of PD;
+    * energy (``definitions.energy``): ``energy_nograv_J``, eq. (20) with ``τ − g(q)`` (the
+      controllers' gravity torques ``g_nom_Nm``), and ``energy_net_J``, ``∫ (τ1 q̇1 + τ2 q̇2) dt``
+      without the absolute value; in % of Tanh.
+    """
+    t = res.t_s
+    out = {}
+    for ref, suffix in ((res.q_des_rad, ""), (path_q_des_rad, "_path")):
+        err_deg = (np.asarray(ref) - res.q_rad) * RAD2DEG
+        rms = l2_rms_deg(t, err_deg)
+        for name, unit, value in ((f"L2{suffix}", "deg", rms), (f"L2ms{suffix}", "deg2", rms ** 2)):
+            if name != "L2":                       # L2_deg itself is a contract column
+                out[f"{name}_{unit}"] = value
+                out[f"{name}_pct_of_PD"] = _pct_of(value, "PD")
+    power = np.sum((res.tau_Nm - np.asarray(g_nom_Nm)) * res.qdot_rad_s, axis=-1)
+    net = np.sum(res.tau_Nm * res.qdot_rad_s, axis=-1)
+    for name, value in (("energy_nograv", np.trapezoid(np.abs(power), t, axis=0)),
+                        ("energy_net", np.trapezoid(net, t, axis=0))):
+        out[f"{name}_J"] = value
+        out[f"{name}_pct_of_Tanh"] = _pct_of(value, "Tanh")
+    return out
 
 
 def disturbance_table(res, start_s, end_s, band_deg) -> pd.DataFrame:

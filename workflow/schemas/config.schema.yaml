@@ -79,8 +79,11 @@ properties:
       tanh:
         type: object
         additionalProperties: false
-        required: [kp, rho]
-        properties: {kp: {$ref: "#/$defs/pospair", description: "k_p > 0"}, rho: {$ref: "#/$defs/rho"}}
+        required: [kp, rho, velocity]
+        properties:
+          kp: {$ref: "#/$defs/pospair", description: "k_p > 0"}
+          rho: {$ref: "#/$defs/rho"}
+          velocity: {enum: [saturated, linear], description: "the velocity term of (18): -Kv tanh(q_dot) or -Kv q_dot"}
       pdn:
         type: object
         additionalProperties: false
@@ -173,7 +176,7 @@ properties:
   disturbance:
     type: object
     additionalProperties: false
-    required: [setpoint_deg, joint, torque_Nm, start_s, duration_s, horizon_s, recovery_band_deg, window]
+    required: [setpoint_deg, joint, torque_Nm, start_s, duration_s, horizon_s, recovery_band_deg, window, initial_state]
     properties:
       setpoint_deg: {$ref: "#/$defs/angle_pair"}
       joint: {enum: [1, 2]}
@@ -183,6 +186,7 @@ properties:
       horizon_s: {$ref: "#/$defs/pos"}
       recovery_band_deg: {$ref: "#/$defs/pos"}
       window: {enum: [held_sample, exact], description: "pulse rounded to the sample grid, or averaged exactly over each sample"}
+      initial_state: {enum: [hanging, setpoint], description: "at rest at simulation.initial_q_deg, or at rest on the set-point"}
   tracking:
     type: object
     additionalProperties: false
@@ -206,11 +210,16 @@ properties:
   definitions:
     type: object
     additionalProperties: false
-    description: "which definition of a Monte Carlo metric the audit reads (pdnstudy.metric_bank.DEFINITIONS)"
-    required: [settling, e_final]
+    description: "which definition of a metric the audit reads (pdnstudy.metric_bank.DEFINITIONS)"
+    required: [settling, e_final, torque_instant, L2, tracking_error, energy, ranking]
     properties:
       settling: {enum: [last_exit, stepinfo, stepinfo_peak]}
       e_final: {enum: [abs_at_T, signed_at_T, final_window]}
+      torque_instant: {enum: [first_sample, after_first_step]}
+      L2: {enum: [rms, mean_square]}
+      tracking_error: {enum: [held_step, path]}
+      energy: {enum: [eq20, no_gravity, net_work]}
+      ranking: {enum: [paired, medians]}
   readings:
     type: object
     additionalProperties: false

@@ -18,7 +18,8 @@ TABLE_COLUMNS: dict[str, tuple[str, ...]] = {name: tuple(cols.split()) for name,
     "regulation": "controller kp1 kp2 kv1 kv2 L2_deg L2_pct_of_PDN ISE_deg2s energy_J tau1_peak_Nm "
                   "tau2_peak_Nm tau1_final_Nm tau2_final_Nm Ts1_s Ts2_s overshoot1_pct "
                   "overshoot2_pct qdot1_max_dps qdot2_max_dps tau1_initial_Nm tau2_initial_Nm "
-                  "tau1_settle_s sample_period_s",
+                  "tau1_settle_s sample_period_s tau1_initial_step_Nm tau2_initial_step_Nm tau1_peak_step_Nm "
+                  "tau2_peak_step_Nm",
     "montecarlo_summary": "scenario metric controller n median ci_low ci_high lilliefors_p kw_H kw_p "
                           "n_censored",
     "improvement": "scenario metric best worst best_median worst_median pct test p significant",
@@ -31,7 +32,9 @@ TABLE_COLUMNS: dict[str, tuple[str, ...]] = {name: tuple(cols.split()) for name,
                 "diff_ci_low diff_ci_high test p p_holm direction dunn_p_holm n n_censored_a n_censored_b",
     "disturbance": "controller q2_min_deg recovery_s q1_max_abs_deg ISE_after_deg2s",
     "tracking": "controller L2_deg L2_pct_of_PD energy_J energy_pct_of_Tanh qdot1_max_dps "
-                "qdot2_max_dps tau1_peak_Nm tau2_peak_Nm",
+                "qdot2_max_dps tau1_peak_Nm tau2_peak_Nm L2ms_deg2 L2ms_pct_of_PD L2_path_deg L2_path_pct_of_PD "
+                "L2ms_path_deg2 L2ms_path_pct_of_PD energy_nograv_J energy_nograv_pct_of_Tanh energy_net_J "
+                "energy_net_pct_of_Tanh",
     "rbf_fit": "joint sigma_deg max_offdiag_activation condition11_holds condition_number "
                "kp_min_workspace floor_fraction heldout_rel_err_median heldout_rel_err_max "
                "n_train n_heldout",

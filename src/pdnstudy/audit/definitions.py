@@ -1,9 +1,11 @@
-"""Which measured definition of a Monte Carlo metric the claims read (config ``definitions``).
+"""Which measured definition of a metric the claims read (config ``definitions``).
 
 The Monte Carlo measures every definition of ``pdnstudy.metric_bank`` in one pass and the statistics stage
-summarises them all; :func:`apply_definitions` gives the audit the statistics tables as if the chosen
-definitions were the study's own: their rows under the canonical metric names, Holm's adjustment over the
-family they then form.
+summarises them all; the regulation and tracking stages write theirs as extra columns. :func:`apply_definitions`
+gives the audit the tables as if the chosen definitions were the study's own: the statistics' rows under
+the canonical metric names, Holm's adjustment over the family they then form; the experiments' bank
+columns under the canonical column names; and, with ``ranking: medians``, rankings decided by the marginal
+medians instead of the paired differences.
 """
 
 from __future__ import annotations
@@ -13,19 +15,47 @@ from collections.abc import Mapping
 import pandas as pd
 
 from ..analysis import holm_over_family
-from ..metric_bank import BANK_METRICS, CANONICAL, DEFINITIONS
+from ..metric_bank import (
+    BANK_METRICS,
+    CANONICAL,
+    DEFINITIONS,
+    RANKING_DEFINITIONS,
+    TABLE_DEFINITIONS,
+    table_substitutions,
+)
+
+#: Every definition axis of config ``definitions`` and its values.
+AXES = {**{a: tuple(v) for a, v in DEFINITIONS.items()}, **TABLE_DEFINITIONS, "ranking": RANKING_DEFINITIONS}
+
+
+def check_definitions(definitions: Mapping[str, str]) -> None:
+    """Raise ``ValueError`` naming the first unknown definition axis or value."""
+    for axis, value in definitions.items():
+        if axis not in AXES or value not in AXES[axis]:
+            raise ValueError(f"definitions.{axis} = {value!r}: expected one of "
+                             f"{list(AXES.get(axis, ()))} for an axis of {list(AXES)}")
 
 
 def substitutions(definitions: Mapping[str, str]) -> dict[str, str]:
-    """``{canonical metric: bank metric}`` that ``definitions`` (config ``definitions``) ask for."""
+    """``{canonical metric: bank metric}`` of the statistics tables that ``definitions`` ask for."""
+    check_definitions(definitions)
     out = {}
     for axis, value in definitions.items():
-        if axis not in DEFINITIONS or value not in DEFINITIONS[axis]:
-            raise ValueError(f"definitions.{axis} = {value!r}: expected one of "
-                             f"{list(DEFINITIONS.get(axis, {}))} for an axis of {list(DEFINITIONS)}")
-        col = DEFINITIONS[axis][value]
+        col = DEFINITIONS[axis][value] if axis in DEFINITIONS else None
         if col:
             out.update({CANONICAL[axis].format(j=j): col.format(j=j) for j in (1, 2)})
+    return out
+
+
+def by_medians(pairwise: pd.DataFrame) -> pd.DataFrame:
+    """The pairwise table with each pair's deciding difference the difference of the marginal medians
+    (``median_a − median_b``) and no interval around it, so a paired-evidence ranking compares the
+    medians against the equivalence margin (``definitions.ranking: medians``); column ``decided_by``
+    says so."""
+    out = pairwise.copy()
+    d = out["median_a"].astype(float) - out["median_b"].astype(float)
+    out["median_diff"], out["diff_ci_low"], out["diff_ci_high"] = d, d, d
+    out["decided_by"] = "medians"
     return out
 
 
@@ -35,9 +65,13 @@ def apply_definitions(tables: Mapping[str, pd.DataFrame], definitions: Mapping[s
     metric, renamed to the canonical name (so the claims read the chosen definition); every bank row
     is then dropped. Tables without a ``metric`` column pass unchanged."""
     subs = substitutions(definitions)
+    columns = table_substitutions(definitions)
     bank = set(BANK_METRICS)
     out = {}
     for name, df in tables.items():
+        if name in columns:
+            out[name] = _columns_replaced(df, columns[name], name)
+            continue
         if "metric" not in df.columns:
             out[name] = df
             continue
@@ -48,6 +82,20 @@ def apply_definitions(tables: Mapping[str, pd.DataFrame], definitions: Mapping[s
         out[name] = pd.concat([keep, chosen], ignore_index=True) if len(chosen) else keep.reset_index(drop=True)
     if subs and all(t in out for t in ("kruskal_wallis", "paired", "pairwise")):
         _rehold(out)
+    if definitions.get("ranking", RANKING_DEFINITIONS[0]) == "medians" and "pairwise" in out:
+        out["pairwise"] = by_medians(out["pairwise"])
+    return out
+
+
+def _columns_replaced(df: pd.DataFrame, columns: Mapping[str, str], name: str) -> pd.DataFrame:
+    """``df`` with each canonical column's values replaced by its bank column's."""
+    missing = sorted(set(columns.values()) - set(df.columns))
+    if missing:
+        raise ValueError(f"table {name!r} has no column {missing} for the definitions asked "
+                         "(a table written before the bank columns: rerun its stage)")
+    out = df.copy()
+    for canonical, col in columns.items():
+        out[canonical] = out[col]
     return out
 
 

@@ -178,8 +178,11 @@ def _eval_ranking(c, tables):
             txt += f" ({test} p_holm {p:.3g}{dunn_txt})"
             parts.append(txt)
         why = full[stated[0]][5]
-        how = (f"decided by the median of the paired differences and its paired bootstrap CI against the "
-               f"equivalence margin ({why})")
+        if "decided_by" in df.columns and (df.loc[mask, "decided_by"] == "medians").all():
+            how = f"decided by the difference of the marginal medians against the equivalence margin ({why})"
+        else:
+            how = (f"decided by the median of the paired differences and its paired bootstrap CI against the "
+                   f"equivalence margin ({why})")
         if q["where"].get("scenario") == "pooled":
             rev = []
             for sp in sorted({s for s in df["scenario"].astype(str) if re.fullmatch(r"sp\d+", s)}):

@@ -5,9 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..experiments import CONTROLLERS, tracking
+from ..config import nominal_coefficients
+from ..experiments import CONTROLLERS, owl_path_rad, tracking
 from ..io import write_csv
-from ..model import inverse_kinematics
+from ..model import gravity_torque, inverse_kinematics
 from ..owl import owl_outline
 from ..rbf import GainNetwork
 from ..tables import tracking_table
@@ -23,7 +24,8 @@ def run(job) -> None:
     log.info("owl: %d points, q1 in [%.1f, %.1f] deg, q2 in [%.1f, %.1f] deg", len(xy), q_deg[:, 0].min(),
              q_deg[:, 0].max(), q_deg[:, 1].min(), q_deg[:, 1].max())
     res = tracking(cfg, GainNetwork.from_json(job.input.network), q_deg)
-    table = tracking_table(res)
+    g_nom = gravity_torque(nominal_coefficients(cfg), res.q_rad)
+    table = tracking_table(res, g_nom, owl_path_rad(q_deg, len(res.t_s)))
     log.info("tracking:\n%s", table.to_string(index=False))
     write_csv(pd.DataFrame({"point": np.arange(len(xy)), "x_m": xy[:, 0], "y_m": xy[:, 1],
                             "q_des1_deg": q_deg[:, 0], "q_des2_deg": q_deg[:, 1]}), out.owl)
