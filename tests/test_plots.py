@@ -405,3 +405,19 @@ def test_a_changed_figure_reruns_alone(completed_run, tmp_path):
         fh.write("\n# edited by tests/test_plots.py\n")
     assert _figure_jobs(hp.dry_run(summary, "--configfile", hp.TEST_CONFIG)) == [
         "dashboard_verdicts", "forest_montecarlo_medians"]
+
+
+def test_the_package_imports_no_figure_family():
+    """pdnstudy.plots imports its families on first use only, so a figure's code inputs (pdnstudy.deps, the
+    figure rule's `lib`) name its own family and no other; the lazy names still resolve."""
+    from pdnstudy.deps import script_deps
+    from pdnstudy.figures import FIGURES
+
+    root = Path(__file__).resolve().parents[1]
+    families = {f"src/pdnstudy/plots/{spec.module}.py" for spec in FIGURES.values()}
+    assert not families & set(script_deps("src/pdnstudy/plots/__init__.py", root=root))
+    import pdnstudy.plots as P
+
+    assert P.fig07_disturbance.__module__ == "pdnstudy.plots.disturbance"
+    with pytest.raises(AttributeError, match="fig99"):
+        P.fig99_missing  # noqa: B018

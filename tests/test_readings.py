@@ -610,7 +610,9 @@ def test_report_tables_bundle(toy):
               "seed1": base, "seed2": full_audit({"x": NOT, "y": PART})}
     t = R.report_tables(toy, rows, audits, settings=SETTINGS)
     assert set(t) == {"readings", "claim_robustness", "family_robustness", "axis_influence", "joint_inconsistency",
-                      "refutations", "seed_replicates", "reading_fit"}
+                      "refutations", "seed_replicates", "axis_reach", "reading_fit"}
+    # sd=1 alone flips x and y against the default; the replicates flip y: x beyond noise
+    assert t["axis_reach"][["axis", "n_changed", "n_beyond_noise", "families"]].values.tolist() == [["sd", 2, 1, "x"]]
     assert list(t["readings"]["reading_id"]) == [d, b, s1, s2]        # design order, not audit order; no seeds
     assert t["readings"]["admissible"].all()
     assert list(t["readings"]["distance"]) == [2.0, 2.0, 2.0, 2.0]     # (4 + 0) / 2: verdicts, no numbers
@@ -724,3 +726,25 @@ def test_design_readings_share_the_default_calibration_unless_they_change_its_in
             assert same, r["reading_id"]
     assert len({v["calibration"]["key"] for v in rec.values()}) <= 1 + sum(
         len(a["values"]) - 1 for a in space["axes"] if a["id"] in blocked) + cfg["readings"]["n_blocks"]
+
+
+def test_axis_reach_says_what_each_axis_moves_alone_and_which_axes_are_moot():
+    """x0's value changes the families of claims a and b (b through a family of two); x1's value changes
+    only claim c, which the seed replicates flip: x1 is moot at the default, x0 is not."""
+    space = _grid_space([2, 2])
+    rows = [{"reading_id": R.reading_id(space, r), "role": role, "reading": r}
+            for role, r in (("default", {}), ("one_at_a_time", {"x0": 1}), ("one_at_a_time", {"x1": 1}))]
+    fam = {"b": "fam_b", "b2": "fam_b"}
+    verdicts = [{"a": NOT, "b": NOT, "b2": REP, "c": REP}, {"a": REP, "b": REP, "b2": REP, "c": REP},
+                {"a": NOT, "b": NOT, "b2": REP, "c": PART}]
+    audits = {r["reading_id"]: full_audit(v, families=fam) for r, v in zip(rows, verdicts)}
+    table = R.readings_table(space, rows, audits)
+    flips = pd.DataFrame({"claim_id": ["a", "b", "b2", "c"], "flips": [False, False, False, True]})
+    reach = R.tables.axis_reach(space, table, audits, flips).set_index("axis")
+    assert reach.loc["x0", "n_changed"] == 2 and reach.loc["x0", "n_beyond_noise"] == 2
+    assert reach.loc["x0", "families"] == "a;fam_b" and not reach.loc["x0", "axis_moot"]
+    assert reach.loc["x1", "n_changed"] == 1 and reach.loc["x1", "n_beyond_noise"] == 0
+    assert reach.loc["x1", "axis_moot"]
+    # without the noise baseline's flip, x1 moves claim c: no longer moot
+    still = R.tables.axis_reach(space, table, audits, flips.assign(flips=False)).set_index("axis")
+    assert not still.loc["x1", "axis_moot"]

@@ -298,6 +298,12 @@ def test_reading_space_section_by_hand():
     assert "5 of 5 plausible readings are admissible; 0 are refuted" in text and "precision): none." in text
     assert "2 draws" not in text and "Under 3 draws of the Monte Carlo" in text
     assert "1 of 3 result claims change verdict: `trk_c`." in text
+    # one axis at a time: x0's values change trk_b (and trk_c, which the draws flip): x0 is not moot
+    reach = t["axis_reach"].set_index("value")
+    assert list(reach["n_changed"]) == [1, 2] and list(reach["n_beyond_noise"]) == [1, 1]
+    assert not reach["axis_moot"].any() and reach.loc["v2", "text"] == "contradicts"
+    assert "1 of 1 axes change some result verdict beyond the noise baseline" in text
+    assert "No axis is moot at the default." in text
     # aliases in order of mention: D the default, R1 the start (x0=v1), R2 the best (x1=v2), R3 the misreport
     assert ("From R1 (distance 1.33) it ran 1 round(s) (at most 2), scored 4 readings and ended at R2 "
             "(distance 0.667; the default 2.67)") in text

@@ -154,21 +154,17 @@ FIGURE_INPUT_PATHS = {
 FIGURE_CONFIG = {name: snapshot(*spec.config) for name, spec in FIGURES.items()}
 
 
-# The figure script imports every figure family of pdnstudy.plots; a figure depends on its own family only.
-FAMILY_FILES = {f"src/pdnstudy/plots/{spec.module}.py" for spec in FIGURES.values()}
-
-
 def figure_inputs(wildcards):
     """What one figure reads (its registry entry's inputs), its config entries, its style, and its code
-    (the figure script's imports and its own family's, which the script imports by name, less the other
-    figure families: editing one family reruns its figures)."""
+    (the figure script's imports and those of its own family, which the script imports by name; the
+    package imports no family, so editing one family reruns its figures only)."""
     spec = FIGURES[wildcards.figure]
     own = f"src/pdnstudy/plots/{spec.module}.py"
     code = {*lib("figures"), own, *script_deps(own, root=ROOT)}
     return {**{k: FIGURE_INPUT_PATHS[k] for k in spec.inputs if FIGURE_INPUT_PATHS[k] is not None},
             "cfg": FIGURE_CONFIG[wildcards.figure],
             "style": "workflow/report/pdnstudy.mplstyle",
-            "lib": sorted(code - (FAMILY_FILES - {own}))}
+            "lib": sorted(code)}
 
 
 def figure_caption(wildcards):

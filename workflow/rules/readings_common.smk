@@ -70,8 +70,7 @@ def readings_inputs(wildcards):
     rows = READING_ROWS + searched_rows(n + 1)
     return {**row_audits(rows), "plan": SEARCH_STEP.format(n=n), "space": READING_SPACE_FILE,
             "style": "workflow/report/pdnstudy.mplstyle",
-            # pdnstudy.plots.output pulls in the package, whose figure families these figures do not use
-            "lib": [f for f in lib("readings") if f not in FAMILY_FILES]}
+            "lib": lib("readings")}
 
 
 def row_params(rows):

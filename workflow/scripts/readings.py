@@ -2,7 +2,8 @@
 
 Under ``results/readings/<key>/`` (copied to the reports folder by the rule ``readings``): the tables of
 ``pdnstudy.readings.report_tables`` (``readings``, ``claim_robustness``, ``family_robustness``,
-``axis_influence``, ``joint_inconsistency``, ``refutations``, ``seed_replicates``, ``reading_fit``),
+``axis_influence``, ``joint_inconsistency``, ``refutations``, ``seed_replicates``, ``axis_reach``,
+``reading_fit``),
 ``readings_search.csv`` (the search for the best-fitting admissible reading, one row),
 ``best_reading_audit.csv`` (that reading's whole audit) and the figures ``figR1_readings_spec_curve``
 (specification curve) and ``figR2_readings_axis_effects`` (axis x family influence).

@@ -39,12 +39,8 @@ from importlib import import_module
 from matplotlib.figure import Figure
 
 from ..figures import FIGURES
-from .arm import fig01a_arm, fig01b_workspace, fig02_gains
-from .disturbance import fig07_disturbance
-from .montecarlo import FIG06_METRICS, fig05_montecarlo_bands, fig06_boxplots
 from .output import save, settle_layout
 from .panels import pct_bars
-from .regulation import fig03_regulation, fig04_torques_speeds
 from .style import (
     CONTROLLER_STYLE,
     DEG,
@@ -59,7 +55,21 @@ from .style import (
     num,
     setpoint_mathtext,
 )
-from .tracking import fig08_tracking
+
+#: The figure functions, each imported from its family module on first use (PEP 562), so importing
+#: the package imports no family: a script's imports (``pdnstudy.deps``) name the families it uses.
+_FAMILY_OF = {
+    "fig01a_arm": "arm", "fig01b_workspace": "arm", "fig02_gains": "arm",
+    "fig03_regulation": "regulation", "fig04_torques_speeds": "regulation",
+    "FIG06_METRICS": "montecarlo", "fig05_montecarlo_bands": "montecarlo", "fig06_boxplots": "montecarlo",
+    "fig07_disturbance": "disturbance", "fig08_tracking": "tracking",
+}
+
+
+def __getattr__(name: str):
+    if name in _FAMILY_OF:
+        return getattr(import_module(f"{__name__}.{_FAMILY_OF[name]}"), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 __all__ = [
     "CONTROLLER_STYLE", "DEG", "FIG06_METRICS", "HELDOUT_STYLE", "JOINT_STYLE", "LIMIT_STYLE", "OURS_LABEL",

@@ -18,7 +18,7 @@ from .space import DEFAULT_READING_ID, DEPENDS
 
 #: The tables the page reads (``reports/tables/<name>.csv``).
 PAGE_TABLES = ("readings", "claim_robustness", "family_robustness", "joint_inconsistency", "readings_search",
-               "reading_fit", "seed_replicates", "refutations")
+               "reading_fit", "seed_replicates", "refutations", "axis_reach")
 ROLE_NAMES = {"default": "the default", "one_at_a_time": "one axis at a time", "misreport": "misreport hypotheses",
               "sample": "the balanced sample", "search": "the search"}
 
@@ -168,6 +168,18 @@ def page_lines(tables: Mapping[str, pd.DataFrame], *, n_axes: int, robust_fracti
     lines += [f"Per claim (`tables/claim_robustness.csv`): {len(rob) - n_dep} of {len(rob)} result claims keep the "
               f"default's verdict in at least {100 * robust_fraction:g} % of the admissible sampled readings "
               f"or have none; {n_dep} depend on the reading.", ""]
+    # ---- what each axis moves on its own
+    reach = tables["axis_reach"]
+    if len(reach):
+        moot = list(dict.fromkeys(reach.loc[reach["axis_moot"].astype(bool), "axis"]))
+        per_axis = reach.groupby("axis", sort=False)["n_beyond_noise"].max()
+        lines += ["## What each axis moves on its own", "",
+                  f"One axis at a time from the default, {int((per_axis > 0).sum())} of {len(per_axis)} axes change "
+                  "some result verdict beyond the noise baseline (`tables/axis_reach.csv`: per value, the claims "
+                  "changed and their families). "
+                  + ("Moot at the default (no value changes a verdict beyond noise): "
+                     + ", ".join(f"`{a}`" for a in moot) + "; they can still act together with other axes, in "
+                     "the sample." if moot else "No axis is moot at the default."), ""]
     # ---- misreports
     mis = r[r["role"] == "misreport"].copy()
     if len(mis):

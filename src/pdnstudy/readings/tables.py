@@ -20,6 +20,7 @@ from .fit import (
     refutations,
     refuted_by,
     seed_audits_of,
+    seed_flips,
     seed_replicates,
     seed_spread,
 )
@@ -208,6 +209,43 @@ def joint_inconsistency(audits: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
                                        "reading_a", "reading_b"])
 
 
+AXIS_REACH_COLUMNS = ["axis", "value", "text", "reading_id", "n_changed", "n_beyond_noise", "families",
+                      "axis_moot"]
+
+
+def axis_reach(space: dict, table: pd.DataFrame, audits: Mapping[str, pd.DataFrame], flips: pd.DataFrame,
+               default_id: str = DEFAULT_READING_ID) -> pd.DataFrame:
+    """``reports/tables/axis_reach.csv``: what each axis value moves on its own. One row per reading of
+    ``table`` (``readings.csv``) that differs from the default on one axis (roles ``one_at_a_time`` and
+    ``misreport``): ``n_changed``, the result claims whose verdict differs from the default's;
+    ``n_beyond_noise``, those of them that no seed replicate flips (``fit.seed_flips``' ``flips``);
+    ``families``, the claim families of the latter (``;``-joined); ``axis_moot``, whether no value of the
+    axis moves a verdict beyond noise (the axis changes nothing at the default: moot there, though it
+    may still act together with other axes, in the sample)."""
+    base = result_claims(audits[default_id]).set_index("claim_id")
+    noisy = set(flips.loc[flips["flips"].astype(bool), "claim_id"]) if len(flips) else set()
+    family = base["family"] if "family" in base.columns else pd.Series(base.index, index=base.index)
+    axes = axis_ids(space)
+    recs = []
+    for _, row in table[table["role"].isin(("one_at_a_time", "misreport"))].iterrows():
+        moved = [a for a in axes if row[a] != table.loc[table["reading_id"] == default_id, a].iloc[0]]
+        if len(moved) != 1 or row["reading_id"] not in audits:
+            continue
+        axis = next(a for a in space["axes"] if a["id"] == moved[0])
+        value = next(v for v in axis["values"] if v["id"] == row[moved[0]])
+        other = result_claims(audits[row["reading_id"]]).set_index("claim_id")["verdict"]
+        common = base.index.intersection(other.index)
+        changed = [c for c in common if other[c] != base.loc[c, "verdict"]]
+        beyond = [c for c in changed if c not in noisy]
+        recs.append({"axis": axis["id"], "value": value["id"], "text": value.get("text", ""),
+                     "reading_id": row["reading_id"], "n_changed": len(changed), "n_beyond_noise": len(beyond),
+                     "families": ";".join(dict.fromkeys(str(family[c]) for c in beyond))})
+    out = pd.DataFrame(recs, columns=AXIS_REACH_COLUMNS[:-1])
+    moot = out.groupby("axis", sort=False)["n_beyond_noise"].sum() == 0
+    out["axis_moot"] = out["axis"].map(moot).astype(bool)
+    return out
+
+
 def report_tables(space: dict, rows: Sequence[dict], audits: Mapping[str, pd.DataFrame], *, settings: Mapping,
                   converged: bool = False,
                   default_id: str = DEFAULT_READING_ID) -> dict[str, pd.DataFrame]:
@@ -216,7 +254,8 @@ def report_tables(space: dict, rows: Sequence[dict], audits: Mapping[str, pd.Dat
     ``readings``, ``converged`` the search's. Returns ``readings`` (every row but the seed replicates),
     ``claim_robustness`` and ``family_robustness`` / ``axis_influence`` (over the balanced sample's
     admissible readings), ``joint_inconsistency`` (the admissible readings), ``refutations``,
-    ``seed_replicates`` (the noise baseline) and ``reading_fit`` (distances and held-out scores)."""
+    ``seed_replicates`` (the noise baseline), ``axis_reach`` (what each axis value moves on its own) and
+    ``reading_fit`` (distances and held-out scores)."""
     if default_id not in audits:
         raise ReadingsError(f"the default reading {default_id!r} has no audit")
     first = list({r["reading_id"]: r for r in reversed(rows) if r["reading_id"] in audits}.values())[::-1]
@@ -245,5 +284,6 @@ def report_tables(space: dict, rows: Sequence[dict], audits: Mapping[str, pd.Dat
             "axis_influence": influence,
             "joint_inconsistency": joint_inconsistency({rid: ordered[rid] for rid in ok}),
             "refutations": ref, "seed_replicates": replicates,
+            "axis_reach": axis_reach(space, table, ordered, seed_flips(replicates), default_id),
             "reading_fit": fit_table({rid: terms[rid] for rid in ordered}, ok, converged=converged,
                                      default_id=default_id)}
