@@ -745,6 +745,10 @@ def test_axis_reach_says_what_each_axis_moves_alone_and_which_axes_are_moot():
     assert reach.loc["x0", "families"] == "a;fam_b" and not reach.loc["x0", "axis_moot"]
     assert reach.loc["x1", "n_changed"] == 1 and reach.loc["x1", "n_beyond_noise"] == 0
     assert reach.loc["x1", "axis_moot"]
+    assert list(reach["n_plausible"]) == [1, 1] and not reach["value_refuted"].any()
+    refuted = table.assign(refuted_by=["", "", "some_check"])
+    got = R.tables.axis_reach(space, refuted, audits, flips).set_index("axis")
+    assert got["value_refuted"].tolist() == [False, True]
     # without the noise baseline's flip, x1 moves claim c: no longer moot
     still = R.tables.axis_reach(space, table, audits, flips.assign(flips=False)).set_index("axis")
     assert not still.loc["x1", "axis_moot"]

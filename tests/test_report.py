@@ -304,6 +304,7 @@ def test_reading_space_section_by_hand():
     assert not reach["axis_moot"].any() and reach.loc["v2", "text"] == "contradicts"
     assert "1 of 1 axes change some result verdict beyond the noise baseline" in text
     assert "No axis is moot at the default." in text
+    assert "refuted by the paper's own numbers): none." in text
     # aliases in order of mention: D the default, R1 the start (x0=v1), R2 the best (x1=v2), R3 the misreport
     assert ("From R1 (distance 1.33) it ran 1 round(s) (at most 2), scored 4 readings and ended at R2 "
             "(distance 0.667; the default 2.67)") in text

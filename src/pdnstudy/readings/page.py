@@ -180,6 +180,11 @@ def page_lines(tables: Mapping[str, pd.DataFrame], *, n_axes: int, robust_fracti
                   + ("Moot at the default (no value changes a verdict beyond noise): "
                      + ", ".join(f"`{a}`" for a in moot) + "; they can still act together with other axes, in "
                      "the sample." if moot else "No axis is moot at the default."), ""]
+        gone = reach[reach["value_refuted"].astype(bool)]
+        lines += ["Refuted values (every plausible reading with the value is refuted by the paper's own numbers): "
+                  + (", ".join(f"`{a}: {v}` ({int(n)})" for a, v, n in zip(gone["axis"], gone["value"],
+                                                                             gone["n_plausible"])) or "none")
+                  + ".", ""]
     # ---- misreports
     mis = r[r["role"] == "misreport"].copy()
     if len(mis):

@@ -210,7 +210,7 @@ def joint_inconsistency(audits: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
 
 
 AXIS_REACH_COLUMNS = ["axis", "value", "text", "reading_id", "n_changed", "n_beyond_noise", "families",
-                      "axis_moot"]
+                      "n_plausible", "n_refuted", "value_refuted", "axis_moot"]
 
 
 def axis_reach(space: dict, table: pd.DataFrame, audits: Mapping[str, pd.DataFrame], flips: pd.DataFrame,
@@ -221,11 +221,14 @@ def axis_reach(space: dict, table: pd.DataFrame, audits: Mapping[str, pd.DataFra
     ``n_beyond_noise``, those of them that no seed replicate flips (``fit.seed_flips``' ``flips``);
     ``families``, the claim families of the latter (``;``-joined); ``axis_moot``, whether no value of the
     axis moves a verdict beyond noise (the axis changes nothing at the default: moot there, though it
-    may still act together with other axes, in the sample)."""
+    may still act together with other axes, in the sample). ``n_plausible`` counts the plausible readings
+    of ``table`` (all but the misreport hypotheses) that take the value, ``n_refuted`` those of them the
+    paper's own numbers refute (``refuted_by``); ``value_refuted`` when every one is: a refuted value."""
     base = result_claims(audits[default_id]).set_index("claim_id")
     noisy = set(flips.loc[flips["flips"].astype(bool), "claim_id"]) if len(flips) else set()
     family = base["family"] if "family" in base.columns else pd.Series(base.index, index=base.index)
     axes = axis_ids(space)
+    plausible = table[table["role"] != "misreport"]
     recs = []
     for _, row in table[table["role"].isin(("one_at_a_time", "misreport"))].iterrows():
         moved = [a for a in axes if row[a] != table.loc[table["reading_id"] == default_id, a].iloc[0]]
@@ -237,9 +240,13 @@ def axis_reach(space: dict, table: pd.DataFrame, audits: Mapping[str, pd.DataFra
         common = base.index.intersection(other.index)
         changed = [c for c in common if other[c] != base.loc[c, "verdict"]]
         beyond = [c for c in changed if c not in noisy]
+        carrying = plausible[plausible[axis["id"]] == value["id"]]
+        n_refuted = int((carrying["refuted_by"].fillna("").astype(str).str.len() > 0).sum())
         recs.append({"axis": axis["id"], "value": value["id"], "text": value.get("text", ""),
                      "reading_id": row["reading_id"], "n_changed": len(changed), "n_beyond_noise": len(beyond),
-                     "families": ";".join(dict.fromkeys(str(family[c]) for c in beyond))})
+                     "families": ";".join(dict.fromkeys(str(family[c]) for c in beyond)),
+                     "n_plausible": len(carrying), "n_refuted": n_refuted,
+                     "value_refuted": len(carrying) > 0 and n_refuted == len(carrying)})
     out = pd.DataFrame(recs, columns=AXIS_REACH_COLUMNS[:-1])
     moot = out.groupby("axis", sort=False)["n_beyond_noise"].sum() == 0
     out["axis_moot"] = out["axis"].map(moot).astype(bool)
