@@ -16,9 +16,10 @@
 # `checks`: numbers the paper reports that some readings cannot produce (pdnstudy.readings.refutations).
 # The reproduced quantity (a width hi - lo or a ratio num / den of two audited claims' reproduced
 # values) is held against the paper's own (the same of the claims' paper values): the reading is
-# refuted when they differ by more than readings.refute_z standard errors, the error combining the
-# quantity's spread over the default's seed replicates (ours and, as a draw of the same kind, the
-# paper's) and the paper's printed precision.
+# refuted when they differ beyond Student's t at readings.refute_level in standard errors, the error
+# combining the quantity's spread over the default's seed replicates (ours and, as a draw of the same
+# kind, the paper's) and the paper's printed precision. A check may say which axis value the paper's
+# number pins analytically (`implies`: axis, value, why); the readings page compares the fit with it.
 version: 2
 axes:
   # ----------------------------------------------------------------- Monte Carlo (Section 4.2)
@@ -339,3 +340,5 @@ checks:
     what: "ratio of the Tanh ISE and L2 medians, single set-point (paper 3573 / 1191 = 3.0, the horizon if L2 = ISE/T)"
     kind: ratio
     claims: [mc1_ISE_Tanh_median, mc1_L2_Tanh_median]
+    implies: {axis: mc_horizon, value: T3s,
+              why: "L2 = ISE / T makes the ratio of the medians the horizon: 3573 / 1191 = 3.0 s"}

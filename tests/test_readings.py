@@ -126,6 +126,9 @@ def test_workspace_readings_keep_the_setpoints_inside_the_training_hull(cfg, spa
     (lambda s: s.update(version=1), "version"),
     (lambda s: s["checks"].append({"id": "w", "what": "a width", "kind": "width", "claims": ["a", "b"],
                                    "max_factor": 3.0}), "max_factor"),
+    (lambda s: s["checks"].append({"id": "r", "what": "a ratio", "kind": "ratio", "claims": ["a", "b"],
+                                   "implies": {"axis": "sd", "value": "v7", "why": "a number pins it"}}),
+     "implies sd: v7, which is not a value"),
 ])
 def test_invalid_spaces_are_refused(cfg, schema, toy, mutate, message):
     R.validate_readings(toy, cfg, schema)          # the toy space itself is valid

@@ -247,7 +247,7 @@ def render_pages(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: 
     drew (the dashboard figures among them are shown on the headline); ``settings`` fills the prose
     (``report_settings``); ``variants`` maps each sensitivity variant to its config override;
     ``readings`` (optional): the reading space's tables (``pdnstudy.readings.page.PAGE_TABLES``) with
-    ``n_axes`` and ``robust_fraction``.
+    ``n_axes``, ``robust_fraction`` and ``pins`` (the axis values the paper's numbers pin).
     """
     settings = settings or {}
     pages = {"README.md": headline_page(audit=audit, sensitivity=sensitivity, run_info=run_info, figures=figures,
@@ -361,4 +361,5 @@ def readings_page(readings: dict | None) -> list[str]:
                         "of what the paper leaves open. The design of `data/readings.yaml` (method: "
                         "`docs/reading_space.md`) runs with `readings.run: true`, the default config.", ""]
     tables = {k: v for k, v in readings.items() if k in PAGE_TABLES}
-    return lines + reading_page_lines(tables, n_axes=readings["n_axes"], robust_fraction=readings["robust_fraction"])
+    return lines + reading_page_lines(tables, n_axes=readings["n_axes"], robust_fraction=readings["robust_fraction"],
+                                      pins=readings.get("pins", ()))

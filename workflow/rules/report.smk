@@ -74,6 +74,8 @@ rule report_readme:
         figures=FIGURE_NAMES,
         tables=TABLES,
         n_axes=len(SPACE["axes"]) if READINGS_ON else 0,
+        # the axis values the paper's own numbers pin (data/readings.yaml, a check's `implies`)
+        pins=[{"check_id": c["id"], **c["implies"]} for c in SPACE["checks"] if "implies" in c] if READINGS_ON else [],
     conda:
         "../envs/pdnstudy.yaml"
     log:

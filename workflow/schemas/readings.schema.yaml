@@ -53,3 +53,12 @@ properties:
         what: {type: string, minLength: 5}
         kind: {enum: [width, ratio], description: "width: claims[1] - claims[0]; ratio: claims[0] / claims[1]"}
         claims: {type: array, items: {$ref: "#/$defs/slug"}, minItems: 2, maxItems: 2}
+        implies:
+          type: object
+          additionalProperties: false
+          required: [axis, value, why]
+          description: "the axis value the paper's own number pins analytically (the readings page compares the fit)"
+          properties:
+            axis: {$ref: "#/$defs/slug"}
+            value: {$ref: "#/$defs/slug"}
+            why: {type: string, minLength: 10}

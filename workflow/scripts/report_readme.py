@@ -29,7 +29,8 @@ def main(sm, log):
     readings = None
     if "readings_readings" in inp.keys():  # the reading space ran (config readings.run)
         readings = {t: read_csv(inp[f"readings_{t}"]) for t in PAGE_TABLES}
-        readings.update(n_axes=sm.params.n_axes, robust_fraction=cfg["readings"]["robust_fraction"])
+        readings.update(n_axes=sm.params.n_axes, robust_fraction=cfg["readings"]["robust_fraction"],
+                        pins=list(sm.params.pins))
     pages = render_pages(audit=read_csv(inp.audit), sensitivity=read_csv(inp.sensitivity),
                          regulation=read_csv(inp.regulation), tracking=read_csv(inp.tracking),
                          rbf_fit=read_csv(inp.rbf_fit), run_info=run_info, figures=list(sm.params.figures),

@@ -99,9 +99,30 @@ def found(search: pd.Series) -> bool:
         return False
 
 
+def pin_lines(pins, readings: pd.DataFrame, refutations: pd.DataFrame, best_id: str) -> list[str]:
+    """Per pin (a check's ``implies`` in ``data/readings.yaml``: the axis value the paper's own number
+    pins analytically), the paper's number and the default's, and whether the default and the best fit
+    take the pinned value."""
+    r = readings.set_index("reading_id")
+    out = []
+    for pin in pins:
+        on_default = refutations["reading_id"] == DEFAULT_READING_ID
+        row = refutations[on_default & (refutations["check_id"] == pin["check_id"])]
+        numbers = (f" (the paper {_num(row['paper'].iloc[0])}, the default {_num(row['reproduced'].iloc[0])})"
+                   if len(row) else "")
+        takes = {who: r.loc[rid, pin["axis"]] if rid in r.index else None
+                 for who, rid in (("the default", DEFAULT_READING_ID), ("the best fit", best_id))}
+        agree = [w for w, v in takes.items() if v == pin["value"]]
+        out.append(f"- `{pin['check_id']}`{numbers}: {pin['why']}; it pins `{pin['axis']}: {pin['value']}`. "
+                   + "; ".join(f"{w} takes `{v}`" for w, v in takes.items() if v is not None)
+                   + (": both agree." if len(agree) == 2 else f": {' and '.join(agree) or 'neither'} agrees."))
+    return out
+
+
 def page_lines(tables: Mapping[str, pd.DataFrame], *, n_axes: int, robust_fraction: float,
-               figures=("figR1_readings_spec_curve", "figR2_readings_axis_effects")) -> list[str]:
-    """The body of ``reports/readings.md`` (method: ``docs/reading_space.md``)."""
+               figures=("figR1_readings_spec_curve", "figR2_readings_axis_effects"), pins=()) -> list[str]:
+    """The body of ``reports/readings.md`` (method: ``docs/reading_space.md``); ``pins``: the checks'
+    ``implies`` of ``data/readings.yaml`` (``check_id``, ``axis``, ``value``, ``why``)."""
     r = tables["readings"]
     rob, fam, fit = tables["claim_robustness"], tables["family_robustness"], tables["reading_fit"]
     search, seeds, ref = tables["readings_search"].iloc[0], tables["seed_replicates"], tables["refutations"]
@@ -154,6 +175,9 @@ def page_lines(tables: Mapping[str, pd.DataFrame], *, n_axes: int, robust_fracti
         held["reading"] = held["reading_id"].map(alias)
         lines += [markdown_table(held[["heldout_family", "reading", "distance", "heldout_distance",
                                        "default_heldout_distance"]]), ""]
+    if pins:
+        lines += ["What the paper's own numbers pin, and whether the fit agrees:", "",
+                  *pin_lines(pins, r, ref, best), ""]
     # ---- per family
     f = fam.copy()
     f["reached_by"] = f["reached_by"].map(lambda x: alias(x) if isinstance(x, str) and x else "—")

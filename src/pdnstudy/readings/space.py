@@ -60,6 +60,11 @@ def validate_readings(space: dict, cfg: dict, schema: dict, config_schema: dict 
     errs += [f"axis id {i!r} is used more than once" for i in sorted({i for i in ids if ids.count(i) > 1})]
     cids = [c["id"] for c in space["checks"]]
     errs += [f"check id {i!r} is used more than once" for i in sorted({i for i in cids if cids.count(i) > 1})]
+    values = {a["id"]: [v["id"] for v in a["values"]] for a in space["axes"]}
+    for c in space["checks"]:
+        pin = c.get("implies")
+        if pin and pin["value"] not in values.get(pin["axis"], ()):
+            errs.append(f"check {c['id']}: implies {pin['axis']}: {pin['value']}, which is not a value of an axis")
     owner: dict[tuple, str] = {}
     for axis in space["axes"]:
         vids = [v["id"] for v in axis["values"]]
