@@ -755,3 +755,17 @@ def test_axis_reach_says_what_each_axis_moves_alone_and_which_axes_are_moot():
     # without the noise baseline's flip, x1 moves claim c: no longer moot
     still = R.tables.axis_reach(space, table, audits, flips.assign(flips=False)).set_index("axis")
     assert not still.loc["x1", "axis_moot"]
+
+
+def test_restricting_the_axes_drops_the_pins_of_the_axes_left_out():
+    from pdnstudy.readings.jobs import restrict_space
+
+    space = _grid_space([2, 2])
+    space["checks"] = [{"id": "c0", "what": "a ratio", "kind": "ratio", "claims": ["a", "b"],
+                        "implies": {"axis": "x0", "value": "v1", "why": "a number pins it"}},
+                       {"id": "c1", "what": "a ratio", "kind": "ratio", "claims": ["a", "b"],
+                        "implies": {"axis": "x1", "value": "v1", "why": "a number pins it"}}]
+    kept = restrict_space(space, ["x1"])
+    assert R.axis_ids(kept) == ["x1"] and [c["id"] for c in kept["checks"]] == ["c0", "c1"]
+    assert "implies" not in kept["checks"][0] and kept["checks"][1]["implies"]["axis"] == "x1"
+    assert restrict_space(space, []) is space

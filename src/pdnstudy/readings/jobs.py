@@ -32,14 +32,17 @@ READING_PREFIX = "reading:"  # readings' names among the variants (logs/variants
 
 
 def restrict_space(space: dict, axes: Sequence[str]) -> dict:
-    """The space with only the axes ``axes`` (config ``readings.axes``; empty: every axis). Reading ids
-    depend only on non-default choices, so a reading keeps its id in the restricted space."""
+    """The space with only the axes ``axes`` (config ``readings.axes``; empty: every axis); a check's
+    ``implies`` of an axis left out is dropped (the check still refutes). Reading ids depend only on
+    non-default choices, so a reading keeps its id in the restricted space."""
     if not axes:
         return space
     unknown = sorted(set(axes) - set(axis_ids(space)))
     if unknown:
         raise ReadingsError(f"readings.axes: unknown axis id(s) {unknown}; known: {axis_ids(space)}")
-    return {**space, "axes": [a for a in space["axes"] if a["id"] in set(axes)]}
+    keep = set(axes)
+    checks = [{k: v for k, v in c.items() if k != "implies" or v["axis"] in keep} for c in space["checks"]]
+    return {**space, "axes": [a for a in space["axes"] if a["id"] in keep], "checks": checks}
 
 
 def load_space(path, axes: Sequence[str]) -> dict:
