@@ -32,8 +32,8 @@ from pdnstudy.analysis import analyze
 from pdnstudy.audit import load_claims, run_audit
 from pdnstudy.config import variant_config
 from pdnstudy.io import read_csv
-from pdnstudy.keys import stage_keys
-from pdnstudy.layout import audit_table_paths
+from pdnstudy.pipeline.keys import stage_keys
+from pdnstudy.pipeline.layout import audit_table_paths
 
 ROOT = Path(__file__).resolve().parents[1]
 

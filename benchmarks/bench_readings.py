@@ -45,7 +45,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
 from pdnstudy.config import load_config  # noqa: E402
-from pdnstudy.keys import stage_records  # noqa: E402
+from pdnstudy.pipeline.keys import stage_records  # noqa: E402
 from pdnstudy.readings import reading_config  # noqa: E402
 from pdnstudy.readings.jobs import added_stage_keys, design_rows, load_space, reused_stage_fraction  # noqa: E402
 
@@ -82,7 +82,7 @@ _FINISHED = re.compile(r"Finished jobid: \d+ \(Rule: (\w+)\)")
 
 
 def _body_s(log: Path) -> float | None:
-    """Seconds from a job log's first to its last time-stamped line (``pdnstudy.stages.job.job_log``)."""
+    """Seconds from a job log's first to its last time-stamped line (``pdnstudy.pipeline.stages.job.job_log``)."""
     stamps = [m.group(1) for line in log.read_text(errors="replace").splitlines() if (m := _STAMP.match(line))]
     if not stamps:
         return None

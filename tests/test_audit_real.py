@@ -10,8 +10,8 @@ from helpers_probes import probe_tables
 from pdnstudy import audit as A
 from pdnstudy.config import variant_config
 from pdnstudy.io import read_csv
-from pdnstudy.keys import stage_keys
-from pdnstudy.layout import audit_table_paths
+from pdnstudy.pipeline.keys import stage_keys
+from pdnstudy.pipeline.layout import audit_table_paths
 
 
 @pytest.fixture(scope="module")

@@ -14,8 +14,8 @@ from pdnstudy import calibration as CAL
 from pdnstudy import calibration_sweep as SW
 from pdnstudy.config import deep_merge, nominal_coefficients, sim_kwargs
 from pdnstudy.io import write_npz
-from pdnstudy.keys import stage_keys
-from pdnstudy.verify import StageInputError, check_inputs, write_manifest
+from pdnstudy.pipeline.keys import stage_keys
+from pdnstudy.pipeline.verify import StageInputError, check_inputs, write_manifest
 
 ROOT = Path(__file__).resolve().parents[1]
 POINTS = np.array([[-40.0, 120.0], [0.0, 90.0], [-20.0, 140.0]])
@@ -186,7 +186,7 @@ def test_the_reading_design_needs_fewer_sweeps_than_selections(full_cfg):
     """Over the default, the variants and the reading design, the objective and settling readings of the
     default's workspace reuse the default's sweep (docs/reading_space.md)."""
     from pdnstudy.checks import load_schema
-    from pdnstudy.keys import variant_records
+    from pdnstudy.pipeline.keys import variant_records
     from pdnstudy.readings.jobs import design_rows, load_space, reading_records
 
     space = load_space(ROOT / "data/readings.yaml", full_cfg["readings"]["axes"])

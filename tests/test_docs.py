@@ -77,10 +77,10 @@ def test_the_checks_can_fail(tmp_path):
     """The extraction sees a missing path and a missing name (so the tests above are not vacuous)."""
     doc = tmp_path / "x.md"
     doc.write_text("See `src/pdnstudy/no_such_module.py`, [a link](no_such_file.md) and "
-                   "`pdnstudy.keys.NO_SUCH_NAME`, but not `results/<stage>/<key>/`.")
+                   "`pdnstudy.pipeline.keys.NO_SUCH_NAME`, but not `results/<stage>/<key>/`.")
     paths = _paths(doc)
     assert REPO / "src/pdnstudy/no_such_module.py" in paths and (tmp_path / "no_such_file.md") in paths
     assert not any("results" in str(p) for p in paths)
     assert not _exists(REPO / "tests/test_docs.py::test_no_such_test")
     assert _exists(REPO / "tests/test_docs.py::test_the_checks_can_fail")
-    assert not _resolves("pdnstudy.keys.NO_SUCH_NAME") and _resolves("pdnstudy.registry.STAGES")
+    assert not _resolves("pdnstudy.pipeline.keys.NO_SUCH_NAME") and _resolves("pdnstudy.pipeline.registry.STAGES")

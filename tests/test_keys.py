@@ -11,11 +11,11 @@ import pytest
 
 from helpers_pipeline import REPO, load_test_config
 from pdnstudy.config import deep_merge
-from pdnstudy.deps import module_deps, script_deps
 from pdnstudy.io import write_csv, write_npz
-from pdnstudy.keys import stage_keys, stage_records, variant_records
-from pdnstudy.registry import STAGES
-from pdnstudy.verify import StageInputError, check_inputs, describe, read_table, write_manifest
+from pdnstudy.pipeline.deps import module_deps, script_deps
+from pdnstudy.pipeline.keys import stage_keys, stage_records, variant_records
+from pdnstudy.pipeline.registry import STAGES
+from pdnstudy.pipeline.verify import StageInputError, check_inputs, describe, read_table, write_manifest
 
 BEFORE_RBF = {"workspace", "calibration_sweep", "calibration"}
 
@@ -87,7 +87,7 @@ def _names(files):
 
 
 def test_statistics_depends_on_analysis_and_stats_transitively_not_on_calibration():
-    files = script_deps("src/pdnstudy/stages/statistics.py", root=REPO)
+    files = script_deps("src/pdnstudy/pipeline/stages/statistics.py", root=REPO)
     deps = _names(files)
     assert {"analysis.py", "stats.py", "__init__.py", "io.py", "verify.py"} <= deps  # stats only via analysis
     assert deps.isdisjoint({"calibration.py", "owl.py"})
@@ -96,7 +96,7 @@ def test_statistics_depends_on_analysis_and_stats_transitively_not_on_calibratio
 
 def test_calibration_module_reaches_only_the_calibration_script():
     """No other script or stage function imports the calibration (editing it reruns its jobs alone)."""
-    code = [*(REPO / "workflow/scripts").glob("*.py"), *(REPO / "src/pdnstudy/stages").glob("*.py")]
+    code = [*(REPO / "workflow/scripts").glob("*.py"), *(REPO / "src/pdnstudy/pipeline/stages").glob("*.py")]
     users = {s.name for s in code if "calibration.py" in _names(script_deps(s.relative_to(REPO), root=REPO))}
     assert users == {"sweep_chunk.py", "gather_sweep.py", "calibrate.py"}
 
@@ -196,10 +196,30 @@ def test_every_stage_of_the_test_config_has_a_record():
 
 
 def test_a_job_log_names_the_variants_its_key_serves(tmp_path):
-    from pdnstudy.verify import variants_of
+    from pdnstudy.pipeline.verify import variants_of
 
     table = tmp_path / "variants.tsv"
     table.write_text("variant\tworkspace\tstatistics\ndefault\taaa\tbbb\nfriedman\taaa\tccc\n")
     assert variants_of("workspace", "aaa", table) == ["default", "friedman"]
     assert variants_of("statistics", "ccc", table) == ["friedman"]
     assert variants_of("statistics", "zzz", table) == [] and variants_of("x", "aaa", tmp_path / "none") == []
+
+
+def test_the_pipeline_package_sits_above_the_library():
+    """pdnstudy.pipeline imports the library; of the library only the command line and the readings' DAG
+    helpers import it, and the pipeline imports neither of those (nor the report side)."""
+    from pdnstudy.pipeline.deps import _imported_modules
+
+    src = REPO / "src"
+    importers, pipeline_imports = set(), set()
+    for path in (src / "pdnstudy").rglob("*.py"):
+        module = ".".join(path.relative_to(src).with_suffix("").parts).removesuffix(".__init__")
+        imported = _imported_modules(src, path)
+        if module.startswith("pdnstudy.pipeline"):
+            pipeline_imports |= {m for m in imported if not m.startswith("pdnstudy.pipeline")}
+        elif any(m.startswith("pdnstudy.pipeline.") for m in imported):
+            importers.add(module)
+    assert importers == {"pdnstudy.cli", "pdnstudy.readings.jobs"}
+    above = ("pdnstudy.cli", "pdnstudy.readings", "pdnstudy.report", "pdnstudy.plots", "pdnstudy.figures")
+    assert not {m for m in pipeline_imports if m.startswith(above)}
+    assert "pdnstudy.experiments" in pipeline_imports        # the stages run the science below them

@@ -299,7 +299,7 @@ def test_combine_bands_equals_direct_pooling():
 def test_tiny_config_is_valid_and_variants_reach_the_montecarlo(base_cfg, tiny_cfg):
     from pdnstudy.checks import check_config
     from pdnstudy.config import variant_config, variant_names
-    from pdnstudy.keys import stage_keys
+    from pdnstudy.pipeline.keys import stage_keys
 
     def effective_variant(cfg, variant, stage):
         """The first variant (the default first) whose ``stage`` key ``variant`` shares."""

@@ -32,7 +32,7 @@ from helpers_pipeline import (
     write_yaml,
 )
 from pdnstudy.figures import FIGURE_NAMES, SUMMARY_FIGURE_NAMES
-from pdnstudy.registry import STAT_TABLES
+from pdnstudy.pipeline.registry import STAT_TABLES
 
 pytestmark = [pytest.mark.pipeline, pytest.mark.usefixtures("subprocesses")]
 
@@ -204,12 +204,12 @@ def test_editing_a_stage_module_reruns_its_rule_alone(completed, tmp_path):
     """A stage function's module is an input of its rule (stage_lib): an edit reruns every key of that stage,
     the readings' too, and what reads it, nothing upstream or beside it."""
     run = copy_run(completed, tmp_path / "project")
-    _append_comment(run / "src/pdnstudy/stages/tracking.py")
+    _append_comment(run / "src/pdnstudy/pipeline/stages/tracking.py")
     plan = dry_run(run, "--configfile", TEST_CONFIG)
     assert plan.jobs.get("tracking") == _keys(completed, "tracking") > 1
     assert plan.rules.isdisjoint(UPSTREAM - {"tracking"}), plan.jobs
     assert "statistics" not in plan.rules
-    assert all("src/pdnstudy/stages/tracking.py" in r for r in plan.reasons["tracking"])
+    assert all("src/pdnstudy/pipeline/stages/tracking.py" in r for r in plan.reasons["tracking"])
 
 
 def test_editing_calibration_reruns_the_sweep_and_the_selections(completed, tmp_path):

@@ -15,7 +15,7 @@ from matplotlib.figure import Figure
 from pdnstudy import figures as FIG
 from pdnstudy import plots
 from pdnstudy.experiments import CONTROLLERS
-from pdnstudy.keys import select
+from pdnstudy.pipeline.keys import select
 from pdnstudy.rbf import fit_network
 
 STYLE = Path(__file__).resolve().parents[1] / "workflow" / "report" / "pdnstudy.mplstyle"
@@ -408,10 +408,10 @@ def test_a_changed_figure_reruns_alone(completed_run, tmp_path):
 
 
 def test_the_package_imports_no_figure_family():
-    """pdnstudy.plots imports its families on first use only, so a figure's code inputs (pdnstudy.deps, the
+    """pdnstudy.plots imports its families on first use only, so a figure's code inputs (pdnstudy.pipeline.deps, the
     figure rule's `lib`) name its own family and no other; the lazy names still resolve."""
-    from pdnstudy.deps import script_deps
     from pdnstudy.figures import FIGURES
+    from pdnstudy.pipeline.deps import script_deps
 
     root = Path(__file__).resolve().parents[1]
     families = {f"src/pdnstudy/plots/{spec.module}.py" for spec in FIGURES.values()}

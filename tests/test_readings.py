@@ -714,8 +714,8 @@ def test_reused_stage_fraction_by_hand():
 
 
 def test_design_readings_share_the_default_calibration_unless_they_change_its_inputs(cfg, space):
+    from pdnstudy.pipeline.registry import STAGES
     from pdnstudy.readings.jobs import blocked_sections, design_rows, reading_records
-    from pdnstudy.registry import STAGES
 
     rows = design_rows(cfg, space)
     rec = reading_records(cfg, space, rows)

@@ -1,4 +1,4 @@
-"""The stage registry (pdnstudy.registry) against the rules that write the files: every registered file is
+"""The stage registry (pdnstudy.pipeline.registry) against the rules that write the files: every registered file is
 the output of exactly one rule, the manifest of the entry's rule, and no rule writes an unregistered file
 into a stage's folder."""
 
@@ -11,8 +11,8 @@ import pytest
 
 from helpers_pipeline import REPO
 from pdnstudy.audit import TABLE_COLUMNS
-from pdnstudy.layout import MANIFEST, chunk_path, stage_path, table_paths
-from pdnstudy.registry import AUDITED, STAGES, TABLES, chunk_count
+from pdnstudy.pipeline.layout import MANIFEST, chunk_path, stage_path, table_paths
+from pdnstudy.pipeline.registry import AUDITED, STAGES, TABLES, chunk_count
 
 _RULE = re.compile(r"^(?:rule|checkpoint) (\w+):", re.M)
 _SECTION = re.compile(r"^    (\w+):", re.M)

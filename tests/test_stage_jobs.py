@@ -1,4 +1,4 @@
-"""Stage functions run in-process as the rules' `run:` blocks run them (pdnstudy.stages.job): per-job
+"""Stage functions run in-process as the rules' `run:` blocks run them (pdnstudy.pipeline.stages.job): per-job
 logging that leaves nothing behind, and failures that leave a traceback in the log and no output."""
 
 from __future__ import annotations
@@ -14,9 +14,9 @@ import pytest
 
 from helpers_pipeline import REPO, TEST_CONFIG
 from pdnstudy.config import load_config
-from pdnstudy.keys import stage_records
-from pdnstudy.stages import workspace
-from pdnstudy.stages.job import JobFailed, run_job
+from pdnstudy.pipeline.keys import stage_records
+from pdnstudy.pipeline.stages import workspace
+from pdnstudy.pipeline.stages.job import JobFailed, run_job
 
 
 class Files(dict):
@@ -100,7 +100,7 @@ def test_a_failing_stage_writes_its_traceback_to_its_log_and_leaves_none_of_its_
 
 def test_a_stage_input_error_keeps_its_own_one_line_message(workspace_job, tmp_path):
     """A damaged input (StageInputError) says itself which file and how to recover: no type, no log path."""
-    from pdnstudy.verify import fail
+    from pdnstudy.pipeline.verify import fail
 
     def damaged(job):
         raise fail("results/x/abc/points.csv", "100 rows", "99 rows", "workspace")
@@ -147,7 +147,7 @@ def test_warnings_reach_the_console_in_one_line_and_tables_stay_in_the_log(tmp_p
         job.logger.info("progress")
         open(job.output["out"], "w").close()
 
-    from pdnstudy.stages.job import job_log
+    from pdnstudy.pipeline.stages.job import job_log
 
     log = tmp_path / "logs/x.log"
     with job_log(log, console=console) as logger:

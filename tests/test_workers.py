@@ -1,4 +1,4 @@
-"""Stage bodies in warm worker processes (pdnstudy.stages.workers): the same files as in a thread, failures
+"""Stage bodies in warm worker processes (pdnstudy.pipeline.stages.workers): the same files as in a thread, failures
 as one line, and the named lists a rule gives its job kept whole on the way to the worker."""
 
 from __future__ import annotations
@@ -11,9 +11,9 @@ import pytest
 
 from helpers_pipeline import REPO, TEST_CONFIG
 from pdnstudy.config import load_config
-from pdnstudy.keys import stage_records
-from pdnstudy.stages import workers
-from pdnstudy.stages.job import JobFailed
+from pdnstudy.pipeline.keys import stage_records
+from pdnstudy.pipeline.stages import workers
+from pdnstudy.pipeline.stages.job import JobFailed
 
 
 def _workspace_job(folder):

@@ -39,10 +39,10 @@ def _load_config(path: str, *overrides: str) -> dict:
 
 
 def _stage_file(cfg: dict, variant: str, stage: str, name: str, root: Path = Path(".")) -> Path:
-    """A result file of ``variant``, where the pipeline writes it (``pdnstudy.keys``)."""
+    """A result file of ``variant``, where the pipeline writes it (``pdnstudy.pipeline.keys``)."""
     from .config import variant_config
-    from .keys import stage_keys
-    from .layout import stage_path
+    from .pipeline.keys import stage_keys
+    from .pipeline.layout import stage_path
 
     try:
         keys = stage_keys(variant_config(cfg, variant))
@@ -103,8 +103,8 @@ def _cmd_audit(args) -> int:
     from .audit import KINDS, counts_line, load_claims, run_audit
     from .config import variant_config
     from .io import read_csv
-    from .keys import stage_keys
-    from .layout import audit_table_paths
+    from .pipeline.keys import stage_keys
+    from .pipeline.layout import audit_table_paths
 
     root = Path(args.root)
     cfg = _load_config(root / args.config, *args.configfile)

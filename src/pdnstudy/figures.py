@@ -52,7 +52,7 @@ class FigureSpec:
     in the report; ``category`` its report category (the pipeline stage);
     ``module`` the ``pdnstudy.plots`` module whose ``build_<name>`` draws it;
     ``inputs`` the names (``INPUT_KINDS``) of the files it reads; ``config``
-    the config keys it reads (dotted paths, ``pdnstudy.keys.select``), so that no
+    the config keys it reads (dotted paths, ``pdnstudy.pipeline.keys.select``), so that no
     other change reruns it; ``claims`` the claim-id prefixes whose audit
     rows the report shows beside it; ``paper`` maps each marker to the claim id
     whose value it draws (nested by panel where a figure has several); ``optional``

@@ -1,15 +1,15 @@
 # Shared helpers of the rules: stage keys of every variant, library inputs, config snapshots.
-# Every stage writes under results/<stage>/<key>/ (pdnstudy.keys); a rule's {key} wildcard picks the
+# Every stage writes under results/<stage>/<key>/ (pdnstudy.pipeline.keys); a rule's {key} wildcard picks the
 # record (config entries read + input keys) from BY_KEY, so one job serves every variant with that key.
 import functools
 import json
 
 from pdnstudy.config import config_hash, load_yaml, sections
-from pdnstudy.deps import script_deps
+from pdnstudy.pipeline.deps import script_deps
 from pdnstudy.figures import FIGURE_NAMES, FIGURE_STAGE, FIGURES
-from pdnstudy.keys import select, variant_records
-from pdnstudy.layout import audit_table_paths, chunk_path, stage_path, table_paths
-from pdnstudy.registry import STAGES, chunk_count
+from pdnstudy.pipeline.keys import select, variant_records
+from pdnstudy.pipeline.layout import audit_table_paths, chunk_path, stage_path, table_paths
+from pdnstudy.pipeline.registry import STAGES, chunk_count
 from pdnstudy.readings.jobs import READING_PREFIX
 from pdnstudy.report import PAGES as REPORT_PAGES
 
@@ -63,7 +63,7 @@ wildcard_constraints:
 
 
 def lib(script):
-    """Library files the script imports, transitively (pdnstudy.deps): editing one reruns the rule."""
+    """Library files the script imports, transitively (pdnstudy.pipeline.deps): editing one reruns the rule."""
     return script_deps(f"workflow/scripts/{script}.py", root=ROOT)
 
 
@@ -111,13 +111,13 @@ def write_variant_table():
 
 
 def sweep_chunks(wildcards):
-    """The sweep's chunk files (pdnstudy.registry: the count and the pattern)."""
+    """The sweep's chunk files (pdnstudy.pipeline.registry: the count and the pattern)."""
     n = chunk_count("calibration_sweep", BY_KEY["calibration_sweep"][wildcards.key]["config"])
     return [chunk_path("calibration_sweep", wildcards.key, chunk=c) for c in range(n)]
 
 
 def mc_chunk_files(wildcards):
-    """The Monte Carlo's chunk files, every set-point's (pdnstudy.registry: the count and the pattern)."""
+    """The Monte Carlo's chunk files, every set-point's (pdnstudy.pipeline.registry: the count and the pattern)."""
     cfg = BY_KEY["montecarlo"][wildcards.key]["config"]
     n = chunk_count("montecarlo", cfg)
     return [chunk_path("montecarlo", wildcards.key, sp=sp, chunk=c)
@@ -188,24 +188,25 @@ def figure_report_labels(wildcards):
     return figure_labels(_audit_for_labels(), wildcards.figure)
 
 
-# --- the keyed stage jobs: the stage function pdnstudy.stages.<name>.run, called from the run block ---
+# --- the keyed stage jobs: the stage function pdnstudy.pipeline.stages.<name>.run, called from the run block ---
 
-STAGE_LIB_ROOT = "src/pdnstudy/stages"
+STAGE_LIB_ROOT = "src/pdnstudy/pipeline/stages"
 
 
 def stage_lib(name):
-    """The code a stage job runs: its module pdnstudy.stages.<name>, the job runner, and the library files
-    they import (pdnstudy.deps, transitively): editing one reruns the rule."""
-    files = [f"{STAGE_LIB_ROOT}/{name}.py", f"{STAGE_LIB_ROOT}/job.py", f"{STAGE_LIB_ROOT}/__init__.py"]
+    """The code a stage job runs: its module pdnstudy.pipeline.stages.<name>, the job runner, and the library files
+    they import (pdnstudy.pipeline.deps, transitively): editing one reruns the rule."""
+    files = [f"{STAGE_LIB_ROOT}/{name}.py", f"{STAGE_LIB_ROOT}/job.py", f"{STAGE_LIB_ROOT}/__init__.py",
+             "src/pdnstudy/pipeline/__init__.py"]
     deps = {d for f in files[:2] for d in script_deps(f, root=ROOT)}
     return sorted(deps | set(files))
 
 
 def run_stage(name, input, output, params, wildcards, log, rule):
-    """A `run:` block's job: pdnstudy.stages.<name>.run, in one of `--cores` warm worker processes when
+    """A `run:` block's job: pdnstudy.pipeline.stages.<name>.run, in one of `--cores` warm worker processes when
     this is a local run on more than one core (a thread of Snakemake's otherwise: cluster jobs, --cores 1),
-    its log for its duration, its failure in one line (pdnstudy.stages.workers.run_stage)."""
-    from pdnstudy.stages.workers import run_stage as run, worker_count
+    its log for its duration, its failure in one line (pdnstudy.pipeline.stages.workers.run_stage)."""
+    from pdnstudy.pipeline.stages.workers import run_stage as run, worker_count
 
     workers = worker_count(workflow.cores, workflow.is_main_process and workflow.local_exec)
     run(name, input, output, params, wildcards, log, rule, workers)

@@ -3,7 +3,7 @@
 from pdnstudy.readings.page import PAGE_TABLES  # the reading-space tables the report pages read
 
 TABLE_SOURCES = {
-    **table_paths(KEY),  # the default's result tables (pdnstudy.registry.TABLES, in the report's order)
+    **table_paths(KEY),  # the default's result tables (pdnstudy.pipeline.registry.TABLES, in the report's order)
     "table2_literature": "data/table2_literature.csv",
     "sensitivity": f"results/sensitivity/{SENSITIVITY_KEY}/sensitivity.csv",
 }

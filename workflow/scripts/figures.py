@@ -15,10 +15,10 @@ from pdnstudy import plots
 from pdnstudy.audit import load_claims
 from pdnstudy.figures import FIGURES, INPUT_KINDS
 from pdnstudy.io import read_csv
+from pdnstudy.pipeline.stages.job import run_script
+from pdnstudy.pipeline.verify import check_inputs, stage_keys_of
 from pdnstudy.rbf import GainNetwork
 from pdnstudy.simulate import SimResult
-from pdnstudy.stages.job import run_script
-from pdnstudy.verify import check_inputs, stage_keys_of
 
 
 def read_arrays(path):

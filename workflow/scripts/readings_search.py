@@ -4,8 +4,8 @@ import json
 from pathlib import Path
 
 from pdnstudy.io import write_json
+from pdnstudy.pipeline.stages.job import run_script
 from pdnstudy.readings.jobs import load_space, read_row_audits, search_step, without_variants
-from pdnstudy.stages.job import run_script
 
 
 def main(sm, log):

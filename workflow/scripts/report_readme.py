@@ -8,9 +8,9 @@ from pdnstudy import __version__
 from pdnstudy.config import config_hash
 from pdnstudy.engine_check import engine_check_line, read_engine_table
 from pdnstudy.io import read_csv, write_text
+from pdnstudy.pipeline.stages.job import run_script
 from pdnstudy.readings.page import PAGE_TABLES
 from pdnstudy.report import PAGES, render_pages, report_settings
-from pdnstudy.stages.job import run_script
 
 
 def main(sm, log):

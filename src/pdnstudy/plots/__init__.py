@@ -57,7 +57,7 @@ from .style import (
 )
 
 #: The figure functions, each imported from its family module on first use (PEP 562), so importing
-#: the package imports no family: a script's imports (``pdnstudy.deps``) name the families it uses.
+#: the package imports no family: a script's imports (``pdnstudy.pipeline.deps``) name the families it uses.
 _FAMILY_OF = {
     "fig01a_arm": "arm", "fig01b_workspace": "arm", "fig02_gains": "arm",
     "fig03_regulation": "regulation", "fig04_torques_speeds": "regulation",

@@ -1,7 +1,7 @@
 """The readings' stage jobs: each reading's stage records among the workflow's (``docs/reading_space.md``).
 
 Each reading of ``data/readings.yaml`` is a partial config over the default
-(``pdnstudy.readings.reading_config``); its stage records (``pdnstudy.keys.stage_records``)
+(``pdnstudy.readings.reading_config``); its stage records (``pdnstudy.pipeline.keys.stage_records``)
 join the workflow's records, so a stage whose inputs two readings (or a reading and the
 default) share has one key and runs once. Functions over configs and records, and the reading of
 the readings' audits back from their files (``read_row_audits``, ``load_space``), and one step of the
@@ -18,8 +18,8 @@ import pandas as pd
 
 from ..checks import check_config
 from ..config import ConfigError, config_hash, deep_merge, load_yaml
-from ..keys import stage_records
-from ..registry import STAGES
+from ..pipeline.keys import stage_records
+from ..pipeline.registry import STAGES
 from .design import design
 from .fit import scorer
 from .search import best_reading, search_frontier
@@ -54,8 +54,8 @@ def read_row_audits(rows: Sequence[Mapping]) -> dict:
     """``{reading_id: audit}`` of the rows (``{"reading_id", "audit_key", ...}``), each audit read from
     ``results/audit/<key>/audit.csv`` after checking it against its manifest. ``paper_value`` stays text:
     its printed digits are the paper's precision (``fit.printed_number``)."""
-    from ..layout import stage_path
-    from ..verify import check_inputs
+    from ..pipeline.layout import stage_path
+    from ..pipeline.verify import check_inputs
 
     paths = [stage_path("audit", r["audit_key"], "audit") for r in rows]
     for key in {r["audit_key"] for r in rows}:

@@ -7,9 +7,9 @@ import time
 import numpy as np
 import pandas as pd
 
-from ..calibration_sweep import SWEEP_ARRAYS, SweepMiss, select
-from ..io import read_csv, write_csv
-from ..metrics import per_joint_columns
+from ...calibration_sweep import SWEEP_ARRAYS, SweepMiss, select
+from ...io import read_csv, write_csv
+from ...metrics import per_joint_columns
 from ..verify import fail, finish_job, load_npz, start_job
 
 

@@ -1,9 +1,9 @@
 """The pipeline's stages and the tables they publish, in one place (docs/architecture.md, "A new stage").
 
 Each keyed stage writes under ``results/<stage>/<key>/``. Its entry says what its key covers (the
-config entries it reads, as dotted paths, and the stages whose outputs it reads: ``pdnstudy.keys``),
-the files it writes there (``pdnstudy.layout``), the rule that writes its manifest (what to
-``--forcerun`` when one of its files is damaged: ``pdnstudy.verify``) and the tables it publishes
+config entries it reads, as dotted paths, and the stages whose outputs it reads: ``pdnstudy.pipeline.keys``),
+the files it writes there (``pdnstudy.pipeline.layout``), the rule that writes its manifest (what to
+``--forcerun`` when one of its files is damaged: ``pdnstudy.pipeline.verify``) and the tables it publishes
 (the report's tables and the audit's inputs). The rules name the same files in their ``.smk``
 (readable on their own); ``tests/test_registry.py`` checks that every file of every entry is the output
 of exactly one rule, the manifest's of the entry's rule.

@@ -1,6 +1,6 @@
 """One job of a rule, run in this process: its log for its duration, its failure in one line.
 
-The stage functions (``pdnstudy.stages.<rule>.run``) are called from the rules' ``run:`` blocks, which
+The stage functions (``pdnstudy.pipeline.stages.<rule>.run``) are called from the rules' ``run:`` blocks, which
 the default profile (``force-use-threads``) runs in threads of the Snakemake process itself, so many
 jobs share one interpreter and its imports. Nothing here is process-global:
 
@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 from types import SimpleNamespace
 
-from ..io import job_label
+from ...io import job_label
 
 
 class JobFailed(RuntimeError):
@@ -36,7 +36,7 @@ class _OneLine(logging.Filter):
 
 def failure_line(label: str, exc: BaseException, log_path) -> str:
     """``pdnstudy [<job>]: <error> (traceback in <log>)``; an error whose message is made to be read
-    alone (``one_line``, e.g. ``pdnstudy.verify.StageInputError``) is given as it is."""
+    alone (``one_line``, e.g. ``pdnstudy.pipeline.verify.StageInputError``) is given as it is."""
     if getattr(type(exc), "one_line", False):
         return f"pdnstudy [{label}]: {exc}"
     return f"pdnstudy [{label}]: {type(exc).__name__}: {exc} (traceback in {log_path})"

@@ -1,7 +1,7 @@
 """Content addresses of the pipeline's stages (see docs/architecture.md).
 
 Every stage writes under ``results/<stage>/<key>/``. The key is a short hash of
-exactly the config entries the stage reads (``pdnstudy.registry.STAGES``: dotted
+exactly the config entries the stage reads (``pdnstudy.pipeline.registry.STAGES``: dotted
 paths into the config, a whole section or a sub-key) and of the keys of the stages it reads
 from. So a stage reruns when, and only when, something it reads changes, and two
 variants (readings) whose effective inputs to a stage are equal share its output:
@@ -9,12 +9,12 @@ the DAG holds one job for both.
 
 A config change that leaves a stage's inputs alone leaves its key alone; a code
 change does not change keys (Snakemake reruns such a stage in place, from the
-library files its script imports, ``pdnstudy.deps``).
+library files its script imports, ``pdnstudy.pipeline.deps``).
 """
 
 from __future__ import annotations
 
-from .config import config_hash, variant_config, variant_names
+from ..config import config_hash, variant_config, variant_names
 from .registry import STAGES
 
 

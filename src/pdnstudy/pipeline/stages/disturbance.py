@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from ..experiments import CONTROLLERS, disturbance
-from ..io import write_csv
-from ..rbf import GainNetwork
-from ..tables import disturbance_table
+from ...experiments import CONTROLLERS, disturbance
+from ...io import write_csv
+from ...rbf import GainNetwork
+from ...tables import disturbance_table
 from ..verify import finish_job, start_job
 
 

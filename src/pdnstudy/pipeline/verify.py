@@ -1,7 +1,7 @@
 """What a stage reads is whole and is what it expects, or the run stops with one line.
 
 Each stage's last job writes ``manifest.json`` beside its files: the stage, its key,
-the config entries and input keys the key covers (``pdnstudy.keys``), the rule
+the config entries and input keys the key covers (``pdnstudy.pipeline.keys``), the rule
 that wrote it, and for every file its size, sha256 and counts (rows and columns of
 a CSV, array shapes of an npz, top-level keys of a JSON). A stage that reads
 another's files first checks them against that manifest (``check_inputs``): the
@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .io import write_json
+from ..io import write_json
 from .layout import MANIFEST
 
 
@@ -82,7 +82,7 @@ def _found_text(path) -> str:
 
 
 def write_manifest(path, record: dict, rule: str, files: dict, counts: dict | None = None) -> dict:
-    """Write a stage's manifest: ``record`` (``pdnstudy.keys.stage_record`` + key), the rule, and each
+    """Write a stage's manifest: ``record`` (``pdnstudy.pipeline.keys.stage_record`` + key), the rule, and each
     file's description; ``counts``: what the writer checked it wrote (e.g. rows per set-point)."""
     manifest = {**record, "written_by": rule,
                 "files": {Path(p).name: describe(p) for p in files.values()}, "counts": counts or {}}
@@ -190,9 +190,9 @@ def load_npz(path, rule: str | None, keys=()) -> dict:
 
 def start_job(sm, log=None):
     """The start of a stage: its logger, its config entries (the key's record) and its inputs checked
-    against their manifests. ``sm``: the job (``pdnstudy.stages.job.job_namespace``, whose ``logger`` is
+    against their manifests. ``sm``: the job (``pdnstudy.pipeline.stages.job.job_namespace``, whose ``logger`` is
     the job's own), or a script job's ``snakemake`` object with its logger ``log``
-    (``pdnstudy.stages.job.run_script``)."""
+    (``pdnstudy.pipeline.stages.job.run_script``)."""
     log = log if log is not None else sm.logger
     rec = sm.params.record
     check_inputs(sm.input, rec["inputs"])

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from ..io import read_csv, write_csv, write_json
-from ..rbf import fit_network, fit_table, positivity_report, sigma_rule11, validation_table
+from ...io import read_csv, write_csv, write_json
+from ...rbf import fit_network, fit_table, positivity_report, sigma_rule11, validation_table
 from ..verify import finish_job, start_job
 
 

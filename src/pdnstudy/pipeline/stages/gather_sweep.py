@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..calibration_sweep import SWEEP_ARRAYS, gather
-from ..io import read_csv, write_npz
+from ...calibration_sweep import SWEEP_ARRAYS, gather
+from ...io import read_csv, write_npz
 from ..verify import fail, finish_job, load_npz, start_job
 
 

@@ -4,6 +4,6 @@
 (``input``, ``output``, ``log``), its ``params`` (the key's record), ``wildcards``, ``rule`` and its
 ``logger`` (``job.job_log``). The rules call them from ``run:`` blocks through ``workers.run_stage``: in warm
 worker processes of a local run on several cores, in the job's own thread otherwise (``job.run_job``).
-Each starts with ``pdnstudy.verify.start_job`` (inputs checked against their manifests) and ends with
+Each starts with ``pdnstudy.pipeline.verify.start_job`` (inputs checked against their manifests) and ends with
 ``finish_job`` (the stage's manifest). Importing this package imports no stage.
 """

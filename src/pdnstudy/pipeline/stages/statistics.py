@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import threading
 
-from ..analysis import analyze, robustness
-from ..config import study_entropy
-from ..io import read_csv, write_csv
+from ...analysis import analyze, robustness
+from ...config import study_entropy
+from ...io import read_csv, write_csv
 from ..verify import finish_job, load_npz, start_job
 
 _ONE_AT_A_TIME = threading.Lock()

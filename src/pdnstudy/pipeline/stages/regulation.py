@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from ..config import nominal_coefficients
-from ..experiments import CONTROLLERS, regulation
-from ..io import write_csv
-from ..rbf import GainNetwork
-from ..stability import lyapunov_table
-from ..tables import regulation_table, tuning_rule_table
+from ...config import nominal_coefficients
+from ...experiments import CONTROLLERS, regulation
+from ...io import write_csv
+from ...rbf import GainNetwork
+from ...stability import lyapunov_table
+from ...tables import regulation_table, tuning_rule_table
 from ..verify import finish_job, start_job
 
 

@@ -1,6 +1,6 @@
 """Where the workflow keeps its results (shared by the Snakemake rules and the CLI).
 
-Every stage writes under ``results/<stage>/<key>/`` (``pdnstudy.keys``), with a
+Every stage writes under ``results/<stage>/<key>/`` (``pdnstudy.pipeline.keys``), with a
 ``manifest.json`` saying what the key covers and what the stage wrote.
 """
 
@@ -25,7 +25,7 @@ def chunk_path(stage: str, key: str, **where) -> str:
 
 def table_paths(keys: dict[str, str], tables=tuple(TABLES)) -> dict[str, str]:
     """The result tables of one reading (``registry.TABLES``), keyed by table name; ``keys``: its
-    ``{stage: key}`` (``pdnstudy.keys.stage_keys``)."""
+    ``{stage: key}`` (``pdnstudy.pipeline.keys.stage_keys``)."""
     return {t: stage_path(TABLES[t][0], keys[TABLES[t][0]], TABLES[t][1]) for t in tables}
 
 

@@ -6,9 +6,9 @@ import time
 
 import numpy as np
 
-from ..io import write_npz
-from ..montecarlo import run_chunk
-from ..rbf import GainNetwork
+from ...io import write_npz
+from ...montecarlo import run_chunk
+from ...rbf import GainNetwork
 from ..verify import start_job
 
 

@@ -7,9 +7,9 @@ from collections import defaultdict
 import numpy as np
 import pandas as pd
 
-from ..experiments import CONTROLLERS
-from ..io import write_csv, write_npz
-from ..montecarlo import combine_bands
+from ...experiments import CONTROLLERS
+from ...io import write_csv, write_npz
+from ...montecarlo import combine_bands
 from ..verify import fail, finish_job, load_npz, require_table, start_job
 
 ID_COLUMNS = ["setpoint_index", "controller", "trial"]

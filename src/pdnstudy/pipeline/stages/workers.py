@@ -28,7 +28,7 @@ from importlib import import_module
 from .job import run_job
 
 ENV = "PDNSTUDY_WORKERS"
-PRELOAD = ["numpy", "scipy.stats", "scipy.integrate", "pandas", "pdnstudy.stages.job"]
+PRELOAD = ["numpy", "scipy.stats", "scipy.integrate", "pandas", "pdnstudy.pipeline.stages.job"]
 
 _POOL: ProcessPoolExecutor | None = None
 _POOL_SIZE = 0
@@ -112,11 +112,11 @@ def plain(named, paths: bool = True) -> Files:
 
 
 def run_body(name: str, input, output, params, wildcards, log, rule: str, cwd: str | None = None) -> None:
-    """In a worker: the job of ``rule`` running ``pdnstudy.stages.<name>.run`` (``job.run_job``), in the
+    """In a worker: the job of ``rule`` running ``pdnstudy.pipeline.stages.<name>.run`` (``job.run_job``), in the
     job's folder ``cwd`` (a rule's paths are relative to Snakemake's working directory)."""
     if cwd is not None and os.getcwd() != cwd:
         os.chdir(cwd)
-    run_job(import_module(f"pdnstudy.stages.{name}").run, input, output, params, wildcards, log, rule)
+    run_job(import_module(f"pdnstudy.pipeline.stages.{name}").run, input, output, params, wildcards, log, rule)
 
 
 def run_stage(name: str, input, output, params, wildcards, log, rule: str, workers: int) -> None:

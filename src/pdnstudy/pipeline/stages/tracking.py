@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..config import nominal_coefficients
-from ..experiments import CONTROLLERS, owl_path_rad, tracking
-from ..io import write_csv
-from ..model import gravity_torque, inverse_kinematics
-from ..owl import owl_outline
-from ..rbf import GainNetwork
-from ..tables import tracking_table
+from ...config import nominal_coefficients
+from ...experiments import CONTROLLERS, owl_path_rad, tracking
+from ...io import write_csv
+from ...model import gravity_torque, inverse_kinematics
+from ...owl import owl_outline
+from ...rbf import GainNetwork
+from ...tables import tracking_table
 from ..verify import finish_job, start_job
 
 

@@ -3,9 +3,9 @@ definitions (``pdnstudy.audit.definitions``)."""
 
 from __future__ import annotations
 
-from ..audit import load_claims, run_audit, verdict_counts
-from ..audit.definitions import apply_definitions
-from ..io import read_csv, write_csv
+from ...audit import load_claims, run_audit, verdict_counts
+from ...audit.definitions import apply_definitions
+from ...io import read_csv, write_csv
 from ..verify import finish_job, start_job
 
 

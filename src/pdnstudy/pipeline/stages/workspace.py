@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..io import write_csv
+from ...io import write_csv
+from ...workspace import workspace_points
 from ..verify import finish_job, start_job
-from ..workspace import workspace_points
 
 
 def run(job) -> None:
