@@ -20,6 +20,11 @@ contiguous rows; results are returned trajectory-major, ``(N, 2)``. The loop wor
 in preallocated buffers, one numpy call per elementwise operation of the formulas,
 each in the formula's order: it returns bit for bit what the straightforward loop
 kept in ``tests/reference_simulate.py`` returns (``tests/test_simulate.py`` checks it).
+
+Why one module of ~570 lines: the loop's buffers (``_Plant``, ``_RK4Buffer``, ``_Scratch``), its
+kernels (``_accel_into``, ``_rk4``) and ``simulate`` are one unit, tuned together and held bit for bit
+against the frozen reference; the data types it returns (``Schedule``, ``Pulse``, ``SimResult``) are the
+rest. Splitting the kernels from the loop would spread that one contract over several files.
 """
 
 from __future__ import annotations

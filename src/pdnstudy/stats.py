@@ -3,6 +3,12 @@
 Small pure functions over numpy arrays / pandas objects. No file I/O and no
 global RNG state: randomness only enters through an explicit ``seed``
 (int, :class:`numpy.random.SeedSequence` or :class:`numpy.random.Generator`).
+
+Why one module of ~610 lines: the paper's tests (Lilliefors, Kruskal–Wallis, the bootstrap CI of a
+median, Dunn) and the paired ones beside them (censoring, signed-rank and sign tests, the paired and
+stratified bootstraps) share the resampling kernels at the top (``_draw_counts``,
+``_resampled_medians``) and Holm's adjustment; each function is a few dozen lines with its oracle in
+``tests/test_stats.py``, and ``analysis`` is their one caller.
 """
 
 from __future__ import annotations
