@@ -103,7 +103,7 @@ definitions:                      # which measured definition the audit reads (p
   settling: last_exit             # last_exit (band of the initial error) | stepinfo | stepinfo_peak (MATLAB's)
   e_final: abs_at_T               # abs_at_T |q~(T)| | signed_at_T | final_window (mean |q~| over the last final_window_s)
   torque_instant: first_sample    # first_sample (tau at t = 0) | after_first_step (the first sample after t = 0)
-  L2: rms                         # rms: eq. (19) | mean_square (the square of (19), Fig. 6's "L2 - i.e. ||e||^2")
+  tracking_L2: rms                # the tracking's L2 (Fig. 8e): rms, eq. (19) | mean_square (its square, as Fig. 6's "L2 - i.e. ||e||^2")
   tracking_error: held_step       # held_step (against the commanded point) | path (against the owl path between points)
   energy: eq20                    # eq20 |tau . q_dot| | no_gravity (tau - g(q)) | net_work (signed tau . q_dot)
   ranking: paired                 # paired (median of paired differences and its CI) | medians (the marginal medians)

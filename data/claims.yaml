@@ -420,7 +420,7 @@
   check: value
   unit: Nm
   value: -58.74
-  quantity: {table: regulation, where: {controller: Tanh}, column: tau1_initial_Nm, label: Tanh tau1 at t = 0}
+  quantity: {table: regulation, where: {controller: Tanh}, column: tau1_initial_Nm, label: Tanh initial tau1}
   rule: {}
 
 - id: reg_tau2_initial_Tanh
@@ -432,7 +432,7 @@
   check: value
   unit: Nm
   value: 5.75
-  quantity: {table: regulation, where: {controller: Tanh}, column: tau2_initial_Nm, label: Tanh tau2 at t = 0}
+  quantity: {table: regulation, where: {controller: Tanh}, column: tau2_initial_Nm, label: Tanh initial tau2}
   rule: {}
 
 - id: reg_tau1_lower_Tanh

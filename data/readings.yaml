@@ -144,7 +144,7 @@ axes:
     values:
       - {id: first_sample, text: allows, reason: "the control sample at t = 0, the torque the law applies to the initial error",
          set: {definitions: {torque_instant: first_sample}}}
-      - {id: after_first_step, text: allows, reason: "the first sample after t = 0, as a plot of a variable-step solver's output after its first step shows it",
+      - {id: after_first_step, text: allows, reason: "the torque one sample period (2.5 ms) after t = 0, the first one a plot of the sampled loop's output would mark after the initial state",
          set: {definitions: {torque_instant: after_first_step}}}
   - id: ranking_rule
     what: how a Monte Carlo ranking between controllers is decided
@@ -249,12 +249,12 @@ axes:
          set: {tracking: {owl_center_m: [0.10, -0.60], owl_height_m: 0.30}}}
   - id: tanh_velocity
     what: the velocity term of the Tanh law (18)
-    paper: {section: "4.1", says: ambiguous,
+    paper: {section: "4.1", says: states,
             quote: "\\tau = \\text{diag}\\{\\tanh(k_{pi})\\} \\tilde{q} - \\text{diag}\\{\\tanh(k_{vi})\\} \\dot{q} + g(q)"}
     values:
-      - {id: saturated, text: allows, reason: "both actions bounded, -Kv tanh(qdot) (docs/interpretations.md §2; 'soft-limits the proportional and derivative actions')",
+      - {id: saturated, text: states, reason: "both actions bounded, -Kv tanh(qdot) (docs/interpretations.md §2; 'soft-limits the proportional and derivative actions')",
          set: {controllers: {tanh: {velocity: saturated}}}}
-      - {id: linear, text: allows, reason: "the printed (18) leaves qdot outside the tanh: a saturated proportional action and a linear damping",
+      - {id: linear, text: contradicts, reason: "the printed (18) leaves qdot outside the tanh: a saturated proportional action and a linear damping; the text bounds both actions",
          set: {controllers: {tanh: {velocity: linear}}}}
   - id: disturbance_setpoint
     what: the set-point of the disturbance experiment (Fig. 7)
@@ -300,9 +300,9 @@ axes:
             quote: "the PDN controller shows the best performance in terms of accumulated position error, with the lowest \\mathcal{L}_2 norm (73.48%)"}
     values:
       - {id: rms, text: allows, reason: "eq. (19), the RMS error the regulation section names",
-         set: {definitions: {L2: rms}}}
+         set: {definitions: {tracking_L2: rms}}}
       - {id: mean_square, text: allows, reason: "its square, as Fig. 6 uses 'L2 - i.e., ||e||^2' for the time-normalised error",
-         set: {definitions: {L2: mean_square}}}
+         set: {definitions: {tracking_L2: mean_square}}}
   - id: tracking_error
     what: the error the tracking L2 accumulates
     paper: {section: "4.3", says: silent,
@@ -319,7 +319,7 @@ axes:
     values:
       - {id: eq20, text: states, reason: "eq. (20) with the whole applied torque",
          set: {definitions: {energy: eq20}}}
-      - {id: no_gravity, text: allows, reason: "eq. (20) with the feedback torque only, tau - g(q): the gravity compensation is the same for every law",
+      - {id: no_gravity, text: contradicts, reason: "eq. (20) with the feedback torque only, tau - g(q), as if the gravity compensation (the same for every law) were not counted; (20) takes the applied tau",
          set: {definitions: {energy: no_gravity}}}
       - {id: net_work, text: contradicts, reason: "the net mechanical work, the integral without the absolute value; (20) takes |.|",
          set: {definitions: {energy: net_work}}}

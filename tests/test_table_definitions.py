@@ -78,13 +78,30 @@ def test_disturbance_from_the_setpoint_starts_at_rest_there(cfg):
         disturbance(deep_merge(cfg, {"disturbance": {"initial_state": "upside_down"}}), kp_map)
 
 
-def test_owl_path_runs_through_the_points_and_closes(owl_q_deg):
-    per = 7
-    path = np.rad2deg(owl_path_rad(owl_q_deg, len(owl_q_deg) * per + 3))
-    assert path.shape == (len(owl_q_deg) * per + 3, 1, 2)
+def test_owl_path_runs_through_the_points_and_closes(cfg, owl_q_deg):
+    per, n = 7, len(owl_q_deg) * 7 + 3
+    path = np.rad2deg(owl_path_rad(cfg, owl_q_deg, n))
+    assert path.shape == (n, 1, 2)
     np.testing.assert_allclose(path[::per][: len(owl_q_deg), 0], owl_q_deg)
     np.testing.assert_allclose(path[per // 2 + per, 0], owl_q_deg[1] + (per // 2) / per * (owl_q_deg[2] - owl_q_deg[1]))
     np.testing.assert_allclose(path[-3:, 0], np.repeat(owl_q_deg[:1], 3, 0))
+    # from hanging the held steps command point 1 first: the path holds it, then runs one hold behind
+    hanging = np.rad2deg(owl_path_rad(deep_merge(cfg, {"tracking": {"initial_state": "hanging"}}), owl_q_deg, n))
+    np.testing.assert_allclose(hanging[:per, 0], np.repeat(owl_q_deg[:1], per, 0))
+    np.testing.assert_allclose(hanging[per:-3, 0], path[: n - 3 - per, 0])
+    interpolated = deep_merge(cfg, {"tracking": {"initial_state": "hanging", "reference": "interpolated"}})
+    np.testing.assert_allclose(np.rad2deg(owl_path_rad(interpolated, owl_q_deg, n)), path)
+
+
+@pytest.mark.parametrize("initial_state", ["first_point", "hanging"])
+def test_the_path_moves_towards_the_point_the_steps_command(cfg, owl_q_deg, initial_state):
+    """In every hold, the path ends on the point the held steps command then (the same error at its end)."""
+    c = _small_tracking(cfg, initial_state=initial_state)
+    res = tracking(c, kp_map, owl_q_deg)
+    path = owl_path_rad(c, owl_q_deg, len(res.t_s))[:, 0]
+    per = (len(res.t_s) - 1) // len(owl_q_deg)
+    ends = np.arange(per, len(res.t_s) - 1, per)         # the first sample of each next hold
+    np.testing.assert_allclose(path[ends], res.q_des_rad[ends - 1, 0], atol=1e-12)
 
 
 @pytest.mark.parametrize("reference", ["steps", "interpolated"])
@@ -92,13 +109,19 @@ def test_tracking_bank_equals_each_definition_computed_alone(cfg, owl_q_deg, ref
     c = _small_tracking(cfg, reference=reference)
     res = tracking(c, kp_map, owl_q_deg)
     g = gravity_torque(nominal_coefficients(c), res.q_rad)
-    path = owl_path_rad(owl_q_deg, len(res.t_s))
+    path = owl_path_rad(c, owl_q_deg, len(res.t_s))
     t = tracking_table(res, g, path).set_index("controller")
     rms_path = l2_rms_deg(res.t_s, (path - res.q_rad) * RAD2DEG)
     np.testing.assert_allclose(t["L2_path_deg"], rms_path, rtol=1e-12)
     np.testing.assert_allclose(t["L2ms_deg2"], t["L2_deg"] ** 2, rtol=1e-9)   # L2_deg streamed, the bank from series
     np.testing.assert_allclose(t["L2ms_path_deg2"], rms_path ** 2, rtol=1e-12)
     np.testing.assert_allclose(t["energy_nograv_J"], energy_J(res.t_s, res.tau_Nm - g, res.qdot_rad_s), rtol=1e-12)
+    # tau - g is the PD law's feedback part, Kp q~ - Kv q_dot, on the (nominal) plant the tracking runs
+    i = res.controllers.index("PD")
+    kp, kv = (np.asarray(c["controllers"]["pd"]["kp"]), np.asarray(c["controllers"]["pd"]["kp"]) *
+              np.asarray(c["controllers"]["pd"]["rho"]))
+    feedback = kp * (res.q_des_rad[:, i] - res.q_rad[:, i]) - kv * res.qdot_rad_s[:, i]
+    np.testing.assert_allclose(res.tau_Nm[:, i] - g[:, i], feedback, rtol=1e-9, atol=1e-9)
     net = np.trapezoid(np.sum(res.tau_Nm * res.qdot_rad_s, -1), res.t_s, axis=0)
     np.testing.assert_allclose(t["energy_net_J"], net, rtol=1e-12)
     assert (t["energy_net_J"] <= t["energy_J"] * (1 + 1e-9)).all()
@@ -117,7 +140,7 @@ def test_energy_without_gravity_is_eq20_when_there_is_no_gravity(cfg, owl_q_deg)
     res = tracking(c, kp_map, owl_q_deg)
     g = gravity_torque(nominal_coefficients(c), res.q_rad)
     assert np.all(g == 0)
-    t = tracking_table(res, g, owl_path_rad(owl_q_deg, len(res.t_s)))
+    t = tracking_table(res, g, owl_path_rad(c, owl_q_deg, len(res.t_s)))
     np.testing.assert_allclose(t["energy_nograv_J"], t["energy_J"], rtol=1e-9)
 
 
@@ -139,16 +162,16 @@ def _wide_tables():
     return {"regulation": reg, "tracking": trk}
 
 
-DEFAULTS = {"torque_instant": "first_sample", "L2": "rms", "tracking_error": "held_step", "energy": "eq20",
+DEFAULTS = {"torque_instant": "first_sample", "tracking_L2": "rms", "tracking_error": "held_step", "energy": "eq20",
             "ranking": "paired"}
 
 
 @pytest.mark.parametrize("definitions, table, canonical, bank", [
     ({"torque_instant": "after_first_step"}, "regulation", "tau1_peak_Nm", "tau1_peak_step_Nm"),
     ({"torque_instant": "after_first_step"}, "regulation", "tau2_initial_Nm", "tau2_initial_step_Nm"),
-    ({"L2": "mean_square"}, "tracking", "L2_pct_of_PD", "L2ms_pct_of_PD"),
+    ({"tracking_L2": "mean_square"}, "tracking", "L2_pct_of_PD", "L2ms_pct_of_PD"),
     ({"tracking_error": "path"}, "tracking", "L2_deg", "L2_path_deg"),
-    ({"L2": "mean_square", "tracking_error": "path"}, "tracking", "L2_pct_of_PD", "L2ms_path_pct_of_PD"),
+    ({"tracking_L2": "mean_square", "tracking_error": "path"}, "tracking", "L2_pct_of_PD", "L2ms_path_pct_of_PD"),
     ({"energy": "no_gravity"}, "tracking", "energy_pct_of_Tanh", "energy_nograv_pct_of_Tanh"),
     ({"energy": "net_work"}, "tracking", "energy_J", "energy_net_J"),
 ])
@@ -171,12 +194,11 @@ def test_a_table_without_its_bank_columns_is_named():
         AD.apply_definitions(tables, {**DEFAULTS, "energy": "net_work"})
 
 
-def test_every_definition_axis_value_is_known_to_the_audit():
-    for axis, values in AD.AXES.items():
-        for v in values:
-            AD.check_definitions({axis: v})
+def test_an_unknown_definition_is_refused_and_the_defaults_substitute_nothing():
     with pytest.raises(ValueError, match="definitions.energy"):
         AD.check_definitions({"energy": "calories"})
+    with pytest.raises(ValueError, match="definitions.colour"):
+        AD.check_definitions({"colour": "red"})
     assert MB.table_substitutions(DEFAULTS) == {}
 
 

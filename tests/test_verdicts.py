@@ -273,3 +273,26 @@ def test_bootstrap_error_matches_the_spread_of_ci_endpoints_over_seeds():
     assert V.within_bootstrap_error((0.79, 0.8), (0.905, 2.0), 0.1, 0.01)
     assert not V.within_bootstrap_error((0.99, 1.0), (0.5, 2.0), 0.1, 0.01)
     assert not V.within_bootstrap_error((0.5, 0.6), (1.0, 2.0), 0.1, 0.01)
+
+
+def test_ranking_by_medians_decides_on_the_marginal_medians_and_says_so(claims, tables):
+    """mc1_e2_ranking (best PD) where the marginal medians put PD first but the paired differences put it
+    behind PDN: not reproduced by the study's paired rule, reproduced under definitions.ranking: medians."""
+    from pdnstudy.audit.definitions import apply_definitions
+
+    c = next(c for c in claims if c["id"] == "mc1_e2_ranking")
+    t = {k: v.copy() for k, v in tables.items()}
+    pw = t["pairwise"]
+    m = (pw["scenario"] == "single") & (pw["metric"] == "e2_final_deg")
+    med = {"PD": 0.40, "Tanh": 0.6260, "PDN": 0.6406}
+    d = {("PD", "Tanh"): -0.3, ("PD", "PDN"): 0.5, ("PDN", "Tanh"): -0.1}
+    for i in pw.index[m]:
+        a, b = pw.loc[i, "a"], pw.loc[i, "b"]
+        x = d[(a, b)] if (a, b) in d else -d[(b, a)]
+        pw.loc[i, ["median_a", "median_b", "median_diff", "diff_ci_low", "diff_ci_high"]] = \
+            [med[a], med[b], x, x - 0.05, x + 0.05]
+    paired = A.audit_claim(c, t)
+    assert paired["verdict"] == "not reproduced" and "paired bootstrap CI" in paired["note"]
+    by_medians = A.audit_claim(c, apply_definitions(t, {"ranking": "medians"}))
+    assert by_medians["verdict"] == "reproduced" and by_medians["reproduced_value"].startswith("PD <")
+    assert "decided by the difference of the marginal medians" in by_medians["note"]

@@ -101,6 +101,7 @@ def _plot(res, i, name, path):
 
 def _cmd_audit(args) -> int:
     from .audit import KINDS, counts_line, load_claims, run_audit
+    from .audit.definitions import apply_definitions
     from .config import variant_config
     from .io import read_csv
     from .pipeline.keys import stage_keys
@@ -109,7 +110,8 @@ def _cmd_audit(args) -> int:
     root = Path(args.root)
     cfg = _load_config(root / args.config, *args.configfile)
     try:
-        keys = stage_keys(variant_config(cfg, args.variant))
+        variant = variant_config(cfg, args.variant)
+        keys = stage_keys(variant)
     except ConfigError as exc:
         raise UserError(str(exc)) from None
     paths = {k: root / v for k, v in audit_table_paths(keys).items()}
@@ -120,7 +122,9 @@ def _cmd_audit(args) -> int:
     claims_path = root / args.claims
     if not claims_path.is_file():
         raise UserError(f"claims file not found: {claims_path}")
-    audit = run_audit(load_claims(claims_path), {k: read_csv(p) for k, p in paths.items()})
+    # the metric definitions the config names, as the audit stage reads them (pdnstudy.audit.definitions)
+    tables = apply_definitions({k: read_csv(p) for k, p in paths.items()}, variant["definitions"])
+    audit = run_audit(load_claims(claims_path), tables)
     width = {"claim_id": 28, "verdict": 22}
     print(f"{'claim':<{width['claim_id']}} {'verdict':<{width['verdict']}} paper -> ours")
     for r in audit.itertuples():

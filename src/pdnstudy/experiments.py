@@ -120,14 +120,19 @@ def tracking(cfg: dict, kp_map, owl_q_deg):
     return res
 
 
-def owl_path_rad(owl_q_deg, n_samples: int) -> np.ndarray:
-    """The ideal owl trajectory at each of ``n_samples`` samples, radians ``(n_samples, 1, 2)``: from the
-    first point at t = 0 linearly through the points and back to the first (Fig. 8a "interpolated from 200
-    points and completed in 25 seconds"; the set-point of ``tracking.reference: interpolated``, which
-    :func:`tracking` moves for ``(n_samples - 1) // n`` samples per point), then on the first point to the
-    horizon; an error against it is the error against the path, not against the held point."""
+def owl_path_rad(cfg: dict, owl_q_deg, n_samples: int) -> np.ndarray:
+    """The ideal owl trajectory at each of ``n_samples`` samples, radians ``(n_samples, 1, 2)``: linearly
+    through the points and back to the first (Fig. 8a "interpolated from 200 points and completed in 25
+    seconds"; the set-point of ``tracking.reference: interpolated``, which :func:`tracking` moves for
+    ``(n_samples - 1) // n`` samples per point), then on the first point to the horizon; an error against it
+    is the error against the path, not against the held point. It leaves the first point at t = 0, as the
+    held steps of ``tracking.initial_state: first_point`` command point 2 from t = 0; from ``hanging`` the
+    steps command point 1 for the first hold, so the path holds point 1 for it and then runs one hold
+    behind (it always moves towards the point the steps command)."""
     owl_q_deg = np.asarray(owl_q_deg, float)
+    tr = cfg["tracking"]
     per = (n_samples - 1) // len(owl_q_deg)
-    moving = interpolated_setpoints(owl_q_deg, per)
+    lag = per if tr["initial_state"] == "hanging" and tr["reference"] == "steps" else 0
+    moving = np.vstack([np.repeat(owl_q_deg[:1], lag, axis=0), interpolated_setpoints(owl_q_deg, per)])[:n_samples]
     path = np.vstack([moving, np.repeat(owl_q_deg[:1], n_samples - len(moving), axis=0)])
     return np.deg2rad(path)[:, None, :]

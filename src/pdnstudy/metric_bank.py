@@ -47,7 +47,7 @@ CANONICAL = {"settling": "Ts{j}_s", "e_final": "e{j}_final_deg"}
 #: ``regulation_bank`` and ``tracking_bank``), per axis its values, the study's own first.
 TABLE_DEFINITIONS = {
     "torque_instant": ("first_sample", "after_first_step"),
-    "L2": ("rms", "mean_square"),
+    "tracking_L2": ("rms", "mean_square"),
     "tracking_error": ("held_step", "path"),
     "energy": ("eq20", "no_gravity", "net_work"),
 }
@@ -65,7 +65,7 @@ def table_substitutions(definitions) -> dict[str, dict[str, str]]:
     out: dict[str, dict[str, str]] = {}
     if definitions.get("torque_instant", "first_sample") == "after_first_step":
         out["regulation"] = {f"tau{j}_{w}_Nm": f"tau{j}_{w}_step_Nm" for j in (1, 2) for w in ("initial", "peak")}
-    ms = definitions.get("L2", "rms") == "mean_square"
+    ms = definitions.get("tracking_L2", "rms") == "mean_square"
     path = definitions.get("tracking_error", "held_step") == "path"
     trk = {}
     if ms or path:

@@ -89,7 +89,7 @@ def tracking_bank(res, g_nom_Nm, path_q_des_rad) -> dict[str, np.ndarray]:
     """The tracking's other definitions of its metrics, from the recorded series of ``res``
     (``pdnstudy.metric_bank``, config ``definitions``), each with its percentage column:
 
-    * L2 (``definitions.L2``, ``tracking_error``): ``L2{ms}{_path}``: ``ms`` the mean square (the square
+    * L2 (``definitions.tracking_L2``, ``tracking_error``): ``L2{ms}{_path}``: ``ms`` the mean square (the square
       of eq. (19), deg²) instead of the RMS; ``_path`` the error against the owl path between the points
       (``path_q_des_rad``) instead of against the commanded point; in % of PD;
     * energy (``definitions.energy``): ``energy_nograv_J``, eq. (20) with ``τ − g(q)`` (the

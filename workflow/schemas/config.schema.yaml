@@ -211,12 +211,12 @@ properties:
     type: object
     additionalProperties: false
     description: "which definition of a metric the audit reads (pdnstudy.metric_bank.DEFINITIONS)"
-    required: [settling, e_final, torque_instant, L2, tracking_error, energy, ranking]
+    required: [settling, e_final, torque_instant, tracking_L2, tracking_error, energy, ranking]
     properties:
       settling: {enum: [last_exit, stepinfo, stepinfo_peak]}
       e_final: {enum: [abs_at_T, signed_at_T, final_window]}
       torque_instant: {enum: [first_sample, after_first_step]}
-      L2: {enum: [rms, mean_square]}
+      tracking_L2: {enum: [rms, mean_square]}
       tracking_error: {enum: [held_step, path]}
       energy: {enum: [eq20, no_gravity, net_work]}
       ranking: {enum: [paired, medians]}

@@ -168,7 +168,8 @@ def _eval_ranking(c, tables):
             raise _NotCheckable(f"{', '.join(miss)} not in table {q['table']!r}")
         relation = {k: v[0] for k, v in full.items()}
         # the deciding quantity: the median of the paired differences (Copeland score over the pairs)
-        score = {n: sum(np.sign(full[(n, m)][1]) for m in vals if m != n) for n in vals}
+        # an undecidable pair (NaN difference: both censored) counts as a tie
+        score = {n: sum(np.nan_to_num(np.sign(full[(n, m)][1])) for m in vals if m != n) for n in vals}
         score = {n: (score[n], vals[n] if lower else -vals[n]) for n in vals}
         parts = []
         for a, b in stated:

@@ -102,7 +102,7 @@ def found(search: pd.Series) -> bool:
 def pin_lines(pins, readings: pd.DataFrame, refutations: pd.DataFrame, best_id: str) -> list[str]:
     """Per pin (a check's ``implies`` in ``data/readings.yaml``: the axis value the paper's own number
     pins analytically), the paper's number and the default's, and whether the default and the best fit
-    take the pinned value."""
+    take the pinned value (``best_id`` None: there is no fit)."""
     r = readings.set_index("reading_id")
     out = []
     for pin in pins:
@@ -177,7 +177,7 @@ def page_lines(tables: Mapping[str, pd.DataFrame], *, n_axes: int, robust_fracti
                                        "default_heldout_distance"]]), ""]
     if pins:
         lines += ["What the paper's own numbers pin, and whether the fit agrees:", "",
-                  *pin_lines(pins, r, ref, best), ""]
+                  *pin_lines(pins, r, ref, best if found(search) else None), ""]
     # ---- per family
     f = fam.copy()
     f["reached_by"] = f["reached_by"].map(lambda x: alias(x) if isinstance(x, str) and x else "—")
