@@ -235,20 +235,25 @@ def test_paired_ranking_decided_by_the_paired_differences_and_the_margin(claims,
     assert A.audit_claim(c, t)["verdict"] == "partly"
 
 
+def _e2_pairs(tables, med, d, half=0.05):
+    """The tables with the single set-point's e2 pairs given marginal medians ``med`` and median paired
+    differences ``d`` (``{(a, b): a - b}``, either order), each with a CI of +-``half``."""
+    t = {k: v.copy() for k, v in tables.items()}
+    pw = t["pairwise"]
+    for i in pw.index[(pw["scenario"] == "single") & (pw["metric"] == "e2_final_deg")]:
+        a, b = pw.loc[i, "a"], pw.loc[i, "b"]
+        x = d[(a, b)] if (a, b) in d else -d[(b, a)]
+        pw.loc[i, ["median_a", "median_b", "median_diff", "diff_ci_low", "diff_ci_high"]] = \
+            [med[a], med[b], x, x - half, x + half]
+    return t
+
+
 def test_paired_ranking_value_and_note_agree_when_marginal_medians_disagree(claims, tables):
     """mc1_e2_ranking's split: marginal medians PD 0.6406 > Tanh 0.6260, but the paired differences say
     PD < Tanh. The value text follows the deciding quantity (the paired differences), as the note does."""
     c = next(c for c in claims if c["id"] == "mc1_e2_ranking")   # best PD
-    t = {k: v.copy() for k, v in tables.items()}
-    pw = t["pairwise"]
-    m = (pw["scenario"] == "single") & (pw["metric"] == "e2_final_deg")
-    med = {"PD": 0.6406, "Tanh": 0.6260, "PDN": 0.40}
-    d = {("PD", "Tanh"): -0.3, ("PDN", "PD"): -0.5, ("PDN", "Tanh"): -0.6}
-    for i in pw.index[m]:
-        a, b = pw.loc[i, "a"], pw.loc[i, "b"]
-        x = d[(a, b)] if (a, b) in d else -d[(b, a)]
-        pw.loc[i, ["median_a", "median_b", "median_diff", "diff_ci_low", "diff_ci_high"]] = \
-            [med[a], med[b], x, x - 0.05, x + 0.05]
+    t = _e2_pairs(tables, {"PD": 0.6406, "Tanh": 0.6260, "PDN": 0.40},
+                  {("PD", "Tanh"): -0.3, ("PDN", "PD"): -0.5, ("PDN", "Tanh"): -0.6})
     row = A.audit_claim(c, t)
     assert row["reproduced_value"] == "PDN < PD < Tanh" and row["verdict"] == "not reproduced"
     assert "PD-Tanh -0.3 [-0.35, -0.25], margin 0.096: holds" in row["note"]
@@ -281,16 +286,8 @@ def test_ranking_by_medians_decides_on_the_marginal_medians_and_says_so(claims, 
     from pdnstudy.audit.definitions import apply_definitions
 
     c = next(c for c in claims if c["id"] == "mc1_e2_ranking")
-    t = {k: v.copy() for k, v in tables.items()}
-    pw = t["pairwise"]
-    m = (pw["scenario"] == "single") & (pw["metric"] == "e2_final_deg")
-    med = {"PD": 0.40, "Tanh": 0.6260, "PDN": 0.6406}
-    d = {("PD", "Tanh"): -0.3, ("PD", "PDN"): 0.5, ("PDN", "Tanh"): -0.1}
-    for i in pw.index[m]:
-        a, b = pw.loc[i, "a"], pw.loc[i, "b"]
-        x = d[(a, b)] if (a, b) in d else -d[(b, a)]
-        pw.loc[i, ["median_a", "median_b", "median_diff", "diff_ci_low", "diff_ci_high"]] = \
-            [med[a], med[b], x, x - 0.05, x + 0.05]
+    t = _e2_pairs(tables, {"PD": 0.40, "Tanh": 0.6260, "PDN": 0.6406},
+                  {("PD", "Tanh"): -0.3, ("PD", "PDN"): 0.5, ("PDN", "Tanh"): -0.1})
     paired = A.audit_claim(c, t)
     assert paired["verdict"] == "not reproduced" and "paired bootstrap CI" in paired["note"]
     by_medians = A.audit_claim(c, apply_definitions(t, {"ranking": "medians"}))
