@@ -307,7 +307,7 @@ def test_reading_space_section_by_hand():
     assert "refuted by the paper's own numbers): none." in text
     assert "numbers pin" not in text    # no check implies an axis value here
     pinned = page(t, pins=[{"check_id": "chk", "axis": "x1", "value": "v2", "why": "a number pins it"}])
-    assert ("- `chk`: a number pins it; it pins `x1: v2`. the default takes `v0`; the best fit takes `v2`: "
+    assert ("- `chk`: a number pins it; it pins `x1: v2`, and the default takes `v0`, the best fit takes `v2`; "
             "the best fit agrees.") in pinned
     # aliases in order of mention: D the default, R1 the start (x0=v1), R2 the best (x1=v2), R3 the misreport
     assert ("From R1 (distance 1.33) it ran 1 round(s) (at most 2), scored 4 readings and ended at R2 "

@@ -113,9 +113,9 @@ def pin_lines(pins, readings: pd.DataFrame, refutations: pd.DataFrame, best_id: 
         takes = {who: r.loc[rid, pin["axis"]] if rid in r.index else None
                  for who, rid in (("the default", DEFAULT_READING_ID), ("the best fit", best_id))}
         agree = [w for w, v in takes.items() if v == pin["value"]]
-        out.append(f"- `{pin['check_id']}`{numbers}: {pin['why']}; it pins `{pin['axis']}: {pin['value']}`. "
-                   + "; ".join(f"{w} takes `{v}`" for w, v in takes.items() if v is not None)
-                   + (": both agree." if len(agree) == 2 else f": {' and '.join(agree) or 'neither'} agrees."))
+        out.append(f"- `{pin['check_id']}`{numbers}: {pin['why']}; it pins `{pin['axis']}: {pin['value']}`, and "
+                   + ", ".join(f"{w} takes `{v}`" for w, v in takes.items() if v is not None)
+                   + ("; both agree." if len(agree) == 2 else f"; {' and '.join(agree) or 'neither'} agrees."))
     return out
 
 
