@@ -136,9 +136,11 @@ def _dry_run_bad(root, mutate):
     return proc.returncode, output(proc), project
 
 
-# The first SNAKEMAKE_CASES cases run through Snakemake itself (a 2 s Snakefile parse each); the rest
-# go through the same check the Snakefile calls, in-process, to keep the suite fast.
-SNAKEMAKE_CASES = 12
+# The first SNAKEMAKE_CASES cases run through Snakemake itself (a Snakefile parse each, ~3 s of CPU); the
+# rest go through the same check the Snakefile calls, in-process, to keep the suite fast. The module's
+# tests share one xdist worker (its fixture runs once, not once per worker).
+SNAKEMAKE_CASES = 6
+pytestmark = pytest.mark.xdist_group("config_errors")
 
 
 def _check_in_process(mutate):
