@@ -136,11 +136,10 @@ def _dry_run_bad(root, mutate):
     return proc.returncode, output(proc), project
 
 
-# The first SNAKEMAKE_CASES cases run through Snakemake itself (a Snakefile parse each, ~3 s of CPU); the
-# rest go through the same check the Snakefile calls, in-process, to keep the suite fast. The module's
-# tests share one xdist worker (its fixture runs once, not once per worker).
+# The first SNAKEMAKE_CASES cases run through Snakemake itself (a Snakefile parse each, ~3 s of CPU; the
+# fixture runs once per xdist worker); the rest go through the same check the Snakefile calls,
+# in-process, to keep the suite fast.
 SNAKEMAKE_CASES = 6
-pytestmark = pytest.mark.xdist_group("config_errors")
 
 
 def _check_in_process(mutate):
