@@ -1,6 +1,6 @@
 # The reading space: every place where the paper leaves a choice unpublished or ambiguous, with
 # the readings of it. Validated by workflow/schemas/readings.schema.yaml and
-# pdnstudy.readings.load_readings (which also checks that every axis's first value is today's
+# pdnstudy.readings.validate_readings (which also checks that every axis's first value is today's
 # default config and that every value's override gives a valid config).
 #
 # An axis: `id`, `what` (the choice), `paper` (where the paper says or fails to say it: section,

@@ -2,6 +2,8 @@
 tests/test_report.py): toy spaces in the version-2 format (every value says what the text does with
 it) and synthetic audits."""
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 
@@ -103,3 +105,13 @@ def full_audit(verdicts: dict, values: dict | None = None, families: dict | None
 def audit_with_score(n: int) -> pd.DataFrame:
     """40 result claims, the first ``n`` reproduced (``count_score`` ``n``)."""
     return audit({f"c{i}": REP if i < n else NOT for i in range(40)})
+
+
+def load_readings(path, cfg: dict, schema: dict, config_schema: dict | None = None) -> dict:
+    """Read ``data/readings.yaml`` and validate it as the Snakefile does (``readings.validate_readings``)."""
+    from pdnstudy.config import load_yaml
+    from pdnstudy.readings import validate_readings
+
+    space = load_yaml(Path(path).read_text())
+    validate_readings(space, cfg, schema, config_schema)
+    return space

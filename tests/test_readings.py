@@ -11,7 +11,19 @@ import pandas as pd
 import pytest
 import yaml
 
-from helpers_readings import NC, NOT, PART, REP, SETTINGS, audit, audit_with_score, drawn_sample, full_audit, toy_space
+from helpers_readings import (
+    NC,
+    NOT,
+    PART,
+    REP,
+    SETTINGS,
+    audit,
+    audit_with_score,
+    drawn_sample,
+    full_audit,
+    load_readings,
+    toy_space,
+)
 from helpers_readings import axis as _axis
 from helpers_readings import grid_space as _grid_space
 from pdnstudy import readings as R
@@ -59,11 +71,11 @@ def toy(cfg):
 
 # ------------------------------------------------------------------ the axis file
 def test_axis_file_is_valid_and_every_value_gives_a_valid_config(cfg, schema, config_schema, monkeypatch):
-    """load_readings runs check_config on every non-default value (counted here) and the default
+    """validate_readings runs check_config on every non-default value (counted here) and the default
     is the first value of every axis."""
     checked = []
     monkeypatch.setattr(R.space, "check_config", lambda c, s: (checked.append(c), check_config(c, s)))
-    space = R.load_readings(REPO / "data" / "readings.yaml", cfg, schema, config_schema)
+    space = load_readings(REPO / "data" / "readings.yaml", cfg, schema, config_schema)
     assert len(checked) == sum(len(a["values"]) - 1 for a in space["axes"])
     for axis in space["axes"]:
         assert R.deep_merge(cfg, axis["values"][0]["set"]) == cfg, axis["id"]     # first value = default
@@ -231,7 +243,7 @@ def test_design_sizes_determinism_and_dedup(space, cfg):
 
 
 def test_sampled_design_configs_pass_the_config_check(space, cfg, config_schema):
-    """Single values are checked by load_readings; combinations of them must pass too."""
+    """Single values are checked by validate_readings; combinations of them must pass too."""
     sample = [r for r in R.design(space, cfg["seed"], 64) if r["role"] == "sample"]
     assert len(sample) == 64
     for r in sample:

@@ -1,7 +1,7 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >-
   The reading space (data/readings.yaml): the paper's ambiguities as axes of plausible readings.
-  The first value of every axis is the default reading. pdnstudy.readings.load_readings checks
+  The first value of every axis is the default reading. pdnstudy.readings.validate_readings checks
   what a schema cannot (unique ids, no two axes setting the same key, the first value equal to
   the default config, every override giving a valid config).
 type: object

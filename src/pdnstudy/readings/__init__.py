@@ -9,7 +9,7 @@ analysis, Steegen et al. 2016, Simonsohn et al. 2020, applied to what a paper le
 
 Pure functions, no file paths and no simulation (all but :mod:`.jobs`, which reads the audits):
 
-* :func:`load_readings` / :func:`validate_readings`: the axis file against its schema, and what a
+* :func:`validate_readings`: the axis file against its schema, and what a
   schema cannot say (unique ids, no key set by two axes, the first value equal to the default,
   every value giving a valid config);
 * :func:`reading_overrides`, :func:`reading_config`, :func:`reading_id`: a reading
@@ -74,7 +74,6 @@ from .space import (
     changed_keys,
     full_reading,
     leaf_paths,
-    load_readings,
     reading_config,
     reading_id,
     reading_label,
@@ -95,7 +94,7 @@ __all__ = [
     "VERDICT_RANK", "admissible", "axes_touching", "balanced_sample", "confounded_pairs", "design", "design_table",
     "axis_ids", "best_reading", "canonical_reading", "changed_keys", "claim_robustness", "contradicted",
     "deep_merge", "distance", "family_table", "family_terms", "fit_table", "full_reading", "hill_climb",
-    "joint_inconsistency", "leaf_paths", "load_readings", "member_terms", "neighbours", "printed_number",
+    "joint_inconsistency", "leaf_paths", "member_terms", "neighbours", "printed_number",
     "reading_config", "reading_id", "reading_label", "reading_overrides", "readings_table", "ReadingsError",
     "refutations", "refuted_by", "report_tables", "result_claims", "result_counts", "score", "search_frontier",
     "seed_flips", "seed_replicates", "seed_spread", "validate_readings", "verdict_matrix",

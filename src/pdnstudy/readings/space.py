@@ -105,16 +105,6 @@ def validate_readings(space: dict, cfg: dict, schema: dict, config_schema: dict 
         raise ReadingsError("invalid reading space:\n  - " + "\n  - ".join(errs))
 
 
-def load_readings(path, cfg: dict, schema: dict, config_schema: dict | None = None) -> dict:
-    """Read and validate ``data/readings.yaml`` (see :func:`validate_readings`)."""
-    from ..config import load_yaml
-
-    with open(path) as fh:
-        space = load_yaml(fh)
-    validate_readings(space, cfg, schema, config_schema)
-    return space
-
-
 # ------------------------------------------------------------------ readings
 def axis_ids(space: dict) -> list[str]:
     return [a["id"] for a in space["axes"]]
