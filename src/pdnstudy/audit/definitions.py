@@ -60,10 +60,12 @@ def by_medians(pairwise: pd.DataFrame) -> pd.DataFrame:
 
 
 def apply_definitions(tables: Mapping[str, pd.DataFrame], definitions: Mapping[str, str]) -> dict[str, pd.DataFrame]:
-    """The statistics tables as the audit reads them under ``definitions``: in every table with a
-    ``metric`` column, the rows of each substituted canonical metric are replaced by those of its bank
-    metric, renamed to the canonical name (so the claims read the chosen definition); every bank row
-    is then dropped. Tables without a ``metric`` column pass unchanged."""
+    """The tables as the audit reads them under ``definitions``: in every table with a ``metric`` column,
+    the rows of each substituted canonical metric are replaced by those of its bank metric, renamed to
+    the canonical name (so the claims read the chosen definition), and every bank row is dropped; in the
+    regulation and tracking tables, the canonical columns take the values of the bank columns that
+    ``metric_bank.table_substitutions`` names; with ``ranking: medians`` the pairwise table goes through
+    :func:`by_medians`. Other tables pass unchanged."""
     subs = substitutions(definitions)
     columns = table_substitutions(definitions)
     bank = set(BANK_METRICS)
