@@ -167,6 +167,16 @@ stop() {
     # slurmstepd processes of jobs still running belong to slurmd's jobs: cancel them first
     if running; then SLURM_CONF="$conf" scancel --full --user "$(id -un)" 2>/dev/null || true; sleep 1; fi
     stop_daemons
+    # a job's process can outlive its job (proctrack/linuxproc loses it, e.g. a Snakemake job of a run
+    # that was scancelled, seen alive minutes after the tests ended): end every process of a job of this
+    # cluster, known by its environment (SLURM_JOB_ID and this cluster's SLURM_CONF)
+    for env in /proc/[0-9]*/environ; do
+        pid=${env#/proc/}; pid=${pid%/environ}
+        vars=$(tr '\0' '\n' 2>/dev/null < "$env") || continue   # gone meanwhile, or not ours to read
+        if grep -qx "SLURM_CONF=$conf" <<< "$vars" && grep -q '^SLURM_JOB_ID=' <<< "$vars"; then
+            kill -KILL "$pid" 2>/dev/null && log "ended a leftover process of job $(grep '^SLURM_JOB_ID=' <<< "$vars" | cut -d= -f2) (pid $pid)"
+        fi
+    done
     log "stopped ($dir)"
 }
 
