@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 
 from .controllers import CONTROLLERS
-from .metrics import RAD2DEG, disturbance_metrics, l2_rms_deg, per_joint_columns, signed_peak
+from .metrics import RAD2DEG, disturbance_metrics, energy_J, l2_rms_deg, per_joint_columns, signed_peak
 from .model import tuning_rule_kp
 
 REGULATION_COLUMNS = [
@@ -105,9 +105,8 @@ def tracking_bank(res, g_nom_Nm, path_q_des_rad) -> dict[str, np.ndarray]:
             if name != "L2":                       # L2_deg itself is a contract column
                 out[f"{name}_{unit}"] = value
                 out[f"{name}_pct_of_PD"] = _pct_of(value, "PD")
-    power = np.sum((res.tau_Nm - np.asarray(g_nom_Nm)) * res.qdot_rad_s, axis=-1)
     net = np.sum(res.tau_Nm * res.qdot_rad_s, axis=-1)
-    for name, value in (("energy_nograv", np.trapezoid(np.abs(power), t, axis=0)),
+    for name, value in (("energy_nograv", energy_J(t, res.tau_Nm - np.asarray(g_nom_Nm), res.qdot_rad_s)),
                         ("energy_net", np.trapezoid(net, t, axis=0))):
         out[f"{name}_J"] = value
         out[f"{name}_pct_of_Tanh"] = _pct_of(value, "Tanh")

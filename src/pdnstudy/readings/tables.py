@@ -229,9 +229,10 @@ def axis_reach(space: dict, table: pd.DataFrame, audits: Mapping[str, pd.DataFra
     family = base["family"] if "family" in base.columns else pd.Series(base.index, index=base.index)
     axes = axis_ids(space)
     plausible = table[table["role"] != "misreport"]
+    default = table.set_index("reading_id").loc[default_id]
     recs = []
     for _, row in table[table["role"].isin(("one_at_a_time", "misreport"))].iterrows():
-        moved = [a for a in axes if row[a] != table.loc[table["reading_id"] == default_id, a].iloc[0]]
+        moved = [a for a in axes if row[a] != default[a]]
         if len(moved) != 1 or row["reading_id"] not in audits:
             continue
         axis = next(a for a in space["axes"] if a["id"] == moved[0])
