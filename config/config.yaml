@@ -44,6 +44,7 @@ calibration:                      # Section 4.1 criteria for the 100 gains
   limits: {overshoot_pct: 1.0, settling_s: 2.5, tau_Nm: [150.0, 15.0], qdot_dps: [135.0, 270.0]}
   chunks: 1                       # jobs per calibration (the results do not depend on it; more for a cluster)
   objective: min_L2               # min_L2 | max_gain | min_gain | min_settling among the feasible gains
+  initial_state: hanging          # hanging (at rest at simulation.initial_q_deg) | previous_point (at rest on the previous point)
   settling_bank: {bands: [0.02, 0.05], min_step_deg: [0.1, 1.0, 20.0]}  # settling definitions the sweep keeps
 
 rbf:                              # eq. (9), (11), (12)
@@ -58,6 +59,8 @@ regulation:                       # Fig. 3-4
   setpoint_deg: [-40.0, 120.0]
   horizon_s: 5.0
   lyapunov_tolerance_rel: 1.0e-6  # largest allowed sample-to-sample increase of V (13), relative to max(V(0), V at metrics.settling_min_step_deg)
+  continuous: {method: RK45, rtol: 1.0e-3, atol: 1.0e-6, period_points: 51}  # the torques read in continuous time
+                                # (definitions.torque_instant: continuous_*): MATLAB ode45's default tolerances
 
 montecarlo:                       # Fig. 5-6 and Section 4.2 statistics
   trials: 200
@@ -102,11 +105,16 @@ statistics:
 definitions:                      # which measured definition the audit reads (pdnstudy.metric_bank; docs/reading_space.md)
   settling: last_exit             # last_exit (band of the initial error) | stepinfo | stepinfo_peak (MATLAB's)
   e_final: abs_at_T               # abs_at_T |q~(T)| | signed_at_T | final_window (mean |q~| over the last final_window_s)
-  torque_instant: first_sample    # first_sample (tau at t = 0) | after_first_step (the first sample after t = 0)
+  torque_instant: first_sample    # first_sample (tau at t = 0) | after_first_step (the first sample after t = 0) |
+                                  # continuous_step (a variable-step solver's first step) | continuous_period (max over [0, h])
   tracking_L2: rms                # the tracking's L2 (Fig. 8e): rms, eq. (19) | mean_square (its square, as Fig. 6's "L2 - i.e. ||e||^2")
   tracking_error: held_step       # held_step (against the commanded point) | path (against the owl path between points)
   energy: eq20                    # eq20 |tau . q_dot| | no_gravity (tau - g(q)) | net_work (signed tau . q_dot)
   ranking: paired                 # paired (median of paired differences and its CI) | medians (the marginal medians)
+  pooled: concatenated            # the pooled Kruskal-Wallis: concatenated (one test over the three set-points) |
+                                  # stratified (per set-point, H summed) | normalised (each set-point / its median |x|)
+  percent_of: worse               # "x % better than" in % of the worse controller's median | better (of the better one's)
+  calibrated: all_points          # the calibration's claims over all_points (100) | training_points (the 50 the networks fit)
 
 readings:                         # the reading space of data/readings.yaml (pdnstudy.readings)
   # On in the default run: the design's readings and the search (docs/reading_space.md; its cost is what
@@ -120,7 +128,7 @@ readings:                         # the reading space of data/readings.yaml (pdn
   robust_fraction: 0.9            # a claim is robust when this share of admissible readings gives the default's verdict
   refute_level: 0.99              # a check refutes beyond Student's t at this two-sided level (df: seed draws - 1)
   search_method: steepest         # coordinate | steepest: search for the best-fitting admissible reading
-  search_max_rounds: 2            # rounds at most; the search stops earlier after a round without a move
+  search_max_rounds: 12           # rounds at most; the search stops after a round without a move (converged)
   fit:                            # the distance of a reading's audit to the paper (pdnstudy.readings.fit)
     discrepancy_rel: 0.05         # model discrepancy: a declared error of 5 % of the paper's value
     max_z2: 16.0                  # a member's squared standardised deviation counts at most this much

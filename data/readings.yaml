@@ -146,6 +146,10 @@ axes:
          set: {definitions: {torque_instant: first_sample}}}
       - {id: after_first_step, text: allows, reason: "the torque one sample period (2.5 ms) after t = 0, the first one a plot of the sampled loop's output would mark after the initial state",
          set: {definitions: {torque_instant: after_first_step}}}
+      - {id: continuous_step, text: allows, reason: "a continuous-time loop (\"Matlab simulations\") by a variable-step solver with ode45's default tolerances, read at its first step",
+         set: {definitions: {torque_instant: continuous_step}}}
+      - {id: continuous_period, text: allows, reason: "the largest torque over the first sample period of the continuous-time loop",
+         set: {definitions: {torque_instant: continuous_period}}}
   - id: ranking_rule
     what: how a Monte Carlo ranking between controllers is decided
     paper: {section: "4.2", says: states,
@@ -155,6 +159,26 @@ axes:
          set: {definitions: {ranking: paired}}}
       - {id: medians, text: states, reason: "the marginal medians against the equivalence margin, as the paper ranks (the smallest median)",
          set: {definitions: {ranking: medians}}}
+  - id: pooled_test
+    what: what the pooled Kruskal-Wallis test over the three set-points is (the statistics stage writes all three)
+    paper: {section: "4.2", says: ambiguous,
+            quote: "we pooled the Monte Carlo data across the three set-points ... and applied a Kruskal–Wallis test"}
+    values:
+      - {id: concatenated, text: states, reason: "one test over the three set-points' trials put together, as the words say",
+         set: {definitions: {pooled: concatenated}}}
+      - {id: stratified, text: allows, reason: "a test per set-point, H summed on the summed degrees of freedom: pooled evidence without the set-points' offsets",
+         set: {definitions: {pooled: stratified}}}
+      - {id: normalised, text: allows, reason: "each set-point's values divided by their median |x| before one test, so no set-point dominates by its scale",
+         set: {definitions: {pooled: normalised}}}
+  - id: percent_comparator
+    what: of whose median a Monte Carlo "x % better" is (the statistics stage writes both)
+    paper: {section: "4.2", says: ambiguous,
+            quote: "a 56.1% improvement over the worst case (Tanh)"}
+    values:
+      - {id: worse, text: states, reason: "in % of the worse controller's median, the one improved over",
+         set: {definitions: {percent_of: worse}}}
+      - {id: better, text: allows, reason: "the difference in % of the better controller's own median",
+         set: {definitions: {percent_of: better}}}
   - id: regulation_horizon
     what: T of the regulation runs (Fig. 3-4), hence of the L2 percentages of Fig. 3b
     paper: {section: "4.2", says: silent,
@@ -186,6 +210,24 @@ axes:
          set: {calibration: {horizon_s: 5.0}}}
       - {id: T3s, text: allows, reason: "the Monte Carlo horizon",
          set: {calibration: {horizon_s: 3.0}}}
+  - id: calibration_start
+    what: where each calibration run starts
+    paper: {section: "1", says: ambiguous,
+            quote: "the manipulator can trace a series of consecutive points in space (where the previous point serves as the initial condition)"}
+    values:
+      - {id: hanging, text: allows, reason: "at rest hanging, as every experiment of Section 4 starts (docs/interpretations.md §3)",
+         set: {calibration: {initial_state: hanging}}}
+      - {id: previous_point, text: allows, reason: "at rest on the previous workspace point, the first from hanging: Section 1's sequence of set-points",
+         set: {calibration: {initial_state: previous_point}}}
+  - id: hundred_gains
+    what: which points "the 100 gains" are (the calibration stage calibrates all 100; the audit reads either)
+    paper: {section: "4.1", says: ambiguous,
+            quote: "selecting 50 of the 100 desired positions shown in Fig. 1b. The tuning process aimed to optimize the 100 gains"}
+    values:
+      - {id: all_points, text: allows, reason: "a gain pair at each of the 100 desired positions, 50 of which then train the networks",
+         set: {definitions: {calibrated: all_points}}}
+      - {id: training_points, text: allows, reason: "50 points x 2 joints: only the 50 training points are calibrated, so the criteria's claims are about those",
+         set: {definitions: {calibrated: training_points}}}
   - id: workspace_layout
     what: layout of the 100 desired positions of Fig. 1b (not published)
     paper: {section: "4.1", says: silent,

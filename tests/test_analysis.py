@@ -335,3 +335,47 @@ def test_a_controller_that_never_settles_is_censored_not_dropped(trials):
     pw = t["pairwise"].set_index(["scenario", "a", "b"])
     # Tanh is slowest in every plant where the other settled: significantly worse than PDN
     assert pw.loc[("sp1", "Tanh", "PDN"), "direction"] == 1 and pw.loc[("sp1", "Tanh", "PDN"), "p"] < 1e-3
+
+
+def test_the_pooled_kruskal_wallis_stratified_and_normalised(trials, tables):
+    """Beside the paper's test on the concatenated set-points, the stratified one (scipy per set-point, H
+    summed on the summed df) and the one on per-set-point normalised values; a one-set-point scenario's
+    three are the same test; ``definitions.pooled`` makes the audit read them, Holm's adjustment after."""
+    from pdnstudy.audit.definitions import apply_definitions
+    kw = tables["kruskal_wallis"].set_index(["scenario", "metric"])
+    for metric in A.METRICS:
+        g = {c: (x, trials.loc[trials["controller"] == c, "setpoint_index"].to_numpy())
+             for c, x in groups(trials, metric).items()}
+        hs = [stats.kruskal(*[x[s == k] for x, s in g.values()]).statistic for k in (0, 1)]
+        row = kw.loc[("pooled", metric)]
+        assert row["H_stratified"] == pytest.approx(sum(hs), rel=1e-12) and row["df_stratified"] == 4
+        assert row["p_stratified"] == pytest.approx(stats.chi2.sf(sum(hs), 4), rel=1e-9, abs=1e-300)
+        every = np.concatenate([x for x, _ in g.values()])
+        strata = np.concatenate([s for _, s in g.values()])
+        scale = {k: np.median(np.abs(every[(strata == k) & np.isfinite(every)])) for k in (0, 1)}
+        h = stats.kruskal(*[x / np.vectorize(scale.get)(s) for x, s in g.values()]).statistic
+        assert row["H_normalised"] == pytest.approx(h, rel=1e-12)
+        for sp_ in ("sp1", "sp2"):
+            one = kw.loc[(sp_, metric)]
+            assert one["H_stratified"] == pytest.approx(one["H"], rel=1e-12)
+            assert one["H_normalised"] == pytest.approx(one["H"], rel=1e-12)
+    # the set-points' shift (+2.0) makes the concatenated test differ from the stratified one
+    assert not np.allclose(kw.loc["pooled", "H"], kw.loc["pooled", "H_stratified"])
+    read = apply_definitions(tables, {"pooled": "stratified"})["kruskal_wallis"]
+    pooled = read[read["scenario"] == "pooled"].set_index("metric")
+    np.testing.assert_array_equal(pooled["p"], kw.loc["pooled"].loc[pooled.index, "p_stratified"])
+    np.testing.assert_allclose(pooled["p_holm"], multipletests(pooled["p"], method="holm")[1], rtol=1e-12)
+
+
+def test_percent_of_the_better_controllers_median(tables):
+    pw = tables["pairwise"]
+    np.testing.assert_allclose(pw["pct_of_a"], 100 * (pw["median_b"] - pw["median_a"]) / pw["median_a"], rtol=1e-12)
+    finite = pw["pct_of_a"].notna()
+    assert (pw.loc[finite, "pct_of_a_ci_low"] <= pw.loc[finite, "pct_of_a_ci_high"]).all()
+    # a better by x % of b's median is better by more than x % of its own (smaller) median
+    better = finite & (pw["median_a"] < pw["median_b"]) & (pw["median_a"] > 0)
+    assert better.any() and (pw.loc[better, "pct_of_a"] > pw.loc[better, "pct"]).all()
+    from pdnstudy.audit.definitions import apply_definitions
+    read = apply_definitions(tables, {"percent_of": "better"})["pairwise"]
+    for col in ("pct", "pct_ci_low", "pct_ci_high"):
+        pd.testing.assert_series_equal(read[col], pw[col.replace("pct", "pct_of_a")], check_names=False)

@@ -74,6 +74,28 @@ def test_selection_equals_the_one_pass_calibration_bit_for_bit(cfg, swept, objec
         assert_same(got, run_calibrate(cfg, objective, band, min_step))
 
 
+def test_from_the_previous_point_the_selection_is_the_calibration_started_there(cfg):
+    """``calibration.initial_state: previous_point``: each point's runs start at rest on the point before it
+    (the first from hanging); the sweep's selection is still calibrate's, bit for bit (the prefix pruning
+    holds from any state at rest), and the gains differ from the hanging start's."""
+    q0 = CAL.initial_states(POINTS, "previous_point", cfg["simulation"]["initial_q_deg"])
+    np.testing.assert_array_equal(q0, np.vstack([[0.0, 0.0], POINTS[:-1]]))
+    assert CAL.initial_states(POINTS, "hanging", [0.0, 0.0]) is None
+    cal = cfg["calibration"]
+    kw = dict(rho=cfg["controllers"]["pdn"]["rho"], kp1_bounds=cal["kp1_bounds"], kp2_bounds=cal["kp2_bounds"],
+              coarse_grid=COARSE, refine_grid=REFINE, limits=cal["limits"])
+    sw = SW.sweep(POINTS, **kw, sim=sim_for(cfg, 0.05, 1.0), settling_bank=BANK, max_batch=37, q0_deg=q0)
+    for objective in ("min_L2", "max_gain"):
+        got = SW.select(sw, objective=objective, settling_band=0.05, settling_min_step_deg=1.0, limits=cal["limits"])
+        want = CAL.calibrate(POINTS, **kw, sim=sim_for(cfg, 0.05, 1.0), objective=objective, q0_deg=q0)
+        assert_same(got, want)
+        hanging = run_calibrate(cfg, objective, 0.05, 1.0)
+        assert np.array_equal(got["kp"][0], hanging["kp"][0])      # the first point starts hanging either way
+        assert not np.array_equal(got["kp"][1:], hanging["kp"][1:])
+    with pytest.raises(ValueError, match="calibration.initial_state"):
+        CAL.initial_states(POINTS, "somewhere", [0.0, 0.0])
+
+
 def test_the_settling_definitions_of_the_bank_give_different_choices(cfg, swept):
     """The bank is not decoration: the definitions change the settling times the selection sees."""
     ts = {e: SW.select(swept, objective="min_settling", settling_band=e[0], settling_min_step_deg=e[1],
@@ -177,7 +199,8 @@ def test_a_selection_only_reading_shares_the_sweep(full_cfg, override):
     {"simulation": {"saturate_torque": True}},
     {"calibration": {"coarse_grid": [12, 12]}},
     {"controllers": {"pdn": {"rho": [0.35, 0.45]}}},
-], ids=["horizon", "saturation", "candidates", "rho"])
+    {"calibration": {"initial_state": "previous_point"}},
+], ids=["horizon", "saturation", "candidates", "rho", "start"])
 def test_what_changes_a_trajectory_is_a_new_sweep(full_cfg, override):
     assert stage_keys(full_cfg)["calibration_sweep"] != stage_keys(deep_merge(full_cfg, override))["calibration_sweep"]
 

@@ -205,6 +205,24 @@ def test_batch_equals_individual_runs(table1):
             np.testing.assert_allclose(val[i], one.metrics[key][0], rtol=1e-12, atol=1e-12, err_msg=key)
 
 
+def test_an_initial_state_per_trajectory_is_each_runs_own(table1):
+    """``q0_rad`` / ``qdot0_rad_s`` with one value per trajectory: each trajectory is the run started alone
+    from its state (a scalar per joint starts them all there)."""
+    q0 = np.deg2rad(np.array([[0.0, 0.0], [-30.0, 100.0], [10.0, 45.0]]))
+    w0 = np.array([[0.0, 0.0], [0.0, 0.0], [0.2, -0.1]])
+    kp, kv = np.broadcast_to(PD_KP, (3, 2)), np.broadcast_to(PD_KV, (3, 2))
+    sched = S.constant_schedule(np.broadcast_to(Q_DES, (3, 2)), kp, kv)
+    kw = dict(t_end_s=0.5, sample_period_s=H, record=True)
+    batch = S.simulate(table1, table1, "pd", sched, q0_rad=tuple(q0.T), qdot0_rad_s=tuple(w0.T), **kw)
+    for i in range(3):
+        one = S.simulate(table1, table1, "pd", S.constant_schedule(Q_DES, PD_KP, PD_KV), q0_rad=tuple(q0[i]),
+                         qdot0_rad_s=tuple(w0[i]), **kw)
+        np.testing.assert_array_equal(batch.q_rad[:, i], one.q_rad[:, 0])
+        np.testing.assert_array_equal(batch.tau_Nm[:, i], one.tau_Nm[:, 0])
+    np.testing.assert_array_equal(batch.q_rad[0], q0)
+    assert not np.allclose(batch.tau_Nm[0, 0], batch.tau_Nm[0, 1])
+
+
 # --------------------------------------------------------------- schedules
 def test_a_batch_of_mixed_laws_equals_each_law_alone(table1):
     """Tanh, Tanh-P (velocity term linear) and PD in one batch: each trajectory is its law's own run,

@@ -417,7 +417,7 @@ def _paired_bootstrap_reference(columns, strata, pairs, *, n_resamples, level, s
     rng = np.random.default_rng(seed)
     draws = [rng.choice(np.flatnonzero(strata == s), size=(n_resamples, int((strata == s).sum())))
              for s in np.unique(strata)]
-    per = {p: {"d": [], "pct": []} for p in pairs}
+    per = {p: {"d": [], "pct": [], "pct_a": []} for p in pairs}
     for r in range(n_resamples):
         rows = np.concatenate([d[r] for d in draws])
         res = {k: np.asarray(v, dtype=float)[rows] for k, v in columns.items()}
@@ -427,14 +427,16 @@ def _paired_bootstrap_reference(columns, strata, pairs, *, n_resamples, level, s
             with np.errstate(invalid="ignore"):
                 per[(a, b)]["d"].append(np.median(np.where(tie, 0.0, res[a] - res[b])))
                 finite = np.isfinite(m[a]) and np.isfinite(m[b])
-                per[(a, b)]["pct"].append(100.0 * (m[b] - m[a]) / m[b] if finite else np.nan)
+                with np.errstate(divide="ignore"):
+                    per[(a, b)]["pct"].append(np.float64(100.0) * (m[b] - m[a]) / m[b] if finite else np.nan)
+                    per[(a, b)]["pct_a"].append(np.float64(100.0) * (m[b] - m[a]) / m[a] if finite else np.nan)
     lo, hi = 50 * (1 - level), 50 * (1 + level)
 
     def ci(v):
         v = np.asarray(v, dtype=float)
         return [float(np.nanpercentile(v, q)) if (~np.isnan(v)).any() else np.nan for q in (lo, hi)]
-    return {p: dict(zip(("diff_ci_low", "diff_ci_high", "pct_ci_low", "pct_ci_high"), ci(v["d"]) + ci(v["pct"])))
-            for p, v in per.items()}
+    names = ("diff_ci_low", "diff_ci_high", "pct_ci_low", "pct_ci_high", "pct_of_a_ci_low", "pct_of_a_ci_high")
+    return {p: dict(zip(names, ci(v["d"]) + ci(v["pct"]) + ci(v["pct_a"]))) for p, v in per.items()}
 
 
 def test_paired_bootstrap_equals_its_definition():
@@ -459,6 +461,39 @@ def test_paired_bootstrap_equals_its_definition():
             assert got.keys() == ref.keys()
             for p in pairs:
                 assert _identical(list(got[p].values()), list(ref[p].values())), (name, p)
+
+
+def test_stratified_kruskal_wallis_sums_scipys_per_stratum():
+    rng = np.random.default_rng(21)
+    strata = [np.repeat([0, 1, 2], [10, 12, 8]), np.repeat([0, 1, 2], [9, 12, 8]), np.repeat([0, 1, 2], [10, 11, 8])]
+    groups = [rng.normal(loc, 1.0, s.size) + 3.0 * s for loc, s in zip((0.0, 0.4, 1.0), strata)]
+    groups[1][3] = np.inf                                    # a censored value ranks last
+    got = S.stratified_kruskal_wallis(groups, strata)
+    hs = [st.kruskal(*[g[s == k] for g, s in zip(groups, strata)]).statistic for k in (0, 1, 2)]
+    assert got["H"] == pytest.approx(sum(hs), rel=1e-12)
+    assert got["df"] == 6 and got["n_strata"] == 3 and got["n"] == sum(s.size for s in strata)
+    assert got["p"] == pytest.approx(st.chi2.sf(sum(hs), 6), rel=1e-12)
+    # one stratum: the ordinary test; a constant stratum adds nothing
+    one = S.stratified_kruskal_wallis(groups, [np.zeros(g.size) for g in groups])
+    assert one["H"] == pytest.approx(st.kruskal(*groups).statistic, rel=1e-12) and one["df"] == 2
+    flat = [np.where(s == 2, 1.0, g) for g, s in zip(groups, strata)]
+    assert S.stratified_kruskal_wallis(flat, strata)["df"] == 4
+    # the strata's shift dominates the concatenated test, not the stratified one
+    concat = S.kruskal_wallis(groups)["p"]
+    assert got["p"] < concat
+
+
+def test_normalised_by_stratum_divides_by_each_strata_median_abs():
+    strata = [np.array([0, 0, 1, 1]), np.array([0, 1, 1])]
+    groups = [np.array([1.0, -3.0, 10.0, np.inf]), np.array([2.0, 30.0, np.nan])]
+    got = S.normalised_by_stratum(groups, strata)
+    # stratum 0: |1|, |-3|, |2| -> median 2; stratum 1: finite 10, 30 -> median 20
+    np.testing.assert_array_equal(got[0], [0.5, -1.5, 0.5, np.inf])
+    np.testing.assert_array_equal(got[1], [1.0, 1.5, np.nan])
+    # one stratum, positive scale: ranks unchanged, so the same Kruskal-Wallis H
+    g = [np.array([1.0, 2.0, 5.0]), np.array([3.0, 4.0, 0.5])]
+    z = [np.zeros(3), np.zeros(3)]
+    assert S.kruskal_wallis(S.normalised_by_stratum(g, z))["H"] == S.kruskal_wallis(g)["H"]
 
 
 def test_percentiles_equal_nanpercentile():

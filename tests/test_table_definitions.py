@@ -7,14 +7,15 @@ import copy
 import numpy as np
 import pandas as pd
 import pytest
+from scipy.integrate import solve_ivp
 
 from pdnstudy import metric_bank as MB
 from pdnstudy.audit import definitions as AD
 from pdnstudy.config import deep_merge, nominal_coefficients
 from pdnstudy.controllers import pd_torque, tanh_p_torque
-from pdnstudy.experiments import disturbance, owl_path_rad, regulation, tracking
+from pdnstudy.experiments import disturbance, owl_path_rad, regulation, regulation_continuous, tracking
 from pdnstudy.metrics import RAD2DEG, energy_J, l2_rms_deg
-from pdnstudy.model import gravity_torque
+from pdnstudy.model import forward_dynamics, gravity_torque
 from pdnstudy.tables import regulation_table, tracking_table
 
 KP = np.array([150.0, 7.0])
@@ -54,6 +55,36 @@ def test_torques_after_the_first_step_are_the_law_at_the_state_of_sample_one(cfg
         for c in table.index:
             tau = res.tau_Nm[1:, list(table.index).index(c), j - 1]
             assert table.loc[c, f"tau{j}_peak_step_Nm"] == tau[np.argmax(np.abs(tau))]
+
+
+def test_torques_in_continuous_time_are_a_variable_step_solvers(cfg):
+    """``continuous_step`` / ``continuous_period``: the law integrated without the sampler by solve_ivp (an
+    independent right-hand side here), read at the solver's first step and as the peak over [0, h]."""
+    res, gains = regulation(cfg, kp_map)
+    ct = regulation_continuous(cfg, gains)
+    c, ctc = nominal_coefficients(cfg), cfg["regulation"]["continuous"]
+    q_des = np.deg2rad(cfg["regulation"]["setpoint_deg"])
+    kp, kv = gains["PD"]
+
+    def rhs(_t, y):
+        tau = kp * (q_des - y[:2]) - kv * y[2:] + gravity_torque(c, y[:2])
+        return np.concatenate([y[2:], forward_dynamics(c, y[:2], y[2:], tau)])
+    sol = solve_ivp(rhs, (0.0, cfg["regulation"]["horizon_s"]), np.zeros(4), method=ctc["method"],
+                    rtol=ctc["rtol"], atol=ctc["atol"], dense_output=True)
+    y1 = sol.y[:, 1]
+    tau1 = kp * (q_des - y1[:2]) - kv * y1[2:] + gravity_torque(c, y1[:2])
+    assert ct["first_step_ct_s"][0] == pytest.approx(sol.t[1], rel=1e-12)
+    h = cfg["simulation"]["sample_period_s"]
+    assert 0 < ct["first_step_ct_s"][0] < h                 # the solver's first step is inside the first period
+    for j in (1, 2):
+        assert ct[f"tau{j}_initial_ct_Nm"][0] == pytest.approx(tau1[j - 1], rel=1e-9)
+        # from rest the torque falls off from t = 0: the first step's lies between t = 0's and one sample's
+        lo, hi = sorted((res.tau_Nm[0, 0, j - 1], res.tau_Nm[1, 0, j - 1]))
+        assert lo < ct[f"tau{j}_initial_ct_Nm"][0] < hi
+        # the peak over [0, h] includes t = 0: at least the law's torque at the initial state
+        assert abs(ct[f"tau{j}_period_Nm"][0]) >= abs(res.tau_Nm[0, 0, j - 1]) - 1e-9
+    table = regulation_table(res, gains, settling_band=0.05, continuous=ct)
+    assert {"tau1_initial_ct_Nm", "tau2_peak_ct_Nm", "tau1_period_Nm"} <= set(table.columns)
 
 
 def test_tanh_velocity_linear_is_the_saturated_proportional_law(cfg):
@@ -150,6 +181,9 @@ def _wide_tables():
     for j, w in ((2, "peak"), (1, "initial"), (2, "initial")):
         reg[f"tau{j}_{w}_Nm"] = [1.0, 2.0, 3.0]
         reg[f"tau{j}_{w}_step_Nm"] = [0.5, 1.5, 2.5]
+    for j in (1, 2):
+        reg[f"tau{j}_initial_ct_Nm"], reg[f"tau{j}_peak_ct_Nm"] = [0.7, 1.7, 2.7], [0.8, 1.8, 2.8]
+        reg[f"tau{j}_period_Nm"] = [0.9, 1.9, 2.9]
     trk = pd.DataFrame({"controller": ["PD", "Tanh", "PDN"], "L2_deg": [4.0, 5.0, 3.0],
                         "L2_pct_of_PD": [100.0, 125.0, 75.0], "energy_J": [40.0, 30.0, 39.0],
                         "energy_pct_of_Tanh": [133.0, 100.0, 130.0]})
@@ -163,12 +197,16 @@ def _wide_tables():
 
 
 DEFAULTS = {"torque_instant": "first_sample", "tracking_L2": "rms", "tracking_error": "held_step", "energy": "eq20",
-            "ranking": "paired"}
+            "ranking": "paired", "pooled": "concatenated", "percent_of": "worse", "calibrated": "all_points"}
 
 
 @pytest.mark.parametrize("definitions, table, canonical, bank", [
     ({"torque_instant": "after_first_step"}, "regulation", "tau1_peak_Nm", "tau1_peak_step_Nm"),
     ({"torque_instant": "after_first_step"}, "regulation", "tau2_initial_Nm", "tau2_initial_step_Nm"),
+    ({"torque_instant": "continuous_step"}, "regulation", "tau1_initial_Nm", "tau1_initial_ct_Nm"),
+    ({"torque_instant": "continuous_step"}, "regulation", "tau2_peak_Nm", "tau2_peak_ct_Nm"),
+    ({"torque_instant": "continuous_period"}, "regulation", "tau1_initial_Nm", "tau1_period_Nm"),
+    ({"torque_instant": "continuous_period"}, "regulation", "tau2_peak_Nm", "tau2_period_Nm"),
     ({"tracking_L2": "mean_square"}, "tracking", "L2_pct_of_PD", "L2ms_pct_of_PD"),
     ({"tracking_error": "path"}, "tracking", "L2_deg", "L2_path_deg"),
     ({"tracking_L2": "mean_square", "tracking_error": "path"}, "tracking", "L2_pct_of_PD", "L2ms_path_pct_of_PD"),
@@ -185,6 +223,19 @@ def test_a_table_definition_puts_its_bank_column_under_the_canonical_name(defini
     assert not got[table][canonical].equals(tables[table][canonical])
     other = "tracking" if table == "regulation" else "regulation"
     pd.testing.assert_frame_equal(got[other], tables[other])
+
+
+def test_the_hundred_gains_as_fifty_points_keep_the_training_rows_of_the_calibration():
+    cal = pd.DataFrame({"point_id": range(6), "split": ["train", "heldout"] * 3,
+                        "margin_tau1_Nm": [1.0, -1.0, 2.0, -2.0, 3.0, -3.0]})
+    tables = {"calibration": cal, **_wide_tables()}
+    assert AD.apply_definitions(tables, DEFAULTS)["calibration"].equals(cal)
+    got = AD.apply_definitions(tables, {**DEFAULTS, "calibrated": "training_points"})
+    assert got["calibration"]["point_id"].tolist() == [0, 2, 4]
+    assert (got["calibration"]["margin_tau1_Nm"] > 0).all()          # a fraction over these rows is 1, over all 0.5
+    pd.testing.assert_frame_equal(got["regulation"], tables["regulation"])
+    with pytest.raises(ValueError, match="table 'calibration' has no column 'split'"):
+        AD.apply_definitions({"calibration": cal.drop(columns="split")}, {**DEFAULTS, "calibrated": "training_points"})
 
 
 def test_a_table_without_its_bank_columns_is_named():

@@ -49,6 +49,7 @@ calibration:
   limits: {overshoot_pct: 1.0, settling_s: 2.5, tau_Nm: [150.0, 15.0], qdot_dps: [135.0, 270.0]}
   chunks: 2
   objective: min_L2
+  initial_state: hanging
   settling_bank: {bands: [0.02, 0.05], min_step_deg: [0.1, 1.0, 20.0]}  # settling definitions the sweep keeps
 
 rbf:
@@ -63,6 +64,7 @@ regulation:
   setpoint_deg: [-40.0, 120.0]
   horizon_s: 3.0
   lyapunov_tolerance_rel: 1.0e-6
+  continuous: {method: RK45, rtol: 1.0e-3, atol: 1.0e-6, period_points: 51}
 
 montecarlo:
   trials: 6
@@ -112,6 +114,9 @@ definitions:                      # which measured definition the audit reads (p
   tracking_error: held_step
   energy: eq20
   ranking: paired
+  pooled: concatenated
+  percent_of: worse
+  calibrated: all_points
 
 readings:
   run: true

@@ -89,7 +89,11 @@ def _scenario_tables(df, scenario, si, metrics, *, seed, ci_level, n_resamples, 
         key = {"scenario": scenario, "metric": metric}
         groups = {c: metric_values(by_controller[c], metric) for c in CONTROLLERS}
         kw = st.kruskal_wallis(list(groups.values()))
-        rows["kruskal_wallis"].append({**key, **kw})
+        strata_g = [by_controller[c]["setpoint_index"].to_numpy() for c in CONTROLLERS]
+        skw = st.stratified_kruskal_wallis(list(groups.values()), strata_g)
+        nkw = st.kruskal_wallis(st.normalised_by_stratum(list(groups.values()), strata_g))
+        rows["kruskal_wallis"].append({**key, **kw, **{f"{k}_stratified": skw[k] for k in ("H", "df", "p")},
+                                       **{f"{k}_normalised": nkw[k] for k in ("H", "df", "p")}})
         medians, cens = {}, {}
         for ci, (c, x) in enumerate(groups.items()):
             strata = by_controller[c]["setpoint_index"].to_numpy()[~np.isnan(x)]
@@ -136,10 +140,14 @@ def _scenario_tables(df, scenario, si, metrics, *, seed, ci_level, n_resamples, 
                 with np.errstate(invalid="ignore", divide="ignore"):
                     # numpy floats: a zero median (e.g. e2 of a reading that settles exactly) gives NaN, not an error
                     pct = 100.0 * (np.float64(medians[y]) - medians[x]) / np.float64(medians[y])
+                    pct_a = 100.0 * (np.float64(medians[y]) - medians[x]) / np.float64(medians[x])
                 rows["pairwise"].append({
                     **key, "a": x, "b": y, "median_a": medians[x], "median_b": medians[y],
                     "pct": pct if np.isfinite(pct) else np.nan,
                     "pct_ci_low": boot[(x, y)]["pct_ci_low"], "pct_ci_high": boot[(x, y)]["pct_ci_high"],
+                    "pct_of_a": pct_a if np.isfinite(pct_a) else np.nan,
+                    "pct_of_a_ci_low": boot[(x, y)]["pct_of_a_ci_low"],
+                    "pct_of_a_ci_high": boot[(x, y)]["pct_of_a_ci_high"],
                     "median_diff": sign * t["median_diff"] if t["n"] else np.nan,
                     "diff_ci_low": boot[(x, y)]["diff_ci_low"], "diff_ci_high": boot[(x, y)]["diff_ci_high"],
                     "test": t["test"], "p": t["p"], "p_holm": np.nan, "direction": sign * t["direction"],

@@ -28,6 +28,11 @@ the feasible candidate by one of :data:`OBJECTIVES`:
 * ``min_gain``: the smallest gains that meet every criterion (settling in time
   with the least effort);
 * ``min_settling``: the shortest settling time (the slower joint's).
+
+Where each run starts (config ``calibration.initial_state``, :func:`initial_states`): at rest at
+``simulation.initial_q_deg`` (hanging, docs/interpretations.md §3), or at rest on the previous point of
+the workspace list, as Section 1 describes a sequence of set-points ("the previous point serves as the
+initial condition"), the first point from hanging.
 """
 
 from __future__ import annotations
@@ -39,6 +44,29 @@ from .metrics import constraint_margins
 from .simulate import Schedule, simulate
 
 OBJECTIVES = ("min_L2", "max_gain", "min_gain", "min_settling")
+INITIAL_STATES = ("hanging", "previous_point")   # config calibration.initial_state
+
+
+def initial_states(q_des_deg, initial_state: str, initial_q_deg) -> np.ndarray | None:
+    """The calibration runs' initial positions at the workspace points ``q_des_deg`` (P, 2), in the
+    points' order: None for ``hanging`` (every run starts at ``simulation.initial_q_deg``, as every
+    other experiment), else (P, 2) degrees, point ``i`` starting at rest on point ``i − 1`` and the
+    first at ``initial_q_deg``."""
+    if initial_state not in INITIAL_STATES:
+        raise ValueError(f"unknown calibration.initial_state {initial_state!r}; expected one of {INITIAL_STATES}")
+    if initial_state == "hanging":
+        return None
+    q = np.atleast_2d(np.asarray(q_des_deg, float))
+    return np.vstack([np.asarray(initial_q_deg, float)[None], q[:-1]])
+
+
+def started(kwargs: dict, q0_deg) -> dict:
+    """``simulate``'s keyword arguments ``kwargs`` with the runs starting at rest at ``q0_deg`` (N, 2)
+    degrees, one row per trajectory (None: ``kwargs`` as they are)."""
+    if q0_deg is None:
+        return kwargs
+    q0 = np.deg2rad(np.asarray(q0_deg, float))
+    return {**kwargs, "q0_rad": (q0[:, 0], q0[:, 1]), "qdot0_rad_s": (0.0, 0.0)}
 
 
 def log_grid(lo_hi, n) -> np.ndarray:
@@ -62,12 +90,13 @@ def violation(margins: dict, limits: dict) -> np.ndarray:
     return total
 
 
-def evaluate(q_des_deg, kp, rho, sim: dict, limits: dict) -> tuple[dict, dict]:
+def evaluate(q_des_deg, kp, rho, sim: dict, limits: dict, q0_deg=None) -> tuple[dict, dict]:
     """Simulate PD regulation for candidate gains.
 
     ``q_des_deg`` (P, 2) and ``kp`` (P, M, 2): M candidates per point. ``sim``
     holds ``plant``, ``nominal``, ``horizon_s`` and keyword arguments of
-    ``simulate`` (``config.sim_kwargs``). Returns the metrics and margins with
+    ``simulate`` (``config.sim_kwargs``); ``q0_deg`` (P, 2), the points' initial positions
+    (:func:`initial_states`; None: ``sim``'s). Returns the metrics and margins with
     arrays of shape (P, M, ...).
     """
     p_, m_ = kp.shape[:2]
@@ -75,6 +104,7 @@ def evaluate(q_des_deg, kp, rho, sim: dict, limits: dict) -> tuple[dict, dict]:
     kp_flat = kp.reshape(-1, 2)
     sched = Schedule(np.array([0]), q_des[None], kp_flat[None], pd_gains(kp_flat, rho)[None])
     kwargs = {k: v for k, v in sim.items() if k not in ("plant", "nominal", "horizon_s")}
+    kwargs = started(kwargs, None if q0_deg is None else np.repeat(np.asarray(q0_deg, float), m_, axis=0))
     res = simulate(sim["plant"], sim["nominal"], "pd", sched, t_end_s=sim["horizon_s"], **kwargs)
     margins = constraint_margins(res.metrics, limits)
     shape = lambda d: {k: v.reshape((p_, m_) + v.shape[1:]) for k, v in d.items()}  # noqa: E731
@@ -104,11 +134,12 @@ def _best(metrics, margins, limits, objective: str = "min_L2", kp=None) -> np.nd
 
 
 def calibrate(q_des_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, limits, sim,
-              objective: str = "min_L2") -> dict:
+              objective: str = "min_L2", q0_deg=None) -> dict:
     """Calibrate ``(k_p1, k_p2)`` at each of the points ``q_des_deg`` (P, 2), degrees.
 
     ``objective`` (config ``calibration.objective``) chooses among the feasible
-    candidates, see :data:`OBJECTIVES`.
+    candidates, see :data:`OBJECTIVES`; ``q0_deg`` (P, 2) where each point's runs start
+    (:func:`initial_states`; None: ``sim``'s initial state).
 
     Returns a dict of ``(P, ...)`` arrays: ``kp``, ``kv``, the metrics and the
     margins of the chosen gains, and ``feasible``.
@@ -116,7 +147,7 @@ def calibrate(q_des_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_gri
     q_des_deg = np.atleast_2d(np.asarray(q_des_deg, float))
     a, b = log_grid(kp1_bounds, coarse_grid[0]), log_grid(kp2_bounds, coarse_grid[1])
     coarse = np.broadcast_to(_pairs(a, b), (q_des_deg.shape[0], a.size * b.size, 2))
-    met, mar = evaluate(q_des_deg, coarse, rho, sim, limits)
+    met, mar = evaluate(q_des_deg, coarse, rho, sim, limits, q0_deg)
     if objective not in OBJECTIVES:
         raise ValueError(f"unknown calibration objective {objective!r}; expected one of {OBJECTIVES}")
     i = _best(met, mar, limits, objective, coarse)
@@ -129,7 +160,7 @@ def calibrate(q_des_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_gri
         lo2, hi2 = b[max(i2[p] - 1, 0)], b[min(i2[p] + 1, b.size - 1)]
         fine[p, :-1] = _pairs(log_grid((lo1, hi1), refine_grid[0]), log_grid((lo2, hi2), refine_grid[1]))
         fine[p, -1] = (a[i1[p]], b[i2[p]])
-    met, mar = evaluate(q_des_deg, fine, rho, sim, limits)
+    met, mar = evaluate(q_des_deg, fine, rho, sim, limits, q0_deg)
     j = _best(met, mar, limits, objective, fine)
     take = lambda d: {k: v[np.arange(v.shape[0]), j] for k, v in d.items()}  # noqa: E731
     kp = fine[np.arange(fine.shape[0]), j]

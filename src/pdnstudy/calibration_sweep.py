@@ -22,7 +22,8 @@ The sweep simulates each distinct candidate of a point once (a refine candidate 
 or to one of an overlapping block, reuses its run), and not at all in full where a short run of its
 first :data:`PREFIX_SAMPLES` samples already puts its peak torque or velocity at a limit: the torque at
 t = 0 is ``k_p q̃(0) + g(q(0))``, growing with ``k_p``, and a peak only grows with the run, so such a
-candidate is infeasible under every definition and objective, and no selection can choose it. Where a
+candidate is infeasible under every definition and objective, and no selection can choose it (from any
+initial state at rest: the hanging start or ``calibration.initial_state: previous_point``). Where a
 banked selection finds no feasible coarse candidate at a point, the least violation ranks them all, so
 that point is simulated whole. A refine block that only gain-scored objectives use skips the candidates
 that cannot beat its own feasible coarse candidate (:func:`wanted_candidates`).
@@ -37,7 +38,7 @@ import itertools
 
 import numpy as np
 
-from .calibration import OBJECTIVES, _best, _pairs, log_grid, objective_score
+from .calibration import OBJECTIVES, _best, _pairs, log_grid, objective_score, started
 from .controllers import pd_gains
 from .metrics import RAD2DEG, constraint_margins
 
@@ -134,9 +135,10 @@ def settling_raw(q_des_rad, q_rad, entries) -> dict:
     return {"last_out": last_out, "past_deg": past}
 
 
-def simulate_candidates(q_des_deg, kp, rho, sim: dict, entries, max_batch: int = MAX_BATCH) -> dict:
+def simulate_candidates(q_des_deg, kp, rho, sim: dict, entries, max_batch: int = MAX_BATCH, q0_deg=None) -> dict:
     """Simulate PD regulation at ``q_des_deg`` (N, 2) with gains ``kp`` (N, 2) (``calibration.evaluate``'s
-    runs, recorded in batches of ``max_batch``): the plain metrics and the settling raw data, (N, ...)."""
+    runs, recorded in batches of ``max_batch``), starting at ``q0_deg`` (N, 2; None: ``sim``'s initial
+    state): the plain metrics and the settling raw data, (N, ...)."""
     from .simulate import Schedule, simulate
 
     q_des_deg, kp = np.asarray(q_des_deg, float), np.asarray(kp, float)
@@ -146,7 +148,8 @@ def simulate_candidates(q_des_deg, kp, rho, sim: dict, entries, max_batch: int =
         q = np.deg2rad(q_des_deg[lo:lo + max_batch])
         k = kp[lo:lo + max_batch]
         sched = Schedule(np.array([0]), q[None], k[None], pd_gains(k, rho)[None])
-        res = simulate(sim["plant"], sim["nominal"], "pd", sched, t_end_s=sim["horizon_s"], record=True, **kwargs)
+        start = started(kwargs, None if q0_deg is None else q0_deg[lo:lo + max_batch])
+        res = simulate(sim["plant"], sim["nominal"], "pd", sched, t_end_s=sim["horizon_s"], record=True, **start)
         part = {name: res.metrics[name] for name in (*PLAIN, *FINAL)}
         parts.append({**part, **settling_raw(res.q_des_rad, res.q_rad, entries)})
     return {name: np.concatenate([p[name] for p in parts]) for name in parts[0]}
@@ -172,11 +175,13 @@ def limits_vector(limits) -> np.ndarray:
     return np.array([limits["overshoot_pct"], limits["settling_s"], *limits["tau_Nm"], *limits["qdot_dps"]], float)
 
 
-def prefix_bounds(q_des_deg, kp, rho, sim: dict, limits, prefix_samples: int, max_batch: int = MAX_BATCH):
+def prefix_bounds(q_des_deg, kp, rho, sim: dict, limits, prefix_samples: int, max_batch: int = MAX_BATCH,
+                  q0_deg=None):
     """Lower bounds of the peak |τ| and |q̇| from the first ``prefix_samples`` samples of each run (the same
     arithmetic as the full run's first samples, so its peaks are at least these): ``doomed`` (N,) marks the
     candidates these already put at or over a torque or velocity limit, infeasible whatever the rest of the
-    run (a margin must be > 0). The torque at t = 0 is k_p q̃(0) + g(q(0)), growing with k_p."""
+    run (a margin must be > 0). The torque at t = 0 is k_p q̃(0) + g(q(0)), growing with k_p, from
+    any initial state at rest (``q0_deg`` (N, 2), None: ``sim``'s)."""
     from .simulate import Schedule, simulate
 
     kwargs = {k: v for k, v in sim.items() if k not in ("plant", "nominal", "horizon_s")}
@@ -185,8 +190,9 @@ def prefix_bounds(q_des_deg, kp, rho, sim: dict, limits, prefix_samples: int, ma
         k = kp[lo:lo + max_batch]
         sched = Schedule(np.array([0]), np.deg2rad(q_des_deg[lo:lo + max_batch])[None], k[None],
                          pd_gains(k, rho)[None])
+        start = started(kwargs, None if q0_deg is None else q0_deg[lo:lo + max_batch])
         m = simulate(sim["plant"], sim["nominal"], "pd", sched, t_end_s=prefix_samples * sim["sample_period_s"],
-                     **kwargs).metrics
+                     **start).metrics
         tau.append(m["tau_peak_Nm"])
         qdot.append(m["qdot_max_dps"])
     tau = np.concatenate(tau) if tau else np.empty((0, 2))
@@ -196,7 +202,7 @@ def prefix_bounds(q_des_deg, kp, rho, sim: dict, limits, prefix_samples: int, ma
     return doomed, tau, qdot
 
 
-def run_some(q_des_deg, kp, run, tau_bound, qdot_bound, rho, sim, entries, n_samples, max_batch) -> dict:
+def run_some(q_des_deg, kp, run, tau_bound, qdot_bound, rho, sim, entries, n_samples, max_batch, q0_deg=None) -> dict:
     """The raw metrics of the rows ``run`` simulated in full; the other rows (infeasible by their prefix bounds)
     keep the bounds as peaks (so their margins stay ≤ 0) and NaN metrics, never settled."""
     n, b = len(kp), len(entries)
@@ -205,17 +211,19 @@ def run_some(q_des_deg, kp, run, tau_bound, qdot_bound, rho, sim, entries, n_sam
     out["last_out"] = np.full((n, b, 2), n_samples, np.int64)
     rows = np.flatnonzero(run)
     if rows.size:
-        done = simulate_candidates(q_des_deg[rows], kp[rows], rho, sim, entries, max_batch)
+        done = simulate_candidates(q_des_deg[rows], kp[rows], rho, sim, entries, max_batch,
+                                   None if q0_deg is None else q0_deg[rows])
         for k, v in done.items():
             out[k][rows] = v
     return {k: out[k] for k in RAW}
 
 
 def sweep(q_des_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, limits, sim: dict,
-          settling_bank: dict, max_batch: int = MAX_BATCH, prefix_samples: int = PREFIX_SAMPLES) -> dict:
+          settling_bank: dict, max_batch: int = MAX_BATCH, prefix_samples: int = PREFIX_SAMPLES, q0_deg=None) -> dict:
     """Simulate every candidate any selection of the bank can pick at the points ``q_des_deg`` (P, 2).
 
-    ``sim``: as for ``calibration.evaluate`` (its settling arguments are not used). A candidate whose
+    ``sim``: as for ``calibration.evaluate`` (its settling arguments are not used); ``q0_deg`` (P, 2): where
+    each point's runs start (``calibration.initial_states``; None: ``sim``'s initial state). A candidate whose
     first ``prefix_samples`` already break a torque or velocity limit (``prefix_bounds``) is infeasible and
     is not simulated in full, except at the points where some banked selection finds no feasible coarse
     candidate (there the least violation ranks them all). Returns the arrays of the sweep file
@@ -235,8 +243,9 @@ def sweep(q_des_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, l
     coarse_kp = _pairs(a, b)
     c_ = len(coarse_kp)
     cq, ck = np.repeat(q_des_deg, c_, axis=0), np.tile(coarse_kp, (p_, 1))
-    doomed, tau0, qdot0 = prefix_bounds(cq, ck, rho, sim, limits, prefix_samples, max_batch)
-    flat = run_some(cq, ck, ~doomed, tau0, qdot0, rho, sim, entries, n_samples, max_batch)
+    c0 = None if q0_deg is None else np.repeat(np.atleast_2d(np.asarray(q0_deg, float)), c_, axis=0)
+    doomed, tau0, qdot0 = prefix_bounds(cq, ck, rho, sim, limits, prefix_samples, max_batch, c0)
+    flat = run_some(cq, ck, ~doomed, tau0, qdot0, rho, sim, entries, n_samples, max_batch, c0)
     run = ~doomed
     shaped = lambda d: {k: v.reshape((p_, c_) + v.shape[1:]) for k, v in d.items()}  # noqa: E731
     kp_b = np.broadcast_to(coarse_kp, (p_, c_, 2))
@@ -245,7 +254,7 @@ def sweep(q_des_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, l
         full |= ~constraint_margins(metrics_at(shaped(flat), e, entry, n_samples, h), limits)["feasible"].any(axis=1)
     rest = doomed & np.repeat(full, c_)
     if rest.any():
-        more = run_some(cq, ck, rest, tau0, qdot0, rho, sim, entries, n_samples, max_batch)
+        more = run_some(cq, ck, rest, tau0, qdot0, rho, sim, entries, n_samples, max_batch, c0)
         flat = {k: np.where(_rows(rest, v), more[k], v) for k, v in flat.items()}
         run |= rest
     coarse = shaped(flat)
@@ -264,13 +273,14 @@ def sweep(q_des_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, l
     # floats) is not simulated again: each trajectory's numbers do not depend on the others in its batch
     source, new = unique_candidates(fine_point, fine_kp, coarse_kp, p_)
     nq, nk = q_des_deg[new[:, 0].astype(np.int64)], new[:, 1:]
-    n_doomed, n_tau, n_qdot = prefix_bounds(nq, nk, rho, sim, limits, prefix_samples, max_batch)
+    n0 = None if q0_deg is None else np.atleast_2d(np.asarray(q0_deg, float))[new[:, 0].astype(np.int64)]
+    n_doomed, n_tau, n_qdot = prefix_bounds(nq, nk, rho, sim, limits, prefix_samples, max_batch, n0)
     new_wanted = np.zeros(len(new), bool)
     fresh_rows = source >= p_ * c_
     np.logical_or.at(new_wanted, source[fresh_rows] - p_ * c_, wanted[fresh_rows])
     n_doomed |= ~new_wanted
     n_doomed &= ~full[new[:, 0].astype(np.int64)]
-    fresh = run_some(nq, nk, ~n_doomed, n_tau, n_qdot, rho, sim, entries, n_samples, max_batch)
+    fresh = run_some(nq, nk, ~n_doomed, n_tau, n_qdot, rho, sim, entries, n_samples, max_batch, n0)
     pool = {k: np.concatenate([flat[k], fresh[k]]) for k in RAW}
     fine = {k: v[source] for k, v in pool.items()}                # (F, R, ...)
     fine_run = np.concatenate([run, ~n_doomed])[source]

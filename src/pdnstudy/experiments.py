@@ -2,7 +2,8 @@
 
 * ``controller_gains``: PD and Tanh keep their fixed gains (tuned for
   (−40°, 120°)); PDN evaluates its network at the desired position.
-* ``regulation``: Fig. 3-4, one set-point, nominal plant, all three laws.
+* ``regulation``: Fig. 3-4, one set-point, nominal plant, all three laws
+  (``regulation_continuous``: its torques read in continuous time).
 * ``disturbance``: Fig. 7, regulation plus a torque pulse on one joint.
 * ``tracking``: Fig. 8, point-to-point through the owl, PDN re-evaluating its
   gains at every new set-point.
@@ -13,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from .config import nominal_coefficients, sim_kwargs
+from .continuous import continuous_torques
 from .controllers import CONTROLLERS, TANH_LAWS, pd_gains, pdn_gains
 from .owl import interpolated_setpoints
 from .simulate import Pulse, Schedule, disturbance_samples, disturbance_samples_exact, simulate
@@ -69,6 +71,21 @@ def regulation(cfg: dict, kp_map, setpoint_deg=None, horizon_s=None, pulses=(), 
     res = simulate(nominal, nominal, laws, sched, t_end_s=t_end, record=True, disturbance_Nm=dist, **kw)
     res.controllers = CONTROLLERS
     return res, {c: (gains[c][0][0], gains[c][1][0]) for c in CONTROLLERS}
+
+
+def regulation_continuous(cfg: dict, gains: dict) -> dict:
+    """The regulation's torques read in continuous time (``pdnstudy.continuous.continuous_torques``): the
+    same laws, gains, plant and initial state as :func:`regulation`, integrated by ``regulation.continuous``'s
+    variable-step solver; one value per controller, ``CONTROLLERS`` order."""
+    kw, ct = sim_kwargs(cfg), cfg["regulation"]["continuous"]
+    nominal = nominal_coefficients(cfg)
+    law = control_laws(cfg)
+    return continuous_torques(
+        nominal, nominal, [law[c] for c in CONTROLLERS], np.deg2rad(cfg["regulation"]["setpoint_deg"]),
+        [gains[c] for c in CONTROLLERS], q0_rad=kw["q0_rad"], qdot0_rad_s=kw["qdot0_rad_s"],
+        t_end_s=cfg["regulation"]["horizon_s"], sample_period_s=kw["sample_period_s"], method=ct["method"],
+        rtol=ct["rtol"], atol=ct["atol"], period_points=ct["period_points"],
+        tau_max_Nm=kw["tau_max_Nm"] if kw["saturate"] else None)
 
 
 def disturbance_pulse(cfg: dict) -> Pulse:

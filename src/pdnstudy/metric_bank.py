@@ -23,9 +23,13 @@ Final error (``e_i(t_s)``): ``signed_at_T`` is ``q̃_i(T)`` with its sign; ``fin
 
 The regulation and tracking stages likewise write their other definitions as extra columns of their
 tables (:data:`TABLE_DEFINITIONS`, :func:`table_substitutions`): when the peak and initial torques of
-Fig. 4 are read (at t = 0, or after the first integration step), the tracking's L2 (eq. (19)'s RMS or
-its square, against the held point or the owl path) and its energy (eq. (20), without the gravity
-torque, or without the absolute value). How a ranking is decided (:data:`RANKING_DEFINITIONS`) is read
+Fig. 4 are read (at t = 0, one sample later, or in continuous time: ``pdnstudy.continuous``), the
+tracking's L2 (eq. (19)'s RMS or its square, against the held point or the owl path) and its energy
+(eq. (20), without the gravity torque, or without the absolute value). The statistics stage writes,
+beside the paper's Kruskal–Wallis test on the concatenated set-points, the test stratified by set-point
+and the one on per-set-point normalised values (what "we pooled the Monte Carlo data across the three
+set-points" may mean), and each "% better than" also in % of the better controller's median. How a
+ranking is decided (:data:`RANKING_DEFINITIONS`) is read
 from the pairwise table the statistics stage writes.
 """
 
@@ -43,13 +47,19 @@ DEFINITIONS: dict[str, dict[str, str | None]] = {
 }
 #: The canonical metric each definition axis replaces.
 CANONICAL = {"settling": "Ts{j}_s", "e_final": "e{j}_final_deg"}
-#: The definitions the experiments' own tables carry (one row per controller; ``pdnstudy.tables``'s
-#: ``regulation_bank`` and ``tracking_bank``), per axis its values, the study's own first.
+#: The definitions carried as extra columns of a table, per axis its values, the study's own first: the
+#: experiments' own tables (one row per controller; ``pdnstudy.tables``'s ``regulation_bank`` and
+#: ``tracking_bank``) and the statistics stage's (``pdnstudy.analysis``): how the three set-points are
+#: pooled for the Kruskal–Wallis test (``kruskal_wallis``' ``*_stratified``, ``*_normalised``) and of
+#: whose median a "% better than" is (``pairwise``' ``pct_of_a*``).
 TABLE_DEFINITIONS = {
-    "torque_instant": ("first_sample", "after_first_step"),
+    "torque_instant": ("first_sample", "after_first_step", "continuous_step", "continuous_period"),
     "tracking_L2": ("rms", "mean_square"),
     "tracking_error": ("held_step", "path"),
     "energy": ("eq20", "no_gravity", "net_work"),
+    "pooled": ("concatenated", "stratified", "normalised"),
+    "percent_of": ("worse", "better"),
+    "calibrated": ("all_points", "training_points"),
 }
 #: How a ranking by paired evidence is decided (``pdnstudy.audit.definitions``): the median of the paired
 #: differences with its CI, or the marginal medians (the paper's "attains the smallest median").
@@ -57,14 +67,30 @@ RANKING_DEFINITIONS = ("paired", "medians")
 _ENERGY = {"eq20": "energy", "no_gravity": "energy_nograv", "net_work": "energy_net"}
 
 
+def row_filters(definitions) -> dict[str, tuple[str, str]]:
+    """``{table: (column, value)}``: the rows of a table the audit keeps under config ``definitions``.
+    ``calibrated: training_points`` reads "the 100 gains" (Section 4.1) as 50 points × 2 joints: the
+    calibration's claims are about the 50 training points only (``split == "train"``), the others being
+    never calibrated; the networks, fitted to those 50, and every experiment are the same either way."""
+    if definitions.get("calibrated", "all_points") == "training_points":
+        return {"calibration": ("split", "train")}
+    return {}
+
+
 def table_substitutions(definitions) -> dict[str, dict[str, str]]:
-    """``{table: {canonical column: bank column}}`` that config ``definitions`` ask of the regulation
-    and tracking tables (:data:`TABLE_DEFINITIONS`): the torques after the first step; the tracking's
-    L2 as a mean square and/or against the owl path; its energy without gravity or without the
-    absolute value. Empty for the study's own definitions."""
+    """``{table: {canonical column: bank column}}`` that config ``definitions`` ask of the regulation,
+    tracking and statistics tables (:data:`TABLE_DEFINITIONS`): the torques after the first step or read
+    in continuous time; the tracking's L2 as a mean square and/or against the owl path; its energy
+    without gravity or without the absolute value; the pooled Kruskal–Wallis test stratified or on
+    normalised values; the percentages in % of the better controller's median. Empty for the study's
+    own definitions."""
     out: dict[str, dict[str, str]] = {}
-    if definitions.get("torque_instant", "first_sample") == "after_first_step":
-        out["regulation"] = {f"tau{j}_{w}_Nm": f"tau{j}_{w}_step_Nm" for j in (1, 2) for w in ("initial", "peak")}
+    instant = definitions.get("torque_instant", "first_sample")
+    if instant != "first_sample":
+        bank = {"after_first_step": {"initial": "initial_step", "peak": "peak_step"},
+                "continuous_step": {"initial": "initial_ct", "peak": "peak_ct"},
+                "continuous_period": {"initial": "period", "peak": "period"}}[instant]
+        out["regulation"] = {f"tau{j}_{w}_Nm": f"tau{j}_{bank[w]}_Nm" for j in (1, 2) for w in ("initial", "peak")}
     ms = definitions.get("tracking_L2", "rms") == "mean_square"
     path = definitions.get("tracking_error", "held_step") == "path"
     trk = {}
@@ -76,6 +102,11 @@ def table_substitutions(definitions) -> dict[str, dict[str, str]]:
         trk.update({"energy_J": f"{energy}_J", "energy_pct_of_Tanh": f"{energy}_pct_of_Tanh"})
     if trk:
         out["tracking"] = trk
+    pooled = definitions.get("pooled", "concatenated")
+    if pooled != "concatenated":
+        out["kruskal_wallis"] = {k: f"{k}_{pooled}" for k in ("H", "df", "p")}
+    if definitions.get("percent_of", "worse") == "better":
+        out["pairwise"] = {k: k.replace("pct", "pct_of_a") for k in ("pct", "pct_ci_low", "pct_ci_high")}
     return out
 #: Every bank column, per joint, in a fixed order (the columns the Monte Carlo adds and the statistics
 #: stage summarises).

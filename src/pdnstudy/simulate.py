@@ -479,7 +479,8 @@ def simulate(
     ``law`` is ``"pd"`` (PD and PDN), ``"tanh"`` (eq. 18), ``"tanh_p"`` (eq. 18 with a linear velocity
     term), or one of those per trajectory (``controllers.LAWS``).
     ``N`` is inferred from the schedule, the plant and ``law`` (or given as
-    ``n_traj``). ``disturbance_Nm`` is ``(K, 2)`` torque per sample (see
+    ``n_traj``). ``q0_rad`` and ``qdot0_rad_s`` give the initial state per joint, each one number or
+    one per trajectory (``(N,)``). ``disturbance_Nm`` is ``(K, 2)`` torque per sample (see
     ``disturbance_samples``). ``tau_max_Nm`` is needed with ``saturate=True``.
     """
     h = float(sample_period_s)
@@ -511,8 +512,8 @@ def simulate(
     plant_k, model = _prepare(plant, n), _prepare(nominal)
     ws = _Scratch(plant_k, n, h / substeps)
     y, q, w, (s12, s1, _) = ws.y.state, ws.y.q, ws.y.w, ws.sines   # the state, joint-major
-    q[0], q[1] = float(q0_rad[0]), float(q0_rad[1])
-    w[0], w[1] = float(qdot0_rad_s[0]), float(qdot0_rad_s[1])
+    for row, value in ((q[0], q0_rad[0]), (q[1], q0_rad[1]), (w[0], qdot0_rad_s[0]), (w[1], qdot0_rad_s[1])):
+        row[:] = np.broadcast_to(np.asarray(value, float), (n,))
     seg_starts = list(np.asarray(schedule.start_sample)) + [n_samples + 1]
     seg = -1
 

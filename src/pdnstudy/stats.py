@@ -208,6 +208,52 @@ def kruskal_wallis(groups: Sequence) -> dict:
     return {"H": h, "df": len(samples) - 1, "p": p, "epsilon2": eps, "n": n}
 
 
+def stratified_kruskal_wallis(groups: Sequence, strata: Sequence) -> dict:
+    """Kruskal-Wallis within each stratum, combined (one reading of Section 4.2's "we pooled the Monte
+    Carlo data across the three set-points ... and applied a Kruskal-Wallis test"): ``H = Σ_s H_s`` on
+    ``Σ_s (k_s − 1)`` degrees of freedom, each ``H_s`` :func:`kruskal_wallis` of the groups' values in
+    stratum ``s`` (independent strata: under the null a sum of independent χ², so ``p`` is its upper
+    tail). ``strata`` gives each group's stratum labels, aligned with its values. A stratum where every
+    value is equal (``H_s`` NaN) or with fewer than two non-empty groups adds nothing; with none left,
+    ``H`` and ``p`` are NaN. Returns ``H``, ``df``, ``p``, ``n`` and ``n_strata`` (strata that count)."""
+    values = [np.asarray(g, float).ravel() for g in groups]
+    labels = [np.asarray(s).ravel() for s in strata]
+    if any(v.shape != lab.shape for v, lab in zip(values, labels, strict=True)):
+        raise ValueError("each group's strata must align with its values")
+    h, df, n, used = 0.0, 0, 0, 0
+    for s in np.unique(np.concatenate(labels)) if labels else ():
+        parts = [v[lab == s] for v, lab in zip(values, labels, strict=True)]
+        parts = [x for x in parts if _clean(x).size]
+        if len(parts) < 2:
+            continue
+        kw = kruskal_wallis(parts)
+        if np.isnan(kw["H"]):
+            continue
+        h, df, n, used = h + kw["H"], df + kw["df"], n + kw["n"], used + 1
+    if not used:
+        return {"H": np.nan, "df": 0, "p": np.nan, "n": n, "n_strata": 0}
+    return {"H": h, "df": df, "p": float(_st.chi2.sf(h, df)), "n": n, "n_strata": used}
+
+
+def normalised_by_stratum(groups: Sequence, strata: Sequence) -> list[np.ndarray]:
+    """The groups' values, each divided by its stratum's median of ``|x|`` over the finite values of
+    every group (another reading of Section 4.2's pooling: each set-point's values on a common scale
+    before one Kruskal-Wallis test over them all). A stratum whose median ``|x|`` is 0 or undefined is
+    left as it is; ``±inf`` (a censored settling time) stays infinite and NaN stays NaN."""
+    values = [np.asarray(g, float).ravel() for g in groups]
+    labels = [np.asarray(s).ravel() for s in strata]
+    out = [v.copy() for v in values]
+    every, every_lab = np.concatenate(values), np.concatenate(labels)
+    for s in np.unique(every_lab):
+        x = np.abs(every[(every_lab == s) & np.isfinite(every)])
+        scale = float(np.median(x)) if x.size else np.nan
+        if not np.isfinite(scale) or scale == 0:
+            continue
+        for o, v, lab in zip(out, values, labels, strict=True):
+            o[lab == s] = v[lab == s] / scale
+    return out
+
+
 def bootstrap_median_ci(x, *, level: float = 0.95, n_resamples: int = 2000, seed,
                         method: str = "percentile",
                         return_distribution: bool = False) -> dict:
@@ -560,12 +606,15 @@ def paired_bootstrap(columns: Mapping[str, object], strata, pairs, *, n_resample
 
     For each ``(a, b)`` in ``pairs``: percentile CIs of the median of the paired differences
     ``a - b`` (:func:`paired_differences` per row) and of ``pct = 100 (median_b - median_a) /
-    median_b``, the paper's "a is pct % better than b" (lower is better), from the same resamples.
+    median_b``, the paper's "a is pct % better than b" (lower is better), from the same resamples; and
+    of the same difference in % of ``a``'s median (``pct_of_a``: the other comparator a percentage may
+    have, config ``definitions.percent_of``).
 
     Returns
     -------
     dict
-        ``(a, b) -> {"diff_ci_low", "diff_ci_high", "pct_ci_low", "pct_ci_high"}``.
+        ``(a, b) -> {"diff_ci_low", "diff_ci_high", "pct_ci_low", "pct_ci_high", "pct_of_a_ci_low",
+        "pct_of_a_ci_high"}``.
     """
     cols = {k: np.asarray(v, dtype=float) for k, v in columns.items()}
     strata = np.asarray(strata)
@@ -599,11 +648,14 @@ def paired_bootstrap(columns: Mapping[str, object], strata, pairs, *, n_resample
         diff_med[p] = d
     out = {}
     for a, b in pairs:
-        with np.errstate(invalid="ignore"):
-            pct = 100.0 * (med[b] - med[a]) / med[b]
-        pct = np.where(np.isfinite(med[a]) & np.isfinite(med[b]), pct, np.nan)
+        finite = np.isfinite(med[a]) & np.isfinite(med[b])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            pct = np.where(finite, 100.0 * (med[b] - med[a]) / med[b], np.nan)
+            pct_a = np.where(finite, 100.0 * (med[b] - med[a]) / med[a], np.nan)
         (d_lo, d_hi), (p_lo, p_hi) = _percentiles(diff_med[(a, b)], (lo_q, hi_q)), _percentiles(pct, (lo_q, hi_q))
-        out[(a, b)] = {"diff_ci_low": d_lo, "diff_ci_high": d_hi, "pct_ci_low": p_lo, "pct_ci_high": p_hi}
+        pa_lo, pa_hi = _percentiles(pct_a, (lo_q, hi_q))
+        out[(a, b)] = {"diff_ci_low": d_lo, "diff_ci_high": d_hi, "pct_ci_low": p_lo, "pct_ci_high": p_hi,
+                       "pct_of_a_ci_low": pa_lo, "pct_of_a_ci_high": pa_hi}
     return out
 
 

@@ -27,10 +27,11 @@ def torque_settling_s(t_s, tau_Nm, band: float) -> np.ndarray:
     return np.asarray(t_s)[np.minimum(last + 1, len(t_s) - 1)]
 
 
-def regulation_table(res, gains: dict, settling_band: float | None = None) -> pd.DataFrame:
+def regulation_table(res, gains: dict, settling_band: float | None = None, continuous=None) -> pd.DataFrame:
     """Fig. 3-4 numbers per controller; contract columns first, then the initial torques, the
-    settling time of tau1 (when ``settling_band`` is given), the sample period and the torques after
-    the first step (:func:`regulation_bank`)."""
+    settling time of tau1 (when ``settling_band`` is given), the sample period, the torques after
+    the first step (:func:`regulation_bank`) and, when given, the torques read in continuous time
+    (``continuous``: ``experiments.regulation_continuous``'s columns)."""
     df = pd.DataFrame(per_joint_columns(res.metrics))
     df.insert(0, "controller", list(CONTROLLERS))
     for i in (1, 2):
@@ -43,7 +44,7 @@ def regulation_table(res, gains: dict, settling_band: float | None = None) -> pd
         df["tau1_settle_s"] = torque_settling_s(res.t_s, res.tau_Nm[:, :, 0], settling_band)
         extra.append("tau1_settle_s")
     df["sample_period_s"] = float(res.t_s[1] - res.t_s[0])
-    bank = regulation_bank(res.tau_Nm)
+    bank = {**regulation_bank(res.tau_Nm), **(continuous or {})}
     for name, values in bank.items():
         df[name] = values
     return df[REGULATION_COLUMNS + extra + ["sample_period_s", *bank]]

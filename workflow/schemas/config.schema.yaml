@@ -109,7 +109,8 @@ properties:
   calibration:
     type: object
     additionalProperties: false
-    required: [horizon_s, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, limits, chunks, objective, settling_bank]
+    required: [horizon_s, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, limits, chunks, objective, settling_bank,
+               initial_state]
     properties:
       horizon_s: {type: number, exclusiveMinimum: 0, maximum: 60}
       kp1_bounds: {$ref: "#/$defs/bounds"}
@@ -118,6 +119,7 @@ properties:
       refine_grid: {$ref: "#/$defs/grid"}
       chunks: {type: integer, minimum: 1, maximum: 1000, description: "Snakemake jobs"}
       objective: {enum: [min_L2, max_gain, min_gain, min_settling], description: "which feasible gain pair is chosen"}
+      initial_state: {enum: [hanging, previous_point], description: "where each point's runs start: at rest hanging (simulation.initial_q_deg), or at rest on the previous point of the workspace list"}
       settling_bank:
         type: object
         additionalProperties: false
@@ -149,11 +151,21 @@ properties:
   regulation:
     type: object
     additionalProperties: false
-    required: [setpoint_deg, horizon_s, lyapunov_tolerance_rel]
+    required: [setpoint_deg, horizon_s, lyapunov_tolerance_rel, continuous]
     properties:
       setpoint_deg: {$ref: "#/$defs/angle_pair"}
       horizon_s: {type: number, exclusiveMinimum: 0, maximum: 600}
       lyapunov_tolerance_rel: {type: number, minimum: 0, description: "allowed relative increase of V between samples"}
+      continuous:
+        type: object
+        additionalProperties: false
+        description: "the variable-step solver reading the regulation's torques in continuous time (pdnstudy.continuous)"
+        required: [method, rtol, atol, period_points]
+        properties:
+          method: {enum: [RK45, RK23, DOP853, LSODA, BDF, Radau]}
+          rtol: {type: number, exclusiveMinimum: 0, maximum: 1}
+          atol: {type: number, exclusiveMinimum: 0}
+          period_points: {type: integer, minimum: 2, maximum: 100000}
   montecarlo:
     type: object
     additionalProperties: false
@@ -211,15 +223,19 @@ properties:
     type: object
     additionalProperties: false
     description: "which definition of a metric the audit reads (pdnstudy.metric_bank.DEFINITIONS)"
-    required: [settling, e_final, torque_instant, tracking_L2, tracking_error, energy, ranking]
+    required: [settling, e_final, torque_instant, tracking_L2, tracking_error, energy, ranking, pooled, percent_of,
+               calibrated]
     properties:
       settling: {enum: [last_exit, stepinfo, stepinfo_peak]}
       e_final: {enum: [abs_at_T, signed_at_T, final_window]}
-      torque_instant: {enum: [first_sample, after_first_step]}
+      torque_instant: {enum: [first_sample, after_first_step, continuous_step, continuous_period]}
       tracking_L2: {enum: [rms, mean_square]}
       tracking_error: {enum: [held_step, path]}
       energy: {enum: [eq20, no_gravity, net_work]}
       ranking: {enum: [paired, medians]}
+      pooled: {enum: [concatenated, stratified, normalised]}
+      percent_of: {enum: [worse, better]}
+      calibrated: {enum: [all_points, training_points]}
   readings:
     type: object
     additionalProperties: false

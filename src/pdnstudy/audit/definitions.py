@@ -1,4 +1,4 @@
-"""Which measured definition of a metric the claims read (config ``definitions``).
+"""Which measured definition of a metric the claims read (config ``definitions``), and over which rows.
 
 The Monte Carlo measures every definition of ``pdnstudy.metric_bank`` in one pass and the statistics stage
 summarises them all; the regulation and tracking stages write theirs as extra columns. :func:`apply_definitions`
@@ -21,6 +21,7 @@ from ..metric_bank import (
     DEFINITIONS,
     RANKING_DEFINITIONS,
     TABLE_DEFINITIONS,
+    row_filters,
     table_substitutions,
 )
 
@@ -63,26 +64,30 @@ def apply_definitions(tables: Mapping[str, pd.DataFrame], definitions: Mapping[s
     """The tables as the audit reads them under ``definitions``: in every table with a ``metric`` column,
     the rows of each substituted canonical metric are replaced by those of its bank metric, renamed to
     the canonical name (so the claims read the chosen definition), and every bank row is dropped; in the
-    regulation and tracking tables, the canonical columns take the values of the bank columns that
-    ``metric_bank.table_substitutions`` names; with ``ranking: medians`` the pairwise table goes through
-    :func:`by_medians`. Other tables pass unchanged."""
+    regulation, tracking, ``kruskal_wallis`` and ``pairwise`` tables, the canonical columns take the values
+    of the bank columns that ``metric_bank.table_substitutions`` names (Holm's adjustment follows a
+    substituted Kruskal–Wallis p); the tables of ``metric_bank.row_filters`` keep the rows it names
+    (first); with ``ranking: medians`` the pairwise table goes through :func:`by_medians`. Other tables
+    pass unchanged."""
     subs = substitutions(definitions)
     columns = table_substitutions(definitions)
+    rows = row_filters(definitions)
     bank = set(BANK_METRICS)
     out = {}
     for name, df in tables.items():
-        if name in columns:
-            out[name] = _columns_replaced(df, columns[name], name)
-            continue
-        if "metric" not in df.columns:
-            out[name] = df
-            continue
-        metric = df["metric"].astype(str)
-        keep = df[~metric.isin(bank) & ~metric.isin(list(subs))]
-        chosen = df[metric.isin(list(subs.values()))].copy()
-        chosen["metric"] = chosen["metric"].map({v: k for k, v in subs.items()})
-        out[name] = pd.concat([keep, chosen], ignore_index=True) if len(chosen) else keep.reset_index(drop=True)
-    if subs and all(t in out for t in ("kruskal_wallis", "paired", "pairwise")):
+        if name in rows:
+            col, value = rows[name]
+            if col not in df.columns:
+                raise ValueError(f"table {name!r} has no column {col!r} for the definitions asked")
+            df = df[df[col].astype(str) == value].reset_index(drop=True)
+        if "metric" in df.columns:
+            metric = df["metric"].astype(str)
+            keep = df[~metric.isin(bank) & ~metric.isin(list(subs))]
+            chosen = df[metric.isin(list(subs.values()))].copy()
+            chosen["metric"] = chosen["metric"].map({v: k for k, v in subs.items()})
+            df = pd.concat([keep, chosen], ignore_index=True) if len(chosen) else keep.reset_index(drop=True)
+        out[name] = _columns_replaced(df, columns[name], name) if name in columns else df
+    if (subs or "kruskal_wallis" in columns) and all(t in out for t in ("kruskal_wallis", "paired", "pairwise")):
         _rehold(out)
     if definitions.get("ranking", RANKING_DEFINITIONS[0]) == "medians" and "pairwise" in out:
         out["pairwise"] = by_medians(out["pairwise"])

@@ -43,6 +43,7 @@ STAGES: dict[str, Stage] = {
     "calibration_sweep": _stage(("simulation", "calibration.horizon_s", "calibration.kp1_bounds",
                                  "calibration.kp2_bounds", "calibration.coarse_grid", "calibration.refine_grid",
                                  "calibration.limits", "calibration.settling_bank", "calibration.chunks",
+                                 "calibration.initial_state",
                                  "plant.coefficients", "plant.gravity_mps2", "plant.tau_max_Nm",
                                  "controllers.pdn.rho"),
                                 ("workspace",), {"sweep": "sweep.npz"}, "gather_sweep", chunks="chunks/{chunk}.npz"),

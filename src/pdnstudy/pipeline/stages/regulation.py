@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ...config import nominal_coefficients
-from ...experiments import CONTROLLERS, regulation
+from ...experiments import CONTROLLERS, regulation, regulation_continuous
 from ...io import write_csv
 from ...rbf import GainNetwork
 from ...stability import lyapunov_table
@@ -16,7 +16,8 @@ def run(job) -> None:
     out = job.output
     net = GainNetwork.from_json(job.input.network)
     res, gains = regulation(cfg, net)
-    table = regulation_table(res, gains, settling_band=cfg["metrics"]["settling_band"])
+    table = regulation_table(res, gains, settling_band=cfg["metrics"]["settling_band"],
+                             continuous=regulation_continuous(cfg, gains))
     log.info("regulation at %s deg:\n%s", cfg["regulation"]["setpoint_deg"], table.to_string(index=False))
     nominal = nominal_coefficients(cfg)
     stab = lyapunov_table(nominal, res, gains, CONTROLLERS, cfg["regulation"]["lyapunov_tolerance_rel"],
