@@ -107,6 +107,7 @@ definitions:                      # which measured definition the audit reads (p
   e_final: abs_at_T               # abs_at_T |q~(T)| | signed_at_T | final_window (mean |q~| over the last final_window_s)
   torque_instant: first_sample    # first_sample (tau at t = 0) | after_first_step (the first sample after t = 0) |
                                   # continuous_step (a variable-step solver's first step) | continuous_period (max over [0, h])
+  regulation_L2: rms              # the regulation's L2 (Fig. 3b): rms, eq. (19) | mean_square (its square) | joint1 | joint2 (one joint's)
   tracking_L2: rms                # the tracking's L2 (Fig. 8e): rms, eq. (19) | mean_square (its square, as Fig. 6's "L2 - i.e. ||e||^2")
   tracking_error: held_step       # held_step (against the commanded point) | path (against the owl path between points)
   energy: eq20                    # eq20 |tau . q_dot| | no_gravity (tau - g(q)) | net_work (signed tau . q_dot)

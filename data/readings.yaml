@@ -159,6 +159,19 @@ axes:
          set: {definitions: {ranking: paired}}}
       - {id: medians, text: states, reason: "the marginal medians against the equivalence margin, as the paper ranks (the smallest median)",
          set: {definitions: {ranking: medians}}}
+  - id: regulation_L2
+    what: the L2 norm of Fig. 3b's comparison (the regulation stage writes each)
+    paper: {section: "4.2", says: ambiguous,
+            quote: "The PD and Tanh controllers have lower \\mathcal{L}_2 norms (less cumulative error), with values of 99.62% and 96.1%"}
+    values:
+      - {id: rms, text: states, reason: "eq. (19), the RMS of the error norm over the run",
+         set: {definitions: {regulation_L2: rms}}}
+      - {id: mean_square, text: allows, reason: "its square, as Fig. 6's caption writes \"L2 - i.e., ||e||^2\" (\"cumulative error\")",
+         set: {definitions: {regulation_L2: mean_square}}}
+      - {id: joint1, text: allows, reason: "eq. (19) of joint 1's error alone, the joint whose correction Fig. 3a compares",
+         set: {definitions: {regulation_L2: joint1}}}
+      - {id: joint2, text: allows, reason: "eq. (19) of joint 2's error alone",
+         set: {definitions: {regulation_L2: joint2}}}
   - id: pooled_test
     what: what the pooled Kruskal-Wallis test over the three set-points is (the statistics stage writes all three)
     paper: {section: "4.2", says: ambiguous,

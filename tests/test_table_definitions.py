@@ -57,6 +57,21 @@ def test_torques_after_the_first_step_are_the_law_at_the_state_of_sample_one(cfg
             assert table.loc[c, f"tau{j}_peak_step_Nm"] == tau[np.argmax(np.abs(tau))]
 
 
+def test_regulation_l2_bank_is_eq19_squared_and_per_joint(cfg):
+    res, gains = regulation(cfg, kp_map)
+    table = regulation_table(res, gains, settling_band=0.05).set_index("controller")
+    err = (res.q_des_rad - res.q_rad) * RAD2DEG
+    np.testing.assert_allclose(table["L2ms_deg2"], table["L2_deg"] ** 2, rtol=1e-15)
+    for j in (1, 2):
+        e = err[:, :, j - 1]
+        rms = np.sqrt(np.trapezoid(e ** 2, res.t_s, axis=0) / (res.t_s[-1] - res.t_s[0]))
+        np.testing.assert_allclose(table[f"L2_q{j}_deg"], rms, rtol=1e-12)
+        np.testing.assert_allclose(table[f"L2_q{j}_pct_of_PDN"], 100 * rms / rms[2], rtol=1e-12)
+    # the joints' mean squares add up to the whole error's
+    np.testing.assert_allclose(table["L2_q1_deg"] ** 2 + table["L2_q2_deg"] ** 2, table["L2ms_deg2"], rtol=1e-9)
+    assert table.loc["PDN", "L2ms_pct_of_PDN"] == 100.0
+
+
 def test_torques_in_continuous_time_are_a_variable_step_solvers(cfg):
     """``continuous_step`` / ``continuous_period``: the law integrated without the sampler by solve_ivp (an
     independent right-hand side here), read at the solver's first step and as the peak over [0, h]."""
@@ -177,7 +192,11 @@ def test_energy_without_gravity_is_eq20_when_there_is_no_gravity(cfg, owl_q_deg)
 
 def _wide_tables():
     reg = pd.DataFrame({"controller": ["PD", "Tanh", "PDN"], "tau1_peak_Nm": [-110.0, -60.0, -103.0],
-                        "tau1_peak_step_Nm": [-107.0, -58.0, -101.0], "L2_deg": [1.0, 2.0, 3.0]})
+                        "tau1_peak_step_Nm": [-107.0, -58.0, -101.0], "L2_deg": [1.0, 2.0, 3.0],
+                        "L2_pct_of_PDN": [33.0, 67.0, 100.0]})
+    for name, unit in (("L2ms", "deg2"), ("L2_q1", "deg"), ("L2_q2", "deg")):
+        reg[f"{name}_{unit}"] = reg["L2_deg"] + len(name)
+        reg[f"{name}_pct_of_PDN"] = reg["L2_pct_of_PDN"] - len(name)
     for j, w in ((2, "peak"), (1, "initial"), (2, "initial")):
         reg[f"tau{j}_{w}_Nm"] = [1.0, 2.0, 3.0]
         reg[f"tau{j}_{w}_step_Nm"] = [0.5, 1.5, 2.5]
@@ -196,8 +215,9 @@ def _wide_tables():
     return {"regulation": reg, "tracking": trk}
 
 
-DEFAULTS = {"torque_instant": "first_sample", "tracking_L2": "rms", "tracking_error": "held_step", "energy": "eq20",
-            "ranking": "paired", "pooled": "concatenated", "percent_of": "worse", "calibrated": "all_points"}
+DEFAULTS = {"torque_instant": "first_sample", "regulation_L2": "rms", "tracking_L2": "rms",
+            "tracking_error": "held_step", "energy": "eq20", "ranking": "paired", "pooled": "concatenated",
+            "percent_of": "worse", "calibrated": "all_points"}
 
 
 @pytest.mark.parametrize("definitions, table, canonical, bank", [
@@ -207,6 +227,8 @@ DEFAULTS = {"torque_instant": "first_sample", "tracking_L2": "rms", "tracking_er
     ({"torque_instant": "continuous_step"}, "regulation", "tau2_peak_Nm", "tau2_peak_ct_Nm"),
     ({"torque_instant": "continuous_period"}, "regulation", "tau1_initial_Nm", "tau1_period_Nm"),
     ({"torque_instant": "continuous_period"}, "regulation", "tau2_peak_Nm", "tau2_period_Nm"),
+    ({"regulation_L2": "mean_square"}, "regulation", "L2_pct_of_PDN", "L2ms_pct_of_PDN"),
+    ({"regulation_L2": "joint2"}, "regulation", "L2_deg", "L2_q2_deg"),
     ({"tracking_L2": "mean_square"}, "tracking", "L2_pct_of_PD", "L2ms_pct_of_PD"),
     ({"tracking_error": "path"}, "tracking", "L2_deg", "L2_path_deg"),
     ({"tracking_L2": "mean_square", "tracking_error": "path"}, "tracking", "L2_pct_of_PD", "L2ms_path_pct_of_PD"),

@@ -110,6 +110,7 @@ definitions:                      # which measured definition the audit reads (p
   settling: last_exit             # last_exit (band of the initial error) | stepinfo | stepinfo_peak (MATLAB's)
   e_final: abs_at_T               # abs_at_T |q~(T)| | signed_at_T | final_window (mean |q~| over the last final_window_s)
   torque_instant: first_sample
+  regulation_L2: rms
   tracking_L2: rms
   tracking_error: held_step
   energy: eq20

@@ -24,13 +24,13 @@ Final error (``e_i(t_s)``): ``signed_at_T`` is ``q̃_i(T)`` with its sign; ``fin
 The regulation and tracking stages likewise write their other definitions as extra columns of their
 tables (:data:`TABLE_DEFINITIONS`, :func:`table_substitutions`): when the peak and initial torques of
 Fig. 4 are read (at t = 0, one sample later, or in continuous time: ``pdnstudy.continuous``), the
-tracking's L2 (eq. (19)'s RMS or its square, against the held point or the owl path) and its energy
-(eq. (20), without the gravity torque, or without the absolute value). The statistics stage writes,
-beside the paper's Kruskal–Wallis test on the concatenated set-points, the test stratified by set-point
-and the one on per-set-point normalised values (what "we pooled the Monte Carlo data across the three
-set-points" may mean), and each "% better than" also in % of the better controller's median. How a
-ranking is decided (:data:`RANKING_DEFINITIONS`) is read
-from the pairwise table the statistics stage writes.
+regulation's L2 of Fig. 3b (eq. (19)'s RMS, its square, or one joint's), the tracking's L2 (eq. (19)'s
+RMS or its square, against the held point or the owl path) and its energy (eq. (20), without the
+gravity torque, or without the absolute value). The statistics stage writes, beside the paper's
+Kruskal–Wallis test on the concatenated set-points, the test stratified by set-point and the one on
+per-set-point normalised values (what "we pooled the Monte Carlo data across the three set-points"
+may mean), and each "% better than" also in % of the better controller's median. How a ranking is
+decided (:data:`RANKING_DEFINITIONS`) is read from the pairwise table the statistics stage writes.
 """
 
 from __future__ import annotations
@@ -54,6 +54,7 @@ CANONICAL = {"settling": "Ts{j}_s", "e_final": "e{j}_final_deg"}
 #: whose median a "% better than" is (``pairwise``' ``pct_of_a*``).
 TABLE_DEFINITIONS = {
     "torque_instant": ("first_sample", "after_first_step", "continuous_step", "continuous_period"),
+    "regulation_L2": ("rms", "mean_square", "joint1", "joint2"),
     "tracking_L2": ("rms", "mean_square"),
     "tracking_error": ("held_step", "path"),
     "energy": ("eq20", "no_gravity", "net_work"),
@@ -80,10 +81,10 @@ def row_filters(definitions) -> dict[str, tuple[str, str]]:
 def table_substitutions(definitions) -> dict[str, dict[str, str]]:
     """``{table: {canonical column: bank column}}`` that config ``definitions`` ask of the regulation,
     tracking and statistics tables (:data:`TABLE_DEFINITIONS`): the torques after the first step or read
-    in continuous time; the tracking's L2 as a mean square and/or against the owl path; its energy
-    without gravity or without the absolute value; the pooled Kruskal–Wallis test stratified or on
-    normalised values; the percentages in % of the better controller's median. Empty for the study's
-    own definitions."""
+    in continuous time; the regulation's L2 as a mean square or per joint; the tracking's L2 as a mean
+    square and/or against the owl path; its energy without gravity or without the absolute value; the
+    pooled Kruskal–Wallis test stratified or on normalised values; the percentages in % of the better
+    controller's median. Empty for the study's own definitions."""
     out: dict[str, dict[str, str]] = {}
     instant = definitions.get("torque_instant", "first_sample")
     if instant != "first_sample":
@@ -91,6 +92,10 @@ def table_substitutions(definitions) -> dict[str, dict[str, str]]:
                 "continuous_step": {"initial": "initial_ct", "peak": "peak_ct"},
                 "continuous_period": {"initial": "period", "peak": "period"}}[instant]
         out["regulation"] = {f"tau{j}_{w}_Nm": f"tau{j}_{bank[w]}_Nm" for j in (1, 2) for w in ("initial", "peak")}
+    reg_l2 = definitions.get("regulation_L2", "rms")
+    if reg_l2 != "rms":
+        name, unit = {"mean_square": ("L2ms", "deg2"), "joint1": ("L2_q1", "deg"), "joint2": ("L2_q2", "deg")}[reg_l2]
+        out.setdefault("regulation", {}).update({"L2_deg": f"{name}_{unit}", "L2_pct_of_PDN": f"{name}_pct_of_PDN"})
     ms = definitions.get("tracking_L2", "rms") == "mean_square"
     path = definitions.get("tracking_error", "held_step") == "path"
     trk = {}

@@ -44,7 +44,8 @@ def regulation_table(res, gains: dict, settling_band: float | None = None, conti
         df["tau1_settle_s"] = torque_settling_s(res.t_s, res.tau_Nm[:, :, 0], settling_band)
         extra.append("tau1_settle_s")
     df["sample_period_s"] = float(res.t_s[1] - res.t_s[0])
-    bank = {**regulation_bank(res.tau_Nm), **(continuous or {})}
+    bank = {**regulation_bank(res.tau_Nm), **regulation_l2_bank(res, df["L2_deg"].to_numpy()),
+            **(continuous or {})}
     for name, values in bank.items():
         df[name] = values
     return df[REGULATION_COLUMNS + extra + ["sample_period_s", *bank]]
@@ -59,6 +60,19 @@ def regulation_bank(tau_Nm) -> dict[str, np.ndarray]:
     out = {f"tau{j}_initial_step_Nm": tau[1, :, j - 1] for j in (1, 2)}
     out.update({f"tau{j}_peak_step_Nm": signed_peak(tau[1:, :, j - 1]) for j in (1, 2)})
     return out
+
+
+def regulation_l2_bank(res, l2_deg) -> dict[str, np.ndarray]:
+    """The regulation's other L2 definitions (config ``definitions.regulation_L2``, ``pdnstudy.metric_bank``),
+    each with its percentage of PDN's (Fig. 3b): ``L2ms_deg2``, the square of eq. (19)'s RMS ``l2_deg`` (the
+    canonical ``L2_deg``; Fig. 6's caption writes "L2 – i.e., ‖e‖²"), and ``L2_q{j}_deg``, eq. (19) of joint
+    ``j``'s error alone."""
+    out = {"L2ms_deg2": np.asarray(l2_deg, float) ** 2}
+    err_deg = (res.q_des_rad - res.q_rad) * RAD2DEG
+    for j in (1, 2):
+        out[f"L2_q{j}_deg"] = l2_rms_deg(res.t_s, err_deg[..., j - 1:j])
+    return {k: v for name, value in out.items()
+            for k, v in ((name, value), (name.rsplit("_", 1)[0] + "_pct_of_PDN", _pct_of(value, "PDN")))}
 
 
 def _pct_of(values, controller: str) -> np.ndarray:

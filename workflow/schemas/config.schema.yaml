@@ -223,12 +223,13 @@ properties:
     type: object
     additionalProperties: false
     description: "which definition of a metric the audit reads (pdnstudy.metric_bank.DEFINITIONS)"
-    required: [settling, e_final, torque_instant, tracking_L2, tracking_error, energy, ranking, pooled, percent_of,
+    required: [settling, e_final, torque_instant, regulation_L2, tracking_L2, tracking_error, energy, ranking, pooled, percent_of,
                calibrated]
     properties:
       settling: {enum: [last_exit, stepinfo, stepinfo_peak]}
       e_final: {enum: [abs_at_T, signed_at_T, final_window]}
       torque_instant: {enum: [first_sample, after_first_step, continuous_step, continuous_period]}
+      regulation_L2: {enum: [rms, mean_square, joint1, joint2]}
       tracking_L2: {enum: [rms, mean_square]}
       tracking_error: {enum: [held_step, path]}
       energy: {enum: [eq20, no_gravity, net_work]}
