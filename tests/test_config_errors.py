@@ -235,3 +235,14 @@ def test_the_fast_yaml_loader_reads_every_project_file_as_safe_load_does(path):
 
     text = (REPO / path).read_text()
     assert load_yaml(text) == yaml.safe_load(text)
+
+
+def test_a_bad_worker_count_stops_the_run_before_any_job(subprocesses, tmp_path, monkeypatch):
+    """``PDNSTUDY_WORKERS`` is read when the Snakefile is parsed: a bad value is one line, and no job runs."""
+    project = copy_project(tmp_path / "project")
+    cfg = write_yaml(tmp_path / "test.yaml", load_test_config())
+    monkeypatch.setenv("PDNSTUDY_WORKERS", "-1")
+    proc = snakemake(project, "-n", "--cores", "1", "--configfile", str(cfg), timeout=180)
+    assert proc.returncode != 0
+    assert "pdnstudy: PDNSTUDY_WORKERS must be >= 0, got -1" in output(proc)
+    assert "Job stats" not in output(proc)

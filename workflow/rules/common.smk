@@ -54,6 +54,12 @@ else:  # the rules of workflow/rules/readings.smk exist but no target asks for t
     READING_ROWS, READING_RECORDS, SPACE, READINGS_KEY = [], {}, {"axes": []}, "off"
 REPORTS = config["reports_dir"]
 CONFIG_HASH = config_hash(config)
+try:  # a bad PDNSTUDY_WORKERS stops the run here, before any job (each job reads it again)
+    from pdnstudy.pipeline.stages.workers import worker_count as _worker_count
+
+    _worker_count(workflow.cores, workflow.is_main_process and workflow.local_exec)
+except ValueError as _exc:
+    sys.exit(f"pdnstudy: {_exc}")
 
 
 wildcard_constraints:
