@@ -174,3 +174,16 @@ def test_engine_check_line_reports_failures():
     line = E.engine_check_line(df)
     assert f"0.5 ({df.loc[3, 'quantity']}, {df.loc[3, 'controller']})" in line
     assert f"1 of {len(df)} comparisons OUTSIDE tolerance" in line
+
+
+def test_the_engines_check_the_tanh_law_the_config_reads(paper_cfg):
+    """``controllers.tanh.velocity: linear`` (eq. (18) with q̇ outside the tanh) is the law the engine check
+    runs for Tanh, not always the saturated one; an unknown controller is named."""
+    from pdnstudy.config import deep_merge
+
+    assert E._regulation_setup(paper_cfg, "Tanh")[0] == "tanh"
+    linear = deep_merge(paper_cfg, {"controllers": {"tanh": {"velocity": "linear"}}})
+    assert E._regulation_setup(linear, "Tanh")[0] == "tanh_p"
+    assert E._regulation_setup(linear, "PD")[0] == "pd"
+    with pytest.raises(ValueError, match="PDN"):
+        E._regulation_setup(paper_cfg, "PDN")

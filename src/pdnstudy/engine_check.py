@@ -33,13 +33,14 @@ import pandas as pd
 
 from .config import nominal_coefficients, physical_params, sim_kwargs
 from .controllers import TORQUE_LAWS, pd_gains, saturate_torque
+from .experiments import control_laws
 from .metrics import series_metrics
 from .model import PhysicalParams, coriolis_vector, gravity_torque, mass_matrix
 from .simulate import constant_schedule, simulate
 
 COLUMNS = ("engine", "engine_version", "quantity", "controller", "ours", "engine_value", "rel_diff",
            "tolerance", "passes")
-ENGINE_CONTROLLERS = {"PD": ("pd", "pd"), "Tanh": ("tanh", "tanh")}   # name -> (config key, law)
+ENGINE_CONTROLLERS = ("PD", "Tanh")   # the fixed-gain controllers checked (their laws: experiments.control_laws)
 # Regulation quantities: (table name, key of metrics.series_metrics, joint index or None).
 REGULATION_QUANTITIES = (
     ("L2_deg", "L2_deg", None),
@@ -100,8 +101,12 @@ def arm_mjcf(phys: PhysicalParams, timestep_s: float) -> str:
 
 
 def _regulation_setup(cfg: dict, controller: str):
-    key, law = ENGINE_CONTROLLERS[controller]
-    c = cfg["controllers"][key]
+    """The law (as the config reads eq. (18): ``controllers.tanh.velocity``), gains and set-point of a
+    fixed-gain controller of :data:`ENGINE_CONTROLLERS`."""
+    if controller not in ENGINE_CONTROLLERS:
+        raise ValueError(f"unknown controller {controller!r}; expected one of {ENGINE_CONTROLLERS}")
+    law = control_laws(cfg)[controller]
+    c = cfg["controllers"][controller.lower()]
     kp = np.asarray(c["kp"], float)
     kv = pd_gains(kp, c["rho"])
     q_des_rad = np.deg2rad(np.asarray(cfg["regulation"]["setpoint_deg"], float))
