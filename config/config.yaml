@@ -104,12 +104,14 @@ statistics:
 
 definitions:                      # which measured definition the audit reads (pdnstudy.metric_bank; docs/reading_space.md)
   settling: last_exit             # last_exit (band of the initial error) | stepinfo | stepinfo_peak (MATLAB's)
-  e_final: abs_at_T               # abs_at_T |q~(T)| | signed_at_T | final_window (mean |q~| over the last final_window_s)
+  e_final: abs_at_T               # abs_at_T |q~(T)| | signed_at_T | final_window (mean |q~| over the last final_window_s) |
+                                  # at_settling (|q~| at the joint's settling time)
   torque_instant: first_sample    # first_sample (tau at t = 0) | after_first_step (the first sample after t = 0) |
                                   # continuous_step (a variable-step solver's first step) | continuous_period (max over [0, h])
   regulation_L2: rms              # the regulation's L2 (Fig. 3b): rms, eq. (19) | mean_square (its square) | joint1 | joint2 (one joint's)
   tracking_L2: rms                # the tracking's L2 (Fig. 8e): rms, eq. (19) | mean_square (its square, as Fig. 6's "L2 - i.e. ||e||^2")
-  tracking_error: held_step       # held_step (against the commanded point) | path (against the owl path between points)
+  tracking_error: held_step       # held_step (against the commanded point) | path (against the owl path between points) |
+                                  # cartesian (the end effector's distance to the owl path, mm)
   energy: eq20                    # eq20 |tau . q_dot| | no_gravity (tau - g(q)) | net_work (signed tau . q_dot)
   ranking: paired                 # paired (median of paired differences and its CI) | medians (the marginal medians)
   pooled: concatenated            # the pooled Kruskal-Wallis: concatenated (one test over the three set-points) |

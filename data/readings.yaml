@@ -117,6 +117,8 @@ axes:
          set: {definitions: {e_final: signed_at_T}}}
       - {id: final_window, text: contradicts, reason: "the mean |error| over the last 0.3 s, a steady-state estimate; the text says at final time",
          set: {definitions: {e_final: final_window}}}
+      - {id: at_settling, text: contradicts, reason: "t_s read as the settling time, as the notation e_i(t_s) has it: |error| when the joint settles; the text says at final time",
+         set: {definitions: {e_final: at_settling}}}
   - id: recovery_band
     what: band (deg) within which q2 counts as recovered after the disturbance pulse
     paper: {section: "4.2", says: silent,
@@ -367,6 +369,8 @@ axes:
          set: {definitions: {tracking_error: held_step}}}
       - {id: path, text: allows, reason: "against the ideal trajectory of Fig. 8a, the owl path interpolated between the points",
          set: {definitions: {tracking_error: path}}}
+      - {id: cartesian, text: allows, reason: "the end effector's distance to that trajectory in the plane of Fig. 8a (mm), the owl being a Cartesian shape",
+         set: {definitions: {tracking_error: cartesian}}}
   - id: tracking_energy
     what: the energy of Fig. 8f
     paper: {section: "4.3", says: states,

@@ -13,6 +13,7 @@ from pdnstudy import metric_bank as MB
 from pdnstudy import montecarlo as MC
 from pdnstudy.analysis import analyze
 from pdnstudy.audit import definitions as AD
+from pdnstudy.metrics import settling_time_s
 from pdnstudy.model import Coefficients
 from pdnstudy.simulate import constant_schedule, simulate
 
@@ -94,6 +95,12 @@ def test_bank_columns_equal_a_separate_run_with_each_definition(cfg):
         assert row[f"e{j}_final_signed_deg"] == pytest.approx(err[-1, j - 1], rel=1e-9, abs=1e-12)
         assert abs(row[f"e{j}_final_signed_deg"]) == pytest.approx(row[f"e{j}_final_deg"], rel=1e-9, abs=1e-12)
         assert row[f"e{j}_window_deg"] == pytest.approx(np.abs(err[window, j - 1]).mean(), rel=1e-9)
+        ts = settling_time_s(t, err[:, j - 1], cfg["metrics"]["settling_band"], cfg["metrics"]["settling_min_step_deg"])
+        k = len(t) - 1 if np.isnan(ts) else int(np.argmin(np.abs(t - ts)))
+        assert row[f"e{j}_at_settling_deg"] == pytest.approx(abs(err[k, j - 1]), rel=1e-9, abs=1e-12)
+        if np.isfinite(ts):   # inside the band at its settling time, outside one sample before
+            band = cfg["metrics"]["settling_band"] * max(abs(err[0, j - 1]), cfg["metrics"]["settling_min_step_deg"])
+            assert abs(err[k, j - 1]) <= band < abs(err[k - 1, j - 1])
 
 
 def test_definitions_schema_lists_the_bank():

@@ -156,8 +156,18 @@ def test_tracking_bank_equals_each_definition_computed_alone(cfg, owl_q_deg, ref
     res = tracking(c, kp_map, owl_q_deg)
     g = gravity_torque(nominal_coefficients(c), res.q_rad)
     path = owl_path_rad(c, owl_q_deg, len(res.t_s))
-    t = tracking_table(res, g, path).set_index("controller")
+    l_m = c["plant"]["l_m"]
+    t = tracking_table(res, g, path, l_m).set_index("controller")
     rms_path = l2_rms_deg(res.t_s, (path - res.q_rad) * RAD2DEG)
+    # the Cartesian distance, the end effector's position written out from Fig. 1a's geometry
+    def xy(q):
+        return np.stack([l_m[0] * np.sin(q[..., 0]) + l_m[1] * np.sin(q[..., 0] + q[..., 1]),
+                         -l_m[0] * np.cos(q[..., 0]) - l_m[1] * np.cos(q[..., 0] + q[..., 1])], -1)
+    d_mm = 1000 * np.hypot(*np.moveaxis(xy(path) - xy(res.q_rad), -1, 0))
+    rms_cart = np.sqrt(np.trapezoid(d_mm ** 2, res.t_s, axis=0) / (res.t_s[-1] - res.t_s[0]))
+    np.testing.assert_allclose(t["L2_cart_mm"], rms_cart, rtol=1e-12)
+    np.testing.assert_allclose(t["L2ms_cart_pct_of_PD"], 100 * rms_cart ** 2 / rms_cart[0] ** 2, rtol=1e-12)
+    assert not np.allclose(t["L2_cart_pct_of_PD"], t["L2_path_pct_of_PD"], rtol=1e-3)   # not the joint error again
     np.testing.assert_allclose(t["L2_path_deg"], rms_path, rtol=1e-12)
     np.testing.assert_allclose(t["L2ms_deg2"], t["L2_deg"] ** 2, rtol=1e-9)   # L2_deg streamed, the bank from series
     np.testing.assert_allclose(t["L2ms_path_deg2"], rms_path ** 2, rtol=1e-12)
@@ -206,7 +216,8 @@ def _wide_tables():
     trk = pd.DataFrame({"controller": ["PD", "Tanh", "PDN"], "L2_deg": [4.0, 5.0, 3.0],
                         "L2_pct_of_PD": [100.0, 125.0, 75.0], "energy_J": [40.0, 30.0, 39.0],
                         "energy_pct_of_Tanh": [133.0, 100.0, 130.0]})
-    for name, unit in (("L2ms", "deg2"), ("L2_path", "deg"), ("L2ms_path", "deg2")):
+    for name, unit in (("L2ms", "deg2"), ("L2_path", "deg"), ("L2ms_path", "deg2"), ("L2_cart", "mm"),
+                       ("L2ms_cart", "mm2")):
         trk[f"{name}_{unit}"] = trk["L2_deg"] + len(name)
         trk[f"{name}_pct_of_PD"] = trk["L2_pct_of_PD"] + len(name)
     for name in ("energy_nograv", "energy_net"):
@@ -232,6 +243,8 @@ DEFAULTS = {"torque_instant": "first_sample", "regulation_L2": "rms", "tracking_
     ({"tracking_L2": "mean_square"}, "tracking", "L2_pct_of_PD", "L2ms_pct_of_PD"),
     ({"tracking_error": "path"}, "tracking", "L2_deg", "L2_path_deg"),
     ({"tracking_L2": "mean_square", "tracking_error": "path"}, "tracking", "L2_pct_of_PD", "L2ms_path_pct_of_PD"),
+    ({"tracking_error": "cartesian"}, "tracking", "L2_deg", "L2_cart_mm"),
+    ({"tracking_L2": "mean_square", "tracking_error": "cartesian"}, "tracking", "L2_pct_of_PD", "L2ms_cart_pct_of_PD"),
     ({"energy": "no_gravity"}, "tracking", "energy_pct_of_Tanh", "energy_nograv_pct_of_Tanh"),
     ({"energy": "net_work"}, "tracking", "energy_J", "energy_net_J"),
 ])

@@ -19,7 +19,8 @@ with ``threshold`` 2 % (``montecarlo.stepinfo_threshold``), on the sample grid (
 sample after the last one outside; MATLAB interpolates between samples).
 
 Final error (``e_i(t_s)``): ``signed_at_T`` is ``q̃_i(T)`` with its sign; ``final_window`` the mean of
-``|q̃_i|`` over the last ``montecarlo.final_window_s`` seconds.
+``|q̃_i|`` over the last ``montecarlo.final_window_s`` seconds; ``at_settling`` reads ``t_s`` as the settling
+time: ``|q̃_i|`` at the joint's settling time (the study's, ``T_s(q_i)``), at ``T`` where it never settles.
 
 The regulation and tracking stages likewise write their other definitions as extra columns of their
 tables (:data:`TABLE_DEFINITIONS`, :func:`table_substitutions`): when the peak and initial torques of
@@ -43,7 +44,8 @@ from .metrics import RAD2DEG
 #: canonical metric (``{j}``: the joint); the first value is the study's own (no substitution).
 DEFINITIONS: dict[str, dict[str, str | None]] = {
     "settling": {"last_exit": None, "stepinfo": "Ts{j}_stepinfo_s", "stepinfo_peak": "Ts{j}_stepinfo_peak_s"},
-    "e_final": {"abs_at_T": None, "signed_at_T": "e{j}_final_signed_deg", "final_window": "e{j}_window_deg"},
+    "e_final": {"abs_at_T": None, "signed_at_T": "e{j}_final_signed_deg", "final_window": "e{j}_window_deg",
+                "at_settling": "e{j}_at_settling_deg"},
 }
 #: The canonical metric each definition axis replaces.
 CANONICAL = {"settling": "Ts{j}_s", "e_final": "e{j}_final_deg"}
@@ -56,7 +58,7 @@ TABLE_DEFINITIONS = {
     "torque_instant": ("first_sample", "after_first_step", "continuous_step", "continuous_period"),
     "regulation_L2": ("rms", "mean_square", "joint1", "joint2"),
     "tracking_L2": ("rms", "mean_square"),
-    "tracking_error": ("held_step", "path"),
+    "tracking_error": ("held_step", "path", "cartesian"),
     "energy": ("eq20", "no_gravity", "net_work"),
     "pooled": ("concatenated", "stratified", "normalised"),
     "percent_of": ("worse", "better"),
@@ -82,9 +84,9 @@ def table_substitutions(definitions) -> dict[str, dict[str, str]]:
     """``{table: {canonical column: bank column}}`` that config ``definitions`` ask of the regulation,
     tracking and statistics tables (:data:`TABLE_DEFINITIONS`): the torques after the first step or read
     in continuous time; the regulation's L2 as a mean square or per joint; the tracking's L2 as a mean
-    square and/or against the owl path; its energy without gravity or without the absolute value; the
-    pooled Kruskal–Wallis test stratified or on normalised values; the percentages in % of the better
-    controller's median. Empty for the study's own definitions."""
+    square and/or against the owl path, in joint or Cartesian space; its energy without gravity or
+    without the absolute value; the pooled Kruskal–Wallis test stratified or on normalised values; the
+    percentages in % of the better controller's median. Empty for the study's own definitions."""
     out: dict[str, dict[str, str]] = {}
     instant = definitions.get("torque_instant", "first_sample")
     if instant != "first_sample":
@@ -97,11 +99,12 @@ def table_substitutions(definitions) -> dict[str, dict[str, str]]:
         name, unit = {"mean_square": ("L2ms", "deg2"), "joint1": ("L2_q1", "deg"), "joint2": ("L2_q2", "deg")}[reg_l2]
         out.setdefault("regulation", {}).update({"L2_deg": f"{name}_{unit}", "L2_pct_of_PDN": f"{name}_pct_of_PDN"})
     ms = definitions.get("tracking_L2", "rms") == "mean_square"
-    path = definitions.get("tracking_error", "held_step") == "path"
+    error = definitions.get("tracking_error", "held_step")
     trk = {}
-    if ms or path:
-        name = "L2" + ("ms" if ms else "") + ("_path" if path else "")
-        trk.update({"L2_deg": f"{name}_{'deg2' if ms else 'deg'}", "L2_pct_of_PD": f"{name}_pct_of_PD"})
+    if ms or error != "held_step":
+        name = "L2" + ("ms" if ms else "") + {"held_step": "", "path": "_path", "cartesian": "_cart"}[error]
+        unit = ("mm" if error == "cartesian" else "deg") + ("2" if ms else "")
+        trk.update({"L2_deg": f"{name}_{unit}", "L2_pct_of_PD": f"{name}_pct_of_PD"})
     energy = _ENERGY[definitions.get("energy", "eq20")]
     if energy != "energy":
         trk.update({"energy_J": f"{energy}_J", "energy_pct_of_Tanh": f"{energy}_pct_of_Tanh"})
@@ -142,16 +145,24 @@ def stepinfo_settling_s(t_s, y, threshold: float, reference: str = "span"):
     return np.where(last < 0, t_s[0], t_s[np.minimum(last + 1, n - 1)])
 
 
-def bank_columns(t_s, q_rad, q_des_rad, *, threshold: float, final_window_s: float) -> dict[str, np.ndarray]:
+def bank_columns(t_s, q_rad, q_des_rad, *, threshold: float, final_window_s: float,
+                 settling_s) -> dict[str, np.ndarray]:
     """The bank's columns (:data:`BANK_METRICS`) of trajectories ``q_rad``, ``q_des_rad`` of shape
-    ``(K+1, N, 2)`` (``pdnstudy.simulate`` with ``record=True``), one ``(N,)`` array per column."""
+    ``(K+1, N, 2)`` (``pdnstudy.simulate`` with ``record=True``) whose settling times are ``settling_s``
+    ``(N, 2)`` (NaN: never settled), one ``(N,)`` array per column."""
     t_s = np.asarray(t_s, float)
     q_deg = np.asarray(q_rad) * RAD2DEG
     err = np.asarray(q_des_rad) * RAD2DEG - q_deg
     window = t_s >= t_s[-1] - final_window_s - 1e-12
+    settling_s = np.asarray(settling_s, float)
+    # the sample of each settling time (the sample grid t_s[k] = t_s[0] + k h), the last where never settled
+    at = np.where(np.isnan(settling_s), len(t_s) - 1,
+                  np.rint((np.nan_to_num(settling_s) - t_s[0]) / (t_s[1] - t_s[0]))).astype(np.int64)
+    cols = np.arange(err.shape[1])
     out = {}
     for j in (1, 2):
         y, e = q_deg[..., j - 1], err[..., j - 1]
+        out[f"e{j}_at_settling_deg"] = np.abs(e[at[:, j - 1], cols])
         out[f"Ts{j}_stepinfo_s"] = stepinfo_settling_s(t_s, y, threshold, "span")
         out[f"Ts{j}_stepinfo_peak_s"] = stepinfo_settling_s(t_s, y, threshold, "peak")
         out[f"e{j}_final_signed_deg"] = e[-1].copy()

@@ -152,7 +152,7 @@ def run_chunk(cfg: dict, kp_map, setpoint_index: int, trials) -> tuple[dict, dic
         **per_joint_columns(res.metrics),
         # the other definitions of the metrics, from the same trajectories (pdnstudy.metric_bank)
         **bank_columns(res.t_s, res.q_rad, res.q_des_rad, threshold=mc["stepinfo_threshold"],
-                       final_window_s=mc["final_window_s"]),
+                       final_window_s=mc["final_window_s"], settling_s=res.metrics["Ts_s"]),
         "saturated_samples": res.saturated_samples,
     }
     for i, name in enumerate(names):

@@ -7,7 +7,7 @@ import pandas as pd
 
 from .controllers import CONTROLLERS
 from .metrics import RAD2DEG, disturbance_metrics, energy_J, l2_rms_deg, per_joint_columns, signed_peak
-from .model import tuning_rule_kp
+from .model import forward_kinematics, tuning_rule_kp
 
 REGULATION_COLUMNS = [
     "controller", "kp1", "kp2", "kv1", "kv2", "L2_deg", "L2_pct_of_PDN", "ISE_deg2s", "energy_J",
@@ -81,12 +81,13 @@ def _pct_of(values, controller: str) -> np.ndarray:
     return 100 * values / values[CONTROLLERS.index(controller)]
 
 
-def tracking_table(res, g_nom_Nm=None, path_q_des_rad=None) -> pd.DataFrame:
+def tracking_table(res, g_nom_Nm=None, path_q_des_rad=None, l_m=None) -> pd.DataFrame:
     """Fig. 8e-f: L2 with PD = 100 % and energy with Tanh = 100 %, as the paper normalizes.
 
     Contract columns first, then the peak joint speeds (Fig. 8c-d) and torques, then, with the
     controllers' gravity torques ``g_nom_Nm`` and the owl path ``path_q_des_rad`` (both ``(K+1, N, 2)``),
-    the other definitions of L2 and energy (:func:`tracking_bank`).
+    the other definitions of L2 and energy (:func:`tracking_bank`; with the link lengths ``l_m``, the
+    Cartesian L2 too).
     """
     m = res.metrics
     df = pd.DataFrame({"controller": list(CONTROLLERS), "L2_deg": m["L2_deg"], "energy_J": m["energy_J"]})
@@ -96,17 +97,19 @@ def tracking_table(res, g_nom_Nm=None, path_q_des_rad=None) -> pd.DataFrame:
                           if k.startswith(("qdot1_max", "qdot2_max", "tau1_peak", "tau2_peak"))})
     parts = [df[TRACKING_COLUMNS], extra]
     if g_nom_Nm is not None:
-        parts.append(pd.DataFrame(tracking_bank(res, g_nom_Nm, path_q_des_rad)))
+        parts.append(pd.DataFrame(tracking_bank(res, g_nom_Nm, path_q_des_rad, l_m)))
     return pd.concat(parts, axis=1)
 
 
-def tracking_bank(res, g_nom_Nm, path_q_des_rad) -> dict[str, np.ndarray]:
+def tracking_bank(res, g_nom_Nm, path_q_des_rad, l_m=None) -> dict[str, np.ndarray]:
     """The tracking's other definitions of its metrics, from the recorded series of ``res``
     (``pdnstudy.metric_bank``, config ``definitions``), each with its percentage column:
 
     * L2 (``definitions.tracking_L2``, ``tracking_error``): ``L2{ms}{_path}``: ``ms`` the mean square (the square
       of eq. (19), deg²) instead of the RMS; ``_path`` the error against the owl path between the points
-      (``path_q_des_rad``) instead of against the commanded point; in % of PD;
+      (``path_q_des_rad``) instead of against the commanded point; in % of PD; with the link lengths ``l_m``,
+      ``L2{ms}_cart``: eq. (19) of the end effector's distance to the owl path (``model.forward_kinematics``
+      of both, mm, mm²);
     * energy (``definitions.energy``): ``energy_nograv_J``, eq. (20) with ``τ − g(q)`` (the
       controllers' gravity torques ``g_nom_Nm``), and ``energy_net_J``, ``∫ (τ1 q̇1 + τ2 q̇2) dt``
       without the absolute value; in % of Tanh.
@@ -120,6 +123,13 @@ def tracking_bank(res, g_nom_Nm, path_q_des_rad) -> dict[str, np.ndarray]:
             if name != "L2":                       # L2_deg itself is a contract column
                 out[f"{name}_{unit}"] = value
                 out[f"{name}_pct_of_PD"] = _pct_of(value, "PD")
+    if l_m is not None:
+        gap_mm = 1000.0 * np.linalg.norm(forward_kinematics(path_q_des_rad, *l_m) - forward_kinematics(res.q_rad, *l_m),
+                                         axis=-1)
+        rms = l2_rms_deg(t, gap_mm[..., None])          # eq. (19) of the distance, in mm
+        for name, unit, value in (("L2_cart", "mm", rms), ("L2ms_cart", "mm2", rms ** 2)):
+            out[f"{name}_{unit}"] = value
+            out[f"{name}_pct_of_PD"] = _pct_of(value, "PD")
     net = np.sum(res.tau_Nm * res.qdot_rad_s, axis=-1)
     for name, value in (("energy_nograv", energy_J(t, res.tau_Nm - np.asarray(g_nom_Nm), res.qdot_rad_s)),
                         ("energy_net", np.trapezoid(net, t, axis=0))):

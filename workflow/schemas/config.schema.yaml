@@ -227,11 +227,11 @@ properties:
                calibrated]
     properties:
       settling: {enum: [last_exit, stepinfo, stepinfo_peak]}
-      e_final: {enum: [abs_at_T, signed_at_T, final_window]}
+      e_final: {enum: [abs_at_T, signed_at_T, final_window, at_settling]}
       torque_instant: {enum: [first_sample, after_first_step, continuous_step, continuous_period]}
       regulation_L2: {enum: [rms, mean_square, joint1, joint2]}
       tracking_L2: {enum: [rms, mean_square]}
-      tracking_error: {enum: [held_step, path]}
+      tracking_error: {enum: [held_step, path, cartesian]}
       energy: {enum: [eq20, no_gravity, net_work]}
       ranking: {enum: [paired, medians]}
       pooled: {enum: [concatenated, stratified, normalised]}

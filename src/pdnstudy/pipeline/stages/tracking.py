@@ -25,7 +25,7 @@ def run(job) -> None:
              q_deg[:, 0].max(), q_deg[:, 1].min(), q_deg[:, 1].max())
     res = tracking(cfg, GainNetwork.from_json(job.input.network), q_deg)
     g_nom = gravity_torque(nominal_coefficients(cfg), res.q_rad)
-    table = tracking_table(res, g_nom, owl_path_rad(cfg, q_deg, len(res.t_s)))
+    table = tracking_table(res, g_nom, owl_path_rad(cfg, q_deg, len(res.t_s)), cfg["plant"]["l_m"])
     log.info("tracking:\n%s", table.to_string(index=False))
     write_csv(pd.DataFrame({"point": np.arange(len(xy)), "x_m": xy[:, 0], "y_m": xy[:, 1],
                             "q_des1_deg": q_deg[:, 0], "q_des2_deg": q_deg[:, 1]}), out.owl)
