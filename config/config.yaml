@@ -59,8 +59,8 @@ regulation:                       # Fig. 3-4
   setpoint_deg: [-40.0, 120.0]
   horizon_s: 5.0
   lyapunov_tolerance_rel: 1.0e-6  # largest allowed sample-to-sample increase of V (13), relative to max(V(0), V at metrics.settling_min_step_deg)
-  continuous: {method: RK45, rtol: 1.0e-3, atol: 1.0e-6, period_points: 51}  # the torques read in continuous time
-                                # (definitions.torque_instant: continuous_*): MATLAB ode45's default tolerances
+  continuous: {method: RK45, rtol: 1.0e-3, atol: 1.0e-6}  # the torques read in continuous time
+                                  # (definitions.torque_instant: continuous_step): MATLAB ode45's default tolerances
 
 montecarlo:                       # Fig. 5-6 and Section 4.2 statistics
   trials: 200
@@ -107,7 +107,7 @@ definitions:                      # which measured definition the audit reads (p
   e_final: abs_at_T               # abs_at_T |q~(T)| | signed_at_T | final_window (mean |q~| over the last final_window_s) |
                                   # at_settling (|q~| at the joint's settling time)
   torque_instant: first_sample    # first_sample (tau at t = 0) | after_first_step (the first sample after t = 0) |
-                                  # continuous_step (a variable-step solver's first step) | continuous_period (max over [0, h])
+                                  # continuous_step (a variable-step solver's first step)
   regulation_L2: rms              # the regulation's L2 (Fig. 3b): rms, eq. (19) | mean_square (its square) | joint1 | joint2 (one joint's)
   tracking_L2: rms                # the tracking's L2 (Fig. 8e): rms, eq. (19) | mean_square (its square, as Fig. 6's "L2 - i.e. ||e||^2")
   tracking_error: held_step       # held_step (against the commanded point) | path (against the owl path between points) |

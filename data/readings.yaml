@@ -150,8 +150,6 @@ axes:
          set: {definitions: {torque_instant: after_first_step}}}
       - {id: continuous_step, text: allows, reason: "a continuous-time loop (\"Matlab simulations\") by a variable-step solver with ode45's default tolerances, read at its first step",
          set: {definitions: {torque_instant: continuous_step}}}
-      - {id: continuous_period, text: allows, reason: "the largest torque over the first sample period of the continuous-time loop",
-         set: {definitions: {torque_instant: continuous_period}}}
   - id: ranking_rule
     what: how a Monte Carlo ranking between controllers is decided
     paper: {section: "4.2", says: states,
@@ -163,16 +161,16 @@ axes:
          set: {definitions: {ranking: medians}}}
   - id: regulation_L2
     what: the L2 norm of Fig. 3b's comparison (the regulation stage writes each)
-    paper: {section: "4.2", says: ambiguous,
-            quote: "The PD and Tanh controllers have lower \\mathcal{L}_2 norms (less cumulative error), with values of 99.62% and 96.1%"}
+    paper: {section: "4.2", says: states,
+            quote: "Fig. 3 shows the error responses and $\\mathcal{L}_2(\\tilde{q})$ norms (root-mean-square RMS error)"}
     values:
       - {id: rms, text: states, reason: "eq. (19), the RMS of the error norm over the run",
          set: {definitions: {regulation_L2: rms}}}
-      - {id: mean_square, text: allows, reason: "its square, as Fig. 6's caption writes \"L2 - i.e., ||e||^2\" (\"cumulative error\")",
+      - {id: mean_square, text: contradicts, reason: "its square, as Fig. 6's caption writes \"L2 - i.e., ||e||^2\"; the text says RMS",
          set: {definitions: {regulation_L2: mean_square}}}
-      - {id: joint1, text: allows, reason: "eq. (19) of joint 1's error alone, the joint whose correction Fig. 3a compares",
+      - {id: joint1, text: contradicts, reason: "eq. (19) of joint 1's error alone; eq. (19) takes the norm over both joints",
          set: {definitions: {regulation_L2: joint1}}}
-      - {id: joint2, text: allows, reason: "eq. (19) of joint 2's error alone",
+      - {id: joint2, text: contradicts, reason: "eq. (19) of joint 2's error alone; eq. (19) takes the norm over both joints",
          set: {definitions: {regulation_L2: joint2}}}
   - id: pooled_test
     what: what the pooled Kruskal-Wallis test over the three set-points is (the statistics stage writes all three)
@@ -181,18 +179,18 @@ axes:
     values:
       - {id: concatenated, text: states, reason: "one test over the three set-points' trials put together, as the words say",
          set: {definitions: {pooled: concatenated}}}
-      - {id: stratified, text: allows, reason: "a test per set-point, H summed on the summed degrees of freedom: pooled evidence without the set-points' offsets",
+      - {id: stratified, text: contradicts, reason: "a test per set-point, H summed on the summed degrees of freedom: pooled evidence without the set-points' offsets; the text applies one test to the pooled data",
          set: {definitions: {pooled: stratified}}}
       - {id: normalised, text: allows, reason: "each set-point's values divided by their median |x| before one test, so no set-point dominates by its scale",
          set: {definitions: {pooled: normalised}}}
   - id: percent_comparator
     what: of whose median a Monte Carlo "x % better" is (the statistics stage writes both)
-    paper: {section: "4.2", says: ambiguous,
-            quote: "a 56.1% improvement over the worst case (Tanh)"}
+    paper: {section: "4.2", says: states,
+            quote: "a 32.8% reduction relative to Tanh"}
     values:
       - {id: worse, text: states, reason: "in % of the worse controller's median, the one improved over",
          set: {definitions: {percent_of: worse}}}
-      - {id: better, text: allows, reason: "the difference in % of the better controller's own median",
+      - {id: better, text: contradicts, reason: "the difference in % of the better controller's own median; the text says relative to the worse one",
          set: {definitions: {percent_of: better}}}
   - id: regulation_horizon
     what: T of the regulation runs (Fig. 3-4), hence of the L2 percentages of Fig. 3b

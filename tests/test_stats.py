@@ -429,7 +429,8 @@ def _paired_bootstrap_reference(columns, strata, pairs, *, n_resamples, level, s
                 finite = np.isfinite(m[a]) and np.isfinite(m[b])
                 with np.errstate(divide="ignore"):
                     per[(a, b)]["pct"].append(np.float64(100.0) * (m[b] - m[a]) / m[b] if finite else np.nan)
-                    per[(a, b)]["pct_a"].append(np.float64(100.0) * (m[b] - m[a]) / m[a] if finite else np.nan)
+                    pa = np.float64(100.0) * (m[b] - m[a]) / m[a] if finite else np.nan
+                    per[(a, b)]["pct_a"].append(pa if np.isfinite(pa) else np.nan)
     lo, hi = 50 * (1 - level), 50 * (1 + level)
 
     def ci(v):

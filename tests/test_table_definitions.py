@@ -3,6 +3,7 @@ it (pdnstudy.audit.definitions): each bank column equals its definition computed
 definition axis moves the claims it names."""
 
 import copy
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -73,8 +74,9 @@ def test_regulation_l2_bank_is_eq19_squared_and_per_joint(cfg):
 
 
 def test_torques_in_continuous_time_are_a_variable_step_solvers(cfg):
-    """``continuous_step`` / ``continuous_period``: the law integrated without the sampler by solve_ivp (an
-    independent right-hand side here), read at the solver's first step and as the peak over [0, h]."""
+    """``continuous_step``: the law integrated without the sampler by solve_ivp (an independent right-hand
+    side here), read at the solver's first step; from rest the continuous torque's peak over the first
+    sample period is t = 0's, the first sample's (why that is no reading of its own)."""
     res, gains = regulation(cfg, kp_map)
     ct = regulation_continuous(cfg, gains)
     c, ctc = nominal_coefficients(cfg), cfg["regulation"]["continuous"]
@@ -96,10 +98,11 @@ def test_torques_in_continuous_time_are_a_variable_step_solvers(cfg):
         # from rest the torque falls off from t = 0: the first step's lies between t = 0's and one sample's
         lo, hi = sorted((res.tau_Nm[0, 0, j - 1], res.tau_Nm[1, 0, j - 1]))
         assert lo < ct[f"tau{j}_initial_ct_Nm"][0] < hi
-        # the peak over [0, h] includes t = 0: at least the law's torque at the initial state
-        assert abs(ct[f"tau{j}_period_Nm"][0]) >= abs(res.tau_Nm[0, 0, j - 1]) - 1e-9
+        period = [kp[j - 1] * (q_des[j - 1] - y[j - 1]) - kv[j - 1] * y[1 + j] + gravity_torque(c, y[:2])[j - 1]
+                  for y in sol.sol(np.linspace(0.0, h, 26)).T]
+        assert np.argmax(np.abs(period)) == 0
     table = regulation_table(res, gains, settling_band=0.05, continuous=ct)
-    assert {"tau1_initial_ct_Nm", "tau2_peak_ct_Nm", "tau1_period_Nm"} <= set(table.columns)
+    assert {"tau1_initial_ct_Nm", "tau2_peak_ct_Nm"} <= set(table.columns)
 
 
 def test_tanh_velocity_linear_is_the_saturated_proportional_law(cfg):
@@ -212,7 +215,6 @@ def _wide_tables():
         reg[f"tau{j}_{w}_step_Nm"] = [0.5, 1.5, 2.5]
     for j in (1, 2):
         reg[f"tau{j}_initial_ct_Nm"], reg[f"tau{j}_peak_ct_Nm"] = [0.7, 1.7, 2.7], [0.8, 1.8, 2.8]
-        reg[f"tau{j}_period_Nm"] = [0.9, 1.9, 2.9]
     trk = pd.DataFrame({"controller": ["PD", "Tanh", "PDN"], "L2_deg": [4.0, 5.0, 3.0],
                         "L2_pct_of_PD": [100.0, 125.0, 75.0], "energy_J": [40.0, 30.0, 39.0],
                         "energy_pct_of_Tanh": [133.0, 100.0, 130.0]})
@@ -236,8 +238,6 @@ DEFAULTS = {"torque_instant": "first_sample", "regulation_L2": "rms", "tracking_
     ({"torque_instant": "after_first_step"}, "regulation", "tau2_initial_Nm", "tau2_initial_step_Nm"),
     ({"torque_instant": "continuous_step"}, "regulation", "tau1_initial_Nm", "tau1_initial_ct_Nm"),
     ({"torque_instant": "continuous_step"}, "regulation", "tau2_peak_Nm", "tau2_peak_ct_Nm"),
-    ({"torque_instant": "continuous_period"}, "regulation", "tau1_initial_Nm", "tau1_period_Nm"),
-    ({"torque_instant": "continuous_period"}, "regulation", "tau2_peak_Nm", "tau2_period_Nm"),
     ({"regulation_L2": "mean_square"}, "regulation", "L2_pct_of_PDN", "L2ms_pct_of_PDN"),
     ({"regulation_L2": "joint2"}, "regulation", "L2_deg", "L2_q2_deg"),
     ({"tracking_L2": "mean_square"}, "tracking", "L2_pct_of_PD", "L2ms_pct_of_PD"),
@@ -304,3 +304,21 @@ def test_ranking_by_medians_decides_on_the_marginal_medians():
     assert medians["median_diff"].iloc[0] == pytest.approx(0.10)
     assert medians["diff_ci_low"].iloc[0] == medians["diff_ci_high"].iloc[0] == medians["median_diff"].iloc[0]
     assert medians["decided_by"].iloc[0] == "medians"
+
+
+def test_percent_of_the_better_median_rereads_the_implied_worse_medians():
+    """Every implied paper value built from a percentage has a formula the comparator rewrites; under
+    ``percent_of: better`` the implied worse median is best (1 + x/100), otherwise best / (1 - x/100)."""
+    from pdnstudy.audit import load_claims
+    from pdnstudy.audit.claims import safe_eval
+
+    claims = load_claims(Path(__file__).resolve().parents[1] / "data" / "claims.yaml")
+    with_pct = [c for c in claims if isinstance(c.get("value"), dict) and "pct" in c["value"].get("inputs", {})]
+    assert len(with_pct) >= 9
+    assert all(c["value"]["expr"] in AD.IMPLIED[("percent_of", "better")] for c in with_pct)
+    assert AD.claims_under(claims, DEFAULTS) == claims
+    better = {c["id"]: c for c in AD.claims_under(claims, {**DEFAULTS, "percent_of": "better"})}
+    for c in with_pct:
+        ins = {k: float(str(x)) for k, x in c["value"]["inputs"].items()}   # a printed "1.100" is a number
+        assert safe_eval(better[c["id"]]["value"]["expr"], ins) == pytest.approx(ins["best"] * (1 + ins["pct"] / 100))
+        assert safe_eval(c["value"]["expr"], ins) == pytest.approx(ins["best"] / (1 - ins["pct"] / 100))

@@ -64,7 +64,7 @@ regulation:
   setpoint_deg: [-40.0, 120.0]
   horizon_s: 3.0
   lyapunov_tolerance_rel: 1.0e-6
-  continuous: {method: RK45, rtol: 1.0e-3, atol: 1.0e-6, period_points: 51}
+  continuous: {method: RK45, rtol: 1.0e-3, atol: 1.0e-6}
 
 montecarlo:
   trials: 6

@@ -51,7 +51,7 @@ def initial_states(q_des_deg, initial_state: str, initial_q_deg) -> np.ndarray |
     """The calibration runs' initial positions at the workspace points ``q_des_deg`` (P, 2), in the
     points' order: None for ``hanging`` (every run starts at ``simulation.initial_q_deg``, as every
     other experiment), else (P, 2) degrees, point ``i`` starting at rest on point ``i − 1`` and the
-    first at ``initial_q_deg``."""
+    first at ``initial_q_deg`` (at rest too: :func:`started` sets every run's velocity to 0)."""
     if initial_state not in INITIAL_STATES:
         raise ValueError(f"unknown calibration.initial_state {initial_state!r}; expected one of {INITIAL_STATES}")
     if initial_state == "hanging":

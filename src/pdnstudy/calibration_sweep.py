@@ -20,8 +20,8 @@ docs/interpretations.md §8) re-simulated the same trajectories. Here the two ar
 
 The sweep simulates each distinct candidate of a point once (a refine candidate equal to a coarse one,
 or to one of an overlapping block, reuses its run), and not at all in full where a short run of its
-first :data:`PREFIX_SAMPLES` samples already puts its peak torque or velocity at a limit: the torque at
-t = 0 is ``k_p q̃(0) + g(q(0))``, growing with ``k_p``, and a peak only grows with the run, so such a
+first :data:`PREFIX_SAMPLES` samples already puts its peak torque or velocity at a limit (the torque at
+t = 0 is ``k_p q̃(0) + g(q(0))``, large for large ``k_p``), and a peak only grows with the run, so such a
 candidate is infeasible under every definition and objective, and no selection can choose it (from any
 initial state at rest: the hanging start or ``calibration.initial_state: previous_point``). Where a
 banked selection finds no feasible coarse candidate at a point, the least violation ranks them all, so
@@ -180,8 +180,8 @@ def prefix_bounds(q_des_deg, kp, rho, sim: dict, limits, prefix_samples: int, ma
     """Lower bounds of the peak |τ| and |q̇| from the first ``prefix_samples`` samples of each run (the same
     arithmetic as the full run's first samples, so its peaks are at least these): ``doomed`` (N,) marks the
     candidates these already put at or over a torque or velocity limit, infeasible whatever the rest of the
-    run (a margin must be > 0). The torque at t = 0 is k_p q̃(0) + g(q(0)), growing with k_p, from
-    any initial state at rest (``q0_deg`` (N, 2), None: ``sim``'s)."""
+    run (a margin must be > 0), from any initial state (``q0_deg`` (N, 2) at rest, None: ``sim``'s).
+    The torque at t = 0 is k_p q̃(0) + g(q(0)): large gains break the torque limits at once."""
     from .simulate import Schedule, simulate
 
     kwargs = {k: v for k, v in sim.items() if k not in ("plant", "nominal", "horizon_s")}

@@ -101,7 +101,7 @@ def _plot(res, i, name, path):
 
 def _cmd_audit(args) -> int:
     from .audit import KINDS, counts_line, load_claims, run_audit
-    from .audit.definitions import apply_definitions
+    from .audit.definitions import apply_definitions, claims_under
     from .config import variant_config
     from .io import read_csv
     from .pipeline.keys import stage_keys
@@ -124,7 +124,7 @@ def _cmd_audit(args) -> int:
         raise UserError(f"claims file not found: {claims_path}")
     # the metric definitions the config names, as the audit stage reads them (pdnstudy.audit.definitions)
     tables = apply_definitions({k: read_csv(p) for k, p in paths.items()}, variant["definitions"])
-    audit = run_audit(load_claims(claims_path), tables)
+    audit = run_audit(claims_under(load_claims(claims_path), variant["definitions"]), tables)
     width = {"claim_id": 28, "verdict": 22}
     print(f"{'claim':<{width['claim_id']}} {'verdict':<{width['verdict']}} paper -> ours")
     for r in audit.itertuples():

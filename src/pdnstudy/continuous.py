@@ -3,14 +3,15 @@
 The study's loop is sampled (``pdnstudy.simulate``: the torque is held over each 2.5 ms period, Section
 4.3), so its "initial" torque of Fig. 4 is the law at t = 0. The paper ran "Matlab simulations" (abstract)
 and does not say whether its loop was sampled; a continuous-time model integrated by a variable-step
-solver (``ode45``-like) plots its first point after t = 0 at the solver's first step. Config
-``definitions.torque_instant`` (``pdnstudy.metric_bank``) reads the torques of Fig. 4 either way:
+solver plots its first point after t = 0 at the solver's first step. Config
+``definitions.torque_instant: continuous_step`` (``pdnstudy.metric_bank``) reads the torques of Fig. 4
+there: at the first step of :func:`scipy.integrate.solve_ivp` (``regulation.continuous``: its method and
+tolerances, by default ``RK45`` with MATLAB ``ode45``'s default tolerances ``RelTol = 1e-3``,
+``AbsTol = 1e-6``; scipy's own initial-step rule, not ode45's, which also plots ``Refine`` points inside
+its first step), the peak the signed largest torque over the solver's steps after t = 0.
 
-* ``continuous_step``: at the first step of :func:`scipy.integrate.solve_ivp` (``regulation.continuous``:
-  method and tolerances, MATLAB ``ode45``'s defaults ``RelTol = 1e-3``, ``AbsTol = 1e-6``), the peak the
-  signed largest torque over the solver's steps after t = 0;
-* ``continuous_period``: the signed largest torque over the first sample period ``[0, h]`` of the
-  continuous solution (its dense output at ``period_points`` instants), for both.
+The largest torque over the first sample period is not a reading of its own: from rest the law's torque
+falls off from t = 0 in continuous time as in the sampled loop, so it is the first sample's torque.
 
 Eq. (1) is :func:`pdnstudy.model.forward_dynamics`; the laws are ``pdnstudy.controllers.TORQUE_LAWS`` with
 the controller's own gravity model, clipped at ``plant.tau_max_Nm`` when ``simulation.saturate_torque``.
@@ -53,23 +54,20 @@ def solve(plant: Coefficients, tau, q0_rad, qdot0_rad_s, t_end_s: float, *, meth
 
 
 def continuous_torques(plant: Coefficients, nominal: Coefficients, laws, q_des_rad, gains, *, q0_rad,
-                       qdot0_rad_s, t_end_s: float, sample_period_s: float, method: str, rtol: float,
-                       atol: float, period_points: int, tau_max_Nm=None) -> dict[str, np.ndarray]:
+                       qdot0_rad_s, t_end_s: float, method: str, rtol: float, atol: float,
+                       tau_max_Nm=None) -> dict[str, np.ndarray]:
     """Per controller (``laws`` and ``gains`` ``[(kp, kv), ...]`` in one order), the torques of Fig. 4 read in
     continuous time (module docstring): ``tau{j}_initial_ct_Nm`` (at the solver's first step),
-    ``tau{j}_peak_ct_Nm`` (the signed peak over its steps after t = 0), ``tau{j}_period_Nm`` (the signed peak
-    over ``[0, sample_period_s]``) and ``first_step_ct_s``, one ``(C,)`` array each."""
+    ``tau{j}_peak_ct_Nm`` (the signed peak over its steps after t = 0) and ``first_step_ct_s``, one ``(C,)``
+    array each."""
     cols: dict[str, list] = {k: [] for k in ("first_step_ct_s", *(f"tau{j}_{w}_Nm" for j in (1, 2)
-                                                                  for w in ("initial_ct", "peak_ct", "period")))}
-    period = np.linspace(0.0, float(sample_period_s), int(period_points))
+                                                                  for w in ("initial_ct", "peak_ct")))}
     for law, (kp, kv) in zip(laws, gains, strict=True):
         tau = torque_law(law, nominal, q_des_rad, kp, kv, tau_max_Nm)
         sol = solve(plant, tau, q0_rad, qdot0_rad_s, t_end_s, method=method, rtol=rtol, atol=atol)
         steps = tau(sol.y[:, 1:].T)                      # (steps after t = 0, 2)
-        dense = tau(sol.sol(period).T)                   # (period_points, 2)
         cols["first_step_ct_s"].append(float(sol.t[1]))
         for j in (1, 2):
             cols[f"tau{j}_initial_ct_Nm"].append(float(steps[0, j - 1]))
             cols[f"tau{j}_peak_ct_Nm"].append(float(signed_peak(steps[:, j - 1])))
-            cols[f"tau{j}_period_Nm"].append(float(signed_peak(dense[:, j - 1])))
     return {k: np.asarray(v) for k, v in cols.items()}

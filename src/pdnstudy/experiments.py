@@ -83,8 +83,7 @@ def regulation_continuous(cfg: dict, gains: dict) -> dict:
     return continuous_torques(
         nominal, nominal, [law[c] for c in CONTROLLERS], np.deg2rad(cfg["regulation"]["setpoint_deg"]),
         [gains[c] for c in CONTROLLERS], q0_rad=kw["q0_rad"], qdot0_rad_s=kw["qdot0_rad_s"],
-        t_end_s=cfg["regulation"]["horizon_s"], sample_period_s=kw["sample_period_s"], method=ct["method"],
-        rtol=ct["rtol"], atol=ct["atol"], period_points=ct["period_points"],
+        t_end_s=cfg["regulation"]["horizon_s"], method=ct["method"], rtol=ct["rtol"], atol=ct["atol"],
         tau_max_Nm=kw["tau_max_Nm"] if kw["saturate"] else None)
 
 

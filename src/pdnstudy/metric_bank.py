@@ -30,7 +30,8 @@ RMS or its square, against the held point or the owl path) and its energy (eq. (
 gravity torque, or without the absolute value). The statistics stage writes, beside the paper's
 Kruskal–Wallis test on the concatenated set-points, the test stratified by set-point and the one on
 per-set-point normalised values (what "we pooled the Monte Carlo data across the three set-points"
-may mean), and each "% better than" also in % of the better controller's median. How a ranking is
+may mean; only the test's ``H``, ``df`` and ``p`` are substituted, which is all the claims read), and
+each "a is x % better than b" also in % of ``a``'s median (``pct_of_a``). How a ranking is
 decided (:data:`RANKING_DEFINITIONS`) is read from the pairwise table the statistics stage writes.
 """
 
@@ -55,7 +56,7 @@ CANONICAL = {"settling": "Ts{j}_s", "e_final": "e{j}_final_deg"}
 #: pooled for the Kruskal–Wallis test (``kruskal_wallis``' ``*_stratified``, ``*_normalised``) and of
 #: whose median a "% better than" is (``pairwise``' ``pct_of_a*``).
 TABLE_DEFINITIONS = {
-    "torque_instant": ("first_sample", "after_first_step", "continuous_step", "continuous_period"),
+    "torque_instant": ("first_sample", "after_first_step", "continuous_step"),
     "regulation_L2": ("rms", "mean_square", "joint1", "joint2"),
     "tracking_L2": ("rms", "mean_square"),
     "tracking_error": ("held_step", "path", "cartesian"),
@@ -90,10 +91,8 @@ def table_substitutions(definitions) -> dict[str, dict[str, str]]:
     out: dict[str, dict[str, str]] = {}
     instant = definitions.get("torque_instant", "first_sample")
     if instant != "first_sample":
-        bank = {"after_first_step": {"initial": "initial_step", "peak": "peak_step"},
-                "continuous_step": {"initial": "initial_ct", "peak": "peak_ct"},
-                "continuous_period": {"initial": "period", "peak": "period"}}[instant]
-        out["regulation"] = {f"tau{j}_{w}_Nm": f"tau{j}_{bank[w]}_Nm" for j in (1, 2) for w in ("initial", "peak")}
+        suffix = {"after_first_step": "step", "continuous_step": "ct"}[instant]
+        out["regulation"] = {f"tau{j}_{w}_Nm": f"tau{j}_{w}_{suffix}_Nm" for j in (1, 2) for w in ("initial", "peak")}
     reg_l2 = definitions.get("regulation_L2", "rms")
     if reg_l2 != "rms":
         name, unit = {"mean_square": ("L2ms", "deg2"), "joint1": ("L2_q1", "deg"), "joint2": ("L2_q2", "deg")}[reg_l2]

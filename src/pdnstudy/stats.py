@@ -653,7 +653,8 @@ def paired_bootstrap(columns: Mapping[str, object], strata, pairs, *, n_resample
             pct = np.where(finite, 100.0 * (med[b] - med[a]) / med[b], np.nan)
             pct_a = np.where(finite, 100.0 * (med[b] - med[a]) / med[a], np.nan)
         (d_lo, d_hi), (p_lo, p_hi) = _percentiles(diff_med[(a, b)], (lo_q, hi_q)), _percentiles(pct, (lo_q, hi_q))
-        pa_lo, pa_hi = _percentiles(pct_a, (lo_q, hi_q))
+        # a zero better median (an e2 that settles exactly) has no percentage of it: NaN, never ±inf
+        pa_lo, pa_hi = _percentiles(np.where(np.isfinite(pct_a), pct_a, np.nan), (lo_q, hi_q))
         out[(a, b)] = {"diff_ci_low": d_lo, "diff_ci_high": d_hi, "pct_ci_low": p_lo, "pct_ci_high": p_hi,
                        "pct_of_a_ci_low": pa_lo, "pct_of_a_ci_high": pa_hi}
     return out

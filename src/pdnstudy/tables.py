@@ -108,8 +108,8 @@ def tracking_bank(res, g_nom_Nm, path_q_des_rad, l_m=None) -> dict[str, np.ndarr
     * L2 (``definitions.tracking_L2``, ``tracking_error``): ``L2{ms}{_path}``: ``ms`` the mean square (the square
       of eq. (19), deg²) instead of the RMS; ``_path`` the error against the owl path between the points
       (``path_q_des_rad``) instead of against the commanded point; in % of PD; with the link lengths ``l_m``,
-      ``L2{ms}_cart``: eq. (19) of the end effector's distance to the owl path (``model.forward_kinematics``
-      of both, mm, mm²);
+      ``L2{ms}_cart``: eq. (19) of the end effector's distance to the owl path at the same instant
+      (``model.forward_kinematics`` of the joint-space path and of the arm, mm, mm²);
     * energy (``definitions.energy``): ``energy_nograv_J``, eq. (20) with ``τ − g(q)`` (the
       controllers' gravity torques ``g_nom_Nm``), and ``energy_net_J``, ``∫ (τ1 q̇1 + τ2 q̇2) dt``
       without the absolute value; in % of Tanh.

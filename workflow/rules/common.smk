@@ -57,7 +57,9 @@ CONFIG_HASH = config_hash(config)
 try:  # a bad PDNSTUDY_WORKERS stops the run here, before any job (each job reads it again)
     from pdnstudy.pipeline.stages.workers import worker_count as _worker_count
 
-    _worker_count(workflow.cores, workflow.is_main_process and workflow.local_exec)
+    _local = workflow.is_main_process and workflow.local_exec
+    # only a local main process has cores to read (a cluster run without --cores has none at parse time)
+    _worker_count(workflow.cores if _local else 1, _local)
 except ValueError as _exc:
     sys.exit(f"pdnstudy: {_exc}")
 

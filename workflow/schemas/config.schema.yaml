@@ -160,12 +160,11 @@ properties:
         type: object
         additionalProperties: false
         description: "the variable-step solver reading the regulation's torques in continuous time (pdnstudy.continuous)"
-        required: [method, rtol, atol, period_points]
+        required: [method, rtol, atol]
         properties:
           method: {enum: [RK45, RK23, DOP853, LSODA, BDF, Radau]}
           rtol: {type: number, exclusiveMinimum: 0, maximum: 1}
           atol: {type: number, exclusiveMinimum: 0}
-          period_points: {type: integer, minimum: 2, maximum: 100000}
   montecarlo:
     type: object
     additionalProperties: false
@@ -228,7 +227,7 @@ properties:
     properties:
       settling: {enum: [last_exit, stepinfo, stepinfo_peak]}
       e_final: {enum: [abs_at_T, signed_at_T, final_window, at_settling]}
-      torque_instant: {enum: [first_sample, after_first_step, continuous_step, continuous_period]}
+      torque_instant: {enum: [first_sample, after_first_step, continuous_step]}
       regulation_L2: {enum: [rms, mean_square, joint1, joint2]}
       tracking_L2: {enum: [rms, mean_square]}
       tracking_error: {enum: [held_step, path, cartesian]}

@@ -29,6 +29,29 @@ from ..metric_bank import (
 AXES = {**{a: tuple(v) for a, v in DEFINITIONS.items()}, **TABLE_DEFINITIONS, "ranking": RANKING_DEFINITIONS}
 
 
+#: Per definition value, the paper values implied by a formula (a claim's ``value: {expr, inputs}``) that it
+#: reads another way: with ``percent_of: better`` "x % better than the worst" is x % of the better median,
+#: so the worse median the paper implies is ``best (1 + x/100)``, not ``best / (1 − x/100)``.
+IMPLIED = {("percent_of", "better"): {"best / (1 - pct / 100)": "best * (1 + pct / 100)"}}
+
+
+def claims_under(claims, definitions: Mapping[str, str]) -> list[dict]:
+    """The claims as ``definitions`` read them: each implied paper value whose formula :data:`IMPLIED`
+    rewrites for a chosen definition gets the rewritten formula (the claims pass unchanged under the
+    study's own definitions)."""
+    rewrites: dict[str, str] = {}
+    for (axis, value), table in IMPLIED.items():
+        if definitions.get(axis) == value:
+            rewrites.update(table)
+    out = []
+    for c in claims:
+        v = c.get("value")
+        if rewrites and isinstance(v, Mapping) and v.get("expr") in rewrites:
+            c = {**c, "value": {**v, "expr": rewrites[v["expr"]]}}
+        out.append(c)
+    return out
+
+
 def check_definitions(definitions: Mapping[str, str]) -> None:
     """Raise ``ValueError`` naming the first unknown definition axis or value."""
     for axis, value in definitions.items():

@@ -4,7 +4,7 @@ definitions (``pdnstudy.audit.definitions``)."""
 from __future__ import annotations
 
 from ...audit import load_claims, run_audit, verdict_counts
-from ...audit.definitions import apply_definitions
+from ...audit.definitions import apply_definitions, claims_under
 from ...io import read_csv, write_csv
 from ..verify import finish_job, start_job
 
@@ -16,7 +16,7 @@ def run(job) -> None:
     tables = {name: read_csv(path) for name, path in inp.items() if name not in skip}
     # the statistics of every measured definition are in the tables; the claims read the configured one
     tables = apply_definitions(tables, cfg["definitions"])
-    audit = run_audit(load_claims(inp.claims), tables)
+    audit = run_audit(claims_under(load_claims(inp.claims), cfg["definitions"]), tables)
     write_csv(audit, job.output.audit)
     finish_job(job, {"claims": len(audit)})
     log.info("%s", verdict_counts(audit))
