@@ -9,7 +9,8 @@ Run on demand (not collected by pytest), from the repository root:
 In one invocation, two temporary copies of the project (no results, logs or Snakemake state) run
 ``snakemake --cores N`` from nothing: one with ``readings.run: false`` (the default reading alone,
 ``default_wall_s``) and one with the reading space (``wall_s``). The number of readings is the
-design plus the readings the search ran (``results/readings/<key>/search/step*.json``).
+design (its first stage and its sample, ``results/readings/<key>/sample.json``) plus the readings the search
+ran (``results/readings/<key>/search/step*.json``).
 ``reused_stage_fraction`` is 1 − (stage jobs the reading space adds) / (readings × stages): the share
 of the readings' (reading, stage) pairs that no job of their own serves, counted from the keys
 (``pdnstudy.readings.jobs``) of every reading run. The marginal cost per reading is
@@ -162,8 +163,10 @@ def main() -> None:
             print_breakdown(name, rows)
         write_breakdown(REPO / "benchmarks/results/bench_readings.csv", runs)
         space = load_space(REPO / "data/readings.yaml", cfg["readings"]["axes"])
-        rows = design_rows(cfg, space)
-        for step in sorted(root.glob("results/readings/*/search/step*.json")):
+        rows = design_rows(cfg, space, sample=False)  # the first stage; the sample and the search from plans
+        plans = [*root.glob("results/readings/*/sample.json"),
+                 *sorted(root.glob("results/readings/*/search/step*.json"))]
+        for step in plans:
             rows += json.loads(step.read_text())["to_run"]
         records = {r["reading_id"]: stage_records(reading_config(cfg, space, r["reading"])) for r in rows}
         new = added_stage_keys(records)

@@ -242,6 +242,41 @@ def test_design_sizes_determinism_and_dedup(space, cfg):
         [r["reading_id"] for r in d if r["role"] != "sample"]   # the seed draws the sample only
 
 
+def test_the_sample_leaves_out_the_excluded_values_and_stays_balanced(space, cfg):
+    """The design's second stage: values refuted one at a time never occur in the sample; every other
+    plausible value of every axis does, as often as the others of its axis, and no two axes are confounded."""
+    from pdnstudy.readings.design import balanced_sample, confounded_pairs, plausible_values
+
+    by_id = {a["id"]: a for a in space["axes"]}
+    exclude = {"mc_horizon": [1], "settling_algorithm": [1, 2]}
+    rng = np.random.default_rng(7)
+    sample = balanced_sample(space, 64, rng, exclude=exclude)
+    ids = R.axis_ids(space)
+    cols = {a: [r[i] for r in sample] for i, a in enumerate(ids)}
+    assert set(cols["mc_horizon"]) == {0} and set(cols["settling_algorithm"]) == {0}
+    for a in ids:
+        keep = plausible_values(by_id[a], exclude.get(a, ()))
+        counts = pd.Series(cols[a]).value_counts()
+        assert set(counts.index) == set(keep), a
+        assert counts.max() - counts.min() <= 1, a
+    assert not confounded_pairs({a: np.asarray(c) for a, c in cols.items() if len(set(c)) > 1})
+    d = R.design(space, cfg["seed"], 64, exclude=exclude)
+    assert all(r["reading"]["mc_horizon"] == 0 for r in d if r["role"] == "sample")
+    assert any(r["reading"]["mc_horizon"] == 1 for r in d if r["role"] == "one_at_a_time")   # still run alone
+
+
+def test_refuted_one_at_a_time_values_are_the_refuted_oat_readings(toy):
+    from pdnstudy.readings.jobs import refuted_one_at_a_time
+
+    rows = [{"reading_id": rid, "role": role, "reading": reading} for rid, role, reading in (
+        ("default", "default", {}), ("o1", "one_at_a_time", {"sd": 1}), ("o2", "one_at_a_time", {"sd": 2}),
+        ("o3", "one_at_a_time", {"band": 1}), ("m1", "misreport", {"perturbed": 1}),
+        ("s1", "sample", {"sd": 1, "band": 2}))]
+    got = refuted_one_at_a_time(toy, rows, {"default", "o2", "o3", "m1", "s1"})
+    assert got == {"sd": [2], "band": [1]}                 # only one-at-a-time readings prune their value
+    assert refuted_one_at_a_time(toy, rows, set()) == {}
+
+
 def test_sampled_design_configs_pass_the_config_check(space, cfg, config_schema):
     """Single values are checked by validate_readings; combinations of them must pass too."""
     sample = [r for r in R.design(space, cfg["seed"], 64) if r["role"] == "sample"]
@@ -764,6 +799,10 @@ def test_axis_reach_says_what_each_axis_moves_alone_and_which_axes_are_moot():
     refuted = table.assign(refuted_by=["", "", "some_check"])
     got = R.tables.axis_reach(space, refuted, audits, flips).set_index("axis")
     assert got["value_refuted"].tolist() == [False, True]
+    # its one-at-a-time reading refuted, x1's value is what the sample leaves out (jobs.refuted_one_at_a_time)
+    assert got["sample_pruned"].tolist() == [False, True] and not reach["sample_pruned"].any()
+    from pdnstudy.readings.jobs import refuted_one_at_a_time
+    assert refuted_one_at_a_time(space, rows, {rows[2]["reading_id"]}) == {"x1": [1]}
     # without the noise baseline's flip, x1 moves claim c: no longer moot
     still = R.tables.axis_reach(space, table, audits, flips.assign(flips=False)).set_index("axis")
     assert not still.loc["x1", "axis_moot"]

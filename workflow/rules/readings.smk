@@ -1,6 +1,27 @@
 # The reading space: the best-fit search checkpoint, the tables and figures (helpers: readings_common.smk).
 localrules:
+    readings_sample,  # light (reads the audits, writes a plan): as the search steps
     readings_search_step,  # light (reads the audits, writes a plan); on a cluster each step would wait in the queue
+
+
+checkpoint readings_sample:
+    """The design's second stage: the balanced sample, without the values the first stage's audits refute."""
+    input:
+        **row_audits(READING_ROWS),
+        space=READING_SPACE_FILE,
+        cfg=SEARCH_CONFIG,
+        lib=lib("readings_sample"),
+    output:
+        plan=SAMPLE_PLAN,
+    params:
+        rows=row_params(READING_ROWS),
+        settings=config["readings"],
+    conda:
+        "../envs/pdnstudy.yaml"
+    log:
+        f"logs/readings_sample/{READINGS_KEY}.log",
+    script:
+        "../scripts/readings_sample.py"
 
 
 checkpoint readings_search_step:
@@ -10,7 +31,7 @@ checkpoint readings_search_step:
     output:
         plan=SEARCH_STEP,
     params:
-        rows=lambda w: row_params(READING_ROWS + searched_rows(int(w.n))),
+        rows=lambda w: row_params(design_rows_all() + searched_rows(int(w.n))),
         settings=config["readings"],
     wildcard_constraints:
         n=r"\d+",
@@ -43,7 +64,7 @@ rule readings_tables:
     output:
         **{name: f"{READINGS_OUT}/{path}" for name, path in READING_FILES.items()},
     params:
-        rows=lambda w: row_params(READING_ROWS + searched_rows(final_search_step() + 1)),
+        rows=lambda w: row_params(design_rows_all() + searched_rows(final_search_step() + 1)),
         settings=config["readings"],
     conda:
         "../envs/pdnstudy.yaml"

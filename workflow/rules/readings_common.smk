@@ -4,6 +4,7 @@
 # search for the best-fitting reading (a checkpoint per step of the search, pdnstudy.readings.search_frontier)
 # and the inputs of the tables and figures of every reading's audit.
 SEARCH_STEP = f"results/readings/{READINGS_KEY}/search/step{{n}}.json"
+SAMPLE_PLAN = f"results/readings/{READINGS_KEY}/sample.json"
 # The search can take at most this many steps (coordinate: one per axis and round; steepest: one per round).
 MAX_SEARCH_STEPS = config["readings"]["search_max_rounds"] * (len(SPACE["axes"]) + 1) + 1
 
@@ -20,6 +21,8 @@ def read_plan(path):
 
 # A job run in its own Snakemake process (cluster profile) parses this file again: the readings of the
 # plans already written must be known then too.
+if READINGS_ON and Path(SAMPLE_PLAN).exists():
+    read_plan(SAMPLE_PLAN)
 for _n in range(MAX_SEARCH_STEPS if READINGS_ON else 0):
     if not Path(SEARCH_STEP.format(n=_n)).exists():
         break
@@ -28,6 +31,16 @@ for _n in range(MAX_SEARCH_STEPS if READINGS_ON else 0):
 
 def reading_audit(rid):
     return stage_path("audit", READING_RECORDS[rid]["audit"]["key"], "audit")
+
+
+def sampled_rows():
+    """The design's balanced sample (its second stage: drawn once the first stage's readings are audited)."""
+    return read_plan(checkpoints.readings_sample.get().output.plan)["to_run"]
+
+
+def design_rows_all():
+    """Every reading of the design: the first stage (known at parse time) and the sample."""
+    return READING_ROWS + sampled_rows()
 
 
 def searched_rows(upto):
@@ -50,9 +63,11 @@ SEARCH_CONFIG = snapshot(*(k for k in config if k != "sensitivity"))
 
 def search_step_inputs(wildcards):
     n = int(wildcards.n)
+    design = design_rows_all()  # the sample's checkpoint first: the params read it too
     # the plans of the steps before it: read through the checkpoint, and inputs too, so that every step's
     # plan is a file of the DAG (`--summary`, `--forcerun readings_search_step` see them all)
-    return {**row_audits(READING_ROWS + searched_rows(n)), "plans": [SEARCH_STEP.format(n=k) for k in range(n)],
+    return {**row_audits(design + searched_rows(n)), "sample": SAMPLE_PLAN,
+            "plans": [SEARCH_STEP.format(n=k) for k in range(n)],
             "space": READING_SPACE_FILE, "cfg": SEARCH_CONFIG, "lib": lib("readings_search")}
 
 
@@ -66,9 +81,10 @@ def final_search_step():
 
 
 def readings_inputs(wildcards):
+    design = design_rows_all()  # the sample's checkpoint first: the params below read it too
     n = final_search_step()
-    rows = READING_ROWS + searched_rows(n + 1)
-    return {**row_audits(rows), "plan": SEARCH_STEP.format(n=n), "space": READING_SPACE_FILE,
+    rows = design + searched_rows(n + 1)
+    return {**row_audits(rows), "plan": SEARCH_STEP.format(n=n), "sample": SAMPLE_PLAN, "space": READING_SPACE_FILE,
             "style": "workflow/report/pdnstudy.mplstyle",
             "lib": lib("readings")}
 

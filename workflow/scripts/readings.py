@@ -31,6 +31,13 @@ def main(sm, log):
         raise ValueError(f"{sm.input.plan}: the search is not complete")
     result = plan["result"]
     tables = R.report_tables(space, rows, audits, settings=sm.params.settings, converged=bool(result["converged"]))
+    # the sample left out what its plan says, by the rule axis_reach states (one source: refuted_by)
+    reach = tables["axis_reach"][tables["axis_reach"]["sample_pruned"].astype(bool)]
+    pruned = set(zip(reach["axis"], reach["value"]))
+    planned = {(a, v) for a, vs in json.loads(Path(sm.input.sample).read_text())["pruned"].items() for v in vs}
+    if pruned != planned:
+        raise ValueError(f"{sm.input.sample}: the sample left out {sorted(planned)}, but the audits refute "
+                         f"{sorted(pruned)} one at a time (a stale sample plan: rerun readings_sample)")
     n_design = sum(r["role"] != "search" for r in rows)
     best = tables["readings"].set_index("reading_id").loc[result["best_id"]] if result["best_id"] in audits else None
     tables["readings_search"] = pd.DataFrame([{

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Collection, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -22,9 +22,9 @@ from .space import (
 MAX_DRAWS = 1000
 
 
-def plausible_values(axis: dict) -> list[int]:
+def plausible_values(axis: dict, exclude: Collection[int] = ()) -> list[int]:
     """The indices of the axis's values the text does not contradict (``text`` is not ``contradicts``)."""
-    return [i for i, v in enumerate(axis["values"]) if v.get("text") != "contradicts"]
+    return [i for i, v in enumerate(axis["values"]) if v.get("text") != "contradicts" and i not in exclude]
 
 
 def balanced_column(values: Sequence[int], n: int, rng: np.random.Generator) -> np.ndarray:
@@ -52,7 +52,7 @@ def confounded_pairs(columns: Mapping[str, Sequence[int]]) -> list[tuple[str, st
 
 
 def balanced_sample(space: dict, n_sample: int, rng: np.random.Generator, *, blocked_axes: Sequence[str] = (),
-                    n_blocks: int = 0) -> list[tuple[int, ...]]:
+                    n_blocks: int = 0, exclude: Mapping[str, Collection[int]] | None = None) -> list[tuple[int, ...]]:
     """``n_sample`` readings (value indices in axis order) over the plausible values of every axis: each
     axis's column is balanced (:func:`balanced_column`), so every plausible value of every axis occurs
     (given ``n_sample`` at least the largest number of values), and no two axes are confounded
@@ -62,16 +62,20 @@ def balanced_sample(space: dict, n_sample: int, rng: np.random.Generator, *, blo
     as ``n_blocks`` balanced combinations (the blocks, themselves unconfounded) and reading ``i`` takes
     block ``i mod n_blocks``; so the sample holds at most ``n_blocks`` combinations of the expensive axes
     (one calibration each), each as often as the others, and their columns stay balanced.
+
+    ``exclude`` (``{axis id: value indices}``) leaves values out of the sample (the values the paper's own
+    numbers refute one at a time, ``pdnstudy.readings.jobs.sample_plan``); an axis keeps at least its default.
     """
     axes = space["axes"]
+    exclude = exclude or {}
     ids = [a["id"] for a in axes]
     blocked = [a for a in ids if a in set(blocked_axes)] if n_blocks > 0 else []
     free = [a for a in ids if a not in blocked]
     by_id = {a["id"]: a for a in axes}
     for _ in range(MAX_DRAWS):
-        cols = {a: balanced_column(plausible_values(by_id[a]), n_sample, rng) for a in free}
+        cols = {a: balanced_column(plausible_values(by_id[a], exclude.get(a, ())), n_sample, rng) for a in free}
         if blocked:
-            pool = {a: balanced_column(plausible_values(by_id[a]), n_blocks, rng) for a in blocked}
+            pool = {a: balanced_column(plausible_values(by_id[a], exclude.get(a, ())), n_blocks, rng) for a in blocked}
             if confounded_pairs(pool):
                 continue
             which = np.arange(n_sample) % n_blocks
@@ -83,7 +87,8 @@ def balanced_sample(space: dict, n_sample: int, rng: np.random.Generator, *, blo
 
 
 def design(space: dict, seed: int, n_sample: int, valid: Callable[[dict], bool] | None = None, *,
-           blocked_axes: Sequence[str] = (), n_blocks: int = 0) -> list[dict]:
+           blocked_axes: Sequence[str] = (), n_blocks: int = 0,
+           exclude: Mapping[str, Collection[int]] | None = None) -> list[dict]:
     """The readings to run, in a stable order, without duplicates.
 
     1. the default (role ``default``);
@@ -93,7 +98,8 @@ def design(space: dict, seed: int, n_sample: int, valid: Callable[[dict], bool] 
        drawn with ``numpy.random.default_rng(SeedSequence(seed, spawn_key=(4,)))``; role ``sample``),
        kept apart from the one-at-a-time set: the fractions of the reading space come from it. A drawn
        reading already in the design, or one ``valid`` rejects, is left out (not redrawn, which would
-       unbalance the sample), so the sample can hold fewer than ``n_sample``.
+       unbalance the sample), so the sample can hold fewer than ``n_sample``; ``exclude`` leaves values out
+       of it (:func:`balanced_sample`).
 
     ``valid(reading)`` (optional) rejects readings, e.g. configs that fail a check. Returns a list of
     ``{"reading_id", "role", "reading"}`` with ``reading`` the full ``{axis id: value index}``.
@@ -124,7 +130,8 @@ def design(space: dict, seed: int, n_sample: int, valid: Callable[[dict], bool] 
             add(tuple(idx), "misreport" if axes[i]["values"][v].get("text") == "contradicts" else "one_at_a_time")
     if n_sample:
         rng = np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=(READINGS_STREAM,)))
-        for idx in balanced_sample(space, n_sample, rng, blocked_axes=blocked_axes, n_blocks=n_blocks):
+        for idx in balanced_sample(space, n_sample, rng, blocked_axes=blocked_axes, n_blocks=n_blocks,
+                                   exclude=exclude):
             add(idx, "sample")
     return out
 

@@ -4,14 +4,15 @@ Each reading of ``data/readings.yaml`` is a partial config over the default
 (``pdnstudy.readings.reading_config``); its stage records (``pdnstudy.pipeline.keys.stage_records``)
 join the workflow's records, so a stage whose inputs two readings (or a reading and the
 default) share has one key and runs once. Functions over configs and records, and the reading of
-the readings' audits back from their files (``read_row_audits``, ``load_space``), and one step of the
-search (``search_step``, the plan the checkpoint writes); the rules live in ``workflow/rules/readings.smk``.
+the readings' audits back from their files (``read_row_audits``, ``load_space``), the design's second
+stage (``sample_plan``: the sample, drawn once the one-at-a-time readings are audited) and one step of the
+search (``search_step``, the plans the checkpoints write); the rules live in ``workflow/rules/readings.smk``.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from pathlib import Path
 
 import pandas as pd
@@ -21,7 +22,7 @@ from ..config import ConfigError, config_hash, deep_merge, load_yaml
 from ..pipeline.keys import stage_records
 from ..pipeline.registry import STAGES
 from .design import design
-from .fit import scorer
+from .fit import refutations, refuted_by, scorer, seed_audits_of
 from .search import best_reading, search_frontier
 from .space import ReadingsError, axes_touching, axis_ids, canonical_reading, reading_config, reading_id
 
@@ -95,20 +96,57 @@ def seed_rows(n: int) -> list[dict]:
              "overrides": {"montecarlo": {"replicate": r}}} for r in range(1, n + 1)]
 
 
-def design_rows(cfg: dict, space: dict, schema: dict | None = None) -> list[dict]:
+def design_rows(cfg: dict, space: dict, schema: dict | None = None, exclude=None, *, sample: bool = True
+                ) -> list[dict]:
     """The design of the config: the default, every axis one at a time (the contradicted values as
     ``misreport``), ``readings.n_sample`` balanced sampled readings blocked over the axes touching the
-    calibration's and workspace's sections (``readings.n_blocks`` combinations), then the
-    ``readings.seed_replicates`` seed replicates of the default (:func:`seed_rows`). A sampled reading
-    whose merged config fails ``check_config`` is left out."""
+    calibration's and workspace's sections (``readings.n_blocks`` combinations) over the plausible values
+    not in ``exclude`` (``{axis id: value indices}``), then the ``readings.seed_replicates`` seed replicates
+    of the default (:func:`seed_rows`). A sampled reading whose merged config fails ``check_config`` is
+    left out. ``sample=False``: the design's first stage alone, what the workflow knows before any audit
+    (the sample follows from its audits, :func:`sample_plan`)."""
     rc = cfg["readings"]
 
     def valid(reading: dict) -> bool:
         return reading_valid(cfg, space, reading, schema)
 
-    rows = design(space, cfg["seed"], rc["n_sample"], valid,
-                  blocked_axes=axes_touching(space, blocked_sections()), n_blocks=rc["n_blocks"])
+    rows = design(space, cfg["seed"], rc["n_sample"] if sample else 0, valid,
+                  blocked_axes=axes_touching(space, blocked_sections()), n_blocks=rc["n_blocks"], exclude=exclude)
     return rows + seed_rows(rc["seed_replicates"])
+
+
+def refuted_one_at_a_time(space: dict, rows: Sequence[Mapping], refuted: Collection[str]) -> dict[str, list[int]]:
+    """``{axis id: value indices}`` of the plausible values whose one-at-a-time reading (role
+    ``one_at_a_time`` among ``rows``) is in ``refuted`` (reading ids a check refutes): the values the paper's
+    own numbers exclude on the default, which the sample leaves out."""
+    out: dict[str, list[int]] = {}
+    for r in rows:
+        if r["role"] != "one_at_a_time" or r["reading_id"] not in refuted:
+            continue
+        moved = [a["id"] for a in space["axes"] if r["reading"].get(a["id"], 0) != 0]
+        if len(moved) == 1:
+            out.setdefault(moved[0], []).append(int(r["reading"][moved[0]]))
+    return {a["id"]: sorted(out[a["id"]]) for a in space["axes"] if a["id"] in out}
+
+
+def sample_plan(cfg: dict, space: dict, rows: Sequence[Mapping], audits: Mapping, schema: dict | None = None
+                ) -> dict:
+    """The design's second stage (checkpoint ``readings_sample``): from the audits of the first stage
+    (``rows``: the default, the one-at-a-time readings and the seed replicates), the plausible values whose
+    one-at-a-time reading a check refutes (:func:`refuted_one_at_a_time`, ``fit.refutations`` against the
+    seed replicates' spread) are left out of the balanced sample, so the sample's readings are not refuted
+    by what already refutes them alone, and its fractions are over readings that can be admissible. Returns
+    ``{"pruned": {axis id: [value ids]}, "to_run": the sample's rows}``."""
+    seeds = seed_audits_of(rows, audits)
+    ref = refutations(space["checks"], {r["reading_id"]: audits[r["reading_id"]] for r in rows
+                                        if r["role"] == "one_at_a_time" and r["reading_id"] in audits},
+                      seeds, level=cfg["readings"]["refute_level"])
+    exclude = refuted_one_at_a_time(space, rows, set(refuted_by(ref)))
+    sample = [r for r in design_rows(cfg, space, schema, exclude) if r["role"] == "sample"]
+    by_id = {a["id"]: a for a in space["axes"]}
+    return {"pruned": {a: [by_id[a]["values"][v]["id"] for v in vs] for a, vs in exclude.items()},
+            "to_run": [{"reading_id": r["reading_id"], "role": "sample", "reading": json_reading(r["reading"])}
+                       for r in sample]}
 
 
 def reading_records(cfg: dict, space: dict, rows: Sequence[Mapping]) -> dict[str, dict[str, dict]]:

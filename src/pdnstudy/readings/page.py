@@ -209,6 +209,10 @@ def page_lines(tables: Mapping[str, pd.DataFrame], *, n_axes: int, robust_fracti
                   + (", ".join(f"`{a}: {v}` ({int(n)})" for a, v, n in zip(gone["axis"], gone["value"],
                                                                              gone["n_plausible"])) or "none")
                   + ".", ""]
+        pruned = reach[reach["sample_pruned"].astype(bool)]
+        lines += ["Left out of the balanced sample (the design's second stage: values whose one-at-a-time reading "
+                  "the paper's own numbers refute): "
+                  + (", ".join(f"`{a}: {v}`" for a, v in zip(pruned["axis"], pruned["value"])) or "none") + ".", ""]
     # ---- misreports
     mis = r[r["role"] == "misreport"].copy()
     if len(mis):

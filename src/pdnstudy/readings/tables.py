@@ -210,7 +210,12 @@ def joint_inconsistency(audits: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
 
 
 AXIS_REACH_COLUMNS = ["axis", "value", "text", "reading_id", "n_changed", "n_beyond_noise", "families",
-                      "n_plausible", "n_refuted", "value_refuted", "axis_moot"]
+                      "n_plausible", "n_refuted", "value_refuted", "sample_pruned", "axis_moot"]
+
+
+def _refuted(refuted_by) -> bool:
+    """Whether a ``readings.csv`` row's ``refuted_by`` (``;``-joined check ids; empty or NaN: none) names a check."""
+    return pd.notna(refuted_by) and len(str(refuted_by)) > 0
 
 
 def axis_reach(space: dict, table: pd.DataFrame, audits: Mapping[str, pd.DataFrame], flips: pd.DataFrame,
@@ -223,7 +228,9 @@ def axis_reach(space: dict, table: pd.DataFrame, audits: Mapping[str, pd.DataFra
     axis moves a verdict beyond noise (the axis changes nothing at the default: moot there, though it
     may still act together with other axes, in the sample). ``n_plausible`` counts the plausible readings
     of ``table`` (all but the misreport hypotheses) that take the value, ``n_refuted`` those of them the
-    paper's own numbers refute (``refuted_by``); ``value_refuted`` when every one is: a refuted value."""
+    paper's own numbers refute (``refuted_by``); ``value_refuted`` when every one is: a refuted value;
+    ``sample_pruned`` when the value's own one-at-a-time reading is refuted, so the balanced sample leaves
+    it out (``jobs.refuted_one_at_a_time``, the design's second stage)."""
     base = result_claims(audits[default_id]).set_index("claim_id")
     noisy = set(flips.loc[flips["flips"].astype(bool), "claim_id"]) if len(flips) else set()
     family = base["family"] if "family" in base.columns else pd.Series(base.index, index=base.index)
@@ -242,12 +249,13 @@ def axis_reach(space: dict, table: pd.DataFrame, audits: Mapping[str, pd.DataFra
         changed = [c for c in common if other[c] != base.loc[c, "verdict"]]
         beyond = [c for c in changed if c not in noisy]
         carrying = plausible[plausible[axis["id"]] == value["id"]]
-        n_refuted = int((carrying["refuted_by"].fillna("").astype(str).str.len() > 0).sum())
+        n_refuted = sum(_refuted(x) for x in carrying["refuted_by"])
         recs.append({"axis": axis["id"], "value": value["id"], "text": value.get("text", ""),
                      "reading_id": row["reading_id"], "n_changed": len(changed), "n_beyond_noise": len(beyond),
                      "families": ";".join(dict.fromkeys(str(family[c]) for c in beyond)),
                      "n_plausible": len(carrying), "n_refuted": n_refuted,
-                     "value_refuted": len(carrying) > 0 and n_refuted == len(carrying)})
+                     "value_refuted": len(carrying) > 0 and n_refuted == len(carrying),
+                     "sample_pruned": row["role"] == "one_at_a_time" and _refuted(row["refuted_by"])})
     out = pd.DataFrame(recs, columns=AXIS_REACH_COLUMNS[:-1])
     moot = out.groupby("axis", sort=False)["n_beyond_noise"].sum() == 0
     out["axis_moot"] = out["axis"].map(moot).astype(bool)
