@@ -320,7 +320,8 @@ def _readings_axes(tmp_path, *axes):
 def test_a_reading_sharing_the_default_calibration_runs_no_calibration_job(completed, tmp_path):
     """A new axis of the Monte Carlo only: its readings run the Monte Carlo and after, never the calibration."""
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(_readings_axes(tmp_path, "mc_distribution")))
-    assert {"montecarlo_chunk", "statistics", "audit", "readings_search_step", "readings_tables"} <= plan.rules, \
+    # (the search steps follow the sample's checkpoint: a dry run lists the checkpoint, not them)
+    assert {"montecarlo_chunk", "statistics", "audit", "readings_sample", "readings_tables"} <= plan.rules, \
         plan.jobs
     assert plan.rules.isdisjoint({"workspace", "sweep_chunk", "gather_sweep", "calibrate", "fit_rbf"}), plan.jobs
 

@@ -59,9 +59,7 @@ CONFIG_HASH = config_hash(config)
 try:  # a bad PDNSTUDY_WORKERS stops the run here, before any job (each job reads it again)
     from pdnstudy.pipeline.stages.workers import worker_count as _worker_count
 
-    _local = workflow.is_main_process and workflow.local_exec
-    # only a local main process has cores to read (a cluster run without --cores has none at parse time)
-    _worker_count(workflow.cores if _local else 1, _local)
+    _worker_count(1, False)  # the variable's value alone (--report, --unlock, a cluster run: no cores to read here)
 except ValueError as _exc:
     sys.exit(f"pdnstudy: {_exc}")
 

@@ -7,14 +7,11 @@ localrules:
 checkpoint readings_sample:
     """The design's second stage: the balanced sample, without the values the first stage's audits refute."""
     input:
-        **row_audits(READING_ROWS),
-        space=READING_SPACE_FILE,
-        cfg=SEARCH_CONFIG,
-        lib=lib("readings_sample"),
+        unpack(sample_inputs),
     output:
         plan=SAMPLE_PLAN,
     params:
-        rows=row_params(READING_ROWS),
+        rows=lambda w: row_params(READING_ROWS),
         settings=config["readings"],
     conda:
         "../envs/pdnstudy.yaml"

@@ -61,6 +61,11 @@ def row_audits(rows):
 SEARCH_CONFIG = snapshot(*(k for k in config if k != "sensitivity"))
 
 
+def sample_inputs(wildcards):
+    return {**row_audits(READING_ROWS), "space": READING_SPACE_FILE, "cfg": SEARCH_CONFIG,
+            "lib": lib("readings_sample")}
+
+
 def search_step_inputs(wildcards):
     n = int(wildcards.n)
     design = design_rows_all()  # the sample's checkpoint first: the params read it too
