@@ -131,6 +131,7 @@ readings:                         # the reading space of data/readings.yaml (pdn
   robust_fraction: 0.9            # a claim is robust when this share of admissible readings gives the default's verdict
   refute_level: 0.99              # a check refutes beyond Student's t at this two-sided level (df: seed draws - 1)
   search_method: steepest         # coordinate | steepest: search for the best-fitting admissible reading
+  search_starts: 3                # climbs, one from each of the design's best plausible readings; the best end wins
   search_max_rounds: 20           # rounds at most; the search stops after a round without a move (converged)
   fit:                            # the distance of a reading's audit to the paper (pdnstudy.readings.fit)
     discrepancy_rel: 0.05         # model discrepancy: a declared error of 5 % of the paper's value

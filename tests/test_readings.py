@@ -2,6 +2,7 @@
 id, the design, the search, and the report tables on small synthetic audits."""
 
 import copy
+import itertools
 import math
 from pathlib import Path
 
@@ -820,3 +821,39 @@ def test_restricting_the_axes_drops_the_pins_of_the_axes_left_out():
     assert R.axis_ids(kept) == ["x1"] and [c["id"] for c in kept["checks"]] == ["c0", "c1"]
     assert "implies" not in kept["checks"][0] and kept["checks"][1]["implies"]["axis"] == "x1"
     assert restrict_space(space, []) is space
+
+
+def test_the_search_climbs_from_several_starts_and_keeps_the_best_end(cfg, monkeypatch):
+    """Two local optima: from the design's best reading the climb stops at once (no neighbour is better);
+    from the second-best it reaches the better optimum. One start keeps the first, two keep the second,
+    and the result says where each climb began and ended."""
+    from pdnstudy.readings import jobs
+
+    space = _grid_space([3, 2, 3])
+    score = {(0, 0, 0): 5.0, (2, 1, 1): 4.0, (2, 1, 2): 10.0, (1, 0, 0): 1.0}
+
+    def by_reading(rid, reading, audit):
+        full = R.full_reading(space, reading)
+        return score.get(tuple(full[a] for a in R.axis_ids(space)), 0.0)
+
+    monkeypatch.setattr(jobs, "scorer", lambda *a, **k: by_reading)
+    monkeypatch.setattr(jobs, "reading_valid", lambda *a, **k: True)
+    every = [dict(zip(R.axis_ids(space), idx)) for idx in itertools.product(range(3), range(2), range(3))]
+    audits = {R.reading_id(space, r): pd.DataFrame() for r in every}
+    rows = [{"reading_id": R.reading_id(space, dict(zip(R.axis_ids(space), idx))), "role": role,
+             "reading": dict(zip(R.axis_ids(space), idx))}
+            for idx, role in (((0, 0, 0), "default"), ((1, 0, 0), "one_at_a_time"), ((2, 1, 1), "sample"))]
+    plans = {}
+    for n in (1, 2):
+        c = copy.deepcopy(cfg)
+        c["readings"]["search_starts"] = n
+        plans[n] = jobs.search_step(c, space, rows, audits, step=0, max_rounds=5, method="steepest")
+    one, two = plans[1]["result"], plans[2]["result"]
+    assert plans[1]["done"] and plans[2]["done"]
+    assert one["best_id"] == rows[0]["reading_id"] and one["score"] == 5.0
+    assert two["best_id"] == R.reading_id(space, {"x0": 2, "x1": 1, "x2": 2}) and two["score"] == 10.0
+    assert plans[2]["start_ids"] == [rows[0]["reading_id"], rows[2]["reading_id"]]
+    assert [(s["start_id"], s["best_id"]) for s in two["starts"]] == [
+        (rows[0]["reading_id"], rows[0]["reading_id"]), (rows[2]["reading_id"], two["best_id"])]
+    assert two["start_id"] == rows[2]["reading_id"] and two["converged"]
+    assert set(one["evaluated"]) < set(two["evaluated"])

@@ -128,6 +128,7 @@ readings:
   robust_fraction: 0.9
   refute_level: 0.99
   search_method: coordinate
+  search_starts: 2
   search_max_rounds: 1
   fit:
     discrepancy_rel: 0.05

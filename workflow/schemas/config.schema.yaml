@@ -241,7 +241,7 @@ properties:
     additionalProperties: false
     description: "the reading space (data/readings.yaml): design size, robustness threshold, search"
     required: [run, axes, n_sample, n_blocks, seed_replicates, robust_fraction, refute_level, search_method,
-               search_max_rounds, fit]
+               search_starts, search_max_rounds, fit]
     properties:
       run: {type: boolean, description: "run the reading space with the default (false: the default reading alone)"}
       axes: {type: array, items: {type: string}, uniqueItems: true, description: "axes of data/readings.yaml to vary; empty: every axis"}
@@ -252,6 +252,7 @@ properties:
       refute_level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1,
                      description: "two-sided level of a check's Student's t critical value"}
       search_method: {enum: [coordinate, steepest]}
+      search_starts: {type: integer, minimum: 1, maximum: 100, description: "the search climbs from this many of the design's best plausible readings; the best end is the fit"}
       search_max_rounds: {type: integer, minimum: 1, maximum: 100}
       fit:
         type: object

@@ -48,7 +48,9 @@ def main(sm, log):
         "best_distance": -result["score"] if result["score"] is not None else float("nan"), "n_design": n_design,
         "n_search_extra": len(rows) - n_design, "n_evaluated": len(result["evaluated"]),
         "n_invalid": len(plan["invalid"]), "path": " > ".join(result["path"]),
-        "best_label": best["label"] if best is not None else "", "converged": bool(result["converged"])}])
+        "best_label": best["label"] if best is not None else "", "converged": bool(result["converged"]),
+        "n_starts": len(result.get("starts", [])) or 1,
+        "start_ends": " ; ".join(f"{s['start_id']} > {s['best_id']}" for s in result.get("starts", []))}])
     tables["best_reading_audit"] = audits[result["best_id"]]  # the best-fitting reading's whole audit
     for name, df in tables.items():
         write_csv(df, getattr(sm.output, name))

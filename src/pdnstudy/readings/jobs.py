@@ -23,7 +23,7 @@ from ..pipeline.keys import stage_records
 from ..pipeline.registry import STAGES
 from .design import design
 from .fit import refutations, refuted_by, scorer, seed_audits_of
-from .search import best_reading, search_frontier
+from .search import ranked_readings, search_frontier
 from .space import ReadingsError, axes_touching, axis_ids, canonical_reading, reading_config, reading_id
 
 #: The stages whose config sections decide the blocking of the sample: a reading that changes one
@@ -190,11 +190,13 @@ def search_step(cfg: dict, space: dict, rows: Sequence[Mapping], audits: Mapping
                 method: str, log=None) -> dict:
     """One step of the search for the best-fitting reading (``readings_search_step``): the search
     (:func:`pdnstudy.readings.search.search_frontier`, scored by :func:`pdnstudy.readings.fit.scorer`:
-    minus the distance to the paper, refuted or contradicted readings at ``-inf``) replayed from the
-    design's best plausible reading on every audit run so far, as the plan the checkpoint writes: the
-    readings it needs next (``to_run``) or its result (``done``). A candidate whose merged config fails
-    ``check_config`` cannot run: it enters the search with an empty audit (scored ``-inf``) and is
-    listed under ``invalid``."""
+    minus the distance to the paper, refuted or contradicted readings at ``-inf``) replayed on every audit
+    run so far from each of the design's ``readings.search_starts`` best plausible readings (the climbs
+    share their audits and move in step), as the plan the checkpoint writes: the readings they need next
+    (``to_run``, every climb's) or, once every climb has ended, the result of the one that ends best
+    (``done``; ``starts`` says where each began and ended; ``converged`` only when every climb did). A
+    candidate whose merged config fails ``check_config`` cannot run: it enters the search with an empty
+    audit (scored ``-inf``) and is listed under ``invalid``."""
     empty = pd.DataFrame(columns=["claim_id", "verdict", "kind", "family", "role", "paper_value",
                                   "reproduced_value"])
     score_fn = scorer(space, rows, audits, cfg["readings"])
@@ -203,30 +205,44 @@ def search_step(cfg: dict, space: dict, rows: Sequence[Mapping], audits: Mapping
         return -math.inf if rid in invalid else score_fn(rid, reading, audit)
 
     invalid: dict[str, dict] = {}
-    starts = {r["reading_id"]: audits[r["reading_id"]] for r in rows if r["role"] in START_ROLES}
-    start_id = best_reading(starts, {r["reading_id"]: r["reading"] for r in rows}, score_fn)
-    start = next(r["reading"] for r in rows if r["reading_id"] == start_id)
-    while True:   # each pass either finishes or meets only candidates that cannot run
-        to_run, result = search_frontier(space, start, {**audits, **{k: empty for k in invalid}},
-                                         max_rounds=max_rounds, method=method, score_fn=scored)
-        runnable = {}
-        for reading in to_run:
-            canon = canonical_reading(space, reading)
-            rid = reading_id(space, canon)
-            if reading_valid(cfg, space, canon):
-                runnable[rid] = canon
-            else:
-                invalid[rid] = canon
-                if log is not None:
-                    log.info("search candidate %s cannot run: its config fails check_config", rid)
-        if runnable or result is not None:
-            break
-    if result is not None:   # JSON has no infinity: an inadmissible reading's score is null
+    pool = {r["reading_id"]: audits[r["reading_id"]] for r in rows if r["role"] in START_ROLES}
+    readings = {r["reading_id"]: r["reading"] for r in rows}
+    start_ids = ranked_readings(pool, readings, score_fn)[:max(1, int(cfg["readings"]["search_starts"]))]
+    runnable: dict[str, dict] = {}
+    results = []
+    for start_id in start_ids:
+        while True:   # each pass either finishes or meets only candidates that cannot run
+            to_run, result = search_frontier(space, readings[start_id], {**audits, **{k: empty for k in invalid}},
+                                             max_rounds=max_rounds, method=method, score_fn=scored)
+            fresh = {}
+            for reading in to_run:
+                canon = canonical_reading(space, reading)
+                rid = reading_id(space, canon)
+                if reading_valid(cfg, space, canon):
+                    fresh[rid] = canon
+                else:
+                    invalid[rid] = canon
+                    if log is not None:
+                        log.info("search candidate %s cannot run: its config fails check_config", rid)
+            if fresh or result is not None:
+                break
+        runnable.update(fresh)
+        results.append(result)
+    result = None
+    if not runnable:   # every climb has ended: the best end (the first start's among ties)
+        result = max(results, key=lambda r: (r["score"], -results.index(r)))
+        evaluated = {k: v for r in results for k, v in r["evaluated"].items()}
+        result = {**result, "evaluated": evaluated, "converged": all(r["converged"] for r in results),
+                  "starts": [{"start_id": r["start_id"], "best_id": r["best_id"], "rounds": r["rounds"],
+                              "converged": r["converged"],
+                              **{k: (r[k] if math.isfinite(r[k]) else None) for k in ("start_score", "score")}}
+                             for r in results]}
+        # JSON has no infinity: an inadmissible reading's score is null
         result = {**result, "best": json_reading(result["best"]),
                   "evaluated": {k: (v if math.isfinite(v) else None) for k, v in result["evaluated"].items()},
                   "score": result["score"] if math.isfinite(result["score"]) else None,
                   "start_score": result["start_score"] if math.isfinite(result["start_score"]) else None}
-    return {"step": int(step), "start_id": start_id, "done": result is not None,
+    return {"step": int(step), "start_id": start_ids[0], "start_ids": start_ids, "done": result is not None,
             "to_run": [{"reading_id": rid, "role": "search", "reading": json_reading(r)}
                        for rid, r in runnable.items()],
             "invalid": sorted(invalid), "result": result}

@@ -42,6 +42,12 @@ class Aliases:
         return ["## Legend of the readings named on this page", "", markdown_table(rows), ""]
 
 
+def _ends(search, alias) -> str:
+    """``start → end`` of each climb of the search (``readings_search.csv``'s ``start_ends``), by alias."""
+    pairs = [p.split(" > ") for p in str(search.get("start_ends", "") or "").split(" ; ") if " > " in p]
+    return ", ".join(f"{alias(a)} → {alias(b)}" for a, b in pairs)
+
+
 def _num(x, fmt="{:.3g}") -> str:
     try:
         v = float(x)
@@ -160,7 +166,11 @@ def page_lines(tables: Mapping[str, pd.DataFrame], *, n_axes: int, robust_fracti
     best = search["best_id"]
     lines += ["## The best admissible fit", "",
               f"The {search['method']} search minimises the distance to the paper (one term per claim family, "
-              f"`docs/reading_space.md`) over admissible readings only. From {alias(search['start_id'])} "
+              f"`docs/reading_space.md`) over admissible readings only"
+              + (f", climbing from each of the design's {int(search['n_starts'])} best plausible readings at once "
+                 f"({_ends(search, alias)}); the best end is the fit"
+                 if int(search.get("n_starts", 1) or 1) > 1 else "")
+              + f". From {alias(search['start_id'])} "
               f"(distance {_num(search['start_distance'])}) it ran {int(search['rounds'])} round(s) (at most "
               f"{int(search['max_rounds'])}), scored {int(search['n_evaluated'])} readings and ended at "
               f"{alias(best)} (distance {_num(search['best_distance'])}; the default "
@@ -168,7 +178,7 @@ def page_lines(tables: Mapping[str, pd.DataFrame], *, n_axes: int, robust_fracti
               + ("no admissible reading: every candidate contradicts the text or is refuted, so there is no "
                  "fit." if not found(search) else
                  "a round without a move, a reading no single-axis change improves (not necessarily the global "
-                 "best)." if bool(search["converged"]) else
+                 "best; every climb ended so)." if bool(search["converged"]) else
                  "the round limit, with a move in every round: a single-axis change may still improve it.")
               + " Held out one experiment at a time (fit on the others, scored on it):", ""]
     if len(held):

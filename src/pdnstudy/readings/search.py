@@ -160,6 +160,18 @@ def search_frontier(space: dict, start: Mapping[str, int], audits: Mapping[str, 
     return [], {**res, "evaluated": evaluated}
 
 
+def ranked_readings(audits: Mapping[str, pd.DataFrame], readings: Mapping[str, Mapping[str, int]] | None = None,
+                    score_fn: ReadingScore = count_score) -> list[str]:
+    """The ids of the audited readings, the highest ``score_fn`` first (ties in ``audits`` order): the
+    search's starts (:func:`best_reading` is the first)."""
+    if not audits:
+        raise ReadingsError("no audits to choose from")
+    readings = readings or {}
+    order = list(audits)
+    scores = {rid: score_fn(rid, readings.get(rid, {}), audits[rid]) for rid in order}
+    return sorted(order, key=lambda rid: (-scores[rid], order.index(rid)))
+
+
 def best_reading(audits: Mapping[str, pd.DataFrame], readings: Mapping[str, Mapping[str, int]] | None = None,
                  score_fn: ReadingScore = count_score) -> str:
     """The id of the audited reading with the highest ``score_fn`` (the first, in ``audits`` order,
