@@ -6,7 +6,7 @@ Run on demand (not collected by pytest), after a run of the default config:
         [--configfile config/default_only.yaml]
 
 Workload: the default run's Monte Carlo trial table (``results/montecarlo/<key>/trials.csv``, the
-key of the default variant), its statistics recomputed by ``pdnstudy.analysis.analyze`` with
+key of the default variant), its statistics recomputed by ``pdnstudy.stats.analysis.analyze`` with
 ``--seeds`` different seeds (the config's seed, then seed + 1, ...) and ``--resamples`` bootstrap
 resamples; every other table is the run's own. For each seed the whole audit
 (``data/claims.yaml``) is run; a claim whose verdict is not the same under every seed sits within
@@ -28,12 +28,12 @@ import time
 from collections import Counter
 from pathlib import Path
 
-from pdnstudy.analysis import analyze
 from pdnstudy.audit import load_claims, run_audit
 from pdnstudy.config import variant_config
 from pdnstudy.io import read_csv
-from pdnstudy.pipeline.keys import stage_keys
-from pdnstudy.pipeline.layout import audit_table_paths
+from pdnstudy.stats.analysis import analyze
+from pdnstudy_workflow.keys import stage_keys
+from pdnstudy_workflow.layout import audit_table_paths
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -46,7 +46,7 @@ def main() -> None:
     ap.add_argument("--without-error-rule", action="store_true",
                     help="drop montecarlo_summary.n_resamples, so the 'within bootstrap error' rule is off")
     args = ap.parse_args()
-    from pdnstudy.cli import _load_config
+    from pdnstudy_workflow.cli import _load_config
 
     cfg = _load_config(ROOT / "config/config.yaml", args.configfile)
     keys = stage_keys(variant_config(cfg, "default"))

@@ -13,7 +13,7 @@ design (its first stage and its sample, ``results/readings/<key>/sample.json``) 
 ran (``results/readings/<key>/search/step*.json``).
 ``reused_stage_fraction`` is 1 − (stage jobs the reading space adds) / (readings × stages): the share
 of the readings' (reading, stage) pairs that no job of their own serves, counted from the keys
-(``pdnstudy.readings.jobs``) of every reading run. The marginal cost per reading is
+(``pdnstudy_workflow.readings``) of every reading run. The marginal cost per reading is
 (wall_s − default_wall_s) / (readings − 1).
 
 Per stage (rule), for each run: the jobs Snakemake finished (its log) and the seconds their bodies took
@@ -46,9 +46,9 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
 from pdnstudy.config import load_config  # noqa: E402
-from pdnstudy.pipeline.keys import stage_records  # noqa: E402
 from pdnstudy.readings import reading_config  # noqa: E402
-from pdnstudy.readings.jobs import added_stage_keys, design_rows, load_space, reused_stage_fraction  # noqa: E402
+from pdnstudy_workflow.keys import stage_records  # noqa: E402
+from pdnstudy_workflow.readings import added_stage_keys, design_rows, load_space, reused_stage_fraction  # noqa: E402
 
 ITEMS = ("Snakefile", "profiles", "workflow", "config", "data", "src", ".test", ".gitignore")
 
@@ -83,7 +83,7 @@ _FINISHED = re.compile(r"Finished jobid: \d+ \(Rule: (\w+)\)")
 
 
 def _body_s(log: Path) -> float | None:
-    """Seconds from a job log's first to its last time-stamped line (``pdnstudy.pipeline.stages.job.job_log``)."""
+    """Seconds from a job log's first to its last time-stamped line (``pdnstudy_workflow.job.job_log``)."""
     stamps = [m.group(1) for line in log.read_text(errors="replace").splitlines() if (m := _STAMP.match(line))]
     if not stamps:
         return None

@@ -59,9 +59,9 @@ import numpy as np
 import yaml
 from scipy.integrate import solve_ivp
 
-from pdnstudy import model as M
-from pdnstudy import simulate as S
 from pdnstudy.config import nominal_coefficients
+from pdnstudy.dynamics import model as M
+from pdnstudy.dynamics import simulate as S
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIG = REPO / "config" / "config.yaml"
@@ -298,7 +298,7 @@ def identical(a: S.SimResult, b: S.SimResult) -> bool:
 
 
 def bench_speedups(repeats: int, quick: bool) -> dict:
-    print(f"old (tests/reference_simulate.py) vs new (pdnstudy.simulate), best of {repeats}, interleaved")
+    print(f"old (tests/reference_simulate.py) vs new (pdnstudy.dynamics.simulate), best of {repeats}, interleaved")
     print(f"{'case':<14}{'N':>6}{'samples':>9}{'old [s]':>10}{'new [s]':>10}{'speedup':>9}  identical")
     speedups = {}
     for name, kw in stage_cases(quick).items():
@@ -349,8 +349,8 @@ def throughput() -> None:
           f"truncated-normal plants (sd {REL_SD:.0%}, bound ±{REL_BOUND:.0%}), RK4 x1, record=False")
     print(f"{'method':<44}{'N':>6}{'time [s]':>11}{'traj-steps/s':>15}{'vs solve_ivp':>14}")
     rows = [
-        ("pdnstudy.simulate (best of 3)", 600, best600, sps600),
-        ("pdnstudy.simulate (best of 3)", 6000, best6000, sps6000),
+        ("pdnstudy.dynamics.simulate (best of 3)", 600, best600, sps600),
+        ("pdnstudy.dynamics.simulate (best of 3)", 6000, best6000, sps6000),
         ("solve_ivp RK45 per sample (best of 3)", N_SOLVE_IVP, t_ivp, sps_ivp),
     ]
     if numba_row is not None:

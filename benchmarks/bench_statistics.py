@@ -1,4 +1,4 @@
-"""Speed of the statistics stage (``pdnstudy.analysis.analyze``) against the implementation it replaced.
+"""Speed of the statistics stage (``pdnstudy.stats.analysis.analyze``) against the implementation it replaced.
 
 Run on demand (not collected by pytest):
 
@@ -38,11 +38,20 @@ import pandas as pd
 import yaml
 from scipy import stats as _st
 
-from pdnstudy import stats as st
-from pdnstudy.analysis import ALIAS, METRICS, PAIRS, STATS_STREAM, analyze, metric_values, scenario_rows, scenarios
-from pdnstudy.controllers import CONTROLLERS
+from pdnstudy.dynamics.controllers import CONTROLLERS
 from pdnstudy.io import write_csv
-from pdnstudy.stats import BOOTSTRAP_BATCH_VALUES, _clean
+from pdnstudy.stats import tests as st
+from pdnstudy.stats.analysis import (
+    ALIAS,
+    METRICS,
+    PAIRS,
+    STATS_STREAM,
+    analyze,
+    metric_values,
+    scenario_rows,
+    scenarios,
+)
+from pdnstudy.stats.bootstrap import BOOTSTRAP_BATCH_VALUES, drop_nan
 
 CONFIG = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
 _CFG = yaml.safe_load(CONFIG.read_text())
@@ -108,7 +117,7 @@ def baseline_bootstrap_median_ci(x, *, level: float = 0.95, n_resamples: int = 2
     """
     if method not in ("percentile", "BCa"):
         raise ValueError(f"method must be 'percentile' or 'BCa', got {method!r}")
-    a = _clean(x)
+    a = drop_nan(x)
     if a.size == 0:
         raise ValueError("empty sample")
     med = float(np.median(a))

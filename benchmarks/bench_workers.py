@@ -1,4 +1,4 @@
-"""Stage bodies in worker processes against bodies in Snakemake's job threads (pdnstudy.pipeline.stages.workers).
+"""Stage bodies in worker processes against bodies in Snakemake's job threads (pdnstudy_workflow.workers).
 
 Run on demand (not collected by pytest), from the repository root:
 

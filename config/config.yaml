@@ -102,7 +102,7 @@ statistics:
   bootstrap_resamples: 2000
   ci_method: percentile           # percentile | BCa
 
-definitions:                      # which measured definition the audit reads (pdnstudy.metric_bank; docs/reading_space.md)
+definitions:                      # which measured definition the audit reads (pdnstudy.dynamics.metric_bank; docs/reading_space.md)
   settling: last_exit             # last_exit (band of the initial error) | stepinfo | stepinfo_peak (MATLAB's)
   e_final: abs_at_T               # abs_at_T |q~(T)| | signed_at_T | final_window (mean |q~| over the last final_window_s) |
                                   # at_settling (|q~| at the joint's settling time)

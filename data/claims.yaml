@@ -21,7 +21,7 @@
 #
 # The verdict rules (families mc / mc_bound / deterministic, limits, rankings by paired evidence,
 # censoring, margins and their reasons) are stated once, in docs/verdict_rules.md, and
-# implemented in src/pdnstudy/verdicts.py. No claim carries its own tolerance; a value rule says
+# implemented in src/pdnstudy/audit/verdicts.py. No claim carries its own tolerance; a value rule says
 # only which family it belongs to and, where the paper states them, its own CI (paper_ci), an
 # interval ("about -20 to -25": half_width) or the reference of a "% of" number (reference).
 

@@ -2,7 +2,7 @@
 reviewer would: the first view's screenshot, the screenshot after clicking an entry of the page, and the
 messages the page's JavaScript wrote to the console.
 
-Used by tests/test_report_html.py on Snakemake's HTML report. Without Chromium the tests skip with the
+Used by tests/workflow/test_report_html.py on Snakemake's HTML report. Without Chromium the tests skip with the
 reason, except under ``CI=true``, where a missing browser is an error (CI installs it: ``.ci/run``).
 """
 

@@ -77,8 +77,8 @@ def run_config(*extra: Path) -> dict:
 def stage_file(stage: str, name: str, *extra: Path, variant: str = "default") -> str:
     """Where the .test run (with ``extra`` config files) keeps a stage's file, e.g. ("rbf", "network")."""
     from pdnstudy.config import variant_config
-    from pdnstudy.pipeline.keys import stage_keys
-    from pdnstudy.pipeline.layout import stage_path
+    from pdnstudy_workflow.keys import stage_keys
+    from pdnstudy_workflow.layout import stage_path
 
     return stage_path(stage, stage_keys(variant_config(run_config(*extra), variant))[stage], name)
 

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from pdnstudy import verdicts as V
+from pdnstudy.audit import verdicts as V
 from pdnstudy.audit.claims import _columns, _paper_interval, _paper_p
 from pdnstudy.audit.evaluators import _all_names, _friedman_row, _stated_pairs
 from pdnstudy.audit.lookup import _mask, _sample_period

@@ -1,6 +1,6 @@
-"""Shared helpers of the reading-space tests (tests/test_readings.py, tests/test_reading_fit.py,
-tests/test_report.py): toy spaces in the version-2 format (every value says what the text does with
-it) and synthetic audits."""
+"""Shared helpers of the reading-space tests (tests/science/readings/test_readings.py,
+tests/science/readings/test_fit.py, tests/science/report/test_pages.py): toy spaces in the version-2 format (every
+value says what the text does with it) and synthetic audits."""
 
 from pathlib import Path
 

@@ -1,11 +1,11 @@
 """FROZEN REFERENCE: the simulator loop as it was before the speed-up (commit bf4905d).
 
-Not used by the library. ``tests/test_simulate.py`` (bit-identity tests) and
+Not used by the library. ``tests/science/dynamics/test_simulate.py`` (bit-identity tests) and
 ``benchmarks/bench_simulator.py`` (old vs new timing) run it as the oracle that
-``pdnstudy.simulate.simulate`` must reproduce bit for bit. Everything its loop
+``pdnstudy.dynamics.simulate.simulate`` must reproduce bit for bit. Everything its loop
 computes with is copied here (the plant's right-hand side, the gravity
 compensation, the torque laws and the streaming metrics), so a later change to
-``pdnstudy.model``, ``controllers`` or ``metrics`` cannot move the oracle; only the
+``pdnstudy.dynamics.model``, ``controllers`` or ``metrics`` cannot move the oracle; only the
 argument checks' data types (``Schedule``, ``SimResult``) are shared. Do not edit
 or "optimize" this file.
 """
@@ -17,7 +17,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from pdnstudy.simulate import Schedule, SimResult, SimulationDiverged
+from pdnstudy.dynamics.simulate import Schedule, SimResult, SimulationDiverged
 
 LAWS = ("pd", "tanh")
 RAD2DEG = 180.0 / math.pi
@@ -166,7 +166,7 @@ def reference_simulate(
     settling_min_step_deg: float = 1.0,
     band_groups: int | None = None,
 ) -> SimResult:
-    """``pdnstudy.simulate.simulate`` as of commit bf4905d (frozen)."""
+    """``pdnstudy.dynamics.simulate.simulate`` as of commit bf4905d (frozen)."""
     h = float(sample_period_s)
     n_samples = int(round(t_end_s / h))
     if n_samples < 1 or abs(n_samples * h - t_end_s) > 1e-9 * max(1.0, t_end_s):

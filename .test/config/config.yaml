@@ -106,7 +106,7 @@ statistics:
   bootstrap_resamples: 200
   ci_method: percentile
 
-definitions:                      # which measured definition the audit reads (pdnstudy.metric_bank; docs/reading_space.md)
+definitions:                      # which measured definition the audit reads (pdnstudy.dynamics.metric_bank; docs/reading_space.md)
   settling: last_exit             # last_exit (band of the initial error) | stepinfo | stepinfo_peak (MATLAB's)
   e_final: abs_at_T               # abs_at_T |q~(T)| | signed_at_T | final_window (mean |q~| over the last final_window_s)
   torque_instant: first_sample

@@ -20,7 +20,7 @@ from importlib.resources import files
 
 import numpy as np
 
-from .config import ConfigError, load_yaml, variant_config
+from pdnstudy.config import ConfigError, load_yaml, variant_config
 
 
 def load_schema() -> dict:
@@ -86,8 +86,8 @@ def semantic_errors(cfg: dict, overrides: dict | None = None) -> list[str]:
     ``overrides``: for a variant, its partial config; a variant that sets the regulation or the
     Monte Carlo set-points itself may make them differ (the ``mc1_*`` claims then do not apply).
     """
-    from .rbf import max_offdiag_activation, sigma_rule11
-    from .workspace import workspace_points
+    from pdnstudy.method.rbf import max_offdiag_activation, sigma_rule11
+    from pdnstudy.method.workspace import workspace_points
 
     errs = []
     ws = cfg["workspace"]
@@ -176,7 +176,7 @@ def _training_hull(ws_and_l_m: str) -> np.ndarray:
     (any layout: ``ws_and_l_m`` is the JSON of ``[workspace section, plant.l_m, seed]``)."""
     from scipy.spatial import ConvexHull
 
-    from .workspace import workspace_points
+    from pdnstudy.method.workspace import workspace_points
 
     ws, l_m, seed = json.loads(ws_and_l_m)
     pts = workspace_points({"workspace": ws, "plant": {"l_m": l_m}, "seed": seed})
@@ -193,8 +193,8 @@ def _inside_training_hull(ws_and_l_m: str, point: tuple) -> bool:
 @lru_cache(maxsize=64)
 def _owl_error(tracking_and_l_m: str) -> str:
     """Why the owl of a tracking section leaves the workspace, or "" (cached by value)."""
-    from .model import inverse_kinematics
-    from .owl import owl_outline
+    from pdnstudy.dynamics.model import inverse_kinematics
+    from pdnstudy.method.owl import owl_outline
 
     tr, l_m = json.loads(tracking_and_l_m)
     try:

@@ -1,7 +1,7 @@
 """Configuration: schema and semantic checks, variants, and objects built from config.
 
 The checks of a config (schema and semantics) live in ``pdnstudy.checks``;
-stage keys in ``pdnstudy.pipeline.keys``. Sensitivity variants (``sensitivity.variants``)
+stage keys in ``pdnstudy_workflow.keys``. Sensitivity variants (``sensitivity.variants``)
 are partial configs merged over the default; ``variant_config`` builds them.
 """
 
@@ -13,7 +13,7 @@ import json
 
 import numpy as np
 
-from .model import Coefficients, PhysicalParams
+from pdnstudy.dynamics.model import Coefficients, PhysicalParams
 
 DEFAULT_VARIANT = "default"
 

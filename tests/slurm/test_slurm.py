@@ -2,7 +2,7 @@
 
 One run of the ``.test`` config through ``workflow/profiles/slurm`` (up to the ``tables`` rule: the paper's
 tables and the claims audit, every stage rule on the way; the reading space adds more jobs of the same rules,
-which the cluster-generic test in tests/test_pipeline.py runs, and would take this run past its time limit
+which the cluster-generic test in tests/workflow/test_pipeline.py runs, and would take this run past its time limit
 at ~30 s per sbatch job on a one-node test cluster) is made once and read by several tests:
 its tables must be byte-identical to a local run's of the same targets; the resources of its jobs, as
 ``scontrol show job`` reports them, must be the ones the profile and the command line declare; and one of
@@ -34,7 +34,7 @@ HERE = Path(__file__).resolve().parent
 SLURM_PROFILE = "workflow/profiles/slurm"
 TARGETS = ("tables",)
 REPORT_CSVS = (f"{TEST_REPORTS}/tables/*.csv", f"{TEST_REPORTS}/claims_audit.csv")
-# Bundles of the many tiny jobs (as tests/test_pipeline.py's cluster run; docs/cluster.md shows --groups).
+# Bundles of the many tiny jobs (as tests/workflow/test_pipeline.py's cluster run; docs/cluster.md shows --groups).
 # statistics and montecarlo_gather stay single jobs: their profile resources are checked on them. A group
 # job asks for the threads of all its parallel parts; --cores caps that at what one node has (else a group
 # wider than the node waits in the queue forever, Reason=PartitionConfig).

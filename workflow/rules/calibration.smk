@@ -1,4 +1,4 @@
-# Section 4.1 in two stages (pdnstudy.calibration_sweep): the sweep simulates every candidate gain at every
+# Section 4.1 in two stages (pdnstudy.method.calibration_sweep): the sweep simulates every candidate gain at every
 # workspace point (keyed by what changes a trajectory); the calibration chooses among them (objective,
 # criteria, settling definition) without simulating, so readings that differ only there share one sweep.
 

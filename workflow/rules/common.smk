@@ -1,17 +1,17 @@
 # Shared helpers of the rules: stage keys of every variant, library inputs, config snapshots.
-# Every stage writes under results/<stage>/<key>/ (pdnstudy.pipeline.keys); a rule's {key} wildcard picks the
+# Every stage writes under results/<stage>/<key>/ (pdnstudy_workflow.keys); a rule's {key} wildcard picks the
 # record (config entries read + input keys) from BY_KEY, so one job serves every variant with that key.
 import functools
 import json
 
 from pdnstudy.config import config_hash, load_yaml, sections
-from pdnstudy.pipeline.deps import script_deps
-from pdnstudy.figures import FIGURE_NAMES, FIGURE_STAGE, FIGURES
-from pdnstudy.pipeline.keys import select, variant_records
-from pdnstudy.pipeline.layout import audit_table_paths, chunk_path, stage_path, table_paths
-from pdnstudy.pipeline.registry import STAGES, chunk_count
-from pdnstudy.readings.jobs import READING_PREFIX
-from pdnstudy.report import PAGES as REPORT_PAGES
+from pdnstudy_workflow.deps import script_deps
+from pdnstudy.plots.figures import FIGURE_NAMES, FIGURE_STAGE, FIGURES
+from pdnstudy_workflow.keys import select, variant_records
+from pdnstudy_workflow.layout import audit_table_paths, chunk_path, stage_path, table_paths
+from pdnstudy_workflow.registry import STAGES, chunk_count
+from pdnstudy_workflow.readings import READING_PREFIX
+from pdnstudy.report.pages import PAGES as REPORT_PAGES
 
 RECORDS = variant_records(config)  # {variant: {stage: record}}
 VARIANTS = list(RECORDS)
@@ -34,7 +34,7 @@ READINGS_ON = bool(config["readings"]["run"])
 if READINGS_ON:
     from pdnstudy.checks import load_schema as _load_schema
     from pdnstudy.readings import validate_readings
-    from pdnstudy.readings.jobs import design_key, design_rows, load_space, reading_records
+    from pdnstudy_workflow.readings import design_key, design_rows, load_space, reading_records
 
     _schema = _load_schema()
     READING_SPACE_FILE = "data/readings.yaml"
@@ -57,7 +57,7 @@ else:  # the rules of workflow/rules/readings.smk exist but no target asks for t
 REPORTS = config["reports_dir"]
 CONFIG_HASH = config_hash(config)
 try:  # a bad PDNSTUDY_WORKERS stops the run here, before any job (each job reads it again)
-    from pdnstudy.pipeline.stages.workers import worker_count as _worker_count
+    from pdnstudy_workflow.workers import worker_count as _worker_count
 
     _worker_count(1, False)  # the variable's value alone (--report, --unlock, a cluster run: no cores to read here)
 except ValueError as _exc:
@@ -71,7 +71,7 @@ wildcard_constraints:
 
 
 def lib(script):
-    """Library files the script imports, transitively (pdnstudy.pipeline.deps): editing one reruns the rule."""
+    """Library files the script imports, transitively (pdnstudy_workflow.deps): editing one reruns the rule."""
     return script_deps(f"workflow/scripts/{script}.py", root=ROOT)
 
 
@@ -119,13 +119,13 @@ def write_variant_table():
 
 
 def sweep_chunks(wildcards):
-    """The sweep's chunk files (pdnstudy.pipeline.registry: the count and the pattern)."""
+    """The sweep's chunk files (pdnstudy_workflow.registry: the count and the pattern)."""
     n = chunk_count("calibration_sweep", BY_KEY["calibration_sweep"][wildcards.key]["config"])
     return [chunk_path("calibration_sweep", wildcards.key, chunk=c) for c in range(n)]
 
 
 def mc_chunk_files(wildcards):
-    """The Monte Carlo's chunk files, every set-point's (pdnstudy.pipeline.registry: the count and the pattern)."""
+    """The Monte Carlo's chunk files, every set-point's (pdnstudy_workflow.registry: the count and the pattern)."""
     cfg = BY_KEY["montecarlo"][wildcards.key]["config"]
     n = chunk_count("montecarlo", cfg)
     return [chunk_path("montecarlo", wildcards.key, sp=sp, chunk=c)
@@ -137,9 +137,9 @@ def audit_tables(wildcards):
     return audit_table_paths(BY_KEY["audit"][wildcards.key]["inputs"])
 
 
-# --- figures (the registry pdnstudy.figures says what each one reads; the files are named here) ---
+# --- figures (the registry pdnstudy.plots.figures says what each one reads; the files are named here) ---
 
-# The files behind each input name of the figure registry (pdnstudy.figures.INPUT_KINDS): the default's.
+# The files behind each input name of the figure registry (pdnstudy.plots.figures.INPUT_KINDS): the default's.
 FIGURE_INPUT_PATHS = {
     "points": default_file("workspace", "points"),
     "network": default_file("rbf", "network"),
@@ -190,31 +190,31 @@ def _audit_for_labels():
 
 def figure_report_labels(wildcards):
     """The figure's labels in the HTML report: its headline claim, the paper's number and ours, its
-    claims' verdicts (pdnstudy.report.figure_labels), read from the claims audit when the report is built."""
-    from pdnstudy.report import figure_labels
+    claims' verdicts (pdnstudy.report.pages.figure_labels), read from the claims audit when the report is built."""
+    from pdnstudy.report.pages import figure_labels
 
     return figure_labels(_audit_for_labels(), wildcards.figure)
 
 
-# --- the keyed stage jobs: the stage function pdnstudy.pipeline.stages.<name>.run, called from the run block ---
+# --- the keyed stage jobs: the stage function pdnstudy_workflow.stages.<name>.run, called from the run block ---
 
-STAGE_LIB_ROOT = "src/pdnstudy/pipeline/stages"
+STAGE_LIB_ROOT = "src/pdnstudy_workflow/stages"
 
 
 def stage_lib(name):
-    """The code a stage job runs: its module pdnstudy.pipeline.stages.<name>, the job runner, and the library files
-    they import (pdnstudy.pipeline.deps, transitively): editing one reruns the rule."""
-    files = [f"{STAGE_LIB_ROOT}/{name}.py", f"{STAGE_LIB_ROOT}/job.py", f"{STAGE_LIB_ROOT}/__init__.py",
-             "src/pdnstudy/pipeline/__init__.py"]
+    """The code a stage job runs: its module pdnstudy_workflow.stages.<name>, the job runner, and the library files
+    they import (pdnstudy_workflow.deps, transitively): editing one reruns the rule."""
+    files = [f"{STAGE_LIB_ROOT}/{name}.py", "src/pdnstudy_workflow/job.py", f"{STAGE_LIB_ROOT}/__init__.py",
+             "src/pdnstudy_workflow/__init__.py"]
     deps = {d for f in files[:2] for d in script_deps(f, root=ROOT)}
     return sorted(deps | set(files))
 
 
 def run_stage(name, input, output, params, wildcards, log, rule):
-    """A `run:` block's job: pdnstudy.pipeline.stages.<name>.run, in one of `--cores` warm worker processes when
+    """A `run:` block's job: pdnstudy_workflow.stages.<name>.run, in one of `--cores` warm worker processes when
     this is a local run on more than one core (a thread of Snakemake's otherwise: cluster jobs, --cores 1),
-    its log for its duration, its failure in one line (pdnstudy.pipeline.stages.workers.run_stage)."""
-    from pdnstudy.pipeline.stages.workers import run_stage as run, worker_count
+    its log for its duration, its failure in one line (pdnstudy_workflow.workers.run_stage)."""
+    from pdnstudy_workflow.workers import run_stage as run, worker_count
 
     workers = worker_count(workflow.cores, workflow.is_main_process and workflow.local_exec)
     run(name, input, output, params, wildcards, log, rule, workers)

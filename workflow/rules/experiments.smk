@@ -1,5 +1,5 @@
 # The experiments of Section 4 on the fitted network: one job per key (shared by the variants with that key).
-# Each job runs its stage function (pdnstudy.pipeline.stages.<rule>) in this process (run_stage, common.smk).
+# Each job runs its stage function (pdnstudy_workflow.stages.<rule>) in this process (run_stage, common.smk).
 
 
 rule regulation:

@@ -3,7 +3,7 @@
 from pdnstudy.readings.page import PAGE_TABLES  # the reading-space tables the report pages read
 
 TABLE_SOURCES = {
-    **table_paths(KEY),  # the default's result tables (pdnstudy.pipeline.registry.TABLES, in the report's order)
+    **table_paths(KEY),  # the default's result tables (pdnstudy_workflow.registry.TABLES, in the report's order)
     "table2_literature": "data/table2_literature.csv",
     "sensitivity": f"results/sensitivity/{SENSITIVITY_KEY}/sensitivity.csv",
 }
@@ -68,7 +68,7 @@ rule report_readme:
         cfg=snapshot(),
         lib=lib("report_readme"),
     output:
-        # in the order of pdnstudy.report.PAGES: the headline, then the detail pages
+        # in the order of pdnstudy.report.pages.PAGES: the headline, then the detail pages
         **{page.removesuffix(".md").lower(): f"{REPORTS}/{page}" for page in REPORT_PAGES},
     params:
         figures=FIGURE_NAMES,

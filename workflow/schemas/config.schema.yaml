@@ -159,7 +159,7 @@ properties:
       continuous:
         type: object
         additionalProperties: false
-        description: "the variable-step solver reading the regulation's torques in continuous time (pdnstudy.continuous)"
+        description: "the variable-step solver reading the regulation's torques in continuous time (pdnstudy.dynamics.continuous)"
         required: [method, rtol, atol]
         properties:
           method: {enum: [RK45, RK23, DOP853, LSODA, BDF, Radau]}
@@ -221,7 +221,7 @@ properties:
   definitions:
     type: object
     additionalProperties: false
-    description: "which definition of a metric the audit reads (pdnstudy.metric_bank.DEFINITIONS)"
+    description: "which definition of a metric the audit reads (pdnstudy.dynamics.metric_bank.DEFINITIONS)"
     required: [settling, e_final, torque_instant, regulation_L2, tracking_L2, tracking_error, energy, ranking, pooled, percent_of,
                calibrated]
     properties:

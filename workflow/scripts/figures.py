@@ -1,7 +1,7 @@
 """Stage `figure`: one figure of the registry (the paper's, or a summary of the audit),
 ``reports/figures/{figure}.png`` and ``.pdf``.
 
-The registry ``pdnstudy.figures`` names each figure's inputs (read here by their kind), its config
+The registry ``pdnstudy.plots.figures`` names each figure's inputs (read here by their kind), its config
 entries (a config snapshot, ``input.cfg``) and the ``pdnstudy.plots`` function that draws it; paper values are only
 drawn as markers beside ours.
 """
@@ -13,12 +13,12 @@ import numpy as np
 
 from pdnstudy import plots
 from pdnstudy.audit import load_claims
-from pdnstudy.figures import FIGURES, INPUT_KINDS
+from pdnstudy.dynamics.simulate import SimResult
 from pdnstudy.io import read_csv
-from pdnstudy.pipeline.stages.job import run_script
-from pdnstudy.pipeline.verify import check_inputs, stage_keys_of
-from pdnstudy.rbf import GainNetwork
-from pdnstudy.simulate import SimResult
+from pdnstudy.method.rbf import GainNetwork
+from pdnstudy.plots.figures import FIGURES, INPUT_KINDS
+from pdnstudy_workflow.job import run_script
+from pdnstudy_workflow.verify import check_inputs, stage_keys_of
 
 
 def read_arrays(path):

@@ -3,10 +3,10 @@ import json
 from pathlib import Path
 
 from pdnstudy.audit import audit_markdown
+from pdnstudy.experiments.tables import MONTECARLO_SUMMARY_COLUMNS, REGULATION_COLUMNS, TRACKING_COLUMNS, table1
 from pdnstudy.io import markdown_table, read_csv, write_csv, write_text
-from pdnstudy.pipeline.stages.job import run_script
-from pdnstudy.pipeline.verify import check_inputs
-from pdnstudy.tables import MONTECARLO_SUMMARY_COLUMNS, REGULATION_COLUMNS, TRACKING_COLUMNS, table1
+from pdnstudy_workflow.job import run_script
+from pdnstudy_workflow.verify import check_inputs
 
 
 def main(sm, log):

@@ -16,10 +16,10 @@ import pandas as pd
 
 from pdnstudy import readings as R
 from pdnstudy.io import write_csv
-from pdnstudy.pipeline.stages.job import run_script
 from pdnstudy.plots.output import save
 from pdnstudy.plots.readings import axis_effects, specification_curve
-from pdnstudy.readings.jobs import load_space, read_row_audits
+from pdnstudy_workflow.job import run_script
+from pdnstudy_workflow.readings import load_space, read_row_audits
 
 
 def main(sm, log):

@@ -1,12 +1,12 @@
-"""Stage `readings_sample`: the design's second stage (``pdnstudy.readings.jobs.sample_plan``): the balanced
+"""Stage `readings_sample`: the design's second stage (``pdnstudy_workflow.readings.sample_plan``): the balanced
 sample of the plausible readings, without the values that the first stage's audits refute one at a time."""
 import json
 from pathlib import Path
 
 from pdnstudy.checks import load_schema
 from pdnstudy.io import write_json
-from pdnstudy.pipeline.stages.job import run_script
-from pdnstudy.readings.jobs import load_space, read_row_audits, sample_plan, without_variants
+from pdnstudy_workflow.job import run_script
+from pdnstudy_workflow.readings import load_space, read_row_audits, sample_plan, without_variants
 
 
 def main(sm, log):

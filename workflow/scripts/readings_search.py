@@ -1,11 +1,11 @@
 """Stage `readings_search_step`: one step of the search for the best-fitting reading
-(``pdnstudy.readings.jobs.search_step``): the readings it needs next, or its result."""
+(``pdnstudy_workflow.readings.search_step``): the readings it needs next, or its result."""
 import json
 from pathlib import Path
 
 from pdnstudy.io import write_json
-from pdnstudy.pipeline.stages.job import run_script
-from pdnstudy.readings.jobs import load_space, read_row_audits, search_step, without_variants
+from pdnstudy_workflow.job import run_script
+from pdnstudy_workflow.readings import load_space, read_row_audits, search_step, without_variants
 
 
 def main(sm, log):

@@ -6,11 +6,11 @@ from pathlib import Path
 
 from pdnstudy import __version__
 from pdnstudy.config import config_hash
-from pdnstudy.engine_check import engine_check_line, read_engine_table
 from pdnstudy.io import read_csv, write_text
-from pdnstudy.pipeline.stages.job import run_script
 from pdnstudy.readings.page import PAGE_TABLES
-from pdnstudy.report import PAGES, render_pages, report_settings
+from pdnstudy.report.engines import engine_check_line, read_engine_table
+from pdnstudy.report.pages import PAGES, render_pages, report_settings
+from pdnstudy_workflow.job import run_script
 
 
 def main(sm, log):

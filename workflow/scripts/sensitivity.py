@@ -1,8 +1,8 @@
 """Stage `sensitivity`: which verdicts change under the alternative analysis choices."""
+from pdnstudy.audit.sensitivity import sensitivity_table
 from pdnstudy.io import read_csv, write_csv
-from pdnstudy.pipeline.stages.job import run_script
-from pdnstudy.pipeline.verify import check_inputs
-from pdnstudy.sensitivity import sensitivity_table
+from pdnstudy_workflow.job import run_script
+from pdnstudy_workflow.verify import check_inputs
 
 
 def main(sm, log):

@@ -1,16 +1,16 @@
 """Stage `calibration_sweep` (one chunk of workspace points): every candidate gain of Section 4.1 simulated.
 
 A script job (its own process: the sweep is the study's heaviest simulation, and processes run it on
-every core), logged by pdnstudy.pipeline.stages.job.run_script like every job."""
+every core), logged by pdnstudy_workflow.job.run_script like every job."""
 import time
 
 import numpy as np
 
-from pdnstudy.calibration import initial_states
-from pdnstudy.calibration_sweep import sweep, sweep_sim
 from pdnstudy.io import read_csv, write_npz
-from pdnstudy.pipeline.stages.job import run_script
-from pdnstudy.pipeline.verify import start_job
+from pdnstudy.method.calibration import initial_states
+from pdnstudy.method.calibration_sweep import sweep, sweep_sim
+from pdnstudy_workflow.job import run_script
+from pdnstudy_workflow.verify import start_job
 
 
 def main(sm, log):

@@ -4,7 +4,7 @@
 the reproduced tables (``name -> DataFrame``, columns as in :data:`TABLE_COLUMNS`);
 ``verdict_counts`` and ``audit_markdown`` summarise. Pure functions, no file paths. The paper's
 numbers are only compared against, never used to compute a reproduced value. The verdict rules
-themselves live in :mod:`pdnstudy.verdicts` and docs/verdict_rules.md.
+themselves live in :mod:`pdnstudy.audit.verdicts` and docs/verdict_rules.md.
 
 Every claim has a ``kind`` (what is being checked) and a ``check`` (how):
 
@@ -27,7 +27,7 @@ evaluator, loading), :mod:`.lookup` (the rows a claim reads, its printed numbers
 probes of the "every result claim can fail" tests are in ``tests/helpers_probes.py``.
 """
 
-from .claims import (
+from pdnstudy.audit.claims import (
     CHECKS,
     COLUMNS,
     CONTRACT_COLUMNS,
@@ -40,8 +40,8 @@ from .claims import (
     safe_eval,
     validate_claim,
 )
-from .evaluate import audit_claim, family_counts, family_table, run_audit, verdict_counts
-from .markdown import audit_markdown, counts_line, why_markdown
+from pdnstudy.audit.evaluate import audit_claim, family_counts, family_table, run_audit, verdict_counts
+from pdnstudy.audit.markdown import audit_markdown, counts_line, why_markdown
 
 __all__ = ["TABLE_COLUMNS", "CONTRACT_COLUMNS", "COLUMNS", "FAMILY_COLUMNS", "VERDICTS", "KIND_VERDICTS", "KINDS",
            "CHECKS", "safe_eval", "validate_claim", "load_claims", "audit_claim", "run_audit", "family_table",

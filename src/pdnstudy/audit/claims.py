@@ -10,8 +10,8 @@ import re
 from collections.abc import Mapping
 from typing import Any
 
-from .. import verdicts as V
-from ..config import load_yaml
+from pdnstudy.audit import verdicts as V
+from pdnstudy.config import load_yaml
 
 #: Tables the audit may read, with their columns (the pipeline checks its outputs against this).
 TABLE_COLUMNS: dict[str, tuple[str, ...]] = {name: tuple(cols.split()) for name, cols in {

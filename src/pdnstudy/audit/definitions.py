@@ -1,6 +1,6 @@
 """Which measured definition of a metric the claims read (config ``definitions``), and over which rows.
 
-The Monte Carlo measures every definition of ``pdnstudy.metric_bank`` in one pass and the statistics stage
+The Monte Carlo measures every definition of ``pdnstudy.dynamics.metric_bank`` in one pass and the statistics stage
 summarises them all; the regulation and tracking stages write theirs as extra columns. :func:`apply_definitions`
 gives the audit the tables as if the chosen definitions were the study's own: the statistics' rows under
 the canonical metric names, Holm's adjustment over the family they then form; the experiments' bank
@@ -14,8 +14,7 @@ from collections.abc import Mapping
 
 import pandas as pd
 
-from ..analysis import holm_over_family
-from ..metric_bank import (
+from pdnstudy.dynamics.metric_bank import (
     BANK_METRICS,
     CANONICAL,
     DEFINITIONS,
@@ -24,6 +23,7 @@ from ..metric_bank import (
     row_filters,
     table_substitutions,
 )
+from pdnstudy.stats.analysis import holm_over_family
 
 #: Every definition axis of config ``definitions`` and its values.
 AXES = {**{a: tuple(v) for a, v in DEFINITIONS.items()}, **TABLE_DEFINITIONS, "ranking": RANKING_DEFINITIONS}

@@ -9,10 +9,10 @@ from collections.abc import Mapping, Sequence
 
 import pandas as pd
 
-from .. import verdicts as V
-from .claims import COLUMNS, KIND_VERDICTS, VERDICTS, _NotCheckable, validate_claim
-from .evaluators import _EVAL, _SETUP
-from .lookup import _paper_text, _quantity_text, _rows
+from pdnstudy.audit import verdicts as V
+from pdnstudy.audit.claims import COLUMNS, KIND_VERDICTS, VERDICTS, _NotCheckable, validate_claim
+from pdnstudy.audit.evaluators import _EVAL, _SETUP
+from pdnstudy.audit.lookup import _paper_text, _quantity_text, _rows
 
 
 # ----------------------------------------------------------------- audit

@@ -1,5 +1,5 @@
 """One evaluator per check (value, bound, ranking, significance, formula): ``(ours, verdict, note)`` for a
-claim against the tables, by the rules of :mod:`pdnstudy.verdicts` (docs/verdict_rules.md)."""
+claim against the tables, by the rules of :mod:`pdnstudy.audit.verdicts` (docs/verdict_rules.md)."""
 
 from __future__ import annotations
 
@@ -10,9 +10,9 @@ from collections.abc import Mapping
 import numpy as np
 from scipy.stats import norm
 
-from .. import verdicts as V
-from .claims import _EPS, _OPS, _columns, _NotCheckable, _paper_interval, _paper_p, safe_eval
-from .lookup import _fmt, _mask, _rows, _sample_period, _sep, _where_text
+from pdnstudy.audit import verdicts as V
+from pdnstudy.audit.claims import _EPS, _OPS, _columns, _NotCheckable, _paper_interval, _paper_p, safe_eval
+from pdnstudy.audit.lookup import _fmt, _mask, _rows, _sample_period, _sep, _where_text
 
 
 # ----------------------------------------------------------------- evaluators: (ours, verdict, note)
@@ -114,7 +114,7 @@ def _stated_pairs(c) -> list[tuple[str, str]]:
 
 
 def _all_names(c) -> list[str]:
-    from ..controllers import CONTROLLERS  # the claims rank the study's controllers
+    from pdnstudy.dynamics.controllers import CONTROLLERS  # the claims rank the study's controllers
     return list(CONTROLLERS)
 
 

@@ -9,7 +9,7 @@ from typing import Any
 
 import pandas as pd
 
-from .claims import _columns, _is_num, _NotCheckable, _paper_number, _paper_p
+from pdnstudy.audit.claims import _columns, _is_num, _NotCheckable, _paper_number, _paper_p
 
 
 # ----------------------------------------------------------------- formatting

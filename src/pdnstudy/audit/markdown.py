@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pandas as pd
 
-from .. import verdicts as V
-from .claims import COLUMNS, KINDS
-from .evaluate import family_counts, verdict_counts
+from pdnstudy.audit import verdicts as V
+from pdnstudy.audit.claims import COLUMNS, KINDS
+from pdnstudy.audit.evaluate import family_counts, verdict_counts
 
 
 def counts_line(df: pd.DataFrame, kind: str, bold: bool = False) -> str:

@@ -5,7 +5,7 @@ One module per figure family: ``arm`` (Fig. 1a, 1b, 2), ``regulation`` (Fig. 3-4
 ``montecarlo`` (Fig. 5-6), ``disturbance`` (Fig. 7), ``tracking`` (Fig. 8), ``summary`` (the
 verdict dashboard, the forest plot), ``readings`` (the reading space's figures); shared
 defaults in ``style`` and ``panels``, writing in ``output``. What each registered figure is,
-shows and reads is in the registry ``pdnstudy.figures`` (the reading space's two figures are drawn by
+shows and reads is in the registry ``pdnstudy.plots.figures`` (the reading space's two figures are drawn by
 its own rule, ``readings_tables``).
 
 Conventions:
@@ -38,10 +38,10 @@ from importlib import import_module
 
 from matplotlib.figure import Figure
 
-from ..figures import FIGURES
-from .output import save, settle_layout
-from .panels import pct_bars
-from .style import (
+from pdnstudy.plots.figures import FIGURES
+from pdnstudy.plots.output import save, settle_layout
+from pdnstudy.plots.panels import pct_bars
+from pdnstudy.plots.style import (
     CONTROLLER_STYLE,
     DEG,
     HELDOUT_STYLE,
@@ -57,7 +57,7 @@ from .style import (
 )
 
 #: The figure functions, each imported from its family module on first use (PEP 562), so importing
-#: the package imports no family: a script's imports (``pdnstudy.pipeline.deps``) name the families it uses.
+#: the package imports no family: a script's imports (``pdnstudy_workflow.deps``) name the families it uses.
 _FAMILY_OF = {
     "fig01a_arm": "arm", "fig01b_workspace": "arm", "fig02_gains": "arm",
     "fig03_regulation": "regulation", "fig04_torques_speeds": "regulation",
@@ -83,7 +83,7 @@ __all__ = [
 def builder(name: str):
     """The function ``build_<name>(data, cfg)`` of the module the registry names for figure ``name``."""
     if name not in FIGURES:
-        raise ValueError(f"unknown figure {name!r}; the registry (pdnstudy.figures) has {list(FIGURES)}")
+        raise ValueError(f"unknown figure {name!r}; the registry (pdnstudy.plots.figures) has {list(FIGURES)}")
     return getattr(import_module(f"{__name__}.{FIGURES[name].module}"), f"build_{name}")
 
 

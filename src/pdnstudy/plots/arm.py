@@ -7,8 +7,8 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Arc, Circle, FancyArrowPatch, Patch, Rectangle
 
-from ..model import forward_kinematics
-from .style import DEG, HELDOUT_STYLE, TRAIN_STYLE, new_figure, num
+from pdnstudy.dynamics.model import forward_kinematics
+from pdnstudy.plots.style import DEG, HELDOUT_STYLE, TRAIN_STYLE, new_figure, num
 
 
 def _arc(ax, center, radius, a0_deg, a1_deg, color="0.15"):
@@ -190,7 +190,7 @@ def fig02_gains(net, q1_range, q2_range, centers_deg, floor, *, n=201,
     return fig
 
 
-# --- from the pipeline's loaded inputs (pdnstudy.figures names them) ---------------------------
+# --- from the pipeline's loaded inputs (pdnstudy.plots.figures names them) ---------------------------
 
 def build_fig01a_arm(data: dict, cfg: dict) -> Figure:
     """Fig. 1a at the regulation set-point."""

@@ -6,10 +6,10 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch, Rectangle
 
-from ..experiments import CONTROLLERS
-from ..figures import FIGURES, paper_range
-from .panels import check_series, controller_legend, empty_side, time_xlim, zoom_inset
-from .style import DEG, PAPER_GID, controller_style, new_figure, num, setpoint_mathtext
+from pdnstudy.experiments.runs import CONTROLLERS
+from pdnstudy.plots.figures import FIGURES, paper_range
+from pdnstudy.plots.panels import check_series, controller_legend, empty_side, time_xlim, zoom_inset
+from pdnstudy.plots.style import DEG, PAPER_GID, controller_style, new_figure, num, setpoint_mathtext
 
 
 def fig07_disturbance(t, err_deg, pulse_start, pulse_end, *, controllers=CONTROLLERS, pulse_label=None,
@@ -63,7 +63,7 @@ def fig07_disturbance(t, err_deg, pulse_start, pulse_end, *, controllers=CONTROL
     return fig
 
 
-# --- from the pipeline's loaded inputs (pdnstudy.figures names them) ---------------------------
+# --- from the pipeline's loaded inputs (pdnstudy.plots.figures names them) ---------------------------
 
 def build_fig07_disturbance(data: dict, cfg: dict) -> Figure:
     """Fig. 7 from the disturbance series, with the pulse of the config and the paper's q̃2 dip."""

@@ -9,10 +9,10 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from ..experiments import CONTROLLERS
-from ..figures import FIGURES, paper_values
-from .panels import check_series, empty_side, time_xlim, zoom_inset
-from .style import DEG, OURS_LABEL, PAPER_GID, controller_style, new_figure, setpoint_mathtext
+from pdnstudy.experiments.runs import CONTROLLERS
+from pdnstudy.plots.figures import FIGURES, paper_values
+from pdnstudy.plots.panels import check_series, empty_side, time_xlim, zoom_inset
+from pdnstudy.plots.style import DEG, OURS_LABEL, PAPER_GID, controller_style, new_figure, setpoint_mathtext
 
 log = logging.getLogger(__name__)
 
@@ -113,7 +113,7 @@ def fig06_boxplots(trials_df, paper_medians, *, controllers=CONTROLLERS, title=N
     return fig
 
 
-# --- from the pipeline's loaded inputs (pdnstudy.figures names them) ---------------------------
+# --- from the pipeline's loaded inputs (pdnstudy.plots.figures names them) ---------------------------
 
 def build_fig05_montecarlo_bands(data: dict, cfg: dict) -> Figure:
     """Fig. 5 at Monte Carlo set-point 0; the nominal curve is the regulation series over the MC horizon."""

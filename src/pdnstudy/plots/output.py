@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..io import atomic_path
+from pdnstudy.io import atomic_path
 
 
 def settle_layout(fig: Figure, max_iter: int = 6) -> Figure:

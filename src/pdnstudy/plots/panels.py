@@ -7,7 +7,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from .style import OURS_LABEL, PAPER_GID, PAPER_LABEL, controller_style
+from pdnstudy.plots.style import OURS_LABEL, PAPER_GID, PAPER_LABEL, controller_style
 
 
 def check_series(name, arr, n_t, controllers):

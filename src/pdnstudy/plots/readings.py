@@ -17,8 +17,8 @@ from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
-from ..readings import DEFAULT_READING_ID, RESULT_VERDICTS, VERDICT_RANK
-from .style import VERDICT_COLORS
+from pdnstudy.plots.style import VERDICT_COLORS
+from pdnstudy.readings import DEFAULT_READING_ID, RESULT_VERDICTS, VERDICT_RANK
 
 __all__ = ["VERDICT_COLORS", "axis_effects", "specification_curve"]
 

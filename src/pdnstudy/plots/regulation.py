@@ -6,10 +6,18 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from ..experiments import CONTROLLERS
-from ..figures import FIGURES, paper_values
-from .panels import bar_legend_handles, check_series, controller_legend, pct_bars, time_xlim
-from .style import CONTROLLER_STYLE, DEG, LIMIT_STYLE, PAPER_GID, controller_style, new_figure, setpoint_mathtext
+from pdnstudy.experiments.runs import CONTROLLERS
+from pdnstudy.plots.figures import FIGURES, paper_values
+from pdnstudy.plots.panels import bar_legend_handles, check_series, controller_legend, pct_bars, time_xlim
+from pdnstudy.plots.style import (
+    CONTROLLER_STYLE,
+    DEG,
+    LIMIT_STYLE,
+    PAPER_GID,
+    controller_style,
+    new_figure,
+    setpoint_mathtext,
+)
 
 
 def fig03_regulation(t, err_deg, table_df, paper_pct, *, setpoint_deg=None, controllers=CONTROLLERS) -> Figure:
@@ -87,7 +95,7 @@ def fig04_torques_speeds(t, tau, qdot_dps, tau_max, qdot_max, *, setpoint_deg=No
     return fig
 
 
-# --- from the pipeline's loaded inputs (pdnstudy.figures names them) ---------------------------
+# --- from the pipeline's loaded inputs (pdnstudy.plots.figures names them) ---------------------------
 
 def build_fig03_regulation(data: dict, cfg: dict) -> Figure:
     """Fig. 3 from the regulation series and table, the paper's L2 percentages beside ours."""

@@ -6,7 +6,7 @@
 * :func:`forest`: the paper's medians against ours with their 95 % CIs, one panel per metric.
 
 Pure functions over DataFrames returning ``Figure`` (object-oriented Matplotlib, no pyplot); the
-rows are built from the pipeline's tables by ``pdnstudy.summary``. Verdict colours: ``VERDICT_COLORS``.
+rows are built from the pipeline's tables by ``pdnstudy.report.summary``. Verdict colours: ``VERDICT_COLORS``.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import pandas as pd
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
-from .style import OURS_LABEL, PAPER_GID, PAPER_LABEL, VERDICT_COLORS, new_figure
+from pdnstudy.plots.style import OURS_LABEL, PAPER_GID, PAPER_LABEL, VERDICT_COLORS, new_figure
 
 DASHBOARD_COLUMNS = ("experiment", "family", "verdict", "cause", "share_admissible", "seed_stability")
 FOREST_COLUMNS = ("panel", "label", "paper", "paper_low", "paper_high", "ours", "ours_low", "ours_high", "verdict")
@@ -147,7 +147,7 @@ def _interval(ax, y, value, low, high, color, marker, gid=None):
 
 def build_dashboard_verdicts(data: dict, cfg: dict) -> Figure:
     """The dashboard from the claims audit and, when the reading space ran, its claim robustness."""
-    from ..summary import dashboard_families
+    from pdnstudy.report.summary import dashboard_families
 
     families = dashboard_families(data["audit"], data.get("claim_robustness"), data.get("seed_replicates"))
     return verdict_dashboard(families, share_of=families.attrs["share_of"])
@@ -155,7 +155,7 @@ def build_dashboard_verdicts(data: dict, cfg: dict) -> Figure:
 
 def build_forest_montecarlo_medians(data: dict, cfg: dict) -> Figure:
     """The forest plot from the claims, the Monte Carlo summary table and the audit's verdicts."""
-    from ..summary import forest_rows
+    from pdnstudy.report.summary import forest_rows
 
     rows = forest_rows(data["claims"], data["montecarlo_summary"], data["audit"],
                        cfg["montecarlo"]["setpoints_deg"])

@@ -6,11 +6,11 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from ..experiments import CONTROLLERS
-from ..figures import FIGURES, paper_values
-from ..model import forward_kinematics
-from .panels import bar_legend_handles, pct_bars, time_xlim
-from .style import CONTROLLER_STYLE, DEG, JOINT_STYLE, new_figure
+from pdnstudy.dynamics.model import forward_kinematics
+from pdnstudy.experiments.runs import CONTROLLERS
+from pdnstudy.plots.figures import FIGURES, paper_values
+from pdnstudy.plots.panels import bar_legend_handles, pct_bars, time_xlim
+from pdnstudy.plots.style import CONTROLLER_STYLE, DEG, JOINT_STYLE, new_figure
 
 
 def fig08_tracking(owl_xy, xy_tracked_pdn, t, qdot_tanh_dps, qdot_pdn_dps, qdot_max, tracking_df,
@@ -99,7 +99,7 @@ def fig08_tracking(owl_xy, xy_tracked_pdn, t, qdot_tanh_dps, qdot_pdn_dps, qdot_
     return fig
 
 
-# --- from the pipeline's loaded inputs (pdnstudy.figures names them) ---------------------------
+# --- from the pipeline's loaded inputs (pdnstudy.plots.figures names them) ---------------------------
 
 def build_fig08_tracking(data: dict, cfg: dict) -> Figure:
     """Fig. 8 from the owl, the tracking series and table; the paper's percentages beside ours."""

@@ -34,9 +34,9 @@ The package's modules: :mod:`.space` (the axis file, readings, ids), :mod:`.desi
 records among the workflow's, their audits read back).
 """
 
-from ..config import deep_merge  # the merge a reading's config is made with (tests compare with it)
-from .design import balanced_sample, confounded_pairs, design, design_table
-from .fit import (
+from pdnstudy.config import deep_merge  # the merge a reading's config is made with (tests compare with it)
+from pdnstudy.readings.design import balanced_sample, confounded_pairs, design, design_table
+from pdnstudy.readings.fit import (
     admissible,
     contradicted,
     distance,
@@ -50,7 +50,7 @@ from .fit import (
     seed_replicates,
     seed_spread,
 )
-from .search import (
+from pdnstudy.readings.search import (
     SEARCH_METHODS,
     best_reading,
     hill_climb,
@@ -60,7 +60,7 @@ from .search import (
     score,
     search_frontier,
 )
-from .space import (
+from pdnstudy.readings.space import (
     DEFAULT_READING_ID,
     DEPENDS,
     READINGS_STREAM,
@@ -80,7 +80,7 @@ from .space import (
     reading_overrides,
     validate_readings,
 )
-from .tables import (
+from pdnstudy.readings.tables import (
     claim_robustness,
     family_table,
     joint_inconsistency,

@@ -8,7 +8,7 @@ from collections.abc import Callable, Collection, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from .space import (
+from pdnstudy.readings.space import (
     READINGS_STREAM,
     ReadingsError,
     axis_ids,
@@ -64,7 +64,7 @@ def balanced_sample(space: dict, n_sample: int, rng: np.random.Generator, *, blo
     (one calibration each), each as often as the others, and their columns stay balanced.
 
     ``exclude`` (``{axis id: value indices}``) leaves values out of the sample (the values the paper's own
-    numbers refute one at a time, ``pdnstudy.readings.jobs.sample_plan``); an axis keeps at least its default.
+    numbers refute one at a time, ``pdnstudy_workflow.readings.sample_plan``); an axis keeps at least its default.
     """
     axes = space["axes"]
     exclude = exclude or {}

@@ -29,9 +29,9 @@ from collections.abc import Callable, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from ..figures import experiment_of
-from ..verdicts import half_unit
-from .search import result_claims
+from pdnstudy.audit.verdicts import half_unit
+from pdnstudy.plots.figures import experiment_of
+from pdnstudy.readings.search import result_claims
 
 #: The roles of a family's members that enter its distance term: a twin restates a primary, an implied
 #: value is computed from other printed numbers, a probe tests a reading of the metric, a duplicate is

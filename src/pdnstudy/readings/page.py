@@ -12,9 +12,9 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
-from ..io import markdown_table
-from .fit import seed_flips
-from .space import DEFAULT_READING_ID, DEPENDS
+from pdnstudy.io import markdown_table
+from pdnstudy.readings.fit import seed_flips
+from pdnstudy.readings.space import DEFAULT_READING_ID, DEPENDS
 
 #: The tables the page reads (``reports/tables/<name>.csv``).
 PAGE_TABLES = ("readings", "claim_robustness", "family_robustness", "joint_inconsistency", "readings_search",

@@ -7,8 +7,8 @@ from collections.abc import Callable, Mapping
 import numpy as np
 import pandas as pd
 
-from ..audit import verdict_counts
-from .space import ReadingsError, canonical_reading, full_reading, reading_id
+from pdnstudy.audit import verdict_counts
+from pdnstudy.readings.space import ReadingsError, canonical_reading, full_reading, reading_id
 
 
 # ------------------------------------------------------------------ audits and scores

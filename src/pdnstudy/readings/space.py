@@ -8,9 +8,9 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from ..audit import KIND_VERDICTS
-from ..checks import check_config, schema_errors
-from ..config import ConfigError, deep_merge
+from pdnstudy.audit import KIND_VERDICTS
+from pdnstudy.checks import check_config, schema_errors
+from pdnstudy.config import ConfigError, deep_merge
 
 READINGS_STREAM = 4  # spawn-key entry reserved for the sample of the reading space
 DEFAULT_READING_ID = "default"

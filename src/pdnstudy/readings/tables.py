@@ -9,9 +9,9 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from ..figures import experiment_of
-from .design import design_table
-from .fit import (
+from pdnstudy.plots.figures import experiment_of
+from pdnstudy.readings.design import design_table
+from pdnstudy.readings.fit import (
     admissible,
     contradicted,
     distance,
@@ -24,8 +24,16 @@ from .fit import (
     seed_replicates,
     seed_spread,
 )
-from .search import result_claims, result_counts
-from .space import DEFAULT_READING_ID, DEPENDS, ROBUST, VERDICT_RANK, ReadingsError, axis_ids, full_reading
+from pdnstudy.readings.search import result_claims, result_counts
+from pdnstudy.readings.space import (
+    DEFAULT_READING_ID,
+    DEPENDS,
+    ROBUST,
+    VERDICT_RANK,
+    ReadingsError,
+    axis_ids,
+    full_reading,
+)
 
 
 # ------------------------------------------------------------------ report tables

@@ -1,6 +1,6 @@
 # Runs every job as its own local process through the cluster-generic executor, the way a batch
 # scheduler would (one job script per job, nothing shared in memory with the main Snakemake process).
-# It is how tests/test_pipeline.py shows that every job is self-contained. Run from the project root:
+# It is how tests/workflow/test_pipeline.py shows that every job is self-contained. Run from the project root:
 #   snakemake --profile workflow/profiles/cluster-generic-local --configfile .test/config/config.yaml
 # For a real scheduler, swap the three commands for sbatch/squeue/scancel or qsub/qstat/qdel wrappers.
 executor: cluster-generic

@@ -1,9 +1,0 @@
-"""The pipeline's stage functions, one module per rule (``docs/architecture.md``, "A new stage").
-
-``<rule>.run(job)`` does what the rule's job does: ``job`` carries the files Snakemake gives the job
-(``input``, ``output``, ``log``), its ``params`` (the key's record), ``wildcards``, ``rule`` and its
-``logger`` (``job.job_log``). The rules call them from ``run:`` blocks through ``workers.run_stage``: in warm
-worker processes of a local run on several cores, in the job's own thread otherwise (``job.run_job``).
-Each starts with ``pdnstudy.pipeline.verify.start_job`` (inputs checked against their manifests) and ends with
-``finish_job`` (the stage's manifest). Importing this package imports no stage.
-"""

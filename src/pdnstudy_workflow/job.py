@@ -1,0 +1,113 @@
+"""One job of a rule, run in this process: its log for its duration, its failure in one line.
+
+The stage functions (``pdnstudy_workflow.stages.<rule>.run``) are called from the rules' ``run:`` blocks, which
+the default profile (``force-use-threads``) runs in threads of the Snakemake process itself, so many
+jobs share one interpreter and its imports. Nothing here is process-global:
+
+- ``job_log`` gives the job a logger of its own (not registered with ``logging``), writing to the
+  rule's ``log:`` file, and warnings (one-line messages) to stderr; the handlers are removed and
+  closed when the job ends, however it ends.
+- A job that fails writes its traceback to its log, deletes any of its outputs it wrote and raises
+  ``JobFailed`` with one line naming the job, the error and the log (``run_job``), which Snakemake
+  shows; a script job (``run_script``) prints that line and exits with status 1.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import sys
+from pathlib import Path
+from types import SimpleNamespace
+
+from pdnstudy.io import job_label
+
+
+class JobFailed(RuntimeError):
+    """A job failed: its one-line message names the job, the error and the log with the traceback."""
+
+
+class _OneLine(logging.Filter):
+    """Console: one-line messages only; tables and other multi-line messages stay in the rule log."""
+
+    def filter(self, record):
+        return "\n" not in record.getMessage()
+
+
+def failure_line(label: str, exc: BaseException, log_path) -> str:
+    """``pdnstudy [<job>]: <error> (traceback in <log>)``; an error whose message is made to be read
+    alone (``one_line``, e.g. ``pdnstudy_workflow.verify.StageInputError``) is given as it is."""
+    if getattr(type(exc), "one_line", False):
+        return f"pdnstudy [{label}]: {exc}"
+    return f"pdnstudy [{label}]: {type(exc).__name__}: {exc} (traceback in {log_path})"
+
+
+@contextlib.contextmanager
+def job_log(log_path, console=None):
+    """A logger for one job: every line to ``log_path`` (truncated), named by the job (``io.job_label``);
+    warnings of one line also to ``console`` (default: stderr). On an exception its traceback goes to
+    the log and the exception is re-raised as ``JobFailed`` (one line). The handlers are closed at the end.
+    """
+    label = job_label(log_path)
+    Path(log_path).parent.mkdir(parents=True, exist_ok=True)
+    logger = logging.Logger(f"pdnstudy.job [{label}]", logging.INFO)  # private: not in logging's registry
+    fmt = logging.Formatter(f"%(asctime)s %(levelname)s [{label}] %(message)s")
+    to_file = logging.FileHandler(log_path, mode="w")
+    to_console = logging.StreamHandler(console if console is not None else sys.stderr)
+    to_console.setLevel(logging.WARNING)
+    to_console.addFilter(_OneLine())
+    for h in (to_file, to_console):
+        h.setFormatter(fmt)
+        logger.addHandler(h)
+    try:
+        yield logger
+    except Exception as exc:
+        logger.removeHandler(to_console)  # the traceback goes to the log only
+        logger.error("job failed", exc_info=True)
+        raise JobFailed(failure_line(label, exc, log_path)) from exc
+    finally:
+        for h in (to_file, to_console):
+            logger.removeHandler(h)
+            h.close()
+
+
+def job_namespace(input, output, params, wildcards, log, rule: str, logger=None) -> SimpleNamespace:
+    """What a stage function reads, as a script reads its ``snakemake`` object (input, output, params,
+    wildcards, log, rule), and the job's logger."""
+    return SimpleNamespace(input=input, output=output, params=params, wildcards=wildcards, log=log, rule=rule,
+                           logger=logger)
+
+
+def _outputs(output) -> list[Path]:
+    values = output.values() if hasattr(output, "values") else output
+    return [Path(p) for v in values for p in (v if isinstance(v, list) else [v])]
+
+
+def run_job(stage, input, output, params, wildcards, log, rule: str) -> None:
+    """Run ``stage(job)`` (a stage function) as the job of ``rule`` with these files, in this process.
+
+    ``input`` … ``log``: what Snakemake gives a ``run:`` block (or plain mappings). On failure the
+    traceback is in the log, none of the outputs is left and ``JobFailed`` says so in one line (the
+    cause chained for a caller that wants it; Snakemake prints the line).
+    """
+    with job_log(log[0]) as logger:
+        try:
+            stage(job_namespace(input, output, params, wildcards, log, rule, logger))
+            missing = [str(p) for p in _outputs(output) if not p.is_file()]
+            if missing:
+                raise RuntimeError(f"the job did not write {missing}")
+        except BaseException:
+            for p in _outputs(output):
+                p.unlink(missing_ok=True)
+            raise
+
+
+def run_script(sm, main) -> None:
+    """The body of a ``script:`` job: ``main(sm, logger)`` inside ``job_log``; a failure prints its one
+    line (the traceback is in the log) and exits with status 1."""
+    try:
+        with job_log(sm.log[0]) as logger:
+            main(sm, logger)
+    except JobFailed as exc:
+        print(exc, file=sys.stderr)
+        sys.exit(1)

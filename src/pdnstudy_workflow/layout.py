@@ -1,0 +1,34 @@
+"""Where the workflow keeps its results (shared by the Snakemake rules and the CLI).
+
+Every stage writes under ``results/<stage>/<key>/`` (``pdnstudy_workflow.keys``), with a
+``manifest.json`` saying what the key covers and what the stage wrote.
+"""
+
+from __future__ import annotations
+
+from pdnstudy_workflow.registry import AUDITED, STAGES, TABLES
+
+MANIFEST = "manifest.json"
+__all__ = ["MANIFEST", "audit_table_paths", "chunk_path", "stage_path", "table_paths"]
+
+
+def stage_path(stage: str, key: str, name: str) -> str:
+    """``results/<stage>/<key>/<file>`` of one of the stage's files (``registry.STAGES``), or its manifest."""
+    leaf = MANIFEST if name == "manifest" else STAGES[stage].files[name]
+    return f"results/{stage}/{key}/{leaf}"
+
+
+def chunk_path(stage: str, key: str, **where) -> str:
+    """``results/<stage>/<key>/<chunk file>`` of one chunk job (``registry.STAGES[stage].chunks``)."""
+    return f"results/{stage}/{key}/" + STAGES[stage].chunks.format(**where)
+
+
+def table_paths(keys: dict[str, str], tables=tuple(TABLES)) -> dict[str, str]:
+    """The result tables of one reading (``registry.TABLES``), keyed by table name; ``keys``: its
+    ``{stage: key}`` (``pdnstudy_workflow.keys.stage_keys``)."""
+    return {t: stage_path(TABLES[t][0], keys[TABLES[t][0]], TABLES[t][1]) for t in tables}
+
+
+def audit_table_paths(keys: dict[str, str]) -> dict[str, str]:
+    """The result tables the audit reads (``registry.AUDITED``), keyed as in ``pdnstudy.audit.TABLE_COLUMNS``."""
+    return table_paths(keys, AUDITED)

@@ -1,0 +1,22 @@
+"""Stage `audit`: hold every claim of the paper against one key's results, under the configured metric
+definitions (``pdnstudy.audit.definitions``)."""
+
+from __future__ import annotations
+
+from pdnstudy.audit import load_claims, run_audit, verdict_counts
+from pdnstudy.audit.definitions import apply_definitions, claims_under
+from pdnstudy.io import read_csv, write_csv
+from pdnstudy_workflow.verify import finish_job, start_job
+
+
+def run(job) -> None:
+    cfg, log = start_job(job)
+    inp = job.input
+    skip = {"claims", "lib", "manifests"}
+    tables = {name: read_csv(path) for name, path in inp.items() if name not in skip}
+    # the statistics of every measured definition are in the tables; the claims read the configured one
+    tables = apply_definitions(tables, cfg["definitions"])
+    audit = run_audit(claims_under(load_claims(inp.claims), cfg["definitions"]), tables)
+    write_csv(audit, job.output.audit)
+    finish_job(job, {"claims": len(audit)})
+    log.info("%s", verdict_counts(audit))

@@ -1,0 +1,30 @@
+"""Stage `calibration_sweep`, its gather: the sweep chunks (each checked: its arrays and its points) in one file."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from pdnstudy.io import read_csv, write_npz
+from pdnstudy.method.calibration_sweep import SWEEP_ARRAYS, gather
+from pdnstudy_workflow.verify import fail, finish_job, load_npz, start_job
+
+
+def run(job) -> None:
+    cfg, log = start_job(job)
+    points = read_csv(job.input.points)
+    chunks = list(job.input.chunks)
+    parts = np.array_split(np.arange(len(points)), len(chunks))
+    arrays = []
+    for path, idx in zip(chunks, parts, strict=True):
+        z = load_npz(path, "sweep_chunk", keys=SWEEP_ARRAYS)
+        want = points[["q_des1_deg", "q_des2_deg"]].to_numpy(float)[idx]
+        if z["q_des_deg"].shape != want.shape or not np.array_equal(z["q_des_deg"], want):
+            raise fail(path, f"the {len(idx)} points of its chunk", f"{len(z['q_des_deg'])} other points",
+                       "sweep_chunk")
+        arrays.append(z)
+    sw = gather(arrays)
+    write_npz(job.output.sweep, **sw)
+    finish_job(job, {"points": len(points), "candidates_simulated": int(sw["simulated"]),
+                     "refine_blocks": len(sw["fine_cell"]), "chunks": len(chunks)})
+    log.info("gathered %d points (%d trajectories) from chunks 0-%d", len(points), int(sw["simulated"]),
+             len(chunks) - 1)

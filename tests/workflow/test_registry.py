@@ -1,0 +1,119 @@
+"""The stage registry (pdnstudy_workflow.registry) against the rules that write the files: every registered file is
+the output of exactly one rule, the manifest of the entry's rule, and no rule writes an unregistered file
+into a stage's folder."""
+
+from __future__ import annotations
+
+import re
+from collections import defaultdict
+
+import pytest
+
+from helpers_pipeline import REPO
+from pdnstudy.audit import TABLE_COLUMNS
+from pdnstudy_workflow.layout import MANIFEST, chunk_path, stage_path, table_paths
+from pdnstudy_workflow.registry import AUDITED, STAGES, TABLES, chunk_count
+
+_RULE = re.compile(r"^(?:rule|checkpoint) (\w+):", re.M)
+_SECTION = re.compile(r"^    (\w+):", re.M)
+_PATH = re.compile(r'"(results/[^"]+)"')
+
+
+def rule_outputs(text: str) -> dict[str, list[str]]:
+    """``{rule: [literal output paths under results/]}`` of a Snakefile's text."""
+    out = {}
+    starts = [(m.start(), m.group(1)) for m in _RULE.finditer(text)] + [(len(text), None)]
+    for (a, name), (b, _) in zip(starts, starts[1:]):
+        body = text[a:b]
+        sections = [(m.start(), m.group(1)) for m in _SECTION.finditer(body)] + [(len(body), None)]
+        out[name] = [p for (s, sec), (e, _) in zip(sections, sections[1:]) if sec == "output"
+                     for p in _PATH.findall(body[s:e])]
+    return out
+
+
+@pytest.fixture(scope="module")
+def outputs() -> dict[str, list[str]]:
+    """Every rule of the workflow's output paths (a path -> the rules declaring it)."""
+    by_path = defaultdict(list)
+    for smk in sorted((REPO / "workflow/rules").glob("*.smk")):
+        for rule, paths in rule_outputs(smk.read_text()).items():
+            for p in paths:
+                by_path[p].append(rule)
+    return by_path
+
+
+def test_the_parser_reads_a_rule_s_outputs_and_nothing_else():
+    text = '''rule a:
+    input:
+        x="results/in/{key}/x.csv",
+    output:
+        y="results/a/{key}/y.csv",
+        manifest="results/a/{key}/manifest.json",
+    log:
+        "logs/a/{key}.log",
+
+
+rule b:
+    output:
+        "results/b/z.csv"
+'''
+    assert rule_outputs(text) == {"a": ["results/a/{key}/y.csv", "results/a/{key}/manifest.json"],
+                                  "b": ["results/b/z.csv"]}
+
+
+@pytest.mark.parametrize("stage", list(STAGES))
+def test_every_registered_file_is_the_output_of_one_rule(stage, outputs):
+    entry = STAGES[stage]
+    manifest = stage_path(stage, "{key}", "manifest")
+    assert outputs.get(manifest) == [entry.rule], f"{manifest}: written by {outputs.get(manifest)}"
+    for name in entry.files:
+        path = stage_path(stage, "{key}", name)
+        assert outputs.get(path) == [entry.rule], f"{path}: written by {outputs.get(path)}, not {entry.rule}"
+    if entry.chunks:
+        pattern = f"results/{stage}/{{key}}/{entry.chunks}"
+        assert len(outputs.get(pattern, [])) == 1, f"{pattern}: written by {outputs.get(pattern)}"
+
+
+def test_no_rule_writes_an_unregistered_file_into_a_stage_folder(outputs):
+    registered = {stage_path(s, "{key}", n) for s, e in STAGES.items() for n in [*e.files, "manifest"]}
+    registered |= {f"results/{s}/{{key}}/{e.chunks}" for s, e in STAGES.items() if e.chunks}
+    in_stage_folders = {p for p in outputs if p.split("/")[1] in STAGES}
+    assert in_stage_folders - registered == set()
+
+
+def test_stages_come_after_the_stages_they_read():
+    order = list(STAGES)
+    for stage, entry in STAGES.items():
+        assert all(order.index(i) < order.index(stage) for i in entry.inputs), stage
+
+
+def test_tables_name_registered_files_and_the_audit_reads_its_columns():
+    for table, (stage, name) in TABLES.items():
+        assert name in STAGES[stage].files, table
+    assert set(AUDITED) == set(TABLE_COLUMNS)
+    keys = {s: f"{i:012x}" for i, s in enumerate(STAGES)}
+    paths = table_paths(keys)
+    assert paths["montecarlo_summary"] == f"results/statistics/{keys['statistics']}/summary.csv"
+    assert paths["tuning_rule"] == f"results/regulation/{keys['regulation']}/tuning_rule.csv"
+    assert not any(p.endswith(MANIFEST) for p in paths.values())
+
+
+def test_chunk_counts_and_paths():
+    mc = {"montecarlo": {"trials": 600, "chunk_size": 200}}
+    assert chunk_count("montecarlo", mc) == 3
+    assert chunk_count("montecarlo", {"montecarlo": {"trials": 601, "chunk_size": 200}}) == 4
+    assert chunk_count("calibration_sweep", {"calibration": {"chunks": 2}}) == 2
+    with pytest.raises(ValueError, match="no chunk jobs"):
+        chunk_count("rbf", {})
+    assert chunk_path("montecarlo", "abc", sp=1, chunk=2) == "results/montecarlo/abc/sp1/chunk2.npz"
+    assert chunk_path("calibration_sweep", "abc", chunk=0) == "results/calibration_sweep/abc/chunks/0.npz"
+
+
+def test_the_architecture_table_lists_each_stage_s_inputs_as_registered():
+    """docs/architecture.md's stage table (written for readers) says what the registry says."""
+    rows = {}
+    for line in (REPO / "docs/architecture.md").read_text().splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 4 and cells[0] in STAGES:
+            rows[cells[0]] = () if cells[2] == "—" else tuple(c.strip() for c in cells[2].split(","))
+    assert rows == {s: e.inputs for s, e in STAGES.items()}
