@@ -249,8 +249,8 @@ def completed_run(tmp_path_factory) -> Path:
 
 # Monte Carlo chunks, statistics and audits are many tiny jobs; on a real cluster one would bundle
 # them the same way. Each bundle is still one job script run by a fresh process via submit.sh.
-CLUSTER_GROUPS = ("--groups", "montecarlo_chunk=mc", "montecarlo_gather=gather", "statistics=stats",
-                  "audit=audit", "sweep_chunk=cal", "regulation=exp", "disturbance=exp", "tracking=exp",
+CLUSTER_GROUPS = ("--groups", "montecarlo_chunk=mc", "montecarlo=gather", "statistics=stats",
+                  "audit=audit", "calibration_sweep_chunk=cal", "regulation=exp", "disturbance=exp", "tracking=exp",
                   "--group-components", "mc=30", "gather=5", "stats=6", "audit=6", "cal=8", "exp=9")
 
 

@@ -35,17 +35,17 @@ SLURM_PROFILE = "workflow/profiles/slurm"
 TARGETS = ("tables",)
 REPORT_CSVS = (f"{TEST_REPORTS}/tables/*.csv", f"{TEST_REPORTS}/claims_audit.csv")
 # Bundles of the many tiny jobs (as tests/workflow/test_pipeline.py's cluster run; docs/cluster.md shows --groups).
-# statistics and montecarlo_gather stay single jobs: their profile resources are checked on them. A group
+# statistics and montecarlo stay single jobs: their profile resources are checked on them. A group
 # job asks for the threads of all its parallel parts; --cores caps that at what one node has (else a group
 # wider than the node waits in the queue forever, Reason=PartitionConfig).
-GROUPS = ("--groups", "montecarlo_chunk=mc", "sweep_chunk=cal", "regulation=exp", "disturbance=exp",
+GROUPS = ("--groups", "montecarlo_chunk=mc", "calibration_sweep_chunk=cal", "regulation=exp", "disturbance=exp",
           "tracking=exp", "audit=audit", "--group-components", "mc=30", "cal=8", "exp=9", "audit=6",
           "--cores")  # + the smallest node's CPUs (node_cores)
 # Resources the command line gives one job, to see them arrive in SLURM (the profile's defaults differ).
 PROBE_RULE, PROBE_THREADS, PROBE_MEM_MB, PROBE_RUNTIME_MIN = "workspace", 2, 1500, 7
 # The job the time-limit fault hits: a mid-DAG job with other work beside it. 1 minute is SLURM's smallest
 # time limit; the retry (attempt 2) gets the profile's limit back.
-SLOW_RULE = "montecarlo_gather"
+SLOW_RULE = "montecarlo"
 SLOW_RUNTIME = "1 if attempt == 1 else 60"
 # The plugin waits at most 180 s between two status checks (max_sleep_time in its check_active_jobs), so
 # squeue needs finished jobs kept longer than that: MinJobAge >= 300 s, SLURM's default.
@@ -251,7 +251,7 @@ def test_sbatch_receives_the_declared_resources(slurm_run):
         assert mem_mb(job["MinMemoryNode"]) == stats["mem_mb"]
         assert minutes(job["TimeLimit"]) == stats["runtime"]
     # a job with nothing of its own gets the profile's default-resources
-    default = scontrol_job(by_rule["fit_rbf"][0])
+    default = scontrol_job(by_rule["rbf"][0])
     assert mem_mb(default["MinMemoryNode"]) == declared["default-resources"]["mem_mb"]
     assert minutes(default["TimeLimit"]) == declared["default-resources"]["runtime"]
 
@@ -305,7 +305,7 @@ def test_scancel_of_the_whole_run_is_recovered_by_the_same_command(slurm_cluster
     t0 = time.perf_counter()
     with (tmp_path / "first.log").open("w") as log:
         first = subprocess.Popen(cmd, cwd=root, env=hp.env(), stdout=log, stderr=subprocess.STDOUT, text=True)
-        name = _cancel_the_run_once_a_job_of("sweep_chunk", first)
+        name = _cancel_the_run_once_a_job_of("calibration_sweep_chunk", first)
     out_first = (tmp_path / "first.log").read_text()
     assert first.returncode != 0 and "CANCELLED" in out_first, out_first[-3000:]
     assert not (root / target).exists()
@@ -313,7 +313,7 @@ def test_scancel_of_the_whole_run_is_recovered_by_the_same_command(slurm_cluster
     second = subprocess.run(cmd, cwd=root, env=hp.env(), text=True, capture_output=True, timeout=hp.RUN_TIMEOUT_S)
     print(f"\nscancel and recovery: {time.perf_counter() - t0:.0f} s")
     assert second.returncode == 0, (second.stdout + second.stderr)[-3000:]
-    assert "sweep_chunk" in second.stdout + second.stderr  # the cancelled jobs ran again
+    assert "calibration_sweep_chunk" in second.stdout + second.stderr  # the cancelled jobs ran again
     assert reference.wait(timeout=hp.RUN_TIMEOUT_S) == 0
     assert (root / target).read_bytes() == (local / target).read_bytes()
     assert hp.stray_temp_files(root) == []

@@ -98,7 +98,7 @@ def test_calibration_module_reaches_only_the_calibration_script():
     """No other script or stage function imports the calibration (editing it reruns its jobs alone)."""
     code = [*(REPO / "workflow/scripts").glob("*.py"), *(REPO / "src/pdnstudy_workflow/stages").glob("*.py")]
     users = {s.name for s in code if "calibration.py" in _names(script_deps(s.relative_to(REPO), root=REPO))}
-    assert users == {"sweep_chunk.py", "gather_sweep.py", "calibrate.py"}
+    assert users == {"calibration_sweep_chunk.py", "calibration_sweep.py", "calibration.py"}
 
 
 def test_import_graph_follows_relative_imports_and_packages(tmp_path):
@@ -133,7 +133,7 @@ def stage_folder(tmp_path, monkeypatch):
     (folder / "net.json").write_text(json.dumps({"k": list(range(200))}))
     files = {n: f"results/montecarlo/{key}/{n}" for n in ("trials.csv", "bands.npz", "net.json")}
     write_manifest(folder / "manifest.json", {"stage": "montecarlo", "key": key, "config": {}, "inputs": {}},
-                   "montecarlo_gather", files)
+                   "montecarlo", files)
     return key, files
 
 
@@ -165,7 +165,7 @@ def test_a_truncated_file_is_named_with_expected_found_and_recovery(stage_folder
         fh.write(cut(data))
     msg = _one_line_error(files, key)
     assert msg.startswith(path + ": expected ") and found in msg
-    assert "--forcerun montecarlo_gather" in msg and f"delete {path}" in msg
+    assert "--forcerun montecarlo" in msg and f"delete {path}" in msg
 
 
 def test_a_manifest_of_another_key_is_refused(stage_folder):

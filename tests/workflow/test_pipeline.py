@@ -37,8 +37,8 @@ from pdnstudy_workflow.registry import STAT_TABLES
 pytestmark = [pytest.mark.pipeline, pytest.mark.usefixtures("subprocesses")]
 
 REPORT_CSVS = (f"{TEST_REPORTS}/tables/*.csv", f"{TEST_REPORTS}/claims_audit.csv")
-UPSTREAM = {"workspace", "sweep_chunk", "gather_sweep", "calibrate", "fit_rbf", "regulation", "disturbance", "tracking",
-            "montecarlo_chunk", "montecarlo_gather"}
+UPSTREAM = {"workspace", "calibration_sweep_chunk", "calibration_sweep", "calibration", "rbf", "regulation",
+            "disturbance", "tracking", "montecarlo_chunk", "montecarlo"}
 
 
 @pytest.fixture(scope="session")
@@ -171,8 +171,9 @@ def test_config_change_reruns_only_the_affected_stages(completed, tmp_path):
 def test_more_trials_rerun_the_monte_carlo_but_not_the_calibration(completed, tmp_path):
     override = write_yaml(tmp_path / "trials.yaml", {"montecarlo": {"trials": 8}})
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(override))
-    assert {"montecarlo_chunk", "montecarlo_gather", "statistics", "tables"} <= plan.rules
-    assert plan.rules.isdisjoint({"workspace", "sweep_chunk", "calibrate", "fit_rbf", "regulation"}), plan.jobs
+    assert {"montecarlo_chunk", "montecarlo", "statistics", "tables"} <= plan.rules
+    assert plan.rules.isdisjoint({"workspace", "calibration_sweep_chunk", "calibration", "rbf", "regulation"}), \
+        plan.jobs
 
 
 def test_statistics_change_redraws_only_the_summary_figures(completed, tmp_path):
@@ -216,11 +217,12 @@ def test_editing_calibration_reruns_the_sweep_and_the_selections(completed, tmp_
     run = copy_run(completed, tmp_path / "project")
     _append_comment(run / "src/pdnstudy/method/calibration.py")
     plan = dry_run(run, "--configfile", TEST_CONFIG)
-    assert plan.jobs.get("sweep_chunk") == 2  # the 2 chunks of the one sweep the default and band_2pct share
-    assert plan.jobs.get("calibrate") == 2  # the default's and band_2pct's selections
-    assert {"gather_sweep", "fit_rbf", "montecarlo_chunk", "statistics", "tables"} <= plan.rules
+    # the 2 chunks of the one sweep the default and band_2pct share
+    assert plan.jobs.get("calibration_sweep_chunk") == 2
+    assert plan.jobs.get("calibration") == 2  # the default's and band_2pct's selections
+    assert {"calibration_sweep", "rbf", "montecarlo_chunk", "statistics", "tables"} <= plan.rules
     assert "workspace" not in plan.rules
-    assert all("src/pdnstudy/method/calibration.py" in r for r in plan.reasons["sweep_chunk"])
+    assert all("src/pdnstudy/method/calibration.py" in r for r in plan.reasons["calibration_sweep_chunk"])
 
 
 # --- failures -----------------------------------------------------------------------------------
@@ -256,12 +258,12 @@ def test_interrupted_run_recovers_with_the_readme_command(completed, tmp_path):
     # the fraction of a second between its start and the kill
     target = str(Path(stage_file("calibration_sweep", "sweep")).parent / "chunks" / "0.npz")
     cmd = [sys.executable, "-m", "snakemake", "--cores", "1", "--configfile", TEST_CONFIG, "--forcerun",
-           "sweep_chunk", "--", target]
+           "calibration_sweep_chunk", "--", target]
     proc = subprocess.Popen(cmd, cwd=run, env=hp.env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             start_new_session=True)
     deadline = time.time() + 120
     for line in proc.stdout:
-        if "rule sweep_chunk:" in line or time.time() > deadline:
+        if "rule calibration_sweep_chunk:" in line or time.time() > deadline:
             break
     time.sleep(0.3)  # the job has started (its output is marked incomplete), its script is still importing
     os.killpg(proc.pid, signal.SIGKILL)
@@ -273,7 +275,7 @@ def test_interrupted_run_recovers_with_the_readme_command(completed, tmp_path):
     assert "snakemake --unlock" in hp.output(locked)
     hp.check(snakemake(run, "--unlock", "--configfile", TEST_CONFIG), "snakemake --unlock")
     resumed = hp.check(snakemake(run, "--cores", "2", "--configfile", TEST_CONFIG, "--", target), "resumed run")
-    assert "sweep_chunk" in hp.parse_plan(hp.output(resumed)).rules
+    assert "calibration_sweep_chunk" in hp.parse_plan(hp.output(resumed)).rules
     assert (run / target).read_bytes() == (completed / target).read_bytes()
 
 
@@ -288,16 +290,17 @@ def _variant_config(tmp_path, **variants):
 def test_sigma_variant_reruns_fit_rbf_and_after_not_before(completed, tmp_path):
     extra = _variant_config(tmp_path, wide={"rbf": {"sigma_deg": [9.0, 13.8]}})
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(extra))
-    assert plan.jobs["fit_rbf"] == 1
-    assert {"regulation", "montecarlo_chunk", "montecarlo_gather", "disturbance", "tracking", "statistics", "audit",
+    assert plan.jobs["rbf"] == 1
+    assert {"regulation", "montecarlo_chunk", "montecarlo", "disturbance", "tracking", "statistics", "audit",
             "sensitivity", "tables"} <= plan.rules
-    assert plan.rules.isdisjoint({"workspace", "sweep_chunk", "gather_sweep", "calibrate"}), plan.jobs
+    assert plan.rules.isdisjoint({"workspace", "calibration_sweep_chunk", "calibration_sweep", "calibration"}), \
+        plan.jobs
 
 
 def test_rho_variant_reruns_the_calibration_that_uses_it(completed, tmp_path):
     extra = _variant_config(tmp_path, rho={"controllers": {"pdn": {"rho": [0.35, 0.45]}}})
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(extra))
-    assert plan.jobs["sweep_chunk"] == 2 and plan.jobs["calibrate"] == 1 and plan.jobs["fit_rbf"] == 1
+    assert plan.jobs["calibration_sweep_chunk"] == 2 and plan.jobs["calibration"] == 1 and plan.jobs["rbf"] == 1
     assert "workspace" not in plan.rules
 
 
@@ -323,15 +326,16 @@ def test_a_reading_sharing_the_default_calibration_runs_no_calibration_job(compl
     # (the search steps follow the sample's checkpoint: a dry run lists the checkpoint, not them)
     assert {"montecarlo_chunk", "statistics", "audit", "readings_sample", "readings_tables"} <= plan.rules, \
         plan.jobs
-    assert plan.rules.isdisjoint({"workspace", "sweep_chunk", "gather_sweep", "calibrate", "fit_rbf"}), plan.jobs
+    assert plan.rules.isdisjoint({"workspace", "calibration_sweep_chunk", "calibration_sweep", "calibration", "rbf"}), \
+        plan.jobs
 
 
 def test_a_reading_of_the_calibration_objective_reselects_without_simulating(completed, tmp_path):
     """The counterpart: each of the 3 other objectives is a new selection (the sample, one block: the default's
     calibration, adds none), chosen from the default's sweep: no sweep job runs."""
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(_readings_axes(tmp_path, "calibration_objective")))
-    assert plan.jobs["calibrate"] == 3, plan.jobs
-    assert plan.rules.isdisjoint({"workspace", "sweep_chunk", "gather_sweep"}), plan.jobs
+    assert plan.jobs["calibration"] == 3, plan.jobs
+    assert plan.rules.isdisjoint({"workspace", "calibration_sweep_chunk", "calibration_sweep"}), plan.jobs
 
 
 def test_summary_lists_every_result_file_with_its_one_rule(completed):
@@ -420,7 +424,7 @@ def test_the_test_run_leaves_git_status_clean(completed):
 def test_manifests_record_the_key_and_the_counts(completed):
     manifest = json.loads((completed / stage_file("montecarlo", "manifest")).read_text())
     cfg = hp.run_config()["montecarlo"]
-    assert manifest["stage"] == "montecarlo" and manifest["written_by"] == "montecarlo_gather"
+    assert manifest["stage"] == "montecarlo" and manifest["written_by"] == "montecarlo"
     assert manifest["config"]["montecarlo"]["trials"] == cfg["trials"]
     assert manifest["inputs"] == {"rbf": stage_file("rbf", "manifest").split("/")[2]}
     assert manifest["counts"]["rows"] == len(cfg["setpoints_deg"]) * 3 * cfg["trials"]
@@ -438,11 +442,11 @@ def _truncate_bytes(path):
 
 
 @pytest.mark.parametrize("stage, name, cut, reader, producer", [
-    ("montecarlo", "trials", _truncate_lines, "statistics", "montecarlo_gather"),
-    ("calibration", "gains", _truncate_bytes, "rbf", "calibrate"),
-    ("calibration_sweep", "sweep", _truncate_bytes, "calibration", "gather_sweep"),
-    ("montecarlo", "bands", _truncate_bytes, "statistics", "montecarlo_gather"),
-    ("rbf", "network", _truncate_bytes, "regulation", "fit_rbf"),
+    ("montecarlo", "trials", _truncate_lines, "statistics", "montecarlo"),
+    ("calibration", "gains", _truncate_bytes, "rbf", "calibration"),
+    ("calibration_sweep", "sweep", _truncate_bytes, "calibration", "calibration_sweep"),
+    ("montecarlo", "bands", _truncate_bytes, "statistics", "montecarlo"),
+    ("rbf", "network", _truncate_bytes, "regulation", "rbf"),
 ], ids=["csv-at-a-line", "csv-at-a-byte", "sweep-npz", "npz", "json"])
 def test_a_damaged_input_stops_with_one_line_naming_it(completed, tmp_path, stage, name, cut, reader, producer):
     run = copy_run(completed, tmp_path / "project")

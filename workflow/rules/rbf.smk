@@ -1,9 +1,9 @@
-rule fit_rbf:
+rule rbf:
     """Eq. (9), (11), (12): one Gaussian interpolation network per joint."""
     input:
         gains=upstream("rbf", "calibration", "gains"),
         manifests=upstream_manifests("rbf"),
-        lib=stage_lib("fit_rbf"),
+        lib=stage_lib("rbf"),
     output:
         network="results/rbf/{key}/network.json",
         validation="results/rbf/{key}/validation.csv",
@@ -12,6 +12,6 @@ rule fit_rbf:
     params:
         record=record("rbf"),
     log:
-        "logs/fit_rbf/{key}.log",
+        "logs/rbf/{key}.log",
     run:
-        run_stage("fit_rbf", input, output, params, wildcards, log, rule)
+        run_stage("rbf", input, output, params, wildcards, log, rule)

@@ -1,8 +1,8 @@
 """The calibration in two stages: simulate once (the sweep), select cheaply (Section 4.1).
 
-:func:`pdnstudy.method.calibration.calibrate` simulates the candidates and picks among them in one call,
-so a reading that changes only how the pick is made (the objective, the settling definition of
-docs/interpretations.md §8) re-simulated the same trajectories. Here the two are apart:
+The one-pass calibration (``calibrate`` in ``tests/reference_method.py``, this module's oracle) simulates the
+candidates and picks among them in one call, so a reading that changes only how the pick is made (the objective,
+the settling definition of docs/interpretations.md §8) re-simulated the same trajectories. Here the two are apart:
 
 * :func:`sweep` simulates, at every workspace point, the coarse grid of ``calibrate`` and, around
   every coarse cell that any selection of the bank could pick, that cell's refine grid (in the
@@ -361,8 +361,9 @@ def _raw(sw: dict, prefix: str) -> dict:
 
 
 def select(sw: dict, *, objective: str, settling_band: float, settling_min_step_deg: float, limits) -> dict:
-    """What ``calibration.calibrate`` returns for these selection settings, from the sweep ``sw`` alone:
-    ``kp``, ``kv``, the metrics and margins of the chosen gains and ``feasible``, (P, ...) arrays."""
+    """What the one-pass ``calibrate`` (``tests/reference_method.py``) returns for these selection settings,
+    from the sweep ``sw`` alone: ``kp``, ``kv``, the metrics and margins of the chosen gains and ``feasible``,
+    (P, ...) arrays."""
     if objective not in OBJECTIVES:
         raise ValueError(f"unknown calibration objective {objective!r}; expected one of {OBJECTIVES}")
     if not np.array_equal(limits_vector(limits), sw["limits_vec"]):

@@ -31,7 +31,7 @@ def _run(job) -> None:
              s["bootstrap_resamples"], s["ci_method"])
     tables = analyze(trials, seed=study_entropy(cfg), alpha=s["alpha"], ci_level=s["ci_level"],
                      n_resamples=s["bootstrap_resamples"], ci_method=s["ci_method"])
-    tables["robustness"] = robustness(trials, load_npz(job.input.bands, "montecarlo_gather"),
+    tables["robustness"] = robustness(trials, load_npz(job.input.bands, "montecarlo"),
                                       cfg["montecarlo"]["horizon_s"])
     for name, df in tables.items():
         write_csv(df, out[name])

@@ -1,5 +1,5 @@
 """Tests for pdnstudy.method.calibration_sweep: the selection from one sweep is what the one-pass calibration
-(pdnstudy.method.calibration.calibrate, the oracle) returns, bit for bit, for every objective and settling
+(tests/reference_method.py's calibrate, the oracle) returns, bit for bit, for every objective and settling
 definition of the bank; readings that change only the selection share the sweep's key; a damaged sweep
 stops its reader with one line."""
 
@@ -237,11 +237,11 @@ def test_a_damaged_sweep_stops_its_reader_with_one_line(tmp_path, monkeypatch, s
     path = "results/calibration_sweep/0123456789ab/sweep.npz"
     write_npz(path, **swept)
     record = {"stage": "calibration_sweep", "key": "0123456789ab", "config": {}, "inputs": {}}
-    write_manifest(folder / "manifest.json", record, "gather_sweep", {"sweep": path})
+    write_manifest(folder / "manifest.json", record, "calibration_sweep", {"sweep": path})
     check_inputs({"sweep": path}, {"calibration_sweep": "0123456789ab"})   # whole: passes
     data = Path(path).read_bytes()
     Path(path).write_bytes(data[: len(data) // 2])
     with pytest.raises(StageInputError) as exc:
         check_inputs({"sweep": path}, {"calibration_sweep": "0123456789ab"})
     msg = str(exc.value)
-    assert "\n" not in msg and msg.startswith(path) and "--forcerun gather_sweep" in msg
+    assert "\n" not in msg and msg.startswith(path) and "--forcerun calibration_sweep" in msg

@@ -26,7 +26,7 @@ slurm-init-seconds-before-status-checks: 10
 
 # Resources are declared generically; the plugin maps them to sbatch options:
 #   threads -> --cpus-per-task, mem_mb -> --mem, runtime (minutes) -> -t.
-# A rule's own resources: (sweep_chunk, montecarlo_chunk declare mem_mb/runtime) win over these.
+# A rule's own resources: (calibration_sweep_chunk, montecarlo_chunk declare mem_mb/runtime) win over these.
 default-resources:
   mem_mb: 2000
   runtime: 30
@@ -37,7 +37,7 @@ default-resources:
 # Heavier stages at 10^5 trials (per job, not per workflow; docs/cluster.md has the arithmetic);
 # adjust to what results/benchmarks/ reports for your runs.
 set-resources:
-  montecarlo_gather:        # reads every chunk of a variant, writes ~300 MB of trials.csv at 10^5
+  montecarlo:        # reads every chunk of a variant, writes ~300 MB of trials.csv at 10^5
     mem_mb: 8000
     runtime: 60
   statistics:               # bootstrap CIs: 2000 resamples x 3*10^5 pooled trials held at once

@@ -16,11 +16,11 @@ def run(job) -> None:
     parts = np.array_split(np.arange(len(points)), len(chunks))
     arrays = []
     for path, idx in zip(chunks, parts, strict=True):
-        z = load_npz(path, "sweep_chunk", keys=SWEEP_ARRAYS)
+        z = load_npz(path, "calibration_sweep_chunk", keys=SWEEP_ARRAYS)
         want = points[["q_des1_deg", "q_des2_deg"]].to_numpy(float)[idx]
         if z["q_des_deg"].shape != want.shape or not np.array_equal(z["q_des_deg"], want):
             raise fail(path, f"the {len(idx)} points of its chunk", f"{len(z['q_des_deg'])} other points",
-                       "sweep_chunk")
+                       "calibration_sweep_chunk")
         arrays.append(z)
     sw = gather(arrays)
     write_npz(job.output.sweep, **sw)

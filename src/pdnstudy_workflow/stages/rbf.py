@@ -1,4 +1,4 @@
-"""Stage `fit_rbf`: eq. (9), (11), (12), held-out validation and the positivity check."""
+"""Stage `rbf`: eq. (9), (11), (12), held-out validation and the positivity check."""
 
 from __future__ import annotations
 

@@ -17,9 +17,10 @@ def run(job) -> None:
     cfg, log = start_job(job)
     path = job.input.sweep
     points = read_csv(job.input.points)
-    sw = load_npz(path, "gather_sweep", keys=SWEEP_ARRAYS)
+    sw = load_npz(path, "calibration_sweep", keys=SWEEP_ARRAYS)
     if not np.array_equal(sw["q_des_deg"], points[["q_des1_deg", "q_des2_deg"]].to_numpy(float)):
-        raise fail(path, f"the {len(points)} workspace points of {job.input.points}", "other points", "gather_sweep")
+        raise fail(path, f"the {len(points)} workspace points of {job.input.points}", "other points",
+                   "calibration_sweep")
     cal, m = cfg["calibration"], cfg["metrics"]
     t0 = time.perf_counter()
     try:
