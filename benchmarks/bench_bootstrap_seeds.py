@@ -46,9 +46,9 @@ def main() -> None:
     ap.add_argument("--without-error-rule", action="store_true",
                     help="drop montecarlo_summary.n_resamples, so the 'within bootstrap error' rule is off")
     args = ap.parse_args()
-    from pdnstudy_workflow.cli import _load_config
+    from pdnstudy_workflow.cli import checked_config
 
-    cfg = _load_config(ROOT / "config/config.yaml", args.configfile)
+    cfg = checked_config(ROOT / "config/config.yaml", args.configfile)
     keys = stage_keys(variant_config(cfg, "default"))
     paths = {k: ROOT / v for k, v in audit_table_paths(keys).items()}
     if missing := [str(p) for p in paths.values() if not p.is_file()]:

@@ -12,16 +12,16 @@ import numpy as np
 import pandas as pd
 
 from pdnstudy.audit import verdicts as V
-from pdnstudy.audit.claims import _columns, _paper_interval, _paper_p
+from pdnstudy.audit.claims import claim_columns, paper_interval, paper_p
 from pdnstudy.audit.evaluators import _all_names, _friedman_row, _stated_pairs
-from pdnstudy.audit.lookup import _mask, _sample_period
+from pdnstudy.audit.lookup import row_mask, sample_period_of
 
 
 def _set(tables, q, values: Mapping[str, Any], row_values=None):
     """A deep copy of ``tables`` with the cells of the rows ``q`` selects set to ``values``
     (column -> value) or, per row, to ``row_values`` (list of column -> value, in row order)."""
     out = {k: v.copy() for k, v in tables.items()}
-    df, mask = _mask(out, q)
+    df, mask = row_mask(out, q)
     df = df.copy()
     cols = set(values) | {k for vals in (row_values or []) for k in vals}
     for col in cols:  # a probe's value need not fit the column's dtype (a count read as int, a flag)
@@ -42,9 +42,9 @@ def probe_tables(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> list[tuple[d
     side of each decision boundary, with the verdict each must give: ``[(tables, verdict), ...]``.
     Built from the claim's rule alone (docs/verdict_rules.md); the test runs the audit on each."""
     check, q, rule = c["check"], c.get("quantity"), c.get("rule") or {}
-    cols = _columns(q) if q else []
+    cols = claim_columns(q) if q else []
     if check == "value":
-        lo, hi = _paper_interval(c)
+        lo, hi = paper_interval(c)
         fam = rule.get("family", "deterministic")
         if fam == "deterministic":
             centre = 0.5 * (lo + hi)
@@ -58,7 +58,7 @@ def probe_tables(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> list[tuple[d
                 pts = [(hi + num - eps, "reproduced"), (hi + num + eps, "not reproduced")]
             return [(_set(tables, q, {cols[0]: x}), v) for x, v in pts]
         key = "pct" if q["column"] == "pct" else q["where"]["metric"]
-        margin, _ = V.mc_margin(key, (lo, hi), _sample_period(tables) if V.MC_MARGINS[key][0] == "sample" else 0.0,
+        margin, _ = V.mc_margin(key, (lo, hi), sample_period_of(tables) if V.MC_MARGINS[key][0] == "sample" else 0.0,
                                 tuple(rule["paper_ci"]) if "paper_ci" in rule else None)
         eps = 1e-3 * margin
         lo_c, hi_c = q["ci"]
@@ -81,12 +81,12 @@ def probe_tables(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> list[tuple[d
             thr = q.get("threshold", 0)
             good = {"all": 1, "fraction_below": thr - 1, "fraction_above": thr + 1}[red]
             bad = {"all": 0, "fraction_below": thr + 1, "fraction_above": thr - 1}[red]
-            n = int(_mask(tables, q)[1].sum())
+            n = int(row_mask(tables, q)[1].sum())
             return [(_set(tables, q, {col: good for col in cols}), "reproduced"),
                     (_set(tables, q, {}, [{col: bad for col in cols}] + [{col: good for col in cols}] * (n - 1)),
                      "not reproduced")]
         col = cols[0]
-        num = V.numerical_error(col, limit, _sample_period(tables) if col.endswith("_s") else 0.0)
+        num = V.numerical_error(col, limit, sample_period_of(tables) if col.endswith("_s") else 0.0)
         sign = -1 if op in ("<", "<=") else 1  # the holding side of the limit
         if num > 0:
             pts = [(limit + sign * 2 * num, "reproduced"), (limit + sign * 0.5 * num, "partly"),
@@ -117,7 +117,7 @@ def probe_tables(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> list[tuple[d
                     scen += sorted({s for s in tables[q["table"]]["scenario"].astype(str) if re.fullmatch(r"sp\d+", s)})
                 for sc in scen:
                     qs = {**q, "where": {**q["where"], "scenario": sc}}
-                    df, mask = _mask(out, qs, extra=("a", "b"))
+                    df, mask = row_mask(out, qs, extra=("a", "b"))
                     rows = []
                     for i in df.index[mask]:
                         a, b = df.loc[i, "a"], df.loc[i, "b"]
@@ -136,7 +136,7 @@ def probe_tables(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> list[tuple[d
             return [(paired(rank), "reproduced"), (paired(rank, frozenset(first)), "partly"),
                     (paired(rev), "not reproduced")]
         col = cols[0]
-        df, mask = _mask(tables, q)
+        df, mask = row_mask(tables, q)
         # a factor 10 between neighbours: beyond every margin, and beyond the sd standard error of a
         # dispersion ranking from as few as 4 trials (2 (10 - 1) / (10 + 1) = 164 % relative)
         base = {n: 10.0 ** i if lower else 10.0 ** (len(order) - i) for i, n in enumerate(order)}
@@ -151,7 +151,7 @@ def probe_tables(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> list[tuple[d
         return [(numeric(base), "reproduced"), (numeric(tied), "partly"), (numeric(rev), "not reproduced")]
     if check == "significance":  # decided by the paired Friedman p (table paired)
         alpha = rule["alpha"]
-        paper_sig = _paper_p(c["value"], alpha)[0]
+        paper_sig = paper_p(c["value"], alpha)[0]
         below, above = alpha * (1 - 1e-6), alpha * (1 + 1e-6)
         i, _ = _friedman_row(tables, q.get("where") or {})
 

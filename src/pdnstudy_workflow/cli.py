@@ -22,7 +22,7 @@ class UserError(Exception):
     """A mistake in the command line or missing inputs; shown as one line."""
 
 
-def _load_config(path: str, *overrides: str) -> dict:
+def checked_config(path: str, *overrides: str) -> dict:
     """``path`` with the ``overrides`` merged over it (as Snakemake's ``--configfile``), fully checked
     against the schema shipped in the package."""
     from pdnstudy.checks import check_config
@@ -56,7 +56,7 @@ def _cmd_simulate(args) -> int:
     from pdnstudy.experiments.runs import CONTROLLERS, regulation
     from pdnstudy.method.rbf import GainNetwork
 
-    cfg = _load_config(args.config, *args.configfile)
+    cfg = checked_config(args.config, *args.configfile)
     lo = [cfg["workspace"]["q1_range_deg"][0], cfg["workspace"]["q2_range_deg"][0]]
     hi = [cfg["workspace"]["q1_range_deg"][1], cfg["workspace"]["q2_range_deg"][1]]
     if any(not (a <= q <= b) for q, a, b in zip(args.setpoint, lo, hi)):
@@ -108,7 +108,7 @@ def _cmd_audit(args) -> int:
     from pdnstudy_workflow.layout import audit_table_paths
 
     root = Path(args.root)
-    cfg = _load_config(root / args.config, *args.configfile)
+    cfg = checked_config(root / args.config, *args.configfile)
     try:
         variant = variant_config(cfg, args.variant)
         keys = stage_keys(variant)

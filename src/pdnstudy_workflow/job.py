@@ -7,6 +7,10 @@ jobs share one interpreter and its imports. Nothing here is process-global:
 - ``job_log`` gives the job a logger of its own (not registered with ``logging``), writing to the
   rule's ``log:`` file, and warnings (one-line messages) to stderr; the handlers are removed and
   closed when the job ends, however it ends.
+- A job that ends well says in its log how long it took: wall seconds and the CPU seconds of the process
+  it ran in (a worker runs one job at a time, so that is the job's own; Snakemake's ``benchmark:`` of a
+  ``run:`` job measures the Snakemake process and its children, which is the job alone only where the job
+  has a Snakemake process of its own: a cluster job, ``--cores 1``).
 - A job that fails writes its traceback to its log, deletes any of its outputs it wrote and raises
   ``JobFailed`` with one line naming the job, the error and the log (``run_job``), which Snakemake
   shows; a script job (``run_script``) prints that line and exits with status 1.
@@ -17,6 +21,7 @@ from __future__ import annotations
 import contextlib
 import logging
 import sys
+import time
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -91,6 +96,7 @@ def run_job(stage, input, output, params, wildcards, log, rule: str) -> None:
     cause chained for a caller that wants it; Snakemake prints the line).
     """
     with job_log(log[0]) as logger:
+        wall, cpu = time.perf_counter(), time.process_time()
         try:
             stage(job_namespace(input, output, params, wildcards, log, rule, logger))
             missing = [str(p) for p in _outputs(output) if not p.is_file()]
@@ -100,6 +106,8 @@ def run_job(stage, input, output, params, wildcards, log, rule: str) -> None:
             for p in _outputs(output):
                 p.unlink(missing_ok=True)
             raise
+        logger.info("job done in %.3f s wall, %.3f CPU-s of its process", time.perf_counter() - wall,
+                    time.process_time() - cpu)
 
 
 def run_script(sm, main) -> None:

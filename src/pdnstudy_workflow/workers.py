@@ -14,18 +14,26 @@ keys or dependencies. What a body reads is what a thread would have read: Snakem
 with every path a plain string (:class:`Files`), pickled to the worker.
 ``PDNSTUDY_WORKERS=0`` runs the bodies in the job threads, as before (``benchmarks/bench_workers.py``
 measures one against the other).
+
+Under ``--sdm conda`` a rule's ``run:`` block has the path of its conda environment (``conda_env``); its body
+then runs in that environment, in a process of its own (``python -m pdnstudy_workflow.workers JOB``, the
+job pickled to a file beside its log), started through Snakemake's ``shell``, which activates the environment.
 """
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import os
+import pickle
+import signal
+import sys
 import threading
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from importlib import import_module
 
-from pdnstudy_workflow.job import run_job
+from pdnstudy_workflow.job import JobFailed, run_job
 
 ENV = "PDNSTUDY_WORKERS"
 PRELOAD = ["numpy", "scipy.stats", "scipy.integrate", "pandas", "pdnstudy_workflow.job"]
@@ -119,20 +127,140 @@ def run_body(name: str, input, output, params, wildcards, log, rule: str, cwd: s
     run_job(import_module(f"pdnstudy_workflow.stages.{name}").run, input, output, params, wildcards, log, rule)
 
 
-def run_stage(name: str, input, output, params, wildcards, log, rule: str, workers: int) -> None:
-    """A `run:` block's job: its stage's body in a worker process (``workers`` > 0) or in this thread.
+#: Signals that stop a run from outside (``timeout``, ``kill``, Ctrl-C, a cluster's time limit, a closed terminal).
+INTERRUPTS = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
+
+
+def _signal_name(code: int) -> str:
+    try:
+        return signal.Signals(-code).name
+    except ValueError:
+        return f"signal {-code}"
+
+
+def broken_pool_line(rule: str, exitcodes, log_path) -> str:
+    """The one line of a job whose worker process ended under it, from the pool's exit codes (negative: the
+    signal that ended a worker). Every worker ended by an interrupt (SIGTERM, SIGINT, SIGHUP): the run was
+    stopped from outside. Otherwise a worker died (another signal, e.g. SIGKILL from the out-of-memory killer,
+    or an exit status); the pool then ends the others with SIGTERM, so an interrupt beside it is not the cause."""
+    codes = [c for c in exitcodes if c]  # 0 or None: a worker that ended cleanly or is still ending
+    if codes and all(c < 0 and -c in INTERRUPTS for c in codes):
+        names = " and ".join(sorted({_signal_name(c) for c in codes}))
+        return (f"pdnstudy [{rule}]: the run was interrupted: its worker processes got {names} from outside (the "
+                f"run's processes were signalled, e.g. by `timeout`, `kill` or a cluster's time limit); none of "
+                f"the job's outputs was kept; the same command resumes the run")
+    causes = sorted({f"killed by {_signal_name(c)}" for c in codes if c < 0 and -c not in INTERRUPTS}
+                    | {f"exit status {c}" for c in codes if c > 0})
+    cause = ", ".join(causes) or "no exit status known"
+    oom = ", the signal of the kernel's out-of-memory killer" if "killed by SIGKILL" in causes else ""
+    return f"pdnstudy [{rule}]: its worker process died ({cause}{oom}); none of its outputs was kept; see {log_path}"
+
+
+def _processes(pool: ProcessPoolExecutor) -> list:
+    """The pool's worker processes now (the executor forgets them once it breaks, so they are taken first)."""
+    return list((getattr(pool, "_processes", None) or {}).values())
+
+
+def _exitcodes(pool: ProcessPoolExecutor, processes) -> list[int | None]:
+    """The exit codes of a broken pool's ``processes``, once its own thread has reaped them (reading them
+    here while it does would race it for each status: the loser reads 255)."""
+    pool.shutdown(wait=True)
+    return [proc.exitcode for proc in processes]
+
+
+def _fail_broken(rule: str, output, log, exitcodes) -> None:
+    line = broken_pool_line(rule, exitcodes, log[0])
+    for path in (v for _, vs in output.items() for v in (vs if isinstance(vs, list) else [vs])):
+        with contextlib.suppress(OSError):
+            os.unlink(path)
+    with contextlib.suppress(OSError), open(log[0], "a") as fh:  # the worker died before it could say so
+        fh.write(line + "\n")
+    raise JobFailed(line)
+
+
+def job_file(log) -> str:
+    """Where a job in its own process finds its arguments: beside its log."""
+    return f"{log[0]}.job.pickle"
+
+
+def run_in_env(name: str, input, output, params, wildcards, log, rule: str, conda_env, conda_base_path=None,
+               python: str = "python") -> None:
+    """The body in a process of its own, in the conda environment ``conda_env`` when one is given (the rule's
+    ``conda:``, under ``--sdm conda``), else in this environment's ``python``."""
+    path = job_file(log)
+    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+    with open(path, "wb") as fh:
+        pickle.dump((name, plain(input), plain(output), plain(params, paths=False), plain(wildcards), plain(log),
+                     rule, os.getcwd()), fh)
+    try:
+        if conda_env:
+            from snakemake.shell import shell  # the workflow side only: Snakemake activates the environment
+
+            shell(f"python -m pdnstudy_workflow.workers {path}", conda_env=conda_env,
+                  conda_base_path=conda_base_path)
+        else:
+            import subprocess
+
+            done = subprocess.run([python, "-m", "pdnstudy_workflow.workers", path], stderr=subprocess.PIPE,
+                                  text=True)
+            if done.returncode:
+                raise JobFailed(done.stderr.strip().splitlines()[-1] if done.stderr.strip()
+                                else f"pdnstudy [{rule}]: exit status {done.returncode}; see {log[0]}")
+    except JobFailed:
+        raise
+    except Exception as exc:  # noqa: BLE001 (the shell's CalledProcessError: the body printed its one line)
+        where = f" in the conda environment {conda_env}" if conda_env else ""
+        raise JobFailed(f"pdnstudy [{rule}]: its process{where} failed ({exc}); see {log[0]}") from None
+    finally:
+        with contextlib.suppress(OSError):
+            os.unlink(path)
+
+
+def run_stage(name: str, input, output, params, wildcards, log, rule: str, workers: int, conda_env=None,
+              conda_base_path=None) -> None:
+    """A `run:` block's job: its stage's body in a worker process (``workers`` > 0), in this thread, or, with a
+    conda environment (``conda_env``, under ``--sdm conda``), in a process of its own in that environment.
 
     Failures are the body's own (``job.JobFailed``, one line, traceback in the job's log). A worker
-    that dies (killed, out of memory) fails the job it ran with one line and the next job starts a
-    fresh pool."""
+    that ends under its job fails the job with one line (the run interrupted from outside, or the worker
+    died: :func:`broken_pool_line`), also written to the job's log; the next job starts a fresh pool."""
+    if conda_env:
+        run_in_env(name, input, output, params, wildcards, log, rule, conda_env, conda_base_path)
+        return
     if workers <= 0:
         run_body(name, input, output, params, wildcards, log, rule)
         return
-    pool = _pool(workers)
+    call_in_pool(_pool(workers), run_body, (name, plain(input), plain(output), plain(params, paths=False),
+                                            plain(wildcards), plain(log), rule, os.getcwd()), rule, output, log)
+
+
+def call_in_pool(pool: ProcessPoolExecutor, fn, args: tuple, rule: str, output, log) -> None:
+    """``fn(*args)`` in a worker of ``pool``, waited for; a worker ending under it fails the job of ``rule`` in
+    one line (:func:`broken_pool_line`), its ``output`` removed and the line added to its ``log``."""
+    processes = []
     try:
-        future = pool.submit(run_body, name, plain(input), plain(output), plain(params, paths=False),
-                             plain(wildcards), plain(log), rule, os.getcwd())
+        future = pool.submit(fn, *args)
+        processes = _processes(pool)
         future.result()
-    except BrokenProcessPool as exc:
+    except BrokenProcessPool:
+        codes = _exitcodes(pool, processes)  # before _discard, whose shutdown forgets the pool's thread
         _discard(pool)
-        raise RuntimeError(f"pdnstudy [{rule}]: its worker process died ({exc}); see {log[0]}") from None
+        _fail_broken(rule, plain(output), plain(log), codes)
+
+
+def main(argv=None) -> int:
+    """``python -m pdnstudy_workflow.workers JOB``: the job pickled by :func:`run_in_env`, in this process; a
+    failure prints its one line (the traceback is in the job's log) and exits with status 1."""
+    argv = sys.argv[1:] if argv is None else argv
+    with open(argv[0], "rb") as fh:
+        job = pickle.load(fh)
+    try:
+        run_body(*job)
+    except JobFailed as exc:
+        print(exc, file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

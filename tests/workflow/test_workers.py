@@ -5,6 +5,12 @@ from __future__ import annotations
 
 import os
 import pickle
+import re
+import signal
+import sys
+import threading
+import time
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -110,3 +116,79 @@ def test_a_stage_failing_in_a_worker_fails_its_job_in_one_line(tmp_path, monkeyp
     assert "\n" not in str(err.value) and str(err.value).startswith("pdnstudy [workspace ")
     assert "Traceback" in (tmp_path / job["log"][0]).read_text()
     assert not any((tmp_path / p).exists() for p in job["output"].values())
+
+
+# --- a worker that ends under its job: interrupted from outside, or died -----------------------------------
+
+@pytest.mark.parametrize(("codes", "says", "not_says"), [
+    ([-15], "the run was interrupted: its worker processes got SIGTERM from outside", "died"),
+    ([-15, -2, 0, None], "got SIGINT and SIGTERM from outside", "died"),
+    ([-9, -15], "died (killed by SIGKILL, the signal of the kernel's out-of-memory killer)", "interrupted"),
+    ([-11, -15], "died (killed by SIGSEGV)", "interrupted"),
+    ([1, -15], "died (exit status 1)", "interrupted"),
+    ([], "died (no exit status known)", "interrupted"),
+])
+def test_a_broken_pool_says_whether_the_run_was_interrupted_or_a_worker_died(codes, says, not_says):
+    line = workers.broken_pool_line("statistics 0123456789ab", codes, "logs/statistics/0123456789ab.log")
+    assert line.startswith("pdnstudy [statistics 0123456789ab]: ") and "\n" not in line
+    assert says in line and not_says not in line
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL])
+def test_a_job_whose_worker_is_signalled_fails_in_one_line_that_names_the_signal(tmp_path, sig):
+    """The worker of a running job gets a signal (SIGTERM: the run's process group stopped by `timeout`;
+    SIGKILL: the out-of-memory killer): the job fails with the line that says which, the line is in its log,
+    and the output it had begun is gone."""
+    log, out = tmp_path / "job.log", tmp_path / "out.csv"
+    log.write_text("INFO started\n")
+    out.write_text("half")
+    pool = workers._pool(1)
+    pid = pool.submit(os.getpid).result()
+    threading.Timer(0.5, os.kill, (pid, sig)).start()
+    with pytest.raises(JobFailed) as err:
+        workers.call_in_pool(pool, time.sleep, (30,), "tracking 0123456789ab", {"table": str(out)}, [str(log)])
+    line = str(err.value)
+    assert ("interrupted" in line and "SIGTERM" in line) if sig == signal.SIGTERM else "killed by SIGKILL" in line, line
+    assert log.read_text().splitlines()[-1] == line and not out.exists()
+    assert workers._pool(1).submit(os.getpid).result() != pid  # the next job gets a fresh pool
+
+
+def test_a_stage_in_its_own_process_writes_what_it_writes_in_a_thread(tmp_path, monkeypatch, subprocesses):
+    """The body as `--sdm conda` runs it (a process of its own; here in this environment's python), and its
+    failure as one line."""
+    monkeypatch.delenv(workers.ENV, raising=False)
+    got = {}
+    for mode in ("thread", "process"):
+        folder = tmp_path / mode
+        folder.mkdir()
+        monkeypatch.chdir(folder)
+        job = _workspace_job(folder)
+        job = {k: workers.plain(v, paths=k != "params") if k != "rule" else v for k, v in job.items()}
+        if mode == "thread":
+            workers.run_stage("workspace", **job, workers=0)
+        else:
+            workers.run_in_env("workspace", **job, conda_env=None, python=sys.executable)
+            assert not Path(workers.job_file(job["log"])).exists()
+        got[mode] = (folder / job["output"]["points"]).read_bytes()
+    assert got["thread"] == got["process"]
+    bad = _workspace_job(folder)
+    bad["params"]["record"] = dict(bad["params"]["record"], inputs={"rbf": "0123456789ab"})  # an input it lacks
+    bad = {k: workers.plain(v, paths=k != "params") if k != "rule" else v for k, v in bad.items()}
+    with pytest.raises(JobFailed) as err:
+        workers.run_in_env("workspace", **bad, conda_env=None, python=sys.executable)
+    assert str(err.value).startswith("pdnstudy [workspace ") and "\n" not in str(err.value)
+
+
+def test_every_rule_that_runs_a_stage_takes_a_conda_environment():
+    """`--sdm conda` reaches every rule that runs project code: each `run:` rule hands its `conda_env` to the
+    stage, each `script:` rule declares the environment."""
+    rules = {}
+    for smk in sorted((REPO / "workflow/rules").glob("*.smk")):
+        for block in re.split(r"\n(?=(?:rule|checkpoint) \w+:)", smk.read_text()):
+            m = re.match(r"(?:rule|checkpoint) (\w+):", block)
+            if m and ("run_stage(" in block or "script:" in block):
+                rules[m.group(1)] = block
+    assert {"regulation", "montecarlo_chunk", "statistics", "audit", "calibration_sweep_chunk", "figure"} <= set(rules)
+    no_env = sorted(r for r, b in rules.items() if "conda:" not in b)
+    not_passed = sorted(r for r, b in rules.items() if "run_stage(" in b and "conda_env" not in b)
+    assert no_env == [] and not_passed == []

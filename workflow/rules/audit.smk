@@ -15,10 +15,12 @@ rule audit:
         manifest="results/audit/{key}/manifest.json",
     params:
         record=record("audit"),
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/audit/{key}.log",
     run:
-        run_stage("audit", input, output, params, wildcards, log, rule)
+        run_stage("audit", input, output, params, wildcards, log, rule, conda_env, conda_base_path)
 
 
 rule sensitivity:

@@ -14,7 +14,9 @@ rule calibration:
         manifest="results/calibration/{key}/manifest.json",
     params:
         record=record("calibration"),
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/calibration/{key}.log",
     run:
-        run_stage("calibration", input, output, params, wildcards, log, rule)
+        run_stage("calibration", input, output, params, wildcards, log, rule, conda_env, conda_base_path)

@@ -38,7 +38,9 @@ rule calibration_sweep:
         manifest="results/calibration_sweep/{key}/manifest.json",
     params:
         record=record("calibration_sweep"),
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/calibration_sweep/{key}.log",
     run:
-        run_stage("calibration_sweep", input, output, params, wildcards, log, rule)
+        run_stage("calibration_sweep", input, output, params, wildcards, log, rule, conda_env, conda_base_path)

@@ -210,11 +210,12 @@ def stage_lib(name):
     return sorted(deps | set(files))
 
 
-def run_stage(name, input, output, params, wildcards, log, rule):
+def run_stage(name, input, output, params, wildcards, log, rule, conda_env=None, conda_base_path=None):
     """A `run:` block's job: pdnstudy_workflow.stages.<name>.run, in one of `--cores` warm worker processes when
-    this is a local run on more than one core (a thread of Snakemake's otherwise: cluster jobs, --cores 1),
-    its log for its duration, its failure in one line (pdnstudy_workflow.workers.run_stage)."""
+    this is a local run on more than one core (a thread of Snakemake's otherwise: cluster jobs, --cores 1), or in
+    a process of its own in the rule's conda environment under `--sdm conda` (``conda_env``, a local of every
+    `run:` block); its log for its duration, its failure in one line (pdnstudy_workflow.workers.run_stage)."""
     from pdnstudy_workflow.workers import run_stage as run, worker_count
 
     workers = worker_count(workflow.cores, workflow.is_main_process and workflow.local_exec)
-    run(name, input, output, params, wildcards, log, rule, workers)
+    run(name, input, output, params, wildcards, log, rule, workers, conda_env, conda_base_path)

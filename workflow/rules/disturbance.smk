@@ -15,7 +15,9 @@ rule disturbance:
         manifest="results/disturbance/{key}/manifest.json",
     params:
         record=record("disturbance"),
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/disturbance/{key}.log",
     run:
-        run_stage("disturbance", input, output, params, wildcards, log, rule)
+        run_stage("disturbance", input, output, params, wildcards, log, rule, conda_env, conda_base_path)

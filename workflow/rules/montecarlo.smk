@@ -13,15 +13,19 @@ rule montecarlo_chunk:
         chunk="results/montecarlo/{key}/sp{sp}/chunk{chunk}.npz",
     params:
         record=record("montecarlo"),
-    log:
-        "logs/montecarlo_chunk/{key}/sp{sp}_chunk{chunk}.log",
+    # measures this job where it has a Snakemake process of its own (a cluster job, --cores 1); in a
+    # local run on the worker pool, the shared process tree: the job's log line 'job done in' is its own
     benchmark:
         "results/benchmarks/montecarlo_chunk/{key}/sp{sp}_chunk{chunk}.tsv"
+    conda:
+        "../envs/pdnstudy.yaml"
+    log:
+        "logs/montecarlo_chunk/{key}/sp{sp}_chunk{chunk}.log",
     resources:
         mem_mb=2000,
         runtime=30,
     run:
-        run_stage("montecarlo_chunk", input, output, params, wildcards, log, rule)
+        run_stage("montecarlo_chunk", input, output, params, wildcards, log, rule, conda_env, conda_base_path)
 
 
 rule montecarlo:
@@ -35,7 +39,9 @@ rule montecarlo:
         manifest="results/montecarlo/{key}/manifest.json",
     params:
         record=record("montecarlo"),
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/montecarlo/{key}.log",
     run:
-        run_stage("montecarlo", input, output, params, wildcards, log, rule)
+        run_stage("montecarlo", input, output, params, wildcards, log, rule, conda_env, conda_base_path)

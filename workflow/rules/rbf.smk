@@ -11,7 +11,9 @@ rule rbf:
         manifest="results/rbf/{key}/manifest.json",
     params:
         record=record("rbf"),
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/rbf/{key}.log",
     run:
-        run_stage("rbf", input, output, params, wildcards, log, rule)
+        run_stage("rbf", input, output, params, wildcards, log, rule, conda_env, conda_base_path)

@@ -17,7 +17,9 @@ rule regulation:
         manifest="results/regulation/{key}/manifest.json",
     params:
         record=record("regulation"),
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/regulation/{key}.log",
     run:
-        run_stage("regulation", input, output, params, wildcards, log, rule)
+        run_stage("regulation", input, output, params, wildcards, log, rule, conda_env, conda_base_path)

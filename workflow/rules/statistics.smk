@@ -17,9 +17,13 @@ rule statistics:
         manifest="results/statistics/{key}/manifest.json",
     params:
         record=record("statistics"),
-    log:
-        "logs/statistics/{key}.log",
+    # measures this job where it has a Snakemake process of its own (a cluster job, --cores 1); in a
+    # local run on the worker pool, the shared process tree: the job's log line 'job done in' is its own
     benchmark:
         "results/benchmarks/statistics/{key}.tsv"
+    conda:
+        "../envs/pdnstudy.yaml"
+    log:
+        "logs/statistics/{key}.log",
     run:
-        run_stage("statistics", input, output, params, wildcards, log, rule)
+        run_stage("statistics", input, output, params, wildcards, log, rule, conda_env, conda_base_path)

@@ -16,9 +16,13 @@ rule tracking:
         manifest="results/tracking/{key}/manifest.json",
     params:
         record=record("tracking"),
-    log:
-        "logs/tracking/{key}.log",
+    # measures this job where it has a Snakemake process of its own (a cluster job, --cores 1); in a
+    # local run on the worker pool, the shared process tree: the job's log line 'job done in' is its own
     benchmark:
         "results/benchmarks/tracking/{key}.tsv"
+    conda:
+        "../envs/pdnstudy.yaml"
+    log:
+        "logs/tracking/{key}.log",
     run:
-        run_stage("tracking", input, output, params, wildcards, log, rule)
+        run_stage("tracking", input, output, params, wildcards, log, rule, conda_env, conda_base_path)

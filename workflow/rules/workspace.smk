@@ -7,7 +7,9 @@ rule workspace:
         manifest="results/workspace/{key}/manifest.json",
     params:
         record=record("workspace"),
+    conda:
+        "../envs/pdnstudy.yaml"
     log:
         "logs/workspace/{key}.log",
     run:
-        run_stage("workspace", input, output, params, wildcards, log, rule)
+        run_stage("workspace", input, output, params, wildcards, log, rule, conda_env, conda_base_path)

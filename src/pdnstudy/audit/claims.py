@@ -62,14 +62,14 @@ _TABLE_CHECKS = CHECKS[:4]
 _FIELDS = set("id section quote kind check unit value rule quantity inputs reason caveat paper_text "
               "family role stand_in cause".split())
 _QFIELDS = set("table where column by reduce key threshold label ci per".split())
-_OPS = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge}
+COMPARISON_OPS = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge}
 _REDUCE = ("min", "max", "all", "fraction_below", "fraction_above", "each")
 _FAMILIES = ("mc", "mc_bound", "deterministic")
 _EVIDENCE = ("paired", "numerical", "dispersion")
-_EPS = 1e-12
+EPS = 1e-12
 
 
-class _NotCheckable(Exception):
+class NotCheckable(Exception):
     """The claim cannot be compared (a table, column or row is missing)."""
 
 
@@ -114,7 +114,7 @@ def safe_eval(expr: str, names: Mapping[str, float] | None = None) -> float:
 
 
 # ----------------------------------------------------------------- validation
-def _is_num(x: Any) -> bool:
+def is_number(x: Any) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
 
 
@@ -122,12 +122,12 @@ def _num(x: Any) -> float:
     """A number, or a number printed as a string (``"1.100"`` keeps its printed precision)."""
     if isinstance(x, str):
         return float(x.replace(",", ""))
-    if not _is_num(x):
+    if not is_number(x):
         raise ValueError(f"not a number: {x!r}")
     return float(x)
 
 
-def _paper_number(c: Mapping) -> float:
+def paper_number(c: Mapping) -> float:
     """A value claim's paper number: a literal, or ``{expr, inputs}`` (a value the paper implies)."""
     v = c["value"]
     if isinstance(v, Mapping):
@@ -135,11 +135,11 @@ def _paper_number(c: Mapping) -> float:
     return _num(v)
 
 
-def _paper_interval(c: Mapping) -> tuple[float, float]:
+def paper_interval(c: Mapping) -> tuple[float, float]:
     """The true values the paper's number stands for (printed precision; see verdicts)."""
     v, rule = c["value"], c.get("rule") or {}
     if "half_width" in rule:  # the paper states an interval ("about -20 to -25")
-        x = _paper_number(c)
+        x = paper_number(c)
         return x - rule["half_width"], x + rule["half_width"]
     if isinstance(v, Mapping):
         return V.printed_interval(None, expr=v["expr"], inputs=v["inputs"],
@@ -152,9 +152,9 @@ def _numeric_text(x) -> bool:
     return isinstance(x, str) and re.fullmatch(r"\s*[-+]?[0-9.,]+\s*", x) is not None
 
 
-def _paper_p(value: Any, alpha: float) -> tuple[bool, str, float | None]:
+def paper_p(value: Any, alpha: float) -> tuple[bool, str, float | None]:
     """(paper says significant?, display text, exact p or None) for a significance claim."""
-    if _is_num(value):
+    if is_number(value):
         return value < alpha, f"p = {value:g}", float(value)
     m = re.fullmatch(r"\s*p\s*(<=|>=|<|>|=)\s*([0-9.eE+-]+)\s*", str(value))
     if not m:
@@ -167,7 +167,7 @@ def _paper_p(value: Any, alpha: float) -> tuple[bool, str, float | None]:
     return op[0] == "<", f"p {op} {thr:g}", None
 
 
-def _columns(q: Mapping) -> list[str]:
+def claim_columns(q: Mapping) -> list[str]:
     col = q["column"]
     return list(col) if isinstance(col, list) else [col]
 
@@ -210,7 +210,7 @@ def validate_claim(c: Any) -> None:
         need(not (bad := sorted(set(q) - _QFIELDS)), f"unknown quantity field(s) {', '.join(bad)}")
         need(q["table"] in TABLE_COLUMNS, f"unknown table {q['table']!r}")
         need(isinstance(q.get("where", {}), Mapping), "quantity.where must be a mapping")
-        refs = [*_columns(q), *q.get("where", {}), *([q["by"]] if "by" in q else []),
+        refs = [*claim_columns(q), *q.get("where", {}), *([q["by"]] if "by" in q else []),
                 *q.get("ci", []), *([q["per"]] if "per" in q else [])]
         bad = [str(r) for r in refs if r not in TABLE_COLUMNS[q["table"]]]
         need(not bad, f"table {q['table']!r} has no column(s) {', '.join(bad)}")
@@ -231,13 +231,13 @@ def validate_claim(c: Any) -> None:
                  "a Monte Carlo value reduces only with 'each'")
             need(all(k in ("family", "paper_ci", "half_width", "reference") for k in rule),
                  f"unknown value rule field(s) in {sorted(rule)}")
-            _paper_interval(c)
+            paper_interval(c)
         elif check == "bound":
-            need(rule.get("op") in _OPS and _is_num(rule.get("limit")),
-                 f"bound rule needs op in {list(_OPS)} and a numeric limit")
+            need(rule.get("op") in COMPARISON_OPS and is_number(rule.get("limit")),
+                 f"bound rule needs op in {list(COMPARISON_OPS)} and a numeric limit")
             red = c["quantity"].get("reduce")
             need(red != "each", "reduce each is for value claims")
-            need(red not in ("fraction_below", "fraction_above") or _is_num(c["quantity"].get("threshold")),
+            need(red not in ("fraction_below", "fraction_above") or is_number(c["quantity"].get("threshold")),
                  f"reduce {red} needs a numeric quantity.threshold")
         elif check == "ranking":
             v = c["value"]
@@ -248,17 +248,17 @@ def validate_claim(c: Any) -> None:
             need(ev in _EVIDENCE, f"ranking needs rule.evidence in {list(_EVIDENCE)}")
             need(isinstance(rule.get("lower_is_better"), bool), "ranking needs rule.lower_is_better (bool)")
             need(ev == "paired" or "by" in c["quantity"], "a numerical ranking needs quantity.by")
-            need(ev == "numerical" or (_is_num(rule.get("alpha")) and 0 < rule["alpha"] < 1),
+            need(ev == "numerical" or (is_number(rule.get("alpha")) and 0 < rule["alpha"] < 1),
                  "a paired / dispersion ranking needs alpha in (0, 1)")
             need(ev != "paired" or c["quantity"]["table"] == "pairwise", "paired evidence reads table pairwise")
         elif check == "significance":
-            need(_is_num(rule.get("alpha")) and 0 < rule["alpha"] < 1, "alpha must be in (0, 1)")
-            _paper_p(c["value"], rule["alpha"])
+            need(is_number(rule.get("alpha")) and 0 < rule["alpha"] < 1, "alpha must be in (0, 1)")
+            paper_p(c["value"], rule["alpha"])
         elif check == "formula":
-            need(isinstance(c["inputs"], Mapping) and all(map(_is_num, c["inputs"].values())),
+            need(isinstance(c["inputs"], Mapping) and all(map(is_number, c["inputs"].values())),
                  "inputs must map names to numbers")
-            need(all(k in rule for k in ("expr", "expect", "tol")) and _is_num(rule["expect"])
-                 and _is_num(rule["tol"]) and rule["tol"] >= 0,
+            need(all(k in rule for k in ("expr", "expect", "tol")) and is_number(rule["expect"])
+                 and is_number(rule["tol"]) and rule["tol"] >= 0,
                  "formula rule needs expr, numeric expect and tol >= 0")
             safe_eval(rule["expr"], c["inputs"])
         elif check == "not_checkable":

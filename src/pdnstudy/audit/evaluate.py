@@ -10,9 +10,9 @@ from collections.abc import Mapping, Sequence
 import pandas as pd
 
 from pdnstudy.audit import verdicts as V
-from pdnstudy.audit.claims import COLUMNS, KIND_VERDICTS, VERDICTS, _NotCheckable, validate_claim
-from pdnstudy.audit.evaluators import _EVAL, _SETUP
-from pdnstudy.audit.lookup import _paper_text, _quantity_text, _rows
+from pdnstudy.audit.claims import COLUMNS, KIND_VERDICTS, VERDICTS, NotCheckable, validate_claim
+from pdnstudy.audit.evaluators import EVALUATORS, SETUP_VERDICTS
+from pdnstudy.audit.lookup import matching_rows, paper_value_text, quantity_text
 
 
 # ----------------------------------------------------------------- audit
@@ -27,15 +27,15 @@ def _pooled_duplicate(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> str | N
     if c["check"] != "value" or where.get("scenario") != "pooled" or summ is None or "metric" not in where:
         return None
     try:
-        ours = float(_rows(tables, q, one=True)[1].iloc[0])
-    except _NotCheckable:
+        ours = float(matching_rows(tables, q, one=True)[1].iloc[0])
+    except NotCheckable:
         return None
     med = summ[summ["metric"].astype(str) == str(where["metric"])].set_index(["scenario", "controller"])["median"]
     for sp in sorted({s for s in summ["scenario"].astype(str) if re.fullmatch(r"sp\d+", s)}):
         try:
-            v = float(_rows(tables, {**q, "where": {**where, "scenario": sp}}, one=True)[1].iloc[0])
+            v = float(matching_rows(tables, {**q, "where": {**where, "scenario": sp}}, one=True)[1].iloc[0])
             same = all(med[("pooled", k)] == med[(sp, k)] for k in med.loc["pooled"].index)
-        except (_NotCheckable, KeyError):
+        except (NotCheckable, KeyError):
             continue
         if same and math.isfinite(ours) and math.isclose(v, ours, rel_tol=1e-12, abs_tol=1e-12):
             return sp
@@ -46,11 +46,11 @@ def audit_claim(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> dict:
     """One audit row (:data:`COLUMNS`; ``cause`` and ``family_verdict`` are filled by :func:`run_audit`)."""
     validate_claim(c)
     try:
-        ours, verdict, note = _EVAL[c["check"]](c, tables)
-    except _NotCheckable as e:
+        ours, verdict, note = EVALUATORS[c["check"]](c, tables)
+    except NotCheckable as e:
         ours, verdict, note = "", "not checkable", str(e)
     if c["kind"] == "setup":
-        verdict = _SETUP.get(verdict, verdict)
+        verdict = SETUP_VERDICTS.get(verdict, verdict)
     role = c.get("role", "primary")
     if (sp := _pooled_duplicate(c, tables)) is not None:
         role = "duplicate"
@@ -59,7 +59,7 @@ def audit_claim(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> dict:
     if c.get("stand_in"):
         note += f"; rests on a stand-in input ({V.STAND_IN[c['stand_in']]}): this verdict is the stand-in's"
     note += f"; caveat: {c['caveat']}" if c.get("caveat") else ""
-    return dict(zip(COLUMNS, [c["id"], str(c["section"]), _quantity_text(c), _paper_text(c), ours,
+    return dict(zip(COLUMNS, [c["id"], str(c["section"]), quantity_text(c), paper_value_text(c), ours,
                               str(c["unit"]), verdict, note, c["kind"], c.get("family", c["id"]),
                               " ".join(str(c["quote"]).split()), "", "", role]))
 

@@ -11,17 +11,17 @@ import numpy as np
 from scipy.stats import norm
 
 from pdnstudy.audit import verdicts as V
-from pdnstudy.audit.claims import _EPS, _OPS, _columns, _NotCheckable, _paper_interval, _paper_p, safe_eval
-from pdnstudy.audit.lookup import _fmt, _mask, _rows, _sample_period, _sep, _where_text
+from pdnstudy.audit.claims import COMPARISON_OPS, EPS, NotCheckable, claim_columns, paper_interval, paper_p, safe_eval
+from pdnstudy.audit.lookup import fmt_number, matching_rows, ranking_separator, row_mask, sample_period_of, where_text
 
 
 # ----------------------------------------------------------------- evaluators: (ours, verdict, note)
 def _eval_value(c, tables):
     q, rule = c["quantity"], c["rule"]
     fam = rule.get("family", "deterministic")
-    paper = _paper_interval(c)
+    paper = paper_interval(c)
     red = q.get("reduce")
-    sub, vals = _rows(tables, q, one=red is None)
+    sub, vals = matching_rows(tables, q, one=red is None)
     if red in ("min", "max"):  # one value: the extreme row
         i = vals.idxmax() if red == "max" else vals.idxmin()
         sub, vals = sub.loc[[i]], vals.loc[[i]]
@@ -30,23 +30,23 @@ def _eval_value(c, tables):
         ours = float(vals[i])
         if fam == "deterministic":
             if not math.isfinite(ours):
-                raise _NotCheckable(f"non-finite value {ours} in {q['table']}.{q['column']}")
+                raise NotCheckable(f"non-finite value {ours} in {q['table']}.{q['column']}")
             results.append((ours, *V.deterministic_verdict(paper, ours, reference=rule.get("reference"))))
             continue
         lo, hi = (float(sub.loc[i, col]) for col in q["ci"])
         key = "pct" if q["column"] == "pct" else q["where"]["metric"]
-        margin, why = V.mc_margin(key, paper, _sample_period(tables) if V.MC_MARGINS[key][0] == "sample" else 0.0,
+        margin, why = V.mc_margin(key, paper, sample_period_of(tables) if V.MC_MARGINS[key][0] == "sample" else 0.0,
                                   tuple(rule["paper_ci"]) if "paper_ci" in rule else None)
         if math.isnan(lo) or math.isnan(hi):
-            raise _NotCheckable(f"no CI in {q['table']}.{q['ci']} where {_where_text(q.get('where') or {})}")
+            raise NotCheckable(f"no CI in {q['table']}.{q['ci']} where {where_text(q.get('where') or {})}")
         if fam == "mc":
             verdict, note = V.mc_verdict(paper, (lo, hi), margin, censored_median=math.isinf(ours))
             if "n_resamples" in sub.columns and not math.isinf(ours):
-                grid = _sample_period(tables) if V.MC_MARGINS[key][0] == "sample" else 0.0
+                grid = sample_period_of(tables) if V.MC_MARGINS[key][0] == "sample" else 0.0
                 err = V.bootstrap_error((lo, hi), int(sub.loc[i, "n_resamples"]), grid=grid)
                 if math.isfinite(hi) and V.within_bootstrap_error(paper, (lo, hi), margin, err):
                     verdict = V.PARTLY
-                    note += f"; {V.BOOTSTRAP_ERROR} ({_fmt(err)}: the verdict moves with the bootstrap seed)"
+                    note += f"; {V.BOOTSTRAP_ERROR} ({fmt_number(err)}: the verdict moves with the bootstrap seed)"
         elif math.isinf(ours):
             verdict, note = V.NOT, f"our {q['column']} is censored at the horizon (+inf)"
         else:
@@ -70,33 +70,34 @@ def _eval_value(c, tables):
         implied = ""
     if len(results) == 1:
         ours, verdict, note = results[0]
-        return _fmt(ours), verdict, implied + note
+        return fmt_number(ours), verdict, implied + note
     label = sub[q.get("by", "controller")].astype(str) if q.get("by", "controller") in sub.columns else vals.index
-    shown = "; ".join(f"{label[i]} {_fmt(r[0])}" for i, r in zip(vals.index, results))
+    shown = "; ".join(f"{label[i]} {fmt_number(r[0])}" for i, r in zip(vals.index, results))
     return shown, V.worst(r[1] for r in results), implied + "; ".join(
         f"{label[i]}: {r[2]}" for i, r in zip(vals.index, results))
 
 
 def _eval_bound(c, tables):
     q, rule, red = c["quantity"], c["rule"], c["quantity"].get("reduce")
-    vals = _rows(tables, q, one=red is None)[1]
+    vals = matching_rows(tables, q, one=red is None)[1]
     n = len(vals)
-    op = _OPS[rule["op"]]
+    op = COMPARISON_OPS[rule["op"]]
     if red in ("all", "fraction_below", "fraction_above"):
         thr = q.get("threshold")
         hit = (vals != 0) if red == "all" else (vals < thr) if red == "fraction_below" else (vals > thr)
         k = int(hit.sum())
         ours = float(k == n) if red == "all" else k / n
         shown = f"{k} of {n} " + ("true" if red == "all" else
-                                  f"{'below' if red == 'fraction_below' else 'above'} {_fmt(thr)}")
+                                  f"{'below' if red == 'fraction_below' else 'above'} {fmt_number(thr)}")
         holds = op(ours, rule["limit"])
-        note = f"{shown}; {_fmt(ours)} {rule['op']} {_fmt(rule['limit'])} " + ("holds" if holds else "does not hold")
+        note = (f"{shown}; {fmt_number(ours)} {rule['op']} {fmt_number(rule['limit'])} "
+                + ("holds" if holds else "does not hold"))
         return shown, "reproduced" if holds else "not reproduced", note
     ours = float(getattr(vals, red)() if red else vals.iloc[0])
-    col = _columns(q)[0]
-    err = V.numerical_error(col, rule["limit"], _sample_period(tables) if col.endswith("_s") else 0.0)
+    col = claim_columns(q)[0]
+    err = V.numerical_error(col, rule["limit"], sample_period_of(tables) if col.endswith("_s") else 0.0)
     verdict, note = V.limit_verdict(ours, op, rule["op"], rule["limit"], err)
-    return _fmt(ours), verdict, (f"{red} over {n} row(s): " if red else "") + note
+    return fmt_number(ours), verdict, (f"{red} over {n} row(s): " if red else "") + note
 
 
 def _stated_pairs(c) -> list[tuple[str, str]]:
@@ -134,7 +135,7 @@ def _order_text(names, relation, score, lower: bool) -> str:
 
 
 def _pair_note(a, b, lo, hi, d, margin, rel, unit="") -> str:
-    return (f"{a}-{b} {_fmt(d)} [{_fmt(lo)}, {_fmt(hi)}]{unit}, margin {_fmt(margin)}: {rel}")
+    return (f"{a}-{b} {fmt_number(d)} [{fmt_number(lo)}, {fmt_number(hi)}]{unit}, margin {fmt_number(margin)}: {rel}")
 
 
 def _paired_relations(df, mask, lower, h):
@@ -160,12 +161,12 @@ def _eval_ranking(c, tables):
     stated = _stated_pairs(c)
     extra_note = ""
     if ev == "paired":
-        h = _sample_period(tables) if q["where"]["metric"].endswith("_s") else 0.0
-        df, mask = _mask(tables, q, extra=("a", "b", "median_a", "median_b", "median_diff", "diff_ci_low",
+        h = sample_period_of(tables) if q["where"]["metric"].endswith("_s") else 0.0
+        df, mask = row_mask(tables, q, extra=("a", "b", "median_a", "median_b", "median_diff", "diff_ci_low",
                                            "diff_ci_high", "p_holm", "test"))
         vals, full = _paired_relations(df, mask, lower, h)
         if miss := sorted({x for p in stated for x in p} - set(vals)):
-            raise _NotCheckable(f"{', '.join(miss)} not in table {q['table']!r}")
+            raise NotCheckable(f"{', '.join(miss)} not in table {q['table']!r}")
         relation = {k: v[0] for k, v in full.items()}
         # the deciding quantity: the median of the paired differences (Copeland score over the pairs)
         # an undecidable pair (NaN difference: both censored) counts as a tie
@@ -189,33 +190,33 @@ def _eval_ranking(c, tables):
             for sp in sorted({s for s in df["scenario"].astype(str) if re.fullmatch(r"sp\d+", s)}):
                 qs = {**q, "where": {**q["where"], "scenario": sp}}
                 try:
-                    dfs, ms = _mask(tables, qs)
-                except _NotCheckable:
+                    dfs, ms = row_mask(tables, qs)
+                except NotCheckable:
                     continue
                 _, f_sp = _paired_relations(dfs, ms, lower, h)
                 for a, b in stated:
                     if (a, b) in f_sp and f_sp[(a, b)][0] == "reversed":
                         r_, d_, lo_, hi_, m_ = f_sp[(a, b)][:5]
                         pair = _pair_note(a, b, lo_, hi_, d_, m_, r_)
-                        rev.append(f"{a}{_sep(c).strip()}{b} reversed at {sp} ({pair})")
+                        rev.append(f"{a}{ranking_separator(c).strip()}{b} reversed at {sp} ({pair})")
             if rev:
                 extra_note = "; the pooled order reverses at a single set-point: " + "; ".join(rev) + \
                     " (a pooled ranking that reverses at a set-point is at most partly)"
     else:
-        sub, v = _rows(tables, q)
+        sub, v = matching_rows(tables, q)
         by = sub[q["by"]].astype(str)
         if by.duplicated().any():
-            raise _NotCheckable(f"several rows per {q['by']} in table {q['table']!r} "
-                                f"where {_where_text(q.get('where') or {})}")
+            raise NotCheckable(f"several rows per {q['by']} in table {q['table']!r} "
+                                f"where {where_text(q.get('where') or {})}")
         vals = {by[i]: float(v[i]) for i in v.index}
         if miss := sorted({x for p in stated for x in p} - set(vals)):
-            raise _NotCheckable(f"{', '.join(miss)} not in table {q['table']!r}")
-        col = _columns(q)[0]
-        h = _sample_period(tables) if col.endswith("_s") else 0.0
+            raise NotCheckable(f"{', '.join(miss)} not in table {q['table']!r}")
+        col = claim_columns(q)[0]
+        h = sample_period_of(tables) if col.endswith("_s") else 0.0
         if ev == "dispersion":
             n = int(sub["n_trials"].min()) if "n_trials" in sub.columns else 0
             if n < 2:
-                raise _NotCheckable("dispersion ranking needs n_trials")
+                raise NotCheckable("dispersion ranking needs n_trials")
             z = float(norm.ppf(1 - rule["alpha"] / 2))
             rel_se = z * math.sqrt(2.0) / math.sqrt(2.0 * (n - 1))  # two sd estimates, each rel. SE 1/sqrt(2(n-1))
             how = (f"an order holds beyond {rel_se:.1%}, else undecided (two sd estimates from {n} trials, "
@@ -238,7 +239,7 @@ def _eval_ranking(c, tables):
                 full[(a, b)] = (r, d, d, d, margin, why)
         relation = {k: x[0] for k, x in full.items()}
         score = {n: vals[n] if lower else -vals[n] for n in vals}
-        parts = [f"{a}-{b} {_fmt(full[(a, b)][1])}, margin {_fmt(full[(a, b)][4])}: {full[(a, b)][0]}"
+        parts = [f"{a}-{b} {fmt_number(full[(a, b)][1])}, margin {fmt_number(full[(a, b)][4])}: {full[(a, b)][0]}"
                  for a, b in stated]
         if ev == "numerical":
             how += f" ({full[stated[0]][5]})"
@@ -248,7 +249,7 @@ def _eval_ranking(c, tables):
     ours = _order_text(list(vals), relation, score, lower)
     what = "marginal medians" if ev == "paired" else q["column"]
     note = (f"{how}; {what} ({'lower' if lower else 'higher'} is better): "
-            + ", ".join(f"{k} {_fmt(x)}" for k, x in vals.items())
+            + ", ".join(f"{k} {fmt_number(x)}" for k, x in vals.items())
             + "; stated (difference oriented so that negative favours the statement): " + "; ".join(parts)
             + extra_note)
     return ours, verdict, note
@@ -258,11 +259,11 @@ def _friedman_row(tables, where):
     """The paired Friedman row (table ``paired``) of ``where``'s scenario and metric."""
     paired = tables.get("paired")
     if paired is None or not {"scenario", "metric", "test", "p"} <= set(paired.columns):
-        raise _NotCheckable("the paired Friedman test (table 'paired') is not available: Kruskal-Wallis never decides")
+        raise NotCheckable("the paired Friedman test (table 'paired') is not available: Kruskal-Wallis never decides")
     fr = paired[(paired["scenario"].astype(str) == str(where.get("scenario")))
                 & (paired["metric"].astype(str) == str(where.get("metric"))) & (paired["test"] == "friedman")]
     if len(fr) != 1 or not np.isfinite(float(fr["p"].iloc[0])):
-        raise _NotCheckable(f"no paired Friedman p for {_where_text(where)}")
+        raise NotCheckable(f"no paired Friedman p for {where_text(where)}")
     return fr.index[0], float(fr["p"].iloc[0])
 
 
@@ -270,7 +271,7 @@ def _eval_significance(c, tables):
     """Decided by the paired Friedman test (blocked by plant; for the pooled scenario every block is one
     plant at one set-point, so stratified by set-point); the paper's Kruskal-Wallis is shown beside it."""
     alpha = c["rule"]["alpha"]
-    paper_sig, paper_txt, exact = _paper_p(c["value"], alpha)
+    paper_sig, paper_txt, exact = paper_p(c["value"], alpha)
     where = c["quantity"].get("where") or {}
     _, pf = _friedman_row(tables, where)
     ours_sig = bool(pf < alpha)
@@ -281,14 +282,14 @@ def _eval_significance(c, tables):
     if exact is not None and ours_sig == paper_sig:
         note += f"; same side of alpha, exact p: paper {exact:g}, ours {pf:.3g}"
     try:
-        sub, vals = _rows(tables, c["quantity"], one=True)
+        sub, vals = matching_rows(tables, c["quantity"], one=True)
         p = float(vals.iloc[0])
         note += f"; the paper's Kruskal-Wallis (independent samples, not deciding): p = {p:.3g}"
         if (p < alpha) != ours_sig:
             note += " (on the other side of alpha)"
         if "p_holm" in sub.columns and np.isfinite(sub["p_holm"].iloc[0]):
             note += f", Holm over the metric family p = {float(sub['p_holm'].iloc[0]):.3g}"
-    except _NotCheckable:
+    except NotCheckable:
         pass
     return f"p = {pf:.4g}", "reproduced" if ours_sig == paper_sig else "not reproduced", note
 
@@ -297,15 +298,15 @@ def _eval_formula(c, tables):
     rule = c["rule"]
     got = safe_eval(rule["expr"], c["inputs"])
     d = abs(got - rule["expect"])
-    ok = d <= rule["tol"] + _EPS
-    ins = ", ".join(f"{k}={_fmt(x)}" for k, x in c["inputs"].items())
-    note = (f"from the paper's own numbers ({ins}): {rule['expr']} = {_fmt(got)}; expected "
-            f"{_fmt(rule['expect'])}, |difference| {_fmt(d)} {'<=' if ok else '>'} tolerance "
-            f"{_fmt(rule['tol'])}")
-    return _fmt(got), "consistent" if ok else "inconsistent in paper", note
+    ok = d <= rule["tol"] + EPS
+    ins = ", ".join(f"{k}={fmt_number(x)}" for k, x in c["inputs"].items())
+    note = (f"from the paper's own numbers ({ins}): {rule['expr']} = {fmt_number(got)}; expected "
+            f"{fmt_number(rule['expect'])}, |difference| {fmt_number(d)} {'<=' if ok else '>'} tolerance "
+            f"{fmt_number(rule['tol'])}")
+    return fmt_number(got), "consistent" if ok else "inconsistent in paper", note
 
 
-_EVAL = {"value": _eval_value, "bound": _eval_bound, "ranking": _eval_ranking,
+EVALUATORS = {"value": _eval_value, "bound": _eval_bound, "ranking": _eval_ranking,
          "significance": _eval_significance, "formula": _eval_formula,
          "not_checkable": lambda c, tables: ("", "not checkable", str(c["reason"]))}
-_SETUP = {"reproduced": "as configured", "partly": "differs", "not reproduced": "differs"}
+SETUP_VERDICTS = {"reproduced": "as configured", "partly": "differs", "not reproduced": "differs"}

@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from pdnstudy import audit as A
-from pdnstudy.audit.claims import _columns
+from pdnstudy.audit.claims import claim_columns
 
 ROOT = Path(__file__).resolve().parents[3]
 CLAIMS = ROOT / "data" / "claims.yaml"
@@ -323,7 +323,7 @@ def test_real_claims_well_formed(real):
         if c["check"] in ("value", "bound", "ranking", "significance"):
             q = c["quantity"]
             cols = A.TABLE_COLUMNS[q["table"]]
-            assert all(col in cols for col in _columns(q)), c["id"]
+            assert all(col in cols for col in claim_columns(q)), c["id"]
             assert all(k in cols for k in q.get("where", {})), c["id"]
             assert "by" not in q or q["by"] in cols, c["id"]
         if c["check"] == "value":   # no per-claim tolerance: only the family and the paper's own CI
