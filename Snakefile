@@ -35,16 +35,10 @@ if workflow.is_main_process and _locks.is_dir() and any(_locks.iterdir()):
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/config.smk"
-include: "workflow/rules/workspace.smk"
-include: "workflow/rules/calibration_sweep.smk"
-include: "workflow/rules/calibration.smk"
-include: "workflow/rules/rbf.smk"
-include: "workflow/rules/regulation.smk"
-include: "workflow/rules/montecarlo.smk"
-include: "workflow/rules/disturbance.smk"
-include: "workflow/rules/tracking.smk"
-include: "workflow/rules/statistics.smk"
-include: "workflow/rules/audit.smk"
+# one file per keyed stage of the registry (pdnstudy_workflow.registry.STAGES), named after it
+for _stage in STAGES:
+    include: f"workflow/rules/{_stage}.smk"
+include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/readings_common.smk"
 include: "workflow/rules/readings.smk"
 include: "workflow/rules/report.smk"

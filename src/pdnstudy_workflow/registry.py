@@ -1,92 +1,96 @@
-"""The pipeline's stages and the tables they publish, in one place (docs/architecture.md, "A new stage").
+"""The pipeline's stages and the tables they publish (docs/architecture.md, "A new stage").
 
-Each keyed stage writes under ``results/<stage>/<key>/``. Its entry says what its key covers (the
-config entries it reads, as dotted paths, and the stages whose outputs it reads: ``pdnstudy_workflow.keys``),
-the files it writes there (``pdnstudy_workflow.layout``), the rule that writes its manifest (what to
-``--forcerun`` when one of its files is damaged: ``pdnstudy_workflow.verify``) and the tables it publishes
-(the report's tables and the audit's inputs). The rules name the same files in their ``.smk``
-(readable on their own); ``tests/workflow/test_registry.py`` checks that every file of every entry is the output
-of exactly one rule, the manifest's of the entry's rule.
+Each keyed stage is one module, ``pdnstudy_workflow.stages.<stage>``, whose ``STAGE`` literal is its entry here:
+what its key covers (the config entries it reads, as dotted paths, and the stages whose outputs it reads:
+``pdnstudy_workflow.keys``), the files it writes under ``results/<stage>/<key>/`` (``pdnstudy_workflow.layout``),
+the rule that writes its manifest (what to ``--forcerun`` when one of its files is damaged:
+``pdnstudy_workflow.verify``), its chunk files, and the tables it publishes (the report's tables; the audit reads
+those it audits). Its rule(s) are ``workflow/rules/<stage>.smk``, which the Snakefile includes for every stage
+here. The entries are read from the modules' source (``ast.literal_eval``), not imported: a stage module
+imports the science it runs, and the code inputs of every job (``pdnstudy_workflow.deps``, the import graph)
+must stay that stage's own. ``tests/workflow/test_registry.py`` checks that every file of every entry is the
+output of exactly one rule, the manifest's of the entry's rule.
 
-Order: a stage comes after the stages it reads.
+Order: by ``rank``; a stage comes after the stages it reads (checked here).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import ast
+from dataclasses import dataclass, field
+from pathlib import Path
 from types import MappingProxyType
 
-STAT_TABLES = ("summary", "lilliefors", "kruskal_wallis", "dunn", "paired", "improvement", "robustness",
-               "pairwise")
+STAGE_DIR = Path(__file__).resolve().parent / "stages"
+
+
+@dataclass(frozen=True)
+class Table:
+    """A table a stage publishes (``reports/tables/<name>.csv``): its ``file`` (a name of the stage's
+    ``files``), its ``rank`` in the report's order, and whether the audit reads it."""
+
+    stage: str
+    file: str
+    rank: int
+    audited: bool = True
 
 
 @dataclass(frozen=True)
 class Stage:
     """One keyed stage: ``config`` (dotted config entries its key covers), ``inputs`` (stages it reads),
-    ``files`` (name -> file under its folder; chunk files are not listed), ``rule`` (writes the manifest)."""
+    ``files`` (name -> file under its folder; chunk files are not listed), ``rule`` (writes the manifest),
+    ``chunks`` (the chunk files' pattern under the folder, if the stage has chunk jobs), ``rank`` (its
+    place in the order) and ``tables`` (name -> :class:`Table`, what it publishes)."""
 
     config: tuple[str, ...]
     inputs: tuple[str, ...]
     files: MappingProxyType
     rule: str
-    chunks: str = ""  # the chunk files' pattern under the folder, if the stage has chunk jobs
+    chunks: str = ""
+    rank: int = 0
+    tables: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
 
 
-def _stage(config, inputs, files, rule, chunks=""):
-    return Stage(tuple(config), tuple(inputs), MappingProxyType(dict(files)), rule, chunks)
+def stage_entry(path: Path) -> dict | None:
+    """The ``STAGE = {...}`` literal of a stage module's source, or None if it has none (a chunk job's)."""
+    for node in ast.parse(path.read_text(), filename=str(path)).body:
+        if isinstance(node, ast.Assign) and [getattr(t, "id", None) for t in node.targets] == ["STAGE"]:
+            return ast.literal_eval(node.value)
+    return None
 
 
-STAGES: dict[str, Stage] = {
-    "workspace": _stage(("seed", "workspace", "plant.l_m"), (), {"points": "points.csv"}, "workspace"),
-    # the calibration's simulations (pdnstudy.method.calibration_sweep.sweep): what changes a trajectory, the
-    # candidates and the selections whose refine blocks it simulates (criteria and settling bank)
-    "calibration_sweep": _stage(("simulation", "calibration.horizon_s", "calibration.kp1_bounds",
-                                 "calibration.kp2_bounds", "calibration.coarse_grid", "calibration.refine_grid",
-                                 "calibration.limits", "calibration.settling_bank", "calibration.chunks",
-                                 "calibration.initial_state",
-                                 "plant.coefficients", "plant.gravity_mps2", "plant.tau_max_Nm",
-                                 "controllers.pdn.rho"),
-                                ("workspace",), {"sweep": "sweep.npz"}, "calibration_sweep",
-                                chunks="chunks/{chunk}.npz"),
-    # the choice among the swept candidates (pdnstudy.method.calibration_sweep.select): no simulation
-    "calibration": _stage(("metrics", "calibration.objective", "calibration.limits"),
-                          ("workspace", "calibration_sweep"), {"gains": "gains.csv"}, "calibration"),
-    "rbf": _stage(("rbf", "workspace", "controllers.pdn.rho"), ("calibration",),
-                  {"network": "network.json", "validation": "validation.csv", "fit": "rbf_fit.csv"}, "rbf"),
-    "regulation": _stage(("simulation", "plant", "controllers", "metrics", "regulation"), ("rbf",),
-                         {"series": "timeseries.npz", "table": "regulation.csv", "stability": "stability.csv",
-                          "tuning": "tuning_rule.csv"}, "regulation"),
-    "montecarlo": _stage(("seed", "simulation", "plant", "controllers", "metrics", "montecarlo"), ("rbf",),
-                         {"trials": "trials.csv", "bands": "bands.npz"}, "montecarlo",
-                         chunks="sp{sp}/chunk{chunk}.npz"),
-    "disturbance": _stage(("simulation", "plant", "controllers", "metrics", "disturbance"), ("rbf",),
-                          {"series": "timeseries.npz", "table": "disturbance.csv"}, "disturbance"),
-    "tracking": _stage(("simulation", "plant", "controllers", "metrics", "tracking"), ("rbf",),
-                       {"owl": "owl.csv", "series": "timeseries.npz", "table": "tracking.csv"}, "tracking"),
-    "statistics": _stage(("seed", "statistics", "montecarlo.horizon_s", "montecarlo.replicate"), ("montecarlo",),
-                         {t: f"{t}.csv" for t in STAT_TABLES}, "statistics"),
-    # the definitions of the metrics it reads (pdnstudy.dynamics.metric_bank): a definition reading is a new audit only
-    "audit": _stage(("definitions",), ("statistics", "regulation", "disturbance", "tracking", "rbf", "calibration"),
-                    {"audit": "audit.csv"}, "audit"),
-}
+def _stage(name: str, entry: dict) -> Stage:
+    tables = {t: Table(name, spec["file"], spec["rank"], spec.get("audited", True))
+              for t, spec in entry.get("tables", {}).items()}
+    unknown = [t.file for t in tables.values() if t.file not in entry["files"]]
+    if unknown:
+        raise ValueError(f"stage {name}: its tables name files it does not write: {unknown}")
+    return Stage(tuple(entry["config"]), tuple(entry["inputs"]), MappingProxyType(dict(entry["files"])),
+                 entry["rule"], entry.get("chunks", ""), int(entry["rank"]), MappingProxyType(tables))
+
+
+def load_stages(folder: Path = STAGE_DIR) -> dict[str, Stage]:
+    """Every stage of ``folder`` (its modules with a ``STAGE`` entry), by rank; a stage reading a stage that
+    does not exist or does not come before it is an error."""
+    found = {p.stem: e for p in sorted(folder.glob("*.py")) if (e := stage_entry(p)) is not None}
+    stages = {n: _stage(n, e) for n, e in sorted(found.items(), key=lambda kv: (kv[1]["rank"], kv[0]))}
+    for name, stage in stages.items():
+        late = [s for s in stage.inputs if s not in stages or stages[s].rank >= stage.rank]
+        if late:
+            raise ValueError(f"stage {name} reads {late}, which are not stages ranked before it")
+    return stages
+
+
+STAGES: dict[str, Stage] = load_stages()
 
 # The result tables of one reading, in the report's order: table name -> (stage, file name in the stage's
 # entry). The tables rule publishes each (reports/tables/<name>.csv); the audit reads those of AUDITED.
-TABLES: dict[str, tuple[str, str]] = {
-    "regulation": ("regulation", "table"),
-    "montecarlo_summary": ("statistics", "summary"),
-    **{t: ("statistics", t) for t in STAT_TABLES if t != "summary"},
-    "disturbance": ("disturbance", "table"),
-    "tracking": ("tracking", "table"),
-    "calibration": ("calibration", "gains"),
-    "rbf_fit": ("rbf", "fit"),
-    "rbf_validation": ("rbf", "validation"),
-    "tuning_rule": ("regulation", "tuning"),
-    "stability": ("regulation", "stability"),
-}
-# The tables the audit reads (pdnstudy.audit.TABLE_COLUMNS names their columns): all but the RBF's
-# validation on held-out points, which no claim of the paper is about.
-AUDITED = tuple(t for t in TABLES if t != "rbf_validation")
+_PUBLISHED = sorted((t for s in STAGES.values() for t in s.tables.items()), key=lambda kv: kv[1].rank)
+TABLES: dict[str, tuple[str, str]] = {name: (t.stage, t.file) for name, t in _PUBLISHED}
+# The tables the audit reads (pdnstudy.audit.TABLE_COLUMNS names their columns).
+AUDITED = tuple(name for name, t in _PUBLISHED if t.audited)
+# The statistics stage's tables (one CSV each).
+STAT_TABLES = tuple(STAGES["statistics"].files)
 
 
 def chunk_count(stage: str, config: dict) -> int:

@@ -11,13 +11,16 @@ REPO = Path(__file__).resolve().parents[2]
 DOCS = sorted([REPO / "README.md", REPO / "CONTRIBUTING.md", *(REPO / "docs").glob("*.md")])
 # Top-level folders and files of the repository a doc may point into (what a run makes is not among them).
 TRACKED_ROOTS = ("src/", "workflow/", "tests/", "docs/", "data/", "config/", "benchmarks/", "requirements/",
-                 "profiles/", ".ci/", ".test/config/", "reports/")
+                 "profiles/", ".ci/", ".test/config/", "reports/", "tools/")
 # Written by a run, git-ignored: a doc may name them, they need not exist in a checkout.
 RUN_OUTPUTS = ("reports/snakemake-report.html", "benchmarks/results/")
+# The files of CONTRIBUTING.md's worked example of a stage: a doc may name them, tests/workflow/test_contributing.py
+# writes them into a copy of the project.
+EXAMPLE_FILES = ("src/pdnstudy_workflow/stages/trial_counts.py", "workflow/rules/trial_counts.smk")
 PLACEHOLDER = re.compile(r"[<>{}*]|\.\.\.|…")
 CODE_SPAN = re.compile(r"`([^`\s]+)`")
 LINK = re.compile(r"\]\(([^)#\s]+)(?:#[^)]*)?\)")
-NAME = re.compile(r"(?<![/\w.-])pdnstudy(?:\.[A-Za-z_][A-Za-z0-9_]*)+(?!\.?[\w/-])")
+NAME = re.compile(r"(?<![/\w.-])pdnstudy(?:_workflow)?(?:\.[A-Za-z_][A-Za-z0-9_]*)+(?!\.?[\w/-])")
 FILE_SUFFIXES = (".yaml", ".py", ".md", ".csv", ".json", ".smk")
 
 
@@ -35,7 +38,8 @@ def _paths(doc: Path) -> set[Path]:
     out = set()
     for span in CODE_SPAN.findall(text):
         span = span.rstrip(".,:;")
-        if span.startswith(TRACKED_ROOTS) and not span.startswith(RUN_OUTPUTS) and not PLACEHOLDER.search(span):
+        if (span.startswith(TRACKED_ROOTS) and not span.startswith(RUN_OUTPUTS) and not PLACEHOLDER.search(span)
+                and span not in EXAMPLE_FILES):
             out.add(REPO / span)
     for target in LINK.findall(text):
         if "://" not in target and not target.startswith("mailto:") and not PLACEHOLDER.search(target):
@@ -84,3 +88,54 @@ def test_the_checks_can_fail(tmp_path):
     assert not _exists(REPO / "tests/workflow/test_docs.py::test_no_such_test")
     assert _exists(REPO / "tests/workflow/test_docs.py::test_the_checks_can_fail")
     assert not _resolves("pdnstudy_workflow.keys.NO_SUCH_NAME") and _resolves("pdnstudy_workflow.registry.STAGES")
+    assert NAME.findall(doc.read_text()) == ["pdnstudy_workflow.keys.NO_SUCH_NAME"]
+
+
+# --- the architecture's stage table, field by field against the stage registry ----------------------------
+
+def _expand(span: str) -> set[str]:
+    """``a.{b,c}`` -> {a.b, a.c}; a plain dotted path as it is."""
+    m = re.fullmatch(r"([\w.]*)\{([\w,]+)\}", span)
+    return {m.group(1) + part for part in m.group(2).split(",")} if m else {span}
+
+
+def _stage_table(text: str) -> dict[str, dict[str, str]]:
+    """The rows of the table whose header is ``| stage | reads from the config | ...``."""
+    lines = text.splitlines()
+    head = next(i for i, line in enumerate(lines) if line.startswith("| stage | reads from the config"))
+    cols = [c.strip() for c in lines[head].strip("|").split("|")]
+    rows = {}
+    for line in lines[head + 2:]:
+        if not line.startswith("|"):
+            break
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        rows[cells[0]] = dict(zip(cols, cells))
+    return rows
+
+
+def test_the_architecture_stage_table_is_the_registry():
+    """Each keyed stage of ``pdnstudy_workflow.registry.STAGES`` is a row saying exactly the config entries its
+    key covers, the stages it reads and the files it writes (a changed registry must change the doc)."""
+    from pdnstudy_workflow.registry import STAGES, STAT_TABLES
+
+    rows = _stage_table((REPO / "docs/architecture.md").read_text())
+    assert set(STAGES) <= set(rows), sorted(set(STAGES) - set(rows))
+    for name, stage in STAGES.items():
+        row = rows[name]
+        spans = [s for s in CODE_SPAN.findall(row["reads from the config"]) if "/" not in s]  # not a file it reads
+        config = set().union(*(_expand(s) for s in spans))
+        assert config == set(stage.config), (name, sorted(config ^ set(stage.config)))
+        reads = {s.strip() for s in row["reads from stages"].split(",")} - {"—"}
+        assert reads == set(stage.inputs), (name, sorted(reads ^ set(stage.inputs)))
+        written = set(CODE_SPAN.findall(row[next(c for c in row if c.startswith("writes"))]))
+        files = set(stage.files.values()) if name != "statistics" else {"registry.STAT_TABLES"}
+        assert files <= written, (name, sorted(files - written))
+    assert len(STAT_TABLES) > 1
+
+
+def test_the_stage_table_check_can_fail():
+    text = ("| stage | reads from the config | reads from stages | writes |\n|---|---|---|---|\n"
+            "| workspace | `workspace`, `plant.{l_m,x}` | — | `points.csv` |\n")
+    row = _stage_table(text)["workspace"]
+    assert set().union(*(_expand(s) for s in CODE_SPAN.findall(row["reads from the config"]))) == {
+        "workspace", "plant.l_m", "plant.x"}

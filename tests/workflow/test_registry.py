@@ -117,3 +117,21 @@ def test_the_architecture_table_lists_each_stage_s_inputs_as_registered():
         if len(cells) == 4 and cells[0] in STAGES:
             rows[cells[0]] = () if cells[2] == "—" else tuple(c.strip() for c in cells[2].split(","))
     assert rows == {s: e.inputs for s, e in STAGES.items()}
+
+
+def test_every_stage_is_one_unit_with_one_name():
+    """Stage ``s``: its module ``pdnstudy_workflow.stages.s`` holds its entry, its rules are in
+    ``workflow/rules/s.smk`` and named ``s`` or ``s_<part>``, the rule writing its manifest among them, and its
+    results and logs are under ``s``."""
+    from pdnstudy_workflow.registry import STAGE_DIR, stage_entry
+
+    for name, stage in STAGES.items():
+        assert stage_entry(STAGE_DIR / f"{name}.py") is not None, name
+        text = (REPO / "workflow/rules" / f"{name}.smk").read_text()
+        rules = _RULE.findall(text)
+        assert stage.rule in rules and all(r == name or r.startswith(name + "_") for r in rules), (name, rules)
+        for rule in rules:
+            block = text[text.index(f"rule {rule}:"):]
+            assert f'"logs/{rule}/' in block.split("\nrule ")[0], (name, rule)
+        assert all(p.startswith(f"results/{name}/") for r in rules for p in rule_outputs(text)[r]
+                   if not p.startswith("results/benchmarks/")), name

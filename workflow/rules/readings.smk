@@ -42,10 +42,8 @@ checkpoint readings_search_step:
 
 import shutil
 
-READING_TABLES = ("readings", "claim_robustness", "family_robustness", "axis_influence", "joint_inconsistency",
-                  "refutations", "seed_replicates", "axis_reach", "reading_fit", "readings_search",
-                  "best_reading_audit")
-READING_FIGURES = ("figR1_readings_spec_curve", "figR2_readings_axis_effects")
+from pdnstudy.plots.figures import READING_FIGURE_NAMES as READING_FIGURES
+from pdnstudy.readings.tables import PUBLISHED_TABLES as READING_TABLES
 
 
 READINGS_OUT = f"results/readings/{READINGS_KEY}"

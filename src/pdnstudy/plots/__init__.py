@@ -58,12 +58,9 @@ from pdnstudy.plots.style import (
 
 #: The figure functions, each imported from its family module on first use (PEP 562), so importing
 #: the package imports no family: a script's imports (``pdnstudy_workflow.deps``) name the families it uses.
-_FAMILY_OF = {
-    "fig01a_arm": "arm", "fig01b_workspace": "arm", "fig02_gains": "arm",
-    "fig03_regulation": "regulation", "fig04_torques_speeds": "regulation",
-    "FIG06_METRICS": "montecarlo", "fig05_montecarlo_bands": "montecarlo", "fig06_boxplots": "montecarlo",
-    "fig07_disturbance": "disturbance", "fig08_tracking": "tracking",
-}
+#: A paper figure's function is in the family module its registry entry names (``FigureSpec.module``).
+_FAMILY_OF = {**{name: spec.module for name, spec in FIGURES.items() if spec.kind == "paper"},
+              "FIG06_METRICS": "montecarlo"}
 
 
 def __getattr__(name: str):

@@ -149,6 +149,8 @@ _SPECS = (
 
 FIGURES: Mapping[str, FigureSpec] = MappingProxyType({s.name: s for s in _SPECS})
 FIGURE_NAMES = tuple(FIGURES)
+#: The reading space's figures (drawn by its own rule from every reading's audit, not by the figure rule).
+READING_FIGURE_NAMES = ("figR1_readings_spec_curve", "figR2_readings_axis_effects")
 PAPER_FIGURE_NAMES = tuple(n for n, s in FIGURES.items() if s.kind == "paper")
 SUMMARY_FIGURE_NAMES = tuple(n for n, s in FIGURES.items() if s.kind == "summary")
 FIGURE_TITLES = MappingProxyType({n: s.title for n, s in FIGURES.items()})

@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 
 from pdnstudy.io import markdown_table
+from pdnstudy.plots.figures import READING_FIGURE_NAMES
 from pdnstudy.readings.fit import seed_flips
 from pdnstudy.readings.space import DEFAULT_READING_ID, DEPENDS
 
@@ -126,7 +127,7 @@ def pin_lines(pins, readings: pd.DataFrame, refutations: pd.DataFrame, best_id: 
 
 
 def page_lines(tables: Mapping[str, pd.DataFrame], *, n_axes: int, robust_fraction: float,
-               figures=("figR1_readings_spec_curve", "figR2_readings_axis_effects"), pins=()) -> list[str]:
+               figures=READING_FIGURE_NAMES, pins=()) -> list[str]:
     """The body of ``reports/readings.md`` (method: ``docs/reading_space.md``); ``pins``: the checks'
     ``implies`` of ``data/readings.yaml`` (``check_id``, ``axis``, ``value``, ``why``)."""
     r = tables["readings"]

@@ -35,6 +35,12 @@ from pdnstudy.readings.space import (
     full_reading,
 )
 
+#: The tables the reading space publishes (``reports/tables/<name>.csv``): :func:`report_tables`' and the
+#: search's two (``readings_search``, ``best_reading_audit``), in the order the rule writes them.
+PUBLISHED_TABLES = ("readings", "claim_robustness", "family_robustness", "axis_influence", "joint_inconsistency",
+                    "refutations", "seed_replicates", "axis_reach", "reading_fit", "readings_search",
+                    "best_reading_audit")
+
 
 # ------------------------------------------------------------------ report tables
 def verdict_matrix(audits: Mapping[str, pd.DataFrame]) -> pd.DataFrame:

@@ -8,6 +8,17 @@ from pdnstudy.audit.definitions import apply_definitions, claims_under
 from pdnstudy.io import read_csv, write_csv
 from pdnstudy_workflow.verify import finish_job, start_job
 
+#: The stage's registry entry (pdnstudy_workflow.registry reads it from this file, without importing it).
+STAGE = {
+    "rank": 100,
+    # the definitions of the metrics it reads (pdnstudy.dynamics.metric_bank): a definition reading is a new audit
+    # only (and the file data/claims.yaml, an input of the rule)
+    "config": ("definitions",),
+    "inputs": ("statistics", "regulation", "disturbance", "tracking", "rbf", "calibration"),
+    "files": {"audit": "audit.csv"},
+    "rule": "audit",
+}
+
 
 def run(job) -> None:
     cfg, log = start_job(job)

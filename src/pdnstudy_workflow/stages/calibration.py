@@ -12,6 +12,17 @@ from pdnstudy.io import read_csv, write_csv
 from pdnstudy.method.calibration_sweep import SWEEP_ARRAYS, SweepMiss, select
 from pdnstudy_workflow.verify import fail, finish_job, load_npz, start_job
 
+#: The stage's registry entry (pdnstudy_workflow.registry reads it from this file, without importing it).
+STAGE = {
+    "rank": 30,
+    # the choice among the swept candidates (pdnstudy.method.calibration_sweep.select): no simulation
+    "config": ("metrics", "calibration.objective", "calibration.limits"),
+    "inputs": ("workspace", "calibration_sweep"),
+    "files": {"gains": "gains.csv"},
+    "rule": "calibration",
+    "tables": {"calibration": {"file": "gains", "rank": 50}},
+}
+
 
 def run(job) -> None:
     cfg, log = start_job(job)

@@ -8,6 +8,21 @@ from pdnstudy.io import read_csv, write_npz
 from pdnstudy.method.calibration_sweep import SWEEP_ARRAYS, gather
 from pdnstudy_workflow.verify import fail, finish_job, load_npz, start_job
 
+#: The stage's registry entry (pdnstudy_workflow.registry reads it from this file, without importing it).
+STAGE = {
+    "rank": 20,
+    # what changes a trajectory, the candidates and the selections whose refine blocks it simulates (criteria
+    # and settling bank): pdnstudy.method.calibration_sweep.sweep
+    "config": ("simulation", "calibration.horizon_s", "calibration.kp1_bounds", "calibration.kp2_bounds",
+               "calibration.coarse_grid", "calibration.refine_grid", "calibration.limits",
+               "calibration.settling_bank", "calibration.chunks", "calibration.initial_state",
+               "plant.coefficients", "plant.gravity_mps2", "plant.tau_max_Nm", "controllers.pdn.rho"),
+    "inputs": ("workspace",),
+    "files": {"sweep": "sweep.npz"},
+    "rule": "calibration_sweep",
+    "chunks": "chunks/{chunk}.npz",
+}
+
 
 def run(job) -> None:
     cfg, log = start_job(job)

@@ -8,6 +8,16 @@ from pdnstudy.io import write_csv
 from pdnstudy.method.rbf import GainNetwork
 from pdnstudy_workflow.verify import finish_job, start_job
 
+#: The stage's registry entry (pdnstudy_workflow.registry reads it from this file, without importing it).
+STAGE = {
+    "rank": 70,
+    "config": ("simulation", "plant", "controllers", "metrics", "disturbance"),
+    "inputs": ("rbf",),
+    "files": {"series": "timeseries.npz", "table": "disturbance.csv"},
+    "rule": "disturbance",
+    "tables": {"disturbance": {"file": "table", "rank": 30}},
+}
+
 
 def run(job) -> None:
     cfg, log = start_job(job)

@@ -12,6 +12,16 @@ from pdnstudy.experiments.runs import CONTROLLERS
 from pdnstudy.io import write_csv, write_npz
 from pdnstudy_workflow.verify import fail, finish_job, load_npz, require_table, start_job
 
+#: The stage's registry entry (pdnstudy_workflow.registry reads it from this file, without importing it).
+STAGE = {
+    "rank": 60,
+    "config": ("seed", "simulation", "plant", "controllers", "metrics", "montecarlo"),
+    "inputs": ("rbf",),
+    "files": {"trials": "trials.csv", "bands": "bands.npz"},
+    "rule": "montecarlo",
+    "chunks": "sp{sp}/chunk{chunk}.npz",
+}
+
 ID_COLUMNS = ["setpoint_index", "controller", "trial"]
 
 

@@ -6,6 +6,18 @@ from pdnstudy.io import read_csv, write_csv, write_json
 from pdnstudy.method.rbf import fit_network, fit_table, positivity_report, sigma_rule11, validation_table
 from pdnstudy_workflow.verify import finish_job, start_job
 
+#: The stage's registry entry (pdnstudy_workflow.registry reads it from this file, without importing it).
+STAGE = {
+    "rank": 40,
+    "config": ("rbf", "workspace", "controllers.pdn.rho"),
+    "inputs": ("calibration",),
+    "files": {"network": "network.json", "validation": "validation.csv", "fit": "rbf_fit.csv"},
+    "rule": "rbf",
+    # the validation on held-out points is published, not audited: no claim of the paper is about it
+    "tables": {"rbf_fit": {"file": "fit", "rank": 60},
+               "rbf_validation": {"file": "validation", "rank": 61, "audited": False}},
+}
+
 
 def run(job) -> None:
     cfg, log = start_job(job)

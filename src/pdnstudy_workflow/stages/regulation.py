@@ -10,6 +10,18 @@ from pdnstudy.io import write_csv
 from pdnstudy.method.rbf import GainNetwork
 from pdnstudy_workflow.verify import finish_job, start_job
 
+#: The stage's registry entry (pdnstudy_workflow.registry reads it from this file, without importing it).
+STAGE = {
+    "rank": 50,
+    "config": ("simulation", "plant", "controllers", "metrics", "regulation"),
+    "inputs": ("rbf",),
+    "files": {"series": "timeseries.npz", "table": "regulation.csv", "stability": "stability.csv",
+              "tuning": "tuning_rule.csv"},
+    "rule": "regulation",
+    "tables": {"regulation": {"file": "table", "rank": 10}, "tuning_rule": {"file": "tuning", "rank": 70},
+               "stability": {"file": "stability", "rank": 71}},
+}
+
 
 def run(job) -> None:
     cfg, log = start_job(job)

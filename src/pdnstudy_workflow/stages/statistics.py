@@ -14,6 +14,23 @@ from pdnstudy.io import read_csv, write_csv
 from pdnstudy.stats.analysis import analyze, robustness
 from pdnstudy_workflow.verify import finish_job, load_npz, start_job
 
+#: The stage's registry entry (pdnstudy_workflow.registry reads it from this file, without importing it).
+STAGE = {
+    "rank": 90,
+    "config": ("seed", "statistics", "montecarlo.horizon_s", "montecarlo.replicate"),
+    "inputs": ("montecarlo",),
+    "files": {"summary": "summary.csv", "lilliefors": "lilliefors.csv", "kruskal_wallis": "kruskal_wallis.csv",
+              "dunn": "dunn.csv", "paired": "paired.csv", "improvement": "improvement.csv",
+              "robustness": "robustness.csv", "pairwise": "pairwise.csv"},
+    "rule": "statistics",
+    "tables": {"montecarlo_summary": {"file": "summary", "rank": 20},
+               "lilliefors": {"file": "lilliefors", "rank": 21},
+               "kruskal_wallis": {"file": "kruskal_wallis", "rank": 22},
+               "dunn": {"file": "dunn", "rank": 23}, "paired": {"file": "paired", "rank": 24},
+               "improvement": {"file": "improvement", "rank": 25}, "robustness": {"file": "robustness", "rank": 26},
+               "pairwise": {"file": "pairwise", "rank": 27}},
+}
+
 _ONE_AT_A_TIME = threading.Lock()
 
 

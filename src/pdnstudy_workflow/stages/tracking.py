@@ -14,6 +14,16 @@ from pdnstudy.method.owl import owl_outline
 from pdnstudy.method.rbf import GainNetwork
 from pdnstudy_workflow.verify import finish_job, start_job
 
+#: The stage's registry entry (pdnstudy_workflow.registry reads it from this file, without importing it).
+STAGE = {
+    "rank": 80,
+    "config": ("simulation", "plant", "controllers", "metrics", "tracking"),
+    "inputs": ("rbf",),
+    "files": {"owl": "owl.csv", "series": "timeseries.npz", "table": "tracking.csv"},
+    "rule": "tracking",
+    "tables": {"tracking": {"file": "table", "rank": 40}},
+}
+
 
 def run(job) -> None:
     cfg, log = start_job(job)

@@ -9,6 +9,15 @@ from pdnstudy.io import write_csv
 from pdnstudy.method.workspace import workspace_points
 from pdnstudy_workflow.verify import finish_job, start_job
 
+#: The stage's registry entry (pdnstudy_workflow.registry reads it from this file, without importing it).
+STAGE = {
+    "rank": 10,
+    "config": ("seed", "workspace", "plant.l_m"),
+    "inputs": (),
+    "files": {"points": "points.csv"},
+    "rule": "workspace",
+}
+
 
 def run(job) -> None:
     cfg, log = start_job(job)
