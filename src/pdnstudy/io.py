@@ -1,4 +1,4 @@
-"""Small I/O helpers for the workflow scripts: atomic writes, stable CSVs, logging.
+"""Small file helpers of the stages and scripts: atomic writes, stable CSVs and Markdown tables, npz and JSON.
 
 Every writer goes through a temporary file in the target's folder and
 ``os.replace``, so a failed job never leaves a half-written output behind.
@@ -80,12 +80,3 @@ def markdown_table(df: pd.DataFrame, floatfmt: str = "{:.4g}") -> str:
     sep = "| " + " | ".join("---" for _ in df.columns) + " |"
     rows = ["| " + " | ".join(cell(v) for v in row) + " |" for row in df.itertuples(index=False)]
     return "\n".join([head, sep, *rows]) + "\n"
-
-
-def job_label(log_path) -> str:
-    """The job a rule log belongs to, from its path: ``logs/montecarlo_chunk/<key>/sp0_chunk1.log`` ->
-    ``montecarlo_chunk <key> sp0_chunk1``."""
-    parts = list(Path(log_path).with_suffix("").parts)
-    if "logs" in parts:
-        parts = parts[parts.index("logs") + 1:]
-    return " ".join(parts)

@@ -25,7 +25,14 @@ import time
 from pathlib import Path
 from types import SimpleNamespace
 
-from pdnstudy.io import job_label
+
+def job_label(log_path) -> str:
+    """The job a rule log belongs to, from its path: ``logs/montecarlo_chunk/<key>/sp0_chunk1.log`` ->
+    ``montecarlo_chunk <key> sp0_chunk1``."""
+    parts = list(Path(log_path).with_suffix("").parts)
+    if "logs" in parts:
+        parts = parts[parts.index("logs") + 1:]
+    return " ".join(parts)
 
 
 class JobFailed(RuntimeError):
@@ -49,7 +56,7 @@ def failure_line(label: str, exc: BaseException, log_path) -> str:
 
 @contextlib.contextmanager
 def job_log(log_path, console=None):
-    """A logger for one job: every line to ``log_path`` (truncated), named by the job (``io.job_label``);
+    """A logger for one job: every line to ``log_path`` (truncated), named by the job (``job_label``);
     warnings of one line also to ``console`` (default: stderr). On an exception its traceback goes to
     the log and the exception is re-raised as ``JobFailed`` (one line). The handlers are closed at the end.
     """
