@@ -29,7 +29,7 @@ Run on demand (needs the ``test`` extra: ``mujoco``, ``pin``); it writes ``data/
 
     python tools/engine_check.py [--config config/config.yaml] [--out data/engine_check.csv]
 
-``tests/science/dynamics/test_engines.py`` recomputes the table and fails when the committed one is stale. The last
+``tests/tools/test_engines.py`` recomputes the table and fails when the committed one is stale. The last
 line printed is the report's line (``pdnstudy.report.engines.engine_check_line``).
 """
 

@@ -8,9 +8,9 @@ jobs share one interpreter and its imports. Nothing here is process-global:
   rule's ``log:`` file, and warnings (one-line messages) to stderr; the handlers are removed and
   closed when the job ends, however it ends.
 - A job that ends well says in its log how long it took: wall seconds and the CPU seconds of the process
-  it ran in (a worker runs one job at a time, so that is the job's own; Snakemake's ``benchmark:`` of a
-  ``run:`` job measures the Snakemake process and its children, which is the job alone only where the job
-  has a Snakemake process of its own: a cluster job, ``--cores 1``).
+  it ran in (a worker runs one job at a time, so there they are the job's own; in a thread, the process's).
+  Snakemake's ``benchmark:`` of a ``run:`` job measures the Snakemake process and its children, which is the
+  job alone only where the job has a Snakemake process of its own: a cluster job, ``--cores 1``.
 - A job that fails writes its traceback to its log, deletes any of its outputs it wrote and raises
   ``JobFailed`` with one line naming the job, the error and the log (``run_job``), which Snakemake
   shows; a script job (``run_script``) prints that line and exits with status 1.

@@ -26,6 +26,7 @@ import contextlib
 import multiprocessing
 import os
 import pickle
+import shlex
 import signal
 import sys
 import threading
@@ -62,7 +63,7 @@ def worker_count(cores: int, main_local: bool) -> int:
 def _pool(n: int) -> ProcessPoolExecutor:
     global _POOL, _POOL_SIZE
     with _LOCK:
-        if _POOL is None or _POOL_SIZE != n:
+        if _POOL is None or _POOL_SIZE != n or getattr(_POOL, "_broken", False):  # never hand out a broken pool
             if _POOL is not None:
                 _POOL.shutdown(wait=False)
             ctx = multiprocessing.get_context("forkserver")
@@ -156,16 +157,25 @@ def broken_pool_line(rule: str, exitcodes, log_path) -> str:
     return f"pdnstudy [{rule}]: its worker process died ({cause}{oom}); none of its outputs was kept; see {log_path}"
 
 
-def _processes(pool: ProcessPoolExecutor) -> list:
-    """The pool's worker processes now (the executor forgets them once it breaks, so they are taken first)."""
-    return list((getattr(pool, "_processes", None) or {}).values())
+def _process_table(pool: ProcessPoolExecutor) -> dict:
+    """The pool's own table of its worker processes (pid -> process): it gains every worker the pool starts
+    and keeps them when the pool breaks; the pool drops the table itself on shutdown, so it is taken first."""
+    return getattr(pool, "_processes", None) or {}
 
 
-def _exitcodes(pool: ProcessPoolExecutor, processes) -> list[int | None]:
-    """The exit codes of a broken pool's ``processes``, once its own thread has reaped them (reading them
-    here while it does would race it for each status: the loser reads 255)."""
-    pool.shutdown(wait=True)
-    return [proc.exitcode for proc in processes]
+_EXITCODES: dict[int, list] = {}  # id(pool) -> its workers' exit codes, read once (several jobs see one break)
+
+
+def _exitcodes(pool: ProcessPoolExecutor, table: dict) -> list[int | None]:
+    """The exit codes of a broken pool's workers, read once its own thread has reaped them (read beside it,
+    each status is raced for and the loser reads 255), and once per pool: every job of the pool that broke
+    asks, and ``shutdown`` is not safe to call from two threads at once."""
+    with _LOCK:
+        if id(pool) not in _EXITCODES:
+            pool.shutdown(wait=True)
+            _EXITCODES.clear()  # only the newest broken pool's are kept
+            _EXITCODES[id(pool)] = [proc.exitcode for proc in list(table.values())]
+        return _EXITCODES[id(pool)]
 
 
 def _fail_broken(rule: str, output, log, exitcodes) -> None:
@@ -196,19 +206,24 @@ def run_in_env(name: str, input, output, params, wildcards, log, rule: str, cond
         if conda_env:
             from snakemake.shell import shell  # the workflow side only: Snakemake activates the environment
 
-            shell(f"python -m pdnstudy_workflow.workers {path}", conda_env=conda_env,
+            shell(f"python -m pdnstudy_workflow.workers {shlex.quote(path)}", conda_env=conda_env,
                   conda_base_path=conda_base_path)
         else:
             import subprocess
 
             done = subprocess.run([python, "-m", "pdnstudy_workflow.workers", path], stderr=subprocess.PIPE,
                                   text=True)
+            if done.returncode < 0:  # ended by a signal, as a pool's worker can be
+                _fail_broken(rule, plain(output), plain(log), [done.returncode])
             if done.returncode:
                 raise JobFailed(done.stderr.strip().splitlines()[-1] if done.stderr.strip()
                                 else f"pdnstudy [{rule}]: exit status {done.returncode}; see {log[0]}")
     except JobFailed:
         raise
     except Exception as exc:  # noqa: BLE001 (the shell's CalledProcessError: the body printed its one line)
+        code = getattr(exc, "returncode", 0)
+        if code > 128 and code - 128 in {s.value for s in signal.Signals}:  # bash reports a signal as 128 + n
+            _fail_broken(rule, plain(output), plain(log), [128 - code])
         where = f" in the conda environment {conda_env}" if conda_env else ""
         raise JobFailed(f"pdnstudy [{rule}]: its process{where} failed ({exc}); see {log[0]}") from None
     finally:
@@ -237,13 +252,13 @@ def run_stage(name: str, input, output, params, wildcards, log, rule: str, worke
 def call_in_pool(pool: ProcessPoolExecutor, fn, args: tuple, rule: str, output, log) -> None:
     """``fn(*args)`` in a worker of ``pool``, waited for; a worker ending under it fails the job of ``rule`` in
     one line (:func:`broken_pool_line`), its ``output`` removed and the line added to its ``log``."""
-    processes = []
+    table = _process_table(pool)
     try:
         future = pool.submit(fn, *args)
-        processes = _processes(pool)
+        table = _process_table(pool)  # the same table, now with the worker this job may have started
         future.result()
     except BrokenProcessPool:
-        codes = _exitcodes(pool, processes)  # before _discard, whose shutdown forgets the pool's thread
+        codes = _exitcodes(pool, table)  # before _discard, whose shutdown forgets the pool's thread
         _discard(pool)
         _fail_broken(rule, plain(output), plain(log), codes)
 

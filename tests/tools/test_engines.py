@@ -142,7 +142,7 @@ def test_pinocchio_tree_is_independent_of_the_model(pinocchio, physical, paper_c
 
 # ---------------------------------------------------------- committed table
 def test_committed_table_is_current(table):
-    """data/engine_check.csv is what benchmarks/engine_check.py writes today (not stale, not typed).
+    """data/engine_check.csv is what tools/engine_check.py writes today (not stale, not typed).
 
     The engines' versions are recorded in the table but not compared: a newer MuJoCo or Pinocchio that
     gives the same numbers within tolerance leaves the committed table current."""
@@ -150,7 +150,7 @@ def test_committed_table_is_current(table):
     assert list(committed.columns) == list(E.COLUMNS)
     key = ["engine", "quantity", "controller"]
     assert committed[key].values.tolist() == table[key].values.tolist(), \
-        "data/engine_check.csv is stale: run PYTHONPATH=src python benchmarks/engine_check.py"
+        "data/engine_check.csv is stale: run python tools/engine_check.py"
     for col in ("ours", "engine_value", "tolerance"):
         np.testing.assert_allclose(committed[col], table[col], rtol=CSV_RTOL, atol=0, err_msg=col)
     assert np.all(committed["rel_diff"] <= committed["tolerance"])

@@ -10,6 +10,7 @@ import pytest
 import yaml
 
 from helpers_pipeline import REPO, TEST_CONFIG, TEST_REPORTS, check, copy_run, git_status, snakemake
+from helpers_pipeline import stage_file as hp_stage_file
 from pdnstudy.checks import load_schema
 from pdnstudy.config import load_config, load_yaml
 
@@ -61,8 +62,8 @@ def test_a_stage_ranked_before_what_it_reads_is_refused(tmp_path):
 
 @pytest.mark.pipeline
 def test_the_worked_stage_runs_in_a_finished_run_and_publishes_its_table(completed_run, tmp_path):
-    """Its two files added to a finished `.test` run: the run makes its job and republishes the tables, and
-    nothing upstream reruns; its table is what the trials say."""
+    """Its two files added to a finished `.test` run: the run makes its job and republishes the tables (and the
+    page listing them), nothing upstream and no figure; its table is what the trials say."""
     root = copy_run(completed_run, tmp_path / "project")
     for path in STAGE_FILES:
         (root / path).write_text(_block_after(path))
@@ -70,11 +71,14 @@ def test_the_worked_stage_runs_in_a_finished_run_and_publishes_its_table(complet
     assert added == sorted(STAGE_FILES), added  # two files, nothing else touched
     proc = check(snakemake(root, "--cores", "2", "--configfile", TEST_CONFIG), "the run with the new stage")
     ran = set(re.findall(r"^(?:local)?rule (\w+):", proc.stdout + proc.stderr, re.M))
-    assert "trial_counts" in ran and "tables" in ran
-    assert not ran & {"workspace", "calibration_sweep_chunk", "rbf", "montecarlo_chunk", "montecarlo", "statistics"}
+    assert ran == {"trial_counts", "tables", "report_readme", "all"}, ran  # nothing upstream, no figure
     table = pd.read_csv(root / TEST_REPORTS / "tables/trial_counts.csv")
-    trials = pd.read_csv(next((root / "results/montecarlo").glob("*/trials.csv")))
-    assert table["n"].sum() == len(trials) and (table["n_settled"] <= table["n"]).all()
+    trials = pd.read_csv(root / hp_stage_file("montecarlo", "trials"))
+    settled = trials["Ts1_s"].notna() & trials["Ts2_s"].notna()
+    want = (trials.assign(s=settled).groupby(["setpoint_index", "controller"])["s"].agg(["size", "sum"])
+            .reset_index())
+    assert table["n"].tolist() == want["size"].tolist() and table["n_settled"].tolist() == want["sum"].tolist()
+    assert 0 < table["n_settled"].sum() <= len(trials) == table["n"].sum()
 
 
 def test_the_worked_axis_is_one_entry_that_the_design_runs_at_its_own_statistics(tmp_path):

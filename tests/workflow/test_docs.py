@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
-DOCS = sorted([REPO / "README.md", REPO / "CONTRIBUTING.md", *(REPO / "docs").glob("*.md")])
+DOCS = sorted([REPO / "README.md", REPO / "CONTRIBUTING.md", REPO / "config/README.md", *(REPO / "docs").glob("*.md")])
 # Top-level folders and files of the repository a doc may point into (what a run makes is not among them).
 TRACKED_ROOTS = ("src/", "workflow/", "tests/", "docs/", "data/", "config/", "benchmarks/", "requirements/",
                  "profiles/", ".ci/", ".test/config/", "reports/", "tools/")
@@ -119,7 +119,7 @@ def test_the_architecture_stage_table_is_the_registry():
     from pdnstudy_workflow.registry import STAGES, STAT_TABLES
 
     rows = _stage_table((REPO / "docs/architecture.md").read_text())
-    assert set(STAGES) <= set(rows), sorted(set(STAGES) - set(rows))
+    assert set(rows) == set(STAGES) | {"readings"}, sorted(set(rows) ^ set(STAGES))  # readings: not keyed
     for name, stage in STAGES.items():
         row = rows[name]
         spans = [s for s in CODE_SPAN.findall(row["reads from the config"]) if "/" not in s]  # not a file it reads
@@ -127,9 +127,10 @@ def test_the_architecture_stage_table_is_the_registry():
         assert config == set(stage.config), (name, sorted(config ^ set(stage.config)))
         reads = {s.strip() for s in row["reads from stages"].split(",")} - {"—"}
         assert reads == set(stage.inputs), (name, sorted(reads ^ set(stage.inputs)))
-        written = set(CODE_SPAN.findall(row[next(c for c in row if c.startswith("writes"))]))
+        written = {s for s in CODE_SPAN.findall(row[next(c for c in row if c.startswith("writes"))])
+                   if "{" not in s and "<" not in s and s != "pdnstudy.dynamics.metric_bank"}  # not chunk patterns
         files = set(stage.files.values()) if name != "statistics" else {"registry.STAT_TABLES"}
-        assert files <= written, (name, sorted(files - written))
+        assert written == files, (name, sorted(written ^ files))
     assert len(STAT_TABLES) > 1
 
 

@@ -120,18 +120,27 @@ def test_the_architecture_table_lists_each_stage_s_inputs_as_registered():
 
 
 def test_every_stage_is_one_unit_with_one_name():
-    """Stage ``s``: its module ``pdnstudy_workflow.stages.s`` holds its entry, its rules are in
-    ``workflow/rules/s.smk`` and named ``s`` or ``s_<part>``, the rule writing its manifest among them, and its
-    results and logs are under ``s``."""
-    from pdnstudy_workflow.registry import STAGE_DIR, stage_entry
-
+    """Stage ``s``: its rules are in ``workflow/rules/s.smk`` and named ``s`` or ``s_<part>``, the rule writing
+    its manifest among them; each rule's job runs the module of its own name (``run_stage("<rule>"``,
+    ``stage_lib("<rule>")``) or a script of its name; its results are under ``results/s/`` (its benchmarks
+    under ``results/benchmarks/<rule>/``) and its log under ``logs/<rule>/``."""
     for name, stage in STAGES.items():
-        assert stage_entry(STAGE_DIR / f"{name}.py") is not None, name
         text = (REPO / "workflow/rules" / f"{name}.smk").read_text()
-        rules = _RULE.findall(text)
-        assert stage.rule in rules and all(r == name or r.startswith(name + "_") for r in rules), (name, rules)
-        for rule in rules:
-            block = text[text.index(f"rule {rule}:"):]
-            assert f'"logs/{rule}/' in block.split("\nrule ")[0], (name, rule)
-        assert all(p.startswith(f"results/{name}/") for r in rules for p in rule_outputs(text)[r]
-                   if not p.startswith("results/benchmarks/")), name
+        blocks = dict(re.findall(r"^rule (\w+):\n(.*?)(?=^rule |\Z)", text, re.M | re.S))
+        assert stage.rule in blocks and all(r == name or r.startswith(name + "_") for r in blocks), (name, list(blocks))
+        for rule, body in blocks.items():
+            ran = set(re.findall(r'run_stage\("(\w+)"', body)) | set(re.findall(r'stage_lib\("(\w+)"\)', body))
+            scripts = set(re.findall(r'"\.\./scripts/(\w+)\.py"', body))
+            assert ran | scripts == {rule}, (rule, ran, scripts)
+            logs = re.findall(r'^    log:\n\s+f?"([^"]+)"', body, re.M)
+            assert logs and all(p.startswith(f"logs/{rule}/") for p in logs), (rule, logs)
+            for path in rule_outputs(f"rule {rule}:\n{body}")[rule]:
+                assert path.startswith(f"results/{name}/"), (rule, path)
+            for bench in re.findall(r'^    benchmark:\n\s+"([^"]+)"', body, re.M):
+                assert bench.startswith(f"results/benchmarks/{rule}/"), (rule, bench)
+
+
+def test_the_one_name_check_sees_a_rule_running_another_stage(tmp_path):
+    body = 'rule rbf:\n    input:\n        lib=stage_lib("fit_rbf"),\n    run:\n        run_stage("fit_rbf", input)\n'
+    blocks = dict(re.findall(r"^rule (\w+):\n(.*?)(?=^rule |\Z)", body, re.M | re.S))
+    assert set(re.findall(r'run_stage\("(\w+)"', blocks["rbf"])) == {"fit_rbf"} != {"rbf"}

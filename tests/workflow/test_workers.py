@@ -192,3 +192,26 @@ def test_every_rule_that_runs_a_stage_takes_a_conda_environment():
     no_env = sorted(r for r, b in rules.items() if "conda:" not in b)
     not_passed = sorted(r for r, b in rules.items() if "run_stage(" in b and "conda_env" not in b)
     assert no_env == [] and not_passed == []
+
+
+def test_the_exit_codes_of_a_broken_pool_are_read_once_whoever_asks():
+    """Every job of a pool that broke asks for its workers' exit codes at once: the pool is shut down (which
+    reaps them) once, under the lock, and every job reads the same codes."""
+    class FakeProc:
+        def __init__(self, code):
+            self.exitcode = code
+
+    class FakePool:
+        shutdowns = 0
+
+        def shutdown(self, wait):
+            time.sleep(0.05)  # long enough for the other threads to arrive
+            FakePool.shutdowns += 1
+
+    pool, table, got = FakePool(), {1: FakeProc(-9), 2: FakeProc(-15)}, []
+    threads = [threading.Thread(target=lambda: got.append(workers._exitcodes(pool, table))) for _ in range(4)]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join(5)
+    assert FakePool.shutdowns == 1 and got == [[-9, -15]] * 4

@@ -31,7 +31,7 @@ def regulation_table(res, gains: dict, settling_band: float | None = None, conti
     """Fig. 3-4 numbers per controller; contract columns first, then the initial torques, the
     settling time of tau1 (when ``settling_band`` is given), the sample period, the torques after
     the first step (:func:`regulation_bank`) and, when given, the torques read in continuous time
-    (``continuous``: ``experiments.regulation_continuous``'s columns)."""
+    (``continuous``: ``experiments.runs.regulation_continuous``'s columns)."""
     df = pd.DataFrame(per_joint_columns(res.metrics))
     df.insert(0, "controller", list(CONTROLLERS))
     for i in (1, 2):

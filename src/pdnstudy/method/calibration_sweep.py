@@ -136,9 +136,9 @@ def settling_raw(q_des_rad, q_rad, entries) -> dict:
 
 
 def simulate_candidates(q_des_deg, kp, rho, sim: dict, entries, max_batch: int = MAX_BATCH, q0_deg=None) -> dict:
-    """Simulate PD regulation at ``q_des_deg`` (N, 2) with gains ``kp`` (N, 2) (``calibration.evaluate``'s
-    runs, recorded in batches of ``max_batch``), starting at ``q0_deg`` (N, 2; None: ``sim``'s initial
-    state): the plain metrics and the settling raw data, (N, ...)."""
+    """Simulate PD regulation at ``q_des_deg`` (N, 2) with gains ``kp`` (N, 2) (the runs of the one-pass
+    ``evaluate`` of ``tests/reference_method.py``, recorded in batches of ``max_batch``), starting at ``q0_deg``
+    (N, 2; None: ``sim``'s initial state): the plain metrics and the settling raw data, (N, ...)."""
     from pdnstudy.dynamics.simulate import Schedule, simulate
 
     q_des_deg, kp = np.asarray(q_des_deg, float), np.asarray(kp, float)
@@ -222,7 +222,7 @@ def sweep(q_des_deg, *, rho, kp1_bounds, kp2_bounds, coarse_grid, refine_grid, l
           settling_bank: dict, max_batch: int = MAX_BATCH, prefix_samples: int = PREFIX_SAMPLES, q0_deg=None) -> dict:
     """Simulate every candidate any selection of the bank can pick at the points ``q_des_deg`` (P, 2).
 
-    ``sim``: as for ``calibration.evaluate`` (its settling arguments are not used); ``q0_deg`` (P, 2): where
+    ``sim``: as for that ``evaluate`` (its settling arguments are not used); ``q0_deg`` (P, 2): where
     each point's runs start (``calibration.initial_states``; None: ``sim``'s initial state). A candidate whose
     first ``prefix_samples`` already break a torque or velocity limit (``prefix_bounds``) is infeasible and
     is not simulated in full, except at the points where some banked selection finds no feasible coarse

@@ -15,7 +15,7 @@ Conventions:
   draws with whatever rcParams are active: the workflow wraps the calls in
   ``matplotlib.style.context("workflow/report/pdnstudy.mplstyle")``.
 * Series arrays are ``(K+1, C, 2)``: sample, controller (in ``controllers``
-  order, by default ``experiments.CONTROLLERS``), joint. Errors are
+  order, by default ``experiments.runs.CONTROLLERS``), joint. Errors are
   ``q̃ = q_d − q`` in degrees, speeds in deg/s, torques in N m.
 * Every controller has a fixed colour (Okabe–Ito) *and* line style
   (PD solid, Tanh dashed, PDN dotted), so the figures survive grayscale.

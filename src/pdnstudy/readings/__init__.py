@@ -7,7 +7,8 @@ each ambiguity as an *axis* of plausible *values*, the first being the default r
 merged over the default, so it runs through the same pipeline (a multiverse / specification-curve
 analysis, Steegen et al. 2016, Simonsohn et al. 2020, applied to what a paper leaves open).
 
-Pure functions, no file paths and no simulation (all but :mod:`.jobs`, which reads the audits):
+Pure functions, no file paths and no simulation (the audits are read by the workflow's
+``pdnstudy_workflow.readings``):
 
 * :func:`validate_readings`: the axis file against its schema, and what a
   schema cannot say (unique ids, no key set by two axes, the first value equal to the default,
@@ -30,8 +31,8 @@ Audits are DataFrames with columns ``claim_id``, ``verdict`` and ``kind`` (``res
 ``result`` claims are counted and scored.
 
 The package's modules: :mod:`.space` (the axis file, readings, ids), :mod:`.design`, :mod:`.fit`, :mod:`.search`
-(scores and the search), :mod:`.tables` (the report tables) and :mod:`.jobs` (the readings' stage
-records among the workflow's, their audits read back).
+(scores and the search), :mod:`.tables` (the report tables) and :mod:`.page` (its report page); the
+readings' stage records among the workflow's, and their audits read back, are ``pdnstudy_workflow.readings``.
 """
 
 from pdnstudy.config import deep_merge  # the merge a reading's config is made with (tests compare with it)

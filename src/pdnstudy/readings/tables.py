@@ -244,7 +244,7 @@ def axis_reach(space: dict, table: pd.DataFrame, audits: Mapping[str, pd.DataFra
     of ``table`` (all but the misreport hypotheses) that take the value, ``n_refuted`` those of them the
     paper's own numbers refute (``refuted_by``); ``value_refuted`` when every one is: a refuted value;
     ``sample_pruned`` when the value's own one-at-a-time reading is refuted, so the balanced sample leaves
-    it out (``jobs.refuted_one_at_a_time``, the design's second stage)."""
+    it out (``pdnstudy_workflow.readings.refuted_one_at_a_time``, the design's second stage)."""
     base = result_claims(audits[default_id]).set_index("claim_id")
     noisy = set(flips.loc[flips["flips"].astype(bool), "claim_id"]) if len(flips) else set()
     family = base["family"] if "family" in base.columns else pd.Series(base.index, index=base.index)

@@ -10,8 +10,8 @@ Wilcoxon signed-rank (sign test where ties dominate) with Holm over the scenario
 metrics and pairs, and paired bootstrap CIs (resampling plants within set-point) of the median
 difference and of the paper's "x % better than" percentage. For ``pooled`` every block is one plant
 at one set-point, so these are stratified by set-point: the pooled signed-rank test is stratified
-(``stats.stratified_signed_rank``, van Elteren's weights) and the pooled medians' CIs resample within
-set-points (``stats.stratified_bootstrap_median_ci``, percentile whatever ``ci_method``); the paper's
+(``tests.stratified_signed_rank``, van Elteren's weights) and the pooled medians' CIs resample within
+set-points (``bootstrap.stratified_bootstrap_median_ci``, percentile whatever ``ci_method``); the paper's
 naive pooled Kruskal–Wallis / Dunn (independent samples) is kept beside them as the paper's test.
 
 Settling times of trials that never settle are right-censored at the horizon (``+inf``, ranked

@@ -1,4 +1,5 @@
-"""The pipeline's stage functions, one module per rule (``docs/architecture.md``, "A new stage").
+"""The keyed stages, one module per stage (``docs/architecture.md``, "A new stage"): its registry entry
+(``STAGE``) and the function its rule's job runs; the Monte Carlo's chunk job is a module of its own.
 
 ``<rule>.run(job)`` does what the rule's job does: ``job`` carries the files Snakemake gives the job
 (``input``, ``output``, ``log``), its ``params`` (the key's record), ``wildcards``, ``rule`` and its

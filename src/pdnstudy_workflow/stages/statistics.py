@@ -1,7 +1,7 @@
 """Stage `statistics`: the Monte Carlo tests of Section 4.2.
 
 One statistics job at a time per process (``_ONE_AT_A_TIME``): the bootstrap records the warnings
-scipy raises to decide the BCa fallback (``pdnstudy.stats.tests``), and ``warnings.catch_warnings`` is
+scipy raises to decide the BCa fallback (``pdnstudy.stats.bootstrap``), and ``warnings.catch_warnings`` is
 process-global, so two such jobs in threads could record each other's warnings.
 """
 
