@@ -139,14 +139,17 @@ def _signal_name(code: int) -> str:
         return f"signal {-code}"
 
 
-def broken_pool_line(rule: str, exitcodes, log_path) -> str:
+def broken_pool_line(rule: str, exitcodes, log_path, server_signal: int | None = None) -> str:
     """The one line of a job whose worker process ended under it, from the pool's exit codes (negative: the
-    signal that ended a worker). Every worker ended by an interrupt (SIGTERM, SIGINT, SIGHUP): the run was
-    stopped from outside. Otherwise a worker died (another signal, e.g. SIGKILL from the out-of-memory killer,
-    or an exit status); the pool then ends the others with SIGTERM, so an interrupt beside it is not the cause."""
+    signal that ended a worker) and the signal that ended the pool's forkserver, if one did. The forkserver
+    (or every worker) ended by an interrupt (SIGTERM, SIGINT, SIGHUP): the run was stopped from outside (a
+    signal to the run's process group reaches the forkserver too, and then the workers' codes cannot be read:
+    255). Otherwise a worker died (another signal, e.g. SIGKILL from the out-of-memory killer, or an exit
+    status); the pool then ends the others with SIGTERM, so an interrupt beside it is not the cause."""
     codes = [c for c in exitcodes if c]  # 0 or None: a worker that ended cleanly or is still ending
-    if codes and all(c < 0 and -c in INTERRUPTS for c in codes):
-        names = " and ".join(sorted({_signal_name(c) for c in codes}))
+    if server_signal in INTERRUPTS or (codes and all(c < 0 and -c in INTERRUPTS for c in codes)):
+        names = " and ".join(sorted({_signal_name(c) for c in codes if c < 0}
+                                    | ({_signal_name(-server_signal)} if server_signal else set())))
         return (f"pdnstudy [{rule}]: the run was interrupted: its worker processes got {names} from outside (the "
                 f"run's processes were signalled, e.g. by `timeout`, `kill` or a cluster's time limit); none of "
                 f"the job's outputs was kept; the same command resumes the run")
@@ -178,8 +181,23 @@ def _exitcodes(pool: ProcessPoolExecutor, table: dict) -> list[int | None]:
         return _EXITCODES[id(pool)]
 
 
-def _fail_broken(rule: str, output, log, exitcodes) -> None:
-    line = broken_pool_line(rule, exitcodes, log[0])
+def forkserver_signal() -> int | None:
+    """The signal that ended this process's multiprocessing forkserver, if it has ended by one (read with
+    ``WNOWAIT``: it stays for multiprocessing to reap and restart); None while it runs, or if unknown."""
+    from multiprocessing import forkserver
+
+    pid = getattr(getattr(forkserver, "_forkserver", None), "_forkserver_pid", None)
+    if not pid or not hasattr(os, "waitid"):
+        return None
+    try:
+        res = os.waitid(os.P_PID, pid, os.WEXITED | os.WNOHANG | os.WNOWAIT)
+    except ChildProcessError:
+        return None
+    return res.si_status if res is not None and res.si_code in (os.CLD_KILLED, os.CLD_DUMPED) else None
+
+
+def _fail_broken(rule: str, output, log, exitcodes, server_signal: int | None = None) -> None:
+    line = broken_pool_line(rule, exitcodes, log[0], server_signal)
     for path in (v for _, vs in output.items() for v in (vs if isinstance(vs, list) else [vs])):
         with contextlib.suppress(OSError):
             os.unlink(path)
@@ -260,7 +278,7 @@ def call_in_pool(pool: ProcessPoolExecutor, fn, args: tuple, rule: str, output, 
     except BrokenProcessPool:
         codes = _exitcodes(pool, table)  # before _discard, whose shutdown forgets the pool's thread
         _discard(pool)
-        _fail_broken(rule, plain(output), plain(log), codes)
+        _fail_broken(rule, plain(output), plain(log), codes, forkserver_signal())
 
 
 def main(argv=None) -> int:

@@ -215,3 +215,27 @@ def test_the_exit_codes_of_a_broken_pool_are_read_once_whoever_asks():
     for th in threads:
         th.join(5)
     assert FakePool.shutdowns == 1 and got == [[-9, -15]] * 4
+
+
+def test_a_signal_to_the_whole_run_reaches_the_forkserver_and_says_interrupted(tmp_path):
+    """`timeout` signals the run's process group: the workers and their forkserver get SIGTERM, and the
+    workers' exit codes are then unreadable (255). The forkserver's own end says the run was interrupted; the
+    next job still gets a pool (multiprocessing starts a new forkserver)."""
+    from multiprocessing import forkserver
+
+    pool = workers._pool(1)
+    worker = pool.submit(os.getpid).result()
+    server = forkserver._forkserver._forkserver_pid
+
+    def group_signal():
+        os.kill(server, signal.SIGTERM)
+        os.kill(worker, signal.SIGTERM)
+
+    threading.Timer(0.5, group_signal).start()
+    with pytest.raises(JobFailed) as err:
+        workers.call_in_pool(pool, time.sleep, (30,), "statistics 0123456789ab", {}, [str(tmp_path / "job.log")])
+    assert "the run was interrupted" in str(err.value) and "SIGTERM" in str(err.value), str(err.value)
+    line = workers.broken_pool_line("x", [255], "log", signal.SIGTERM)
+    assert line.startswith("pdnstudy [x]: the run was interrupted")
+    assert "died (exit status 255)" in workers.broken_pool_line("x", [255], "log", None)
+    assert workers._pool(1).submit(os.getpid).result() not in (worker, os.getpid())
