@@ -29,6 +29,9 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 PROJECT_ITEMS = ("Snakefile", "profiles", "workflow", "config", "data", "src", ".test", ".gitignore")
 TEST_CONFIG = ".test/config/config.yaml"
+# The files of CONTRIBUTING.md's worked example of a stage: a doc may name them (tests/workflow/test_docs.py),
+# tests/workflow/test_contributing.py writes them into a copy of the project.
+EXAMPLE_STAGE_FILES = ("src/pdnstudy_workflow/stages/trial_counts.py", "workflow/rules/trial_counts.smk")
 TEST_REPORTS = ".test/reports"  # the .test config's reports_dir (git-ignored; never the committed reports/)
 AUDIT_COLUMNS = ["claim_id", "section", "quantity", "paper_value", "reproduced_value", "unit", "verdict", "note",
                  "kind", "family", "quote", "cause", "family_verdict", "role"]

@@ -166,19 +166,15 @@ def _process_table(pool: ProcessPoolExecutor) -> dict:
     return getattr(pool, "_processes", None) or {}
 
 
-_EXITCODES: dict[int, list] = {}  # id(pool) -> its workers' exit codes, read once (several jobs see one break)
-
-
 def _exitcodes(pool: ProcessPoolExecutor, table: dict) -> list[int | None]:
     """The exit codes of a broken pool's workers, read once its own thread has reaped them (read beside it,
-    each status is raced for and the loser reads 255), and once per pool: every job of the pool that broke
-    asks, and ``shutdown`` is not safe to call from two threads at once."""
+    each status is raced for and the loser reads 255), and once per pool (kept on it): every job of the pool
+    that broke asks, and ``shutdown`` is not safe to call from two threads at once."""
     with _LOCK:
-        if id(pool) not in _EXITCODES:
+        if not hasattr(pool, "pdnstudy_exitcodes"):
             pool.shutdown(wait=True)
-            _EXITCODES.clear()  # only the newest broken pool's are kept
-            _EXITCODES[id(pool)] = [proc.exitcode for proc in list(table.values())]
-        return _EXITCODES[id(pool)]
+            pool.pdnstudy_exitcodes = [proc.exitcode for proc in list(table.values())]
+        return pool.pdnstudy_exitcodes
 
 
 def forkserver_signal() -> int | None:

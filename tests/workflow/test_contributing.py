@@ -9,7 +9,16 @@ import pandas as pd
 import pytest
 import yaml
 
-from helpers_pipeline import REPO, TEST_CONFIG, TEST_REPORTS, check, copy_run, git_status, snakemake
+from helpers_pipeline import (
+    EXAMPLE_STAGE_FILES,
+    REPO,
+    TEST_CONFIG,
+    TEST_REPORTS,
+    check,
+    copy_run,
+    git_status,
+    snakemake,
+)
 from helpers_pipeline import stage_file as hp_stage_file
 from pdnstudy.checks import load_schema
 from pdnstudy.config import load_config, load_yaml
@@ -30,7 +39,7 @@ def _axis_block() -> str:
     return m.group(1)
 
 
-from test_docs import EXAMPLE_FILES as STAGE_FILES  # noqa: E402 (the doc check exempts them)
+STAGE_FILES = EXAMPLE_STAGE_FILES
 
 
 def test_the_worked_stage_is_two_files_that_the_registry_reads(tmp_path):

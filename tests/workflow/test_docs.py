@@ -7,6 +7,8 @@ from pathlib import Path
 
 import pytest
 
+from helpers_pipeline import EXAMPLE_STAGE_FILES
+
 REPO = Path(__file__).resolve().parents[2]
 DOCS = sorted([REPO / "README.md", REPO / "CONTRIBUTING.md", REPO / "config/README.md", *(REPO / "docs").glob("*.md")])
 # Top-level folders and files of the repository a doc may point into (what a run makes is not among them).
@@ -14,9 +16,7 @@ TRACKED_ROOTS = ("src/", "workflow/", "tests/", "docs/", "data/", "config/", "be
                  "profiles/", ".ci/", ".test/config/", "reports/", "tools/")
 # Written by a run, git-ignored: a doc may name them, they need not exist in a checkout.
 RUN_OUTPUTS = ("reports/snakemake-report.html", "benchmarks/results/")
-# The files of CONTRIBUTING.md's worked example of a stage: a doc may name them, tests/workflow/test_contributing.py
-# writes them into a copy of the project.
-EXAMPLE_FILES = ("src/pdnstudy_workflow/stages/trial_counts.py", "workflow/rules/trial_counts.smk")
+
 PLACEHOLDER = re.compile(r"[<>{}*]|\.\.\.|…")
 CODE_SPAN = re.compile(r"`([^`\s]+)`")
 LINK = re.compile(r"\]\(([^)#\s]+)(?:#[^)]*)?\)")
@@ -39,7 +39,7 @@ def _paths(doc: Path) -> set[Path]:
     for span in CODE_SPAN.findall(text):
         span = span.rstrip(".,:;")
         if (span.startswith(TRACKED_ROOTS) and not span.startswith(RUN_OUTPUTS) and not PLACEHOLDER.search(span)
-                and span not in EXAMPLE_FILES):
+                and span not in EXAMPLE_STAGE_FILES):
             out.add(REPO / span)
     for target in LINK.findall(text):
         if "://" not in target and not target.startswith("mailto:") and not PLACEHOLDER.search(target):

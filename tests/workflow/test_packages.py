@@ -12,7 +12,8 @@ SRC = REPO / "src"
 
 
 def _imports(path: Path, src: Path) -> set[str]:
-    """Every module a file imports, relative imports resolved against its package."""
+    """Every module a file imports, relative imports resolved against its package (every module, not only the
+    project's as ``pdnstudy_workflow.deps`` keeps: this test must see Snakemake's too)."""
     parts = list(path.relative_to(src).with_suffix("").parts)
     package = parts[:-1]
     found = set()
