@@ -30,6 +30,7 @@ import shlex
 import signal
 import sys
 import threading
+import time
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from importlib import import_module
@@ -42,6 +43,7 @@ PRELOAD = ["numpy", "scipy.stats", "scipy.integrate", "pandas", "pdnstudy_workfl
 _POOL: ProcessPoolExecutor | None = None
 _POOL_SIZE = 0
 _LOCK = threading.Lock()
+FORKSERVER_GRACE_S = 2.0  # how long a job whose workers' codes are unreadable waits for the forkserver's end
 
 
 def worker_count(cores: int, main_local: bool) -> int:
@@ -177,19 +179,34 @@ def _exitcodes(pool: ProcessPoolExecutor, table: dict) -> list[int | None]:
         return pool.pdnstudy_exitcodes
 
 
-def forkserver_signal() -> int | None:
+def forkserver_signal(grace_s: float = 0.0) -> int | None:
     """The signal that ended this process's multiprocessing forkserver, if it has ended by one (read with
-    ``WNOWAIT``: it stays for multiprocessing to reap and restart); None while it runs, or if unknown."""
+    ``WNOWAIT``: it stays for multiprocessing to reap and restart); None while it runs, or if unknown.
+
+    ``grace_s``: how long to wait for it to end. A signal to the run's process group reaches the workers and
+    the forkserver at once, but a loaded machine may end the worker (and break the pool) well before the
+    forkserver; without the wait the interrupt would be reported as a worker that died."""
     from multiprocessing import forkserver
 
     pid = getattr(getattr(forkserver, "_forkserver", None), "_forkserver_pid", None)
     if not pid or not hasattr(os, "waitid"):
         return None
-    try:
-        res = os.waitid(os.P_PID, pid, os.WEXITED | os.WNOHANG | os.WNOWAIT)
-    except ChildProcessError:
-        return None
-    return res.si_status if res is not None and res.si_code in (os.CLD_KILLED, os.CLD_DUMPED) else None
+    deadline = time.monotonic() + grace_s
+    while True:
+        try:
+            res = os.waitid(os.P_PID, pid, os.WEXITED | os.WNOHANG | os.WNOWAIT)
+        except ChildProcessError:
+            return None
+        if res is not None:
+            return res.si_status if res.si_code in (os.CLD_KILLED, os.CLD_DUMPED) else None
+        if time.monotonic() >= deadline:
+            return None
+        time.sleep(0.02)
+
+
+def _unreadable(exitcodes) -> bool:
+    """Whether no worker's exit code says why it ended (255: its status was taken by the forkserver's end)."""
+    return not any(c and c != 255 for c in exitcodes)
 
 
 def _fail_broken(rule: str, output, log, exitcodes, server_signal: int | None = None) -> None:
@@ -274,7 +291,8 @@ def call_in_pool(pool: ProcessPoolExecutor, fn, args: tuple, rule: str, output, 
     except BrokenProcessPool:
         codes = _exitcodes(pool, table)  # before _discard, whose shutdown forgets the pool's thread
         _discard(pool)
-        _fail_broken(rule, plain(output), plain(log), codes, forkserver_signal())
+        grace_s = FORKSERVER_GRACE_S if _unreadable(codes) else 0.0
+        _fail_broken(rule, plain(output), plain(log), codes, forkserver_signal(grace_s))
 
 
 def main(argv=None) -> int:

@@ -239,3 +239,19 @@ def test_a_signal_to_the_whole_run_reaches_the_forkserver_and_says_interrupted(t
     assert line.startswith("pdnstudy [x]: the run was interrupted")
     assert "died (exit status 255)" in workers.broken_pool_line("x", [255], "log", None)
     assert workers._pool(1).submit(os.getpid).result() not in (worker, os.getpid())
+
+
+def test_the_forkserver_is_waited_for_when_the_workers_codes_are_unreadable():
+    """The forkserver may end after the pool broke (its sockets close before its exit is visible, wider on a
+    loaded machine): with a grace the job still reads its signal; without one it would say a worker died."""
+    from multiprocessing import forkserver
+
+    pool = workers._pool(1)
+    pool.submit(os.getpid).result()
+    server = forkserver._forkserver._forkserver_pid
+    threading.Timer(0.3, os.kill, (server, signal.SIGTERM)).start()
+    assert workers.forkserver_signal(0.0) is None  # still running
+    assert workers.forkserver_signal(5.0) == signal.SIGTERM
+    assert workers._unreadable([255]) and workers._unreadable([None, 0]) and not workers._unreadable([-9])
+    workers._discard(pool)
+    assert workers._pool(1).submit(os.getpid).result() != os.getpid()  # a new forkserver serves the next job
