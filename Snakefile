@@ -38,6 +38,7 @@ include: "workflow/rules/config.smk"
 # one file per keyed stage of the registry (pdnstudy_workflow.registry.STAGES), named after it
 for _stage in STAGES:
     include: f"workflow/rules/{_stage}.smk"
+include: "workflow/rules/audit_draws.smk"
 include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/readings_common.smk"
 include: "workflow/rules/readings.smk"

@@ -28,7 +28,7 @@ import time
 from collections import Counter
 from pathlib import Path
 
-from pdnstudy.audit import load_claims, run_audit
+from pdnstudy.audit import load_claims, load_margins, run_audit
 from pdnstudy.config import variant_config
 from pdnstudy.io import read_csv
 from pdnstudy.stats.analysis import analyze
@@ -59,6 +59,7 @@ def main() -> None:
     s = cfg["statistics"]
     n_res = args.resamples or s["bootstrap_resamples"]
     claims = load_claims(ROOT / "data" / "claims.yaml")
+    margins = load_margins(ROOT / "data" / "margins.yaml")
     verdicts: dict[str, list[str]] = {}
     fam_verdicts: dict[str, list[str]] = {}
     t0 = time.perf_counter()
@@ -69,7 +70,7 @@ def main() -> None:
         if args.without_error_rule:
             st["montecarlo_summary"] = st["montecarlo_summary"].drop(columns=["n_resamples"])
         assert {"montecarlo_summary", "pairwise", "paired"} <= set(st) and set(st) <= set(tables)
-        audit = run_audit(claims, {**tables, **st})
+        audit = run_audit(claims, {**tables, **st}, margins)
         for r in audit.itertuples():
             verdicts.setdefault(r.claim_id, []).append(r.verdict)
         fams = audit[audit["kind"] == "result"].drop_duplicates("family")

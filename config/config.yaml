@@ -2,6 +2,8 @@
 # Angles in degrees unless a key says otherwise; dynamics run in radians.
 seed: 20251005                    # the one seed; every random stream is split from it (SeedSequence)
 reports_dir: reports              # where the tables, figures and README.md go (another config: another folder)
+draws: 10                         # the default's Monte Carlo under this many independent draws (draw 0: the study's);
+                                  # each claim's stability is the share of draws giving its verdict
 
 simulation:
   sample_period_s: 0.0025         # Section 4.3: 2.5 ms
@@ -127,7 +129,6 @@ readings:                         # the reading space of data/readings.yaml (pdn
   n_sample: 64                    # balanced sample of the plausible readings, apart from the one-at-a-time set
   n_blocks: 16                    # the sample's combinations of the axes that change the calibration
                                   # (each block one calibration; 0: an unblocked sample)
-  seed_replicates: 5              # the default under this many further Monte Carlo draws (the noise baseline)
   robust_fraction: 0.9            # a claim is robust when this share of admissible readings gives the default's verdict
   refute_level: 0.99              # a check refutes beyond Student's t at this two-sided level (df: seed draws - 1)
   search_method: steepest         # coordinate | steepest: search for the best-fitting admissible reading

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -13,8 +14,13 @@ import pandas as pd
 
 from pdnstudy.audit import verdicts as V
 from pdnstudy.audit.claims import claim_columns, paper_interval, paper_p
-from pdnstudy.audit.evaluators import _all_names, _friedman_row, _stated_pairs
+from pdnstudy.audit.evaluators import _all_names, _friedman_row, _margin, _stated_pairs
 from pdnstudy.audit.lookup import row_mask, sample_period_of
+from pdnstudy.audit.margins import load_margins
+
+ROOT = Path(__file__).resolve().parents[1]
+#: The study's relevance margins (data/margins.yaml): the tests' audits run under them.
+MARGINS = load_margins(ROOT / "data" / "margins.yaml")
 
 
 def _set(tables, q, values: Mapping[str, Any], row_values=None):
@@ -45,36 +51,41 @@ def probe_tables(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> list[tuple[d
     cols = claim_columns(q) if q else []
     if check == "value":
         lo, hi = paper_interval(c)
+        centre, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
         fam = rule.get("family", "deterministic")
+        column = cols[0] if fam == "deterministic" else ("pct" if q["column"] == "pct" else q["where"]["metric"])
+        scale = abs(centre - rule["reference"]) if "reference" in rule else abs(centre)
+        margin, _ = _margin(column, scale, tables, MARGINS)
         if fam == "deterministic":
-            centre = 0.5 * (lo + hi)
-            num = V.NUMERICAL_REL_ERR * abs(centre)
-            scale = abs(centre - rule["reference"]) if "reference" in rule else abs(centre)
-            margin = V.MODEL_MARGIN_REL * scale
-            eps = 1e-3 * min(num, margin) if num > 0 else 1e-9
-            pts = [(hi + num - eps, "reproduced"), (hi + num + eps, "partly"),
-                   (hi + margin - eps, "partly"), (hi + margin + eps, "not reproduced")]
-            if "reference" in rule and margin <= num:
-                pts = [(hi + num - eps, "reproduced"), (hi + num + eps, "not reproduced")]
+            h = sample_period_of(tables) if column.endswith("_s") else 0.0
+            num = V.numerical_error(column, centre, h)
+            u, w = half + num, 0.0
+            eps = 1e-3 * min(margin, half + num) if half + num > 0 else 1e-3 * margin
+            # reproduced up to the margin's inner edge, or while the printed interval is matched
+            r_edge, n_edge = max(margin - u, half + num), margin + u
+            pts = [(centre + r_edge - eps, "reproduced")]
+            pts += ([(centre + r_edge + eps, "partly"), (centre + n_edge - eps, "partly"),
+                     (centre + n_edge + eps, "not reproduced")] if r_edge < n_edge - 2 * eps
+                    else [(centre + r_edge + eps, "not reproduced")])
             return [(_set(tables, q, {cols[0]: x}), v) for x, v in pts]
-        key = "pct" if q["column"] == "pct" else q["where"]["metric"]
-        margin, _ = V.mc_margin(key, (lo, hi), sample_period_of(tables) if V.MC_MARGINS[key][0] == "sample" else 0.0,
-                                tuple(rule["paper_ci"]) if "paper_ci" in rule else None)
+        else:  # a degenerate CI at x (mc) or a CI of half-width w around our bound (mc_bound)
+            w = 0.0 if fam == "mc" else 0.1 * margin
+            u_paper = 0.5 * (rule["paper_ci"][1] - rule["paper_ci"][0]) if "paper_ci" in rule else w
+            u = float(np.hypot(w, u_paper)) + half
         eps = 1e-3 * margin
+        pts = [(centre + margin + u - eps, "partly"), (centre + margin + u + eps, "not reproduced")]
+        if margin - u > 2 * eps:  # reproduced is reachable: the whole uncertainty fits inside the margin
+            pts = [(centre + margin - u - eps, "reproduced"), (centre + margin - u + eps, "partly")] + pts
         lo_c, hi_c = q["ci"]
-        if fam == "mc":  # a degenerate CI at x; the rule's own boundaries (the bootstrap error is not probed)
-            pts = [(hi - eps, "reproduced"), (hi + eps, "partly"), (hi + margin - eps, "partly"),
-                   (hi + margin + eps, "not reproduced")]
+        if fam == "mc":
             out = [_set(tables, q, {cols[0]: x, lo_c: x, hi_c: x}) for x, _ in pts]
-            for t in out:
-                t[q["table"]] = t[q["table"]].drop(columns=["n_resamples"], errors="ignore")
-            return list(zip(out, [v for _, v in pts]))
-        w = 1.0  # our bound x with a CI of width 2w around it: compatible while x - w <= hi
-        pts = [(hi + w - eps, "reproduced"), (hi + w + eps, "partly"), (hi + w + margin - eps, "partly"),
-               (hi + w + margin + eps, "not reproduced")]
-        other = hi_c if cols[0] == lo_c else lo_c
-        sign = 1 if other == hi_c else -1
-        return [(_set(tables, q, {cols[0]: x, other: x + sign * 2 * w}), v) for x, v in pts]
+        else:
+            other = hi_c if cols[0] == lo_c else lo_c
+            sign = 1 if other == hi_c else -1
+            out = [_set(tables, q, {cols[0]: x, other: x + sign * 2 * w}) for x, _ in pts]
+        for t in out:  # the bootstrap error is not probed
+            t[q["table"]] = t[q["table"]].drop(columns=["n_resamples"], errors="ignore")
+        return list(zip(out, [v for _, v in pts]))
     if check == "bound":
         red, op, limit = q.get("reduce"), rule["op"], rule["limit"]
         if red in ("all", "fraction_below", "fraction_above"):

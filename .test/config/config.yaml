@@ -7,6 +7,7 @@
 # the audit verdicts of this run are a smoke test, not a reproduction.
 seed: 20251005
 reports_dir: .test/reports        # never the committed reports/ (git-ignored)
+draws: 2                          # the default's Monte Carlo under 2 draws (the audit's stability)
 
 simulation:
   sample_period_s: 0.0025
@@ -124,7 +125,6 @@ readings:
   axes: [mc_sd, ci_method, tracking_start]   # three cheap axes: a small design
   n_sample: 4                     # a tiny sample (the smallest without confounded axes; the paper run uses 64)
   n_blocks: 1
-  seed_replicates: 1
   robust_fraction: 0.9
   refute_level: 0.99
   search_method: coordinate

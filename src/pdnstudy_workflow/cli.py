@@ -100,7 +100,7 @@ def _plot(res, i, name, path):
 
 
 def _cmd_audit(args) -> int:
-    from pdnstudy.audit import KINDS, counts_line, load_claims, run_audit
+    from pdnstudy.audit import KINDS, counts_line, load_claims, load_margins, run_audit
     from pdnstudy.audit.definitions import apply_definitions, claims_under
     from pdnstudy.config import variant_config
     from pdnstudy.io import read_csv
@@ -122,9 +122,16 @@ def _cmd_audit(args) -> int:
     claims_path = root / args.claims
     if not claims_path.is_file():
         raise UserError(f"claims file not found: {claims_path}")
+    margins_path = root / args.margins
+    if not margins_path.is_file():
+        raise UserError(f"margins file not found: {margins_path}")
+    try:
+        margins = load_margins(margins_path)
+    except ValueError as exc:
+        raise UserError(str(exc)) from None
     # the metric definitions the config names, as the audit stage reads them (pdnstudy.audit.definitions)
     tables = apply_definitions({k: read_csv(p) for k, p in paths.items()}, variant["definitions"])
-    audit = run_audit(claims_under(load_claims(claims_path), variant["definitions"]), tables)
+    audit = run_audit(claims_under(load_claims(claims_path), variant["definitions"]), tables, margins)
     width = {"claim_id": 28, "verdict": 22}
     print(f"{'claim':<{width['claim_id']}} {'verdict':<{width['verdict']}} paper -> ours")
     for r in audit.itertuples():
@@ -159,6 +166,7 @@ def build_parser() -> argparse.ArgumentParser:
     aud.add_argument("--configfile", action="append", default=[], help="merged over --config (repeatable)")
     aud.add_argument("--variant", default="default")
     aud.add_argument("--claims", default="data/claims.yaml")
+    aud.add_argument("--margins", default="data/margins.yaml", help="the relevance margins (data/margins.yaml)")
     aud.set_defaults(func=_cmd_audit)
     return parser
 

@@ -108,9 +108,9 @@ def design_rows(cfg: dict, space: dict, schema: dict | None = None, exclude=None
     """The design of the config: the default, every axis one at a time (the contradicted values as
     ``misreport``), ``readings.n_sample`` balanced sampled readings blocked over the axes touching the
     calibration's and workspace's sections (``readings.n_blocks`` combinations) over the plausible values
-    not in ``exclude`` (``{axis id: value indices}``), then the ``readings.seed_replicates`` seed replicates
-    of the default (:func:`seed_rows`). A sampled reading whose merged config fails ``check_config`` is
-    left out. ``sample=False``: the design's first stage alone, what the workflow knows before any audit
+    not in ``exclude`` (``{axis id: value indices}``), then the default's further Monte Carlo draws
+    (``draws`` − 1 seed replicates, :func:`seed_rows`; the audit's stability reads the same draws). A
+    sampled reading whose merged config fails ``check_config`` is left out. ``sample=False``: the design's first stage alone, what the workflow knows before any audit
     (the sample follows from its audits, :func:`sample_plan`)."""
     rc = cfg["readings"]
 
@@ -119,7 +119,7 @@ def design_rows(cfg: dict, space: dict, schema: dict | None = None, exclude=None
 
     rows = design(space, cfg["seed"], rc["n_sample"] if sample else 0, valid,
                   blocked_axes=axes_touching(space, blocked_sections()), n_blocks=rc["n_blocks"], exclude=exclude)
-    return rows + seed_rows(rc["seed_replicates"])
+    return rows + seed_rows(cfg["draws"] - 1)
 
 
 def refuted_one_at_a_time(space: dict, rows: Sequence[Mapping], refuted: Collection[str]) -> dict[str, list[int]]:

@@ -394,7 +394,7 @@ def test_readings_tables_and_figures_from_the_run(completed):
     assert (robust["n_readings"] == len(sample)).all()      # fractions come from the sample only
     assert (robust["n_admissible"] == int(sample["admissible"].sum())).all()
     seeds = pd.read_csv(tables / "seed_replicates.csv")
-    assert sorted(seeds["seed"].unique()) == list(range(cfg["seed_replicates"] + 1))
+    assert sorted(seeds["seed"].unique()) == list(range(hp.load_test_config()["draws"]))
     search = pd.read_csv(tables / "readings_search.csv").iloc[0]
     assert search["best_id"] in set(readings["reading_id"])
     if pd.notna(search["best_distance"]):    # an admissible fit is no farther from the paper than its start

@@ -7,6 +7,7 @@ rule audit:
         unpack(audit_tables),  # the tables of layout.audit_table_paths, by the names the audit reads
         manifests=upstream_manifests("audit"),
         claims="data/claims.yaml",
+        margins="data/margins.yaml",
         lib=stage_lib("audit"),
     output:
         audit="results/audit/{key}/audit.csv",
@@ -19,3 +20,4 @@ rule audit:
         "logs/audit/{key}.log",
     run:
         run_stage("audit", input, output, params, wildcards, log, rule, conda_env, conda_base_path)
+

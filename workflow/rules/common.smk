@@ -28,6 +28,19 @@ def add_records(recs):
         BY_KEY[_stage].setdefault(_rec["key"], _rec)
 
 
+# The default's independent Monte Carlo draws (config `draws`; draw 0 is the default itself): the same stages
+# under montecarlo.replicate r, so they share the calibration, networks and deterministic experiments.
+from pdnstudy.config import deep_merge as _deep_merge
+from pdnstudy_workflow.keys import stage_records as _stage_records
+
+DRAW_RECORDS = [RECORDS["default"]] + [_stage_records(_deep_merge(config, {"montecarlo": {"replicate": r}}))
+                                       for r in range(1, config["draws"])]
+for _recs in DRAW_RECORDS[1:]:
+    add_records(_recs)
+DRAW_AUDITS = [stage_path("audit", recs["audit"]["key"], "audit") for recs in DRAW_RECORDS]
+DRAWS_KEY = config_hash([recs["audit"]["key"] for recs in DRAW_RECORDS])
+
+
 # The reading space (docs/reading_space.md): each reading of the design is a variant whose stage records
 # join BY_KEY, so a stage two readings (or a reading and the default) share is one job.
 READINGS_ON = bool(config["readings"]["run"])

@@ -6,6 +6,9 @@ TABLE_SOURCES = {
     **table_paths(KEY),  # the default's result tables (pdnstudy_workflow.registry.TABLES, in the report's order)
     "table2_literature": "data/table2_literature.csv",
     "sensitivity": f"results/sensitivity/{SENSITIVITY_KEY}/sensitivity.csv",
+    # the audit over the default's draws and its margin curve (rule audit_draws)
+    "draw_counts": f"results/audit_draws/{DRAWS_KEY}/count_range.csv",
+    "margin_curve": f"results/audit_draws/{DRAWS_KEY}/margin_curve.csv",
 }
 TABLES = ("table1_parameters", *TABLE_SOURCES)
 
@@ -15,6 +18,7 @@ rule tables:
     input:
         **TABLE_SOURCES,
         audit=default_file("audit", "audit"),
+        draw_stability=f"results/audit_draws/{DRAWS_KEY}/stability.csv",
         manifests=[stage_path(stage, key, "manifest") for stage, key in KEY.items()],
         cfg=snapshot("plant"),
         lib=lib("publish_tables"),
@@ -64,6 +68,8 @@ rule report_readme:
         rbf_fit=f"{REPORTS}/tables/rbf_fit.csv",
         figures=expand(f"{REPORTS}/figures/{{f}}.png", f=FIGURE_NAMES),
         engines="data/engine_check.csv",
+        draw_counts=f"{REPORTS}/tables/draw_counts.csv",
+        margin_curve=f"{REPORTS}/tables/margin_curve.csv",
         **({f"readings_{t}": f"{REPORTS}/tables/{t}.csv" for t in PAGE_TABLES} if READINGS_ON else {}),
         cfg=snapshot(),
         lib=lib("report_readme"),

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: Configuration of the PDN reproduction study. Angles in degrees, times in s, torques in N m.
 type: object
 additionalProperties: false
-required: [seed, reports_dir, simulation, plant, controllers, metrics, workspace, calibration, rbf, regulation,
+required: [seed, reports_dir, draws, simulation, plant, controllers, metrics, workspace, calibration, rbf, regulation,
            montecarlo, disturbance, tracking, statistics, definitions, sensitivity, readings]
 $defs:
   pos: {type: number, exclusiveMinimum: 0}
@@ -16,6 +16,7 @@ $defs:
   grid: {type: array, items: {type: integer, minimum: 2, maximum: 200}, minItems: 2, maxItems: 2}
 properties:
   seed: {type: integer, minimum: 0, description: "the one seed; all streams are split from it"}
+  draws: {type: integer, minimum: 1, maximum: 100, description: "independent Monte Carlo draws of the default (draw 0: the study's); the audit's stability"}
   reports_dir: {type: string, minLength: 1, description: "folder of the tables, figures and README.md (reports for the default config)"}
   simulation:
     type: object
@@ -240,14 +241,13 @@ properties:
     type: object
     additionalProperties: false
     description: "the reading space (data/readings.yaml): design size, robustness threshold, search"
-    required: [run, axes, n_sample, n_blocks, seed_replicates, robust_fraction, refute_level, search_method,
+    required: [run, axes, n_sample, n_blocks, robust_fraction, refute_level, search_method,
                search_starts, search_max_rounds, fit]
     properties:
       run: {type: boolean, description: "run the reading space with the default (false: the default reading alone)"}
       axes: {type: array, items: {type: string}, uniqueItems: true, description: "axes of data/readings.yaml to vary; empty: every axis"}
       n_sample: {type: integer, minimum: 0, maximum: 100000, description: "balanced sample of plausible readings"}
       n_blocks: {type: integer, minimum: 0, description: "combinations of the calibration's axes in the sample; 0 = unblocked"}
-      seed_replicates: {type: integer, minimum: 0, maximum: 100, description: "further Monte Carlo draws of the default"}
       robust_fraction: {type: number, exclusiveMinimum: 0, maximum: 1}
       refute_level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1,
                      description: "two-sided level of a check's Student's t critical value"}

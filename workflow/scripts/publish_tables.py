@@ -3,6 +3,7 @@ import json
 from pathlib import Path
 
 from pdnstudy.audit import audit_markdown
+from pdnstudy.audit.draws import with_stability
 from pdnstudy.experiments.tables import MONTECARLO_SUMMARY_COLUMNS, REGULATION_COLUMNS, TRACKING_COLUMNS, table1
 from pdnstudy.io import markdown_table, read_csv, write_csv, write_text
 from pdnstudy_workflow.job import run_script
@@ -22,7 +23,7 @@ def main(sm, log):
         write_csv(df, out[f"{name}_csv"])
         write_text(f"# {name}\n\n" + markdown_table(df), out[f"{name}_md"])
         log.info("%s: %d rows", name, len(df))
-    audit = read_csv(inp.audit)
+    audit = with_stability(read_csv(inp.audit), read_csv(inp.draw_stability), inp.draw_stability)
     write_csv(audit, out.audit_csv)
     write_text(audit_markdown(audit), out.audit_md)
 

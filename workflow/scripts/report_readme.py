@@ -36,7 +36,8 @@ def main(sm, log):
                          rbf_fit=read_csv(inp.rbf_fit), run_info=run_info, figures=list(sm.params.figures),
                          tables=list(sm.params.tables), settings=report_settings(cfg),
                          variants={v: cfg["sensitivity"]["variants"][v] for v in cfg["sensitivity"]["run"]},
-                         readings=readings)
+                         readings=readings, draw_counts=read_csv(inp.draw_counts),
+                         margin_curve=read_csv(inp.margin_curve))
     for name, path in zip(PAGES, sm.output):
         write_text(pages[name], path)
         log.info("wrote %s (%d lines)", path, pages[name].count("\n"))

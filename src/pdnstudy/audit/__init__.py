@@ -40,9 +40,11 @@ from pdnstudy.audit.claims import (
     safe_eval,
     validate_claim,
 )
-from pdnstudy.audit.evaluate import audit_claim, family_counts, family_table, run_audit, verdict_counts
+from pdnstudy.audit.evaluate import audit_claim, family_counts, family_table, margin_curve, run_audit, verdict_counts
+from pdnstudy.audit.margins import load_margins, parse_margins
 from pdnstudy.audit.markdown import audit_markdown, counts_line, why_markdown
 
 __all__ = ["TABLE_COLUMNS", "CONTRACT_COLUMNS", "COLUMNS", "FAMILY_COLUMNS", "VERDICTS", "KIND_VERDICTS", "KINDS",
            "CHECKS", "safe_eval", "validate_claim", "load_claims", "audit_claim", "run_audit", "family_table",
+           "margin_curve", "load_margins", "parse_margins",
            "family_counts", "verdict_counts", "counts_line", "why_markdown", "audit_markdown"]

@@ -51,7 +51,10 @@ CONTRACT_COLUMNS = ["claim_id", "section", "quantity", "paper_value", "reproduce
 #: After the contract columns: the claim's kind, its family (one quantity or statement of the paper),
 #: the paper's own words, the cause of a family not reproduced, the family's verdict and the member's role.
 FAMILY_COLUMNS = ["family", "quote", "cause", "family_verdict", "role"]
-COLUMNS = CONTRACT_COLUMNS + ["kind"] + FAMILY_COLUMNS
+#: Then the evidence of the verdict: our value's relative difference from the paper's, the relevance margin
+#: that decided it and where it comes from (data/margins.yaml), and what a family's cause rests on.
+EVIDENCE_COLUMNS = ["rel_diff", "margin", "margin_source", "cause_evidence"]
+COLUMNS = CONTRACT_COLUMNS + ["kind"] + FAMILY_COLUMNS + EVIDENCE_COLUMNS
 KINDS = ("result", "consistency", "setup")
 KIND_VERDICTS = {"result": ("reproduced", "partly", "not reproduced"),
                  "consistency": ("consistent", "inconsistent in paper"),
@@ -222,9 +225,8 @@ def validate_claim(c: Any) -> None:
             need(fam in _FAMILIES, f"unknown family {fam!r} (known: {', '.join(_FAMILIES)})")
             need(fam == "deterministic" or len(c["quantity"].get("ci", [])) == 2,
                  "a Monte Carlo value needs quantity.ci: [low column, high column]")
-            need(fam != "mc" or (c["quantity"]["column"] == "pct" or
-                                 c["quantity"].get("where", {}).get("metric") in V.MC_MARGINS),
-                 "a Monte Carlo value needs a metric with a declared margin (verdicts.MC_MARGINS)")
+            need(fam != "mc" or c["quantity"]["column"] == "pct" or bool(c["quantity"].get("where", {}).get("metric")),
+                 "a Monte Carlo value needs quantity.where.metric (its margin is its quantity type's)")
             need(c["quantity"].get("reduce") in (None, "each", "min", "max"),
                  "a value claim reduces only with 'each', 'min' or 'max'")
             need(fam == "deterministic" or c["quantity"].get("reduce") in (None, "each"),

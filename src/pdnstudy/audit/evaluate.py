@@ -42,13 +42,14 @@ def _pooled_duplicate(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> str | N
     return None
 
 
-def audit_claim(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> dict:
-    """One audit row (:data:`COLUMNS`; ``cause`` and ``family_verdict`` are filled by :func:`run_audit`)."""
+def audit_claim(c: Mapping, tables: Mapping[str, pd.DataFrame], margins: Mapping) -> dict:
+    """One audit row (:data:`COLUMNS`; ``cause``, ``family_verdict`` and ``cause_evidence`` are filled by
+    :func:`run_audit`) under the relevance ``margins`` (:func:`pdnstudy.audit.margins.parse_margins`)."""
     validate_claim(c)
     try:
-        ours, verdict, note = EVALUATORS[c["check"]](c, tables)
+        ours, verdict, note, extra = EVALUATORS[c["check"]](c, tables, margins)
     except NotCheckable as e:
-        ours, verdict, note = "", "not checkable", str(e)
+        ours, verdict, note, extra = "", "not checkable", str(e), {}
     if c["kind"] == "setup":
         verdict = SETUP_VERDICTS.get(verdict, verdict)
     role = c.get("role", "primary")
@@ -61,7 +62,9 @@ def audit_claim(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> dict:
     note += f"; caveat: {c['caveat']}" if c.get("caveat") else ""
     return dict(zip(COLUMNS, [c["id"], str(c["section"]), quantity_text(c), paper_value_text(c), ours,
                               str(c["unit"]), verdict, note, c["kind"], c.get("family", c["id"]),
-                              " ".join(str(c["quote"]).split()), "", "", role]))
+                              " ".join(str(c["quote"]).split()), "", "", role,
+                              extra.get("rel_diff", math.nan), extra.get("margin", math.nan),
+                              extra.get("margin_source", ""), ""]))
 
 
 def family_table(df: pd.DataFrame, claims: Sequence[Mapping] | None = None) -> pd.DataFrame:
@@ -82,23 +85,27 @@ def family_table(df: pd.DataFrame, claims: Sequence[Mapping] | None = None) -> p
             cause = declared[0] if declared else ("unexplained" if verdict == V.NOT else "")
         else:
             cause = ""
-        rows.append({"family": fam, "verdict": verdict, "cause": cause, "n_members": len(sub),
+        evidence = "; ".join(sorted({V.STAND_IN[c["stand_in"]] for c in cs if c.get("stand_in")})) \
+            if verdict == V.STAND_IN_VERDICT else ""
+        rows.append({"family": fam, "verdict": verdict, "cause": cause, "cause_evidence": evidence,
+                     "n_members": len(sub),
                      "members": "; ".join(f"{i} ({r}: {v})" for i, r, v in
                                           zip(sub["claim_id"], sub["role"], sub["verdict"]))})
-    return pd.DataFrame(rows, columns=["family", "verdict", "cause", "n_members", "members"])
+    return pd.DataFrame(rows, columns=["family", "verdict", "cause", "cause_evidence", "n_members", "members"])
 
 
-def run_audit(claims: Sequence[Mapping], tables: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
+def run_audit(claims: Sequence[Mapping], tables: Mapping[str, pd.DataFrame], margins: Mapping) -> pd.DataFrame:
     """One row per claim (file order) with :data:`COLUMNS` (the contract columns, then ``kind``, then
     :data:`FAMILY_COLUMNS`). A missing table, column or row makes that claim ``not checkable``; it
     never stops the audit. A result claim's ``family_verdict`` and ``cause`` are its family's
     (:func:`family_table`); another kind's family is itself."""
-    df = pd.DataFrame([audit_claim(c, tables) for c in claims], columns=COLUMNS)
+    df = pd.DataFrame([audit_claim(c, tables, margins) for c in claims], columns=COLUMNS)
     fams = family_table(df, claims).set_index("family")
     res = df["kind"] == "result"
     df.loc[res, "family_verdict"] = df.loc[res, "family"].map(fams["verdict"])
     df.loc[res, "cause"] = df.loc[res, "family"].map(fams["cause"])
     df.loc[~res, "family_verdict"] = df.loc[~res, "verdict"]
+    df.loc[res, "cause_evidence"] = df.loc[res, "family"].map(fams["cause_evidence"])
     return df
 
 
@@ -114,3 +121,19 @@ def verdict_counts(df: pd.DataFrame, kind: str | None = None) -> dict[str, int]:
     sub = df if kind is None or "kind" not in df.columns else df[df["kind"] == kind]
     names = VERDICTS if kind is None else (*KIND_VERDICTS[kind], "not checkable")
     return {v: int((sub["verdict"] == v).sum()) for v in names}
+
+
+def margin_curve(claims: Sequence[Mapping], tables: Mapping[str, pd.DataFrame], margins: Mapping) -> pd.DataFrame:
+    """The counts of the headline under every margin scaled by each of ``margins["curve_factors"]``: one row
+    per (``factor``, ``family_verdict``) with ``n_families`` and ``n_claims`` (result claims with that
+    verdict), so a reader sees how much the headline rests on the margins' sizes."""
+    from pdnstudy.audit.margins import scaled
+
+    rows = []
+    for f in margins["curve_factors"]:
+        df = run_audit(claims, tables, scaled(margins, f))
+        res = df[df["kind"] == "result"]
+        for v, n in family_counts(df).items():
+            rows.append({"factor": f, "family_verdict": v, "n_families": n,
+                         "n_claims": int((res["verdict"] == v).sum())})
+    return pd.DataFrame(rows, columns=["factor", "family_verdict", "n_families", "n_claims"])

@@ -1,5 +1,6 @@
-"""One evaluator per check (value, bound, ranking, significance, formula): ``(ours, verdict, note)`` for a
-claim against the tables, by the rules of :mod:`pdnstudy.audit.verdicts` (docs/verdict_rules.md)."""
+"""One evaluator per check (value, bound, ranking, significance, formula): ``(ours, verdict, note, extra)``
+for a claim against the tables under the margins of ``data/margins.yaml`` (``extra``: ``rel_diff``, ``margin``,
+``margin_source`` where the check has them), by the rules of :mod:`pdnstudy.audit.verdicts` (docs/verdict_rules.md)."""
 
 from __future__ import annotations
 
@@ -10,74 +11,99 @@ from collections.abc import Mapping
 import numpy as np
 from scipy.stats import norm
 
+from pdnstudy.audit import margins as M
 from pdnstudy.audit import verdicts as V
 from pdnstudy.audit.claims import COMPARISON_OPS, EPS, NotCheckable, claim_columns, paper_interval, paper_p, safe_eval
 from pdnstudy.audit.lookup import fmt_number, matching_rows, ranking_separator, row_mask, sample_period_of, where_text
 
 
 # ----------------------------------------------------------------- evaluators: (ours, verdict, note)
-def _eval_value(c, tables):
+def _margin(column: str, scale: float, tables, margins) -> tuple[float, str]:
+    """(margin, source) of a quantity of ``column``'s type at ``scale`` (:func:`margins.margin_of`)."""
+    qtype = M.quantity_type(column)
+    return M.margin_of(qtype, scale, margins, sample_period_of(tables) if qtype == "time" else 0.0)
+
+
+def _extra(paper, ours, margin, source) -> dict:
+    return {"rel_diff": V.rel_diff(paper, ours), "margin": margin, "margin_source": source}
+
+
+def _eval_value(c, tables, margins):
+    """A number of the paper against ours by the one rule (:func:`verdicts.value_verdict`): our 95 %
+    half-width (with its bootstrap error) and the paper's (its own CI where it states one, else ours: the
+    spread of an estimate from as many trials) for a Monte Carlo value; the printed precision and the
+    numerical error for a deterministic one; the relevance margin of its quantity type."""
     q, rule = c["quantity"], c["rule"]
     fam = rule.get("family", "deterministic")
     paper = paper_interval(c)
+    centre = 0.5 * (paper[0] + paper[1])
     red = q.get("reduce")
     sub, vals = matching_rows(tables, q, one=red is None)
     if red in ("min", "max"):  # one value: the extreme row
         i = vals.idxmax() if red == "max" else vals.idxmin()
         sub, vals = sub.loc[[i]], vals.loc[[i]]
+    column = claim_columns(q)[0] if fam == "deterministic" else (
+        "pct" if q["column"] == "pct" else q["where"]["metric"])
+    scale = abs(centre - rule["reference"]) if rule.get("reference") is not None else abs(centre)
+    margin, source = _margin(column, scale, tables, margins)
+    base = f" of |paper - {fmt_number(rule['reference'])}|" if rule.get("reference") is not None else ""
     results = []
     for i in vals.index:
         ours = float(vals[i])
         if fam == "deterministic":
             if not math.isfinite(ours):
                 raise NotCheckable(f"non-finite value {ours} in {q['table']}.{q['column']}")
-            results.append((ours, *V.deterministic_verdict(paper, ours, reference=rule.get("reference"))))
+            h = sample_period_of(tables) if column.endswith("_s") else 0.0
+            verdict, note = V.value_verdict(paper, ours, margin, num_err=V.numerical_error(column, centre, h))
+            results.append((ours, verdict, f"{note} ({source}{base})", _extra(paper, ours, margin, source)))
             continue
         lo, hi = (float(sub.loc[i, col]) for col in q["ci"])
-        key = "pct" if q["column"] == "pct" else q["where"]["metric"]
-        margin, why = V.mc_margin(key, paper, sample_period_of(tables) if V.MC_MARGINS[key][0] == "sample" else 0.0,
-                                  tuple(rule["paper_ci"]) if "paper_ci" in rule else None)
         if math.isnan(lo) or math.isnan(hi):
             raise NotCheckable(f"no CI in {q['table']}.{q['ci']} where {where_text(q.get('where') or {})}")
-        if fam == "mc":
-            verdict, note = V.mc_verdict(paper, (lo, hi), margin, censored_median=math.isinf(ours))
-            if "n_resamples" in sub.columns and not math.isinf(ours):
-                grid = sample_period_of(tables) if V.MC_MARGINS[key][0] == "sample" else 0.0
-                err = V.bootstrap_error((lo, hi), int(sub.loc[i, "n_resamples"]), grid=grid)
-                if math.isfinite(hi) and V.within_bootstrap_error(paper, (lo, hi), margin, err):
-                    verdict = V.PARTLY
-                    note += f"; {V.BOOTSTRAP_ERROR} ({fmt_number(err)}: the verdict moves with the bootstrap seed)"
-        elif math.isinf(ours):
-            verdict, note = V.NOT, f"our {q['column']} is censored at the horizon (+inf)"
+        if math.isinf(ours):
+            verdict = V.NOT
+            note = ("half or more of the trials are censored at the horizon: the median is not a settling time"
+                    if fam == "mc" else f"our {q['column']} is censored at the horizon (+inf)")
         else:
             w = 0.5 * (hi - lo)
-            if not math.isfinite(w) and "median" in sub.columns and math.isfinite(float(sub.loc[i, "median"])):
+            if fam != "mc" and not math.isfinite(w) and "median" in sub.columns \
+                    and math.isfinite(float(sub.loc[i, "median"])):
                 w = abs(ours - float(sub.loc[i, "median"]))  # the CI is open at the horizon: use our side
-            verdict, note = V.mc_bound_verdict(paper, ours, w, margin)
-            note = note.replace("our 95 % CI", f"our {q['column']} ± our CI half-width")
-        note += f" (margin: {why})"
+            err = 0.0
+            if "n_resamples" in sub.columns and math.isfinite(w):
+                grid = sample_period_of(tables) if column.endswith("_s") else 0.0
+                err = V.bootstrap_error((lo, hi), int(sub.loc[i, "n_resamples"]), grid=grid)
+            u_paper = 0.5 * (rule["paper_ci"][1] - rule["paper_ci"][0]) if "paper_ci" in rule else w
+            verdict, note = V.value_verdict(paper, ours, margin, u_ours=w + err, u_paper=u_paper)
+            paper_u = "the paper's CI half-width" if "paper_ci" in rule else "a paper-sized draw's (ours)"
+            note += (f" (ours: 95 % CI [{fmt_number(lo)}, {fmt_number(hi)}], half-width {fmt_number(w)} + "
+                     f"bootstrap error {fmt_number(err)}; the paper's: {paper_u} {fmt_number(u_paper)})")
+        note += f" (margin: {source}{base})"
         if "n_censored" in sub.columns and "n" in sub.columns and sub.loc[i, "n_censored"] > 0:
             note += f"; {int(sub.loc[i, 'n_censored'])} of {int(sub.loc[i, 'n'])} trials censored at the horizon"
         if {"n_censored_a", "n_censored_b", "a", "b"} <= set(sub.columns) and \
                 sub.loc[i, "n_censored_a"] + sub.loc[i, "n_censored_b"] > 0:
             note += (f"; censored at the horizon: {sub.loc[i, 'a']} {int(sub.loc[i, 'n_censored_a'])}, "
                      f"{sub.loc[i, 'b']} {int(sub.loc[i, 'n_censored_b'])} of {int(sub.loc[i, 'n'])} plants")
-        results.append((ours, verdict, note))
+        results.append((ours, verdict, note, _extra(paper, ours, margin, source)))
     if isinstance(c["value"], Mapping):
         ins = ", ".join(f"{k}={x}" for k, x in c["value"]["inputs"].items())
         implied = f"paper value implied by {c['value']['expr']} with {ins}; "
     else:
         implied = ""
     if len(results) == 1:
-        ours, verdict, note = results[0]
-        return fmt_number(ours), verdict, implied + note
+        ours, verdict, note, extra = results[0]
+        return fmt_number(ours), verdict, implied + note, extra
     label = sub[q.get("by", "controller")].astype(str) if q.get("by", "controller") in sub.columns else vals.index
     shown = "; ".join(f"{label[i]} {fmt_number(r[0])}" for i, r in zip(vals.index, results))
-    return shown, V.worst(r[1] for r in results), implied + "; ".join(
-        f"{label[i]}: {r[2]}" for i, r in zip(vals.index, results))
+    worst = V.worst(r[1] for r in results)
+    # the extras of the row that decides: the worst verdict, the largest difference among those
+    decider = max((r for r in results if r[1] == worst), key=lambda r: abs(np.nan_to_num(r[3]["rel_diff"])))
+    return shown, worst, implied + "; ".join(f"{label[i]}: {r[2]}" for i, r in zip(vals.index, results)), \
+        decider[3]
 
 
-def _eval_bound(c, tables):
+def _eval_bound(c, tables, margins):
     q, rule, red = c["quantity"], c["rule"], c["quantity"].get("reduce")
     vals = matching_rows(tables, q, one=red is None)[1]
     n = len(vals)
@@ -92,12 +118,14 @@ def _eval_bound(c, tables):
         holds = op(ours, rule["limit"])
         note = (f"{shown}; {fmt_number(ours)} {rule['op']} {fmt_number(rule['limit'])} "
                 + ("holds" if holds else "does not hold"))
-        return shown, "reproduced" if holds else "not reproduced", note
+        return shown, "reproduced" if holds else "not reproduced", note, {}
     ours = float(getattr(vals, red)() if red else vals.iloc[0])
     col = claim_columns(q)[0]
     err = V.numerical_error(col, rule["limit"], sample_period_of(tables) if col.endswith("_s") else 0.0)
     verdict, note = V.limit_verdict(ours, op, rule["op"], rule["limit"], err)
-    return fmt_number(ours), verdict, (f"{red} over {n} row(s): " if red else "") + note
+    rel = (ours - rule["limit"]) / abs(rule["limit"]) if rule["limit"] else math.nan
+    extra = {"rel_diff": rel, "margin": err, "margin_source": "a limit: the numerical error"}
+    return fmt_number(ours), verdict, (f"{red} over {n} row(s): " if red else "") + note, extra
 
 
 def _stated_pairs(c) -> list[tuple[str, str]]:
@@ -138,7 +166,13 @@ def _pair_note(a, b, lo, hi, d, margin, rel, unit="") -> str:
     return (f"{a}-{b} {fmt_number(d)} [{fmt_number(lo)}, {fmt_number(hi)}]{unit}, margin {fmt_number(margin)}: {rel}")
 
 
-def _paired_relations(df, mask, lower, h):
+def _pair_margin(column, a, b, h, margins) -> tuple[float, str]:
+    """(margin, source) of an order between the values ``a`` and ``b`` of ``column``: relative to their mean."""
+    ref = 0.5 * (abs(a) + abs(b)) if math.isfinite(a) and math.isfinite(b) else 0.0
+    return M.margin_of(M.quantity_type(column), ref, margins, h)
+
+
+def _paired_relations(df, mask, lower, h, margins):
     """From the ``pairwise`` rows of one (scenario, metric): per ordered pair (a, b) the relation of
     "a better than b" (:func:`verdicts.pair_relation` on the paired bootstrap CI of the median of the
     paired differences), the oriented median difference, its CI and the margin; the marginal medians."""
@@ -149,13 +183,13 @@ def _paired_relations(df, mask, lower, h):
         d, lo, hi = float(r.median_diff), float(r.diff_ci_low), float(r.diff_ci_high)
         if not lower:
             d, lo, hi = -d, -hi, -lo
-        margin, why = V.ranking_margin(r.metric, float(r.median_a), float(r.median_b), h)
+        margin, why = _pair_margin(r.metric, float(r.median_a), float(r.median_b), h, margins)
         rel[(r.a, r.b)] = (V.pair_relation(lo, hi, margin), d, lo, hi, margin, why,
                            float(r.p_holm), str(r.test), float(getattr(r, "dunn_p_holm", np.nan)))
     return meds, rel
 
 
-def _eval_ranking(c, tables):
+def _eval_ranking(c, tables, margins):
     q, rule = c["quantity"], c["rule"]
     lower, ev = rule["lower_is_better"], rule["evidence"]
     stated = _stated_pairs(c)
@@ -164,7 +198,7 @@ def _eval_ranking(c, tables):
         h = sample_period_of(tables) if q["where"]["metric"].endswith("_s") else 0.0
         df, mask = row_mask(tables, q, extra=("a", "b", "median_a", "median_b", "median_diff", "diff_ci_low",
                                            "diff_ci_high", "p_holm", "test"))
-        vals, full = _paired_relations(df, mask, lower, h)
+        vals, full = _paired_relations(df, mask, lower, h, margins)
         if miss := sorted({x for p in stated for x in p} - set(vals)):
             raise NotCheckable(f"{', '.join(miss)} not in table {q['table']!r}")
         relation = {k: v[0] for k, v in full.items()}
@@ -193,7 +227,7 @@ def _eval_ranking(c, tables):
                     dfs, ms = row_mask(tables, qs)
                 except NotCheckable:
                     continue
-                _, f_sp = _paired_relations(dfs, ms, lower, h)
+                _, f_sp = _paired_relations(dfs, ms, lower, h, margins)
                 for a, b in stated:
                     if (a, b) in f_sp and f_sp[(a, b)][0] == "reversed":
                         r_, d_, lo_, hi_, m_ = f_sp[(a, b)][:5]
@@ -233,7 +267,7 @@ def _eval_ranking(c, tables):
                     margin, why = rel_se * 0.5 * (abs(vals[a]) + abs(vals[b])), "sd standard error"
                     r = "holds" if d < -margin else "reversed" if d > margin else "undecided"
                 else:
-                    margin, why = V.ranking_margin(col, vals[a], vals[b], h)
+                    margin, why = _pair_margin(col, vals[a], vals[b], h, margins)
                     margin = max(margin, V.numerical_error(col, max(abs(vals[a]), abs(vals[b])), h))
                     r = V.pair_relation(d, d, margin)
                 full[(a, b)] = (r, d, d, d, margin, why)
@@ -252,7 +286,8 @@ def _eval_ranking(c, tables):
             + ", ".join(f"{k} {fmt_number(x)}" for k, x in vals.items())
             + "; stated (difference oriented so that negative favours the statement): " + "; ".join(parts)
             + extra_note)
-    return ours, verdict, note
+    first = full[stated[0]]
+    return ours, verdict, note, {"rel_diff": math.nan, "margin": first[4], "margin_source": first[5]}
 
 
 def _friedman_row(tables, where):
@@ -267,7 +302,7 @@ def _friedman_row(tables, where):
     return fr.index[0], float(fr["p"].iloc[0])
 
 
-def _eval_significance(c, tables):
+def _eval_significance(c, tables, margins):
     """Decided by the paired Friedman test (blocked by plant; for the pooled scenario every block is one
     plant at one set-point, so stratified by set-point); the paper's Kruskal-Wallis is shown beside it."""
     alpha = c["rule"]["alpha"]
@@ -291,10 +326,10 @@ def _eval_significance(c, tables):
             note += f", Holm over the metric family p = {float(sub['p_holm'].iloc[0]):.3g}"
     except NotCheckable:
         pass
-    return f"p = {pf:.4g}", "reproduced" if ours_sig == paper_sig else "not reproduced", note
+    return f"p = {pf:.4g}", "reproduced" if ours_sig == paper_sig else "not reproduced", note, {}
 
 
-def _eval_formula(c, tables):
+def _eval_formula(c, tables, margins):
     rule = c["rule"]
     got = safe_eval(rule["expr"], c["inputs"])
     d = abs(got - rule["expect"])
@@ -303,10 +338,10 @@ def _eval_formula(c, tables):
     note = (f"from the paper's own numbers ({ins}): {rule['expr']} = {fmt_number(got)}; expected "
             f"{fmt_number(rule['expect'])}, |difference| {fmt_number(d)} {'<=' if ok else '>'} tolerance "
             f"{fmt_number(rule['tol'])}")
-    return fmt_number(got), "consistent" if ok else "inconsistent in paper", note
+    return fmt_number(got), "consistent" if ok else "inconsistent in paper", note, {}
 
 
 EVALUATORS = {"value": _eval_value, "bound": _eval_bound, "ranking": _eval_ranking,
          "significance": _eval_significance, "formula": _eval_formula,
-         "not_checkable": lambda c, tables: ("", "not checkable", str(c["reason"]))}
+         "not_checkable": lambda c, tables, margins: ("", "not checkable", str(c["reason"]), {})}
 SETUP_VERDICTS = {"reproduced": "as configured", "partly": "differs", "not reproduced": "differs"}

@@ -4,28 +4,21 @@ docs/verdict_rules.md states these rules in prose, with the reason for every mar
 is their implementation and the audit (``pdnstudy.audit``) only calls it. Pure functions over
 numbers, no tables.
 
-Families
---------
-``mc``
-    A Monte Carlo statistic (median, percentage) with our 95 % bootstrap CI. The paper's value,
-    widened by half a unit of its last printed digit, is held against our CI: ``reproduced`` when
-    they overlap, ``partly`` when they overlap only after widening our CI by the practical-
-    equivalence margin of the quantity (:data:`MC_MARGINS`, or the paper's own CI half-width where
-    it states one, whichever is larger), ``not reproduced`` otherwise, and ``not reproduced`` when
-    half or more of the trials are censored (the median is then the horizon, not a settling time).
-``mc_bound``
-    One bound of the paper's CI against ours: our bound is uncertain by our CI's half-width.
-``deterministic``
-    A simulated quantity without sampling noise (regulation, disturbance, tracking): ``reproduced``
-    within the paper's printed precision plus the simulator's numerical error, ``partly`` within
-    the model margin :data:`MODEL_MARGIN_REL` of the family, ``not reproduced`` beyond.
+Rules
+-----
+``value`` (:func:`value_verdict`)
+    Every number the paper states, Monte Carlo or deterministic: the difference from the paper's
+    value, with its combined uncertainty (ours, the paper's sampling error, its printed precision, the
+    simulator's numerical error), against the relevance margin of the quantity type
+    (``data/margins.yaml``, :mod:`pdnstudy.audit.margins`): an equivalence test with three outcomes.
+    A median censored at the horizon (half the trials or more never settle) is ``not reproduced``.
 ``limit``
     "< 15 Nm" and the like: holds / fails, and ``partly`` when our value is within the simulator's
     numerical error of the limit (neither a clean pass nor a clean fail).
 
 Rankings: a stated pair holds / ties / is undecided / is reversed by the CI of its (paired)
-difference against the equivalence margin of its quantity type (:data:`RANKING_MARGINS`,
-:func:`pair_relation`). Families: :func:`family_verdict` derives one verdict from a family's members.
+difference against the relevance margin of its quantity type (:func:`pair_relation`). Families:
+:func:`family_verdict` derives one verdict from a family's members.
 """
 
 from __future__ import annotations
@@ -36,13 +29,10 @@ import re
 from collections.abc import Mapping
 from statistics import NormalDist
 
-__all__ = ["REPRODUCED", "PARTLY", "NOT", "NUMERICAL_REL_ERR", "MODEL_MARGIN_REL", "MC_MARGINS",
-           "half_unit", "printed_interval", "mc_margin", "mc_verdict", "mc_bound_verdict",
-           "deterministic_verdict", "numerical_error", "limit_verdict", "ranking_verdict", "worst",
-           "RANKING_MARGINS", "ranking_margin", "pair_relation", "equivalence_ranking_verdict", "RELATION_SIGN",
-           "STAND_IN", "CAUSES", "bootstrap_error", "within_bootstrap_error",
-           "ROLES", "DECIDING_ROLES", "family_verdict", "FAMILY_VERDICTS", "BOOTSTRAP_ERROR", "quantity_type",
-           "STAND_IN_VERDICT"]
+__all__ = ["REPRODUCED", "PARTLY", "NOT", "NUMERICAL_REL_ERR", "half_unit", "printed_interval", "value_verdict",
+           "rel_diff", "numerical_error", "limit_verdict", "ranking_verdict", "worst", "pair_relation",
+           "equivalence_ranking_verdict", "RELATION_SIGN", "STAND_IN", "CAUSES", "bootstrap_error",
+           "ROLES", "DECIDING_ROLES", "family_verdict", "FAMILY_VERDICTS", "STAND_IN_VERDICT"]
 
 REPRODUCED, PARTLY, NOT = "reproduced", "partly", "not reproduced"
 _ORDER = {REPRODUCED: 0, PARTLY: 1, NOT: 2}
@@ -51,31 +41,6 @@ _ORDER = {REPRODUCED: 0, PARTLY: 1, NOT: 2}
 #: sample agrees to 1.3e-10 (relative) in every amplitude (torques, speeds, L2, ISE); 1e-6 is four
 #: orders of magnitude above that. Times are quantized to the sample period instead.
 NUMERICAL_REL_ERR = 1e-6
-
-#: Model margin of deterministic claims: the paper leaves the integrator, the settling band, the
-#: initial state and the workspace/owl points unstated, so an exact match is not expected; within
-#: 5 % of the paper's number (or of its distance to a reference, for "% of" claims) is "partly".
-MODEL_MARGIN_REL = 0.05
-
-#: Practical-equivalence margin per Monte Carlo quantity: (kind, size, reason). ``sample`` = one
-#: sample period (read from the regulation table), ``abs`` = absolute in the metric's unit,
-#: ``rel`` = relative to the paper's value.
-MC_MARGINS: dict[str, tuple[str, float, str]] = {
-    "Ts1_s": ("sample", 1.0, "one sample period: settling times live on the sample grid"),
-    "Ts2_s": ("sample", 1.0, "one sample period: settling times live on the sample grid"),
-    "e1_final_deg": ("abs", 0.096, ("the paper's own CI half-width for a final error (e2 of PD, "
-                                   "[0.068, 0.260] deg), the only dispersion it states for one")),
-    "e2_final_deg": ("abs", 0.096, ("the paper's own CI half-width for a final error (e2 of PD, "
-                                   "[0.068, 0.260] deg), the only dispersion it states for one")),
-    "ISE_deg2s": ("rel", 0.01, ("1 % of an integral error: the paper states no CI for it, and the "
-                               "controller differences it reports are 6-9 %")),
-    "ISE_over_T_deg2": ("rel", 0.01, ("1 % of an integral error: the paper states no CI for it, and "
-                                     "the controller differences it reports are 6-9 %")),
-    "L2_deg": ("rel", 0.01, "1 % of an integral error (as ISE)"),
-    "pct": ("abs", 1.0, ("one percentage point: the paper prints percentages to 0.1 pp and the "
-                        "rounding of the medians behind them moves them by up to about 0.5 pp")),
-}
-
 
 def worst(verdicts) -> str:
     """The worst of several verdicts (not reproduced > partly > reproduced)."""
@@ -117,38 +82,38 @@ def _shortest(x) -> str:
     return str(int(x)) if x.is_integer() and abs(x) < 1e15 else repr(x)
 
 
-def _gap(lo1, hi1, lo2, hi2) -> float:
-    """Distance between two intervals (0 if they overlap)."""
-    return max(0.0, lo1 - hi2, lo2 - hi1)
+# ----------------------------------------------------------------- the one rule of value claims
+def value_verdict(paper: tuple[float, float], ours: float, margin: float, *, u_ours: float = 0.0,
+                  u_paper: float = 0.0, num_err: float = 0.0) -> tuple[str, str]:
+    """The equivalence rule of every value claim, Monte Carlo or deterministic (docs/verdict_rules.md).
+
+    The difference ``d = ours − c`` (``c`` the centre of the paper's printed interval ``paper``) is
+    uncertain by ``u = hypot(u_ours, u_paper) + h + num_err``: our 95 % half-width (bootstrap, plus its
+    own Monte Carlo error), the paper's (the spread of a paper-sized estimate), half the printed
+    interval ``h`` and the simulator's numerical error. ``|d| + u <= margin``: reproduced (the
+    difference is within the margin whatever the uncertainty); ``|d| − u > margin``: not reproduced;
+    otherwise partly (undecided). A deterministic claim has ``u_ours = u_paper = 0``; it is also reproduced
+    when our value lies within the paper's printed interval and the numerical error (it matches the
+    number to its last digit, however coarse the printed interval is against the margin)."""
+    if not math.isfinite(ours):
+        raise ValueError(f"no finite value: {ours}")
+    c, h = 0.5 * (paper[0] + paper[1]), 0.5 * (paper[1] - paper[0])
+    d = ours - c
+    u = math.hypot(u_ours, u_paper) + h + num_err
+    what = f"ours {_f(ours)} vs paper {_f(c)}: difference {_f(d)} ± {_f(u)}"
+    if u_ours == 0 and u_paper == 0 and abs(d) <= h + num_err:
+        return REPRODUCED, f"{what}: within the printed precision and numerical error"
+    if abs(d) + u <= margin:
+        return REPRODUCED, f"{what} within the margin {_f(margin)}"
+    if abs(d) - u > margin:
+        return NOT, f"{what} beyond the margin {_f(margin)}"
+    return PARTLY, f"{what} straddles the margin {_f(margin)} (undecided)"
 
 
-# ----------------------------------------------------------------- Monte Carlo statistics
-def mc_margin(quantity: str, paper: tuple[float, float], sample_period_s: float,
-              paper_ci: tuple[float, float] | None = None) -> tuple[float, str]:
-    """(margin, reason) for a Monte Carlo quantity; the paper's CI half-width if larger."""
-    kind, size, reason = MC_MARGINS[quantity]
-    centre = 0.5 * (paper[0] + paper[1])
-    m = {"sample": size * sample_period_s, "abs": size, "rel": size * abs(centre)}[kind]
-    if paper_ci is not None and 0.5 * (paper_ci[1] - paper_ci[0]) > m:
-        return 0.5 * (paper_ci[1] - paper_ci[0]), "the paper's own CI half-width"
-    return m, reason
-
-
-def mc_verdict(paper: tuple[float, float], ci: tuple[float, float], margin: float, *,
-               censored_median: bool = False) -> tuple[str, str]:
-    """Paper interval vs our CI (see the module docstring). Returns (verdict, note)."""
-    lo, hi = ci
-    if censored_median:
-        return NOT, "half or more of the trials are censored at the horizon: the median is not a settling time"
-    if any(math.isnan(x) for x in (lo, hi)):
-        raise ValueError("no CI")
-    g = _gap(paper[0], paper[1], lo, hi)
-    where = f"paper [{_f(paper[0])}, {_f(paper[1])}] vs our 95 % CI [{_f(lo)}, {_f(hi)}]"
-    if g == 0:
-        return REPRODUCED, f"{where} overlap"
-    if g <= margin:
-        return PARTLY, f"{where}: apart by {_f(g)} <= margin {_f(margin)}"
-    return NOT, f"{where}: apart by {_f(g)} > margin {_f(margin)}"
+def rel_diff(paper: tuple[float, float], ours: float) -> float:
+    """Our value's relative difference from the centre of the paper's interval (NaN at a zero centre)."""
+    c = 0.5 * (paper[0] + paper[1])
+    return (ours - c) / abs(c) if c != 0 and math.isfinite(ours) else math.nan
 
 
 def bootstrap_error(ci: tuple[float, float], n_resamples: int, level: float = 0.95, grid: float = 0.0) -> float:
@@ -163,39 +128,6 @@ def bootstrap_error(ci: tuple[float, float], n_resamples: int, level: float = 0.
     sigma = (ci[1] - ci[0]) / (2 * z)
     se = math.sqrt(p * (1 - p) / n_resamples) / NormalDist().pdf(z) * sigma
     return max(se, grid) if math.isfinite(se) else grid
-
-
-def within_bootstrap_error(paper: tuple[float, float], ci: tuple[float, float], margin: float, err: float) -> bool:
-    """Whether the mc rule's decision sits within ``err`` of a boundary: an endpoint of our CI within
-    ``err`` of leaving the paper's interval behind (overlapping), or their gap, or the gap's distance
-    to the margin, at most ``err``."""
-    lo, hi = ci
-    g = _gap(paper[0], paper[1], lo, hi)
-    if g == 0:
-        return min(paper[1] - lo, hi - paper[0]) <= err
-    return g <= err or abs(g - margin) <= err
-
-
-def mc_bound_verdict(paper: tuple[float, float], ours: float, half_width: float, margin: float):
-    """A CI bound of the paper against ours, ours uncertain by ``half_width`` (our CI's)."""
-    return mc_verdict(paper, (ours - half_width, ours + half_width), margin)
-
-
-# ----------------------------------------------------------------- deterministic quantities
-def deterministic_verdict(paper: tuple[float, float], ours: float, *, reference: float | None = None):
-    """Printed precision + numerical error -> reproduced; model margin -> partly."""
-    centre = 0.5 * (paper[0] + paper[1])
-    num = NUMERICAL_REL_ERR * abs(centre)
-    g = _gap(paper[0], paper[1], ours, ours)
-    scale = abs(centre - reference) if reference is not None else abs(centre)
-    margin = MODEL_MARGIN_REL * scale
-    what = f"paper [{_f(paper[0])}, {_f(paper[1])}] vs ours {_f(ours)}"
-    if g <= num:
-        return REPRODUCED, f"{what}: within printed precision and numerical error"
-    base = f" of |paper - {_f(reference)}|" if reference is not None else ""
-    if g <= margin:
-        return PARTLY, f"{what}: apart by {_f(g)} <= model margin {_f(margin)} ({MODEL_MARGIN_REL:.0%}{base})"
-    return NOT, f"{what}: apart by {_f(g)} > model margin {_f(margin)} ({MODEL_MARGIN_REL:.0%}{base})"
 
 
 def numerical_error(column: str, value: float, sample_period_s: float) -> float:
@@ -227,37 +159,6 @@ def ranking_verdict(stated: list[tuple[str, str]], relation: Mapping[tuple[str, 
 
 
 # ----------------------------------------------------------------- rankings with equivalence margins
-#: Equivalence margin of a pairwise order, one per quantity type (every ranking family of that type
-#: uses it): (kind, size, reason). ``sample`` = sample periods, ``abs`` = absolute in the unit,
-#: ``rel`` = relative to the mean of the two marginal values. docs/verdict_rules.md, "Rankings".
-RANKING_MARGINS: dict[str, tuple[str, float, str]] = {
-    "time": ("sample", 1.0, "one sample period: times live on the 2.5 ms sample grid"),
-    "final_error": ("abs", MC_MARGINS["e2_final_deg"][1], MC_MARGINS["e2_final_deg"][2]),
-    "integral_error": ("rel", 0.01, "1 % of an integral error (ISE, ISE/T, L2), as for its medians"),
-    "amplitude": ("rel", MODEL_MARGIN_REL, ("the model margin of deterministic amplitudes (torques, speeds, "
-                                            "excursions, energy): what the paper leaves unstated moves "
-                                            "them by up to 5 %")),
-}
-
-
-def quantity_type(column: str) -> str:
-    """The quantity type of a table column or Monte Carlo metric (:data:`RANKING_MARGINS`)."""
-    if column.endswith("_s"):
-        return "time"
-    if column.startswith(("e1_final", "e2_final")):
-        return "final_error"
-    if column.startswith(("ISE", "L2")):
-        return "integral_error"
-    return "amplitude"
-
-
-def ranking_margin(column: str, a: float, b: float, sample_period_s: float) -> tuple[float, str]:
-    """(margin, reason) of a pairwise order between marginal values ``a`` and ``b`` of ``column``."""
-    kind, size, reason = RANKING_MARGINS[quantity_type(column)]
-    ref = 0.5 * (abs(a) + abs(b)) if math.isfinite(a) and math.isfinite(b) else 0.0
-    return {"sample": size * sample_period_s, "abs": size, "rel": size * ref}[kind], reason
-
-
 #: A stated pair's relation: sign convention of :func:`ranking_verdict` (holds -1, reversed +1, else 0).
 RELATION_SIGN = {"holds": -1, "tie": 0, "undecided": 0, "reversed": 1}
 
@@ -304,8 +205,6 @@ CAUSES = ("stand-in input", "interpretation", "inconsistent in paper", "model di
 ROLES = ("primary", "bound", "implied", "twin", "probe")
 DECIDING_ROLES = ("primary",)
 FAMILY_VERDICTS = (REPRODUCED, PARTLY, NOT, STAND_IN_VERDICT, "duplicate", "not checkable")
-#: Note of a verdict whose rule sits within the bootstrap error (docs/verdict_rules.md).
-BOOTSTRAP_ERROR = "within bootstrap error"
 
 
 def family_verdict(members, stand_in: bool = False) -> str:

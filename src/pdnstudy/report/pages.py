@@ -13,6 +13,7 @@ import pandas as pd
 
 from pdnstudy.audit import COLUMNS as AUDIT_COLUMNS
 from pdnstudy.audit import KIND_VERDICTS, KINDS, counts_line, verdict_counts, why_markdown
+from pdnstudy.audit import verdicts as V
 from pdnstudy.io import markdown_table
 from pdnstudy.plots.figures import FIGURE_CLAIMS, FIGURE_TITLES, FIGURES, SUMMARY_FIGURE_NAMES, experiment_of
 from pdnstudy.readings.page import PAGE_TABLES
@@ -239,7 +240,8 @@ def _nav(page: str) -> list[str]:
 
 def render_pages(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.DataFrame,
                  tracking: pd.DataFrame, rbf_fit: pd.DataFrame, run_info: dict, figures: list[str], tables=(),
-                 settings=None, variants=None, readings: dict | None = None) -> dict[str, str]:
+                 settings=None, variants=None, readings: dict | None = None,
+                 draw_counts: pd.DataFrame | None = None, margin_curve: pd.DataFrame | None = None) -> dict[str, str]:
     """The report's Markdown pages, ``{file name: text}`` for every page of ``PAGES``.
 
     ``README.md`` is the headline (what was run, the verdict dashboard, the counts, the findings and the
@@ -247,11 +249,14 @@ def render_pages(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: 
     drew (the dashboard figures among them are shown on the headline); ``settings`` fills the prose
     (``report_settings``); ``variants`` maps each sensitivity variant to its config override;
     ``readings`` (optional): the reading space's tables (``pdnstudy.readings.page.PAGE_TABLES``) with
-    ``n_axes``, ``robust_fraction`` and ``pins`` (the axis values the paper's numbers pin).
+    ``n_axes``, ``robust_fraction`` and ``pins`` (the axis values the paper's numbers pin);
+    ``draw_counts`` and ``margin_curve`` (optional): the counts over the default's Monte Carlo draws and
+    under scaled margins (``pdnstudy.audit.draws.count_range``, ``pdnstudy.audit.evaluate.margin_curve``).
     """
     settings = settings or {}
     pages = {"README.md": headline_page(audit=audit, sensitivity=sensitivity, run_info=run_info, figures=figures,
-                                        settings=settings, readings=readings),
+                                        settings=settings, readings=readings, draw_counts=draw_counts,
+                                        margin_curve=margin_curve),
              "audit.md": audit_page(audit, settings),
              "figures.md": figures_page(audit=audit, regulation=regulation, tracking=tracking, rbf_fit=rbf_fit,
                                         figures=[f for f in figures if f not in SUMMARY_FIGURES],
@@ -261,7 +266,37 @@ def render_pages(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: 
     return {name: "\n".join(lines) + "\n" for name, lines in pages.items()}
 
 
-def headline_page(*, audit, sensitivity, run_info, figures, settings, readings=None) -> list[str]:
+def verdict_spread_lines(audit: pd.DataFrame, draw_counts: pd.DataFrame | None,
+                         margin_curve: pd.DataFrame | None) -> list[str]:
+    """How much the counts rest on the Monte Carlo draw and on the margins' sizes: the family counts'
+    range over the draws, the result claims whose verdict every draw gives, and the counts under every
+    margin scaled by each factor of data/margins.yaml."""
+    lines = []
+    shown = (V.REPRODUCED, V.PARTLY, V.NOT)
+    if draw_counts is not None and len(draw_counts):
+        d = draw_counts.set_index("family_verdict")
+        res = audit[audit["kind"] == "result"]
+        n_draws = int(res["n_draws"].max()) if "n_draws" in res.columns else None
+        stable = int((res["stability"] == 1).sum()) if "stability" in res.columns else None
+        rng = ", ".join(f"{v} {int(d.loc[v, 'study'])} ({int(d.loc[v, 'min'])}–{int(d.loc[v, 'max'])})"
+                        for v in shown if v in d.index)
+        lines += [f"Over the default's independent Monte Carlo draws (config `draws`), the result families "
+                  f"are {rng} (this study's draw, and the range over the draws; `tables/draw_counts.csv`)."
+                  + (f" {stable} of {len(res)} result claims give the same verdict in every draw"
+                     f"{f' of {n_draws}' if n_draws else ''} (`claims_audit.csv`, column `stability`)."
+                     if stable is not None else ""), ""]
+    if margin_curve is not None and len(margin_curve):
+        m = margin_curve.pivot(index="family_verdict", columns="factor", values="n_families")
+        factors = sorted(m.columns)
+        head = " / ".join(f"×{f:g}" for f in factors)
+        parts = "; ".join(f"{v} " + " / ".join(str(int(m.loc[v, f])) for f in factors) for v in shown if v in m.index)
+        lines += [f"With every relevance margin (`data/margins.yaml`) scaled {head}: {parts} result families "
+                  "(`tables/margin_curve.csv`).", ""]
+    return lines
+
+
+def headline_page(*, audit, sensitivity, run_info, figures, settings, readings=None, draw_counts=None,
+                  margin_curve=None) -> list[str]:
     lines = [f"# {TITLE}", "",
              "Muñiz-Montero, Sánchez-Gaspariano, Lemus-López (2025), re-run end to end by `snakemake --cores 2`. "
              "Every number on these pages is read from a file the pipeline wrote.", "",
@@ -272,6 +307,7 @@ def headline_page(*, audit, sensitivity, run_info, figures, settings, readings=N
               "Checked on their own line, not counted as results: the paper's numbers against each other "
               "(consistency) and values the study is configured with (setup).", "",
               *[f"- {counts_line(audit, k)}" for k in KINDS if k != "result"], ""]
+    lines += verdict_spread_lines(audit, draw_counts, margin_curve)
     if DASHBOARD in figures:
         lines += [f"![{FIGURE_TITLES[DASHBOARD]}](figures/{DASHBOARD}.png)", ""]
     flips = sensitivity[sensitivity["flips"] > 0]

@@ -3,7 +3,7 @@ definitions (``pdnstudy.audit.definitions``)."""
 
 from __future__ import annotations
 
-from pdnstudy.audit import load_claims, run_audit, verdict_counts
+from pdnstudy.audit import load_claims, load_margins, run_audit, verdict_counts
 from pdnstudy.audit.definitions import apply_definitions, claims_under
 from pdnstudy.io import read_csv, write_csv
 from pdnstudy_workflow.verify import finish_job, start_job
@@ -12,7 +12,7 @@ from pdnstudy_workflow.verify import finish_job, start_job
 STAGE = {
     "rank": 100,
     # the definitions of the metrics it reads (pdnstudy.dynamics.metric_bank): a definition reading is a new audit
-    # only (and the file data/claims.yaml, an input of the rule)
+    # only (and the files data/claims.yaml and data/margins.yaml, inputs of the rule)
     "config": ("definitions",),
     "inputs": ("statistics", "regulation", "disturbance", "tracking", "rbf", "calibration"),
     "files": {"audit": "audit.csv"},
@@ -23,11 +23,12 @@ STAGE = {
 def run(job) -> None:
     cfg, log = start_job(job)
     inp = job.input
-    skip = {"claims", "lib", "manifests"}
+    skip = {"claims", "margins", "lib", "manifests"}
     tables = {name: read_csv(path) for name, path in inp.items() if name not in skip}
     # the statistics of every measured definition are in the tables; the claims read the configured one
     tables = apply_definitions(tables, cfg["definitions"])
-    audit = run_audit(claims_under(load_claims(inp.claims), cfg["definitions"]), tables)
+    claims, margins = claims_under(load_claims(inp.claims), cfg["definitions"]), load_margins(inp.margins)
+    audit = run_audit(claims, tables, margins)
     write_csv(audit, job.output.audit)
     finish_job(job, {"claims": len(audit)})
     log.info("%s", verdict_counts(audit))

@@ -7,6 +7,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from helpers_probes import MARGINS
 from pdnstudy import audit as A
 from pdnstudy.audit.claims import claim_columns
 
@@ -30,7 +31,7 @@ def claim(check, value, quantity=None, rule=None, **extra):
 
 
 def one(c, tables):
-    df = A.run_audit([c], tables)
+    df = A.run_audit([c], tables, MARGINS)
     assert list(df.columns) == A.COLUMNS and len(df) == 1
     assert list(df.columns[:8]) == A.CONTRACT_COLUMNS
     return df.iloc[0]
@@ -65,20 +66,25 @@ MC_Q = {"table": "montecarlo_summary", "where": {"scenario": "single", "metric":
         "column": "median", "ci": ["ci_low", "ci_high"]}
 
 
-@pytest.mark.parametrize("paper, verdict", [(0.773, "reproduced"), (0.7775, "partly"), (0.7665, "not reproduced")])
-def test_value_mc_against_ci(tables, paper, verdict):
-    # our CI [0.770, 0.776], margin one sample period (2.5 ms): 0.7775 +- 0.00005 is 1.45 ms above it,
-    # 0.7665 +- 0.00005 is 3.45 ms below it
+@pytest.mark.parametrize("paper, verdict, cells", [(0.773, "reproduced", 15.5), (0.7342, "partly", 14.5),
+                                                   (0.650, "not reproduced", 13.5)])
+def test_value_mc_against_ci(tables, paper, verdict, cells):
+    # ours 0.773 with the CI [0.770, 0.776]: u = hypot(0.003, 0.003) + half a printed unit. 0.7342: margin
+    # 5 % of it, 36.7 ms, moved to its grid cell's middle (14.5 samples, 36.25 ms); |d| = 38.8 ms lies
+    # within u = 4.29 ms of it. 0.65: |d| = 123 ms, beyond 33.75 + 9.2 ms
     row = one(claim("value", paper, MC_Q, {"family": "mc"}), tables)
     assert row.verdict == verdict, row.note
     assert row.reproduced_value == "0.773"
+    assert row.margin == pytest.approx(cells * 0.0025)
+    assert row.rel_diff == pytest.approx((0.773 - paper) / paper)
+    assert row.margin_source.startswith("time 0.05")
 
 
-def test_value_mc_partly_within_margin_and_paper_ci(tables):
-    row = one(claim("value", 0.768, MC_Q, {"family": "mc"}), tables)   # 1.95 ms below 0.770
-    assert row.verdict == "partly" and "one sample period" in row.note
-    row = one(claim("value", 0.760, MC_Q, {"family": "mc", "paper_ci": [0.740, 0.780]}), tables)
-    assert row.verdict == "partly" and "paper's own CI half-width" in row.note
+def test_value_mc_the_papers_own_ci_is_its_uncertainty(tables):
+    row = one(claim("value", 0.760, MC_Q, {"family": "mc"}), tables)   # 13 ms + 4.7 ms within 38.75 ms
+    assert row.verdict == "reproduced", row.note
+    row = one(claim("value", 0.760, MC_Q, {"family": "mc", "paper_ci": [0.70, 0.82]}), tables)
+    assert row.verdict == "partly" and "the paper's CI half-width 0.06" in row.note, row.note
 
 
 def test_value_mc_censored_median_is_not_reproduced(tables):
@@ -89,11 +95,14 @@ def test_value_mc_censored_median_is_not_reproduced(tables):
     assert row.verdict == "not reproduced" and "censored" in row.note and "120 of 200" in row.note
 
 
-@pytest.mark.parametrize("paper, verdict", [(-107.0, "reproduced"), (-110.0, "partly"), (-2.9, "not reproduced")])
+@pytest.mark.parametrize("paper, verdict", [(-107.0, "reproduced"), (-110.0, "reproduced"), (-113.0, "partly"),
+                                            (-2.9, "not reproduced")])
 def test_value_deterministic(tables, paper, verdict):
+    # ours -107: -110 is 3 + 0.5 (printed) within 5 % of 110 (5.5); -113 is 6 ± 0.5 against 5.65
     q = {"table": "regulation", "where": {"controller": "PD"}, "column": "tau1_peak_Nm"}
     row = one(claim("value", paper, q, {}), tables)
     assert row.verdict == verdict, row.note
+    assert row.margin == pytest.approx(0.05 * abs(paper))
 
 
 def test_value_implied_and_per_and_each(tables):
@@ -157,14 +166,15 @@ def test_bound_fraction_above_over_several_columns():
 def test_ranking_numerical_list(tables):
     q = {"table": "regulation", "by": "controller", "column": "L2_deg"}
     rule = {"evidence": "numerical", "lower_is_better": True}
-    # PD 30.0 and PDN 30.1 differ by 0.33 %, inside the 1 % margin of an integral error: a tie
+    # PD 30.0 and PDN 30.1 differ by 0.33 %, inside the 5 % margin of an integral error: a tie
+    tables["regulation"].loc[1, "L2_deg"] = 25.0   # Tanh 18 % below PD: beyond the margin
     row = one(claim("ranking", ["Tanh", "PD", "PDN"], q, rule), tables)
-    assert row.verdict == "partly" and row.reproduced_value == "Tanh < PD = PDN"
-    assert "PD-PDN -0.1, margin 0.3005: tie" in row.note
+    assert row.verdict == "partly" and row.reproduced_value == "Tanh < PD = PDN", row.note
+    assert "PD-PDN -0.1, margin 1.503: tie" in row.note
     assert row.paper_value == "Tanh < PD < PDN"
     # a tie within the margin is not a reversal either way
     assert one(claim("ranking", ["Tanh", "PDN", "PD"], q, rule), tables).verdict == "partly"
-    tables["regulation"].loc[2, "L2_deg"] = 31.0   # PDN 3.3 % worse: the order holds beyond the margin
+    tables["regulation"].loc[2, "L2_deg"] = 32.0   # PDN 6.7 % worse: the order holds beyond the margin
     row = one(claim("ranking", ["Tanh", "PD", "PDN"], q, rule), tables)
     assert row.verdict == "reproduced" and row.reproduced_value == "Tanh < PD < PDN"
     assert one(claim("ranking", ["Tanh", "PDN", "PD"], q, rule), tables).verdict == "not reproduced"
@@ -355,7 +365,7 @@ def test_real_quotes_are_exact():
 
 
 def test_real_consistency_verdicts(real):
-    df = A.run_audit([c for c in real if c["kind"] == "consistency"], {}).set_index("claim_id")
+    df = A.run_audit([c for c in real if c["kind"] == "consistency"], {}, MARGINS).set_index("claim_id")
     assert set(df["verdict"]) <= {"consistent", "inconsistent in paper"}
     assert df.loc["reg_tau1_final_vs_gravity", "verdict"] == "inconsistent in paper"
     assert df.loc["reg_tau1_final_vs_gravity", "reproduced_value"] == "-22.92"
@@ -375,7 +385,7 @@ def test_real_consistency_verdicts(real):
 
 
 def test_real_audit_without_tables_is_all_not_checkable_except_consistency(real):
-    df = A.run_audit(real, {})
+    df = A.run_audit(real, {}, MARGINS)
     assert list(df.columns) == A.COLUMNS and len(df) == len(real)
     assert list(df["claim_id"]) == [c["id"] for c in real]
     assert set(df["verdict"]) <= set(A.VERDICTS)
@@ -405,28 +415,26 @@ def test_censored_ci_bound(tables):
     assert row.verdict == "not reproduced" and "censored at the horizon" in row.note
     q = {**MC_Q, "column": "ci_low"}   # our bound 0.770 +- |0.770 - 0.773|
     assert one(claim("value", 0.768, q, {"family": "mc_bound"}), tables).verdict == "reproduced"
-    assert one(claim("value", 0.755, q, {"family": "mc_bound"}), tables).verdict == "not reproduced"
+    assert one(claim("value", 0.705, q, {"family": "mc_bound"}), tables).verdict == "not reproduced"
 
 
-def test_a_monte_carlo_verdict_within_bootstrap_error_is_partly(tables):
-    """mc1_Ts2_Tanh_median's case: the paper's 1.117 s sits at our CI's lower end [1.117, 1.164], within
-    one sample period (the endpoints' bootstrap error on the sample grid) of the boundary: partly, and
-    says so; without the resample count (no error known) the rule alone says reproduced, and an overlap
-    far inside the CI stays reproduced."""
+def test_the_bootstrap_error_widens_the_uncertainty(tables):
+    """mc1_Ts2_Tanh_median's CI [1.117, 1.164] from 2000 resamples: its endpoints' Monte Carlo error (at
+    least one sample period on the grid) joins our uncertainty. The paper's 1.123 is then undecided
+    (|d| 22 ms + u 35.6 ms > margin 56.25 ms); without the resample count (no error known) it is
+    reproduced (22 + 33.7 ms)."""
     mc = pd.DataFrame({"scenario": ["single"], "metric": ["Ts2_s"], "controller": ["Tanh"], "median": [1.145],
                        "ci_low": [1.117], "ci_high": [1.164], "n": [200], "n_censored": [0],
                        "n_resamples": [2000]})
     t = {**tables, "montecarlo_summary": mc}
     q = {"table": "montecarlo_summary", "where": {"scenario": "single", "metric": "Ts2_s", "controller": "Tanh"},
          "column": "median", "ci": ["ci_low", "ci_high"]}
-    c = claim("value", 1.117, q, {"family": "mc"})
-    row = one(c, t)   # overlaps by 0.5 ms: reproduced by the rule, but within the bootstrap error
-    assert row.verdict == "partly" and "within bootstrap error" in row.note
-    t["montecarlo_summary"] = mc.assign(ci_low=1.05)
+    c = claim("value", 1.123, q, {"family": "mc"})
     row = one(c, t)
-    assert row.verdict == "reproduced" and "within bootstrap error" not in row.note
+    assert row.verdict == "partly" and "bootstrap error 0.0025" in row.note, row.note
     t["montecarlo_summary"] = mc.drop(columns=["n_resamples"])
-    assert one(c, t).verdict == "reproduced"
+    row = one(c, t)
+    assert row.verdict == "reproduced" and "bootstrap error 0;" in row.note, row.note
 
 
 def _summary(pooled_from_sp1: bool):
@@ -447,13 +455,13 @@ def test_pooled_value_equal_to_a_set_points_is_a_duplicate_counted_once():
     c = {**claim("value", 3600, q, {"family": "mc"}), "id": "mcp_x", "family": "mcp_x"}
     c1 = {**claim("value", 3600, {**q, "where": {**q["where"], "scenario": "sp1"}}, {"family": "mc"}),
           "id": "mc1_x", "family": "mc1_x"}
-    df = A.run_audit([c1, c], {"montecarlo_summary": _summary(True)}).set_index("claim_id")
+    df = A.run_audit([c1, c], {"montecarlo_summary": _summary(True)}, MARGINS).set_index("claim_id")
     assert df.loc["mcp_x", "role"] == "duplicate" and "equals sp1's arithmetically" in df.loc["mcp_x", "note"]
     assert df.loc["mcp_x", "family_verdict"] == "duplicate" and df.loc["mc1_x", "family_verdict"] == "reproduced"
     line = A.counts_line(df.reset_index(), "result")
     assert line.startswith("1 result families (independent findings): 1 reproduced") and "1 pooled family" in line
     # one controller's pooled median coinciding with sp1's (a settling time on the grid) is no duplicate
-    df = A.run_audit([c1, c], {"montecarlo_summary": _summary(False)}).set_index("claim_id")
+    df = A.run_audit([c1, c], {"montecarlo_summary": _summary(False)}, MARGINS).set_index("claim_id")
     assert df.loc["mcp_x", "role"] == "primary" and df.loc["mcp_x", "family_verdict"] == "reproduced"
 
 
@@ -464,8 +472,10 @@ def test_family_columns_stand_in_and_cause(tables):
     d = {**claim("value", 99.0, q, {}), "id": "d", "family": "g", "role": "bound"}
     e = {**claim("value", 30.0, q, {}), "id": "e", "family": "h"}
     s = {**claim("value", 30.0, q, {}), "id": "s", "stand_in": "owl"}
-    df = A.run_audit([a, b, d, e, s], tables).set_index("claim_id")
-    assert list(df.columns[-5:]) == ["family", "quote", "cause", "family_verdict", "role"]
+    df = A.run_audit([a, b, d, e, s], tables, MARGINS).set_index("claim_id")
+    assert list(df.columns[-9:]) == ["family", "quote", "cause", "family_verdict", "role", "rel_diff", "margin",
+                                     "margin_source", "cause_evidence"]
+    assert "owl points" in df.loc["s", "cause_evidence"] and df.loc["a", "cause_evidence"] == ""
     assert df.loc["a", "family_verdict"] == df.loc["b", "family_verdict"] == "partly"   # mixed primaries
     assert df.loc["a", "cause"] == "model difference: why"
     assert df.loc["d", "family_verdict"] == "not checkable"   # a bound alone does not decide

@@ -6,7 +6,7 @@ the same on synthetic tables)."""
 import pytest
 
 import helpers_pipeline as hp
-from helpers_probes import probe_tables
+from helpers_probes import MARGINS, probe_tables
 from pdnstudy import audit as A
 from pdnstudy.config import variant_config
 from pdnstudy.io import read_csv
@@ -26,10 +26,10 @@ def test_every_result_claim_flips_on_the_real_tables(real_tables):
     claims = [c for c in A.load_claims(hp.REPO / "data" / "claims.yaml")
               if c["kind"] == "result" and c["check"] != "not_checkable"]
     assert len(claims) > 80
-    real = A.run_audit(claims, real_tables).set_index("claim_id")
+    real = A.run_audit(claims, real_tables, MARGINS).set_index("claim_id")
     for c in claims:
         cases = probe_tables(c, real_tables)
-        got = [A.audit_claim(c, t)["verdict"] for t, _ in cases]
+        got = [A.audit_claim(c, t, MARGINS)["verdict"] for t, _ in cases]
         want = [v for _, v in cases]
         assert got == want, (c["id"], got, want)
         assert any(v != real.loc[c["id"], "verdict"] for v in got), c["id"]  # the real verdict can flip

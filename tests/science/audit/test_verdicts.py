@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from helpers_probes import probe_tables
+from helpers_probes import MARGINS, probe_tables
 from pdnstudy import audit as A
 from pdnstudy.audit import verdicts as V
 from pdnstudy.experiments.runs import CONTROLLERS
@@ -68,7 +68,7 @@ def tables():
 def test_every_claim_has_a_kind_and_results_dominate(claims):
     kinds = {c["kind"] for c in claims}
     assert kinds == set(A.KINDS)
-    df = A.run_audit(claims, {})
+    df = A.run_audit(claims, {}, MARGINS)
     assert list(df.columns[:8]) == A.CONTRACT_COLUMNS and df.columns[8] == "kind"
     assert df["kind"].isin(A.KINDS).all()
 
@@ -80,10 +80,12 @@ def test_every_result_claim_can_fail(claims, tables):
     assert len(results) > 80
     for c in results:
         cases = probe_tables(c, tables)
-        got = [A.audit_claim(c, t)["verdict"] for t, _ in cases]
+        got = [A.audit_claim(c, t, MARGINS)["verdict"] for t, _ in cases]
         want = [v for _, v in cases]
-        assert got == want, (c["id"], got, want, [A.audit_claim(c, t)["note"] for t, _ in cases])
-        assert "reproduced" in got and len(set(got)) >= 2, c["id"]  # it can pass and it can fail
+        assert got == want, (c["id"], got, want, [A.audit_claim(c, t, MARGINS)["note"] for t, _ in cases])
+        assert len(set(got)) >= 2, c["id"]  # its verdict moves across each boundary
+        # it can pass, unless the paper's own stated CI is wider than the margin (then never decided for it)
+        assert "reproduced" in got or "paper_ci" in c["rule"], c["id"]
 
 
 def test_no_result_claim_is_exempt(claims):
@@ -119,25 +121,26 @@ def test_half_unit_and_printed_interval():
     assert (lo, hi) == pytest.approx((9.5 / 2.05, 10.5 / 1.95))
 
 
-def test_mc_verdict_hand_computed():
-    assert V.mc_verdict((0.7725, 0.7735), (0.770, 0.780), 0.0025)[0] == "reproduced"
-    assert V.mc_verdict((0.7725, 0.7735), (0.775, 0.780), 0.0025)[0] == "partly"     # 1.5 ms apart
-    assert V.mc_verdict((0.7725, 0.7735), (0.777, 0.780), 0.0025)[0] == "not reproduced"  # 3.5 ms
-    assert V.mc_verdict((1.0, 1.1), (0.9, np.inf), 0.1, censored_median=True)[0] == "not reproduced"
-    # the paper's CI half-width replaces a smaller declared margin
-    m, why = V.mc_margin("Ts1_s", (0.7725, 0.7735), 0.0025, paper_ci=(0.768, 0.779))
-    assert m == pytest.approx(0.0055) and "paper" in why
-    assert V.mc_margin("Ts1_s", (1, 1), 0.0025)[0] == pytest.approx(0.0025)
-    assert V.mc_margin("ISE_deg2s", (3572.5, 3573.5), 0.0025)[0] == pytest.approx(35.73)
+def test_value_verdict_hand_computed():
+    """The one rule: |d| + u <= margin reproduced, |d| - u > margin not reproduced, else partly."""
+    R, P, N = "reproduced", "partly", "not reproduced"
+    # Monte Carlo: ours 0.80 with u = hypot(0.01, 0.01) = 0.01414 (+ half a printed unit 0.0005)
+    assert V.value_verdict((0.7725, 0.7735), 0.80, 0.05, u_ours=0.01, u_paper=0.01)[0] == R   # 0.027 + 0.0146
+    assert V.value_verdict((0.7425, 0.7435), 0.80, 0.05, u_ours=0.01, u_paper=0.01)[0] == P   # 0.057 -+ 0.0146
+    assert V.value_verdict((0.7225, 0.7235), 0.80, 0.05, u_ours=0.01, u_paper=0.01)[0] == N   # 0.077 - 0.0146
+    # the paper's own (wider) uncertainty makes the same difference undecided
+    assert V.value_verdict((0.7725, 0.7735), 0.80, 0.05, u_ours=0.01, u_paper=0.04)[0] == P
+    # deterministic: the printed interval matched is reproduced even where it is wider than the margin
+    assert V.value_verdict((39.0, 55.0), 50.0, 2.0)[0] == R
+    assert V.value_verdict((-102.485, -102.475), -102.6, 5.12)[0] == R
+    assert V.value_verdict((-102.485, -102.475), -110.0, 5.12)[0] == N
+    assert V.value_verdict((-102.485, -102.475), -107.6, 5.12)[0] == P   # 5.12 inside 5.12 +- 0.005
+    with pytest.raises(ValueError):
+        V.value_verdict((1.0, 1.1), float("inf"), 0.1)
+    assert V.rel_diff((99.0, 101.0), 110.0) == pytest.approx(0.1) and np.isnan(V.rel_diff((0, 0), 1.0))
 
 
-def test_deterministic_and_limit_hand_computed():
-    assert V.deterministic_verdict((-102.485, -102.475), -102.48)[0] == "reproduced"
-    assert V.deterministic_verdict((-102.485, -102.475), -102.6)[0] == "partly"   # 0.1 % < 5 %
-    assert V.deterministic_verdict((-102.485, -102.475), -110.0)[0] == "not reproduced"
-    # "% of" claims: the margin is 5 % of the distance to the reference, not of the number
-    assert V.deterministic_verdict((99.615, 99.625), 99.63, reference=100)[0] == "partly"
-    assert V.deterministic_verdict((99.615, 99.625), 100.4, reference=100)[0] == "not reproduced"
+def test_limit_hand_computed():
     assert V.limit_verdict(269.9, operator.lt, "<", 270, 270e-6)[0] == "reproduced"
     assert V.limit_verdict(269.9999, operator.lt, "<", 270, 270e-6)[0] == "partly"
     assert V.limit_verdict(270.0001, operator.lt, "<", 270, 270e-6)[0] == "partly"
@@ -172,12 +175,17 @@ def test_pair_relation_holds_tie_undecided_reversed_on_synthetic_paired_data():
 
 
 def test_same_quantity_type_same_margin():
-    """One margin per quantity type, whatever the family (Monte Carlo or deterministic)."""
-    assert V.ranking_margin("Ts2_s", 1.0, 1.2, 0.0025)[0] == V.ranking_margin("recovery_s", 5.0, 9.0, 0.0025)[0]
-    assert V.ranking_margin("ISE_deg2s", 100.0, 100.0, 0.0)[0] == pytest.approx(1.0)
-    assert V.ranking_margin("L2_deg", 100.0, 100.0, 0.0)[0] == pytest.approx(1.0)
-    assert V.ranking_margin("e2_final_deg", 0.1, 5.0, 0.0)[0] == V.MC_MARGINS["e2_final_deg"][1]
-    assert V.ranking_margin("tau1_peak_Nm", 100.0, 100.0, 0.0)[0] == pytest.approx(100 * V.MODEL_MARGIN_REL)
+    """One margin per quantity type (data/margins.yaml), whatever the family (Monte Carlo or deterministic);
+    relative to the mean of the two values; a time's margin in the middle of a grid cell."""
+    from pdnstudy.audit.evaluators import _pair_margin
+
+    h = 0.0025
+    assert _pair_margin("Ts2_s", 1.0, 1.2, h, MARGINS)[0] == _pair_margin("recovery_s", 0.9, 1.3, h, MARGINS)[0]
+    assert _pair_margin("Ts2_s", 1.0, 1.2, h, MARGINS)[0] == pytest.approx(22.5 * h)   # 55 ms -> 56.25 ms
+    assert _pair_margin("ISE_deg2s", 100.0, 100.0, 0.0, MARGINS)[0] == pytest.approx(5.0)
+    assert _pair_margin("L2_deg", 100.0, 100.0, 0.0, MARGINS)[0] == pytest.approx(5.0)
+    assert _pair_margin("e2_final_deg", 0.1, 5.0, 0.0, MARGINS)[0] == pytest.approx(0.1275)
+    assert _pair_margin("tau1_peak_Nm", 100.0, 100.0, 0.0, MARGINS)[0] == pytest.approx(5.0)
 
 
 def test_family_rule():
@@ -207,7 +215,7 @@ def test_paired_ranking_decided_by_the_paired_differences_and_the_margin(claims,
     pw = t["pairwise"]
     m = (pw["scenario"] == "single") & (pw["metric"] == "Ts1_s")
     med = {"PDN": 0.84, "PD": 0.845, "Tanh": 1.86}
-    ci = {("PDN", "PD"): (-0.006, -0.003), ("PDN", "Tanh"): (-1.1, -0.9), ("PD", "Tanh"): (-0.004, 0.001)}
+    ci = {("PDN", "PD"): (-0.12, -0.06), ("PDN", "Tanh"): (-1.1, -0.9), ("PD", "Tanh"): (-0.08, 0.02)}
 
     def fill():
         for i in pw.index[m]:
@@ -216,23 +224,24 @@ def test_paired_ranking_decided_by_the_paired_differences_and_the_margin(claims,
             pw.loc[i, ["median_a", "median_b", "median_diff", "diff_ci_low", "diff_ci_high"]] = \
                 [med[a], med[b], 0.5 * (lo + hi), lo, hi]
     fill()
-    row = A.audit_claim(c, t)   # PD-Tanh's CI [-0.004, 0.001] straddles 0 and the margin: undecided
-    assert row["verdict"] == "partly" and row["reproduced_value"] == "PDN < PD <? Tanh"
-    assert "PD-Tanh -0.0015 [-0.004, 0.001], margin 0.0025: undecided" in row["note"]
-    ci[("PD", "Tanh")] = (-0.002, 0.002)   # inside +-one sample period: equivalent, a tie
+    row = A.audit_claim(c, t, MARGINS)   # PD-Tanh's CI [-0.08, 0.02] straddles 0 and the margin: undecided
+    assert row["verdict"] == "partly" and row["reproduced_value"] == "PDN < PD <? Tanh", row["note"]
+    # the margin: 5 % of the mean of 0.845 and 1.86 (67.6 ms), in the middle of its grid cell (27.5 samples)
+    assert "PD-Tanh -0.03 [-0.08, 0.02], margin 0.06875: undecided" in row["note"]
+    ci[("PD", "Tanh")] = (-0.04, 0.04)   # inside +-margin: equivalent, a tie
     fill()
-    row = A.audit_claim(c, t)
+    row = A.audit_claim(c, t, MARGINS)
     assert row["verdict"] == "partly" and row["reproduced_value"] == "PDN < PD = Tanh" and ": tie" in row["note"]
     ci[("PD", "Tanh")] = (-0.9, -0.8)
     fill()
-    row = A.audit_claim(c, t)
+    row = A.audit_claim(c, t, MARGINS)
     assert row["verdict"] == "reproduced" and row["reproduced_value"] == "PDN < PD < Tanh"
-    ci[("PDN", "Tanh")] = (0.003, 0.01)   # PDN significantly slower than Tanh beyond the margin: reversed
+    ci[("PDN", "Tanh")] = (0.1, 0.2)   # PDN significantly slower than Tanh beyond the margin: reversed
     fill()
-    assert A.audit_claim(c, t)["verdict"] == "not reproduced"
-    ci[("PDN", "Tanh")] = (0.001, 0.002)  # slower, CI excludes 0, but inside the margin: a tie, not a reversal
+    assert A.audit_claim(c, t, MARGINS)["verdict"] == "not reproduced"
+    ci[("PDN", "Tanh")] = (0.01, 0.05)  # slower, CI excludes 0, but inside the margin: a tie, not a reversal
     fill()
-    assert A.audit_claim(c, t)["verdict"] == "partly"
+    assert A.audit_claim(c, t, MARGINS)["verdict"] == "partly"
 
 
 def _e2_pairs(tables, med, d, half=0.05):
@@ -254,10 +263,10 @@ def test_paired_ranking_value_and_note_agree_when_marginal_medians_disagree(clai
     c = next(c for c in claims if c["id"] == "mc1_e2_ranking")   # best PD
     t = _e2_pairs(tables, {"PD": 0.6406, "Tanh": 0.6260, "PDN": 0.40},
                   {("PD", "Tanh"): -0.3, ("PDN", "PD"): -0.5, ("PDN", "Tanh"): -0.6})
-    row = A.audit_claim(c, t)
+    row = A.audit_claim(c, t, MARGINS)
     assert row["reproduced_value"] == "PDN < PD < Tanh" and row["verdict"] == "not reproduced"
-    assert "PD-Tanh -0.3 [-0.35, -0.25], margin 0.096: holds" in row["note"]
-    assert "PD-PDN 0.5 [0.45, 0.55], margin 0.096: reversed" in row["note"]
+    assert "PD-Tanh -0.3 [-0.35, -0.25], margin 0.03166: holds" in row["note"]
+    assert "PD-PDN 0.5 [0.45, 0.55], margin 0.02601: reversed" in row["note"]
     assert "marginal medians" in row["note"]
 
 
@@ -272,12 +281,6 @@ def test_bootstrap_error_matches_the_spread_of_ci_endpoints_over_seeds():
     assert 1.0 < err / np.std(lows) < 4.0
     assert V.bootstrap_error((0.0, 1.0), 8000) == pytest.approx(V.bootstrap_error((0.0, 1.0), 2000) / 2)
     assert V.bootstrap_error((1.0, 1.001), 2000, grid=0.0025) == 0.0025   # a grid step at least
-    # within the error of a boundary: a thin overlap, a thin gap, a gap next to the margin
-    assert V.within_bootstrap_error((0.99, 1.0), (0.999, 2.0), 0.1, 0.01)
-    assert V.within_bootstrap_error((0.99, 1.0), (1.005, 2.0), 0.1, 0.01)
-    assert V.within_bootstrap_error((0.79, 0.8), (0.905, 2.0), 0.1, 0.01)
-    assert not V.within_bootstrap_error((0.99, 1.0), (0.5, 2.0), 0.1, 0.01)
-    assert not V.within_bootstrap_error((0.5, 0.6), (1.0, 2.0), 0.1, 0.01)
 
 
 def test_ranking_by_medians_decides_on_the_marginal_medians_and_says_so(claims, tables):
@@ -288,8 +291,8 @@ def test_ranking_by_medians_decides_on_the_marginal_medians_and_says_so(claims, 
     c = next(c for c in claims if c["id"] == "mc1_e2_ranking")
     t = _e2_pairs(tables, {"PD": 0.40, "Tanh": 0.6260, "PDN": 0.6406},
                   {("PD", "Tanh"): -0.3, ("PD", "PDN"): 0.5, ("PDN", "Tanh"): -0.1})
-    paired = A.audit_claim(c, t)
+    paired = A.audit_claim(c, t, MARGINS)
     assert paired["verdict"] == "not reproduced" and "paired bootstrap CI" in paired["note"]
-    by_medians = A.audit_claim(c, apply_definitions(t, {"ranking": "medians"}))
+    by_medians = A.audit_claim(c, apply_definitions(t, {"ranking": "medians"}), MARGINS)
     assert by_medians["verdict"] == "reproduced" and by_medians["reproduced_value"].startswith("PD <")
     assert "decided by the difference of the marginal medians" in by_medians["note"]

@@ -63,10 +63,10 @@ def test_the_real_design_samples_every_plausible_value_and_keeps_misreports_apar
         counts = pd.Series([r[a["id"]] for r in drawn]).value_counts()
         slack = -(-rc["n_sample"] // rc["n_blocks"]) if a["id"] in blocked else 1
         assert counts.max() - counts.min() <= slack, a["id"]
-    # the noise baseline: the default under seed_replicates further draws
+    # the noise baseline: the default under its further draws (draws - 1)
     seeds = [r for r in rows if r["role"] == "seed"]
-    assert len(seeds) == rc["seed_replicates"] > 0
-    assert [r["overrides"]["montecarlo"]["replicate"] for r in seeds] == list(range(1, rc["seed_replicates"] + 1))
+    assert len(seeds) == cfg["draws"] - 1 > 0
+    assert [r["overrides"]["montecarlo"]["replicate"] for r in seeds] == list(range(1, cfg["draws"]))
     assert all(r["reading"] == {} for r in seeds)
     assert len({r["reading_id"] for r in rows}) == len(rows)
 
