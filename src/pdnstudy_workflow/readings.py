@@ -110,8 +110,9 @@ def design_rows(cfg: dict, space: dict, schema: dict | None = None, exclude=None
     calibration's and workspace's sections (``readings.n_blocks`` combinations) over the plausible values
     not in ``exclude`` (``{axis id: value indices}``), then the default's further Monte Carlo draws
     (``draws`` − 1 seed replicates, :func:`seed_rows`; the audit's stability reads the same draws). A
-    sampled reading whose merged config fails ``check_config`` is left out. ``sample=False``: the design's first stage alone, what the workflow knows before any audit
-    (the sample follows from its audits, :func:`sample_plan`)."""
+    sampled reading whose merged config fails ``check_config`` is left out. ``sample=False``: the design's
+    first stage alone, what the workflow knows before any audit (the sample follows from its audits,
+    :func:`sample_plan`)."""
     rc = cfg["readings"]
 
     def valid(reading: dict) -> bool:
