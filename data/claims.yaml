@@ -349,7 +349,7 @@
   section: '4.2'
   quote: '(-107.46 Nm and -102.48 Nm, respectively)'
   kind: result
-  family: reg_tau1_peak
+  family: reg_tau1_peak_PD
   check: value
   unit: Nm
   value: -107.46
@@ -360,7 +360,7 @@
   section: '4.2'
   quote: '(-107.46 Nm and -102.48 Nm, respectively)'
   kind: result
-  family: reg_tau1_peak
+  family: reg_tau1_peak_PDN
   check: value
   unit: Nm
   value: -102.48
@@ -371,7 +371,7 @@
   section: '4.2'
   quote: '(12.69 Nm in the PD and 11.51 Nm in the PDN'
   kind: result
-  family: reg_tau2_peak
+  family: reg_tau2_peak_PD
   check: value
   unit: Nm
   value: 12.69
@@ -382,7 +382,7 @@
   section: '4.2'
   quote: '(12.69 Nm in the PD and 11.51 Nm in the PDN'
   kind: result
-  family: reg_tau2_peak
+  family: reg_tau2_peak_PDN
   check: value
   unit: Nm
   value: 11.51
@@ -404,7 +404,7 @@
   section: '4.2'
   quote: 'still within actuator limit of 15 Nm'
   kind: result
-  family: reg_tau2_limit
+  family: reg_tau2_peak_PDN
   cause: 'stand-in input: PDN''s gains at the set-point are interpolated from gains calibrated on our stand-in workspace points (the paper''s 100 points are not published, docs/interpretations.md §10, §19); the 15.21 Nm peak is PDN''s'
   check: bound
   unit: Nm
@@ -485,7 +485,7 @@
   section: '4.2'
   quote: 'stabilizes to $\tau_2 = 1.79$ Nm'
   kind: result
-  family: reg_tau2_final
+  family: reg_tau2_final_PD
   check: value
   unit: Nm
   value: 1.79
@@ -496,7 +496,7 @@
   section: '4.2'
   quote: 'stabilizes to $\tau_2 = 1.79$ Nm'
   kind: result
-  family: reg_tau2_final
+  family: reg_tau2_final_PDN
   check: value
   unit: Nm
   value: 1.79
@@ -507,7 +507,7 @@
   section: '4.2'
   quote: 'stabilizes to $\tau_2 = 1.79$ Nm'
   kind: result
-  family: reg_tau2_final
+  family: reg_tau2_final_Tanh
   check: value
   unit: Nm
   value: 1.79
@@ -584,10 +584,10 @@
   section: '5'
   quote: 'the proposed control law explicitly evaluates performance under parametric uncertainties and external perturbations, confirming its reliability in realistic operating conditions'
   kind: result
-  family: mc1_all_settled
+  family: all_settled
   check: bound
   unit: '-'
-  value: the proposed law (PDN) converges in every trial
+  value: 'reliable in realistic operating conditions (read: the proposed law, PDN, settles in every trial)'
   quantity: {table: robustness, where: {scenario: single, controller: PDN}, column: fraction_settled, reduce: min, label: 'fraction of trials with both joints settled by the horizon, PDN (the proposed law)'}
   rule: {op: '>=', limit: 1}
   caveat: 'the reliability claimed is the proposed control law''s (PDN), not every controller''s (audit v2 read it as every trial of every controller); settled = both joints inside the settling band by the Monte Carlo horizon'
@@ -596,10 +596,10 @@
   section: '5'
   quote: 'the proposed control law explicitly evaluates performance under parametric uncertainties and external perturbations, confirming its reliability in realistic operating conditions'
   kind: result
-  family: mcp_all_settled
+  family: all_settled
   check: bound
   unit: '-'
-  value: the proposed law (PDN) converges in every trial
+  value: 'reliable in realistic operating conditions (read: the proposed law, PDN, settles in every trial)'
   quantity: {table: robustness, where: {scenario: pooled, controller: PDN}, column: fraction_settled, reduce: min, label: 'fraction of pooled trials (three set-points) settled by the horizon, PDN (the proposed law)'}
   rule: {op: '>=', limit: 1}
   caveat: 'the reliability claimed is the proposed control law''s (PDN), not every controller''s (audit v2 read it as every trial of every controller); settled = both joints inside the settling band by the Monte Carlo horizon'
@@ -632,7 +632,7 @@
   section: '4.2'
   quote: 'quickest convergence in the q_1 error'
   kind: result
-  family: mc1_q1_quickest_PD
+  family: mc1_Ts1_ranking
   cause: 'inconsistent in paper: the same section names PDN fastest in Ts(q1) (mc1_Ts1_ranking, reproduced); both cannot hold'
   check: ranking
   unit: s
@@ -656,7 +656,7 @@
   section: '4.2'
   quote: 'For q_2 , all controllers decay rapidly, but Tanh is visibly poorer'
   kind: result
-  family: mc1_q2_poorer_Tanh
+  family: mc1_e2_ranking
   check: ranking
   unit: deg
   value: {worst: Tanh}
@@ -1413,7 +1413,7 @@
   section: '4.2'
   quote: '(about -20 to -25 degrees)'
   kind: result
-  family: dist_q2_min
+  family: dist_q2_min_PD
   cause: 'unexplained: all three controllers dip 12-17 deg against the paper''s 20-25 deg under the same 6 Nm, 0.15 s pulse'
   check: value
   unit: deg
@@ -1426,7 +1426,7 @@
   section: '4.2'
   quote: '(about -20 to -25 degrees)'
   kind: result
-  family: dist_q2_min
+  family: dist_q2_min_PDN
   check: value
   unit: deg
   value: -22.5
@@ -1438,7 +1438,7 @@
   section: '4.2'
   quote: '(about -20 to -25 degrees)'
   kind: result
-  family: dist_q2_min
+  family: dist_q2_min_Tanh
   check: value
   unit: deg
   value: -22.5

@@ -1,5 +1,6 @@
 # Final stage: the paper's tables and figures, the audit, and the reproduction report, under the config's
 # reports_dir (reports/ for the default config). They show the default variant's results.
+from pdnstudy.audit.causes import stand_in_axes  # the reading-space axes that vary a stand-in input
 from pdnstudy.readings.page import PAGE_TABLES  # the reading-space tables the report pages read
 
 TABLE_SOURCES = {
@@ -11,6 +12,9 @@ TABLE_SOURCES = {
     "margin_curve": f"results/audit_draws/{DRAWS_KEY}/margin_curve.csv",
 }
 TABLES = ("table1_parameters", *TABLE_SOURCES)
+# The tables the default's audit read, whole (the published tables above keep only their contract columns):
+# reports/audit_inputs/ lets anyone recompute every verdict from the committed files alone.
+AUDIT_INPUTS = audit_table_paths(KEY)
 
 
 rule tables:
@@ -18,7 +22,11 @@ rule tables:
     input:
         **TABLE_SOURCES,
         audit=default_file("audit", "audit"),
+        **{f"audit_input_{t}": path for t, path in AUDIT_INPUTS.items()},
         draw_stability=f"results/audit_draws/{DRAWS_KEY}/stability.csv",
+        # the evidence of the causes (pdnstudy.audit.causes): the reading space's, when it ran
+        **({"claim_robustness": f"{REPORTS}/tables/claim_robustness.csv",
+            "axis_reach": f"{REPORTS}/tables/axis_reach.csv"} if READINGS_ON else {}),
         manifests=[stage_path(stage, key, "manifest") for stage, key in KEY.items()],
         cfg=snapshot("plant"),
         lib=lib("publish_tables"),
@@ -27,8 +35,11 @@ rule tables:
         **{f"{t}_md": f"{REPORTS}/tables/{t}.md" for t in TABLES},
         audit_csv=report(f"{REPORTS}/claims_audit.csv", category="Claims audit", caption="../report/claims_audit.rst"),
         audit_md=f"{REPORTS}/claims_audit.md",
+        **{f"input_{t}": f"{REPORTS}/audit_inputs/{t}.csv" for t in AUDIT_INPUTS},
     params:
         tables=TABLES,
+        audit_inputs=list(AUDIT_INPUTS),
+        stand_in_axes=stand_in_axes(SPACE),
     conda:
         "../envs/pdnstudy.yaml"
     log:

@@ -1,8 +1,10 @@
 """Stage `tables`: copy the default variant's result tables into reports/ as CSV and Markdown."""
 import json
+import shutil
 from pathlib import Path
 
 from pdnstudy.audit import audit_markdown
+from pdnstudy.audit.causes import with_cause_evidence
 from pdnstudy.audit.draws import with_stability
 from pdnstudy.experiments.tables import MONTECARLO_SUMMARY_COLUMNS, REGULATION_COLUMNS, TRACKING_COLUMNS, table1
 from pdnstudy.io import markdown_table, read_csv, write_csv, write_text
@@ -23,7 +25,13 @@ def main(sm, log):
         write_csv(df, out[f"{name}_csv"])
         write_text(f"# {name}\n\n" + markdown_table(df), out[f"{name}_md"])
         log.info("%s: %d rows", name, len(df))
+    for name in sm.params.audit_inputs:  # the audit's inputs, byte for byte (checked above)
+        shutil.copyfile(inp[f"audit_input_{name}"], out[f"input_{name}"])
     audit = with_stability(read_csv(inp.audit), read_csv(inp.draw_stability), inp.draw_stability)
+    optional = {name: read_csv(inp[name]) for name in ("claim_robustness", "axis_reach") if name in inp.keys()}
+    audit = with_cause_evidence(audit, sensitivity=read_csv(inp.sensitivity),
+                                robustness=optional.get("claim_robustness"), axis_reach=optional.get("axis_reach"),
+                                stand_in=dict(sm.params.stand_in_axes))
     write_csv(audit, out.audit_csv)
     write_text(audit_markdown(audit), out.audit_md)
 

@@ -58,7 +58,9 @@ def why_markdown(df: pd.DataFrame) -> list[str]:
             shown = lambda x: x if str(x).strip() not in ("", "nan", "None") else "none"  # noqa: E731
             members = "; ".join(f"{r.claim_id} ({r.role}, {r.verdict}): paper {r.paper_value}, ours "
                                 f"{shown(r.reproduced_value)}" for r in sub.itertuples())
-            lines.append(f"- **{fam}** ({r0['family_verdict']}{'; ' + detail if detail else ''}): {members}.")
+            ev = str(r0.get("cause_evidence", "") or "").strip()
+            ev = f" Evidence: {ev}." if ev and ev != "nan" else ""
+            lines.append(f"- **{fam}** ({r0['family_verdict']}{'; ' + detail if detail else ''}): {members}.{ev}")
         lines.append("")
     other = df[(df["kind"] != "result") & df["verdict"].isin(["inconsistent in paper", "differs", "not checkable"])]
     if len(other):

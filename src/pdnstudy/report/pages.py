@@ -41,7 +41,7 @@ INTERPRETATIONS = [
 # "[when id=verdict; ...]" keeps the sentence only while the audit still says so, so a rerun with
 # another config never prints a conclusion its own audit contradicts.
 FINDINGS = [
-    "[when mc1_ISE_L2_ratio=consistent; mc1_L2_Tanh_median_rms=not reproduced] "
+    "[when mc1_ISE_L2_ratio=consistent; mc1_L2_Tanh_median=reproduced; mc1_L2_Tanh_median_rms=not reproduced] "
     "The paper's Monte Carlo \"L2\" is ISE/T over a {mc_horizon_s} s run, not the RMS of eq. (19) (its medians "
     "give ISE/L2 = {mc1_ISE_L2_ratio}, {mc1_ISE_L2_ratio:verdict}): read so, Tanh's median is "
     "{mc1_L2_Tanh_median} deg² at {setpoint} against the paper's {mc1_L2_Tanh_median:paper} "
@@ -57,10 +57,10 @@ FINDINGS = [
     "our Monte Carlo ({mc1_Ts1_ranking}), so the paper's \"PD ... quickest convergence in the q1 error\" is "
     "{mc1_q1_quickest_PD:verdict}.",
     "[when mc1_Ts1_PDN_median=not reproduced] "
-    "Most of the paper's Monte Carlo medians lie outside our {ci_pct} % bootstrap CIs (widened by the paper's "
-    "printed precision and a declared margin): PDN's Ts(q1) is {mc1_Ts1_PDN_median} s against the paper's "
-    "{mc1_Ts1_PDN_median:paper} s, Tanh's ISE {mc1_ISE_Tanh_median} deg² s against "
-    "{mc1_ISE_Tanh_median:paper} ({mc1_ISE_Tanh_median:verdict}).",
+    "Some of the paper's Monte Carlo medians differ from ours by more than the relevance margin "
+    "(`data/margins.yaml`) whatever the uncertainty of both (our {ci_pct} % bootstrap CI, a paper-sized draw's "
+    "and the printed precision): PDN's Ts(q1) is {mc1_Ts1_PDN_median} s against the paper's "
+    "{mc1_Ts1_PDN_median:paper} s ({mc1_Ts1_PDN_median:verdict}).",
     "[when mcp_all_settled=not reproduced] "
     "Not every perturbed plant settles within the {mc_horizon_s} s horizon: pooled over the {n_setpoints} "
     "set-points the worst controller settles in a fraction {mcp_all_settled} of the trials (unsettled trials "
@@ -71,7 +71,8 @@ FINDINGS = [
     "overshoot, where the paper says every gain meets every criterion.",
     "[see figures.md] "
     "[when trk_L2_PDN_pct=not reproduced] "
-    "Owl tracking, where the paper claims PDN's advantage, does not reproduce on our stand-in owl: L2 of PDN "
+    "Owl tracking, where the paper claims PDN's advantage, is far from the paper's on our stand-in owl (the "
+    "paper's owl points are not published, so these families are counted not checkable): L2 of PDN "
     "{trk_L2_PDN_pct} % of PD (paper {trk_L2_PDN_pct:paper} %), Tanh {trk_L2_Tanh_pct} % (paper "
     "{trk_L2_Tanh_pct:paper} %), energy of PDN {trk_energy_PDN_pct} % of Tanh (paper "
     "{trk_energy_PDN_pct:paper} %), with joint speeds peaking at {trk_speeds_near_limits_q1} and "
@@ -84,8 +85,8 @@ FINDINGS = [
     "with the held-out error of k_p1 large at σ1 = {sigma1_deg}° (Fig. 2, `tables/rbf_fit.csv`).",
     "[when mc1_e2_PD_median=not reproduced; mc1_e1_kw=not reproduced] "
     "Steady-state errors under perturbed gravity are larger than the paper's: the median e2(ts) of PD is "
-    "{mc1_e2_PD_median}° (paper {mc1_e2_PD_median:paper}°), and e1(ts) differs between controllers "
-    "({mc1_e1_kw}; paper {mc1_e1_kw:paper}).",
+    "{mc1_e2_PD_median}° (paper {mc1_e2_PD_median:paper}°), and e1(ts) differs between controllers (our paired "
+    "Friedman test {mc1_e1_kw}, the paper's Kruskal–Wallis {mc1_e1_kw:paper}: {mc1_e1_kw:verdict}).",
     "[see sensitivity.md] "
     "The settling-time claims depend on the band: Tanh's median Ts(q2) of {mc1_Ts2_Tanh_median} s is "
     "{mc1_Ts2_Tanh_median:verdict} with the default band, and the sensitivity page gives the verdicts under the "
@@ -175,10 +176,33 @@ def findings(audit: pd.DataFrame, templates=FINDINGS, settings=None) -> list[str
                    for c, v in conditions):
                 continue
         try:
-            out.append(re.sub(r"\{(\w+)(?::(\w+))?\}", value, text))
+            filled = re.sub(r"\{(\w+)(?::(\w+))?\}", value, text)
         except KeyError:
             continue
+        subject = next((m.group(1) for m in re.finditer(r"\{(\w+)(?::\w+)?\}", text)
+                        if m.group(1) in rows.index and rows.loc[m.group(1), "kind"] == "result"), None)
+        out.append(filled + (evidence_suffix(rows.loc[subject]) if subject and "family" in rows.columns else ""))
     return out
+
+
+#: The evidence a finding ends with (:func:`evidence_suffix`); tests/science/report parse it back.
+EVIDENCE_SUFFIX = re.compile(r" \(family `(?P<family>\w+)`: (?P<verdict>[a-z :-]+?)"
+                             r"(?:, the same in (?P<same>\d+) of (?P<draws>\d+) draws)?"
+                             r"(?:; ours (?P<rel>[+−]\d+(?:\.\d+)?) % from the paper)?\)$")
+
+
+def evidence_suffix(row) -> str:
+    """`` (family `f`: verdict, the same in k of R draws; ours +x % from the paper)``: the family's verdict as
+    the headline counts it, its stability over the Monte Carlo draws and the subject claim's relative
+    difference (each part where the audit has it)."""
+    text = f" (family `{row['family']}`: {row['family_verdict']}"
+    n = row.get("n_draws")
+    if n is not None and pd.notna(n) and pd.notna(row.get("family_stability")):
+        text += f", the same in {round(float(row['family_stability']) * float(n))} of {int(n)} draws"
+    rel = row.get("rel_diff")
+    if rel is not None and pd.notna(rel):
+        text += f"; ours {100 * float(rel):+.1f} % from the paper".replace("-", "−")
+    return text + ")"
 
 
 def findings_with_pages(audit: pd.DataFrame, settings=None, templates=FINDINGS) -> list[tuple[str, str]]:

@@ -81,8 +81,13 @@ def test_every_ranking_claim_reads_the_quantity_and_order_of_its_text(claims):
             (table, scenario, column, order), cid
 
 
+#: Families of one sentence the audit reads at the study's set-point and pooled over the set-points.
+ONE_SENTENCE_AT_BOTH_SCENARIOS = {"all_settled"}
+
+
 def test_family_members_read_one_quantity(claims):
-    """A family's members share the scenario (pooled vs single never mixed) and, for Monte Carlo
+    """A family's members share the scenario (pooled vs single never mixed, but for one sentence the audit
+    reads at both: "reliability in realistic operating conditions", all_settled) and, for Monte Carlo
     values, the metric or its ISE/T twin (a probe reads its alternative reading)."""
     fams = {}
     for c in claims.values():
@@ -91,7 +96,7 @@ def test_family_members_read_one_quantity(claims):
     for fam, members in fams.items():
         scen = {(m["quantity"].get("where") or {}).get("scenario") for m in members
                 if isinstance(m.get("quantity"), dict)}
-        assert len(scen) <= 1, fam
+        assert len(scen) <= 1 or fam in ONE_SENTENCE_AT_BOTH_SCENARIOS, fam
         assert any(m.get("role", "primary") == "primary" for m in members), fam
         metrics = {(m["quantity"].get("where") or {}).get("metric") for m in members  # a probe reads another reading
                    if isinstance(m.get("quantity"), dict) and m.get("role") != "probe"

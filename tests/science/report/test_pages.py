@@ -441,3 +441,18 @@ def test_figure_labels_without_an_audit_or_claims_say_so():
     labels = RP.figure_labels(words, "fig01b_workspace")
     assert (labels["claim"], labels["paper"], labels["ours"]) == ("calib_overshoot", "all 100 points",
                                                                    "98 of 100 above 0")
+
+
+def test_a_finding_ends_with_its_familys_evidence():
+    """The first result claim a finding names is its subject: the sentence ends with that claim's family
+    verdict as counted, its stability over the draws and its relative difference, and parses back."""
+    audit = AUDIT.assign(family=AUDIT["claim_id"], family_verdict=AUDIT["verdict"], n_draws=10,
+                         family_stability=0.8, rel_diff=0.216)
+    audit.loc[audit["claim_id"] == "reg_L2_PD", "family_verdict"] = "not reproduced"
+    out = RP.findings(audit, ["ours {reg_L2_PD}, paper {reg_L2_PD:paper}."])
+    assert out == ["ours 36.6, paper 30.1. (family `reg_L2_PD`: not reproduced, the same in 8 of 10 draws; "
+                   "ours +21.6 % from the paper)"]
+    m = RP.EVIDENCE_SUFFIX.search(out[0])
+    assert m.group("family", "verdict", "same", "draws", "rel") == ("reg_L2_PD", "not reproduced", "8", "10", "+21.6")
+    # a sentence naming only a setting or a consistency claim has no subject, and no suffix
+    assert RP.findings(audit, ["{reg_tau1_final_vs_gravity}."]) == ["-22.9."]
