@@ -8,6 +8,7 @@ TABLE_SOURCES = {
     "table2_literature": "data/table2_literature.csv",
     "sensitivity": f"results/sensitivity/{SENSITIVITY_KEY}/sensitivity.csv",
     # the audit over the default's draws and its margin curve (rule audit_draws)
+    "draws": f"results/audit_draws/{DRAWS_KEY}/draws.csv",
     "draw_counts": f"results/audit_draws/{DRAWS_KEY}/count_range.csv",
     "margin_curve": f"results/audit_draws/{DRAWS_KEY}/margin_curve.csv",
 }
@@ -23,7 +24,7 @@ rule tables:
         **TABLE_SOURCES,
         audit=default_file("audit", "audit"),
         **{f"audit_input_{t}": path for t, path in AUDIT_INPUTS.items()},
-        draw_stability=f"results/audit_draws/{DRAWS_KEY}/stability.csv",
+        claims="data/claims.yaml",
         # the evidence of the causes (pdnstudy.audit.causes): the reading space's, when it ran
         **({"claim_robustness": f"{REPORTS}/tables/claim_robustness.csv",
             "axis_reach": f"{REPORTS}/tables/axis_reach.csv"} if READINGS_ON else {}),

@@ -5,7 +5,7 @@ from pathlib import Path
 
 from pdnstudy.audit import load_claims, load_margins, margin_curve
 from pdnstudy.audit.definitions import apply_definitions, claims_under
-from pdnstudy.audit.draws import count_range, draw_table, stability
+from pdnstudy.audit.draws import count_range, draw_table
 from pdnstudy.io import read_csv, write_csv
 from pdnstudy_workflow.job import run_script
 from pdnstudy_workflow.verify import check_file, check_inputs, read_manifest, stage_keys_of
@@ -22,7 +22,6 @@ def main(sm, log):
     cfg = json.loads(Path(inp.cfg).read_text())
     draws = draw_table([read_csv(a) for a in inp.audits])
     write_csv(draws, out.draws)
-    write_csv(stability(draws), out.stability)
     write_csv(count_range(draws), out.counts)
     tables = apply_definitions({name: read_csv(path) for name, path in tables.items()}, cfg["definitions"])
     claims = claims_under(load_claims(inp.claims), cfg["definitions"])

@@ -7,17 +7,19 @@ streams ``[seed, r]`` (``pdnstudy.config.study_entropy``). Pure functions over a
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import pandas as pd
 
 from pdnstudy.audit import verdicts as V
-from pdnstudy.audit.evaluate import family_counts
+from pdnstudy.audit.claims import paper_interval
+from pdnstudy.audit.evaluate import family_counts, family_table
 
-__all__ = ["DRAW_COLUMNS", "draw_table", "stability", "count_range", "with_stability"]
+__all__ = ["DRAW_COLUMNS", "POOLED_FAMILIES", "draw_table", "stability", "count_range", "pooled_verdicts",
+           "with_pooled"]
 
 #: One row per result claim and draw.
-DRAW_COLUMNS = ["claim_id", "draw", "verdict", "family", "family_verdict", "reproduced_value", "rel_diff"]
+DRAW_COLUMNS = ["claim_id", "draw", "verdict", "family", "family_verdict", "reproduced_value", "rel_diff", "margin"]
 
 
 def draw_table(audits: Sequence[pd.DataFrame]) -> pd.DataFrame:
@@ -60,12 +62,68 @@ def count_range(draws: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["family_verdict", "study", "min", "max"])
 
 
-def with_stability(audit: pd.DataFrame, stab: pd.DataFrame, source: str = "stability") -> pd.DataFrame:
-    """The audit with ``n_draws``, ``stability`` and ``family_stability`` after its columns (NaN for the
-    claims that are not results); ``ValueError`` naming ``source`` when a result claim has no row in ``stab``."""
-    res = audit.loc[audit["kind"] == "result", "claim_id"]
-    if missing := sorted(set(res) - set(stab["claim_id"])):
-        raise ValueError(f"{source}: no stability for {len(missing)} result claim(s), e.g. {missing[0]}")
-    s = stab.set_index("claim_id")
-    return audit.assign(n_draws=audit["claim_id"].map(s["n_draws"]), stability=audit["claim_id"].map(s["stability"]),
-                        family_stability=audit["claim_id"].map(s["family_stability"]))
+#: The families of value claims decided on the pooled evidence when their verdict moves between draws.
+POOLED_FAMILIES = ("mc", "mc_bound")
+
+
+def pooled_verdicts(draws: pd.DataFrame, claims: Sequence[Mapping], z: float = 1.96) -> pd.DataFrame:
+    """The one rule (:func:`verdicts.value_verdict`) on the pooled evidence of the draws, for every Monte
+    Carlo value claim of one number: our estimate is the mean over the R draws (uncertain by ``z`` standard
+    errors of that mean), the paper's is one paper-sized draw (``z`` standard deviations of our draws, each
+    from as many trials; or its own stated CI), against the claim's margin. Columns ``claim_id``,
+    ``verdict_pooled``, ``note_pooled``; claims it does not decide are left out."""
+    by_id = {c["id"]: c for c in claims}
+    rows = []
+    for cid, sub in draws.groupby("claim_id", sort=False):
+        c = by_id.get(cid, {})
+        rule = c.get("rule") or {}
+        if c.get("check") != "value" or rule.get("family") not in POOLED_FAMILIES or len(sub) < 2:
+            continue
+        if sub["reproduced_value"].astype(str).str.contains(";").any() or sub["rel_diff"].isna().any():
+            continue
+        paper = paper_interval(c)
+        centre = 0.5 * (paper[0] + paper[1])
+        values = centre + sub["rel_diff"].to_numpy(float) * abs(centre)
+        sd = float(values.std(ddof=1))
+        u_paper = 0.5 * (rule["paper_ci"][1] - rule["paper_ci"][0]) if "paper_ci" in rule else z * sd
+        margin = float(sub["margin"].iloc[0])
+        verdict, note = V.value_verdict(paper, float(values.mean()), margin, u_ours=z * sd / len(values) ** 0.5,
+                                        u_paper=u_paper)
+        rows.append({"claim_id": cid, "verdict_pooled": verdict,
+                     "note_pooled": f"pooled over {len(values)} draws (mean; draw sd {sd:.4g}): {note}"})
+    return pd.DataFrame(rows, columns=["claim_id", "verdict_pooled", "note_pooled"])
+
+
+def with_pooled(audit: pd.DataFrame, draws: pd.DataFrame, claims: Sequence[Mapping]) -> pd.DataFrame:
+    """The audit with every result claim whose verdict moves between the draws (stability below 1) decided
+    on the pooled evidence where :func:`pooled_verdicts` decides it (its note says so), the families'
+    verdicts derived again, and ``n_draws``, ``stability`` (the share of draws giving the stated verdict)
+    and ``family_stability``; ``verdict_draw0`` keeps the study's own draw's verdict."""
+    st = stability(draws).set_index("claim_id")
+    res_ids = audit.loc[audit["kind"] == "result", "claim_id"]
+    if missing := sorted(set(res_ids) - set(st.index)):
+        raise ValueError(f"the draws hold no verdict of {len(missing)} result claim(s), e.g. {missing[0]}")
+    pooled = pooled_verdicts(draws, claims).set_index("claim_id")
+    out = audit.copy()
+    out["verdict_draw0"] = out["verdict"].where(out["kind"] == "result")
+    for i, cid in out["claim_id"].items():
+        if cid in pooled.index and cid in st.index and st.loc[cid, "stability"] < 1:
+            out.loc[i, "verdict"] = pooled.loc[cid, "verdict_pooled"]
+            moves = f"the verdict moves between draws ({st.loc[cid, 'verdicts']})"
+            out.loc[i, "note"] = f"{out.loc[i, 'note']}; {moves}: decided on the {pooled.loc[cid, 'note_pooled']}"
+    res = out["kind"] == "result"
+    fams = family_table(out[res], claims).set_index("family")
+    out.loc[res, "family_verdict"] = out.loc[res, "family"].map(fams["verdict"])
+    moved = res & (out["verdict"] != out["verdict_draw0"])
+    for fam in set(out.loc[moved, "family"]):  # a family whose verdict changed: its cause as the audit gives it
+        m = res & (out["family"] == fam)
+        out.loc[m, "cause"] = fams.loc[fam, "cause"]
+    per = draws.set_index(["claim_id", "draw"])
+    share = {cid: float((per.loc[cid, "verdict"] == v).mean()) for cid, v in zip(out.loc[res, "claim_id"],
+                                                                                 out.loc[res, "verdict"])
+             if cid in per.index.get_level_values(0)}
+    fam_of = dict(zip(out.loc[res, "claim_id"], out.loc[res, "family_verdict"]))
+    fshare = {cid: float((per.loc[cid, "family_verdict"] == fam_of[cid]).mean()) for cid in share}
+    return out.assign(n_draws=out["claim_id"].map(st["n_draws"]).where(res),
+                      stability=out["claim_id"].map(share).where(res),
+                      family_stability=out["claim_id"].map(fshare).where(res))

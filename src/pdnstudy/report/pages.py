@@ -12,7 +12,7 @@ import re
 import pandas as pd
 
 from pdnstudy.audit import COLUMNS as AUDIT_COLUMNS
-from pdnstudy.audit import KIND_VERDICTS, KINDS, counts_line, verdict_counts, why_markdown
+from pdnstudy.audit import KIND_VERDICTS, KINDS, counts_line, family_counts, verdict_counts, why_markdown
 from pdnstudy.audit import verdicts as V
 from pdnstudy.io import markdown_table
 from pdnstudy.plots.figures import FIGURE_CLAIMS, FIGURE_TITLES, FIGURES, SUMMARY_FIGURE_NAMES, experiment_of
@@ -302,12 +302,15 @@ def verdict_spread_lines(audit: pd.DataFrame, draw_counts: pd.DataFrame | None,
         res = audit[audit["kind"] == "result"]
         n_draws = int(res["n_draws"].max()) if "n_draws" in res.columns else None
         stable = int((res["stability"] == 1).sum()) if "stability" in res.columns else None
-        rng = ", ".join(f"{v} {int(d.loc[v, 'study'])} ({int(d.loc[v, 'min'])}–{int(d.loc[v, 'max'])})"
+        counted = family_counts(audit)
+        rng = ", ".join(f"{v} {counted[v]} ({int(d.loc[v, 'min'])}–{int(d.loc[v, 'max'])})"
                         for v in shown if v in d.index)
         lines += [f"Over the default's independent Monte Carlo draws (config `draws`), the result families "
-                  f"are {rng} (this study's draw, and the range over the draws; `tables/draw_counts.csv`)."
+                  f"are {rng} (as counted above, and the range of each draw's own count; `tables/draw_counts.csv`)."
                   + (f" {stable} of {len(res)} result claims give the same verdict in every draw"
-                     f"{f' of {n_draws}' if n_draws else ''} (`claims_audit.csv`, column `stability`)."
+                     f"{f' of {n_draws}' if n_draws else ''} (`claims_audit.csv`, column `stability`); a claim "
+                     "whose verdict moves is decided on the pooled evidence of the draws where it is one "
+                     "Monte Carlo number (its note says so)."
                      if stable is not None else ""), ""]
     if margin_curve is not None and len(margin_curve):
         m = margin_curve.pivot(index="family_verdict", columns="factor", values="n_families")

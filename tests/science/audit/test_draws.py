@@ -2,7 +2,7 @@
 import pandas as pd
 import pytest
 
-from pdnstudy.audit.draws import count_range, draw_table, stability, with_stability
+from pdnstudy.audit.draws import count_range, draw_table, stability, with_pooled
 
 
 def _audit(verdicts, fams):
@@ -10,7 +10,7 @@ def _audit(verdicts, fams):
     return pd.DataFrame({"claim_id": ["a", "b", "c", "s"], "kind": ["result"] * 3 + ["setup"],
                          "verdict": [*verdicts, "as configured"], "family": ["f", "f", "g", "s"],
                          "family_verdict": [*fams, "as configured"], "reproduced_value": ["1", "2", "3", "4"],
-                         "rel_diff": [0.01, 0.2, -0.5, 0.0], "role": ["primary"] * 4})
+                         "rel_diff": [0.01, 0.2, -0.5, 0.0], "margin": [0.05] * 4, "role": ["primary"] * 4})
 
 
 def test_stability_is_the_share_of_draws_giving_the_studys_verdict():
@@ -28,8 +28,9 @@ def test_stability_is_the_share_of_draws_giving_the_studys_verdict():
     # family f: partly, reproduced, partly, partly; g: not, not, partly, not
     assert rng.loc["partly"].tolist() == [1, 0, 2] and rng.loc["reproduced"].tolist() == [0, 0, 1]
     assert rng.loc["not reproduced"].tolist() == [1, 0, 1]
-    out = with_stability(audits[0], stability(draws))
+    out = with_pooled(audits[0], draws, [])   # no claim it could pool: the study's draw's verdicts stay
     assert out.loc[0, "stability"] == 0.75 and pd.isna(out.loc[3, "stability"]) and out.loc[0, "n_draws"] == 4
+    assert (out["verdict"] == audits[0]["verdict"]).all()
 
 
 def test_draws_of_other_claims_or_a_missing_stability_are_refused():
@@ -38,5 +39,40 @@ def test_draws_of_other_claims_or_a_missing_stability_are_refused():
         draw_table([a, a.iloc[::-1]])
     with pytest.raises(ValueError, match="no draws"):
         draw_table([])
-    with pytest.raises(ValueError, match="stability.csv: no stability for 1 result claim"):
-        with_stability(a, stability(draw_table([a])).iloc[:2], "stability.csv")
+    with pytest.raises(ValueError, match="the draws hold no verdict of 1 result claim"):
+        with_pooled(a, draw_table([a]).iloc[:2], [])
+
+
+def _mc(cid, paper, fam="mc", **rule):
+    return {"id": cid, "kind": "result", "check": "value", "value": float(paper), "paper_text": paper,
+            "rule": {"family": fam, **rule}}
+
+
+def test_a_verdict_that_moves_between_draws_is_decided_on_the_pooled_evidence():
+    """Draws of one Monte Carlo median around 1.03 x the paper's 1.00 (margin 0.05): single draws fall either
+    side of the boundary; their mean (1.03, sd 0.01) with the paper-sized draw's spread (1.96 sd) is
+    reproduced (0.03 + hypot(0.0054, 0.0171) + 0.0005 <= 0.05)."""
+    rel = [0.03, 0.045, 0.015, 0.03, 0.02, 0.04, 0.03, 0.03, 0.025, 0.035]
+    verdicts = ["partly" if r > 0.035 else "reproduced" for r in rel]
+    audits = []
+    for v, r in zip(verdicts, rel):
+        a = _audit([v, "reproduced", "reproduced"], [v, v, "reproduced"]).assign(rel_diff=[r, 0.0, 0.0, 0.0],
+                                                                                 margin=0.05)
+        a["reproduced_value"] = [f"{1 + r:.4g}", "2", "3", "4"]
+        audits.append(a.assign(note="n", cause=""))
+    audits[0].loc[0, "verdict"] = audits[0].loc[0, "family_verdict"] = "partly"   # the study's draw: partly
+    draws = draw_table(audits)
+    claims = [_mc("a", "1.000"), _mc("b", "2.0", fam="deterministic"), _mc("c", "3.0")]
+    out = with_pooled(audits[0], draws, claims).set_index("claim_id")
+    assert out.loc["a", "verdict"] == "reproduced" and out.loc["a", "verdict_draw0"] == "partly"
+    assert "decided on the pooled over 10 draws" in out.loc["a", "note"]
+    assert out.loc["a", "family_verdict"] == "reproduced"            # its family follows
+    assert out.loc["a", "stability"] == pytest.approx(0.7)           # of the verdict stated
+    assert out.loc["b", "verdict"] == "reproduced"                   # stable: the study's draw's verdict
+    # far from the paper in every draw: a pooled draw cannot rescue it
+    far = [a.assign(rel_diff=[0.3, 0.0, 0.0, 0.0]) for a in audits]
+    for a in far:
+        a.loc[0, "verdict"] = a.loc[0, "family_verdict"] = "not reproduced"
+    far[1].loc[0, "verdict"] = "partly"
+    out = with_pooled(far[0], draw_table(far), claims).set_index("claim_id")
+    assert out.loc["a", "verdict"] == "not reproduced"

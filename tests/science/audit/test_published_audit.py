@@ -13,6 +13,7 @@ from pdnstudy import audit as A
 from pdnstudy.audit.causes import stand_in_axes, with_cause_evidence
 from pdnstudy.audit.claims import TABLE_COLUMNS
 from pdnstudy.audit.definitions import apply_definitions, claims_under
+from pdnstudy.audit.draws import with_pooled
 from pdnstudy.config import load_yaml
 from pdnstudy.io import read_csv
 
@@ -29,9 +30,11 @@ def published():
     return claims, tables, pd.read_csv(REPORTS / "claims_audit.csv", keep_default_na=False, na_values=[""])
 
 
-def _evidence(audit):
-    """The causes decided on the committed evidence (pdnstudy.audit.causes), as the tables rule does."""
+def _as_published(audit):
+    """As the tables rule makes it: the verdicts that move between the committed draws decided on their pooled
+    evidence (pdnstudy.audit.draws), the causes on the committed evidence (pdnstudy.audit.causes)."""
     t = REPORTS / "tables"
+    audit = with_pooled(audit, read_csv(t / "draws.csv"), A.load_claims(ROOT / "data" / "claims.yaml"))
     ran = "Not run for this report" not in (REPORTS / "readings.md").read_text()   # the reading space's evidence
     optional = {n: read_csv(t / f"{n}.csv") for n in ("claim_robustness", "axis_reach") if ran}
     space = load_yaml((ROOT / "data" / "readings.yaml").read_text())
@@ -42,12 +45,12 @@ def _evidence(audit):
 
 def test_every_published_verdict_is_recomputed_from_the_published_inputs(published):
     claims, tables, audit = published
-    again = _evidence(A.run_audit(claims, tables, MARGINS))
+    again = _as_published(A.run_audit(claims, tables, MARGINS))
     assert list(again["claim_id"]) == list(audit["claim_id"])
-    for col in ("verdict", "family_verdict", "cause", "cause_evidence", "margin_source"):
+    for col in ("verdict", "verdict_draw0", "family_verdict", "cause", "cause_evidence", "margin_source", "note"):
         bad = again.index[again[col].fillna("").astype(str) != audit[col].fillna("").astype(str)]
         assert bad.empty, (col, list(again.loc[bad, "claim_id"])[:5])
-    for col in ("rel_diff", "margin"):
+    for col in ("rel_diff", "margin", "stability", "family_stability"):
         for a, b, cid in zip(again[col], audit[col], again["claim_id"]):
             assert (math.isnan(a) and math.isnan(b)) or math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12), (cid, col)
 
@@ -55,7 +58,7 @@ def test_every_published_verdict_is_recomputed_from_the_published_inputs(publish
 def test_every_published_result_claim_flips_on_its_published_cells(published):
     claims, tables, audit = published
     results = [c for c in claims if c["kind"] == "result" and c["check"] != "not_checkable"]
-    verdict = audit.set_index("claim_id")["verdict"]
+    verdict = audit.set_index("claim_id")["verdict_draw0"]   # the verdict of the draw whose cells are published
     assert len(results) > 80
     for c in results:
         got = [(A.audit_claim(c, t, MARGINS)["verdict"], want) for t, want in probe_tables(c, tables)]
