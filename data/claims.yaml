@@ -175,6 +175,7 @@
   section: '4.1'
   quote: 'The condition in (11) is satisfied with $\sigma_1 = 7.8$'
   kind: result
+  stand_in: points
   family: rbf_cond11
   check: bound
   unit: '-'
@@ -186,6 +187,7 @@
   section: '4.1'
   quote: '$\sigma_2 = 13.8$'
   kind: result
+  stand_in: points
   family: rbf_cond11
   check: bound
   unit: '-'
@@ -197,6 +199,7 @@
   section: '4.1'
   quote: 'the obtained functions $k_{p1}(q_d) > 0$'
   kind: result
+  stand_in: points
   family: rbf_kp_positive
   check: bound
   unit: Nm/rad
@@ -209,6 +212,7 @@
   section: '4.1'
   quote: '$k_{p2}(q_d) > 0$'
   kind: result
+  stand_in: points
   family: rbf_kp_positive
   check: bound
   unit: Nm/rad

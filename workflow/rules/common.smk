@@ -166,6 +166,8 @@ FIGURE_INPUT_PATHS = {
     "owl": default_file("tracking", "owl"),
     "claims": "data/claims.yaml",
     "audit": default_file("audit", "audit"),
+    "margin_curve": f"results/audit_draws/{DRAWS_KEY}/margin_curve.csv",
+    "draw_counts": f"results/audit_draws/{DRAWS_KEY}/count_range.csv",
     "montecarlo_summary": default_file("statistics", "summary"),
     # the reading space's (an optional input: without the reading space the dashboard draws without it)
     "claim_robustness": f"results/readings/{READINGS_KEY}/tables/claim_robustness.csv" if READINGS_ON else None,

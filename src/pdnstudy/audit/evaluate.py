@@ -115,6 +115,14 @@ def family_counts(df: pd.DataFrame) -> dict[str, int]:
     return {v: int((res["family_verdict"] == v).sum()) for v in V.FAMILY_VERDICTS}
 
 
+def stand_in_counts(df: pd.DataFrame) -> dict[str, int]:
+    """The families on a stand-in input by the verdict their members give on our stand-in (the headline's
+    own column for them: their verdict is the stand-in's, not the paper's)."""
+    res = df[(df["kind"] == "result") & (df["family_verdict"] == V.STAND_IN_VERDICT)]
+    own = [V.family_verdict(list(zip(sub["role"], sub["verdict"]))) for _, sub in res.groupby("family", sort=False)]
+    return {v: own.count(v) for v in (V.REPRODUCED, V.PARTLY, V.NOT, "not checkable") if own.count(v)}
+
+
 def verdict_counts(df: pd.DataFrame, kind: str | None = None) -> dict[str, int]:
     """Number of claims per verdict of ``kind`` (every verdict of that kind listed, zeros
     included, then ``not checkable``); all verdicts when ``kind`` is None."""

@@ -6,7 +6,7 @@ import pandas as pd
 
 from pdnstudy.audit import verdicts as V
 from pdnstudy.audit.claims import COLUMNS, KINDS
-from pdnstudy.audit.evaluate import family_counts, verdict_counts
+from pdnstudy.audit.evaluate import family_counts, stand_in_counts, verdict_counts
 
 
 def counts_line(df: pd.DataFrame, kind: str, bold: bool = False) -> str:
@@ -22,7 +22,10 @@ def counts_line(df: pd.DataFrame, kind: str, bold: bool = False) -> str:
     dup = fc.pop("duplicate")
     n = sum(fc.values())
     fam = f"{n} result families (independent findings)"
-    fam = (f"**{fam}**" if bold else fam) + ": " + ", ".join(f"{k} {v}" for v, k in fc.items())
+    own = stand_in_counts(df)
+    parts = [f"{k} {v}" + (f" (on our stand-in: {', '.join(f'{n} {w}' for w, n in own.items())})"
+                           if v == V.STAND_IN_VERDICT and own else "") for v, k in fc.items()]
+    fam = (f"**{fam}**" if bold else fam) + ": " + ", ".join(parts)
     fam += (f"; {dup} pooled famil{'y' if dup == 1 else 'ies'} arithmetically a single set-point's value, "
             "counted once (under the set-point)") if dup else ""
     return f"{fam}. Members: {line}"

@@ -39,6 +39,8 @@ INPUT_KINDS = MappingProxyType({
     "montecarlo_summary": "table",  # statistics summary.csv (median, ci_low, ci_high per scenario x metric)
     "claim_robustness": "table",    # the reading space's claim_robustness.csv (when the reading space runs)
     "seed_replicates": "table",     # the reading space's seed_replicates.csv: the noise baseline (idem)
+    "margin_curve": "table",        # the headline's counts under scaled margins (rule audit_draws)
+    "draw_counts": "table",         # the headline's counts over the Monte Carlo draws (rule audit_draws)
 })
 #: Figure kinds: the paper's own figures, and the summaries of the audit shown first on the report's pages.
 FIGURE_KINDS = ("paper", "summary")
@@ -104,6 +106,8 @@ _SPECS = (
     FigureSpec("forest_montecarlo_medians", "The paper's Monte Carlo medians against ours", "0 Verdicts",
                "summary", inputs=("audit", "montecarlo_summary", "claims"),
                config=("montecarlo.setpoints_deg", "statistics.ci_level"), kind="summary"),
+    FigureSpec("verdict_spread", "How much the verdicts rest on the margins and on the draw", "0 Verdicts",
+               "summary", inputs=("margin_curve", "draw_counts"), config=("draws",), kind="summary"),
     FigureSpec("fig01a_arm", "Fig. 1a — the two-link arm at {setpoint}", "1 Model", "arm",
                config=("plant.l_m", "regulation.setpoint_deg")),
     FigureSpec("fig01b_workspace", "Fig. 1b — desired positions (training / held-out) and the owl",

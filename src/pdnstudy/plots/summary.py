@@ -165,3 +165,49 @@ def build_forest_montecarlo_medians(data: dict, cfg: dict) -> Figure:
     return forest(rows, ci_pct=100 * cfg["statistics"]["ci_level"],
                   title=f"Monte Carlo medians: the paper's against ours\n({n} trials per controller and set-point; "
                         f"pooled: {n_sp} set-points)")
+
+
+#: The verdicts the spread figure draws (the families the headline counts as decided).
+SPREAD_VERDICTS = ("reproduced", "partly", "not reproduced")
+MARGIN_CURVE_COLUMNS = ("factor", "family_verdict", "n_families")
+DRAW_COUNT_COLUMNS = ("family_verdict", "study", "min", "max")
+
+
+def verdict_spread(curve: pd.DataFrame, draws: pd.DataFrame, *, title: str | None = None) -> Figure:
+    """How much the headline rests on the margins and on the draw: left, the result families per verdict
+    with every relevance margin scaled by each factor (``curve``: ``pdnstudy.audit.evaluate.margin_curve``);
+    right, each verdict's count in draw 0 (the study's) with its range over the Monte Carlo draws (``draws``:
+    ``pdnstudy.audit.draws.count_range``)."""
+    _check(curve, MARGIN_CURVE_COLUMNS, "margin curve")
+    _check(draws, DRAW_COUNT_COLUMNS, "draw counts")
+    fig = new_figure(2.6)
+    left, right = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.4, 1.0]})
+    for v in SPREAD_VERDICTS:
+        part = curve[curve["family_verdict"] == v].sort_values("factor")
+        left.plot(part["factor"], part["n_families"], marker="o", color=VERDICT_COLORS[v], label=v)
+    factors = sorted(curve["factor"].unique())
+    left.set_xscale("log")
+    left.set_xticks(factors, [f"×{f:g}" for f in factors])
+    left.minorticks_off()
+    left.axvline(1.0, color="0.6", lw=0.8, ls=":")
+    left.set_xlabel("every relevance margin (data/margins.yaml) scaled")
+    left.set_ylabel("result families")
+    left.set_ylim(bottom=0)
+    left.legend(frameon=False, fontsize="small")
+    d = draws.set_index("family_verdict").loc[list(SPREAD_VERDICTS)]
+    y = range(len(d))
+    right.barh(list(y), d["study"], color=[VERDICT_COLORS[v] for v in d.index], height=0.6)
+    right.errorbar(d["study"], list(y), xerr=[d["study"] - d["min"], d["max"] - d["study"]], fmt="none",
+                   ecolor="k", capsize=4, lw=1)
+    right.set_yticks(list(y), list(d.index))
+    right.invert_yaxis()
+    right.set_xlim(left=0)
+    right.set_xlabel("result families: draw 0 (bar), all draws (range)")
+    fig.suptitle(title or "How much the verdicts rest on the margins and on the Monte Carlo draw")
+    return fig
+
+
+def build_verdict_spread(data: dict, cfg: dict) -> Figure:
+    """The spread figure from the margin curve and the draws' count range (rule audit_draws)."""
+    return verdict_spread(data["margin_curve"], data["draw_counts"],
+                          title=f"How much the verdicts rest on the margins and on the draw ({cfg['draws']} draws)")

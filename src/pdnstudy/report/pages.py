@@ -253,7 +253,7 @@ PAGES = {"README.md": "the headline", "audit.md": "every claim by experiment, an
 SUMMARY_FIGURES = set(SUMMARY_FIGURE_NAMES)  # on the headline, not on figures.md
 HEADLINE_MAX_LINES = 150  # the headline is read in five minutes; the details live on the other pages
 TITLE = "Reproduction report: PD control with RBF-network gains (PDN)"
-DASHBOARD, FOREST = "dashboard_verdicts", "forest_montecarlo_medians"  # summary figures of the registry
+DASHBOARD, FOREST, SPREAD = "dashboard_verdicts", "forest_montecarlo_medians", "verdict_spread"  # summary figures
 
 
 def _nav(page: str) -> list[str]:
@@ -335,6 +335,8 @@ def headline_page(*, audit, sensitivity, run_info, figures, settings, readings=N
               "(consistency) and values the study is configured with (setup).", "",
               *[f"- {counts_line(audit, k)}" for k in KINDS if k != "result"], ""]
     lines += verdict_spread_lines(audit, draw_counts, margin_curve)
+    if SPREAD in figures:
+        lines += [f"![{FIGURE_TITLES[SPREAD]}](figures/{SPREAD}.png)", ""]
     if DASHBOARD in figures:
         lines += [f"![{FIGURE_TITLES[DASHBOARD]}](figures/{DASHBOARD}.png)", ""]
     flips = sensitivity[sensitivity["flips"] > 0]

@@ -249,7 +249,8 @@ def test_registry_figures_have_captions_builders_and_known_config_keys():
 
     cfg = yaml.safe_load((REPO / "config/config.yaml").read_text())
     assert len(FIG.PAPER_FIGURE_NAMES) == 9 and len(set(FIG.FIGURE_NAMES)) == len(FIG.FIGURE_NAMES)
-    assert set(FIG.FIGURE_NAMES) - set(FIG.PAPER_FIGURE_NAMES) == {"dashboard_verdicts", "forest_montecarlo_medians"}
+    assert set(FIG.FIGURE_NAMES) - set(FIG.PAPER_FIGURE_NAMES) == {"dashboard_verdicts", "forest_montecarlo_medians",
+                                                                 "verdict_spread"}
     for name, spec in FIG.FIGURES.items():
         caption = REPO / "workflow/report" / f"{name}.rst"
         assert caption.is_file() and caption.read_text().strip(), f"no caption {caption}"

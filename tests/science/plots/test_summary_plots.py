@@ -180,3 +180,23 @@ def test_forest_title_counts_the_trials_of_one_set_point_not_the_pooled_ones():
     cfg = {"montecarlo": {"setpoints_deg": SETPOINTS}, "statistics": {"ci_level": 0.95}}
     fig = S.build_forest_montecarlo_medians({"claims": _claims(), "montecarlo_summary": summary, "audit": audit}, cfg)
     assert "(200 trials per controller and set-point; pooled: 2 set-points)" in fig._suptitle.get_text()
+
+
+def test_the_spread_figure_draws_the_margin_curve_and_the_draws_range():
+    from pdnstudy.plots.summary import verdict_spread
+
+    curve = pd.DataFrame([(f, v, n) for f, counts in ((0.5, (28, 14, 19)), (1.0, (30, 16, 15)), (2.0, (30, 18, 13)))
+                          for v, n in zip(("reproduced", "partly", "not reproduced"), counts)],
+                         columns=["factor", "family_verdict", "n_families"])
+    draws = pd.DataFrame({"family_verdict": ["reproduced", "partly", "not reproduced", "duplicate"],
+                          "study": [30, 16, 15, 1], "min": [28, 16, 14, 1], "max": [30, 17, 17, 1]})
+    fig = verdict_spread(curve, draws)
+    left, right = fig.axes[:2]
+    lines = {ln.get_label(): list(ln.get_ydata()) for ln in left.get_lines() if not ln.get_label().startswith("_")}
+    assert lines == {"reproduced": [28, 30, 30], "partly": [14, 16, 18],
+                     "not reproduced": [19, 15, 13]}
+    assert [round(b.get_width()) for b in right.patches] == [30, 16, 15]   # the duplicate is not drawn
+    (segments,) = [c for c in right.collections]
+    assert [tuple(seg[:, 0]) for seg in segments.get_segments()] == [(28, 30), (16, 17), (14, 17)]
+    with pytest.raises(ValueError):
+        verdict_spread(curve.drop(columns="n_families"), draws)
