@@ -93,8 +93,14 @@ def with_cause_evidence(audit: pd.DataFrame, *, sensitivity: pd.DataFrame | None
         declared = str(sub["cause"].iloc[0]) if pd.notna(sub["cause"].iloc[0]) else ""
         if verdict not in (V.NOT, V.PARTLY, V.STAND_IN_VERDICT):
             continue
-        if verdict == V.STAND_IN_VERDICT:
-            continue  # the stand-in it rests on is its evidence (set by the audit)
+        if verdict == V.STAND_IN_VERDICT:  # the stand-in it rests on (set by the audit), and what moves it
+            if axis_reach is not None and stand_in:
+                hits = _stand_in(fam, stand_in, axis_reach)
+                m = (out["family"] == fam) & (out["kind"] == "result")
+                out.loc[m, "cause_evidence"] = out.loc[m, "cause_evidence"] + (
+                    f"; measured: {hits}" if hits else "; measured: no stand-in axis of the reading space moves it "
+                                                     "beyond noise")
+            continue
         # the primaries the study does not reproduce: what an interpretation would have to reproduce
         primaries = list(sub.loc[(sub["role"] == "primary") & (sub["verdict"] != V.REPRODUCED), "claim_id"])
         kind = next((c for c in V.CAUSES if declared.startswith(c)), "")

@@ -1,7 +1,7 @@
 """How far a reading's audit is from the paper, what the paper's own numbers refute, and the noise baseline.
 
 * the **noise baseline**: the default reading under further Monte Carlo draws (the seed replicates,
-  ``readings.seed_replicates``): :func:`seed_replicates` (one row per claim and draw) and :func:`seed_spread`
+  the config's ``draws`` − 1): :func:`seed_replicates` (one row per claim and draw) and :func:`seed_spread`
   (each claim's standard deviation over the draws, our Monte Carlo standard error);
 * **refutations** (:func:`refutations`): a check of ``data/readings.yaml`` (a CI width, a ratio of two
   medians) against the paper's, in standard errors that combine the quantity's spread over the seed

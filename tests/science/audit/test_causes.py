@@ -64,3 +64,15 @@ def test_a_variant_reproducing_what_the_default_reproduces_is_no_evidence():
                          "band_2pct": ["reproduced", "not reproduced"], "band_2pct_value": [1.0, 2.0]})
     out = with_cause_evidence(pd.concat([audit, extra], ignore_index=True), sensitivity=sens).set_index("claim_id")
     assert out.loc["a", "cause"] == "unexplained"
+
+
+def test_a_stand_in_family_states_what_the_stand_in_axes_measured():
+    audit = _audit()
+    audit.loc[5, ["family_verdict", "cause", "cause_evidence"]] = ["not checkable: stand-in input", "stand-in input",
+                                                                   "the owl"]
+    reach = pd.DataFrame({"axis": ["owl_geometry"], "value": ["owl40cm"], "families": ["ff;fa"]})
+    out = with_cause_evidence(audit, axis_reach=reach, stand_in={"owl_geometry": "owl"}).set_index("claim_id")
+    assert out.loc["f", "cause_evidence"] == "the owl; measured: owl_geometry=owl40cm (owl) moves it"
+    quiet = with_cause_evidence(audit, axis_reach=reach.assign(families="fa"), stand_in={"owl_geometry": "owl"})
+    assert quiet.set_index("claim_id").loc["f", "cause_evidence"].endswith("no stand-in axis of the reading space "
+                                                                           "moves it beyond noise")
