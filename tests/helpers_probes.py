@@ -137,6 +137,8 @@ def probe_tables(c: Mapping, tables: Mapping[str, pd.DataFrame]) -> list[tuple[d
                         if tie_pair is not None and frozenset((a, b)) == tie_pair:
                             d, w = 0.0, 1e-4
                         rows.append({"median_diff": d, "diff_ci_low": d - w, "diff_ci_high": d + w,
+                                     **({"hl_diff": d, "hl_ci_low": d - w, "hl_ci_high": d + w}
+                                        if "hl_diff" in df.columns else {}),
                                      "median_a": 1.0 + rank[a], "median_b": 1.0 + rank[b],
                                      "direction": int(np.sign(d)), "p_holm": 1e-6 if d else 0.9})
                     out = _set(out, qs, {}, rows)

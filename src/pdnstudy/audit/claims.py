@@ -29,7 +29,8 @@ TABLE_COLUMNS: dict[str, tuple[str, ...]] = {name: tuple(cols.split()) for name,
     "paired": "scenario metric test a b stat df p p_holm n median_diff diff_ci_low diff_ci_high "
               "zero_fraction direction",
     "pairwise": "scenario metric a b median_a median_b pct pct_ci_low pct_ci_high median_diff "
-                "diff_ci_low diff_ci_high test p p_holm direction dunn_p_holm n n_censored_a n_censored_b",
+                "diff_ci_low diff_ci_high hl_diff hl_ci_low hl_ci_high test p p_holm direction dunn_p_holm n "
+                "n_censored_a n_censored_b",
     "disturbance": "controller q2_min_deg recovery_s q1_max_abs_deg ISE_after_deg2s",
     "tracking": "controller L2_deg L2_pct_of_PD energy_J energy_pct_of_Tanh qdot1_max_dps "
                 "qdot2_max_dps tau1_peak_Nm tau2_peak_Nm L2ms_deg2 L2ms_pct_of_PD L2_path_deg L2_path_pct_of_PD "

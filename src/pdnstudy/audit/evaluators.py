@@ -172,6 +172,18 @@ def _pair_margin(column, a, b, h, margins) -> tuple[float, str]:
     return M.margin_of(M.quantity_type(column), ref, margins, h)
 
 
+def _decided_by_hl(sub, r) -> bool:
+    """Whether a pair's order is decided by the Hodges-Lehmann estimate and its signed-rank CI: a grid-valued
+    metric (a time, :func:`margins.quantity_type`) whose table has them, unless the ranking definition
+    decides on the marginal medians. (The median of a grid-valued difference and its bootstrap CI collapse
+    onto one grid step when many plants differ by the same step.)"""
+    if M.quantity_type(str(r.metric)) != "time" or "hl_diff" not in sub.columns:
+        return False
+    if "decided_by" in sub.columns and str(r.decided_by) == "medians":
+        return False
+    return not any(math.isnan(float(x)) for x in (r.hl_diff, r.hl_ci_low, r.hl_ci_high))
+
+
 def _paired_relations(df, mask, lower, h, margins):
     """From the ``pairwise`` rows of one (scenario, metric): per ordered pair (a, b) the relation of
     "a better than b" (:func:`verdicts.pair_relation` on the paired bootstrap CI of the median of the
@@ -181,6 +193,8 @@ def _paired_relations(df, mask, lower, h, margins):
     for r in sub.itertuples():
         meds[r.a] = float(r.median_a)
         d, lo, hi = float(r.median_diff), float(r.diff_ci_low), float(r.diff_ci_high)
+        if _decided_by_hl(sub, r):
+            d, lo, hi = float(r.hl_diff), float(r.hl_ci_low), float(r.hl_ci_high)
         if not lower:
             d, lo, hi = -d, -hi, -lo
         margin, why = _pair_margin(r.metric, float(r.median_a), float(r.median_b), h, margins)
@@ -216,6 +230,9 @@ def _eval_ranking(c, tables, margins):
         why = full[stated[0]][5]
         if "decided_by" in df.columns and (df.loc[mask, "decided_by"] == "medians").all():
             how = f"decided by the difference of the marginal medians against the equivalence margin ({why})"
+        elif all(_decided_by_hl(df[mask], r) for r in df[mask].itertuples()):
+            how = ("decided by the Hodges-Lehmann estimate of the paired differences and its signed-rank CI (a "
+                   f"grid-valued metric) against the equivalence margin ({why})")
         else:
             how = (f"decided by the median of the paired differences and its paired bootstrap CI against the "
                    f"equivalence margin ({why})")

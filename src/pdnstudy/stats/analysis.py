@@ -127,6 +127,7 @@ def _scenario_tables(df, scenario, si, metrics, *, seed, ci_level, n_resamples, 
         dunn_p = {frozenset((r["a"], r["b"])): r["p_holm"] for r in dunn_rows}
         for a, b in PAIRS:
             t = st.paired_test(cols[a], cols[b], strata=strata_p)
+            hl = st.hodges_lehmann(st.paired_differences(cols[a], cols[b]), ci_level)
             rows["paired"].append({**key, "test": t["test"], "a": a, "b": b, "stat": t["stat"], "df": np.nan,
                                    "p": t["p"], "p_holm": np.nan, "n": t["n"], "median_diff": t["median_diff"],
                                    "diff_ci_low": boot[(a, b)]["diff_ci_low"],
@@ -146,6 +147,10 @@ def _scenario_tables(df, scenario, si, metrics, *, seed, ci_level, n_resamples, 
                     "pct_of_a_ci_high": boot[(x, y)]["pct_of_a_ci_high"],
                     "median_diff": sign * t["median_diff"] if t["n"] else np.nan,
                     "diff_ci_low": boot[(x, y)]["diff_ci_low"], "diff_ci_high": boot[(x, y)]["diff_ci_high"],
+                    # Hodges-Lehmann of x - y and its signed-rank CI: what decides a grid-valued metric's order
+                    "hl_diff": sign * hl["hl"],
+                    "hl_ci_low": hl["hl_ci_low"] if sign > 0 else -hl["hl_ci_high"],
+                    "hl_ci_high": hl["hl_ci_high"] if sign > 0 else -hl["hl_ci_low"],
                     "test": t["test"], "p": t["p"], "p_holm": np.nan, "direction": sign * t["direction"],
                     "dunn_p_holm": dunn_p[frozenset((x, y))], "n": t["n"],
                     "n_censored_a": cens[x], "n_censored_b": cens[y]})

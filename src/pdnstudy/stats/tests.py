@@ -24,6 +24,7 @@ __all__ = [
     "cliffs_delta", "friedman_paired", "wilcoxon_holm", "improvement_over_worst",
     "significance_text", "holm", "censor", "paired_differences", "paired_test",
     "TIES_DOMINATE", "stratified_signed_rank", "stratified_kruskal_wallis", "normalised_by_stratum",
+    "hodges_lehmann", "HL_MAX_PAIRS",
 ]
 
 #: A paired comparison uses the sign test instead of Wilcoxon's signed-rank test when at least this
@@ -326,6 +327,40 @@ def paired_differences(a, b) -> np.ndarray:
     """``a - b`` per plant; two censored values (``inf - inf``) are a tie (0); NaN pairs dropped."""
     d = _paired_raw(a, b)
     return d[~np.isnan(d)]
+
+
+#: Above this many paired differences the Walsh averages (n (n + 1) / 2 of them) are not formed: the
+#: Hodges-Lehmann interval is left NaN and the bootstrap CI decides (a 10 000-trial run would need 50 M).
+HL_MAX_PAIRS = 3000
+
+
+def hodges_lehmann(d, level: float = 0.95) -> dict:
+    """The Hodges-Lehmann estimate of paired differences ``d`` (the median of the Walsh averages
+    ``(d_i + d_j) / 2``, ``i <= j``) and its distribution-free confidence interval from the signed-rank
+    statistic: ``[W_(C+1), W_(M-C)]`` of the ``M = n (n + 1) / 2`` sorted Walsh averages, ``C`` the lower
+    ``(1 - level) / 2`` critical value of Wilcoxon's T (normal approximation, ``floor(M / 2 - z sqrt(n (n + 1)
+    (2 n + 1) / 24))``; exact tables agree for n >= 10: n = 10 gives C = 8 at 95 %). Unlike the median of a
+    grid-valued difference, its interval does not collapse onto one grid value when many plants differ by
+    the same step. Censored pairs: ``inf`` differences are kept (they sort last), NaN dropped.
+    Returns ``hl``, ``hl_ci_low``, ``hl_ci_high`` (NaN below 2 pairs or above :data:`HL_MAX_PAIRS`)."""
+    d = np.asarray(d, dtype=float)
+    d = np.sort(d[~np.isnan(d)])
+    n = d.size
+    nan = {"hl": np.nan, "hl_ci_low": np.nan, "hl_ci_high": np.nan}
+    if n < 2 or n > HL_MAX_PAIRS:
+        return nan
+    i, j = np.triu_indices(n)
+    with np.errstate(invalid="ignore"):
+        w = 0.5 * (d[i] + d[j])
+    w = w[~np.isnan(w)]  # inf + (-inf): no ordering
+    m = w.size
+    z = float(_st.norm.ppf(0.5 + level / 2))
+    c = int(np.floor(n * (n + 1) / 4 - z * np.sqrt(n * (n + 1) * (2 * n + 1) / 24)))
+    c = min(max(c, 0), (m - 1) // 2)
+    ranks = sorted({c, m - 1 - c, (m - 1) // 2, m // 2})  # the order statistics needed, not a full sort
+    w = np.partition(w, ranks)
+    return {"hl": float(0.5 * (w[(m - 1) // 2] + w[m // 2])), "hl_ci_low": float(w[c]),
+            "hl_ci_high": float(w[m - 1 - c])}
 
 
 def stratified_signed_rank(d, strata) -> dict:

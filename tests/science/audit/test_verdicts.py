@@ -46,6 +46,9 @@ def synthetic_tables() -> dict[str, pd.DataFrame]:
         df = pd.DataFrame(rows)[list(cols)]
         if "sample_period_s" in df:
             df["sample_period_s"] = 0.0025
+        for col in ("hl_diff", "hl_ci_low", "hl_ci_high"):  # no Hodges-Lehmann interval: the bootstrap CI decides
+            if col in df:
+                df[col] = np.nan
         for col in ("n_censored", "n_censored_a", "n_censored_b"):
             if col in df:
                 df[col] = 0
@@ -296,3 +299,28 @@ def test_ranking_by_medians_decides_on_the_marginal_medians_and_says_so(claims, 
     by_medians = A.audit_claim(c, apply_definitions(t, {"ranking": "medians"}), MARGINS)
     assert by_medians["verdict"] == "reproduced" and by_medians["reproduced_value"].startswith("PD <")
     assert "decided by the difference of the marginal medians" in by_medians["note"]
+
+
+def test_a_grid_valued_order_is_decided_by_the_hodges_lehmann_interval(claims, tables):
+    """mc1_Ts1_ranking (a time): where the pairwise table has the Hodges-Lehmann estimate and its signed-rank
+    CI, they decide (the bootstrap CI of the median of the differences, collapsed on one grid step, does not);
+    a metric that is not a time, or the medians definition, ignores them."""
+    from pdnstudy.audit.definitions import apply_definitions
+
+    c = next(c for c in claims if c["id"] == "mc1_Ts1_ranking")   # best PDN, worst Tanh
+    t = {k: v.copy() for k, v in tables.items()}
+    pw = t["pairwise"]
+    m = (pw["scenario"] == "single") & (pw["metric"] == "Ts1_s")
+    rank = {"PDN": 0, "PD": 1, "Tanh": 2}
+    for i in pw.index[m]:
+        a, b = pw.loc[i, "a"], pw.loc[i, "b"]
+        d = 0.5 * (rank[a] - rank[b])
+        # the median's CI says a tie at zero; the Hodges-Lehmann interval says the order, far beyond the margin
+        pw.loc[i, ["median_a", "median_b", "median_diff", "diff_ci_low", "diff_ci_high"]] = [1.0, 1.0, 0.0, 0.0, 0.0]
+        pw.loc[i, ["hl_diff", "hl_ci_low", "hl_ci_high"]] = [d, d - 0.01, d + 0.01]
+    row = A.audit_claim(c, t, MARGINS)
+    assert row["verdict"] == "reproduced" and "Hodges-Lehmann" in row["note"], row["note"]
+    by_medians = A.audit_claim(c, apply_definitions(t, {"ranking": "medians"}), MARGINS)
+    assert "Hodges-Lehmann" not in by_medians["note"] and by_medians["verdict"] == "partly"
+    t["pairwise"].loc[m, "hl_diff"] = np.nan     # no interval (e.g. above HL_MAX_PAIRS): the bootstrap CI decides
+    assert A.audit_claim(c, t, MARGINS)["verdict"] == "partly"

@@ -333,3 +333,42 @@ def test_stratified_signed_rank_one_stratum_is_scipys_and_weights_strata():
     assert strat["direction"] == 1 and strat["p"] != pytest.approx(st.wilcoxon(dd).pvalue, rel=1e-2)
     assert S.paired_test(dd, np.zeros(dd.size), strata=ss)["test"] == "wilcoxon_stratified"
     assert S.paired_test(dd, np.zeros(dd.size))["test"] == "wilcoxon"
+
+
+def test_hodges_lehmann_against_its_definition_and_scipys_signed_rank_test():
+    """The estimate is the median of the Walsh averages; the interval's ends are where scipy's signed-rank
+    test of d - theta (normal approximation) crosses alpha: just outside rejects, just inside does not."""
+    import itertools
+
+    from scipy.stats import wilcoxon
+
+    from pdnstudy.stats.tests import hodges_lehmann
+
+    rng = np.random.default_rng(3)
+    d = rng.normal(0.2, 1.0, 40)
+    r = hodges_lehmann(d, 0.95)
+    walsh = sorted((x + y) / 2 for x, y in itertools.combinations_with_replacement(d, 2))
+    assert r["hl"] == pytest.approx(np.median(walsh))
+    lo, hi = r["hl_ci_low"], r["hl_ci_high"]
+    p = lambda theta: wilcoxon(d - theta, method="approx", correction=False).pvalue  # noqa: E731
+    eps = 1e-9
+    assert p(lo - eps) < 0.05 <= p(lo + eps) + 0.01 and p(hi + eps) < 0.05 <= p(hi - eps) + 0.01
+    # n = 10: the exact table's critical value 8 at 95 %: the 9th and the 47th of 55 Walsh averages
+    ten = np.arange(1.0, 11.0)
+    w10 = sorted((x + y) / 2 for x, y in itertools.combinations_with_replacement(ten, 2))
+    got = hodges_lehmann(ten)
+    assert (got["hl_ci_low"], got["hl_ci_high"]) == (w10[8], w10[46])
+
+
+def test_hodges_lehmann_covers_and_does_not_collapse_on_a_grid():
+    from pdnstudy.stats.tests import HL_MAX_PAIRS, hodges_lehmann
+
+    rng = np.random.default_rng(4)
+    hits = [(r := hodges_lehmann(rng.normal(0.3, 1.0, 30)))["hl_ci_low"] <= 0.3 <= r["hl_ci_high"] for _ in range(300)]
+    assert 0.92 <= np.mean(hits) <= 0.98
+    # 44 % of the plants differ by exactly one 5 ms step: the median's interval is that step alone
+    d = np.r_[np.full(88, 0.005), rng.choice([-0.0025, 0.0, 0.0025, 0.0075, 0.01], 112)]
+    r = hodges_lehmann(d)
+    assert r["hl_ci_low"] < r["hl_ci_high"]
+    assert np.isnan(hodges_lehmann(np.ones(HL_MAX_PAIRS + 1))["hl"]) and np.isnan(hodges_lehmann([1.0])["hl"])
+    assert hodges_lehmann([1.0, np.inf, 2.0, 3.0, np.nan])["hl"] == pytest.approx(2.75)   # censored sorts last
