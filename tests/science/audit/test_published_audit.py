@@ -64,3 +64,14 @@ def test_every_published_result_claim_flips_on_its_published_cells(published):
         got = [(A.audit_claim(c, t, MARGINS)["verdict"], want) for t, want in probe_tables(c, tables)]
         assert all(g == w for g, w in got), (c["id"], got)
         assert any(g != verdict[c["id"]] for g, _ in got), c["id"]   # the published verdict can flip
+
+
+def test_every_published_cause_carries_its_evidence(published):
+    """A family not (or partly) reproduced names a cause only with its evidence; otherwise it is unexplained."""
+    audit = published[2]
+    res = audit[(audit["kind"] == "result") & audit["family_verdict"].isin(["not reproduced", "partly",
+                                                                             "not checkable: stand-in input"])]
+    for fam, sub in res.groupby("family"):
+        cause, evidence = str(sub["cause"].iloc[0]), str(sub["cause_evidence"].iloc[0])
+        if cause and cause != "nan" and not cause.startswith("unexplained"):
+            assert evidence and evidence != "nan", (fam, cause)
