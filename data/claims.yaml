@@ -489,7 +489,7 @@
   section: '4.2'
   quote: 'stabilizes to $\tau_2 = 1.79$ Nm'
   kind: result
-  family: reg_tau2_final_PD
+  family: reg_tau2_final
   check: value
   unit: Nm
   value: 1.79
@@ -500,7 +500,7 @@
   section: '4.2'
   quote: 'stabilizes to $\tau_2 = 1.79$ Nm'
   kind: result
-  family: reg_tau2_final_PDN
+  family: reg_tau2_final
   check: value
   unit: Nm
   value: 1.79
@@ -511,7 +511,7 @@
   section: '4.2'
   quote: 'stabilizes to $\tau_2 = 1.79$ Nm'
   kind: result
-  family: reg_tau2_final_Tanh
+  family: reg_tau2_final
   check: value
   unit: Nm
   value: 1.79
@@ -1417,7 +1417,7 @@
   section: '4.2'
   quote: '(about -20 to -25 degrees)'
   kind: result
-  family: dist_q2_min_PD
+  family: dist_q2_min
   cause: 'unexplained: all three controllers dip 12-17 deg against the paper''s 20-25 deg under the same 6 Nm, 0.15 s pulse'
   check: value
   unit: deg
@@ -1430,7 +1430,7 @@
   section: '4.2'
   quote: '(about -20 to -25 degrees)'
   kind: result
-  family: dist_q2_min_PDN
+  family: dist_q2_min
   check: value
   unit: deg
   value: -22.5
@@ -1442,7 +1442,7 @@
   section: '4.2'
   quote: '(about -20 to -25 degrees)'
   kind: result
-  family: dist_q2_min_Tanh
+  family: dist_q2_min
   check: value
   unit: deg
   value: -22.5

@@ -29,7 +29,7 @@ rule tables:
         **({"claim_robustness": f"{REPORTS}/tables/claim_robustness.csv",
             "axis_reach": f"{REPORTS}/tables/axis_reach.csv"} if READINGS_ON else {}),
         manifests=[stage_path(stage, key, "manifest") for stage, key in KEY.items()],
-        cfg=snapshot("plant"),
+        cfg=snapshot("plant", "definitions"),
         lib=lib("publish_tables"),
     output:
         **{f"{t}_csv": report(f"{REPORTS}/tables/{t}.csv", category="Tables", labels={"table": t}) for t in TABLES},

@@ -5,6 +5,7 @@ from pathlib import Path
 
 from pdnstudy.audit import audit_markdown, load_claims
 from pdnstudy.audit.causes import with_cause_evidence
+from pdnstudy.audit.definitions import claims_under
 from pdnstudy.audit.draws import with_pooled
 from pdnstudy.experiments.tables import MONTECARLO_SUMMARY_COLUMNS, REGULATION_COLUMNS, TRACKING_COLUMNS, table1
 from pdnstudy.io import markdown_table, read_csv, write_csv, write_text
@@ -27,7 +28,9 @@ def main(sm, log):
         log.info("%s: %d rows", name, len(df))
     for name in sm.params.audit_inputs:  # the audit's inputs, byte for byte (checked above)
         shutil.copyfile(inp[f"audit_input_{name}"], out[f"input_{name}"])
-    audit = with_pooled(read_csv(inp.audit), read_csv(inp.draws), load_claims(inp.claims))
+    # the claims as the audit read them (its definitions): the pooled decision rebuilds values from them
+    claims = claims_under(load_claims(inp.claims), cfg["definitions"])
+    audit = with_pooled(read_csv(inp.audit), read_csv(inp.draws), claims)
     optional = {name: read_csv(inp[name]) for name in ("claim_robustness", "axis_reach") if name in inp.keys()}
     audit = with_cause_evidence(audit, sensitivity=read_csv(inp.sensitivity),
                                 robustness=optional.get("claim_robustness"), axis_reach=optional.get("axis_reach"),

@@ -74,7 +74,7 @@ def _stand_in(family: str, axes: Mapping[str, str], reach: pd.DataFrame | None) 
 
 def _consistency(declared: str, audit: pd.DataFrame) -> str:
     cons = audit[audit["kind"] == "consistency"].set_index("claim_id")["verdict"]
-    named = [i for i in dict.fromkeys(re.findall(r"\b[a-z][a-z0-9_]*\b", declared)) if i in cons.index]
+    named = [i for i in cons.index if re.search(rf"(?<![\w]){re.escape(str(i))}(?![\w])", declared)]
     return "; ".join(f"{i}: {cons[i]}" for i in named if cons[i] == "inconsistent in paper")
 
 
@@ -94,12 +94,15 @@ def with_cause_evidence(audit: pd.DataFrame, *, sensitivity: pd.DataFrame | None
         if verdict not in (V.NOT, V.PARTLY, V.STAND_IN_VERDICT):
             continue
         if verdict == V.STAND_IN_VERDICT:  # the stand-in it rests on (set by the audit), and what moves it
+            m = (out["family"] == fam) & (out["kind"] == "result")
             if axis_reach is not None and stand_in:
                 hits = _stand_in(fam, stand_in, axis_reach)
-                m = (out["family"] == fam) & (out["kind"] == "result")
                 out.loc[m, "cause_evidence"] = out.loc[m, "cause_evidence"] + (
                     f"; measured: {hits}" if hits else "; measured: no stand-in axis of the reading space moves it "
                                                      "beyond noise")
+            else:
+                out.loc[m, "cause_evidence"] = out.loc[m, "cause_evidence"] + \
+                    "; not measured: the reading space did not run"
             continue
         # the primaries the study does not reproduce: what an interpretation would have to reproduce
         primaries = list(sub.loc[(sub["role"] == "primary") & (sub["verdict"] != V.REPRODUCED), "claim_id"])
@@ -116,7 +119,10 @@ def with_cause_evidence(audit: pd.DataFrame, *, sensitivity: pd.DataFrame | None
             cause = declared
         elif declared and kind != "unexplained":
             cause = "unexplained"
-            evidence = f"declared '{kind}', but {_missing(kind)}"
+            unmeasured = (kind == "interpretation" and robustness is None) or \
+                (kind == "stand-in input" and axis_reach is None)
+            evidence = f"declared '{kind}', but {_missing(kind)}" + (
+                " (the reading space did not run: its readings were not measured)" if unmeasured else "")
         else:
             cause = declared if kind == "unexplained" else ("unexplained" if verdict == V.NOT else declared)
         mask = out["family"] == fam

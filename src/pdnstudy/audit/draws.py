@@ -15,8 +15,8 @@ from pdnstudy.audit import verdicts as V
 from pdnstudy.audit.claims import paper_interval
 from pdnstudy.audit.evaluate import family_counts, family_table
 
-__all__ = ["DRAW_COLUMNS", "POOLED_FAMILIES", "draw_table", "stability", "count_range", "pooled_verdicts",
-           "with_pooled"]
+__all__ = ["DRAW_COLUMNS", "POOLED_FAMILIES", "MIN_POOLED_DRAWS", "draw_table", "stability", "count_range",
+           "pooled_verdicts", "with_pooled"]
 
 #: One row per result claim and draw.
 DRAW_COLUMNS = ["claim_id", "draw", "verdict", "family", "family_verdict", "reproduced_value", "rel_diff", "margin"]
@@ -66,18 +66,26 @@ def count_range(draws: pd.DataFrame) -> pd.DataFrame:
 POOLED_FAMILIES = ("mc", "mc_bound")
 
 
-def pooled_verdicts(draws: pd.DataFrame, claims: Sequence[Mapping], z: float = 1.96) -> pd.DataFrame:
+#: Fewer draws than this do not estimate the spread of a draw well enough to decide on it.
+MIN_POOLED_DRAWS = 5
+
+
+def pooled_verdicts(draws: pd.DataFrame, claims: Sequence[Mapping], level: float = 0.95) -> pd.DataFrame:
     """The one rule (:func:`verdicts.value_verdict`) on the pooled evidence of the draws, for every Monte
-    Carlo value claim of one number: our estimate is the mean over the R draws (uncertain by ``z`` standard
-    errors of that mean), the paper's is one paper-sized draw (``z`` standard deviations of our draws, each
-    from as many trials; or its own stated CI), against the claim's margin. Columns ``claim_id``,
-    ``verdict_pooled``, ``note_pooled``; claims it does not decide are left out."""
+    Carlo value claim of one number: our estimate is the mean over the R draws, the paper's one paper-sized
+    draw of the same process (or its own stated CI), so their difference is uncertain by ``t s sqrt(1 + 1/R)``
+    = ``hypot(t s / sqrt(R), t s)`` with ``s`` the standard deviation of our draws (each from as many trials)
+    and ``t`` Student's two-sided ``level`` quantile with R − 1 degrees of freedom; against the claim's
+    margin. Columns ``claim_id``, ``verdict_pooled``, ``note_pooled``; claims it does not decide (and every
+    claim with fewer than :data:`MIN_POOLED_DRAWS` draws) are left out."""
+    from scipy.stats import t as student_t
+
     by_id = {c["id"]: c for c in claims}
     rows = []
     for cid, sub in draws.groupby("claim_id", sort=False):
         c = by_id.get(cid, {})
         rule = c.get("rule") or {}
-        if c.get("check") != "value" or rule.get("family") not in POOLED_FAMILIES or len(sub) < 2:
+        if c.get("check") != "value" or rule.get("family") not in POOLED_FAMILIES or len(sub) < MIN_POOLED_DRAWS:
             continue
         if sub["reproduced_value"].astype(str).str.contains(";").any() or sub["rel_diff"].isna().any():
             continue
@@ -85,12 +93,13 @@ def pooled_verdicts(draws: pd.DataFrame, claims: Sequence[Mapping], z: float = 1
         centre = 0.5 * (paper[0] + paper[1])
         values = centre + sub["rel_diff"].to_numpy(float) * abs(centre)
         sd = float(values.std(ddof=1))
-        u_paper = 0.5 * (rule["paper_ci"][1] - rule["paper_ci"][0]) if "paper_ci" in rule else z * sd
+        t = float(student_t.ppf(0.5 + level / 2, len(values) - 1))
+        u_paper = 0.5 * (rule["paper_ci"][1] - rule["paper_ci"][0]) if "paper_ci" in rule else t * sd
         margin = float(sub["margin"].iloc[0])
-        verdict, note = V.value_verdict(paper, float(values.mean()), margin, u_ours=z * sd / len(values) ** 0.5,
+        verdict, note = V.value_verdict(paper, float(values.mean()), margin, u_ours=t * sd / len(values) ** 0.5,
                                         u_paper=u_paper)
         rows.append({"claim_id": cid, "verdict_pooled": verdict,
-                     "note_pooled": f"pooled over {len(values)} draws (mean; draw sd {sd:.4g}): {note}"})
+                     "note_pooled": f"pooled over {len(values)} draws (mean; draw sd {sd:.4g}, t {t:.3g}): {note}"})
     return pd.DataFrame(rows, columns=["claim_id", "verdict_pooled", "note_pooled"])
 
 

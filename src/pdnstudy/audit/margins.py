@@ -76,14 +76,17 @@ def scaled(margins: Mapping, factor: float) -> dict:
 
 def margin_of(qtype: str, scale: float, margins: Mapping, sample_period_s: float = 0.0) -> tuple[float, str]:
     """(margin, source) of a quantity of type ``qtype`` whose scale is ``scale``: ``size × |scale|``. A
-    time's margin is moved to the middle of its cell of the sample grid (``(⌊m / h⌋ + ½) h``), so that a
-    difference of settling times, a multiple of the sample period ``h``, never lies on it."""
+    time's margin is moved to the middle of its cell of the half-sample grid (``(⌊2m / h⌋ + ½) h / 2``):
+    what is held against it, a difference of settling times, a median of an even number of them, an end of
+    its bootstrap CI or a Walsh average of differences (Hodges-Lehmann), is a multiple of ``h / 2``, so no
+    decision boundary lies on a value the data take."""
     e = margins["margins"][qtype]
     m = e["size"] * abs(scale) if math.isfinite(scale) else 0.0
     source = f"{qtype} {e['size']:.3g} × |{_fmt(scale)}|"
     if qtype == "time" and sample_period_s > 0:
-        m = (math.floor(m / sample_period_s) + 0.5) * sample_period_s
-        source += f", to the middle of its {sample_period_s:g} s grid cell"
+        half = 0.5 * sample_period_s
+        m = (math.floor(m / half) + 0.5) * half
+        source += f", to the middle of its {half:g} s half-sample cell"
     return m, source
 
 

@@ -318,7 +318,7 @@ def verdict_spread_lines(audit: pd.DataFrame, draw_counts: pd.DataFrame | None,
         head = " / ".join(f"×{f:g}" for f in factors)
         parts = "; ".join(f"{v} " + " / ".join(str(int(m.loc[v, f])) for f in factors) for v in shown if v in m.index)
         lines += [f"With every relevance margin (`data/margins.yaml`) scaled {head}: {parts} result families "
-                  "(`tables/margin_curve.csv`).", ""]
+                  "(draw 0, before the pooled decisions; `tables/margin_curve.csv`).", ""]
     return lines
 
 

@@ -341,8 +341,9 @@ def hodges_lehmann(d, level: float = 0.95) -> dict:
     ``(1 - level) / 2`` critical value of Wilcoxon's T (normal approximation, ``floor(M / 2 - z sqrt(n (n + 1)
     (2 n + 1) / 24))``; exact tables agree for n >= 10: n = 10 gives C = 8 at 95 %). Unlike the median of a
     grid-valued difference, its interval does not collapse onto one grid value when many plants differ by
-    the same step. Censored pairs: ``inf`` differences are kept (they sort last), NaN dropped.
-    Returns ``hl``, ``hl_ci_low``, ``hl_ci_high`` (NaN below 2 pairs or above :data:`HL_MAX_PAIRS`)."""
+    the same step. Censored pairs: ``inf`` differences are kept (they sort last), NaN dropped; the Walsh
+    average of ``+inf`` and ``-inf`` is a tie (0). Returns ``hl``, ``hl_ci_low``, ``hl_ci_high`` (NaN below
+    2 pairs or above :data:`HL_MAX_PAIRS`)."""
     d = np.asarray(d, dtype=float)
     d = np.sort(d[~np.isnan(d)])
     n = d.size
@@ -352,7 +353,8 @@ def hodges_lehmann(d, level: float = 0.95) -> dict:
     i, j = np.triu_indices(n)
     with np.errstate(invalid="ignore"):
         w = 0.5 * (d[i] + d[j])
-    w = w[~np.isnan(w)]  # inf + (-inf): no ordering
+    # a plant where only a is censored (+inf) with one where only b is (-inf): a tie, as inf - inf is one
+    w[np.isnan(w)] = 0.0
     m = w.size
     z = float(_st.norm.ppf(0.5 + level / 2))
     c = int(np.floor(n * (n + 1) / 4 - z * np.sqrt(n * (n + 1) * (2 * n + 1) / 24)))

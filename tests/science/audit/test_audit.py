@@ -66,16 +66,16 @@ MC_Q = {"table": "montecarlo_summary", "where": {"scenario": "single", "metric":
         "column": "median", "ci": ["ci_low", "ci_high"]}
 
 
-@pytest.mark.parametrize("paper, verdict, cells", [(0.773, "reproduced", 15.5), (0.7342, "partly", 14.5),
-                                                   (0.650, "not reproduced", 13.5)])
+@pytest.mark.parametrize("paper, verdict, cells", [(0.773, "reproduced", 30.5), (0.7342, "partly", 29.5),
+                                                   (0.650, "not reproduced", 26.5)])
 def test_value_mc_against_ci(tables, paper, verdict, cells):
     # ours 0.773 with the CI [0.770, 0.776]: u = hypot(0.003, 0.003) + half a printed unit. 0.7342: margin
-    # 5 % of it, 36.7 ms, moved to its grid cell's middle (14.5 samples, 36.25 ms); |d| = 38.8 ms lies
-    # within u = 4.29 ms of it. 0.65: |d| = 123 ms, beyond 33.75 + 9.2 ms
+    # 5 % of it, 36.7 ms, moved to the middle of its half-sample cell (29.5 half samples, 36.875 ms); |d| =
+    # 38.8 ms lies within u = 4.29 ms of it. 0.65: |d| = 123 ms, beyond 33.125 + 9.2 ms
     row = one(claim("value", paper, MC_Q, {"family": "mc"}), tables)
     assert row.verdict == verdict, row.note
     assert row.reproduced_value == "0.773"
-    assert row.margin == pytest.approx(cells * 0.0025)
+    assert row.margin == pytest.approx(cells * 0.00125)
     assert row.rel_diff == pytest.approx((0.773 - paper) / paper)
     assert row.margin_source.startswith("time 0.05")
 
@@ -420,16 +420,16 @@ def test_censored_ci_bound(tables):
 
 def test_the_bootstrap_error_widens_the_uncertainty(tables):
     """mc1_Ts2_Tanh_median's CI [1.117, 1.164] from 2000 resamples: its endpoints' Monte Carlo error (at
-    least one sample period on the grid) joins our uncertainty. The paper's 1.123 is then undecided
-    (|d| 22 ms + u 35.6 ms > margin 56.25 ms); without the resample count (no error known) it is
-    reproduced (22 + 33.7 ms)."""
+    least one sample period on the grid) joins our uncertainty. The paper's 1.124 is then undecided
+    (|d| 21 ms + u 35.6 ms > margin 55.625 ms); without the resample count (no error known) it is
+    reproduced (21 + 33.7 ms)."""
     mc = pd.DataFrame({"scenario": ["single"], "metric": ["Ts2_s"], "controller": ["Tanh"], "median": [1.145],
                        "ci_low": [1.117], "ci_high": [1.164], "n": [200], "n_censored": [0],
                        "n_resamples": [2000]})
     t = {**tables, "montecarlo_summary": mc}
     q = {"table": "montecarlo_summary", "where": {"scenario": "single", "metric": "Ts2_s", "controller": "Tanh"},
          "column": "median", "ci": ["ci_low", "ci_high"]}
-    c = claim("value", 1.123, q, {"family": "mc"})
+    c = claim("value", 1.124, q, {"family": "mc"})
     row = one(c, t)
     assert row.verdict == "partly" and "bootstrap error 0.0025" in row.note, row.note
     t["montecarlo_summary"] = mc.drop(columns=["n_resamples"])

@@ -50,9 +50,9 @@ def _mc(cid, paper, fam="mc", **rule):
 
 def test_a_verdict_that_moves_between_draws_is_decided_on_the_pooled_evidence():
     """Draws of one Monte Carlo median around 1.03 x the paper's 1.00 (margin 0.05): single draws fall either
-    side of the boundary; their mean (1.03, sd 0.01) with the paper-sized draw's spread (1.96 sd) is
-    reproduced (0.03 + hypot(0.0054, 0.0171) + 0.0005 <= 0.05)."""
-    rel = [0.03, 0.045, 0.015, 0.03, 0.02, 0.04, 0.03, 0.03, 0.025, 0.035]
+    side of the boundary; their mean (1.03, sd 0.0055) against a paper-sized draw (t_9 sd sqrt(1 + 1/10)) is
+    reproduced (0.03 + 0.0131 + 0.0005 <= 0.05)."""
+    rel = [0.03, 0.04, 0.02, 0.03, 0.025, 0.035, 0.03, 0.03, 0.028, 0.032]
     verdicts = ["partly" if r > 0.035 else "reproduced" for r in rel]
     audits = []
     for v, r in zip(verdicts, rel):
@@ -67,7 +67,10 @@ def test_a_verdict_that_moves_between_draws_is_decided_on_the_pooled_evidence():
     assert out.loc["a", "verdict"] == "reproduced" and out.loc["a", "verdict_draw0"] == "partly"
     assert "decided on the pooled over 10 draws" in out.loc["a", "note"]
     assert out.loc["a", "family_verdict"] == "reproduced"            # its family follows
-    assert out.loc["a", "stability"] == pytest.approx(0.7)           # of the verdict stated
+    assert out.loc["a", "stability"] == pytest.approx(0.8)           # of the verdict stated
+    # fewer than MIN_POOLED_DRAWS draws: no pooled decision, the study's draw's verdict stays
+    assert with_pooled(audits[0], draw_table(audits[:3]), claims).set_index("claim_id").loc["a", "verdict"] \
+        == "partly"
     assert out.loc["b", "verdict"] == "reproduced"                   # stable: the study's draw's verdict
     # far from the paper in every draw: a pooled draw cannot rescue it
     far = [a.assign(rel_diff=[0.3, 0.0, 0.0, 0.0]) for a in audits]

@@ -27,9 +27,13 @@ def families():
 
 
 def test_a_family_lumps_one_quantity_of_one_controller():
+    """...or one number the paper prints once for several controllers ("stabilizes to tau_2 = 1.79 Nm",
+    "about -20 to -25 degrees"): one number, one family."""
     for fam, members in families().items():
-        subjects = {_subject(c) for c in members if c["check"] == "value" and c.get("role", "primary") == "primary"}
-        assert len(subjects) <= 1, (fam, subjects)
+        prim = [c for c in members if c["check"] == "value" and c.get("role", "primary") == "primary"]
+        subjects = {_subject(c) for c in prim}
+        one_number = len({(str(c["value"]), c["quote"]) for c in prim}) == 1
+        assert len(subjects) <= 1 or one_number, (fam, subjects)
 
 
 @pytest.mark.parametrize("ids", [
@@ -42,6 +46,7 @@ def test_what_the_paper_states_once_is_one_family(ids):
     assert len({BY_ID[i].get("family", i) for i in ids}) == 1, ids
 
 
-def test_the_check_sees_a_family_of_two_controllers():
-    members = [BY_ID["reg_tau2_peak_PD"], {**BY_ID["reg_tau2_peak_PDN"], "family": "reg_tau2_peak_PD"}]
-    assert len({_subject(c) for c in members}) == 2
+def test_one_number_printed_for_several_controllers_is_one_family_and_two_numbers_are_two():
+    assert len({BY_ID[f"reg_tau2_final_{k}"]["family"] for k in ("PD", "PDN", "Tanh")}) == 1
+    assert len({BY_ID[f"dist_q2_min_{k}"]["family"] for k in ("PD", "PDN", "Tanh")}) == 1
+    assert BY_ID["reg_tau2_peak_PD"]["family"] != BY_ID["reg_tau2_peak_PDN"]["family"]   # 12.69 and 11.51 Nm

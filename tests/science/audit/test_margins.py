@@ -41,15 +41,18 @@ def test_a_bad_margins_file_is_refused_naming_the_entry(edit, message):
     assert str(err.value).startswith("data/margins.yaml: ")
 
 
-def test_a_time_margin_is_never_on_the_sample_grid():
-    """Whatever the scale, a time's margin lies in the middle of a grid cell: a difference of two settling
-    times (a multiple of h) is never equal to it."""
+def test_a_time_margin_is_never_on_a_value_the_data_take():
+    """Whatever the scale, a time's margin lies in the middle of a half-sample cell: what is held against it
+    (a difference of settling times, a median of an even number of them, a Walsh average of differences: a
+    multiple of h / 2) is never within a quarter step of it."""
     h = 0.0025
     for scale in np.linspace(0.0, 3.0, 1201):
         m, source = M.margin_of("time", scale, MARGINS, h)
-        k = m / h - 0.5
-        assert abs(k - round(k)) < 1e-9 and m > 0 and "grid cell" in source
-        assert abs(m - 0.05 * scale) <= 0.5 * h + 1e-12   # the nearest mid-cell to 5 %
+        k = m / (h / 2) - 0.5
+        assert abs(k - round(k)) < 1e-9 and m > 0 and "half-sample cell" in source
+        assert abs(m - 0.05 * scale) <= 0.25 * h + 1e-12   # the nearest mid-cell to 5 %
+        walsh = np.arange(0, 4000) * (h / 2)
+        assert np.min(np.abs(walsh - m)) >= 0.25 * h - 1e-12
     assert M.margin_of("amplitude", -110.0, MARGINS)[0] == pytest.approx(5.5)
     assert M.scaled(MARGINS, 2.0)["margins"]["amplitude"]["size"] == pytest.approx(0.1)
     assert MARGINS["margins"]["amplitude"]["size"] == pytest.approx(0.05)   # scaled copies, not edits

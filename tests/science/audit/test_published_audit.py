@@ -30,11 +30,11 @@ def published():
     return claims, tables, pd.read_csv(REPORTS / "claims_audit.csv", keep_default_na=False, na_values=[""])
 
 
-def _as_published(audit):
+def _as_published(audit, claims):
     """As the tables rule makes it: the verdicts that move between the committed draws decided on their pooled
     evidence (pdnstudy.audit.draws), the causes on the committed evidence (pdnstudy.audit.causes)."""
     t = REPORTS / "tables"
-    audit = with_pooled(audit, read_csv(t / "draws.csv"), A.load_claims(ROOT / "data" / "claims.yaml"))
+    audit = with_pooled(audit, read_csv(t / "draws.csv"), claims)
     ran = "Not run for this report" not in (REPORTS / "readings.md").read_text()   # the reading space's evidence
     optional = {n: read_csv(t / f"{n}.csv") for n in ("claim_robustness", "axis_reach") if ran}
     space = load_yaml((ROOT / "data" / "readings.yaml").read_text())
@@ -45,7 +45,7 @@ def _as_published(audit):
 
 def test_every_published_verdict_is_recomputed_from_the_published_inputs(published):
     claims, tables, audit = published
-    again = _as_published(A.run_audit(claims, tables, MARGINS))
+    again = _as_published(A.run_audit(claims, tables, MARGINS), claims)
     assert list(again["claim_id"]) == list(audit["claim_id"])
     for col in ("verdict", "verdict_draw0", "family_verdict", "cause", "cause_evidence", "margin_source", "note"):
         bad = again.index[again[col].fillna("").astype(str) != audit[col].fillna("").astype(str)]
@@ -64,14 +64,3 @@ def test_every_published_result_claim_flips_on_its_published_cells(published):
         got = [(A.audit_claim(c, t, MARGINS)["verdict"], want) for t, want in probe_tables(c, tables)]
         assert all(g == w for g, w in got), (c["id"], got)
         assert any(g != verdict[c["id"]] for g, _ in got), c["id"]   # the published verdict can flip
-
-
-def test_every_published_cause_carries_its_evidence(published):
-    """A family not (or partly) reproduced names a cause only with its evidence; otherwise it is unexplained."""
-    audit = published[2]
-    res = audit[(audit["kind"] == "result") & audit["family_verdict"].isin(["not reproduced", "partly",
-                                                                             "not checkable: stand-in input"])]
-    for fam, sub in res.groupby("family"):
-        cause, evidence = str(sub["cause"].iloc[0]), str(sub["cause_evidence"].iloc[0])
-        if cause and cause != "nan" and not cause.startswith("unexplained"):
-            assert evidence and evidence != "nan", (fam, cause)

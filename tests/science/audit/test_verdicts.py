@@ -184,7 +184,7 @@ def test_same_quantity_type_same_margin():
 
     h = 0.0025
     assert _pair_margin("Ts2_s", 1.0, 1.2, h, MARGINS)[0] == _pair_margin("recovery_s", 0.9, 1.3, h, MARGINS)[0]
-    assert _pair_margin("Ts2_s", 1.0, 1.2, h, MARGINS)[0] == pytest.approx(22.5 * h)   # 55 ms -> 56.25 ms
+    assert _pair_margin("Ts2_s", 1.0, 1.2, h, MARGINS)[0] == pytest.approx(44.5 * h / 2)   # 55 -> 55.625 ms
     assert _pair_margin("ISE_deg2s", 100.0, 100.0, 0.0, MARGINS)[0] == pytest.approx(5.0)
     assert _pair_margin("L2_deg", 100.0, 100.0, 0.0, MARGINS)[0] == pytest.approx(5.0)
     assert _pair_margin("e2_final_deg", 0.1, 5.0, 0.0, MARGINS)[0] == pytest.approx(0.1275)
@@ -229,8 +229,8 @@ def test_paired_ranking_decided_by_the_paired_differences_and_the_margin(claims,
     fill()
     row = A.audit_claim(c, t, MARGINS)   # PD-Tanh's CI [-0.08, 0.02] straddles 0 and the margin: undecided
     assert row["verdict"] == "partly" and row["reproduced_value"] == "PDN < PD <? Tanh", row["note"]
-    # the margin: 5 % of the mean of 0.845 and 1.86 (67.6 ms), in the middle of its grid cell (27.5 samples)
-    assert "PD-Tanh -0.03 [-0.08, 0.02], margin 0.06875: undecided" in row["note"]
+    # the margin: 5 % of the mean of 0.845 and 1.86 (67.6 ms), in the middle of its half-sample cell (54.5)
+    assert "PD-Tanh -0.03 [-0.08, 0.02], margin 0.06813: undecided" in row["note"], row["note"]
     ci[("PD", "Tanh")] = (-0.04, 0.04)   # inside +-margin: equivalent, a tie
     fill()
     row = A.audit_claim(c, t, MARGINS)

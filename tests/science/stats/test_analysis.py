@@ -207,6 +207,27 @@ def test_pairwise_tests_match_scipy(trials, tables):
             assert row["diff_ci_low"] <= row["median_diff"] <= row["diff_ci_high"]
 
 
+def test_pairwise_hodges_lehmann_is_the_paired_differences_and_flips_with_the_pair(trials, tables):
+    """hl_* of (a, b) is the Hodges-Lehmann interval of a - b over the paired plants (both censored: a tie);
+    the (b, a) row is its mirror image."""
+    from pdnstudy.stats.tests import hodges_lehmann
+
+    pw = tables["pairwise"].set_index(["scenario", "metric", "a", "b"])
+    for metric in ("Ts1_s", "ISE_deg2s"):
+        m = paired_oracle(subset(trials, "pooled"), metric)
+        col = dict(zip(CONTROLLERS, m.T))
+        for a, b in PAIRS:
+            with np.errstate(invalid="ignore"):
+                d = np.where(np.isinf(col[a]) & np.isinf(col[b]), 0.0, col[a] - col[b])
+            want = hodges_lehmann(d, KW["ci_level"])
+            ab, ba = pw.loc[("pooled", metric, a, b)], pw.loc[("pooled", metric, b, a)]
+            assert (ab["hl_diff"], ab["hl_ci_low"], ab["hl_ci_high"]) == pytest.approx(
+                (want["hl"], want["hl_ci_low"], want["hl_ci_high"]))
+            assert (ba["hl_diff"], ba["hl_ci_low"], ba["hl_ci_high"]) == pytest.approx(
+                (-ab["hl_diff"], -ab["hl_ci_high"], -ab["hl_ci_low"]))
+            assert ab["hl_ci_low"] <= ab["hl_diff"] <= ab["hl_ci_high"]
+
+
 def test_pairwise_pct_and_direction(trials, tables):
     pw = tables["pairwise"].set_index(["scenario", "metric", "a", "b"])
     summ = tables["summary"].set_index(["scenario", "metric", "controller"])
