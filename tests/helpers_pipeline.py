@@ -34,7 +34,9 @@ TEST_CONFIG = ".test/config/config.yaml"
 EXAMPLE_STAGE_FILES = ("src/pdnstudy_workflow/stages/trial_counts.py", "workflow/rules/trial_counts.smk")
 TEST_REPORTS = ".test/reports"  # the .test config's reports_dir (git-ignored; never the committed reports/)
 AUDIT_COLUMNS = ["claim_id", "section", "quantity", "paper_value", "reproduced_value", "unit", "verdict", "note",
-                 "kind", "family", "quote", "cause", "family_verdict", "role"]
+                 "kind", "family", "quote", "cause", "family_verdict", "role",
+                 "rel_diff", "margin", "margin_source", "cause_evidence",               # audit v4: the evidence
+                 "verdict_draw0", "n_draws", "stability", "family_stability"]           # over the draws
 VERDICTS = {"reproduced", "partly", "not reproduced", "consistent", "inconsistent in paper", "as configured",
             "differs", "not checkable"}
 CLUSTER_PROFILE = "workflow/profiles/cluster-generic-local"

@@ -392,7 +392,7 @@ def test_a_changed_figure_reruns_alone(completed_run, tmp_path):
     override = hp.write_yaml(tmp_path / "trials.yaml", {"montecarlo": {"trials": 8}})
     plan = hp.dry_run(completed, "--configfile", hp.TEST_CONFIG, str(override))
     assert _figure_jobs(plan) == sorted(["fig05_montecarlo_bands", "fig06_boxplots",
-                                         "dashboard_verdicts", "forest_montecarlo_medians"])
+                                         "dashboard_verdicts", "forest_montecarlo_medians", "verdict_spread"])
     # an edit of one figure family's module redraws that figure and nothing upstream
     run = hp.copy_run(completed, tmp_path / "run")
     with open(run / "src/pdnstudy/plots/tracking.py", "a") as fh:
@@ -405,7 +405,7 @@ def test_a_changed_figure_reruns_alone(completed_run, tmp_path):
     with open(summary / "src/pdnstudy/plots/summary.py", "a") as fh:
         fh.write("\n# edited by tests/science/plots/test_plots.py\n")
     assert _figure_jobs(hp.dry_run(summary, "--configfile", hp.TEST_CONFIG)) == [
-        "dashboard_verdicts", "forest_montecarlo_medians"]
+        "dashboard_verdicts", "forest_montecarlo_medians", "verdict_spread"]
 
 
 def test_the_package_imports_no_figure_family():
