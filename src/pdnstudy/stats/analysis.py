@@ -127,7 +127,11 @@ def _scenario_tables(df, scenario, si, metrics, *, seed, ci_level, n_resamples, 
         dunn_p = {frozenset((r["a"], r["b"])): r["p_holm"] for r in dunn_rows}
         for a, b in PAIRS:
             t = st.paired_test(cols[a], cols[b], strata=strata_p)
-            hl = st.hodges_lehmann(st.paired_differences(cols[a], cols[b]), ci_level)
+            # one set-point only: pooled over set-points, the Walsh averages mix set-points whose differences
+            # differ by orders of magnitude, and their median estimates no set-point's difference (the
+            # stratified bootstrap of the median decides there)
+            hl = st.hodges_lehmann(st.paired_differences(cols[a], cols[b]), ci_level) \
+                if np.unique(strata_p).size == 1 else {"hl": np.nan, "hl_ci_low": np.nan, "hl_ci_high": np.nan}
             rows["paired"].append({**key, "test": t["test"], "a": a, "b": b, "stat": t["stat"], "df": np.nan,
                                    "p": t["p"], "p_holm": np.nan, "n": t["n"], "median_diff": t["median_diff"],
                                    "diff_ci_low": boot[(a, b)]["diff_ci_low"],

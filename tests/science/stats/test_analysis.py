@@ -213,14 +213,16 @@ def test_pairwise_hodges_lehmann_is_the_paired_differences_and_flips_with_the_pa
     from pdnstudy.stats.tests import hodges_lehmann
 
     pw = tables["pairwise"].set_index(["scenario", "metric", "a", "b"])
+    # pooled over set-points there is none (the stratified bootstrap decides)
+    assert tables["pairwise"].loc[tables["pairwise"]["scenario"] == "pooled", "hl_diff"].isna().all()
     for metric in ("Ts1_s", "ISE_deg2s"):
-        m = paired_oracle(subset(trials, "pooled"), metric)
+        m = paired_oracle(subset(trials, "sp1"), metric)
         col = dict(zip(CONTROLLERS, m.T))
         for a, b in PAIRS:
             with np.errstate(invalid="ignore"):
                 d = np.where(np.isinf(col[a]) & np.isinf(col[b]), 0.0, col[a] - col[b])
             want = hodges_lehmann(d, KW["ci_level"])
-            ab, ba = pw.loc[("pooled", metric, a, b)], pw.loc[("pooled", metric, b, a)]
+            ab, ba = pw.loc[("sp1", metric, a, b)], pw.loc[("sp1", metric, b, a)]
             assert (ab["hl_diff"], ab["hl_ci_low"], ab["hl_ci_high"]) == pytest.approx(
                 (want["hl"], want["hl_ci_low"], want["hl_ci_high"]))
             assert (ba["hl_diff"], ba["hl_ci_low"], ba["hl_ci_high"]) == pytest.approx(
