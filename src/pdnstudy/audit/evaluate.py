@@ -13,6 +13,7 @@ from pdnstudy.audit import verdicts as V
 from pdnstudy.audit.claims import COLUMNS, KIND_VERDICTS, VERDICTS, NotCheckable, validate_claim
 from pdnstudy.audit.evaluators import EVALUATORS, SETUP_VERDICTS
 from pdnstudy.audit.lookup import matching_rows, paper_value_text, quantity_text
+from pdnstudy.audit.margins import scaled
 
 
 # ----------------------------------------------------------------- audit
@@ -132,11 +133,10 @@ def verdict_counts(df: pd.DataFrame, kind: str | None = None) -> dict[str, int]:
 
 
 def margin_curve(claims: Sequence[Mapping], tables: Mapping[str, pd.DataFrame], margins: Mapping) -> pd.DataFrame:
-    """The counts of the headline under every margin scaled by each of ``margins["curve_factors"]``: one row
-    per (``factor``, ``family_verdict``) with ``n_families`` and ``n_claims`` (result claims with that
-    verdict), so a reader sees how much the headline rests on the margins' sizes."""
-    from pdnstudy.audit.margins import scaled
-
+    """The family counts of one draw's audit (draw 0's, before the pooled decisions of
+    ``pdnstudy.audit.draws``) under every margin scaled by each of ``margins["curve_factors"]``: one row per
+    (``factor``, ``family_verdict``) with ``n_families`` and ``n_claims`` (result claims with that verdict),
+    so a reader sees how much the headline rests on the margins' sizes."""
     rows = []
     for f in margins["curve_factors"]:
         df = run_audit(claims, tables, scaled(margins, f))
