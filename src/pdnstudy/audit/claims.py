@@ -54,7 +54,7 @@ CONTRACT_COLUMNS = ["claim_id", "section", "quantity", "paper_value", "reproduce
 FAMILY_COLUMNS = ["family", "quote", "cause", "family_verdict", "role"]
 #: Then the evidence of the verdict: our value's relative difference from the paper's, the relevance margin
 #: that decided it and where it comes from (data/margins.yaml), and what a family's cause rests on.
-EVIDENCE_COLUMNS = ["rel_diff", "margin", "margin_source", "cause_evidence"]
+EVIDENCE_COLUMNS = ["rel_diff", "margin", "margin_source", "cause_evidence", "u_ours", "u_paper"]
 COLUMNS = CONTRACT_COLUMNS + ["kind"] + FAMILY_COLUMNS + EVIDENCE_COLUMNS
 KINDS = ("result", "consistency", "setup")
 KIND_VERDICTS = {"result": ("reproduced", "partly", "not reproduced"),

@@ -65,7 +65,8 @@ def audit_claim(c: Mapping, tables: Mapping[str, pd.DataFrame], margins: Mapping
                               str(c["unit"]), verdict, note, c["kind"], c.get("family", c["id"]),
                               " ".join(str(c["quote"]).split()), "", "", role,
                               extra.get("rel_diff", math.nan), extra.get("margin", math.nan),
-                              extra.get("margin_source", ""), ""]))
+                              extra.get("margin_source", ""), "", extra.get("u_ours", math.nan),
+                              extra.get("u_paper", math.nan)]))
 
 
 def family_table(df: pd.DataFrame, claims: Sequence[Mapping] | None = None) -> pd.DataFrame:

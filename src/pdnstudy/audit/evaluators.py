@@ -24,8 +24,11 @@ def _margin(column: str, scale: float, tables, margins) -> tuple[float, str]:
     return M.margin_of(qtype, scale, margins, sample_period_of(tables) if qtype == "time" else 0.0)
 
 
-def _extra(paper, ours, margin, source) -> dict:
-    return {"rel_diff": V.rel_diff(paper, ours), "margin": margin, "margin_source": source}
+def _extra(paper, ours, margin, source, u_ours=0.0, u_paper=0.0) -> dict:
+    """The evidence columns of a value claim: its relative difference, margin and the 95 % half-widths of
+    ours and the paper's (0 for a deterministic number; the likelihood of docs/reading_space.md reads them)."""
+    return {"rel_diff": V.rel_diff(paper, ours), "margin": margin, "margin_source": source, "u_ours": u_ours,
+            "u_paper": u_paper}
 
 
 def _eval_value(c, tables, margins):
@@ -85,7 +88,8 @@ def _eval_value(c, tables, margins):
                 sub.loc[i, "n_censored_a"] + sub.loc[i, "n_censored_b"] > 0:
             note += (f"; censored at the horizon: {sub.loc[i, 'a']} {int(sub.loc[i, 'n_censored_a'])}, "
                      f"{sub.loc[i, 'b']} {int(sub.loc[i, 'n_censored_b'])} of {int(sub.loc[i, 'n'])} plants")
-        results.append((ours, verdict, note, _extra(paper, ours, margin, source)))
+        u = (w + err, u_paper) if not math.isinf(ours) else (math.nan, math.nan)
+        results.append((ours, verdict, note, _extra(paper, ours, margin, source, *u)))
     if isinstance(c["value"], Mapping):
         ins = ", ".join(f"{k}={x}" for k, x in c["value"]["inputs"].items())
         implied = f"paper value implied by {c['value']['expr']} with {ins}; "

@@ -473,8 +473,8 @@ def test_family_columns_stand_in_and_cause(tables):
     e = {**claim("value", 30.0, q, {}), "id": "e", "family": "h"}
     s = {**claim("value", 30.0, q, {}), "id": "s", "stand_in": "owl"}
     df = A.run_audit([a, b, d, e, s], tables, MARGINS).set_index("claim_id")
-    assert list(df.columns[-9:]) == ["family", "quote", "cause", "family_verdict", "role", "rel_diff", "margin",
-                                     "margin_source", "cause_evidence"]
+    assert list(df.columns[-11:]) == ["family", "quote", "cause", "family_verdict", "role", "rel_diff", "margin",
+                                      "margin_source", "cause_evidence", "u_ours", "u_paper"]
     assert "owl points" in df.loc["s", "cause_evidence"] and df.loc["a", "cause_evidence"] == ""
     assert df.loc["a", "family_verdict"] == df.loc["b", "family_verdict"] == "partly"   # mixed primaries
     assert df.loc["a", "cause"] == "model difference: why"
