@@ -4,13 +4,13 @@ Run on demand (not collected by pytest), from the repository root:
 
     PYTHONPATH=src python benchmarks/bench_readings.py                    # the paper config (long)
     PYTHONPATH=src python benchmarks/bench_readings.py --configfile .test/config/config.yaml
-    PYTHONPATH=src python benchmarks/bench_readings.py --cores 2 --set readings.n_sample=16
+    PYTHONPATH=src python benchmarks/bench_readings.py --cores 2 --set readings.axes='[mc_sd,ci_method]'
 
 In one invocation, two temporary copies of the project (no results, logs or Snakemake state) run
 ``snakemake --cores N`` from nothing: one with ``readings.run: false`` (the default reading alone,
 ``default_wall_s``) and one with the reading space (``wall_s``). The number of readings is the
-design (its first stage and its sample, ``results/readings/<key>/sample.json``) plus the readings the search
-ran (``results/readings/<key>/search/step*.json``).
+design's (``pdnstudy_workflow.readings.design_rows``: the default, one axis at a time, the factor grid, the
+seed replicates), known before any job runs.
 ``reused_stage_fraction`` is 1 − (stage jobs the reading space adds) / (readings × stages): the share
 of the readings' (reading, stage) pairs that no job of their own serves, counted from the keys
 (``pdnstudy_workflow.readings``) of every reading run. The marginal cost per reading is
@@ -30,7 +30,6 @@ from __future__ import annotations
 import argparse
 import collections
 import datetime
-import json
 import re
 import resource
 import shutil
@@ -138,7 +137,8 @@ def run(root: Path, configfiles: list[Path], cores: int) -> tuple[float, float]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--configfile", action="append", default=[], help="extra config files (merged in order)")
-    ap.add_argument("--set", action="append", default=[], help="dotted.key=value overrides, e.g. readings.n_sample=16")
+    ap.add_argument("--set", action="append", default=[],
+                    help="dotted.key=value overrides, e.g. readings.posterior.sbc_papers=5")
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument("--keep", action="store_true", help="keep the temporary copies")
     ap.add_argument("--from-run", type=Path, help="print the per-rule breakdown of a run made in this folder")
@@ -163,18 +163,14 @@ def main() -> None:
             print_breakdown(name, rows)
         write_breakdown(REPO / "benchmarks/results/bench_readings.csv", runs)
         space = load_space(REPO / "data/readings.yaml", cfg["readings"]["axes"])
-        rows = design_rows(cfg, space, sample=False)  # the first stage; the sample and the search from plans
-        plans = [*root.glob("results/readings/*/sample.json"),
-                 *sorted(root.glob("results/readings/*/search/step*.json"))]
-        for step in plans:
-            rows += json.loads(step.read_text())["to_run"]
+        rows = design_rows(cfg, space)  # the whole design: known before any job runs
         records = {r["reading_id"]: stage_records(reading_config(cfg, space, r["reading"])) for r in rows}
         new = added_stage_keys(records)
         pairs = (len(records) - 1) * len(records["default"])
         reused = reused_stage_fraction(records)
         n = len(records)
-        print(f"design {len(rows) - sum(r['role'] == 'search' for r in rows)} readings, search "
-              f"{sum(r['role'] == 'search' for r in rows)} more; {len(new)} stage jobs added for {pairs} "
+        print(f"design {len(rows)} readings ({sum(r['role'] == 'grid' for r in rows)} on the factor grid); "
+              f"{len(new)} stage jobs added for {pairs} "
               f"(reading, stage) pairs; marginal cost {(wall - default_wall) / max(n - 1, 1):.2f} s per reading")
         print(f"default alone: {default_wall:.1f} s wall, {default_cpu:.0f} CPU-s; with the reading space: "
               f"{wall:.1f} s wall, {cpu:.0f} CPU-s ({a.cores} cores)")

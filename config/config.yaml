@@ -122,22 +122,16 @@ definitions:                      # which measured definition the audit reads (p
   calibrated: all_points          # the calibration's claims over all_points (100) | training_points (the 50 the networks fit)
 
 readings:                         # the reading space of data/readings.yaml (pdnstudy.readings)
-  # On in the default run: the design's readings and the search (docs/reading_space.md; its cost is what
+  # On in the default run: the design's readings and the posterior (docs/reading_space.md; its cost is what
   # benchmarks/bench_readings.py measures); config/default_only.yaml turns it off.
-  run: true                       # run the design and the search with the default (false: the default alone)
+  run: true                       # run the design and the posterior with the default (false: the default alone)
   axes: []                        # the axes of data/readings.yaml to vary (empty: every axis)
-  n_sample: 64                    # balanced sample of the plausible readings, apart from the one-at-a-time set
-  n_blocks: 16                    # the sample's combinations of the axes that change the calibration
-                                  # (each block one calibration; 0: an unblocked sample)
   robust_fraction: 0.9            # a claim is robust when this share of admissible readings gives the default's verdict
   refute_level: 0.99              # a check refutes beyond Student's t at this two-sided level (df: seed draws - 1)
-  search_method: steepest         # coordinate | steepest: search for the best-fitting admissible reading
-  search_starts: 3                # climbs, one from each of the design's best plausible readings; the best end wins
-  search_max_rounds: 20           # rounds at most; the search stops after a round without a move (converged)
-  fit:                            # the distance of a reading's audit to the paper (pdnstudy.readings.fit)
-    discrepancy_rel: 0.05         # model discrepancy: a declared error of 5 % of the paper's value
-    max_z2: 16.0                  # a member's squared standardised deviation counts at most this much
-    verdict_z2: {reproduced: 0.0, partly: 1.0, not reproduced: 4.0}   # members without a number
+  posterior:                      # the factorised posterior over the grid (pdnstudy.readings.posterior)
+    identified_mass: 0.9          # an axis is identified when one value holds this share of the posterior
+    credible: 0.9                 # level of the credible sets (axes) and intervals (latents)
+    sbc_papers: 20                # synthetic papers of the calibration check (sbc.csv)
 
 sensitivity:                      # variants of the same rules: only overrides are listed
   run: [band_2pct, sd_10pct, physical, horizon_5s, bca]

@@ -36,6 +36,7 @@ TEST_REPORTS = ".test/reports"  # the .test config's reports_dir (git-ignored; n
 AUDIT_COLUMNS = ["claim_id", "section", "quantity", "paper_value", "reproduced_value", "unit", "verdict", "note",
                  "kind", "family", "quote", "cause", "family_verdict", "role",
                  "rel_diff", "margin", "margin_source", "cause_evidence",               # audit v4: the evidence
+                 "u_ours", "u_paper",                                                   # the likelihood's inputs
                  "verdict_draw0", "n_draws", "stability", "family_stability"]           # over the draws
 VERDICTS = {"reproduced", "partly", "not reproduced", "consistent", "inconsistent in paper", "as configured",
             "differs", "not checkable"}
@@ -262,9 +263,9 @@ CLUSTER_GROUPS = ("--groups", "montecarlo_chunk=mc", "montecarlo=gather", "stati
 def cluster_run(tmp_path_factory) -> Path:
     """A second copy, run from nothing through the cluster-generic executor (submit.sh, 2 jobs).
 
-    It stops at the `tables` and `readings` rules (every table, the claims audit and the reading space,
-    whose search steps are checkpoints that a job in its own process must find; the paper's figures and
-    the README, which the local run covers, are left out to keep the suite fast).
+    It stops at the `tables` and `readings` rules (every table, the claims audit and the reading space, whose
+    design every job in its own process must find again at parse time; the paper's figures and the README,
+    which the local run covers, are left out to keep the suite fast).
     """
     def build(root):
         copy_project(root)

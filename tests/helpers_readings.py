@@ -4,17 +4,12 @@ value says what the text does with it) and synthetic audits."""
 
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
-
-from pdnstudy import readings as R
 
 REP, PART, NOT, NC = "reproduced", "partly", "not reproduced", "not checkable"
 
-#: config ``readings.fit`` as the tests compute it by hand (the values of config/config.yaml).
-FIT = {"discrepancy_rel": 0.05, "max_z2": 16.0, "verdict_z2": {REP: 0.0, PART: 1.0, NOT: 4.0}}
 #: the parts of config ``readings`` the report tables read.
-SETTINGS = {"refute_level": 0.99, "robust_fraction": 0.9, "fit": FIT}
+SETTINGS = {"refute_level": 0.99, "robust_fraction": 0.9}
 
 
 # ------------------------------------------------------------------ toy spaces
@@ -60,14 +55,6 @@ def grid_space(sizes, contradicts: dict | None = None) -> dict:
                      "text": "contradicts" if k in contradicts.get(f"x{i}", ()) else "allows",
                      "set": {"s": {f"x{i}": k}}} for k in range(n)]}
         for i, n in enumerate(sizes)]}
-
-
-def drawn_sample(space: dict, seed: int, n: int, **blocking) -> list[dict]:
-    """The balanced sample ``design`` draws (its documented stream), as canonical readings, before any
-    reading is dropped."""
-    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(R.READINGS_STREAM,)))
-    ids = R.axis_ids(space)
-    return [R.canonical_reading(space, dict(zip(ids, idx))) for idx in R.balanced_sample(space, n, rng, **blocking)]
 
 
 # ------------------------------------------------------------------ synthetic audits

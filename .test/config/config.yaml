@@ -123,17 +123,12 @@ definitions:                      # which measured definition the audit reads (p
 readings:
   run: true
   axes: [mc_sd, ci_method, tracking_start]   # three cheap axes: a small design
-  n_sample: 4                     # a tiny sample (the smallest without confounded axes; the paper run uses 64)
-  n_blocks: 1
   robust_fraction: 0.9
   refute_level: 0.99
-  search_method: coordinate
-  search_starts: 2
-  search_max_rounds: 1
-  fit:
-    discrepancy_rel: 0.05
-    max_z2: 16.0
-    verdict_z2: {reproduced: 0.0, partly: 1.0, not reproduced: 4.0}
+  posterior:                      # the factorised posterior over the grid (pdnstudy.readings.posterior)
+    identified_mass: 0.9          # an axis is identified when one value holds this share of the posterior
+    credible: 0.9                 # level of the credible sets (axes) and intervals (latents)
+    sbc_papers: 4                 # synthetic papers of the calibration check (sbc.csv)
 
 sensitivity:                      # two variants: one reruns the Monte Carlo, one reuses the default's
   run: [band_2pct, bca]

@@ -4,15 +4,13 @@ Each reading of ``data/readings.yaml`` is a partial config over the default
 (``pdnstudy.readings.reading_config``); its stage records (``pdnstudy_workflow.keys.stage_records``)
 join the workflow's records, so a stage whose inputs two readings (or a reading and the
 default) share has one key and runs once. Functions over configs and records, and the reading of
-the readings' audits back from their files (``read_row_audits``, ``load_space``), the design's second
-stage (``sample_plan``: the sample, drawn once the one-at-a-time readings are audited) and one step of the
-search (``search_step``, the plans the checkpoints write); the rules live in ``workflow/rules/readings.smk``.
+the readings' audits back from their files (``read_row_audits``, ``load_space``) and each axis's factor of the
+posterior (``axis_factors``, from the stages that read its keys); the rules live in ``workflow/rules/readings.smk``.
 """
 
 from __future__ import annotations
 
-import math
-from collections.abc import Collection, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import pandas as pd
@@ -20,22 +18,11 @@ import pandas as pd
 from pdnstudy.checks import check_config
 from pdnstudy.config import ConfigError, config_hash, deep_merge, load_yaml
 from pdnstudy.readings.design import design
-from pdnstudy.readings.fit import refutations, refuted_by, scorer, seed_audits_of
-from pdnstudy.readings.search import ranked_readings, search_frontier
-from pdnstudy.readings.space import (
-    ReadingsError,
-    axes_touching,
-    axis_ids,
-    canonical_reading,
-    reading_config,
-    reading_id,
-)
+from pdnstudy.readings.posterior import DEFINITION_FACTOR, SHARED, factor_grid
+from pdnstudy.readings.space import ReadingsError, axis_ids, leaf_paths, reading_config
 from pdnstudy_workflow.keys import stage_records
 from pdnstudy_workflow.registry import STAGES
 
-#: The stages whose config sections decide the blocking of the sample: a reading that changes one
-#: of them recalibrates, so the sample shares few combinations of them (``readings.design``).
-BLOCKED_STAGES = ("workspace", "calibration_sweep", "calibration")
 READING_PREFIX = "reading:"  # readings' names among the variants (logs/variants.tsv)
 
 
@@ -71,12 +58,6 @@ def read_row_audits(rows: Sequence[Mapping]) -> dict:
     return {r["reading_id"]: pd.read_csv(p, dtype={"paper_value": str}) for r, p in zip(rows, paths, strict=True)}
 
 
-def blocked_sections() -> list[str]:
-    """The top-level config sections the stages of ``BLOCKED_STAGES`` read (dotted paths cut to
-    their section)."""
-    return sorted({p.split(".")[0] for s in BLOCKED_STAGES for p in STAGES[s].config})
-
-
 def without_variants(cfg: dict) -> dict:
     """The config with no sensitivity variant: what a reading's own validity depends on."""
     return {**cfg, "sensitivity": {"run": [], "variants": {}}}
@@ -103,58 +84,17 @@ def seed_rows(n: int) -> list[dict]:
              "overrides": {"montecarlo": {"replicate": r}}} for r in range(1, n + 1)]
 
 
-def design_rows(cfg: dict, space: dict, schema: dict | None = None, exclude=None, *, sample: bool = True
-                ) -> list[dict]:
+def design_rows(cfg: dict, space: dict, schema: dict | None = None) -> list[dict]:
     """The design of the config: the default, every axis one at a time (the contradicted values as
-    ``misreport``), ``readings.n_sample`` balanced sampled readings blocked over the axes touching the
-    calibration's and workspace's sections (``readings.n_blocks`` combinations) over the plausible values
-    not in ``exclude`` (``{axis id: value indices}``), then the default's further Monte Carlo draws
-    (``draws`` − 1 seed replicates, :func:`seed_rows`; the audit's stability reads the same draws). A
-    sampled reading whose merged config fails ``check_config`` is left out. ``sample=False``: the design's
-    first stage alone, what the workflow knows before any audit (the sample follows from its audits,
-    :func:`sample_plan`)."""
-    rc = cfg["readings"]
-
+    ``misreport``), the posterior's factor grid (``posterior.factor_grid`` over :func:`axis_factors`: each
+    experiment's product of its plausible values), then the default's further Monte Carlo draws (``draws`` − 1
+    seed replicates, :func:`seed_rows`; the audit's stability reads the same draws). A reading whose merged
+    config fails ``check_config`` is left out. Known at parse time: no reading waits for another's audit."""
     def valid(reading: dict) -> bool:
         return reading_valid(cfg, space, reading, schema)
 
-    rows = design(space, cfg["seed"], rc["n_sample"] if sample else 0, valid,
-                  blocked_axes=axes_touching(space, blocked_sections()), n_blocks=rc["n_blocks"], exclude=exclude)
-    return rows + seed_rows(cfg["draws"] - 1)
-
-
-def refuted_one_at_a_time(space: dict, rows: Sequence[Mapping], refuted: Collection[str]) -> dict[str, list[int]]:
-    """``{axis id: value indices}`` of the plausible values whose one-at-a-time reading (role
-    ``one_at_a_time`` among ``rows``) is in ``refuted`` (reading ids a check refutes): the values the paper's
-    own numbers exclude on the default, which the sample leaves out."""
-    out: dict[str, list[int]] = {}
-    for r in rows:
-        if r["role"] != "one_at_a_time" or r["reading_id"] not in refuted:
-            continue
-        moved = [a["id"] for a in space["axes"] if r["reading"].get(a["id"], 0) != 0]
-        if len(moved) == 1:
-            out.setdefault(moved[0], []).append(int(r["reading"][moved[0]]))
-    return {a["id"]: sorted(out[a["id"]]) for a in space["axes"] if a["id"] in out}
-
-
-def sample_plan(cfg: dict, space: dict, rows: Sequence[Mapping], audits: Mapping, schema: dict | None = None
-                ) -> dict:
-    """The design's second stage (checkpoint ``readings_sample``): from the audits of the first stage
-    (``rows``: the default, the one-at-a-time readings and the seed replicates), the plausible values whose
-    one-at-a-time reading a check refutes (:func:`refuted_one_at_a_time`, ``fit.refutations`` against the
-    seed replicates' spread) are left out of the balanced sample, so the sample's readings are not refuted
-    by what already refutes them alone, and its fractions are over readings that can be admissible. Returns
-    ``{"pruned": {axis id: [value ids]}, "to_run": the sample's rows}``."""
-    seeds = seed_audits_of(rows, audits)
-    ref = refutations(space["checks"], {r["reading_id"]: audits[r["reading_id"]] for r in rows
-                                        if r["role"] == "one_at_a_time" and r["reading_id"] in audits},
-                      seeds, level=cfg["readings"]["refute_level"])
-    exclude = refuted_one_at_a_time(space, rows, set(refuted_by(ref)))
-    sample = [r for r in design_rows(cfg, space, schema, exclude) if r["role"] == "sample"]
-    by_id = {a["id"]: a for a in space["axes"]}
-    return {"pruned": {a: [by_id[a]["values"][v]["id"] for v in vs] for a, vs in exclude.items()},
-            "to_run": [{"reading_id": r["reading_id"], "role": "sample", "reading": json_reading(r["reading"])}
-                       for r in sample]}
+    grid = [r for readings in factor_grid(space, axis_factors(space)).values() for r in readings]
+    return design(space, valid, grid=grid) + seed_rows(cfg["draws"] - 1)
 
 
 def reading_records(cfg: dict, space: dict, rows: Sequence[Mapping]) -> dict[str, dict[str, dict]]:
@@ -179,8 +119,8 @@ def reused_stage_fraction(records: Mapping[str, Mapping[str, Mapping]], baseline
 
 
 def design_key(cfg: dict, rows: Sequence[Mapping], records: Mapping[str, Mapping[str, Mapping]]) -> str:
-    """The key of the reading-space stage: the readings (id → audit key), the search settings and
-    the robustness threshold, so a change of any of them is a new folder."""
+    """The key of the reading-space stage: the readings (id → audit key) and the ``readings`` settings, so a
+    change of either is a new folder."""
     return config_hash({"readings": {r["reading_id"]: records[r["reading_id"]]["audit"]["key"] for r in rows},
                         "settings": cfg["readings"]})
 
@@ -190,67 +130,96 @@ def json_reading(reading: Mapping[str, int]) -> dict[str, int]:
     return {k: int(v) for k, v in reading.items()}
 
 
-#: The roles of the rows the search may start from: the plausible readings of the design.
-START_ROLES = ("default", "one_at_a_time", "sample")
+#: The experiment stages of each factor (``pdnstudy.readings.posterior.FACTORS``).
+FACTOR_STAGES = {"regulation": {"regulation"}, "montecarlo": {"montecarlo", "statistics"},
+                 "disturbance": {"disturbance"}, "tracking": {"tracking"}}
 
 
-def search_step(cfg: dict, space: dict, rows: Sequence[Mapping], audits: Mapping, *, step: int, max_rounds: int,
-                method: str, log=None) -> dict:
-    """One step of the search for the best-fitting reading (``readings_search_step``): the search
-    (:func:`pdnstudy.readings.search.search_frontier`, scored by :func:`pdnstudy.readings.fit.scorer`:
-    minus the distance to the paper, refuted or contradicted readings at ``-inf``) replayed on every audit
-    run so far from each of the design's ``readings.search_starts`` best plausible readings (the climbs
-    share their audits and move in step), as the plan the checkpoint writes: the readings they need next
-    (``to_run``, every climb's) or, once every climb has ended, the result of the one that ends best
-    (``done``; ``starts`` says where each began and ended; ``converged`` only when every climb did). A
-    candidate whose merged config fails ``check_config`` cannot run: it enters the search with an empty
-    audit (scored ``-inf``) and is listed under ``invalid``."""
-    empty = pd.DataFrame(columns=["claim_id", "verdict", "kind", "family", "role", "paper_value",
-                                  "reproduced_value"])
-    score_fn = scorer(space, rows, audits, cfg["readings"])
+def _stages_reading(key: str) -> set[str]:
+    """The keyed stages whose config covers the dotted ``key`` (``registry.STAGES``)."""
+    return {s for s, st in STAGES.items() for p in st.config
+            if key == p or key.startswith(p + ".") or p.startswith(key + ".")}
 
-    def scored(rid, reading, audit):
-        return -math.inf if rid in invalid else score_fn(rid, reading, audit)
 
-    invalid: dict[str, dict] = {}
-    pool = {r["reading_id"]: audits[r["reading_id"]] for r in rows if r["role"] in START_ROLES}
-    readings = {r["reading_id"]: r["reading"] for r in rows}
-    start_ids = ranked_readings(pool, readings, score_fn)[:max(1, int(cfg["readings"]["search_starts"]))]
-    runnable: dict[str, dict] = {}
-    results = []
-    for start_id in start_ids:
-        while True:   # each pass either finishes or meets only candidates that cannot run
-            to_run, result = search_frontier(space, readings[start_id], {**audits, **{k: empty for k in invalid}},
-                                             max_rounds=max_rounds, method=method, score_fn=scored)
-            fresh = {}
-            for reading in to_run:
-                canon = canonical_reading(space, reading)
-                rid = reading_id(space, canon)
-                if reading_valid(cfg, space, canon):
-                    fresh[rid] = canon
-                else:
-                    invalid[rid] = canon
-                    if log is not None:
-                        log.info("search candidate %s cannot run: its config fails check_config", rid)
-            if fresh or result is not None:
-                break
-        runnable.update(fresh)
-        results.append(result)
-    result = None
-    if not runnable:   # every climb has ended: the best end (the first start's among ties)
-        result = max(results, key=lambda r: (r["score"], -results.index(r)))
-        evaluated = {k: v for r in results for k, v in r["evaluated"].items()}
-        result = {**result, "evaluated": evaluated, "converged": all(r["converged"] for r in results),
-                  "starts": [{"start_id": r["start_id"], "best_id": r["best_id"], "rounds": r["rounds"],
-                              "converged": r["converged"],
-                              **{k: (r[k] if math.isfinite(r[k]) else None) for k in ("start_score", "score")}}
-                             for r in results]}
-        # JSON has no infinity: an inadmissible reading's score is null
-        result = {**result, "best": json_reading(result["best"]),
-                  "evaluated": {k: (v if math.isfinite(v) else None) for k, v in result["evaluated"].items()},
-                  "score": result["score"] if math.isfinite(result["score"]) else None,
-                  "start_score": result["start_score"] if math.isfinite(result["start_score"]) else None}
-    return {"step": int(step), "start_id": start_ids[0], "start_ids": start_ids, "done": result is not None,
-            "to_run": [{"reading_id": rid, "role": "search", "reading": json_reading(r)}
-                       for rid, r in runnable.items()],
-            "invalid": sorted(invalid), "result": result}
+def axis_factors(space: dict) -> dict[str, str]:
+    """``{axis id: factor}`` (``pdnstudy.readings.posterior``): an axis setting an audited definition belongs to
+    that definition's factor (``posterior.DEFINITION_FACTOR``); one whose keys only one experiment's stages read
+    to that experiment; any other (read upstream of the experiments, or by several) is shared."""
+    out = {}
+    for a in space["axes"]:
+        keys = {".".join(k) for v in a["values"] for k in leaf_paths(v["set"])}
+        defs = {k.split(".", 1)[1] for k in keys if k.startswith("definitions.")}
+        if defs:
+            facs = {DEFINITION_FACTOR[d] for d in defs}
+        else:
+            stages = set().union(*(_stages_reading(k) for k in keys))
+            facs = {f for f, st in FACTOR_STAGES.items() if stages and stages <= st} or {SHARED}
+        out[a["id"]] = facs.pop() if len(facs) == 1 else SHARED
+    return out
+
+
+def load_likelihood(path) -> dict:
+    """``data/likelihood.yaml``: its ``discrepancy`` checked (``likelihood.parse_discrepancy``), ``latents`` and
+    ``checks`` as written. Raises ``ValueError`` naming the file."""
+    from pdnstudy.readings.likelihood import parse_discrepancy
+
+    doc = load_yaml(Path(path).read_text())
+    missing = [k for k in ("discrepancy", "latents", "checks") if k not in (doc or {})]
+    if missing:
+        raise ValueError(f"{path}: missing {missing}")
+    return {**doc, "discrepancy": parse_discrepancy(doc, str(path))}
+
+
+def result_claims_table(audit: pd.DataFrame) -> pd.DataFrame:
+    """``claim_id, family, factor`` of an audit's result claims (``posterior.claim_factor`` of their report
+    category)."""
+    from pdnstudy.plots.figures import experiment_of
+    from pdnstudy.readings.audits import result_claims
+    from pdnstudy.readings.posterior import claim_factor
+
+    res = result_claims(audit)
+    return pd.DataFrame({"claim_id": res["claim_id"].to_numpy(), "family": res["family"].to_numpy(),
+                         "factor": [claim_factor(experiment_of(c)) for c in res["claim_id"]]})
+
+
+def posterior_report(cfg: dict, space: dict, rows: Sequence[Mapping], audits: Mapping[str, pd.DataFrame],
+                     claims_text: str, likelihood: Mapping, series, settings: Mapping) -> dict[str, pd.DataFrame]:
+    """Every table of the reading space (``tables.PUBLISHED_TABLES``) from the readings' audits: the
+    likelihood of each (``likelihood.member_loglik``), the reading tables, the posterior on the grid
+    (``posterior.posterior_tables``; its synthetic papers drawn from ``SeedSequence(seed, spawn_key=(5,))``),
+    the latents and predictive checks (``latents.latent_tables``, on the default's regulation ``series``), and
+    ``verdict_under_pinned`` of the checked claims. ``settings``: config ``readings``. Raises ``ValueError``
+    when a factor's axis moves a claim of another experiment (the factorisation would not hold)."""
+    import numpy as np
+
+    from pdnstudy.experiments.runs import control_laws
+    from pdnstudy.readings import latents as LT
+    from pdnstudy.readings import likelihood as L
+    from pdnstudy.readings import posterior as P
+    from pdnstudy.readings.tables import report_tables
+
+    claims = load_yaml(claims_text)
+    printed = L.printed_intervals(claims_text, claims)
+    columns = L.claim_columns_of(claims)
+    excluded = L.excluded_families(claims)
+    h = cfg["simulation"]["sample_period_s"]
+    members = {rid: L.member_loglik(a, printed, columns, likelihood["discrepancy"], excluded, h)
+               for rid, a in audits.items()}
+    factors = axis_factors(space)
+    table = result_claims_table(audits["default"])
+    broken = P.factorisation_violations(space, factors, rows, audits, dict(zip(table["claim_id"], table["factor"])))
+    if broken:
+        raise ValueError("the posterior's factorisation does not hold: " + "; ".join(broken))
+    rng = np.random.default_rng(np.random.SeedSequence(int(cfg["seed"]), spawn_key=(P.POSTERIOR_STREAM,)))
+    post = P.posterior_tables(space, factors, rows, audits, members, table, settings["posterior"], rng)
+    scope = P.claim_scope(post["cells"], table)
+    tables = report_tables(space, rows, audits, settings=settings, members=members, scope=scope)
+    lat = LT.latent_tables(cfg, likelihood, printed, likelihood["discrepancy"], series, control_laws(cfg),
+                           float(settings["posterior"]["credible"]))
+    inside = dict(zip(lat["posterior_checks"]["check"], lat["posterior_checks"]["inside"]))
+    pc = post["posterior_claims"]
+    pc["verdict_under_pinned"] = pc["claim_id"].map(
+        lambda c: ("reproduced" if inside[c] else "not reproduced") if c in inside else "")
+    return {**tables, "posterior_axes": post["posterior_axes"], "posterior_claims": pc,
+            "posterior_latent": lat["posterior_latent"], "posterior_checks": lat["posterior_checks"],
+            "sbc": post["sbc"]}

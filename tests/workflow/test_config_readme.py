@@ -4,11 +4,9 @@ Fast (no Snakemake, no subprocess). The README has one table per top-level secti
 ``key | unit | default | paper | meaning``; the key column starts with the dotted path in backticks
 (``montecarlo.rel_sd``), the default column holds the value in backticks, written in YAML.
 
-Leaf paths are the dotted paths down to a non-mapping value, except two mappings documented as one row
-(their default printed as a YAML flow mapping):
-
-- ``sensitivity.variants.<name>``: each variant is a partial config (one row per variant);
-- ``readings.fit.verdict_z2``: one z² per verdict.
+Leaf paths are the dotted paths down to a non-mapping value, except the mappings documented as one row
+(their default printed as a YAML flow mapping): ``sensitivity.variants.<name>``, each variant a partial config
+(one row per variant).
 """
 
 import copy
@@ -23,7 +21,7 @@ CONFIG = REPO / "config" / "config.yaml"
 README = REPO / "config" / "README.md"
 
 # Mappings documented as one row: a path equal to one of these, or one level below a prefix.
-WHOLE = {"readings.fit.verdict_z2"}
+WHOLE: set[str] = set()
 WHOLE_CHILDREN = {"sensitivity.variants"}
 # Keys other tools and scripts set by name: the README marks them.
 STABLE = ["seed", "simulation.sample_period_s", "metrics.settling_band", "regulation.setpoint_deg",
@@ -175,12 +173,11 @@ def test_the_checks_can_fail(cfg, text):
     changed = copy.deepcopy(cfg)
     changed["montecarlo"]["rel_sd"] = 0.06
     changed["regulation"]["setpoint_deg"] = [-40.0, 121.0]
-    changed["readings"]["fit"]["verdict_z2"]["partly"] = 2.0
+    changed["readings"]["posterior"]["credible"] = 0.8
     assert problems(changed, text) == [
         "regulation.setpoint_deg: README default [-40.0, 120.0] != config.yaml [-40.0, 121.0]",
         "montecarlo.rel_sd: README default 0.05 != config.yaml 0.06",
-        "readings.fit.verdict_z2: README default {'reproduced': 0.0, 'partly': 1.0, 'not reproduced': 4.0} "
-        "!= config.yaml {'reproduced': 0.0, 'partly': 2.0, 'not reproduced': 4.0}"]
+        "readings.posterior.credible: README default 0.9 != config.yaml 0.8"]
 
     removed = copy.deepcopy(cfg)
     del removed["tracking"]["reference"]

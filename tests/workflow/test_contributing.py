@@ -91,8 +91,9 @@ def test_the_worked_stage_runs_in_a_finished_run_and_publishes_its_table(complet
 
 
 def test_the_worked_axis_is_one_entry_that_the_design_runs_at_its_own_statistics(tmp_path):
-    """The axis appended to data/readings.yaml: the space validates, the design runs its value one at a time,
-    and that reading shares the default's simulations (same Monte Carlo key, another statistics key)."""
+    """The axis appended to data/readings.yaml: the space validates, the design runs its value one at a time and
+    crosses it with the Monte Carlo factor's other axes on the grid, and that reading shares the default's
+    simulations (same Monte Carlo key, another statistics key)."""
     from pdnstudy.readings import validate_readings
     from pdnstudy_workflow.readings import design_rows, load_space, reading_records
 
@@ -104,9 +105,15 @@ def test_the_worked_axis_is_one_entry_that_the_design_runs_at_its_own_statistics
     space = load_space(path, [])
     validate_readings(space, cfg, load_yaml((REPO / "workflow/schemas/readings.schema.yaml").read_text()),
                       load_schema())
-    rows = design_rows(cfg, space, load_schema(), sample=False)
-    mine = [r for r in rows if r["reading"].get("bootstrap_count") == 1]
-    assert len(mine) == 1 and mine[0]["role"] == "one_at_a_time"
+    rows = design_rows(cfg, space, load_schema())
+    mine = [r for r in rows if r["reading"].get("bootstrap_count") == 1 and r["role"] == "one_at_a_time"]
+    crossed = [r for r in rows if r["reading"].get("bootstrap_count") == 1 and r["role"] == "grid"]
+    from pdnstudy.readings.posterior import factor_grid
+    from pdnstudy_workflow.readings import axis_factors
+
+    assert axis_factors(space)["bootstrap_count"] == "montecarlo"
+    mc_grid = factor_grid(space, axis_factors(space))["montecarlo"]
+    assert len(mine) == 1 and len(mine) + len(crossed) == len(mc_grid) // 2     # half the factor's grid has it
     recs = reading_records(cfg, space, [rows[0], mine[0]])
     default, new = recs[rows[0]["reading_id"]], recs[mine[0]["reading_id"]]
     assert new["statistics"]["config"]["statistics"]["bootstrap_resamples"] == 10000

@@ -15,6 +15,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 import yaml
@@ -131,14 +132,10 @@ def test_chunk_size_does_not_change_the_results(completed, tmp_path):
 
 # --- incremental reruns -------------------------------------------------------------------------
 
-def _keys(run, stage, searched=True):
-    """The distinct ``stage`` keys of the default, the variants and the readings (logs/variants.tsv); without
-    the readings the search added (``searched=False``: a dry run cannot know them before its checkpoint)."""
+def _keys(run, stage):
+    """The distinct ``stage`` keys of the default, the variants and the readings (logs/variants.tsv; the design
+    is known at parse time, so a dry run knows them all)."""
     variants = pd.read_csv(run / "logs/variants.tsv", sep="\t")
-    if not searched:
-        plans = [json.loads(p.read_text()) for p in (run / "results/readings").glob("*/search/step*.json")]
-        extra = {f"reading:{r['reading_id']}" for plan in plans for r in plan["to_run"]}
-        variants = variants[~variants["variant"].isin(extra)]
     return variants[stage].nunique()
 
 
@@ -162,7 +159,7 @@ def test_config_change_reruns_only_the_affected_stages(completed, tmp_path):
     assert {"statistics", "audit", "sensitivity", "tables", "report_readme"} <= plan.rules
     assert plan.rules.isdisjoint(UPSTREAM), plan.jobs
     # a new statistics key, one job, for each statistics key of the default, the variants and the design's readings
-    assert plan.jobs["statistics"] == _keys(completed, "statistics", searched=False) > 3
+    assert plan.jobs["statistics"] == _keys(completed, "statistics") > 3
     new = stage_file("statistics", "summary", override)
     assert any("Missing output files" in r and new in r for r in plan.reasons["statistics"])
     assert not any("Params have changed" in r for rs in plan.reasons.values() for r in rs)
@@ -323,16 +320,15 @@ def _readings_axes(tmp_path, *axes):
 def test_a_reading_sharing_the_default_calibration_runs_no_calibration_job(completed, tmp_path):
     """A new axis of the Monte Carlo only: its readings run the Monte Carlo and after, never the calibration."""
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(_readings_axes(tmp_path, "mc_distribution")))
-    # (the search steps follow the sample's checkpoint: a dry run lists the checkpoint, not them)
-    assert {"montecarlo_chunk", "statistics", "audit", "readings_sample", "readings_tables"} <= plan.rules, \
+    assert {"montecarlo_chunk", "statistics", "audit", "readings_tables"} <= plan.rules, \
         plan.jobs
     assert plan.rules.isdisjoint({"workspace", "calibration_sweep_chunk", "calibration_sweep", "calibration", "rbf"}), \
         plan.jobs
 
 
 def test_a_reading_of_the_calibration_objective_reselects_without_simulating(completed, tmp_path):
-    """The counterpart: each of the 3 other objectives is a new selection (the sample, one block: the default's
-    calibration, adds none), chosen from the default's sweep: no sweep job runs."""
+    """The counterpart: each of the 3 other objectives (a shared axis: one at a time, never on a factor's grid)
+    is a new selection, chosen from the default's sweep: no sweep job runs."""
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(_readings_axes(tmp_path, "calibration_objective")))
     assert plan.jobs["calibration"] == 3, plan.jobs
     assert plan.rules.isdisjoint({"workspace", "calibration_sweep_chunk", "calibration_sweep"}), plan.jobs
@@ -379,38 +375,46 @@ def test_forcerun_reaches_a_readings_stage(completed, tmp_path):
 def test_readings_tables_and_figures_from_the_run(completed):
     tables = completed / TEST_REPORTS / "tables"
     readings = pd.read_csv(tables / "readings.csv")
-    cfg = hp.load_test_config()["readings"]
-    design = readings[readings["role"] != "search"]
-    # the default, every value of the .test axes one at a time, the balanced sample (its duplicates of the
-    # readings before it dropped, not redrawn)
+    # the default, every value of the .test axes one at a time, and the Monte Carlo factor's grid: mc_sd x
+    # ci_method (3 x 2) less the default and the three readings one axis away
     fixed = 1 + (3 - 1) + (2 - 1) + (2 - 1)
-    sample = design[design["role"] == "sample"]
-    assert len(design) == fixed + len(sample) and 1 <= len(sample) <= cfg["n_sample"]
+    grid = readings[readings["role"] == "grid"]
+    assert len(readings) == fixed + len(grid) and len(grid) == 3 * 2 - 1 - (3 - 1) - (2 - 1)
     assert readings["reading_id"].iloc[0] == "default" and readings["reading_id"].is_unique
-    assert "seed" not in set(readings["role"])
+    assert "seed" not in set(readings["role"]) and readings["loglik"].notna().all()
     robust = pd.read_csv(tables / "claim_robustness.csv")
     audit = pd.read_csv(completed / TEST_REPORTS / "claims_audit.csv")
     assert set(robust["claim_id"]) == set(audit.loc[audit["kind"] == "result", "claim_id"])
-    assert (robust["n_readings"] == len(sample)).all()      # fractions come from the sample only
-    assert (robust["n_admissible"] == int(sample["admissible"].sum())).all()
+    # a claim's fractions come from its own grid readings: a Monte Carlo claim's are the factor's 6 cells,
+    # a tracking claim's the default and its one-at-a-time reading
+    by = robust.set_index("claim_id")["n_readings"]
+    assert by["mc1_Ts1_PDN_median"] == 3 * 2 and by["trk_L2_ranking"] == 2
     seeds = pd.read_csv(tables / "seed_replicates.csv")
     assert sorted(seeds["seed"].unique()) == list(range(hp.load_test_config()["draws"]))
-    search = pd.read_csv(tables / "readings_search.csv").iloc[0]
-    assert search["best_id"] in set(readings["reading_id"])
-    if pd.notna(search["best_distance"]):    # an admissible fit is no farther from the paper than its start
-        assert search["best_distance"] <= search["start_distance"]
-        assert bool(readings.set_index("reading_id").loc[search["best_id"], "admissible"])
-    fit = pd.read_csv(tables / "reading_fit.csv")
-    assert set(fit.loc[fit["heldout_family"].isna(), "reading_id"]) == set(readings["reading_id"])
+    axes = pd.read_csv(tables / "posterior_axes.csv")
+    assert set(axes["axis"]) == {"mc_sd", "ci_method", "tracking_start"}
+    assert np.allclose(axes.groupby("axis")[["prior", "posterior"]].sum(), 1.0)
+    assert np.allclose(axes.loc[axes["axis"] == "mc_sd", "prior"], 1 / 3)      # uniform over the factor's grid
+    claims = pd.read_csv(tables / "posterior_claims.csv")
+    assert set(claims["claim_id"]) == set(robust["claim_id"]) and claims["p_reproduced_loo"].between(0, 1).all()
+    latent = pd.read_csv(tables / "posterior_latent.csv").set_index("latent")
+    assert {"torque_instant_ms", "settling_band_pct", "pdn_kp1_Nm_per_rad", "pdn_kp2_Nm_per_rad"} <= set(latent.index)
+    assert (latent["lo90"] <= latent["map"]).all() and (latent["map"] <= latent["hi90"]).all()
+    assert 0 <= latent.at["torque_instant_ms", "map"] <= 1e3 * hp.load_test_config()["simulation"]["sample_period_s"]
+    checks = pd.read_csv(tables / "posterior_checks.csv")
+    assert list(checks.columns) == ["check", "predicted_lo", "predicted_hi", "paper", "inside"] and len(checks)
+    sbc = pd.read_csv(tables / "sbc.csv")
+    assert sbc["truth_id"].nunique() == hp.load_test_config()["readings"]["posterior"]["sbc_papers"]
     for fig in ("figR1_readings_spec_curve", "figR2_readings_axis_effects"):
         assert (completed / TEST_REPORTS / f"figures/{fig}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert "## The best admissible fit" in (completed / TEST_REPORTS / "readings.md").read_text()
+    page = (completed / TEST_REPORTS / "readings.md").read_text()
+    assert "## What the paper's numbers identify" in page and "## Predictive checks" in page
 
 
 def test_readings_off_runs_the_default_alone(completed, tmp_path):
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(write_yaml(tmp_path / "off.yaml",
                                                                           {"readings": {"run": False}})))
-    assert plan.rules.isdisjoint({"readings", "readings_tables", "readings_search_step", "audit", "statistics"}), \
+    assert plan.rules.isdisjoint({"readings", "readings_tables", "audit", "statistics"}), \
         plan.jobs
     assert "report_readme" in plan.rules      # the report loses its reading-space section
 

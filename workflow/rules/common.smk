@@ -58,9 +58,8 @@ if READINGS_ON:
                           _schema)
     except ValueError as _exc:
         sys.exit(f"pdnstudy: {READING_SPACE_FILE}: {_exc}")
-    # the design's first stage (the default, one axis at a time, the seed replicates); the sample follows from
-    # their audits (checkpoint readings_sample, workflow/rules/readings_common.smk)
-    READING_ROWS = design_rows(config, SPACE, _schema, sample=False)
+    # the design: the default, one axis at a time, the posterior's factor grid, the seed replicates
+    READING_ROWS = design_rows(config, SPACE, _schema)
     READING_RECORDS = reading_records(config, SPACE, READING_ROWS)
     for _recs in READING_RECORDS.values():
         add_records(_recs)

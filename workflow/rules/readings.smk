@@ -1,45 +1,4 @@
-# The reading space: the best-fit search checkpoint, the tables and figures (helpers: readings_common.smk).
-localrules:
-    readings_sample,  # light (reads the audits, writes a plan): as the search steps
-    readings_search_step,  # light (reads the audits, writes a plan); on a cluster each step would wait in the queue
-
-
-checkpoint readings_sample:
-    """The design's second stage: the balanced sample, without the values the first stage's audits refute."""
-    input:
-        unpack(sample_inputs),
-    output:
-        plan=SAMPLE_PLAN,
-    params:
-        rows=lambda w: row_params(READING_ROWS),
-        settings=config["readings"],
-    conda:
-        "../envs/pdnstudy.yaml"
-    log:
-        f"logs/readings_sample/{READINGS_KEY}.log",
-    script:
-        "../scripts/readings_sample.py"
-
-
-checkpoint readings_search_step:
-    """One step of the search for the best-fitting reading: the readings it needs next, or its result."""
-    input:
-        unpack(search_step_inputs),
-    output:
-        plan=SEARCH_STEP,
-    params:
-        rows=lambda w: row_params(design_rows_all() + searched_rows(int(w.n))),
-        settings=config["readings"],
-    wildcard_constraints:
-        n=r"\d+",
-    conda:
-        "../envs/pdnstudy.yaml"
-    log:
-        f"logs/readings_search/{READINGS_KEY}/step{{n}}.log",
-    script:
-        "../scripts/readings_search.py"
-
-
+# The reading space: its tables and figures (helpers: readings_common.smk).
 import shutil
 
 from pdnstudy.plots.figures import READING_FIGURE_NAMES as READING_FIGURES
@@ -52,14 +11,14 @@ READING_FILES = {**{t: f"tables/{t}.csv" for t in READING_TABLES}, **{f: f"figur
 
 
 rule readings_tables:
-    """The reading space's tables and figures from every reading's audit (the design and the search), under
-    the reading space's key: a new design or setting is a missing output, so the search is asked again."""
+    """The reading space's tables, posterior and figures from every reading's audit, under the reading space's
+    key: a new design or setting is a missing output."""
     input:
         unpack(readings_inputs),
     output:
         **{name: f"{READINGS_OUT}/{path}" for name, path in READING_FILES.items()},
     params:
-        rows=lambda w: row_params(design_rows_all() + searched_rows(final_search_step() + 1)),
+        rows=row_params(READING_ROWS),
         settings=config["readings"],
     conda:
         "../envs/pdnstudy.yaml"

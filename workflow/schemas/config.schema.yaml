@@ -240,35 +240,23 @@ properties:
   readings:
     type: object
     additionalProperties: false
-    description: "the reading space (data/readings.yaml): design size, robustness threshold, search"
-    required: [run, axes, n_sample, n_blocks, robust_fraction, refute_level, search_method,
-               search_starts, search_max_rounds, fit]
+    description: "the reading space (data/readings.yaml): robustness threshold, refutations, posterior"
+    required: [run, axes, robust_fraction, refute_level, posterior]
     properties:
       run: {type: boolean, description: "run the reading space with the default (false: the default reading alone)"}
       axes: {type: array, items: {type: string}, uniqueItems: true, description: "axes of data/readings.yaml to vary; empty: every axis"}
-      n_sample: {type: integer, minimum: 0, maximum: 100000, description: "balanced sample of plausible readings"}
-      n_blocks: {type: integer, minimum: 0, description: "combinations of the calibration's axes in the sample; 0 = unblocked"}
       robust_fraction: {type: number, exclusiveMinimum: 0, maximum: 1}
       refute_level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1,
                      description: "two-sided level of a check's Student's t critical value"}
-      search_method: {enum: [coordinate, steepest]}
-      search_starts: {type: integer, minimum: 1, maximum: 100, description: "the search climbs from this many of the design's best plausible readings; the best end is the fit"}
-      search_max_rounds: {type: integer, minimum: 1, maximum: 100}
-      fit:
+      posterior:
         type: object
         additionalProperties: false
-        required: [discrepancy_rel, max_z2, verdict_z2]
+        required: [identified_mass, credible, sbc_papers]
         properties:
-          discrepancy_rel: {type: number, minimum: 0, description: "model discrepancy, a share of the paper's value"}
-          max_z2: {type: number, exclusiveMinimum: 0, description: "cap of a member's squared standardised deviation"}
-          verdict_z2:
-            type: object
-            additionalProperties: false
-            required: [reproduced, partly, not reproduced]
-            properties:
-              reproduced: {type: number, minimum: 0}
-              partly: {type: number, minimum: 0}
-              not reproduced: {type: number, minimum: 0}
+          identified_mass: {type: number, exclusiveMinimum: 0, maximum: 1,
+                            description: "an axis is identified when one value holds this much of the posterior"}
+          credible: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "level of the credible sets and intervals"}
+          sbc_papers: {type: integer, minimum: 0, maximum: 10000, description: "synthetic papers of the calibration check"}
   sensitivity:
     type: object
     additionalProperties: false

@@ -4,7 +4,7 @@
   sorted by how many claims they reproduce (a specification curve, Simonsohn et al. 2020), the
   count per reading on top, the default and the best-fitting reading marked;
 * :func:`axis_effects`: an axis x claim-family heatmap of the share of each family's distance to the
-  paper that each axis explains over the admissible sampled readings.
+  paper (minus its log-likelihood) that each axis explains over the admissible grid readings.
 
 Object-oriented Matplotlib only (no pyplot, no global state, Agg-safe); the caller saves.
 """
@@ -103,7 +103,7 @@ def specification_curve(matrix: pd.DataFrame, *, default_id: str = DEFAULT_READI
 
 def axis_effects(influence: pd.DataFrame, families: pd.DataFrame, *, title: str | None = None) -> Figure:
     """Axis x claim-family influence heatmap: ``eta2`` of ``readings.family_table``'s ``axis_influence``
-    (the share of a family's distance variance over the admissible sampled readings that an axis
+    (the share of the variance of a family's minus log-likelihood over the admissible grid readings that an axis
     explains), families grouped by experiment (``families``, its ``family_robustness``); families without
     variance are left out."""
     if influence.empty:
@@ -114,15 +114,15 @@ def axis_effects(influence: pd.DataFrame, families: pd.DataFrame, *, title: str 
     fig = Figure(figsize=(7.2, 1.6 + 0.16 * len(order)), layout="constrained")
     ax = fig.subplots()
     if not order:   # a design too small for any family's distance to vary (e.g. the .test config)
-        ax.text(0.5, 0.5, "no family's distance varies over the admissible sampled readings", ha="center",
+        ax.text(0.5, 0.5, "no family's likelihood varies over the admissible grid readings", ha="center",
                 va="center", transform=ax.transAxes)
         ax.set_axis_off()
-        fig.suptitle(title or "Which axis moves which claim family (admissible sampled readings)")
+        fig.suptitle(title or "Which axis moves which claim family (admissible grid readings)")
         return fig
     w = wide.loc[order, axes].to_numpy(float)
     im = ax.imshow(np.nan_to_num(w, nan=0.0), aspect="auto", interpolation="nearest", cmap="viridis", vmin=0, vmax=1)
     ax.set_xticks(np.arange(len(axes)), labels=axes, rotation=70, ha="right", fontsize="xx-small")
     ax.set_yticks(np.arange(len(order)), labels=order, fontsize=max(3.0, min(7.0, 300.0 / len(order))))
-    fig.colorbar(im, ax=ax, label="share of the family's distance variance (eta^2)", shrink=0.6)
-    fig.suptitle(title or "Which axis moves which claim family (admissible sampled readings)")
+    fig.colorbar(im, ax=ax, label="share of the family's log-likelihood variance (eta^2)", shrink=0.6)
+    fig.suptitle(title or "Which axis moves which claim family (admissible grid readings)")
     return fig

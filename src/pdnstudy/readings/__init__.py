@@ -17,10 +17,11 @@ Pure functions, no file paths and no simulation (the audits are read by the work
   (``{axis id: value index}``, missing axes at their default) as a partial and a full config, and
   a stable id that depends only on the reading's non-default choices;
 * :func:`design`: the default, every axis one at a time around it (the values the text contradicts
-  as misreport hypotheses), and a seeded, balanced sample of the plausible readings;
-* :mod:`.fit`: the noise baseline (seed replicates), refutations, admissibility and the distance
-  to the paper that the search minimises;
-* :func:`hill_climb`: the documented search for the best-fitting reading;
+  as misreport hypotheses), and the posterior's factor grid (each experiment's product of plausible values);
+* :mod:`.fit`: the noise baseline (seed replicates), refutations and admissibility;
+* :mod:`.likelihood` and :mod:`.posterior`: the likelihood of the paper's printed numbers and the factorised
+  posterior over the grid, with every verdict as a probability; :mod:`.latents`: the quantities the paper's
+  numbers pin on a continuum (the torque's read instant, PDN's gains) and the predictive checks;
 * :func:`readings_table`, :func:`claim_robustness`, :func:`family_table`, :func:`joint_inconsistency`:
   the report tables.
 
@@ -30,36 +31,24 @@ Audits are DataFrames with columns ``claim_id``, ``verdict`` and ``kind`` (``res
 ``consistency``, ``setup``); a missing ``kind`` column or value counts as ``result``. Only
 ``result`` claims are counted and scored.
 
-The package's modules: :mod:`.space` (the axis file, readings, ids), :mod:`.design`, :mod:`.fit`, :mod:`.search`
-(scores and the search), :mod:`.tables` (the report tables) and :mod:`.page` (its report page); the
+The package's modules: :mod:`.space` (the axis file, readings, ids), :mod:`.audits` (an audit's result claims
+and counts), :mod:`.design`, :mod:`.fit`, :mod:`.likelihood`, :mod:`.posterior`, :mod:`.latents`, :mod:`.tables`
+(the report tables) and :mod:`.page` (its report page); the
 readings' stage records among the workflow's, and their audits read back, are ``pdnstudy_workflow.readings``.
 """
 
 from pdnstudy.config import deep_merge  # the merge a reading's config is made with (tests compare with it)
-from pdnstudy.readings.design import balanced_sample, confounded_pairs, design, design_table
+from pdnstudy.readings.audits import result_claims, result_counts
+from pdnstudy.readings.design import design, design_table
 from pdnstudy.readings.fit import (
     admissible,
     contradicted,
-    distance,
-    family_terms,
-    fit_table,
-    member_terms,
     printed_number,
     refutations,
     refuted_by,
     seed_flips,
     seed_replicates,
     seed_spread,
-)
-from pdnstudy.readings.search import (
-    SEARCH_METHODS,
-    best_reading,
-    hill_climb,
-    neighbours,
-    result_claims,
-    result_counts,
-    score,
-    search_frontier,
 )
 from pdnstudy.readings.space import (
     DEFAULT_READING_ID,
@@ -91,12 +80,10 @@ from pdnstudy.readings.tables import (
 )
 
 __all__ = [
-    "DEFAULT_READING_ID", "DEPENDS", "READINGS_STREAM", "RESULT_VERDICTS", "ROBUST", "SEARCH_METHODS",
-    "VERDICT_RANK", "admissible", "axes_touching", "balanced_sample", "confounded_pairs", "design", "design_table",
-    "axis_ids", "best_reading", "canonical_reading", "changed_keys", "claim_robustness", "contradicted",
-    "deep_merge", "distance", "family_table", "family_terms", "fit_table", "full_reading", "hill_climb",
-    "joint_inconsistency", "leaf_paths", "member_terms", "neighbours", "printed_number",
-    "reading_config", "reading_id", "reading_label", "reading_overrides", "readings_table", "ReadingsError",
-    "refutations", "refuted_by", "report_tables", "result_claims", "result_counts", "score", "search_frontier",
-    "seed_flips", "seed_replicates", "seed_spread", "validate_readings", "verdict_matrix",
+    "DEFAULT_READING_ID", "DEPENDS", "READINGS_STREAM", "RESULT_VERDICTS", "ROBUST", "VERDICT_RANK", "admissible",
+    "axes_touching", "design", "design_table", "axis_ids", "canonical_reading", "changed_keys", "claim_robustness",
+    "contradicted", "deep_merge", "family_table", "full_reading", "joint_inconsistency", "leaf_paths",
+    "printed_number", "reading_config", "reading_id", "reading_label", "reading_overrides", "readings_table",
+    "ReadingsError", "refutations", "refuted_by", "report_tables", "result_claims", "result_counts", "seed_flips",
+    "seed_replicates", "seed_spread", "validate_readings", "verdict_matrix",
 ]

@@ -9,12 +9,6 @@
   beyond Student's t critical value (the spread is estimated from a few draws);
 * **admissibility** (:func:`admissible`): a reading is admissible when the text contradicts none of its
   values and no check refutes it;
-* the **distance** (:func:`family_terms`, :func:`distance`): one term per claim family, the mean over its
-  members of the squared standardised deviation ``((ours - paper) / sigma)^2``, sigma combining the paper's
-  printed precision, our Monte Carlo standard error and a declared model discrepancy
-  (``readings.fit``), capped; a member without a number counts by its verdict;
-* the **held-out score** (:func:`fit_table`): the reading chosen with one experiment's families left out,
-  scored on that experiment, beside the default's score there.
 
 Pure functions over audits (DataFrames with ``claim_id, kind, family, role, paper_value,
 reproduced_value, verdict``). The method is in ``docs/reading_space.md``.
@@ -24,19 +18,14 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
 
 from pdnstudy.audit.verdicts import half_unit
-from pdnstudy.plots.figures import experiment_of
-from pdnstudy.readings.search import result_claims
+from pdnstudy.readings.audits import result_claims
 
-#: The roles of a family's members that enter its distance term: a twin restates a primary, an implied
-#: value is computed from other printed numbers, a probe tests a reading of the metric, a duplicate is
-#: the same number as another family's (docs/verdict_rules.md, "Families").
-FIT_ROLES = ("primary", "bound")
 _NUMBER = re.compile(r"^\s*[-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?\s*$")
 
 
@@ -181,105 +170,6 @@ def contradicted(space: dict, reading: Mapping[str, int]) -> list[str]:
 def admissible(space: dict, reading: Mapping[str, int], refuting: Sequence[str]) -> bool:
     """A reading is admissible when the text contradicts none of its values and no check refutes it."""
     return not contradicted(space, reading) and not refuting
-
-
-# ------------------------------------------------------------------ the distance
-def member_terms(audit: pd.DataFrame, spread: pd.Series | None, settings: Mapping) -> pd.DataFrame:
-    """The fitted members of every result family (roles :data:`FIT_ROLES`; not ``not checkable``) with
-    their squared standardised deviation ``z2``.
-
-    A member whose paper and reproduced values are plain numbers: ``z2 = min(((ours - paper) / sigma)^2,
-    max_z2)``, ``sigma^2 = h^2 + se^2 + (d * paper)^2`` with ``h`` half a unit of the paper's last printed
-    digit, ``se`` the claim's :func:`seed_spread` (0 where unknown) and ``d`` ``discrepancy_rel``. Any other
-    member counts ``verdict_z2[verdict]`` (settings: config ``readings.fit``). Columns ``claim_id,
-    family, experiment, z2``.
-    """
-    res = result_claims(audit)
-    role = res["role"].fillna("primary") if "role" in res.columns else pd.Series("primary", index=res.index)
-    res = res[role.isin(FIT_ROLES) & (res["verdict"] != "not checkable")]
-    cap, d, by_verdict = float(settings["max_z2"]), float(settings["discrepancy_rel"]), settings["verdict_z2"]
-    rows = []
-    for r in res.itertuples(index=False):
-        printed, ours = printed_number(r.paper_value), number(r.reproduced_value)
-        if printed is not None and math.isfinite(ours):
-            paper, h = printed
-            se = spread.get(r.claim_id, np.nan) if spread is not None else np.nan
-            se = 0.0 if not np.isfinite(se) else float(se)
-            z2 = min((ours - paper) ** 2 / (h * h + se * se + (d * paper) ** 2), cap)
-        else:
-            z2 = float(by_verdict.get(r.verdict, cap))
-        family = r.family if isinstance(getattr(r, "family", None), str) else r.claim_id
-        rows.append({"claim_id": r.claim_id, "family": family, "experiment": experiment_of(r.claim_id), "z2": z2})
-    return pd.DataFrame(rows, columns=["claim_id", "family", "experiment", "z2"])
-
-
-def family_terms(audit: pd.DataFrame, spread: pd.Series | None, settings: Mapping) -> pd.DataFrame:
-    """One row per family: ``family, experiment, term`` (the mean of its members' ``z2``)."""
-    m = member_terms(audit, spread, settings)
-    return (m.groupby("family", sort=False).agg(experiment=("experiment", "first"), term=("z2", "mean"))
-            .reset_index())
-
-
-def distance(terms: pd.DataFrame, experiments: Sequence[str] | None = None, *, exclude: bool = False) -> float:
-    """The mean family term (one term per family, so a family's twins and members do not weigh more), over
-    the families of ``experiments`` (all when ``None``; with ``exclude``, over the others)."""
-    t = terms
-    if experiments is not None:
-        inside = t["experiment"].isin(list(experiments))
-        t = t[~inside] if exclude else t[inside]
-    return float(t["term"].mean()) if len(t) else float("nan")
-
-
-def fit_table(terms: Mapping[str, pd.DataFrame], admissible_ids: Sequence[str], *, converged: bool,
-              default_id: str = "default") -> pd.DataFrame:
-    """``reading_fit.csv``: the in-sample distance of every reading, then the held-out scores.
-
-    One row per reading (``heldout_family`` empty): ``distance`` over every family. Then one row per
-    experiment (``heldout_family`` the experiment): the admissible reading with the least distance over
-    the other experiments' families (``reading_id``; ``distance`` that in-sample distance),
-    ``heldout_distance`` its distance on the held-out experiment's families and
-    ``default_heldout_distance`` the default's there: a fit that generalises scores the held-out
-    experiment about as well as it fits the others, and better than the default. ``converged``: whether
-    the search ended on a round without a move. Columns ``reading_id, admissible, distance,
-    heldout_family, heldout_distance, default_heldout_distance, converged``.
-    """
-    ok = set(admissible_ids)
-    rows = [{"reading_id": rid, "admissible": rid in ok, "distance": distance(t), "heldout_family": "",
-             "heldout_distance": np.nan, "default_heldout_distance": np.nan, "converged": converged}
-            for rid, t in terms.items()]
-    experiments = sorted({e for t in terms.values() for e in t["experiment"]})
-    candidates = [rid for rid in terms if rid in ok]
-    for e in experiments:
-        if not candidates:
-            break
-        inside = {rid: distance(terms[rid], [e], exclude=True) for rid in candidates}
-        best = min(candidates, key=lambda rid: (np.nan_to_num(inside[rid], nan=np.inf), candidates.index(rid)))
-        rows.append({"reading_id": best, "admissible": True, "distance": inside[best], "heldout_family": e,
-                     "heldout_distance": distance(terms[best], [e]),
-                     "default_heldout_distance": distance(terms[default_id], [e]) if default_id in terms else np.nan,
-                     "converged": converged})
-    return pd.DataFrame(rows, columns=["reading_id", "admissible", "distance", "heldout_family", "heldout_distance",
-                                       "default_heldout_distance", "converged"])
-
-
-def scorer(space: dict, rows: Sequence[Mapping], audits: Mapping[str, pd.DataFrame], settings: Mapping
-           ) -> Callable[[str, Mapping[str, int], pd.DataFrame], float]:
-    """The search's score of a reading: minus its :func:`distance`, or ``-inf`` when it is not admissible
-    (refutations are hard constraints). The seed replicates among ``rows`` (role ``seed``, with the default)
-    give the standard errors; ``settings`` is config ``readings``."""
-    seeds = seed_audits_of(rows, audits)
-    spread = seed_spread(seed_replicates(seeds))
-
-    def score(rid: str, reading: Mapping[str, int], audit: pd.DataFrame) -> float:
-        if contradicted(space, reading):
-            return -math.inf
-        ref = refutations(space["checks"], {rid: audit}, seeds, level=settings["refute_level"])
-        if ref["refuted"].any():
-            return -math.inf
-        d = distance(family_terms(audit, spread, settings["fit"]))
-        return -d if math.isfinite(d) else -math.inf
-
-    return score
 
 
 def seed_audits_of(rows: Sequence[Mapping], audits: Mapping[str, pd.DataFrame],

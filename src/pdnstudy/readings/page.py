@@ -1,6 +1,6 @@
 """The reading space's report page (``reports/readings.md``) and its lines on the headline, as Markdown.
 
-Every number is read from the reading space's tables (``report_tables`` and the search's row); readings
+Every number is read from the reading space's tables (``report_tables`` and the posterior's); readings
 are named by short aliases (``D`` the default, ``R1``, ``R2``, ... in order of first mention) with one
 legend at the end of the page.
 """
@@ -18,10 +18,12 @@ from pdnstudy.readings.fit import seed_flips
 from pdnstudy.readings.space import DEFAULT_READING_ID, DEPENDS
 
 #: The tables the page reads (``reports/tables/<name>.csv``).
-PAGE_TABLES = ("readings", "claim_robustness", "family_robustness", "joint_inconsistency", "readings_search",
-               "reading_fit", "seed_replicates", "refutations", "axis_reach")
+PAGE_TABLES = ("readings", "claim_robustness", "family_robustness", "joint_inconsistency", "seed_replicates",
+               "refutations", "axis_reach", "posterior_axes", "posterior_latent", "posterior_claims",
+               "posterior_checks", "sbc")
+FMT4 = "{:.4g}"
 ROLE_NAMES = {"default": "the default", "one_at_a_time": "one axis at a time", "misreport": "misreport hypotheses",
-              "sample": "the balanced sample", "search": "the search"}
+              "grid": "the posterior's factor grid"}
 
 
 class Aliases:
@@ -41,12 +43,6 @@ class Aliases:
         rows = pd.DataFrame([{"alias": a, "reading_id": rid, "label": self.labels.get(rid, "")}
                              for rid, a in self.names.items()])
         return ["## Legend of the readings named on this page", "", markdown_table(rows), ""]
-
-
-def _ends(search, alias) -> str:
-    """``start → end`` of each climb of the search (``readings_search.csv``'s ``start_ends``), by alias."""
-    pairs = [p.split(" > ") for p in str(search.get("start_ends", "") or "").split(" ; ") if " > " in p]
-    return ", ".join(f"{alias(a)} → {alias(b)}" for a, b in pairs)
 
 
 def _num(x, fmt="{:.3g}") -> str:
@@ -70,46 +66,92 @@ def not_reproduced_reached(family_robustness: pd.DataFrame) -> pd.DataFrame:
     return f[(f["verdict_default"] == "not reproduced") & f["reached_by"].fillna("").astype(str).str.len().gt(0)]
 
 
-def heldout_summary(fit: pd.DataFrame) -> dict:
-    """Mean held-out distance of the fit against the default's on the same experiments (NaN without any)."""
-    held = fit[fit["heldout_family"].fillna("").astype(str).str.len() > 0]
-    return {"n": len(held), "fit": float(held["heldout_distance"].mean()) if len(held) else np.nan,
-            "default": float(held["default_heldout_distance"].mean()) if len(held) else np.nan}
+def overturned(claims: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The claims whose probability of reproduction the posterior puts against the default's verdict: ``(up,
+    down)``, ``p_reproduced_loo >= 0.5`` where the default says not reproduced, and ``< 0.5`` where it says
+    reproduced."""
+    p = claims["p_reproduced_loo"].astype(float)
+    return (claims[(claims["verdict_default"] == "not reproduced") & (p >= 0.5)],
+            claims[(claims["verdict_default"] == "reproduced") & (p < 0.5)])
 
 
 def headline_lines(tables: Mapping[str, pd.DataFrame]) -> list[str]:
-    """The reading space on the headline: the admissible readings, the default's 'not reproduced' families
-    an admissible reading reproduces, the best admissible fit and its held-out score."""
-    r, fam, fit, search = (tables["readings"], tables["family_robustness"], tables["reading_fit"],
-                           tables["readings_search"].iloc[0])
+    """The reading space on the headline: the admissible readings, the axes the paper's numbers identify, the
+    pinned latents and predictive checks, and the verdicts the posterior overturns."""
+    r, axes, lat, chk = tables["readings"], tables["posterior_axes"], tables["posterior_latent"], \
+        tables["posterior_checks"]
     c = design_counts(r)
-    reached = not_reproduced_reached(fam)
-    n_not = int((fam["verdict_default"] == "not reproduced").sum())
-    held = heldout_summary(fit)
-    in_sample = fit[fit["heldout_family"].fillna("").astype(str).str.len() == 0].set_index("reading_id")["distance"]
-    fit_text = (f"The best admissible fit has distance {_num(search['best_distance'])} to the paper (the default "
-                f"{_num(in_sample.get(DEFAULT_READING_ID))}); held out one experiment at a time it scores "
-                f"{_num(held['fit'])} there, the default {_num(held['default'])}"
-                if found(search) else "The search found no admissible reading to fit")
+    ident = sorted(set(axes.loc[axes["identified"].astype(bool), "axis"]))
+    up, down = overturned(tables["posterior_claims"])
+    pinned = "; ".join(f"{x.latent} {_num(x.map, FMT4)} {x.unit} (90 % {_num(x.lo90, FMT4)} to {_num(x.hi90, FMT4)})"
+                       for x in lat.itertuples(index=False))
+    checks = ", ".join(f"`{x.check}` {_num(x.predicted_lo, '{:.4g}')} to {_num(x.predicted_hi, '{:.4g}')} against "
+                       f"{_num(x.paper, '{:.4g}')} ({'inside' if x.inside else 'outside'})"
+                       for x in chk.itertuples(index=False))
     return [f"Across the readings of what the paper leaves open, {c['admissible']} of {len(r)} readings are "
-            f"admissible (the rest contradict the text or are refuted by the paper's own numbers); "
-            f"{len(reached)} of the {n_not} families the default does not reproduce are reproduced by an "
-            f"admissible reading ({', '.join(f'`{x}`' for x in reached['family']) or 'none'}). {fit_text} "
+            f"admissible. The paper's printed numbers identify {len(ident)} axes "
+            f"({', '.join(f'`{a}`' for a in ident) or 'none'}); they pin {pinned}. With PDN's pinned gains instead "
+            f"of the stand-in network the regulation predicts {checks or 'nothing'}. Under the posterior without "
+            f"each claim's own family, {len(up)} claims the default does not reproduce are more likely reproduced "
+            f"than not ({', '.join(f'`{x}`' for x in up['claim_id']) or 'none'}) and {len(down)} it reproduces are "
+            f"more likely not ({', '.join(f'`{x}`' for x in down['claim_id']) or 'none'}) "
             "([readings](readings.md)).", ""]
 
 
-def found(search: pd.Series) -> bool:
-    """Whether the search ended at an admissible reading (an inadmissible one has no finite distance)."""
-    try:
-        return bool(np.isfinite(float(search["best_distance"])))
-    except (TypeError, ValueError):
-        return False
+def posterior_lines(tables: Mapping[str, pd.DataFrame], alias) -> list[str]:
+    """The page's first sections: the identified axes, the latents, the predictive checks, the overturned
+    verdicts and the calibration on synthetic papers."""
+    axes, lat, chk, claims, sbc = (tables[k] for k in ("posterior_axes", "posterior_latent", "posterior_checks",
+                                                         "posterior_claims", "sbc"))
+    top = axes.sort_values("posterior", ascending=False).drop_duplicates("axis").set_index("axis")
+    ident = axes[axes["identified"].astype(bool)].drop_duplicates("axis")["axis"]
+    lines = ["## What the paper's numbers identify", "",
+             "The posterior over the factor grid (`docs/reading_space.md`, \"The posterior\"): the likelihood of every "
+             "number the paper prints, to its last printed digit, under each reading; the experiments' factors "
+             "combined exactly. An axis is identified when one value holds the stated share of the posterior.", ""]
+    if len(ident):
+        rows = pd.DataFrame([{"axis": a, "value": top.at[a, "value"], "prior": top.at[a, "prior"],
+                              "posterior": top.at[a, "posterior"]} for a in ident])
+        lines += [markdown_table(rows), ""]
+    else:
+        lines += ["No axis is identified.", ""]
+    bf = axes[axes["bayes_factor"].notna()]
+    if len(bf):
+        lines += ["Values the text contradicts (misreport hypotheses), as log10 Bayes factors against the best "
+                  "plausible value of their axis, one at a time on the default (negative: the paper's numbers "
+                  "favour the plausible value):", "", markdown_table(bf[["axis", "value", "bayes_factor"]]), ""]
+    lines += ["## Latents the paper's numbers pin", "",
+              "Quantities on a continuum, each with the printed numbers that pin it (`tables/posterior_latent.csv`):",
+              "", markdown_table(lat), "",
+              "## Predictive checks", "",
+              "The regulation with PDN's pinned gains (bypassing the network the stand-in workspace points feed) "
+              "predicts PDN's other printed numbers (`tables/posterior_checks.csv`):", "", markdown_table(chk), ""]
+    up, down = overturned(claims)
+    lines += ["## Verdicts the posterior overturns", "",
+              "P(reproduced) of each result claim under the posterior computed without its own family "
+              "(`tables/posterior_claims.csv`); the headline verdict stays the default's.", ""]
+    for name, sub in (("Not reproduced by the default, P ≥ 0.5", up), ("Reproduced by the default, P < 0.5", down)):
+        lines += [f"{name}: " + (", ".join(f"`{x.claim_id}` ({_num(x.p_reproduced_loo, '{:.2f}')})"
+                                           for x in sub.itertuples(index=False)) or "none") + ".", ""]
+    cov = float(sbc["covered"].mean()) if len(sbc) else float("nan")
+    lines += ["## Calibration on synthetic papers", "",
+              f"{int(sbc['truth_id'].nunique()) if len(sbc) else 0} synthetic papers drawn from the grid (our own "
+              "numbers under a known reading, with a paper-sized draw's noise, rounded to the paper's printed "
+              f"digits): the credible sets cover the truth in {_num(cov, '{:.0%}')} of {len(sbc)} (axis, paper) "
+              "cases (`tables/sbc.csv`).", ""]
+    return lines
+
+
+def most_likely(readings: pd.DataFrame) -> str | None:
+    """The admissible reading of largest log-likelihood (None without one)."""
+    ok = readings[readings["admissible"].astype(bool) & readings["loglik"].notna()]
+    return str(ok.loc[ok["loglik"].astype(float).idxmax(), "reading_id"]) if len(ok) else None
 
 
 def pin_lines(pins, readings: pd.DataFrame, refutations: pd.DataFrame, best_id: str) -> list[str]:
     """Per pin (a check's ``implies`` in ``data/readings.yaml``: the axis value the paper's own number
-    pins analytically), the paper's number and the default's, and whether the default and the best fit
-    take the pinned value (``best_id`` None: there is no fit)."""
+    pins analytically), the paper's number and the default's, and whether the default and the most likely
+    admissible reading take the pinned value (``best_id`` None: there is none)."""
     r = readings.set_index("reading_id")
     out = []
     for pin in pins:
@@ -118,7 +160,7 @@ def pin_lines(pins, readings: pd.DataFrame, refutations: pd.DataFrame, best_id: 
         numbers = (f" (the paper {_num(row['paper'].iloc[0])}, the default {_num(row['reproduced'].iloc[0])})"
                    if len(row) else "")
         takes = {who: r.loc[rid, pin["axis"]] if rid in r.index else None
-                 for who, rid in (("the default", DEFAULT_READING_ID), ("the best fit", best_id))}
+                 for who, rid in (("the default", DEFAULT_READING_ID), ("the most likely reading", best_id))}
         agree = [w for w, v in takes.items() if v == pin["value"]]
         out.append(f"- `{pin['check_id']}`{numbers}: {pin['why']}; it pins `{pin['axis']}: {pin['value']}`, and "
                    + ", ".join(f"{w} takes `{v}`" for w, v in takes.items() if v is not None)
@@ -131,8 +173,8 @@ def page_lines(tables: Mapping[str, pd.DataFrame], *, n_axes: int, robust_fracti
     """The body of ``reports/readings.md`` (method: ``docs/reading_space.md``); ``pins``: the checks'
     ``implies`` of ``data/readings.yaml`` (``check_id``, ``axis``, ``value``, ``why``)."""
     r = tables["readings"]
-    rob, fam, fit = tables["claim_robustness"], tables["family_robustness"], tables["reading_fit"]
-    search, seeds, ref = tables["readings_search"].iloc[0], tables["seed_replicates"], tables["refutations"]
+    rob, fam = tables["claim_robustness"], tables["family_robustness"]
+    seeds, ref = tables["seed_replicates"], tables["refutations"]
     alias = Aliases(r.set_index("reading_id")["label"].to_dict())
     alias(DEFAULT_READING_ID)
     c = design_counts(r)
@@ -142,6 +184,7 @@ def page_lines(tables: Mapping[str, pd.DataFrame], *, n_axes: int, robust_fracti
              "The audit ran under " + ", ".join(f"{c[k]} {ROLE_NAMES[k]}" for k in ROLE_NAMES)
              + f", and the default under {n_seeds} Monte Carlo draws (the noise baseline). The headline "
              "verdicts are the default reading's.", ""]
+    lines += posterior_lines(tables, alias)
     # ---- admissibility
     plausible = r[r["role"] != "misreport"]
     refuted = plausible[plausible["refuted_by"].fillna("").astype(str).str.len() > 0]
@@ -161,47 +204,22 @@ def page_lines(tables: Mapping[str, pd.DataFrame], *, n_axes: int, robust_fracti
               f"{len(flips)} result claims change verdict: "
               + (", ".join(f"`{x}`" for x in flips[flips].index) or "none")
               + ". A verdict that flips between draws is noise, not reading (`tables/seed_replicates.csv`).", ""]
-    # ---- the fit
-    held = fit[fit["heldout_family"].fillna("").astype(str).str.len() > 0].copy()
-    in_sample = fit[fit["heldout_family"].fillna("").astype(str).str.len() == 0].set_index("reading_id")
-    best = search["best_id"]
-    lines += ["## The best admissible fit", "",
-              f"The {search['method']} search minimises the distance to the paper (one term per claim family, "
-              f"`docs/reading_space.md`) over admissible readings only"
-              + (f", climbing from each of the design's {int(search['n_starts'])} best plausible readings at once "
-                 f"({_ends(search, alias)}); the best end is the fit"
-                 if int(search.get("n_starts", 1) or 1) > 1 else "")
-              + f". From {alias(search['start_id'])} "
-              f"(distance {_num(search['start_distance'])}) it ran {int(search['rounds'])} round(s) (at most "
-              f"{int(search['max_rounds'])}), scored {int(search['n_evaluated'])} readings and ended at "
-              f"{alias(best)} (distance {_num(search['best_distance'])}; the default "
-              f"{_num(in_sample['distance'].get(DEFAULT_READING_ID))}): "
-              + ("no admissible reading: every candidate contradicts the text or is refuted, so there is no "
-                 "fit." if not found(search) else
-                 "a round without a move, a reading no single-axis change improves (not necessarily the global "
-                 "best; every climb ended so)." if bool(search["converged"]) else
-                 "the round limit, with a move in every round: a single-axis change may still improve it.")
-              + " Held out one experiment at a time (fit on the others, scored on it):", ""]
-    if len(held):
-        held["reading"] = held["reading_id"].map(alias)
-        lines += [markdown_table(held[["heldout_family", "reading", "distance", "heldout_distance",
-                                       "default_heldout_distance"]]), ""]
     if pins:
-        lines += ["What the paper's own numbers pin, and whether the fit agrees:", "",
-                  *pin_lines(pins, r, ref, best if found(search) else None), ""]
+        lines += ["What the paper's own numbers pin, and whether the default and the most likely reading agree:", "",
+                  *pin_lines(pins, r, ref, most_likely(r)), ""]
     # ---- per family
     f = fam.copy()
     f["reached_by"] = f["reached_by"].map(lambda x: alias(x) if isinstance(x, str) and x else "—")
     lines += ["## Per claim family", "",
-              f"Share reproduced among the {int(f['n_admissible'].max()) if len(f) else 0} admissible sampled "
+              f"Share reproduced among the {int(f['n_admissible'].max()) if len(f) else 0} admissible grid "
               "readings, the axis whose values change that share most (and by how much), the first admissible "
-              "reading that reproduces the family, and the variance of the family's distance over readings "
-              "against over draws.", "",
+              "reading that reproduces the family, and the variance of the family's minus log-likelihood over "
+              "readings against over draws.", "",
               markdown_table(f[["experiment", "family", "verdict_default", "share_reproduced_admissible",
                                 "flipping_axis", "flip_effect", "reached_by", "var_readings", "var_seeds"]]), ""]
     n_dep = int((rob["robustness"] == DEPENDS).sum())
     lines += [f"Per claim (`tables/claim_robustness.csv`): {len(rob) - n_dep} of {len(rob)} result claims keep the "
-              f"default's verdict in at least {100 * robust_fraction:g} % of the admissible sampled readings "
+              f"default's verdict in at least {100 * robust_fraction:g} % of their admissible grid readings "
               f"or have none; {n_dep} depend on the reading.", ""]
     # ---- what each axis moves on its own
     reach = tables["axis_reach"]
@@ -213,17 +231,13 @@ def page_lines(tables: Mapping[str, pd.DataFrame], *, n_axes: int, robust_fracti
                   "some result verdict beyond the noise baseline (`tables/axis_reach.csv`: per value, the claims "
                   "changed and their families). "
                   + ("Moot at the default (no value changes a verdict beyond noise): "
-                     + ", ".join(f"`{a}`" for a in moot) + "; they can still act together with other axes, in "
-                     "the sample." if moot else "No axis is moot at the default."), ""]
+                     + ", ".join(f"`{a}`" for a in moot) + "; they can still act together with other axes, on "
+                     "the grid." if moot else "No axis is moot at the default."), ""]
         gone = reach[reach["value_refuted"].astype(bool)]
         lines += ["Refuted values (every plausible reading with the value is refuted by the paper's own numbers): "
                   + (", ".join(f"`{a}: {v}` ({int(n)})" for a, v, n in zip(gone["axis"], gone["value"],
                                                                              gone["n_plausible"])) or "none")
                   + ".", ""]
-        pruned = reach[reach["sample_pruned"].astype(bool)]
-        lines += ["Left out of the balanced sample (the design's second stage: values whose one-at-a-time reading "
-                  "the paper's own numbers refute): "
-                  + (", ".join(f"`{a}: {v}`" for a, v in zip(pruned["axis"], pruned["value"])) or "none") + ".", ""]
     # ---- misreports
     mis = r[r["role"] == "misreport"].copy()
     if len(mis):
@@ -231,7 +245,7 @@ def page_lines(tables: Mapping[str, pd.DataFrame], *, n_axes: int, robust_fracti
         lines += ["## Misreport hypotheses", "",
                   "Values the text contradicts, each run alone on the default: what the paper would show had it "
                   "done this and written otherwise. Never counted as plausible readings.", "",
-                  markdown_table(mis[["reading", "label", "n_reproduced", "n_partly", "n_not_reproduced", "distance",
+                  markdown_table(mis[["reading", "label", "n_reproduced", "n_partly", "n_not_reproduced", "loglik",
                                       "refuted_by"]]), ""]
     lines += [f"{len(tables['joint_inconsistency'])} pairs of result claims are each reproduced by some admissible "
               "reading but never by the same one (`tables/joint_inconsistency.csv`).", ""]

@@ -1,5 +1,6 @@
 """The report tables of the reading space: verdicts by reading, robustness per claim and per family, axis
-influence, joint inconsistency, refutations, the noise baseline and the fit."""
+influence, joint inconsistency, refutations and the noise baseline (the posterior's tables:
+``pdnstudy.readings.posterior_tables``)."""
 
 from __future__ import annotations
 
@@ -10,21 +11,18 @@ import numpy as np
 import pandas as pd
 
 from pdnstudy.plots.figures import experiment_of
+from pdnstudy.readings.audits import result_claims, result_counts
 from pdnstudy.readings.design import design_table
 from pdnstudy.readings.fit import (
     admissible,
     contradicted,
-    distance,
-    family_terms,
-    fit_table,
     refutations,
     refuted_by,
     seed_audits_of,
     seed_flips,
     seed_replicates,
-    seed_spread,
 )
-from pdnstudy.readings.search import result_claims, result_counts
+from pdnstudy.readings.likelihood import family_terms
 from pdnstudy.readings.space import (
     DEFAULT_READING_ID,
     DEPENDS,
@@ -35,11 +33,13 @@ from pdnstudy.readings.space import (
     full_reading,
 )
 
-#: The tables the reading space publishes (``reports/tables/<name>.csv``): :func:`report_tables`' and the
-#: search's two (``readings_search``, ``best_reading_audit``), in the order the rule writes them.
-PUBLISHED_TABLES = ("readings", "claim_robustness", "family_robustness", "axis_influence", "joint_inconsistency",
-                    "refutations", "seed_replicates", "axis_reach", "reading_fit", "readings_search",
-                    "best_reading_audit")
+#: The tables of :func:`report_tables`.
+READING_TABLES = ("readings", "claim_robustness", "family_robustness", "axis_influence", "joint_inconsistency",
+                  "refutations", "seed_replicates", "axis_reach")
+#: The posterior's tables (``pdnstudy.readings.posterior_tables``).
+POSTERIOR_TABLES = ("posterior_axes", "posterior_latent", "posterior_claims", "posterior_checks", "sbc")
+#: The tables the reading space publishes (``reports/tables/<name>.csv``), in the order the rule writes them.
+PUBLISHED_TABLES = READING_TABLES + POSTERIOR_TABLES
 
 
 # ------------------------------------------------------------------ report tables
@@ -59,22 +59,23 @@ def verdict_matrix(audits: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
 
 def readings_table(space: dict, rows: Sequence[dict], audits: Mapping[str, pd.DataFrame],
                    refuted: Mapping[str, Sequence[str]] | None = None,
-                   distances: Mapping[str, float] | None = None) -> pd.DataFrame:
+                   logliks: Mapping[str, float] | None = None) -> pd.DataFrame:
     """``reports/tables/readings.csv``: ``reading_id``, one column per axis (value id), the result
     verdict counts (``n_result, n_reproduced, n_partly, n_not_reproduced, n_not_checkable``),
     then ``role``, ``label``, ``refuted_by`` (check ids, ``;``-joined), ``contradicts`` (its values the
-    text contradicts), ``admissible`` (neither) and ``distance`` (to the paper, ``fit.distance``).
+    text contradicts), ``admissible`` (neither) and ``loglik`` (the log-likelihood of the paper's printed
+numbers under it, ``likelihood.member_loglik`` summed).
     Readings without an audit are left out."""
     rows = [r for r in rows if r["reading_id"] in audits]
     base = design_table(space, rows)
     counts = pd.DataFrame([result_counts(audits[rid]) for rid in base["reading_id"]])
-    refuted, distances = refuted or {}, distances or {}
+    refuted, logliks = refuted or {}, logliks or {}
     out = pd.concat([base[["reading_id", *axis_ids(space)]], counts, base[["role", "label"]]], axis=1)
     out["refuted_by"] = [";".join(refuted.get(rid, ())) for rid in out["reading_id"]]
     out["contradicts"] = [";".join(contradicted(space, full_reading(space, r["reading"]))) for r in rows]
     out["admissible"] = [admissible(space, full_reading(space, r["reading"]), refuted.get(r["reading_id"], ()))
                          for r in rows]
-    out["distance"] = [distances.get(rid, np.nan) for rid in out["reading_id"]]
+    out["loglik"] = [logliks.get(rid, np.nan) for rid in out["reading_id"]]
     return out
 
 
@@ -94,19 +95,20 @@ def axis_effects(reproduced: pd.Series, readings: pd.DataFrame, axes: Sequence[s
 def claim_robustness(sample: Mapping[str, pd.DataFrame], default_audit: pd.DataFrame, *, threshold: float,
                      admissible_ids: Sequence[str], candidates: Mapping[str, pd.DataFrame],
                      fit: Mapping[str, float], readings: pd.DataFrame | None = None,
-                     axes: Sequence[str] = ()) -> pd.DataFrame:
+                     axes: Sequence[str] = (), scope: Mapping[str, Sequence[str]] | None = None) -> pd.DataFrame:
     """``reports/tables/claim_robustness.csv``, one row per result claim of the default's audit.
 
-    ``n_readings, n_reproduced, fraction_reproduced``: over the balanced sample (``sample``, plausible
-    readings, admissible or not); ``n_admissible, n_reproduced_admissible,
+    ``n_readings, n_reproduced, fraction_reproduced``: over the grid (``sample``, plausible readings,
+    admissible or not; with ``scope``, a claim's own readings among them: its factor's grid and the shared
+    settings, ``posterior.claim_scope``); ``n_admissible, n_reproduced_admissible,
     fraction_reproduced_admissible``: over its admissible readings (``admissible_ids``), which alone
     decide ``robustness``: ``robust`` when at least ``threshold`` of them give the default's verdict
     (``fraction_same_as_default``), else ``depends on reading`` (``no admissible reading`` without any).
-    ``best_reading_id``: among the admissible ``candidates`` (the design's and the search's), the one
+    ``best_reading_id``: among the admissible ``candidates`` (the design's), the one
     giving the claim its best verdict (reproduced > partly > not reproduced > not checkable), ties
-    broken by ``fit`` (higher is better: minus the distance), then by order. ``influential_axis``: with
+    broken by ``fit`` (higher is better: the log-likelihood), then by order. ``influential_axis``: with
     ``readings`` (``readings_table``) and ``axes``, the axis whose values differ most in the share of
-    admissible sampled readings reproducing the claim (``none`` when no axis changes it).
+    admissible grid readings reproducing the claim (``none`` when no axis changes it).
     """
     ok = [rid for rid in sample if rid in set(admissible_ids)]
     m = verdict_matrix({"__default__": default_audit, **sample})
@@ -118,7 +120,9 @@ def claim_robustness(sample: Mapping[str, pd.DataFrame], default_audit: pd.DataF
     recs = []
     for cid in m.index:
         vd = vd_all.get(cid)
-        got, adm = m.loc[cid].dropna(), m.loc[cid, ok].dropna() if ok else pd.Series(dtype=object)
+        own = [r for r in m.columns if scope is None or r in set(scope.get(cid, ()))]
+        mine = [r for r in ok if r in set(own)]
+        got, adm = m.loc[cid, own].dropna(), m.loc[cid, mine].dropna() if mine else pd.Series(dtype=object)
         c = cm.loc[cid].dropna() if len(cm.columns) else pd.Series(dtype=object)
         best = (max(c.index, key=lambda r: (VERDICT_RANK.get(c[r], -1), fit.get(r, -np.inf), -order[r]))
                 if len(c) else None)
@@ -151,16 +155,16 @@ def family_table(default_audit: pd.DataFrame, audits: Mapping[str, pd.DataFrame]
 
     ``family_robustness``: one row per result family of the default's audit: ``family, experiment,
     verdict_default`` (its family verdict), ``n_admissible`` and ``share_reproduced_admissible`` (the
-    admissible sampled readings whose family verdict is ``reproduced``), ``flipping_axis`` and
+    admissible grid readings whose family verdict is ``reproduced``), ``flipping_axis`` and
     ``flip_effect`` (the axis whose values differ most in that share, and the difference),
-    ``reached_by`` (the first admissible reading, design or search, reproducing the family; empty when
-    none does), ``var_readings`` and ``var_seeds`` (the variance of the family's distance term over the
-    admissible sampled readings and over the seed replicates with the default: how much of the spread
-    is reading and how much is draw).
+    ``reached_by`` (the first admissible reading of the design reproducing the family; empty when
+    none does), ``var_readings`` and ``var_seeds`` (the variance of the family's term, minus its
+    log-likelihood, over the admissible grid readings and over the seed replicates with the default: how much
+    of the spread is reading and how much is draw).
 
     ``axis_influence``: ``family, axis, eta2``: the share of the variance of the family's term over
-    the admissible sampled readings that the axis's values explain (a one-way regression on the axis's
-    indicators; the sample is balanced, so each axis's share is read on its own).
+    the admissible grid readings that the axis's values explain (a one-way regression on the axis's
+    indicators; each factor's grid is a full product, so each axis's share is read on its own).
     """
     res = result_claims(default_audit)
     fams = res.drop_duplicates("family")
@@ -224,7 +228,7 @@ def joint_inconsistency(audits: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
 
 
 AXIS_REACH_COLUMNS = ["axis", "value", "text", "reading_id", "n_changed", "n_beyond_noise", "families",
-                      "n_plausible", "n_refuted", "value_refuted", "sample_pruned", "axis_moot"]
+                      "n_plausible", "n_refuted", "value_refuted", "refuted_alone", "axis_moot"]
 
 
 def _refuted(refuted_by) -> bool:
@@ -240,11 +244,10 @@ def axis_reach(space: dict, table: pd.DataFrame, audits: Mapping[str, pd.DataFra
     ``n_beyond_noise``, those of them that no seed replicate flips (``fit.seed_flips``' ``flips``);
     ``families``, the claim families of the latter (``;``-joined); ``axis_moot``, whether no value of the
     axis moves a verdict beyond noise (the axis changes nothing at the default: moot there, though it
-    may still act together with other axes, in the sample). ``n_plausible`` counts the plausible readings
+    may still act together with other axes, on the grid). ``n_plausible`` counts the plausible readings
     of ``table`` (all but the misreport hypotheses) that take the value, ``n_refuted`` those of them the
     paper's own numbers refute (``refuted_by``); ``value_refuted`` when every one is: a refuted value;
-    ``sample_pruned`` when the value's own one-at-a-time reading is refuted, so the balanced sample leaves
-    it out (``pdnstudy_workflow.readings.refuted_one_at_a_time``, the design's second stage)."""
+    ``refuted_alone`` when the value's own one-at-a-time reading is refuted."""
     base = result_claims(audits[default_id]).set_index("claim_id")
     noisy = set(flips.loc[flips["flips"].astype(bool), "claim_id"]) if len(flips) else set()
     family = base["family"] if "family" in base.columns else pd.Series(base.index, index=base.index)
@@ -269,7 +272,7 @@ def axis_reach(space: dict, table: pd.DataFrame, audits: Mapping[str, pd.DataFra
                      "families": ";".join(dict.fromkeys(str(family[c]) for c in beyond)),
                      "n_plausible": len(carrying), "n_refuted": n_refuted,
                      "value_refuted": len(carrying) > 0 and n_refuted == len(carrying),
-                     "sample_pruned": row["role"] == "one_at_a_time" and _refuted(row["refuted_by"])})
+                     "refuted_alone": row["role"] == "one_at_a_time" and _refuted(row["refuted_by"])})
     out = pd.DataFrame(recs, columns=AXIS_REACH_COLUMNS[:-1])
     moot = out.groupby("axis", sort=False)["n_beyond_noise"].sum() == 0
     out["axis_moot"] = out["axis"].map(moot).astype(bool)
@@ -277,15 +280,15 @@ def axis_reach(space: dict, table: pd.DataFrame, audits: Mapping[str, pd.DataFra
 
 
 def report_tables(space: dict, rows: Sequence[dict], audits: Mapping[str, pd.DataFrame], *, settings: Mapping,
-                  converged: bool = False,
+                  members: Mapping[str, pd.DataFrame], scope: Mapping[str, Sequence[str]] | None = None,
                   default_id: str = DEFAULT_READING_ID) -> dict[str, pd.DataFrame]:
-    """Every table of the reading space from the audits of ``rows`` (roles ``default``,
-    ``one_at_a_time``, ``misreport``, ``sample``, ``seed``, ``search``); ``settings`` is config
-    ``readings``, ``converged`` the search's. Returns ``readings`` (every row but the seed replicates),
-    ``claim_robustness`` and ``family_robustness`` / ``axis_influence`` (over the balanced sample's
-    admissible readings), ``joint_inconsistency`` (the admissible readings), ``refutations``,
-    ``seed_replicates`` (the noise baseline), ``axis_reach`` (what each axis value moves on its own) and
-    ``reading_fit`` (distances and held-out scores)."""
+    """Every table of :data:`READING_TABLES` from the audits of ``rows`` (roles ``default``,
+    ``one_at_a_time``, ``misreport``, ``grid``, ``seed``); ``settings`` is config ``readings``, ``members`` each
+    reading's ``likelihood.member_loglik`` and ``scope`` each claim's readings (``posterior.claim_scope``).
+    Returns ``readings`` (every row but the seed replicates), ``claim_robustness`` and ``family_robustness`` /
+    ``axis_influence`` (over the grid's admissible readings), ``joint_inconsistency`` (the admissible
+    readings), ``refutations``, ``seed_replicates`` (the noise baseline) and ``axis_reach`` (what each axis
+    value moves on its own)."""
     if default_id not in audits:
         raise ReadingsError(f"the default reading {default_id!r} has no audit")
     first = list({r["reading_id"]: r for r in reversed(rows) if r["reading_id"] in audits}.values())[::-1]
@@ -295,25 +298,22 @@ def report_tables(space: dict, rows: Sequence[dict], audits: Mapping[str, pd.Dat
     readings_rows = [r for r in first if r["role"] != "seed"]
     ordered = {r["reading_id"]: audits[r["reading_id"]] for r in readings_rows}
     replicates = seed_replicates(seed_audits)
-    spread = seed_spread(replicates)
     ref = refutations(space["checks"], ordered, seed_audits, level=settings["refute_level"])
     refuted = refuted_by(ref)
-    terms = {rid: family_terms(a, spread, settings["fit"]) for rid, a in audits.items()}
-    dist = {rid: distance(terms[rid]) for rid in ordered}
-    table = readings_table(space, readings_rows, ordered, refuted, dist)
+    terms = {rid: family_terms(members[rid]) for rid in audits if rid in members}
+    loglik = {rid: float(members[rid]["loglik"].sum()) for rid in ordered if rid in members}
+    table = readings_table(space, readings_rows, ordered, refuted, loglik)
     ok = list(table.loc[table["admissible"].astype(bool), "reading_id"])
-    sample = {r["reading_id"]: audits[r["reading_id"]] for r in readings_rows if r["role"] == "sample"}
-    fit_score = {rid: -d for rid, d in dist.items() if np.isfinite(d)}
+    grid = {r["reading_id"]: audits[r["reading_id"]] for r in readings_rows if r["role"] in ("default", "grid")}
     axes = axis_ids(space)
-    robustness = claim_robustness(sample, audits[default_id], threshold=settings["robust_fraction"],
-                                  admissible_ids=ok, candidates=ordered, fit=fit_score, readings=table, axes=axes)
+    robustness = claim_robustness(grid, audits[default_id], threshold=settings["robust_fraction"],
+                                  admissible_ids=ok, candidates=ordered, fit=loglik, readings=table, axes=axes,
+                                  scope=scope)
     seed_ids = [default_id, *(r["reading_id"] for r in first if r["role"] == "seed")]
-    families, influence = family_table(audits[default_id], ordered, terms, table, sample_ids=list(sample),
+    families, influence = family_table(audits[default_id], ordered, terms, table, sample_ids=list(grid),
                                        admissible_ids=ok, seed_ids=seed_ids, axes=axes)
     return {"readings": table, "claim_robustness": robustness, "family_robustness": families,
             "axis_influence": influence,
             "joint_inconsistency": joint_inconsistency({rid: ordered[rid] for rid in ok}),
             "refutations": ref, "seed_replicates": replicates,
-            "axis_reach": axis_reach(space, table, ordered, seed_flips(replicates), default_id),
-            "reading_fit": fit_table({rid: terms[rid] for rid in ordered}, ok, converged=converged,
-                                     default_id=default_id)}
+            "axis_reach": axis_reach(space, table, ordered, seed_flips(replicates), default_id)}

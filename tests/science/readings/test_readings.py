@@ -2,7 +2,6 @@
 id, the design, the search, and the report tables on small synthetic audits."""
 
 import copy
-import itertools
 import math
 from pathlib import Path
 
@@ -20,7 +19,6 @@ from helpers_readings import (
     SETTINGS,
     audit,
     audit_with_score,
-    drawn_sample,
     full_audit,
     load_readings,
     toy_space,
@@ -30,7 +28,6 @@ from helpers_readings import grid_space as _grid_space
 from pdnstudy import readings as R
 from pdnstudy.checks import check_config
 from pdnstudy.method.workspace import workspace_points
-from pdnstudy.readings.design import plausible_values
 from pdnstudy.readings.tables import CLAIM_ROBUSTNESS_COLUMNS
 from pdnstudy_workflow.readings import seed_rows
 
@@ -206,17 +203,22 @@ def test_reading_ids_are_stable(toy):
 
 # ------------------------------------------------------------------ design
 def test_design_sizes_determinism_and_dedup(space, cfg):
-    d = R.design(space, cfg["seed"], 64)
+    from pdnstudy.readings.posterior import factor_grid
+    from pdnstudy_workflow.readings import axis_factors
+
+    grid = [r for rs in factor_grid(space, axis_factors(space)).values() for r in rs]
+    d = R.design(space, grid=grid)
     texts = [(a["id"], i, v["text"]) for a in space["axes"] for i, v in enumerate(a["values"]) if i]
     n_oat = sum(t != "contradicts" for _, _, t in texts)
     n_mis = sum(t == "contradicts" for _, _, t in texts)
     roles = pd.Series([r["role"] for r in d]).value_counts()
     assert roles["default"] == 1 and roles["one_at_a_time"] == n_oat and roles["misreport"] == n_mis
-    assert 0 < roles["sample"] <= 64
-    assert len(d) == 1 + n_oat + n_mis + roles["sample"]
-    assert d[0]["reading_id"] == "default"
     keys = [tuple(r["reading"][a] for a in R.axis_ids(space)) for r in d]
     assert len(set(keys)) == len(keys) and len({r["reading_id"] for r in d}) == len(d)
+    # the grid's readings all appear, once (those one axis away are already one-at-a-time readings)
+    assert {tuple(R.full_reading(space, r).values()) for r in grid} <= set(keys)
+    assert len(d) == len({tuple(R.full_reading(space, r).values()) for r in grid} | set(keys))
+    assert d[0]["reading_id"] == "default"
     for r in d:                                                   # ids are the readings' own ids
         assert r["reading_id"] == R.reading_id(space, r["reading"])
     text = {(a["id"], i): v["text"] for a in space["axes"] for i, v in enumerate(a["values"])}
@@ -225,87 +227,34 @@ def test_design_sizes_determinism_and_dedup(space, cfg):
         if r["role"] in ("one_at_a_time", "misreport"):
             assert len(moved) == 1
             assert (text[moved[0]] == "contradicts") == (r["role"] == "misreport")
-        if r["role"] == "sample":                                 # sampled over the plausible values only
-            assert all(text[m] != "contradicts" for m in moved)
-    # the sample is the balanced draw without the readings already in the design (dropped, not redrawn)
-    seen, expected = {k for k, r in zip(keys, d) if r["role"] != "sample"}, []
-    for reading in drawn_sample(space, cfg["seed"], 64):
-        k = tuple(reading.values())
-        if k not in seen:
-            seen.add(k)
-            expected.append(reading)
-    assert [r["reading"] for r in d if r["role"] == "sample"] == expected
-    assert [r["reading_id"] for r in R.design(space, cfg["seed"], 64)] == [r["reading_id"] for r in d]
-    other = R.design(space, cfg["seed"] + 1, 64)
-    sampled = {r["reading_id"] for r in d if r["role"] == "sample"}
-    assert {r["reading_id"] for r in other if r["role"] == "sample"} != sampled
-    assert [r["reading_id"] for r in other if r["role"] != "sample"] == \
-        [r["reading_id"] for r in d if r["role"] != "sample"]   # the seed draws the sample only
+        if r["role"] == "grid":                                   # the grid holds plausible values only
+            assert len(moved) >= 2 and all(text[m] != "contradicts" for m in moved)
+    assert [r["reading_id"] for r in R.design(space, grid=grid)] == [r["reading_id"] for r in d]
 
 
-def test_the_sample_leaves_out_the_excluded_values_and_stays_balanced(space, cfg):
-    """The design's second stage: values refuted one at a time never occur in the sample; every other
-    plausible value of every axis does, as often as the others of its axis, and no two axes are confounded."""
-    from pdnstudy.readings.design import balanced_sample, confounded_pairs, plausible_values
-
-    by_id = {a["id"]: a for a in space["axes"]}
-    exclude = {"mc_horizon": [1], "settling_algorithm": [1, 2]}
-    rng = np.random.default_rng(7)
-    sample = balanced_sample(space, 64, rng, exclude=exclude)
-    ids = R.axis_ids(space)
-    cols = {a: [r[i] for r in sample] for i, a in enumerate(ids)}
-    assert set(cols["mc_horizon"]) == {0} and set(cols["settling_algorithm"]) == {0}
-    for a in ids:
-        keep = plausible_values(by_id[a], exclude.get(a, ()))
-        counts = pd.Series(cols[a]).value_counts()
-        assert set(counts.index) == set(keep), a
-        assert counts.max() - counts.min() <= 1, a
-    assert not confounded_pairs({a: np.asarray(c) for a, c in cols.items() if len(set(c)) > 1})
-    d = R.design(space, cfg["seed"], 64, exclude=exclude)
-    assert all(r["reading"]["mc_horizon"] == 0 for r in d if r["role"] == "sample")
-    assert any(r["reading"]["mc_horizon"] == 1 for r in d if r["role"] == "one_at_a_time")   # still run alone
-
-
-def test_refuted_one_at_a_time_values_are_the_refuted_oat_readings(toy):
-    from pdnstudy_workflow.readings import refuted_one_at_a_time
-
-    rows = [{"reading_id": rid, "role": role, "reading": reading} for rid, role, reading in (
-        ("default", "default", {}), ("o1", "one_at_a_time", {"sd": 1}), ("o2", "one_at_a_time", {"sd": 2}),
-        ("o3", "one_at_a_time", {"band": 1}), ("m1", "misreport", {"perturbed": 1}),
-        ("s1", "sample", {"sd": 1, "band": 2}))]
-    got = refuted_one_at_a_time(toy, rows, {"default", "o2", "o3", "m1", "s1"})
-    assert got == {"sd": [2], "band": [1]}                 # only one-at-a-time readings prune their value
-    assert refuted_one_at_a_time(toy, rows, set()) == {}
-
-
-def test_sampled_design_configs_pass_the_config_check(space, cfg, config_schema):
-    """Single values are checked by validate_readings; combinations of them must pass too."""
-    sample = [r for r in R.design(space, cfg["seed"], 64) if r["role"] == "sample"]
-    assert len(sample) == 64
-    for r in sample:
+def test_grid_design_configs_pass_the_config_check(space, cfg, config_schema):
+    """Single values are checked by validate_readings; the grid's combinations must pass too."""
+    grid = [r for r in design_rows_of(space, cfg) if r["role"] == "grid"]
+    assert len(grid) > 100
+    for r in grid[::7]:
         check_config(R.reading_config(cfg, space, r["reading"]), config_schema)
 
 
+def design_rows_of(space, cfg):
+    from pdnstudy_workflow.readings import design_rows
+
+    return design_rows(cfg, space)
+
+
 def test_design_exhausts_a_small_space_and_honours_valid(toy):
-    """A sample larger than the space holds each reading once (duplicates dropped, not redrawn: the
-    sample stays the balanced draw), and ``valid`` leaves readings out without redrawing."""
-    d = R.design(toy, 1, 64)
+    """The grid's readings join the design once each, and ``valid`` leaves readings out."""
+    every = [dict(zip(("sd", "perturbed", "band"), idx)) for idx in np.ndindex(3, 2, 3)]
+    d = R.design(toy, grid=every)
     keys = [tuple(r["reading"].values()) for r in d]
-    assert len(set(keys)) == len(keys) <= 3 * 2 * 3                   # at most the whole factorial, once each
+    assert len(set(keys)) == len(keys) == 3 * 2 * 3                   # the whole factorial, once each
     assert len({r["reading_id"] for r in d}) == len(d)
-    drawn = drawn_sample(toy, 1, 64)
-    for aid, n in (("sd", 3), ("perturbed", 2), ("band", 3)):           # the draw is balanced
-        counts = pd.Series([r[aid] for r in drawn]).value_counts()
-        assert len(counts) == n and counts.max() - counts.min() <= 1
-    design_part = {tuple(r["reading"].values()) for r in d if r["role"] != "sample"}
-    assert {tuple(r["reading"].values()) for r in d if r["role"] == "sample"} == \
-        {tuple(r.values()) for r in drawn} - design_part
-    no_physical = R.design(toy, 1, 64, valid=lambda r: r["perturbed"] == 0)
-    assert no_physical and all(r["reading"]["perturbed"] == 0 for r in no_physical)
-    # the rejected readings are not replaced: the sample is the full design's with perturbed = v0
-    assert [r for r in no_physical if r["role"] == "sample"] == \
-        [r for r in d if r["role"] == "sample" and r["reading"]["perturbed"] == 0]
-    assert len(no_physical) <= 9
+    no_physical = R.design(toy, valid=lambda r: r["perturbed"] == 0, grid=every)
+    assert len(no_physical) == 9 and all(r["reading"]["perturbed"] == 0 for r in no_physical)
     t = R.design_table(toy, d[:3])
     assert list(t.columns) == ["reading_id", "sd", "perturbed", "band", "role", "label"]
     assert list(t["sd"]) == ["v0", "v1", "v2"]
@@ -318,7 +267,7 @@ def test_verdict_counts_and_kind():
     assert R.result_counts(a) == {"n_result": 4, "n_reproduced": 2, "n_partly": 1, "n_not_reproduced": 1,
                                    "n_not_checkable": 0}
     no_kind = audit({"a": REP, "b": NC})
-    assert R.result_counts(no_kind)["n_result"] == 2 and R.score(no_kind) == 1
+    assert R.result_counts(no_kind)["n_result"] == 2 and R.result_counts(no_kind)["n_reproduced"] == 1
 
 
 @pytest.fixture
@@ -456,69 +405,28 @@ def test_real_checks_name_audited_claims(space):
 
 def test_readings_table_by_hand(cfg):
     toy = toy_space(cfg, contradicts={"perturbed": [1]})
-    rows = R.design(toy, 1, 0)                                           # default, one at a time, misreport
+    rows = R.design(toy)                                                 # default, one at a time, misreport
     assert [r["role"] for r in rows] == ["default", "one_at_a_time", "one_at_a_time", "misreport",
                                          "one_at_a_time", "one_at_a_time"]
     audits = {rows[0]["reading_id"]: audit({"a": REP, "b": NOT}),
               rows[1]["reading_id"]: audit({"a": REP, "b": REP, "c": PART}),
               rows[3]["reading_id"]: audit({"a": NOT})}
     t = R.readings_table(toy, rows, audits, refuted={rows[1]["reading_id"]: ["x", "y"]},
-                         distances={rows[0]["reading_id"]: 1.5, rows[3]["reading_id"]: 4.0})
+                         logliks={rows[0]["reading_id"]: -1.5, rows[3]["reading_id"]: -4.0})
     assert list(t.columns) == ["reading_id", "sd", "perturbed", "band", "n_result", "n_reproduced", "n_partly",
                                "n_not_reproduced", "n_not_checkable", "role", "label", "refuted_by", "contradicts",
-                               "admissible", "distance"]
+                               "admissible", "loglik"]
     assert len(t) == 3                                                   # readings without audit left out
     assert t.iloc[0][["n_result", "n_reproduced", "n_not_reproduced"]].tolist() == [2, 1, 1]
-    assert t.iloc[0][["refuted_by", "contradicts", "admissible", "distance"]].tolist() == ["", "", True, 1.5]
+    assert t.iloc[0][["refuted_by", "contradicts", "admissible", "loglik"]].tolist() == ["", "", True, -1.5]
     assert t.iloc[1][["n_result", "n_reproduced", "n_partly", "sd", "refuted_by"]].tolist() == [3, 2, 1, "v1", "x;y"]
-    assert not t.iloc[1]["admissible"] and math.isnan(t.iloc[1]["distance"])     # refuted
-    assert t.iloc[2][["role", "label", "contradicts", "refuted_by", "distance"]].tolist() == [
-        "misreport", "perturbed=v1", "perturbed=v1", "", 4.0]
+    assert not t.iloc[1]["admissible"] and math.isnan(t.iloc[1]["loglik"])       # refuted
+    assert t.iloc[2][["role", "label", "contradicts", "refuted_by", "loglik"]].tolist() == [
+        "misreport", "perturbed=v1", "perturbed=v1", "", -4.0]
     assert not t.iloc[2]["admissible"]                                   # contradicted, though not refuted
 
 
 # ------------------------------------------------------------------ search
-def test_coordinate_ascent_finds_the_optimum_of_a_separable_score():
-    space = _grid_space([3, 4, 3])
-    target = {"x0": 2, "x1": 1, "x2": 0}
-    calls = []
-
-    def evaluate(reading):
-        calls.append(R.reading_id(space, reading))
-        return audit_with_score(30 - sum(abs(reading[k] - target[k]) * (i + 1) for i, k in enumerate(target)))
-
-    start = {"x0": 0, "x1": 3, "x2": 2}
-    known = {R.reading_id(space, start): evaluate(start)}
-    calls.clear()
-    res = R.hill_climb(space, start, evaluate, known=known, max_rounds=10)
-    assert res["best"] == target and res["score"] == 30
-    assert res["start_score"] == 30 - (2 + 2 * 2 + 3 * 2)
-    assert len(calls) == len(set(calls))                                 # nothing evaluated twice
-    assert R.reading_id(space, start) not in calls                       # the known audit was reused
-    assert res["path"][0] == res["start_id"] and res["path"][-1] == res["best_id"]
-    assert res["rounds"] == 2 and res["converged"]                       # one round of moves, one to confirm
-    limited = R.hill_climb(space, start, evaluate, known=known, max_rounds=1)
-    assert limited["rounds"] == 1 and not limited["converged"]           # moved in its only round
-    assert set(res["audits"]) == set(res["evaluated"])
-
-
-def test_coordinate_ascent_stops_at_a_coordinatewise_optimum():
-    """A score that rewards moving both axes at once: coordinate ascent keeps the start (documented)."""
-    space = _grid_space([2, 2])
-
-    def evaluate(reading):
-        return audit_with_score({(0, 0): 10, (1, 0): 5, (0, 1): 5, (1, 1): 20}[(reading["x0"], reading["x1"])])
-
-    res = R.hill_climb(space, {"x0": 0, "x1": 0}, evaluate, max_rounds=10)
-    assert res["best"] == {"x0": 0, "x1": 0} and res["score"] == 10 and res["rounds"] == 1
-    # axes are visited in file order: from (1, 0), x0 moves back to (0, 0) first and stays there
-    res = R.hill_climb(space, {"x0": 1, "x1": 0}, evaluate, max_rounds=10)
-    assert res["best"] == {"x0": 0, "x1": 0} and res["path"] == [res["start_id"], "default"]
-    # from (0, 1), x0 reaches the optimum (1, 1)
-    res = R.hill_climb(space, {"x0": 0, "x1": 1}, evaluate, max_rounds=10)
-    assert res["best"] == {"x0": 1, "x1": 1} and res["score"] == 20
-
-
 # ------------------------------------------------------------------ figures
 def test_figures_draw_every_reading_and_axis_value(cfg, ten_audits):
     from pdnstudy.plots import readings as P
@@ -534,7 +442,7 @@ def test_figures_draw_every_reading_and_axis_value(cfg, ten_audits):
     assert fig.axes[0].lines[0].get_ydata()[-1] == 3
     # with the space: an axis dashboard under the curve; the misreport is drawn hollow
     toy = toy_space(cfg, contradicts={"perturbed": [1]})
-    rows = R.design(toy, 1, 0)                                           # scores 0 .. 5 in design order
+    rows = R.design(toy)                                                 # scores 0 .. 5 in design order
     audits = {r["reading_id"]: audit_with_score(i) for i, r in enumerate(rows)}
     table = R.readings_table(toy, rows, audits)
     fig = P.specification_curve(R.verdict_matrix(audits), best_id=rows[5]["reading_id"], readings=table,
@@ -563,44 +471,6 @@ def test_figures_draw_every_reading_and_axis_value(cfg, ten_audits):
         P.axis_effects(influence.iloc[:0], families)
 
 
-@pytest.mark.parametrize("method", ["coordinate", "steepest"])
-def test_search_frontier_replays_the_search_batch_by_batch(method):
-    """A workflow that runs each frontier batch and asks again ends where the in-process search ends."""
-    space = _grid_space([3, 4, 3, 2])
-    target = {"x0": 1, "x1": 3, "x2": 0, "x3": 1}
-
-    def evaluate(reading):
-        return audit_with_score(30 - sum(abs(reading[k] - target[k]) for k in target)
-                                 + 3 * (reading["x0"] == 1 and reading["x1"] == 3))
-
-    start = {"x0": 0, "x1": 0, "x2": 2, "x3": 0}
-    direct = R.hill_climb(space, start, evaluate, method=method, max_rounds=10)
-    audits, batches = {}, 0
-    while True:
-        to_run, result = R.search_frontier(space, start, audits, method=method, max_rounds=10)
-        if not to_run:
-            break
-        batches += 1
-        assert all(R.reading_id(space, r) not in audits for r in to_run)      # never asks twice
-        audits.update({R.reading_id(space, r): evaluate(r) for r in to_run})
-    assert result["best"] == direct["best"] == target
-    assert result["path"] == direct["path"] and result["score"] == direct["score"] == 33
-    assert set(result["evaluated"]) == set(direct["evaluated"]) == set(audits)
-    if method == "steepest":
-        # one batch per round: the start, then a batch of all 8 neighbours per move
-        assert batches == 1 + len(result["path"])
-        assert len(R.neighbours(space, start)) == 2 + 3 + 2 + 1
-    with pytest.raises(R.ReadingsError, match="method"):
-        R.hill_climb(space, start, evaluate, method="annealing", max_rounds=10)
-
-
-def test_best_reading_is_the_first_of_the_top_scores():
-    audits = {"default": audit_with_score(3), "r1": audit_with_score(5), "r2": audit_with_score(5)}
-    assert R.best_reading(audits) == "r1"
-    with pytest.raises(R.ReadingsError):
-        R.best_reading({})
-
-
 def test_changed_keys_name_only_what_differs(cfg, toy):
     assert R.changed_keys(cfg, toy, {}) == []
     assert R.changed_keys(cfg, toy, {"perturbed": 1, "band": 1}) == [
@@ -611,86 +481,57 @@ def test_changed_keys_name_only_what_differs(cfg, toy):
     assert R.changed_keys(cfg, half, {"perturbed": 1}) == ["montecarlo.mode"]
 
 
-def test_blocked_design_shares_the_expensive_axes(space, cfg):
-    expensive = R.axes_touching(space, ["workspace", "simulation", "plant", "metrics", "calibration", "controllers"])
-    assert {"calibration_objective", "workspace_layout", "settling_band", "torque_saturation"} <= set(expensive)
-    assert "mc_sd" not in expensive and "owl_geometry" not in expensive
-    free = R.design(space, cfg["seed"], 64)
-    blocked = R.design(space, cfg["seed"], 64, blocked_axes=expensive, n_blocks=16)
-    assert [r["reading_id"] for r in blocked if r["role"] != "sample"] == \
-        [r["reading_id"] for r in free if r["role"] != "sample"]            # same default and one-at-a-time part
-
-    def combos(rows):
-        return {tuple(r["reading"][a] for a in expensive) for r in rows if r["role"] == "sample"}
-
-    assert len(combos(blocked)) <= 16 < len(combos(free))
-    sample = [r for r in blocked if r["role"] == "sample"]
-    assert 0 < len(sample) <= 64
-    by = {a["id"]: a for a in space["axes"]}
-    for a in expensive:                                                      # the blocks are balanced too
-        assert {r["reading"][a] for r in sample} == set(plausible_values(by[a])), a
-    assert len({r["reading_id"] for r in blocked}) == len(blocked)
-    assert blocked == R.design(space, cfg["seed"], 64, blocked_axes=expensive, n_blocks=16)   # deterministic
-    with pytest.raises(R.ReadingsError, match="blocked"):
-        R.design(space, cfg["seed"], 4, blocked_axes=["nope"], n_blocks=2)
-    # four blocks cannot hold four two-valued axes unconfounded (only three pairs of balanced columns differ)
-    grid = _grid_space([2, 2, 2, 2, 3])
-    with pytest.raises(R.ReadingsError, match="confounded"):
-        R.design(grid, 1, 16, blocked_axes=["x0", "x1", "x2", "x3"], n_blocks=4)
-    assert R.design(grid, 1, 16, blocked_axes=["x0", "x1", "x2"], n_blocks=4)
-
-
-def test_blocked_design_exhausts_exactly_its_subspace(toy):
-    # one block (the default's sd) x 2 x 3 = 6 pooled readings; the one-at-a-time part adds sd=v1, v2
-    d = R.design(toy, 3, 64, blocked_axes=["sd"], n_blocks=1)
-    assert sum(r["role"] != "sample" for r in d) == 1 + 2 + 1 + 2
-    assert {r["reading"]["sd"] for r in d if r["role"] == "sample"} == {0}
-    assert len(d) == 6 + 2                                                   # the pooled 6, plus sd = v1, v2
+def members(x: float, y: float) -> pd.DataFrame:
+    """A reading's likelihood members: claims x and y, each its own family, with these log-likelihoods."""
+    return pd.DataFrame({"claim_id": ["x", "y"], "family": ["x", "y"], "loglik": [x, y]})
 
 
 def test_report_tables_bundle(toy):
-    """Every table from one small design: two sampled readings, two seed replicates of the default."""
+    """Every table from one small design: two grid readings, two seed replicates of the default."""
     def row(role, reading):
         return {"reading_id": R.reading_id(toy, reading), "role": role, "reading": reading}
 
-    rows = [row("default", {}), row("one_at_a_time", {"sd": 1}), row("sample", {"sd": 2, "band": 1}),
-            row("sample", {"sd": 1, "band": 2}), *seed_rows(2)]
+    rows = [row("default", {}), row("one_at_a_time", {"sd": 1}), row("grid", {"sd": 2, "band": 1}),
+            row("grid", {"sd": 1, "band": 2}), *seed_rows(2)]
     d, b, s1, s2 = (r["reading_id"] for r in rows[:4])
     base = full_audit({"x": NOT, "y": REP})
     audits = {b: full_audit({"x": REP, "y": NOT}), d: base, s1: full_audit({"x": REP, "y": NOT}), s2: base,
               "seed1": base, "seed2": full_audit({"x": NOT, "y": PART})}
-    t = R.report_tables(toy, rows, audits, settings=SETTINGS)
+    mem = {d: members(-4, 0), b: members(0, -4), s1: members(0, -4), s2: members(-4, 0), "seed1": members(-4, 0),
+           "seed2": members(-4, -1)}
+    t = R.report_tables(toy, rows, audits, settings=SETTINGS, members=mem)
     assert set(t) == {"readings", "claim_robustness", "family_robustness", "axis_influence", "joint_inconsistency",
-                      "refutations", "seed_replicates", "axis_reach", "reading_fit"}
+                      "refutations", "seed_replicates", "axis_reach"}
     # sd=1 alone flips x and y against the default; the replicates flip y: x beyond noise
     assert t["axis_reach"][["axis", "n_changed", "n_beyond_noise", "families"]].values.tolist() == [["sd", 2, 1, "x"]]
     assert list(t["readings"]["reading_id"]) == [d, b, s1, s2]        # design order, not audit order; no seeds
     assert t["readings"]["admissible"].all()
-    assert list(t["readings"]["distance"]) == [2.0, 2.0, 2.0, 2.0]     # (4 + 0) / 2: verdicts, no numbers
+    assert list(t["readings"]["loglik"]) == [-4.0, -4.0, -4.0, -4.0]    # the members' sum
     assert set(zip(t["joint_inconsistency"]["claim_a"], t["joint_inconsistency"]["claim_b"])) == {("x", "y")}
     rob = t["claim_robustness"].set_index("claim_id")
-    assert list(rob["robustness"]) == ["depends on reading"] * 2        # 1 of the 2 sampled readings each
-    assert (rob["n_readings"] == 2).all()
+    assert list(rob["robustness"]) == ["depends on reading"] * 2        # 2 of the 3 grid readings each
+    assert (rob["n_readings"] == 3).all()
+    # a claim's scope restricts its readings (posterior.claim_scope): x is read on d and s1 only
+    scoped = R.report_tables(toy, rows, audits, settings=SETTINGS, members=mem, scope={"x": [d, s1], "y": [d]})
+    srob = scoped["claim_robustness"].set_index("claim_id")
+    assert srob.loc["x", "n_readings"] == 2 and srob.loc["y", "n_readings"] == 1
+    assert srob.loc["y", "robustness"] == "robust"
     assert t["refutations"].empty
     seeds = t["seed_replicates"]
     assert sorted(set(seeds["seed"])) == [0, 1, 2] and len(seeds) == 6
     assert seeds.set_index(["claim_id", "seed"]).loc[("y", 2), "verdict"] == PART
     fam = t["family_robustness"].set_index("family")
     assert list(fam.index) == ["x", "y"] and list(fam["verdict_default"]) == [NOT, REP]
-    assert fam.loc["x", "share_reproduced_admissible"] == 0.5 and fam.loc["x", "n_admissible"] == 2
+    assert fam.loc["x", "share_reproduced_admissible"] == pytest.approx(1 / 3) and fam.loc["x", "n_admissible"] == 3
     assert fam.loc["x", "flipping_axis"] == "sd" and fam.loc["x", "flip_effect"] == 1.0   # the first of sd, band
     assert fam.loc["x", "reached_by"] == b and fam.loc["y", "reached_by"] == d
-    assert fam.loc["x", "var_readings"] == pytest.approx(8.0)           # terms 0 and 4
+    assert fam.loc["x", "var_readings"] == pytest.approx(16 / 3)        # terms 4, 0, 4 (minus the log-likelihood)
     assert fam.loc["x", "var_seeds"] == 0.0
-    assert fam.loc["y", "var_seeds"] == pytest.approx(1 / 3)            # terms 0, 0, 1 (partly)
+    assert fam.loc["y", "var_seeds"] == pytest.approx(1 / 3)            # terms 0, 0, 1
     eta = t["axis_influence"].set_index(["family", "axis"])["eta2"]
     assert eta[("x", "sd")] == 1.0 and eta[("x", "band")] == 1.0 and eta[("x", "perturbed")] == 0.0
-    fit = t["reading_fit"]
-    assert list(fit["reading_id"][:4]) == [d, b, s1, s2] and (fit["heldout_family"][:4] == "").all()
-    held = fit[fit["heldout_family"] != ""]
-    assert list(held["heldout_family"]) == ["7 Other"] and held["heldout_distance"].iloc[0] == 2.0
     with pytest.raises(R.ReadingsError, match="default"):
-        R.report_tables(toy, rows, {b: audits[b]}, settings=SETTINGS)
+        R.report_tables(toy, rows, {b: audits[b]}, settings=SETTINGS, members=mem)
 
 
 def test_moot_axes_collapse_readings(cfg, schema, toy):
@@ -702,15 +543,10 @@ def test_moot_axes_collapse_readings(cfg, schema, toy):
     assert R.canonical_reading(m, a) == {"sd": 0, "perturbed": 1, "band": 0}
     assert R.reading_id(m, a) == R.reading_id(m, b) and R.reading_config(cfg, m, a) == R.reading_config(cfg, m, b)
     assert R.reading_id(m, {"sd": 2}) != R.reading_id(m, {"sd": 0})          # not moot under the default
-    d = R.design(m, 1, 64)
-    assert len({r["reading_id"] for r in d}) == len(d) <= 3 * 3 + 1 * 3       # sd only varies with perturbed = v0
+    every = [dict(zip(("sd", "perturbed", "band"), idx)) for idx in np.ndindex(3, 2, 3)]
+    d = R.design(m, grid=every)
+    assert len({r["reading_id"] for r in d}) == len(d) == 3 * 3 + 1 * 3       # sd only varies with perturbed = v0
     assert all(r["reading"]["sd"] == 0 for r in d if r["reading"]["perturbed"] == 1)
-    drawn = drawn_sample(m, 1, 64)                                           # 32 draws with perturbed = v1 ...
-    assert sum(r["perturbed"] == 1 for r in drawn) == 32
-    assert {R.reading_id(m, r) for r in drawn if r["perturbed"] == 1} == {
-        R.reading_id(m, {"perturbed": 1, "band": k}) for k in range(3)}     # ... are at most 3 readings
-    assert {r["reading_id"] for r in d} == {r["reading_id"] for r in d if r["role"] != "sample"} | {
-        R.reading_id(m, r) for r in drawn}
     bad = copy.deepcopy(m)
     bad["axes"][1]["values"][1]["moot"] = ["perturbed"]
     with pytest.raises(R.ReadingsError, match="moot"):
@@ -728,27 +564,6 @@ def test_schemas_are_valid_json_schemas(schema, config_schema):
     Draft202012Validator.check_schema(config_schema)
 
 
-def test_searched_readings_can_be_best_but_do_not_count(toy):
-    def row(role, reading):
-        return {"reading_id": R.reading_id(toy, reading), "role": role, "reading": reading}
-
-    rows = [row("default", {}), row("sample", {"sd": 1, "band": 1}), row("sample", {"sd": 2, "perturbed": 1})]
-    ids = [r["reading_id"] for r in rows]
-    audits = {ids[0]: full_audit({"x": NOT}), ids[1]: full_audit({"x": NOT}), ids[2]: full_audit({"x": PART}),
-              "rsearch": full_audit({"x": REP})}
-    rows = rows + [{"reading_id": "rsearch", "role": "search", "reading": {"sd": 1, "band": 2}},
-                   {"reading_id": ids[1], "role": "search", "reading": rows[1]["reading"]}]   # revisited
-    t = R.report_tables(toy, rows, audits, settings={**SETTINGS, "robust_fraction": 0.5})
-    rob = t["claim_robustness"].iloc[0]
-    assert rob["n_readings"] == 2 and rob["n_reproduced"] == 0                 # the balanced sample only
-    assert rob["best_reading_id"] == "rsearch" and rob["verdict_best"] == REP
-    assert rob["robustness"] == "robust"                                        # 1 of 2 = default's verdict
-    assert list(t["readings"]["reading_id"]) == [*ids, "rsearch"]               # each reading once
-    assert list(t["readings"]["role"]) == ["default", "sample", "sample", "search"]
-    assert t["family_robustness"].set_index("family").loc["x", "reached_by"] == "rsearch"
-    assert t["family_robustness"]["n_admissible"].tolist() == [2]               # the search is not sampled
-
-
 # ------------------------------------------------------------------ readings as DAG variants
 def test_reused_stage_fraction_by_hand():
     from pdnstudy_workflow.readings import added_stage_keys, reused_stage_fraction
@@ -762,21 +577,28 @@ def test_reused_stage_fraction_by_hand():
 
 
 def test_design_readings_share_the_default_calibration_unless_they_change_its_inputs(cfg, space):
-    from pdnstudy_workflow.readings import blocked_sections, design_rows, reading_records
-    from pdnstudy_workflow.registry import STAGES
+    """Only a shared axis recalibrates (posterior.SHARED, from the stages that read its keys): every grid reading
+    of an experiment's factor shares the default's calibration and networks, and the design holds one
+    calibration per shared axis value at most."""
+    from pdnstudy.readings.posterior import SHARED
+    from pdnstudy_workflow.readings import axis_factors, design_rows, reading_records
 
     rows = design_rows(cfg, space)
     rec = reading_records(cfg, space, rows)
-    cal_sections = {p.split(".")[0] for p in STAGES["calibration"].config + STAGES["workspace"].config}
-    assert cal_sections <= set(blocked_sections())
-    blocked = set(R.axes_touching(space, blocked_sections()))
+    factors = axis_factors(space)
+    shared = {a for a, f in factors.items() if f == SHARED}
+    assert {"calibration_objective", "workspace_region", "settling_band", "rbf_sigma"} <= shared
+    assert factors["mc_sd"] == "montecarlo" and factors["torque_instant"] == "regulation"
     for r in rows:
         moved = {a for a, i in r["reading"].items() if i}
-        same = rec[r["reading_id"]]["calibration"]["key"] == rec["default"]["calibration"]["key"]
-        if not moved & blocked:
-            assert same, r["reading_id"]
+        for stage in ("calibration", "rbf"):
+            same = rec[r["reading_id"]][stage]["key"] == rec["default"][stage]["key"]
+            if not moved & shared:
+                assert same, (r["reading_id"], stage)
+        if r["role"] == "grid":                                  # a grid reading moves one factor's axes
+            assert len({factors[a] for a in moved}) == 1 and not moved & shared, r["reading_id"]
     assert len({v["calibration"]["key"] for v in rec.values()}) <= 1 + sum(
-        len(a["values"]) - 1 for a in space["axes"] if a["id"] in blocked) + cfg["readings"]["n_blocks"]
+        len(a["values"]) - 1 for a in space["axes"] if a["id"] in shared)
 
 
 def test_axis_reach_says_what_each_axis_moves_alone_and_which_axes_are_moot():
@@ -800,10 +622,8 @@ def test_axis_reach_says_what_each_axis_moves_alone_and_which_axes_are_moot():
     refuted = table.assign(refuted_by=["", "", "some_check"])
     got = R.tables.axis_reach(space, refuted, audits, flips).set_index("axis")
     assert got["value_refuted"].tolist() == [False, True]
-    # its one-at-a-time reading refuted, x1's value is what the sample leaves out (jobs.refuted_one_at_a_time)
-    assert got["sample_pruned"].tolist() == [False, True] and not reach["sample_pruned"].any()
-    from pdnstudy_workflow.readings import refuted_one_at_a_time
-    assert refuted_one_at_a_time(space, rows, {rows[2]["reading_id"]}) == {"x1": [1]}
+    # its one-at-a-time reading refuted, x1's value is refuted alone
+    assert got["refuted_alone"].tolist() == [False, True] and not reach["refuted_alone"].any()
     # without the noise baseline's flip, x1 moves claim c: no longer moot
     still = R.tables.axis_reach(space, table, audits, flips.assign(flips=False)).set_index("axis")
     assert not still.loc["x1", "axis_moot"]
@@ -822,38 +642,3 @@ def test_restricting_the_axes_drops_the_pins_of_the_axes_left_out():
     assert "implies" not in kept["checks"][0] and kept["checks"][1]["implies"]["axis"] == "x1"
     assert restrict_space(space, []) is space
 
-
-def test_the_search_climbs_from_several_starts_and_keeps_the_best_end(cfg, monkeypatch):
-    """Two local optima: from the design's best reading the climb stops at once (no neighbour is better);
-    from the second-best it reaches the better optimum. One start keeps the first, two keep the second,
-    and the result says where each climb began and ended."""
-    from pdnstudy_workflow import readings as jobs
-
-    space = _grid_space([3, 2, 3])
-    score = {(0, 0, 0): 5.0, (2, 1, 1): 4.0, (2, 1, 2): 10.0, (1, 0, 0): 1.0}
-
-    def by_reading(rid, reading, audit):
-        full = R.full_reading(space, reading)
-        return score.get(tuple(full[a] for a in R.axis_ids(space)), 0.0)
-
-    monkeypatch.setattr(jobs, "scorer", lambda *a, **k: by_reading)
-    monkeypatch.setattr(jobs, "reading_valid", lambda *a, **k: True)
-    every = [dict(zip(R.axis_ids(space), idx)) for idx in itertools.product(range(3), range(2), range(3))]
-    audits = {R.reading_id(space, r): pd.DataFrame() for r in every}
-    rows = [{"reading_id": R.reading_id(space, dict(zip(R.axis_ids(space), idx))), "role": role,
-             "reading": dict(zip(R.axis_ids(space), idx))}
-            for idx, role in (((0, 0, 0), "default"), ((1, 0, 0), "one_at_a_time"), ((2, 1, 1), "sample"))]
-    plans = {}
-    for n in (1, 2):
-        c = copy.deepcopy(cfg)
-        c["readings"]["search_starts"] = n
-        plans[n] = jobs.search_step(c, space, rows, audits, step=0, max_rounds=5, method="steepest")
-    one, two = plans[1]["result"], plans[2]["result"]
-    assert plans[1]["done"] and plans[2]["done"]
-    assert one["best_id"] == rows[0]["reading_id"] and one["score"] == 5.0
-    assert two["best_id"] == R.reading_id(space, {"x0": 2, "x1": 1, "x2": 2}) and two["score"] == 10.0
-    assert plans[2]["start_ids"] == [rows[0]["reading_id"], rows[2]["reading_id"]]
-    assert [(s["start_id"], s["best_id"]) for s in two["starts"]] == [
-        (rows[0]["reading_id"], rows[0]["reading_id"]), (rows[2]["reading_id"], two["best_id"])]
-    assert two["start_id"] == rows[2]["reading_id"] and two["converged"]
-    assert set(one["evaluated"]) < set(two["evaluated"])

@@ -243,22 +243,26 @@ def test_findings_drop_a_conclusion_the_audit_no_longer_supports():
 # ------------------------------------------------------------------ the reading space page
 def reading_tables():
     """A small reading space counted by hand below: axes x (x2 contradicted) and y; claims mc1_a (4 Monte
-    Carlo), trk_b and trk_c (6 Tracking), each its own family, verdicts only (the distance counts 0, 1, 4
-    for reproduced, partly, not reproduced).
+    Carlo), trk_b and trk_c (6 Tracking), each its own family, verdicts only; each reading's likelihood
+    members give its log-likelihood (mc1_a's alone: -1 where trk_b is reproduced, else -2).
 
-    ========  =============  =======  =======  =======  ========
-    reading   role           mc1_a    trk_b    trk_c    distance
-    ========  =============  =======  =======  =======  ========
-    default   default        REP      NOT      NOT      8/3
-    x1        one_at_a_time  REP      REP      NOT      4/3
-    x2        misreport      REP      REP      REP      0
-    y1        sample         REP      NOT      NOT      8/3
-    x1 y1     sample         REP      REP      NOT      4/3
-    y2        search         PART     REP      PART     2/3
+    ========  =============  =======  =======  =======
+    reading   role           mc1_a    trk_b    trk_c
+    ========  =============  =======  =======  =======
+    default   default        REP      NOT      NOT
+    x1        one_at_a_time  REP      REP      NOT
+    x2        misreport      REP      REP      REP
+    y1        grid           REP      NOT      NOT
+    x1 y1     grid           REP      REP      NOT
     seed1     seed           REP      NOT      NOT
     seed2     seed           REP      NOT      PART     (trk_c flips between draws)
-    ========  =============  =======  =======  =======  ========
+    ========  =============  =======  =======  =======
+
+    The posterior's tables are given by hand: x1 identified at v1, trk_b overturned (P = 0.7), one latent,
+    one predictive check inside, three of four synthetic cases covered.
     """
+    import numpy as np
+
     from helpers_readings import NOT, PART, REP, SETTINGS, full_audit, grid_space
     from pdnstudy import readings as R
     from pdnstudy_workflow.readings import seed_rows
@@ -269,16 +273,29 @@ def reading_tables():
         return {"reading_id": R.reading_id(space, reading), "role": role, "reading": reading}
 
     rows = [row("default", {}), row("one_at_a_time", {"x0": 1}), row("misreport", {"x0": 2}),
-            row("sample", {"x1": 1}), row("sample", {"x0": 1, "x1": 1}), row("search", {"x1": 2}), *seed_rows(2)]
-    v = [(REP, NOT, NOT), (REP, REP, NOT), (REP, REP, REP), (REP, NOT, NOT), (REP, REP, NOT), (PART, REP, PART),
+            row("grid", {"x1": 1}), row("grid", {"x0": 1, "x1": 1}), *seed_rows(2)]
+    v = [(REP, NOT, NOT), (REP, REP, NOT), (REP, REP, REP), (REP, NOT, NOT), (REP, REP, NOT),
          (REP, NOT, NOT), (REP, NOT, PART)]
     audits = {r["reading_id"]: full_audit(dict(zip(["mc1_a", "trk_b", "trk_c"], vs))) for r, vs in zip(rows, v)}
-    t = R.report_tables(space, rows, audits, settings=SETTINGS, converged=True)
-    ids = [r["reading_id"] for r in rows]
-    t["readings_search"] = pd.DataFrame([{"method": "steepest", "max_rounds": 2, "rounds": 1, "start_id": ids[1],
-                                          "start_distance": 4 / 3, "best_id": ids[5], "best_distance": 2 / 3,
-                                          "n_design": 5, "n_search_extra": 1, "n_evaluated": 4, "n_invalid": 0,
-                                          "path": f"{ids[1]} > {ids[5]}", "best_label": "x1=v2", "converged": True}])
+    members = {r["reading_id"]: pd.DataFrame({"claim_id": ["mc1_a"], "family": ["mc1_a"],
+                                              "loglik": [-1.0 if vs[1] == REP else -2.0]})
+               for r, vs in zip(rows, v)}
+    t = R.report_tables(space, rows, audits, settings=SETTINGS, members=members)
+    t["posterior_axes"] = pd.DataFrame(
+        [("x0", "v0", "allows", 0.5, 0.6, np.nan, False), ("x0", "v1", "allows", 0.5, 0.4, np.nan, False),
+         ("x0", "v2", "contradicts", 0.0, 0.0, -1.5, False), ("x1", "v0", "allows", 1 / 3, 0.03, np.nan, True),
+         ("x1", "v1", "allows", 1 / 3, 0.95, np.nan, True), ("x1", "v2", "allows", 1 / 3, 0.02, np.nan, True)],
+        columns=["axis", "value", "text", "prior", "posterior", "bayes_factor", "identified"])
+    t["posterior_latent"] = pd.DataFrame([{"latent": "torque_instant_ms", "unit": "ms", "map": 0.75, "lo90": 0.7,
+                                           "hi90": 0.8, "prior_lo": 0.0, "prior_hi": 2.5, "pinned_by": "mc1_a"}])
+    t["posterior_checks"] = pd.DataFrame([{"check": "trk_c", "predicted_lo": 1.0, "predicted_hi": 2.0, "paper": 1.5,
+                                           "inside": True}])
+    t["posterior_claims"] = pd.DataFrame({"claim_id": ["mc1_a", "trk_b", "trk_c"],
+                                          "family": ["mc1_a", "trk_b", "trk_c"],
+                                          "verdict_default": [REP, NOT, NOT], "p_reproduced_loo": [0.9, 0.7, 0.1],
+                                          "verdict_under_pinned": ["", "", "reproduced"]})
+    t["sbc"] = pd.DataFrame({"truth_id": [0, 0, 1, 1], "axis": ["x0", "x1"] * 2, "truth": ["v0", "v1", "v1", "v1"],
+                             "map": ["v0", "v1", "v0", "v1"], "covered": [True, True, False, True]})
     return t, rows
 
 
@@ -292,10 +309,17 @@ def test_reading_space_section_by_hand():
     t, rows = reading_tables()
     text = page(t)
     ids = [r["reading_id"] for r in rows]
-    assert ("The audit ran under 1 the default, 1 one axis at a time, 1 misreport hypotheses, 2 the balanced "
-            "sample, 1 the search, and the default under 3 Monte Carlo draws") in text
-    # x2 is contradicted, not refuted: 5 plausible readings, all admissible
-    assert "5 of 5 plausible readings are admissible; 0 are refuted" in text and "precision): none." in text
+    assert ("The audit ran under 1 the default, 1 one axis at a time, 1 misreport hypotheses, 2 the posterior's "
+            "factor grid, and the default under 3 Monte Carlo draws") in text
+    # the posterior leads: the identified axis, the Bayes factor, the latent, the check, the overturned claim
+    assert text.index("## What the paper's numbers identify") < text.index("## Admissible readings")
+    assert "| x1 | v1 | 0.3333 | 0.95 |" in text and "| x0 | v2 | -1.5 |" in text
+    assert "| torque_instant_ms | ms | 0.75 | 0.7 | 0.8 |" in text and "| trk_c | 1 | 2 | 1.5 | True |" in text
+    assert "Not reproduced by the default, P ≥ 0.5: `trk_b` (0.70)." in text
+    assert "Reproduced by the default, P < 0.5: none." in text
+    assert "cover the truth in 75% of 4 (axis, paper) cases" in text
+    # x2 is contradicted, not refuted: 4 plausible readings, all admissible
+    assert "4 of 4 plausible readings are admissible; 0 are refuted" in text and "precision): none." in text
     assert "2 draws" not in text and "Under 3 draws of the Monte Carlo" in text
     assert "1 of 3 result claims change verdict: `trk_c`." in text
     # one axis at a time: x0's values change trk_b (and trk_c, which the draws flip): x0 is not moot
@@ -305,41 +329,24 @@ def test_reading_space_section_by_hand():
     assert "1 of 1 axes change some result verdict beyond the noise baseline" in text
     assert "No axis is moot at the default." in text
     assert "refuted by the paper's own numbers): none." in text
-    assert "numbers pin" not in text    # no check implies an axis value here
-    pinned = page(t, pins=[{"check_id": "chk", "axis": "x1", "value": "v2", "why": "a number pins it"}])
-    assert ("- `chk`: a number pins it; it pins `x1: v2`, and the default takes `v0`, the best fit takes `v2`; "
-            "the best fit agrees.") in pinned
-    # aliases in order of mention: D the default, R1 the start (x0=v1), R2 the best (x1=v2), R3 the misreport
-    assert ("From R1 (distance 1.33) it ran 1 round(s) (at most 2), scored 4 readings and ended at R2 "
-            "(distance 0.667; the default 2.67)") in text
-    # held out: without the Monte Carlo, y2 fits the tracking best (0.5) and scores 1 on mc1_a (the default
-    # 0); without the tracking every reading but y2 fits mc1_a exactly: the default, the first, wins
-    assert "| 4 Monte Carlo | R2 | 0.5 | 1 | 0 |" in text
-    assert "| 6 Tracking | D | 0 | 4 | 4 |" in text
-    # per family: trk_b first reproduced by x0=v1 (R1); trk_c only by the misreport, which does not count
-    assert "| 6 Tracking | trk_b | not reproduced | 0.5 | x0 | 1 | R1 |" in text
+    assert "numbers pin, and whether" not in text    # no check implies an axis value here
+    pinned = page(t, pins=[{"check_id": "chk", "axis": "x1", "value": "v1", "why": "a number pins it"}])
+    # the most likely admissible reading: the first of largest log-likelihood (-1), x0=v1
+    assert ("- `chk`: a number pins it; it pins `x1: v1`, and the default takes `v0`, the most likely reading "
+            "takes `v0`; neither agrees.") in pinned
+    # per family: trk_b first reproduced by x0=v1 (R1) and in 1 of the 3 admissible grid readings (x0 moves it);
+    # trk_c only by the misreport, which does not count
+    assert "| 6 Tracking | trk_b | not reproduced | 0.3333 | x0 | 1 | R1 |" in text
     assert "| 6 Tracking | trk_c | not reproduced | 0 | none | 0 | — |" in text
-    # per claim: mc1_a and trk_c keep the default's verdict in both sampled readings, trk_b in one
-    assert "2 of 3 result claims keep the default's verdict in at least 90 % of the admissible sampled" in text
+    # per claim: mc1_a and trk_c keep the default's verdict in the three grid readings, trk_b in two
+    assert "2 of 3 result claims keep the default's verdict in at least 90 % of their admissible grid" in text
     assert "1 depend on the reading." in text
-    assert "## Misreport hypotheses" in text and "| R3 | x0=v2 | 3 | 0 | 0 | 0 |" in text
+    assert "## Misreport hypotheses" in text and "| R2 | x0=v2 | 3 | 0 | 0 | -1 |" in text
     assert "0 pairs of result claims" in text                                  # trk_b with mc1_a under x0=v1
     legend = text.split("## Legend of the readings named on this page", 1)[1]
-    for alias, rid, label in (("D", "default", "default"), ("R1", ids[1], "x0=v1"), ("R2", ids[5], "x1=v2"),
-                              ("R3", ids[2], "x0=v2")):
+    for alias, rid, label in (("D", "default", "default"), ("R1", ids[1], "x0=v1"), ("R2", ids[2], "x0=v2")):
         assert f"| {alias} | {rid} | {label} |" in legend
     assert "![figR1_readings_spec_curve](figures/figR1_readings_spec_curve.png)" in text
-
-
-def test_reading_space_section_says_whether_the_search_converged():
-    t, _ = reading_tables()
-    text = page(t)
-    assert "a round without a move, a reading no single-axis change improves" in text
-    assert "the round limit" not in text
-    t["readings_search"]["converged"] = False
-    text = page(t)
-    assert "no single-axis change improves" not in text
-    assert "the round limit, with a move in every round: a single-axis change may still improve it" in text
 
 
 def test_reading_space_section_lists_refuted_readings_by_check():
@@ -349,7 +356,7 @@ def test_reading_space_section_lists_refuted_readings_by_check():
                         (rows[2]["reading_id"], "w2")):                       # the misreport is not plausible
         r.loc[r["reading_id"] == rid, ["refuted_by", "admissible"]] = [checks, False]
     text = page(t)
-    assert ("3 of 5 plausible readings are admissible; 2 are refuted by the paper's own numbers") in text
+    assert ("2 of 4 plausible readings are admissible; 2 are refuted by the paper's own numbers") in text
     assert "`w1` 2, `w2` 1." in text
 
 
@@ -360,13 +367,13 @@ def test_render_places_the_reading_space_on_its_own_page():
     assert "## Admissible readings" not in pages["README.md"]
     assert "Not run for this report" not in pages["readings.md"]
     assert "Not run for this report" in RP.render_pages(**render_inputs())["readings.md"]  # without the tables
-    # the headline's lines: admissible readings, the families reached, the fit and its held-out score
+    # the headline's lines: admissible readings, the identified axes, the latents, the checks, the overturned
     head = pages["README.md"]
-    assert "5 of 6 readings are admissible" in head
-    assert "1 of the 2 families the default does not reproduce are reproduced by an admissible reading (`trk_b`)" \
-        in head
-    assert "distance 0.667 to the paper (the default 2.67)" in head
-    assert "it scores 2.5 there, the default 2 ([readings](readings.md))" in head     # (1 + 4) / 2, (0 + 4) / 2
+    assert "4 of 5 readings are admissible" in head
+    assert "identify 1 axes (`x1`)" in head and "torque_instant_ms 0.75 ms (90 % 0.7 to 0.8)" in head
+    assert "`trk_c` 1 to 2 against 1.5 (inside)" in head
+    assert "1 claims the default does not reproduce are more likely reproduced than not (`trk_b`)" in head
+    assert "0 it reproduces are more likely not (none)" in head
     assert "Across the readings" not in RP.render_pages(**render_inputs())["README.md"]
 
 
