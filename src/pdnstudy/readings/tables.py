@@ -304,7 +304,9 @@ def report_tables(space: dict, rows: Sequence[dict], audits: Mapping[str, pd.Dat
     loglik = {rid: float(members[rid]["loglik"].sum()) for rid in ordered if rid in members}
     table = readings_table(space, readings_rows, ordered, refuted, loglik)
     ok = list(table.loc[table["admissible"].astype(bool), "reading_id"])
-    grid = {r["reading_id"]: audits[r["reading_id"]] for r in readings_rows if r["role"] in ("default", "grid")}
+    # the plausible readings of the design: the grid's cells (the default, the one-at-a-time readings, which are
+    # cells or settings, and the factor grids' crossings); the misreport hypotheses are not on the grid
+    grid = {r["reading_id"]: audits[r["reading_id"]] for r in readings_rows if r["role"] != "misreport"}
     axes = axis_ids(space)
     robustness = claim_robustness(grid, audits[default_id], threshold=settings["robust_fraction"],
                                   admissible_ids=ok, candidates=ordered, fit=loglik, readings=table, axes=axes,

@@ -509,8 +509,8 @@ def test_report_tables_bundle(toy):
     assert list(t["readings"]["loglik"]) == [-4.0, -4.0, -4.0, -4.0]    # the members' sum
     assert set(zip(t["joint_inconsistency"]["claim_a"], t["joint_inconsistency"]["claim_b"])) == {("x", "y")}
     rob = t["claim_robustness"].set_index("claim_id")
-    assert list(rob["robustness"]) == ["depends on reading"] * 2        # 2 of the 3 grid readings each
-    assert (rob["n_readings"] == 3).all()
+    assert list(rob["robustness"]) == ["depends on reading"] * 2        # 2 of the 4 plausible readings each
+    assert (rob["n_readings"] == 4).all()                                # the grid's cells: not the misreports
     # a claim's scope restricts its readings (posterior.claim_scope): x is read on d and s1 only
     scoped = R.report_tables(toy, rows, audits, settings=SETTINGS, members=mem, scope={"x": [d, s1], "y": [d]})
     srob = scoped["claim_robustness"].set_index("claim_id")
@@ -522,14 +522,15 @@ def test_report_tables_bundle(toy):
     assert seeds.set_index(["claim_id", "seed"]).loc[("y", 2), "verdict"] == PART
     fam = t["family_robustness"].set_index("family")
     assert list(fam.index) == ["x", "y"] and list(fam["verdict_default"]) == [NOT, REP]
-    assert fam.loc["x", "share_reproduced_admissible"] == pytest.approx(1 / 3) and fam.loc["x", "n_admissible"] == 3
+    assert fam.loc["x", "share_reproduced_admissible"] == 0.5 and fam.loc["x", "n_admissible"] == 4
     assert fam.loc["x", "flipping_axis"] == "sd" and fam.loc["x", "flip_effect"] == 1.0   # the first of sd, band
     assert fam.loc["x", "reached_by"] == b and fam.loc["y", "reached_by"] == d
-    assert fam.loc["x", "var_readings"] == pytest.approx(16 / 3)        # terms 4, 0, 4 (minus the log-likelihood)
+    assert fam.loc["x", "var_readings"] == pytest.approx(16 / 3)        # terms 4, 0, 0, 4 (minus the log-likelihood)
     assert fam.loc["x", "var_seeds"] == 0.0
     assert fam.loc["y", "var_seeds"] == pytest.approx(1 / 3)            # terms 0, 0, 1
     eta = t["axis_influence"].set_index(["family", "axis"])["eta2"]
-    assert eta[("x", "sd")] == 1.0 and eta[("x", "band")] == 1.0 and eta[("x", "perturbed")] == 0.0
+    # x's terms by sd: v0 {4}, v1 {0, 4}, v2 {0}; by band: v0 {4, 0}, v1 {0}, v2 {4}: half the variance each
+    assert eta[("x", "sd")] == 0.5 and eta[("x", "band")] == 0.5 and eta[("x", "perturbed")] == 0.0
     with pytest.raises(R.ReadingsError, match="default"):
         R.report_tables(toy, rows, {b: audits[b]}, settings=SETTINGS, members=mem)
 

@@ -334,11 +334,12 @@ def test_reading_space_section_by_hand():
     # the most likely admissible reading: the first of largest log-likelihood (-1), x0=v1
     assert ("- `chk`: a number pins it; it pins `x1: v1`, and the default takes `v0`, the most likely reading "
             "takes `v0`; neither agrees.") in pinned
-    # per family: trk_b first reproduced by x0=v1 (R1) and in 1 of the 3 admissible grid readings (x0 moves it);
-    # trk_c only by the misreport, which does not count
-    assert "| 6 Tracking | trk_b | not reproduced | 0.3333 | x0 | 1 | R1 |" in text
+    # per family: trk_b first reproduced by x0=v1 (R1) and in 2 of the 4 admissible plausible readings (x0 moves
+    # it); trk_c only by the misreport, which does not count
+    assert "Share reproduced among the 4 admissible grid readings" in text
+    assert "| 6 Tracking | trk_b | not reproduced | 0.5 | x0 | 1 | R1 |" in text
     assert "| 6 Tracking | trk_c | not reproduced | 0 | none | 0 | — |" in text
-    # per claim: mc1_a and trk_c keep the default's verdict in the three grid readings, trk_b in two
+    # per claim: mc1_a and trk_c keep the default's verdict in the four plausible readings, trk_b in two
     assert "2 of 3 result claims keep the default's verdict in at least 90 % of their admissible grid" in text
     assert "1 depend on the reading." in text
     assert "## Misreport hypotheses" in text and "| R2 | x0=v2 | 3 | 0 | 0 | -1 |" in text
