@@ -131,6 +131,7 @@ readings:                         # the reading space of data/readings.yaml (pdn
   posterior:                      # the factorised posterior over the grid (pdnstudy.readings.posterior)
     identified_mass: 0.9          # an axis is identified when one value holds this share of the posterior
     credible: 0.9                 # level of the credible sets (axes) and intervals (latents)
+    misfit_top: 3                 # posterior_misfit.csv: the worst-fitting numbers of each factor's most likely cell
     sbc_papers: 20                # synthetic papers of the calibration check (sbc.csv)
 
 sensitivity:                      # variants of the same rules: only overrides are listed

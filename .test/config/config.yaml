@@ -128,6 +128,7 @@ readings:
   posterior:                      # the factorised posterior over the grid (pdnstudy.readings.posterior)
     identified_mass: 0.9          # an axis is identified when one value holds this share of the posterior
     credible: 0.9                 # level of the credible sets (axes) and intervals (latents)
+    misfit_top: 3                 # posterior_misfit.csv: the worst-fitting numbers of each factor's most likely cell
     sbc_papers: 4                 # synthetic papers of the calibration check (sbc.csv)
 
 sensitivity:                      # two variants: one reruns the Monte Carlo, one reuses the default's

@@ -222,4 +222,4 @@ def posterior_report(cfg: dict, space: dict, rows: Sequence[Mapping], audits: Ma
         lambda c: ("reproduced" if inside[c] else "not reproduced") if c in inside else "")
     return {**tables, "posterior_axes": post["posterior_axes"], "posterior_claims": pc,
             "posterior_latent": lat["posterior_latent"], "posterior_checks": lat["posterior_checks"],
-            "sbc": post["sbc"]}
+            "posterior_misfit": post["posterior_misfit"], "sbc": post["sbc"]}

@@ -251,11 +251,12 @@ properties:
       posterior:
         type: object
         additionalProperties: false
-        required: [identified_mass, credible, sbc_papers]
+        required: [identified_mass, credible, misfit_top, sbc_papers]
         properties:
           identified_mass: {type: number, exclusiveMinimum: 0, maximum: 1,
                             description: "an axis is identified when one value holds this much of the posterior"}
           credible: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "level of the credible sets and intervals"}
+          misfit_top: {type: integer, minimum: 1, maximum: 100, description: "worst-fitting numbers listed per factor's most likely cell"}
           sbc_papers: {type: integer, minimum: 0, maximum: 10000, description: "synthetic papers of the calibration check"}
   sensitivity:
     type: object

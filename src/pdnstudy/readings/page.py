@@ -20,7 +20,7 @@ from pdnstudy.readings.space import DEFAULT_READING_ID, DEPENDS
 #: The tables the page reads (``reports/tables/<name>.csv``).
 PAGE_TABLES = ("readings", "claim_robustness", "family_robustness", "joint_inconsistency", "seed_replicates",
                "refutations", "axis_reach", "posterior_axes", "posterior_latent", "posterior_claims",
-               "posterior_checks", "sbc")
+               "posterior_checks", "posterior_misfit", "sbc")
 FMT4 = "{:.4g}"
 ROLE_NAMES = {"default": "the default", "one_at_a_time": "one axis at a time", "misreport": "misreport hypotheses",
               "grid": "the posterior's factor grid"}
@@ -99,8 +99,8 @@ def headline_lines(tables: Mapping[str, pd.DataFrame]) -> list[str]:
 
 
 def posterior_lines(tables: Mapping[str, pd.DataFrame], alias) -> list[str]:
-    """The page's first sections: the identified axes, the latents, the predictive checks, the overturned
-    verdicts and the calibration on synthetic papers."""
+    """The page's first sections: the identified axes, the latents, the predictive checks, how well the most
+    likely readings fit, the overturned verdicts and the calibration on synthetic papers."""
     axes, lat, chk, claims, sbc = (tables[k] for k in ("posterior_axes", "posterior_latent", "posterior_checks",
                                                          "posterior_claims", "sbc"))
     top = axes.sort_values("posterior", ascending=False).drop_duplicates("axis").set_index("axis")
@@ -126,6 +126,19 @@ def posterior_lines(tables: Mapping[str, pd.DataFrame], alias) -> list[str]:
               "## Predictive checks", "",
               "The regulation with PDN's pinned gains (bypassing the network the stand-in workspace points feed) "
               "predicts PDN's other printed numbers (`tables/posterior_checks.csv`):", "", markdown_table(chk), ""]
+    worst = tables["posterior_misfit"]
+    if len(worst):
+        w = worst.assign(reading=worst["reading_id"].map(alias))
+        far = w[w["z"].astype(float) > 3]
+        lines += ["## How well the most likely readings fit", "",
+                  "Each factor's most likely cell and its worst-fitting numbers: `z` is the distance of ours from "
+                  "the printed interval in standard deviations (0 inside). A posterior ranks only the readings it "
+                  "has: where `z` stays large, no reading on the grid gives that number, and an axis "
+                  "\"identified\" there is the least bad, not a fit (`tables/posterior_misfit.csv`).", "",
+                  markdown_table(w[["factor", "reading", "posterior", "claim_id", "paper", "half", "ours", "sigma",
+                                    "z"]]), "",
+                  f"{len(far)} of {len(w)} of these numbers lie more than 3 standard deviations outside their "
+                  "printed interval.", ""]
     up, down = overturned(claims)
     lines += ["## Verdicts the posterior overturns", "",
               "P(reproduced) of each result claim under the posterior computed without its own family "

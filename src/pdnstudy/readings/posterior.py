@@ -360,13 +360,43 @@ def sbc(space: dict, factor_of: Mapping[str, str], cells: pd.DataFrame, members:
     return pd.DataFrame(rows, columns=["truth_id", "axis", "truth", "map", "covered"])
 
 
+MISFIT_COLUMNS = ["factor", "reading_id", "posterior", "claim_id", "paper", "half", "ours", "sigma", "z"]
+
+
+def misfit(cells: pd.DataFrame, p_setting: pd.Series, p_cell: pd.Series, members: Mapping[str, pd.DataFrame],
+           family_factor: Mapping[str, str], top: int) -> pd.DataFrame:
+    """``posterior_misfit.csv``: how well the most likely cell of each factor (the most likely setting for the
+    shared factor) fits the numbers it is scored on, its ``top`` worst members: ``z`` the distance of our value
+    from the printed interval in units of ``sigma`` (0 inside). A posterior can only rank the readings it has;
+    a large ``z`` on its best cell says that no reading on the grid gives that number (a value can then be
+    "identified" as merely the least bad). Columns :data:`MISFIT_COLUMNS`."""
+    best = {SHARED: (str(p_setting.idxmax()), float(p_setting.max()))}
+    for factor in FACTORS:
+        inside = cells["factor"] == factor
+        if inside.any():
+            i = p_cell[inside].idxmax()
+            best[factor] = (str(cells.at[i, "reading_id"]), float(p_cell[i]))
+    rows = []
+    for factor, (rid, p) in best.items():
+        m = members.get(rid)
+        if m is None:
+            continue
+        m = m[m["family"].map(lambda f: family_factor.get(f, SHARED)) == factor]
+        gap = (m["ours"] - m["paper"]).abs() - m["half"]
+        z = np.where(gap > 0, gap / m["sigma"].where(m["sigma"] > 0), 0.0)
+        m = m.assign(z=np.where(np.isfinite(z), z, np.inf)).sort_values("z", ascending=False, kind="stable").head(top)
+        rows += [{"factor": factor, "reading_id": rid, "posterior": p, "claim_id": r.claim_id, "paper": r.paper,
+                  "half": r.half, "ours": r.ours, "sigma": r.sigma, "z": r.z} for r in m.itertuples(index=False)]
+    return pd.DataFrame(rows, columns=MISFIT_COLUMNS)
+
+
 def posterior_tables(space: dict, factor_of: Mapping[str, str], rows: Sequence[Mapping],
                      audits: Mapping[str, pd.DataFrame], members: Mapping[str, pd.DataFrame], claims: pd.DataFrame,
                      settings: Mapping, rng: np.random.Generator) -> dict[str, pd.DataFrame]:
-    """``posterior_axes``, ``posterior_claims`` (``claim_id, family, verdict_default, p_reproduced_loo``) and
-    ``sbc`` of the grid (``settings``: config ``readings.posterior``), with the grid's ``cells`` and the
-    posterior's ``p_setting`` / ``p_cell`` for the page. ``claims``: ``claim_id, family, factor`` of the
-    result claims."""
+    """``posterior_axes``, ``posterior_claims`` (``claim_id, family, verdict_default, p_reproduced_loo``),
+    ``posterior_misfit`` (:func:`misfit`) and ``sbc`` of the grid (``settings``: config ``readings.posterior``),
+    with the grid's ``cells`` and the posterior's ``p_setting`` / ``p_cell`` for the page. ``claims``:
+    ``claim_id, family, factor`` of the result claims."""
     from pdnstudy.readings.tables import verdict_matrix
 
     readings = {r["reading_id"]: r["reading"] for r in rows}
@@ -393,5 +423,6 @@ def posterior_tables(space: dict, factor_of: Mapping[str, str], rows: Sequence[M
     long = pd.concat([m.assign(reading_id=rid) for rid, m in members.items() if rid in set(ids)], ignore_index=True)
     calib = sbc(space, factor_of, cells, long, fam_factor, readings, n_papers=int(settings["sbc_papers"]),
                 level=float(settings["credible"]), rng=rng)
-    return {"posterior_axes": axes, "posterior_claims": claims_table, "sbc": calib, "cells": cells,
-            "p_setting": p_setting, "p_cell": p_cell}
+    worst = misfit(cells, p_setting, p_cell, members, fam_factor, int(settings["misfit_top"]))
+    return {"posterior_axes": axes, "posterior_claims": claims_table, "sbc": calib, "posterior_misfit": worst,
+            "cells": cells, "p_setting": p_setting, "p_cell": p_cell}

@@ -37,7 +37,8 @@ from pdnstudy.readings.space import (
 READING_TABLES = ("readings", "claim_robustness", "family_robustness", "axis_influence", "joint_inconsistency",
                   "refutations", "seed_replicates", "axis_reach")
 #: The posterior's tables (``pdnstudy.readings.posterior_tables``).
-POSTERIOR_TABLES = ("posterior_axes", "posterior_latent", "posterior_claims", "posterior_checks", "sbc")
+POSTERIOR_TABLES = ("posterior_axes", "posterior_latent", "posterior_claims", "posterior_checks", "posterior_misfit",
+                    "sbc")
 #: The tables the reading space publishes (``reports/tables/<name>.csv``), in the order the rule writes them.
 PUBLISHED_TABLES = READING_TABLES + POSTERIOR_TABLES
 

@@ -298,3 +298,23 @@ def test_the_instant_posterior_finds_the_instant_a_synthetic_paper_read(cfg):
     t_map, lo, hi, w = LT.grid_summary(t, ll, 0.9)
     assert lo <= t_true <= hi + (t[1] - t[0]) and abs(t_map - t_true) <= 2 * (t[1] - t[0])
     assert w.sum() == pytest.approx(1.0)
+
+
+def test_misfit_lists_the_most_likely_cells_worst_numbers_in_sigma(small):
+    space, readings, loglik, fam = small
+    cells = P.grid_cells(space, FACTOR_OF)
+    p_setting, p_cell = P.combine(cells, loglik, fam)
+    members = {rid: pd.DataFrame({"claim_id": ["cs", "cm", "cm2", "cr"], "family": ["fs", "fm", "fm", "fr"],
+                                  "paper": [1.0, 2.0, 3.0, 4.0], "half": [0.05] * 4,
+                                  "ours": [1.0, 2.35, 3.0, 4.05 + 0.2 * r["x2"]], "sigma": [0.1] * 4,
+                                  "loglik": [0.0] * 4}) for rid, r in readings.items()}
+    out = P.misfit(cells, p_setting, p_cell, members, fam, top=2)
+    mc = out[out["factor"] == "montecarlo"]
+    inside = cells["factor"] == "montecarlo"
+    assert (mc["reading_id"] == cells.at[p_cell[inside].idxmax(), "reading_id"]).all()
+    assert list(mc["claim_id"]) == ["cm", "cm2"] and mc["z"].tolist() == pytest.approx([3.0, 0.0])  # (0.35-0.05)/0.1
+    shared = out[out["factor"] == P.SHARED]
+    assert list(shared["claim_id"]) == ["cs"] and shared["reading_id"].iloc[0] == p_setting.idxmax()
+    reg = out[out["factor"] == "regulation"].iloc[0]
+    x2 = readings[reg["reading_id"]]["x2"]
+    assert reg["z"] == pytest.approx(max(abs(0.05 + 0.2 * x2) - 0.05, 0) / 0.1)

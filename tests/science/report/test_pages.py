@@ -294,6 +294,10 @@ def reading_tables():
                                           "family": ["mc1_a", "trk_b", "trk_c"],
                                           "verdict_default": [REP, NOT, NOT], "p_reproduced_loo": [0.9, 0.7, 0.1],
                                           "verdict_under_pinned": ["", "", "reproduced"]})
+    t["posterior_misfit"] = pd.DataFrame([
+        ("montecarlo", rows[3]["reading_id"], 0.9, "mc1_a", 1.0, 0.05, 1.5, 0.1, 4.5),
+        ("montecarlo", rows[3]["reading_id"], 0.9, "mc1_b", 2.0, 0.05, 2.0, 0.1, 0.0)],
+        columns=["factor", "reading_id", "posterior", "claim_id", "paper", "half", "ours", "sigma", "z"])
     t["sbc"] = pd.DataFrame({"truth_id": [0, 0, 1, 1], "axis": ["x0", "x1"] * 2, "truth": ["v0", "v1", "v1", "v1"],
                              "map": ["v0", "v1", "v0", "v1"], "covered": [True, True, False, True]})
     return t, rows
@@ -318,6 +322,8 @@ def test_reading_space_section_by_hand():
     assert "Not reproduced by the default, P ≥ 0.5: `trk_b` (0.70)." in text
     assert "Reproduced by the default, P < 0.5: none." in text
     assert "cover the truth in 75% of 4 (axis, paper) cases" in text
+    assert "## How well the most likely readings fit" in text and "| montecarlo | R1 | 0.9 | mc1_a |" in text
+    assert "1 of 2 of these numbers lie more than 3 standard deviations outside" in text
     # x2 is contradicted, not refuted: 4 plausible readings, all admissible
     assert "4 of 4 plausible readings are admissible; 0 are refuted" in text and "precision): none." in text
     assert "2 draws" not in text and "Under 3 draws of the Monte Carlo" in text
@@ -334,18 +340,20 @@ def test_reading_space_section_by_hand():
     # the most likely admissible reading: the first of largest log-likelihood (-1), x0=v1
     assert ("- `chk`: a number pins it; it pins `x1: v1`, and the default takes `v0`, the most likely reading "
             "takes `v0`; neither agrees.") in pinned
-    # per family: trk_b first reproduced by x0=v1 (R1) and in 2 of the 4 admissible plausible readings (x0 moves
+    # per family: trk_b first reproduced by x0=v1 (R2; R1 is the misfit table's y1) and in 2 of the 4 admissible
+    # plausible readings (x0 moves
     # it); trk_c only by the misreport, which does not count
     assert "Share reproduced among the 4 admissible grid readings" in text
-    assert "| 6 Tracking | trk_b | not reproduced | 0.5 | x0 | 1 | R1 |" in text
+    assert "| 6 Tracking | trk_b | not reproduced | 0.5 | x0 | 1 | R2 |" in text
     assert "| 6 Tracking | trk_c | not reproduced | 0 | none | 0 | — |" in text
     # per claim: mc1_a and trk_c keep the default's verdict in the four plausible readings, trk_b in two
     assert "2 of 3 result claims keep the default's verdict in at least 90 % of their admissible grid" in text
     assert "1 depend on the reading." in text
-    assert "## Misreport hypotheses" in text and "| R2 | x0=v2 | 3 | 0 | 0 | -1 |" in text
+    assert "## Misreport hypotheses" in text and "| R3 | x0=v2 | 3 | 0 | 0 | -1 |" in text
     assert "0 pairs of result claims" in text                                  # trk_b with mc1_a under x0=v1
     legend = text.split("## Legend of the readings named on this page", 1)[1]
-    for alias, rid, label in (("D", "default", "default"), ("R1", ids[1], "x0=v1"), ("R2", ids[2], "x0=v2")):
+    for alias, rid, label in (("D", "default", "default"), ("R1", ids[3], "x1=v1"), ("R2", ids[1], "x0=v1"),
+                              ("R3", ids[2], "x0=v2")):
         assert f"| {alias} | {rid} | {label} |" in legend
     assert "![figR1_readings_spec_curve](figures/figR1_readings_spec_curve.png)" in text
 
