@@ -74,8 +74,9 @@ def instant_posterior(cfg: dict, laws: Mapping[str, str], printed: Mapping[str, 
                       pins: Mapping[str, tuple[str, int]], delta: float, n_points: int
                       ) -> tuple[np.ndarray, np.ndarray]:
     """``(t_s grid on [0, h], log-likelihood)`` of the instant the printed torques ``pins`` (``{claim id:
-    (controller, joint)}``, PD's and Tanh's) were read at, each within ``delta * |p|`` (the amplitude's
-    declared discrepancy) of the continuous law's torque."""
+    (controller, joint)}``, PD's and Tanh's) were read at, each within ``delta * |tau|`` (the amplitude's
+    declared discrepancy, relative to our torque as in ``likelihood.member_loglik``) of the continuous law's
+    torque."""
     h = cfg["simulation"]["sample_period_s"]
     t = np.linspace(0.0, h, int(n_points))
     gains = fixed_gains(cfg)
@@ -83,7 +84,8 @@ def instant_posterior(cfg: dict, laws: Mapping[str, str], printed: Mapping[str, 
     ll = np.zeros_like(t)
     for cid, (ctrl, joint) in pins.items():
         p, half = printed[cid]
-        ll += interval_loglik(p, half, paths[ctrl][:, joint - 1], delta * abs(p))
+        tau = paths[ctrl][:, joint - 1]
+        ll += interval_loglik(p, half, tau, delta * np.abs(tau))
     return t, ll
 
 
@@ -122,7 +124,7 @@ def band_posterior(cfg: dict, series, printed: Mapping[str, tuple[float, float]]
         for cid, joint in pins.items():
             p, half = printed[cid]
             slowest = np.max(np.where(np.isnan(ts[:, joint - 1]), np.inf, ts[:, joint - 1]))
-            sigma = np.hypot(h / np.sqrt(12), delta * p)
+            sigma = np.hypot(h / np.sqrt(12), delta * slowest) if np.isfinite(slowest) else np.nan
             ll[i] += interval_loglik(p, half, slowest, sigma) if np.isfinite(slowest) else -np.inf
     return bands, ll
 

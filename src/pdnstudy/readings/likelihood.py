@@ -5,7 +5,7 @@ A number the paper prints stands for an interval: ``p ± h``, ``h`` half a unit 
 the interval the paper states ("around 2.5": the claim's ``half_width``). Under a reading our estimate of the
 same quantity is ``x``; the paper's unrounded value is modelled as ``y ~ N(x, sigma^2)`` with
 
-``sigma^2 = (u_ours / z)^2 + (u_paper / z)^2 + (delta_type * |p|)^2 + q^2``:
+``sigma^2 = (u_ours / z)^2 + (u_paper / z)^2 + (delta_type * |x|)^2 + q^2``:
 
 * ``u_ours`` our 95 % half-width of ``x`` under that reading (its own bootstrap interval and the interval's
   Monte Carlo error; 0 for a deterministic number), ``z`` the 95 % normal quantile;
@@ -170,27 +170,31 @@ def member_loglik(audit: pd.DataFrame, printed: Mapping[str, tuple[float, float]
 
     ``printed``: :func:`printed_intervals`; ``columns``: each claim's quantity column (its quantity type,
     ``margins.quantity_type``); ``excluded_families``: :func:`excluded_families`. ``sigma0`` is ``sigma`` without the
-discrepancy term ``delta * |p|`` (a synthetic paper's other ``p`` changes only that). Our value at full precision is
+discrepancy term ``delta * |x|`` (relative to our value, so ``sigma`` does not depend on the printed number and
+the likelihood is a density in it). Our value at full precision is
     the audit's ``rel_diff`` from the centre of the paper's interval (its formatted ``reproduced_value`` has
-    four digits); ``u_ours``, ``u_paper`` its uncertainty columns. A member whose number is missing or not
-    finite (censored at the horizon) has ``loglik`` ``-inf`` when the paper prints a finite number: no
-    reading that cannot produce it is likely. Columns :data:`MEMBER_COLUMNS`."""
+    four digits); ``u_ours``, ``u_paper`` its uncertainty columns. A member whose number is missing, not finite
+    (censored at the horizon) or not checkable under the reading has ``loglik`` ``-inf``: a reading that cannot
+    produce the printed number is not likely. Columns :data:`MEMBER_COLUMNS`."""
     res = audit[(audit.get("kind", "result") == "result")] if "kind" in audit.columns else audit
     role = res["role"].fillna("primary") if "role" in res.columns else pd.Series("primary", index=res.index)
     res = res[role.isin(LIKELIHOOD_ROLES) & res["claim_id"].isin(list(printed))
-              & ~res["family"].isin(list(excluded_families)) & (res["verdict"] != "not checkable")]
+              & ~res["family"].isin(list(excluded_families))]
     rows = []
     for r in res.itertuples(index=False):
         p, h = printed[r.claim_id]
         centre = p  # the paper's interval is centred on its printed number
         rel = _number(r.rel_diff)
-        ours = centre + rel * abs(centre) if math.isfinite(rel) and centre != 0 else _number(r.reproduced_value)
+        if r.verdict == "not checkable":
+            ours = math.nan          # the reading gives no number: it cannot produce the printed one
+        else:
+            ours = centre + rel * abs(centre) if math.isfinite(rel) and centre != 0 else _number(r.reproduced_value)
         qtype = quantity_type(columns.get(r.claim_id, ""))
         u_o, u_p = (_number(getattr(r, k, 0.0)) for k in ("u_ours", "u_paper"))
         u_o, u_p = (0.0 if not math.isfinite(u) else u for u in (u_o, u_p))
         q = sample_period_s / math.sqrt(12) if qtype == "time" else 0.0
         sigma0 = math.sqrt((u_o / Z95) ** 2 + (u_p / Z95) ** 2 + q * q)
-        sigma = math.hypot(sigma0, discrepancy[qtype] * p)
+        sigma = math.hypot(sigma0, discrepancy[qtype] * ours) if math.isfinite(ours) else math.nan
         ll = float(interval_loglik(p, h, ours, sigma)) if math.isfinite(ours) else -math.inf
         rows.append({"claim_id": r.claim_id, "family": r.family, "paper": p, "half": h, "ours": ours,
                      "sigma0": sigma0, "delta": discrepancy[qtype], "sigma": sigma, "loglik": ll})

@@ -107,8 +107,10 @@ def posterior_lines(tables: Mapping[str, pd.DataFrame], alias) -> list[str]:
     ident = axes[axes["identified"].astype(bool)].drop_duplicates("axis")["axis"]
     lines = ["## What the paper's numbers identify", "",
              "The posterior over the factor grid (`docs/reading_space.md`, \"The posterior\"): the likelihood of every "
-             "number the paper prints, to its last printed digit, under each reading; the experiments' factors "
-             "combined exactly. An axis is identified when one value holds the stated share of the posterior.", ""]
+             "number the paper prints, to its last printed digit, under each reading; the shared axes' settings "
+             "compared with every experiment at its default, each experiment's grid read at the default setting. "
+             "An axis is identified when one value holds the stated share of the posterior and the prior gave it "
+             "less.", ""]
     if len(ident):
         rows = pd.DataFrame([{"axis": a, "value": top.at[a, "value"], "prior": top.at[a, "prior"],
                               "posterior": top.at[a, "posterior"]} for a in ident])

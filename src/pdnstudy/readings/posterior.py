@@ -119,49 +119,61 @@ def family_loglik(members: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
 
 
 def _ll(table: pd.DataFrame, ids, families) -> np.ndarray:
+    """The summed log-likelihood of ``families`` under each reading of ``ids``; a family a reading's audit does not
+    score (no member) is ``-inf`` there: the reading does not give that number."""
     cols = [f for f in families if f in table.columns]
     if not cols:
         return np.zeros(len(ids))
     sub = table.reindex(index=list(ids), columns=cols)
-    return sub.fillna(0.0).to_numpy(float).sum(axis=1)
+    return sub.fillna(-np.inf).to_numpy(float).sum(axis=1)
+
+
+def informative(loglik: pd.DataFrame) -> pd.DataFrame:
+    """The families of :func:`family_loglik` with a finite log-likelihood under at least one reading: a number no
+    reading gives at all (censored or not checkable everywhere) says nothing about which reading is right."""
+    finite = np.isfinite(loglik.to_numpy(float)).any(axis=0)
+    return loglik.loc[:, finite]
 
 
 def combine(cells: pd.DataFrame, loglik: pd.DataFrame, family_factor: Mapping[str, str],
             drop: Sequence[str] = ()) -> tuple[pd.Series, pd.Series]:
-    """The posterior on the grid: ``(P(setting), P(cell))`` (the second aligned with ``cells``; per factor and
-    setting its cells' posterior, summing to ``P(setting)``). ``loglik``: :func:`family_loglik`;
-    ``family_factor``: each family's factor; ``drop``: families left out of the likelihood."""
+    """The posterior on the grid: ``(P(setting), P(cell | setting))``, the second aligned with ``cells`` (within
+    each factor and setting its cells' posterior, summing to 1). ``loglik``: :func:`family_loglik`;
+    ``family_factor``: each family's factor; ``drop``: families left out of the likelihood.
+
+    The settings are compared with every factor at its default: ``P(c) ∝ pi(c) L_shared(c) prod_e L_e(c, g0)``,
+    each read from the setting's own reading. Only the default setting holds each factor's whole grid;
+    comparing its sums over those grids with the other settings' single cells would favour the default by
+    construction (its best cells' fit is not available to the others). Within a factor and a setting,
+    ``P(g | c) ∝ pi(g | c) L_e(c, g)``; a factor with likelihood 0 under every cell there has mass 0."""
     keep = {f: fac for f, fac in family_factor.items() if f not in set(drop)}
-    shared = [f for f, fac in keep.items() if fac == SHARED]
     setting_ids = list(dict.fromkeys(cells["setting"]))
     log_p = pd.Series(-math.log(len(setting_ids)), index=setting_ids)
-    log_p += _ll(loglik, setting_ids, shared)
+    log_p += _ll(loglik, setting_ids, list(keep))      # every family at the setting's own reading
+    total = logsumexp(log_p.to_numpy())
+    if not math.isfinite(total):
+        raise ValueError("the posterior is empty: every setting of the grid has likelihood 0 (a printed number "
+                         "no reading can produce within its uncertainty)")
+    p_setting = np.exp(log_p - total)
     cell_log = np.log(cells["prior"].to_numpy(float))
     for factor in FACTORS:
         fams = [f for f, fac in keep.items() if fac == factor]
         inside = (cells["factor"] == factor).to_numpy()
         cell_log[inside] += _ll(loglik, cells.loc[inside, "reading_id"], fams)
     cell_log = pd.Series(cell_log, index=cells.index)
-    log_z = cell_log.groupby([cells["factor"], cells["setting"]]).apply(lambda s: logsumexp(s.to_numpy()))
-    for (_factor, sid), z in log_z.items():
-        log_p[sid] += z
-    total = logsumexp(log_p.to_numpy())
-    if not math.isfinite(total):
-        raise ValueError("the posterior is empty: every reading of the grid has likelihood 0 (a printed number "
-                         "no reading can produce within its uncertainty)")
-    p_setting = np.exp(log_p - total)
-    z_of = log_z.reindex(pd.MultiIndex.from_arrays([cells["factor"], cells["setting"]])).to_numpy()
-    p_cell = pd.Series(p_setting.reindex(cells["setting"]).to_numpy() * np.exp(cell_log.to_numpy() - z_of),
-                       index=cells.index)
-    return p_setting, p_cell
+    log_z = cell_log.groupby([cells["factor"], cells["setting"]]).transform(lambda x: logsumexp(x.to_numpy()))
+    z = log_z.to_numpy()
+    with np.errstate(invalid="ignore"):
+        given = np.where(np.isfinite(z), np.exp(cell_log.to_numpy() - z), 0.0)
+    return p_setting, pd.Series(given, index=cells.index)
 
 
 def axis_masses(space: dict, factor_of: Mapping[str, str], cells: pd.DataFrame, p_setting: pd.Series,
-                p_cell: pd.Series, readings: Mapping[str, Mapping[str, int]]) -> dict[str, np.ndarray]:
-    """``{axis: mass per value}`` of a distribution on the grid: a shared axis's over the settings; a factor's axis
-    over that factor's cells **at the default setting**, normalised there (the only setting where a factor's grid
-    is whole: elsewhere its axes sit at their defaults by construction of the grid, not by evidence).
-    ``readings``: each reading id's ``{axis: value index}``."""
+                p_given: pd.Series, readings: Mapping[str, Mapping[str, int]]) -> dict[str, np.ndarray]:
+    """``{axis: mass per value}`` of a distribution on the grid (:func:`combine`'s pair): a shared axis's over the
+    settings; a factor's axis over that factor's cells **at the default setting** (``P(g | c0)``: the only
+    setting where a factor's grid is whole; elsewhere its axes sit at their defaults by construction of the
+    grid, not by evidence). ``readings``: each reading id's ``{axis: value index}``."""
     out = {}
     at_default = (cells["setting"] == DEFAULT_READING_ID).to_numpy()
     for a in space["axes"]:
@@ -172,9 +184,8 @@ def axis_masses(space: dict, factor_of: Mapping[str, str], cells: pd.DataFrame, 
                 mass[full_reading(space, readings[sid])[a["id"]]] += p
         else:
             inside = (cells["factor"] == fac).to_numpy() & at_default
-            for rid, p in zip(cells.loc[inside, "reading_id"], np.asarray(p_cell)[inside]):
+            for rid, p in zip(cells.loc[inside, "reading_id"], np.asarray(p_given)[inside]):
                 mass[full_reading(space, readings[rid])[a["id"]]] += p
-            mass = mass / mass.sum() if mass.sum() > 0 else mass
         out[a["id"]] = mass
     return out
 
@@ -192,9 +203,10 @@ def credible_set(mass: np.ndarray, level: float) -> list[int]:
 
 
 def identified(prior: np.ndarray, post: np.ndarray, mass: float) -> bool:
-    """An axis the paper's numbers identify: one value holds at least ``mass`` of the posterior, where the
-    prior gave no value that much."""
-    return bool(post.max() >= mass and prior.max() < mass)
+    """An axis the paper's numbers identify: one value holds at least ``mass`` of the posterior, and the prior
+    gave that value less (a posterior that only keeps the prior's own favourite identifies nothing)."""
+    top = int(np.argmax(post))
+    return bool(post[top] >= mass and prior[top] < mass)
 
 
 # ------------------------------------------------------------------ verdicts as probabilities
@@ -203,10 +215,12 @@ def claim_probabilities(cells: pd.DataFrame, loglik: pd.DataFrame, family_factor
     """``P(reproduced)`` of every result claim under the posterior without its own family's likelihood.
 
     ``verdicts``: readings x claims (``tables.verdict_matrix``); ``claims``: ``claim_id, family, factor``. A
-    claim of factor ``e`` is read on ``e``'s cells, a shared claim on the settings' readings."""
+    shared claim is read over the settings; a claim of factor ``e`` over ``e``'s cells at the default setting,
+    where its marginals are read (:func:`axis_masses`)."""
     out = {}
+    at_default = cells["setting"] == DEFAULT_READING_ID
     for fam, sub in claims.groupby("family", sort=False):
-        p_setting, p_cell = combine(cells, loglik, family_factor, drop=[fam])
+        p_setting, p_given = combine(cells, loglik, family_factor, drop=[fam])
         for r in sub.itertuples(index=False):
             if r.claim_id not in verdicts.columns:
                 out[r.claim_id] = math.nan
@@ -214,10 +228,10 @@ def claim_probabilities(cells: pd.DataFrame, loglik: pd.DataFrame, family_factor
             if r.factor == SHARED:
                 ids, w = list(p_setting.index), p_setting.to_numpy()
             else:
-                inside = cells["factor"] == r.factor
-                ids, w = list(cells.loc[inside, "reading_id"]), p_cell[inside].to_numpy()
+                inside = (cells["factor"] == r.factor) & at_default
+                ids, w = list(cells.loc[inside, "reading_id"]), p_given[inside].to_numpy()
             hit = verdicts.reindex(ids)[r.claim_id].eq("reproduced").to_numpy(float)
-            out[r.claim_id] = float(np.sum(w * hit))
+            out[r.claim_id] = float(np.sum(w * hit)) if w.sum() > 0 else math.nan
     return pd.Series(out, dtype=float)
 
 
@@ -225,7 +239,7 @@ def bayes_factors(space: dict, totals: Mapping[str, float], rows: Sequence[Mappi
     """``{(axis, value): log10 Bayes factor}`` of each contradicted value against the best plausible value of
     its axis, each read one at a time on the default (``totals``: each reading's total log-likelihood over
     every family in the likelihood; ``rows``: the design's rows, whose one-at-a-time and misreport readings
-    are looked up). NaN where a reading has no audit."""
+    are looked up). ``±inf`` where one side has likelihood 0; NaN where a reading has no audit or both are 0."""
     one = {}
     for r in rows:
         moved = [a for a, v in r["reading"].items() if v]
@@ -240,16 +254,31 @@ def bayes_factors(space: dict, totals: Mapping[str, float], rows: Sequence[Mappi
             if val.get("text") != "contradicts":
                 continue
             x = totals.get(one.get((a["id"], v)), math.nan)
-            out[(a["id"], v)] = (x - best) / math.log(10) if math.isfinite(x) and math.isfinite(best) else (
-                -math.inf if x == -math.inf and math.isfinite(best) else math.nan)
+            if math.isfinite(x) and math.isfinite(best):
+                out[(a["id"], v)] = (x - best) / math.log(10)
+            elif math.isfinite(x) and best == -math.inf:
+                out[(a["id"], v)] = math.inf      # every plausible value is impossible, the contradicted one is not
+            elif x == -math.inf and math.isfinite(best):
+                out[(a["id"], v)] = -math.inf
+            else:
+                out[(a["id"], v)] = math.nan
     return out
+
+
+def _same_number(x, y) -> bool:
+    """Two full-precision values (``rel_diff``) equal, both missing included."""
+    try:
+        x, y = float(x), float(y)
+    except (TypeError, ValueError):
+        return str(x) == str(y)
+    return (math.isnan(x) and math.isnan(y)) or x == y
 
 
 def factorisation_violations(space: dict, factor_of: Mapping[str, str], rows: Sequence[Mapping],
                              audits: Mapping[str, pd.DataFrame], claim_factor_of: Mapping[str, str]) -> list[str]:
-    """The one-at-a-time readings of a factor's axis that change a result claim outside that factor (its verdict
-    or its reproduced value against the default's; ``claim_factor_of``: the result claims' factors): each one a
-    place where the factorisation would be wrong."""
+    """The one-at-a-time readings of a factor's axis that change a result claim outside that factor (its verdict,
+    its reproduced value or its full-precision ``rel_diff`` against the default's; ``claim_factor_of``: the
+    result claims' factors): each one a place where the factorisation would be wrong."""
     base = audits[DEFAULT_READING_ID].set_index("claim_id")
     out = []
     for r in rows:
@@ -262,7 +291,9 @@ def factorisation_violations(space: dict, factor_of: Mapping[str, str], rows: Se
         a = audits[r["reading_id"]].set_index("claim_id")
         common = [c for c in a.index if c in base.index and c in claim_factor_of and claim_factor_of[c] != fac]
         changed = [c for c in common if str(a.at[c, "verdict"]) != str(base.at[c, "verdict"])
-                   or str(a.at[c, "reproduced_value"]) != str(base.at[c, "reproduced_value"])]
+                   or str(a.at[c, "reproduced_value"]) != str(base.at[c, "reproduced_value"])
+                   or not _same_number(a.at[c, "rel_diff"] if "rel_diff" in a.columns else math.nan,
+                                       base.at[c, "rel_diff"] if "rel_diff" in base.columns else math.nan)]
         if changed:
             out.append(f"{r['reading_id']} ({moved[0]}, factor {fac}) changes {', '.join(changed[:5])}")
     return out
@@ -299,14 +330,15 @@ def axis_table(space: dict, prior: Mapping[str, np.ndarray], post: Mapping[str, 
 
 def synthetic_loglik(members: pd.DataFrame, paper: Mapping[str, float]) -> pd.DataFrame:
     """``readings x families`` of the log-likelihood of synthetic printed numbers ``paper`` (``{claim id: p}``):
-    every reading's member rows (``members``: one long table with ``reading_id``) re-scored against them."""
+    every reading's member rows (``members``: one long table with ``reading_id``) re-scored against them (their
+    ``sigma`` does not depend on the printed number: ``likelihood.member_loglik``)."""
     from pdnstudy.readings.likelihood import interval_loglik
 
     m = members[members["claim_id"].isin(list(paper))]
     p = m["claim_id"].map(paper).to_numpy(float)
-    sigma = np.hypot(m["sigma0"].to_numpy(float), m["delta"].to_numpy(float) * p)
-    ll = interval_loglik(p, m["half"].to_numpy(float), m["ours"].to_numpy(float), sigma)
-    ll = np.where(np.isfinite(m["ours"].to_numpy(float)), ll, -np.inf)
+    ours = m["ours"].to_numpy(float)
+    ll = interval_loglik(p, m["half"].to_numpy(float), ours, m["sigma"].to_numpy(float))
+    ll = np.where(np.isfinite(ours), ll, -np.inf)
     return (m.assign(loglik=ll).groupby(["reading_id", "family"], sort=False)["loglik"].sum().unstack("family"))
 
 
@@ -346,8 +378,8 @@ def sbc(space: dict, factor_of: Mapping[str, str], cells: pd.DataFrame, members:
             y = r["ours"] + rng.normal(0.0, r["sigma"]) if r["sigma"] > 0 else r["ours"]
             paper[cid] = float(np.round(y / (2 * r["half"])) * 2 * r["half"])
         ll = synthetic_loglik(members, paper)
-        p_setting, p_cell = combine(cells, ll, family_factor)
-        post = axis_masses(space, factor_of, cells, p_setting, p_cell, readings)
+        p_setting, p_given = combine(cells, informative(ll), family_factor)
+        post = axis_masses(space, factor_of, cells, p_setting, p_given, readings)
         for a, values in on_grid.items():
             fac = factor_of.get(a, SHARED)
             if len(values) < 2 or (fac == SHARED) != shared_check:
@@ -363,28 +395,33 @@ def sbc(space: dict, factor_of: Mapping[str, str], cells: pd.DataFrame, members:
 MISFIT_COLUMNS = ["factor", "reading_id", "posterior", "claim_id", "paper", "half", "ours", "sigma", "z"]
 
 
-def misfit(cells: pd.DataFrame, p_setting: pd.Series, p_cell: pd.Series, members: Mapping[str, pd.DataFrame],
+def misfit(cells: pd.DataFrame, p_setting: pd.Series, p_given: pd.Series, members: Mapping[str, pd.DataFrame],
            family_factor: Mapping[str, str], top: int) -> pd.DataFrame:
-    """``posterior_misfit.csv``: how well the most likely cell of each factor (the most likely setting for the
-    shared factor) fits the numbers it is scored on, its ``top`` worst members: ``z`` the distance of our value
-    from the printed interval in units of ``sigma`` (0 inside). A posterior can only rank the readings it has;
-    a large ``z`` on its best cell says that no reading on the grid gives that number (a value can then be
-    "identified" as merely the least bad). Columns :data:`MISFIT_COLUMNS`."""
+    """``posterior_misfit.csv``: how well the most likely cell of each factor (at the default setting, where its
+    marginals are read; the shared factor's most likely setting) fits the numbers it is scored on, its ``top``
+    worst members: ``z`` the distance of our value from the printed interval in units of ``sigma`` (0 inside,
+    ``inf`` where we give no number). A posterior can only rank the readings it has; a large ``z`` on its best
+    cell says that no reading on the grid gives that number (a value can then be "identified" as merely the
+    least bad). Columns :data:`MISFIT_COLUMNS`."""
     best = {SHARED: (str(p_setting.idxmax()), float(p_setting.max()))}
+    at_default = cells["setting"] == DEFAULT_READING_ID
     for factor in FACTORS:
-        inside = cells["factor"] == factor
+        inside = (cells["factor"] == factor) & at_default
         if inside.any():
-            i = p_cell[inside].idxmax()
-            best[factor] = (str(cells.at[i, "reading_id"]), float(p_cell[i]))
+            i = p_given[inside].idxmax()
+            best[factor] = (str(cells.at[i, "reading_id"]), float(p_given[i]))
     rows = []
     for factor, (rid, p) in best.items():
         m = members.get(rid)
         if m is None:
             continue
         m = m[m["family"].map(lambda f: family_factor.get(f, SHARED)) == factor]
-        gap = (m["ours"] - m["paper"]).abs() - m["half"]
-        z = np.where(gap > 0, gap / m["sigma"].where(m["sigma"] > 0), 0.0)
-        m = m.assign(z=np.where(np.isfinite(z), z, np.inf)).sort_values("z", ascending=False, kind="stable").head(top)
+        ours = m["ours"].to_numpy(float)
+        gap = np.abs(ours - m["paper"].to_numpy(float)) - m["half"].to_numpy(float)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            z = np.where(gap > 0, gap / m["sigma"].to_numpy(float), 0.0)
+        z = np.where(np.isfinite(ours) & ~np.isnan(z), z, np.inf)
+        m = m.assign(z=z).sort_values("z", ascending=False, kind="stable").head(top)
         rows += [{"factor": factor, "reading_id": rid, "posterior": p, "claim_id": r.claim_id, "paper": r.paper,
                   "half": r.half, "ours": r.ours, "sigma": r.sigma, "z": r.z} for r in m.itertuples(index=False)]
     return pd.DataFrame(rows, columns=MISFIT_COLUMNS)
@@ -395,21 +432,21 @@ def posterior_tables(space: dict, factor_of: Mapping[str, str], rows: Sequence[M
                      settings: Mapping, rng: np.random.Generator) -> dict[str, pd.DataFrame]:
     """``posterior_axes``, ``posterior_claims`` (``claim_id, family, verdict_default, p_reproduced_loo``),
     ``posterior_misfit`` (:func:`misfit`) and ``sbc`` of the grid (``settings``: config ``readings.posterior``),
-    with the grid's ``cells`` and the posterior's ``p_setting`` / ``p_cell`` for the page. ``claims``:
+    with the grid's ``cells``, the posterior's ``p_setting`` / ``p_given`` and the ``uninformative`` families
+    (no reading gives their number, :func:`informative`). ``claims``:
     ``claim_id, family, factor`` of the result claims."""
     from pdnstudy.readings.tables import verdict_matrix
 
     readings = {r["reading_id"]: r["reading"] for r in rows}
     cells = grid_cells(space, factor_of, available=[rid for rid in audits if rid in readings])
-    loglik = family_loglik({rid: members[rid] for rid in dict.fromkeys(cells["reading_id"]) if rid in members}
-                           | {sid: members[sid] for sid in cells["setting"] if sid in members})
+    loglik = informative(family_loglik({rid: members[rid] for rid in dict.fromkeys(cells["reading_id"])
+                                        if rid in members} | {sid: members[sid] for sid in cells["setting"]
+                                                              if sid in members}))
     fam_factor = family_factors(claims)
-    p_setting, p_cell = combine(cells, loglik, fam_factor)
-    one = cells.assign(prior=cells["prior"])
+    p_setting, p_given = combine(cells, loglik, fam_factor)
     prior_setting = pd.Series(1.0 / len(p_setting), index=p_setting.index)
-    prior = axis_masses(space, factor_of, one, prior_setting, one["prior"] * prior_setting.reindex(
-        one["setting"]).to_numpy(), readings)
-    post = axis_masses(space, factor_of, cells, p_setting, p_cell, readings)
+    prior = axis_masses(space, factor_of, cells, prior_setting, cells["prior"], readings)
+    post = axis_masses(space, factor_of, cells, p_setting, p_given, readings)
     totals = {rid: float(m["loglik"].sum()) for rid, m in members.items()}
     bf = bayes_factors(space, totals, rows)
     axes = axis_table(space, prior, post, bf, identified_mass=settings["identified_mass"])
@@ -423,6 +460,7 @@ def posterior_tables(space: dict, factor_of: Mapping[str, str], rows: Sequence[M
     long = pd.concat([m.assign(reading_id=rid) for rid, m in members.items() if rid in set(ids)], ignore_index=True)
     calib = sbc(space, factor_of, cells, long, fam_factor, readings, n_papers=int(settings["sbc_papers"]),
                 level=float(settings["credible"]), rng=rng)
-    worst = misfit(cells, p_setting, p_cell, members, fam_factor, int(settings["misfit_top"]))
+    worst = misfit(cells, p_setting, p_given, members, fam_factor, int(settings["misfit_top"]))
     return {"posterior_axes": axes, "posterior_claims": claims_table, "sbc": calib, "posterior_misfit": worst,
-            "cells": cells, "p_setting": p_setting, "p_cell": p_cell}
+            "cells": cells, "p_setting": p_setting, "p_given": p_given,
+            "uninformative": sorted(set(family_loglik(members).columns) - set(loglik.columns))}

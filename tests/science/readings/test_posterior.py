@@ -22,7 +22,8 @@ from pdnstudy.readings import posterior as P
 
 # ------------------------------------------------------------------ the likelihood
 @pytest.mark.parametrize("p, h, x, s", [(1.0, 0.05, 1.02, 0.03), (-107.46, 0.005, -107.4, 0.1), (0.0, 0.5, 3.0, 1.0),
-                                        (12.69, 0.005, 13.19, 0.0127)])
+                                        (12.69, 0.005, 13.19, 0.0127), (1.0, 0.05, 0.9, 0.03),
+                                        (-107.46, 0.005, -109.6, 0.5), (0.0, 0.5, -3.0, 1.0)])
 def test_interval_likelihood_is_the_normal_mass_of_the_printed_interval(p, h, x, s):
     mass, _ = quad(lambda y: norm.pdf(y, x, s), p - h, p + h, epsabs=0, epsrel=1e-12, limit=200,
                    points=[x] if p - h < x < p + h else None)
@@ -32,6 +33,21 @@ def test_interval_likelihood_is_the_normal_mass_of_the_printed_interval(p, h, x,
     # far in a tail the log stays finite and follows the Gaussian tail's log
     far = float(L.interval_loglik(p, h, p + 60 * s + h, s))
     assert math.isfinite(far) and far < -1000
+
+
+@pytest.mark.parametrize("p, h, x, s", [(0.0, 0.5, 40.0, 1.0), (0.0, 0.5, -40.0, 1.0), (-22.5, 2.5, -12.3, 0.0225),
+                                        (5.75, 0.005, 6.11, 0.00575), (1.0, 1e-4, 1.0 - 3e-3, 1e-4)])
+def test_interval_likelihood_far_in_either_tail_against_arbitrary_precision(p, h, x, s):
+    """Where the mass underflows a float, the log still matches an arbitrary-precision evaluation of
+    log(Phi(b) - Phi(a)) (mpmath, 50 digits), on either side of the interval."""
+    import mpmath
+
+    mpmath.mp.dps = 50
+    a, b = (mpmath.mpf(p) - h - x) / s, (mpmath.mpf(p) + h - x) / s
+    if a + b > 0:                                  # both in the upper tail: the same mass from the lower one
+        a, b = -b, -a
+    exact = mpmath.log(mpmath.ncdf(b) - mpmath.ncdf(a))
+    assert float(L.interval_loglik(p, h, x, s)) == pytest.approx(float(exact), rel=1e-9)
 
 
 def test_interval_likelihood_without_spread_is_the_indicator():
@@ -78,13 +94,14 @@ def test_member_loglik_composes_the_uncertainty_and_leaves_out_what_it_should():
     disc = {"time": 0.01, "amplitude": 0.001, "final_error": 0.05, "integral_error": 0.001}
     m = L.member_loglik(audit, printed, cols, disc, excluded_families={"f3"}, sample_period_s=0.0025).set_index(
         "claim_id")
-    assert list(m.index) == ["mc_Ts", "tau"]                  # twin, stand-in, not checkable, setup left out
+    assert list(m.index) == ["mc_Ts", "tau", "nc"]            # twin, stand-in and setup left out
     assert m.at["mc_Ts", "ours"] == pytest.approx(1.1) and m.at["tau", "ours"] == pytest.approx(-102.0)
     s0 = math.sqrt((0.196 / L.Z95) ** 2 + (0.098 / L.Z95) ** 2 + 0.0025 ** 2 / 12)
     assert m.at["mc_Ts", "sigma0"] == pytest.approx(s0)
-    assert m.at["mc_Ts", "sigma"] == pytest.approx(math.hypot(s0, 0.01 * 1.0))
-    assert m.at["tau", "sigma"] == pytest.approx(0.1)         # deterministic: the discrepancy alone
-    assert m.at["tau", "loglik"] == pytest.approx(float(L.interval_loglik(-100.0, 0.005, -102.0, 0.1)))
+    assert m.at["mc_Ts", "sigma"] == pytest.approx(math.hypot(s0, 0.01 * 1.1))     # discrepancy of our value
+    assert m.at["tau", "sigma"] == pytest.approx(0.102)       # deterministic: the discrepancy alone
+    assert m.at["tau", "loglik"] == pytest.approx(float(L.interval_loglik(-100.0, 0.005, -102.0, 0.102)))
+    assert m.at["nc", "loglik"] == -math.inf                  # not checkable here: this reading gives no number
 
 
 def test_discrepancy_file_is_checked():
@@ -137,38 +154,40 @@ def test_the_grid_is_each_factor_crossed_at_the_default_and_the_shared_axes_one_
     assert fewer[(fewer["factor"] == "montecarlo") & (fewer["setting"] == "default")]["prior"].tolist() == [0.5, 0.5]
 
 
-def test_the_product_of_factors_equals_the_joint_on_a_small_grid(small):
+def test_the_posterior_on_a_small_grid_by_hand(small):
+    """Settings compared with every factor at its default; each factor's cells within a setting."""
     space, readings, loglik, fam = small
     cells = P.grid_cells(space, FACTOR_OF)
-    p_setting, p_cell = P.combine(cells, loglik, fam)
-    # the joint, enumerated: one point per (setting, a cell of every factor at that setting)
-    joint = {}
-    for sid in dict.fromkeys(cells["setting"]):
-        per = [cells[(cells["setting"] == sid) & (cells["factor"] == f)] for f in P.FACTORS]
-        for combo in itertools.product(*(c.itertuples() for c in per)):
-            by_factor = {c.factor: c for c in combo}
-            logp = math.log(1 / 2) + sum(math.log(c.prior) for c in combo) + loglik.at[sid, "fs"] \
-                + loglik.at[by_factor["montecarlo"].reading_id, "fm"] \
-                + loglik.at[by_factor["regulation"].reading_id, "fr"]
-            joint[(sid, by_factor["montecarlo"].reading_id, by_factor["regulation"].reading_id)] = logp
-    logs = np.array(list(joint.values()))
+    p_setting, p_given = P.combine(cells, loglik, fam)
+    settings = list(dict.fromkeys(cells["setting"]))
+    logs = np.array([math.log(1 / 2) + loglik.loc[sid, ["fs", "fm", "fr"]].sum() for sid in settings])
     w = np.exp(logs - logs.max())
     w /= w.sum()
-    keys = list(joint)
-    for sid in p_setting.index:
-        assert p_setting[sid] == pytest.approx(sum(wi for k, wi in zip(keys, w) if k[0] == sid), rel=1e-12)
-    for i, c in cells.iterrows():
-        pos = 1 if c.factor == "montecarlo" else 2 if c.factor == "regulation" else None
-        expected = sum(wi for k, wi in zip(keys, w) if k[0] == c.setting and (pos is None or k[pos] == c.reading_id))
-        assert p_cell[i] == pytest.approx(expected, rel=1e-12, abs=1e-15)
-    mass = P.axis_masses(space, FACTOR_OF, cells, p_setting, p_cell, readings)
-    at_default = sum(wi for k, wi in zip(keys, w) if k[0] == "default")
-    for axis, pos in (("x1", 1), ("x2", 2)):     # a factor's axis: its marginal at the default setting
-        for v in range(len(mass[axis])):
-            expected = sum(wi for k, wi in zip(keys, w) if k[0] == "default" and readings[k[pos]][axis] == v)
-            assert mass[axis][v] == pytest.approx(expected / at_default, rel=1e-12, abs=1e-15)
-    for v in range(2):                           # a shared axis: over the settings
-        assert mass["x0"][v] == pytest.approx(sum(wi for k, wi in zip(keys, w) if readings[k[0]]["x0"] == v))
+    assert p_setting.to_numpy() == pytest.approx(w, rel=1e-12)
+    for (factor, _sid), sub in cells.groupby(["factor", "setting"]):
+        col = {"montecarlo": "fm", "regulation": "fr"}.get(factor)
+        ll = loglik.loc[sub["reading_id"], col].to_numpy() if col else np.zeros(len(sub))
+        expected = sub["prior"].to_numpy() * np.exp(ll - ll.max())
+        assert p_given[sub.index].to_numpy() == pytest.approx(expected / expected.sum(), rel=1e-12)
+    mass = P.axis_masses(space, FACTOR_OF, cells, p_setting, p_given, readings)
+    at_default = cells[(cells["setting"] == "default") & (cells["factor"] == "montecarlo")]
+    for v in range(3):                            # a factor's axis: its cells at the default setting
+        hit = [readings[r]["x1"] == v for r in at_default["reading_id"]]
+        assert mass["x1"][v] == pytest.approx(float(p_given[at_default.index][hit].sum()), rel=1e-12)
+    assert mass["x0"].tolist() == pytest.approx([p_setting["default"], 1 - p_setting["default"]])
+
+
+def test_a_setting_that_fits_as_well_as_the_default_ties_with_it_whatever_the_default_grids_fit(small):
+    """Only the default setting holds each factor's whole grid: its best cells must not buy it mass the other
+    settings cannot earn (a sum over the default's grids against the others' single cells would)."""
+    space, readings, loglik, fam = small
+    ll = loglik.copy()
+    other = R.reading_id(space, {"x0": 1})
+    ll.loc[other] = ll.loc["default"]                               # the other setting fits exactly as well
+    best = R.reading_id(space, {"x1": 2})
+    ll.loc[best, "fm"] = ll.loc["default", "fm"] + 500.0            # a Monte Carlo cell at the default fits far better
+    p_setting, p_given = P.combine(P.grid_cells(space, FACTOR_OF), ll, fam)
+    assert p_setting["default"] == pytest.approx(0.5) and p_setting[other] == pytest.approx(0.5)
 
 
 def test_an_empty_posterior_is_an_error(small):
@@ -195,7 +214,7 @@ def test_the_probability_of_reproduction_leaves_out_the_claims_own_family(small)
     assert p["m"] < 1e-10 and p["m2"] < 1e-10
     # with its family in, it would be reproduced: the leave-out is what keeps the claim from confirming itself
     ps, pc = P.combine(cells, ll.drop(columns="fm2"), {k: v for k, v in fam.items() if k != "fm2"})
-    inside = cells["factor"] == "montecarlo"
+    inside = (cells["factor"] == "montecarlo") & (cells["setting"] == "default")
     hit = verdicts.reindex(cells.loc[inside, "reading_id"])["m"].eq("reproduced").to_numpy()
     assert float((pc[inside].to_numpy() * hit).sum()) > 0.99
 
@@ -230,6 +249,7 @@ def test_credible_sets_and_identification():
     assert P.credible_set(np.array([0.5, 0.3, 0.2]), 0.9) == [0, 1, 2]
     assert P.identified(np.array([0.5, 0.5]), np.array([0.95, 0.05]), 0.9)
     assert not P.identified(np.array([0.95, 0.05]), np.array([0.99, 0.01]), 0.9)   # the prior already had it
+    assert P.identified(np.array([0.95, 0.05]), np.array([0.02, 0.98]), 0.9)       # moved to the other value
 
 
 def test_synthetic_papers_are_covered_by_the_credible_sets(small):
@@ -308,13 +328,14 @@ def test_misfit_lists_the_most_likely_cells_worst_numbers_in_sigma(small):
                                   "paper": [1.0, 2.0, 3.0, 4.0], "half": [0.05] * 4,
                                   "ours": [1.0, 2.35, 3.0, 4.05 + 0.2 * r["x2"]], "sigma": [0.1] * 4,
                                   "loglik": [0.0] * 4}) for rid, r in readings.items()}
+    members[R.reading_id(space, {"x2": 1})].loc[3, "ours"] = np.nan      # a number this reading does not give
     out = P.misfit(cells, p_setting, p_cell, members, fam, top=2)
     mc = out[out["factor"] == "montecarlo"]
-    inside = cells["factor"] == "montecarlo"
+    inside = (cells["factor"] == "montecarlo") & (cells["setting"] == "default")   # read at the default setting
     assert (mc["reading_id"] == cells.at[p_cell[inside].idxmax(), "reading_id"]).all()
     assert list(mc["claim_id"]) == ["cm", "cm2"] and mc["z"].tolist() == pytest.approx([3.0, 0.0])  # (0.35-0.05)/0.1
     shared = out[out["factor"] == P.SHARED]
     assert list(shared["claim_id"]) == ["cs"] and shared["reading_id"].iloc[0] == p_setting.idxmax()
     reg = out[out["factor"] == "regulation"].iloc[0]
     x2 = readings[reg["reading_id"]]["x2"]
-    assert reg["z"] == pytest.approx(max(abs(0.05 + 0.2 * x2) - 0.05, 0) / 0.1)
+    assert reg["z"] == (math.inf if x2 == 1 else pytest.approx(max(abs(0.05 + 0.2 * x2) - 0.05, 0) / 0.1))
