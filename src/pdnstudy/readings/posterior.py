@@ -13,11 +13,13 @@ with ``c`` the shared axes' values (a **setting**) and ``g_e`` factor ``e``'s. T
 setting, every factor's full product of its plausible values (:func:`factor_grid`); the other settings are
 the shared axes' plausible values one at a time around the default (their product, thousands of calibrations,
 is not run), each with every factor at its default. The prior is uniform over the settings and, given a
-setting, over each factor's grid. The posterior is combined exactly (:func:`combine`):
-``P(c) ∝ pi(c) L_shared(c) prod_e Z_e(c)``, ``Z_e(c) = sum_g pi(g | c) L_e(c, g)``, and
-``P(c, g_e) = P(c) pi(g | c) L_e(c, g) / Z_e(c)``. A cell's likelihood is read from the audit of the reading
-that sets ``c`` and ``g_e`` with every other axis at its default: factor ``e``'s claims depend on nothing else
-(checked on the one-at-a-time readings, :func:`factorisation_violations`).
+setting, over each factor's grid. The settings are compared with every factor at its default
+(:func:`combine`): ``P(c) ∝ pi(c) L_shared(c) prod_e L_e(c, g0)``; within a factor and setting,
+``P(g | c) ∝ pi(g | c) L_e(c, g)``, and a factor's marginals and claims are read at the default setting, the only
+one where its grid is whole (summing the default's whole grids against the other settings' single cells would
+favour the default by construction). A cell's likelihood is read from the audit of the reading that sets ``c``
+and ``g_e`` with every other axis at its default: factor ``e``'s claims depend on nothing else (checked on the
+one-at-a-time readings, :func:`factorisation_violations`).
 
 A family's log-likelihood is the sum of its members' (``pdnstudy.readings.likelihood``). The probability that
 a claim is reproduced (:func:`claim_probabilities`) is computed without its own family's likelihood (no
