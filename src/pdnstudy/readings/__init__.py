@@ -53,7 +53,6 @@ from pdnstudy.readings.fit import (
 from pdnstudy.readings.space import (
     DEFAULT_READING_ID,
     DEPENDS,
-    READINGS_STREAM,
     RESULT_VERDICTS,
     ROBUST,
     VERDICT_RANK,
@@ -80,7 +79,7 @@ from pdnstudy.readings.tables import (
 )
 
 __all__ = [
-    "DEFAULT_READING_ID", "DEPENDS", "READINGS_STREAM", "RESULT_VERDICTS", "ROBUST", "VERDICT_RANK", "admissible",
+    "DEFAULT_READING_ID", "DEPENDS", "RESULT_VERDICTS", "ROBUST", "VERDICT_RANK", "admissible",
     "axes_touching", "design", "design_table", "axis_ids", "canonical_reading", "changed_keys", "claim_robustness",
     "contradicted", "deep_merge", "family_table", "full_reading", "joint_inconsistency", "leaf_paths",
     "printed_number", "reading_config", "reading_id", "reading_label", "reading_overrides", "readings_table",

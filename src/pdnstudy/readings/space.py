@@ -12,7 +12,6 @@ from pdnstudy.audit import KIND_VERDICTS
 from pdnstudy.checks import check_config, schema_errors
 from pdnstudy.config import ConfigError, deep_merge
 
-READINGS_STREAM = 4  # spawn-key entry reserved for the sample of the reading space
 DEFAULT_READING_ID = "default"
 #: The verdicts a result claim can get (``audit.KIND_VERDICTS``), then ``not checkable``.
 RESULT_VERDICTS = (*KIND_VERDICTS["result"], "not checkable")
