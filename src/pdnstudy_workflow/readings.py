@@ -188,7 +188,8 @@ def posterior_report(cfg: dict, space: dict, rows: Sequence[Mapping], audits: Ma
     likelihood of each (``likelihood.member_loglik``), the reading tables, the posterior on the grid
     (``posterior.posterior_tables``; its synthetic papers drawn from ``SeedSequence(seed, spawn_key=(5,))``),
     the latents and predictive checks (``latents.latent_tables``, on the default's regulation ``series``), and
-    ``verdict_under_pinned`` of the checked claims. ``settings``: config ``readings``. Raises ``ValueError``
+    ``verdict_under_pinned`` of the checked claims, and ``uninformative`` (the families no reading gives a number
+    of, left out of the likelihood). ``settings``: config ``readings``. Raises ``ValueError``
     when a factor's axis moves a claim of another experiment (the factorisation would not hold)."""
     import numpy as np
 
@@ -222,4 +223,4 @@ def posterior_report(cfg: dict, space: dict, rows: Sequence[Mapping], audits: Ma
         lambda c: ("reproduced" if inside[c] else "not reproduced") if c in inside else "")
     return {**tables, "posterior_axes": post["posterior_axes"], "posterior_claims": pc,
             "posterior_latent": lat["posterior_latent"], "posterior_checks": lat["posterior_checks"],
-            "posterior_misfit": post["posterior_misfit"], "sbc": post["sbc"]}
+            "posterior_misfit": post["posterior_misfit"], "sbc": post["sbc"], "uninformative": post["uninformative"]}

@@ -14,16 +14,16 @@ def row_audits(rows):
     return {"audits": sorted({reading_audit(r["reading_id"]) for r in rows})}
 
 
-# What the latents simulate and read (pdnstudy.readings.latents): the default's network and the config's
-# sections of the regulation, registered at parse time like every snapshot.
+# What the latents read (pdnstudy.readings.latents): the default's regulation (its series, which the
+# regulation stage wrote) and the config's sections of the regulation, registered at parse time like every
+# snapshot.
 LATENT_CONFIG = snapshot("seed", "simulation", "plant", "controllers", "metrics", "regulation", "calibration")
 
 
 def readings_inputs(wildcards):
-    rid = "default"
     return {**row_audits(READING_ROWS), "space": READING_SPACE_FILE, "claims": "data/claims.yaml",
             "likelihood": "data/likelihood.yaml", "cfg": LATENT_CONFIG,
-            "network": stage_path("rbf", READING_RECORDS[rid]["rbf"]["key"], "network"),
+            "series": stage_path("regulation", READING_RECORDS["default"]["regulation"]["key"], "series"),
             "style": "workflow/report/pdnstudy.mplstyle", "lib": lib("readings")}
 
 

@@ -11,14 +11,14 @@ from pathlib import Path
 import matplotlib.style
 
 from pdnstudy import readings as R
-from pdnstudy.experiments.runs import regulation
+from pdnstudy.dynamics.simulate import SimResult
 from pdnstudy.io import write_csv
-from pdnstudy.method.rbf import GainNetwork
 from pdnstudy.plots.output import save
 from pdnstudy.plots.readings import axis_effects, specification_curve
 from pdnstudy.readings.tables import PUBLISHED_TABLES
 from pdnstudy_workflow.job import run_script
 from pdnstudy_workflow.readings import load_likelihood, load_space, posterior_report, read_row_audits
+from pdnstudy_workflow.verify import check_inputs, stage_keys_of
 
 
 def main(sm, log):
@@ -26,9 +26,9 @@ def main(sm, log):
     space = load_space(sm.input.space, settings["axes"])
     audits = read_row_audits(rows)  # checked against their manifests
     cfg = json.loads(Path(sm.input.cfg).read_text())
-    series, _ = regulation(cfg, GainNetwork.from_json(sm.input.network))
+    check_inputs([sm.input.series], stage_keys_of([sm.input.series]))  # the default regulation's, whole
     tables = posterior_report(cfg, space, rows, audits, Path(sm.input.claims).read_text(),
-                              load_likelihood(sm.input.likelihood), series, settings)
+                              load_likelihood(sm.input.likelihood), SimResult.load(sm.input.series), settings)
     for name in PUBLISHED_TABLES:
         write_csv(tables[name], getattr(sm.output, name))
     table = tables["readings"]
@@ -41,9 +41,11 @@ def main(sm, log):
         fig = axis_effects(tables["axis_influence"], tables["family_robustness"])
         save(fig, Path(sm.output.figR2_readings_axis_effects).with_suffix(""))
     axes = tables["posterior_axes"]
-    log.info("%d readings, %d admissible; most likely %s; identified axes: %s; SBC coverage %.2f", len(table),
-             len(ok), best, ", ".join(sorted(set(axes.loc[axes["identified"].astype(bool), "axis"]))) or "none",
-             float(tables["sbc"]["covered"].mean()) if len(tables["sbc"]) else float("nan"))
+    log.info("%d readings, %d admissible; most likely %s; identified axes: %s; SBC coverage %.2f; left out of "
+             "the likelihood, no reading gives their number: %s", len(table), len(ok), best,
+             ", ".join(sorted(set(axes.loc[axes["identified"].astype(bool), "axis"]))) or "none",
+             float(tables["sbc"]["covered"].mean()) if len(tables["sbc"]) else float("nan"),
+             ", ".join(tables["uninformative"]) or "none")
 
 
 run_script(snakemake, main)  # noqa: F821

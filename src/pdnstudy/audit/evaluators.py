@@ -24,6 +24,15 @@ def _margin(column: str, scale: float, tables, margins) -> tuple[float, str]:
     return M.margin_of(qtype, scale, margins, sample_period_of(tables) if qtype == "time" else 0.0)
 
 
+def value_column(c) -> str:
+    """The column whose quantity type (``margins.quantity_type``) a value claim has: a deterministic claim's own
+    column, a Monte Carlo percentage ``pct``, any other Monte Carlo value its metric."""
+    q, fam = c["quantity"], c["rule"].get("family", "deterministic")
+    if fam == "deterministic":
+        return claim_columns(q)[0]
+    return "pct" if q["column"] == "pct" else q["where"]["metric"]
+
+
 def _extra(paper, ours, margin, source, u_ours=0.0, u_paper=0.0) -> dict:
     """The evidence columns of a value claim: its relative difference, margin and the 95 % half-widths of
     ours and the paper's (0 for a deterministic number; the likelihood of docs/reading_space.md reads them)."""
@@ -45,8 +54,7 @@ def _eval_value(c, tables, margins):
     if red in ("min", "max"):  # one value: the extreme row
         i = vals.idxmax() if red == "max" else vals.idxmin()
         sub, vals = sub.loc[[i]], vals.loc[[i]]
-    column = claim_columns(q)[0] if fam == "deterministic" else (
-        "pct" if q["column"] == "pct" else q["where"]["metric"])
+    column = value_column(c)
     scale = abs(centre - rule["reference"]) if rule.get("reference") is not None else abs(centre)
     margin, source = _margin(column, scale, tables, margins)
     base = f" of |paper - {fmt_number(rule['reference'])}|" if rule.get("reference") is not None else ""

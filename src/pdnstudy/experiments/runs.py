@@ -26,16 +26,22 @@ def control_laws(cfg: dict) -> dict[str, str]:
     return {"PD": "pd", "Tanh": TANH_LAWS[cfg["controllers"]["tanh"]["velocity"]], "PDN": "pd"}
 
 
-def controller_gains(cfg: dict, kp_map, q_des_deg) -> dict:
-    """``{name: (kp, kv)}`` with arrays ``(..., 2)`` for desired positions ``q_des_deg`` (..., 2)."""
-    q_des_deg = np.asarray(q_des_deg, float)
+def fixed_gains(cfg: dict, q_des_deg=(0.0, 0.0)) -> dict:
+    """``{name: (kp, kv)}`` of PD and Tanh, whose gains do not depend on the desired position (arrays shaped as
+    ``q_des_deg``, (..., 2))."""
+    shape = np.shape(np.asarray(q_des_deg, float))
     c = cfg["controllers"]
     out = {}
     for name, key in (("PD", "pd"), ("Tanh", "tanh")):
-        kp = np.broadcast_to(np.asarray(c[key]["kp"], float), q_des_deg.shape)
+        kp = np.broadcast_to(np.asarray(c[key]["kp"], float), shape)
         out[name] = (kp, pd_gains(kp, c[key]["rho"]))
-    out["PDN"] = pdn_gains(kp_map, q_des_deg, c["pdn"]["rho"])
     return out
+
+
+def controller_gains(cfg: dict, kp_map, q_des_deg) -> dict:
+    """``{name: (kp, kv)}`` with arrays ``(..., 2)`` for desired positions ``q_des_deg`` (..., 2)."""
+    q_des_deg = np.asarray(q_des_deg, float)
+    return {**fixed_gains(cfg, q_des_deg), "PDN": pdn_gains(kp_map, q_des_deg, cfg["controllers"]["pdn"]["rho"])}
 
 
 def _batch(cfg, kp_map, q_des_deg_per_segment, starts, controllers=CONTROLLERS):

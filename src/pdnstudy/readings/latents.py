@@ -31,6 +31,8 @@ from pdnstudy.dynamics.continuous import solve, torque_law
 from pdnstudy.dynamics.controllers import CONTROLLERS, pd_gains
 from pdnstudy.dynamics.metrics import settling_time_s
 from pdnstudy.dynamics.model import gravity_torque
+from pdnstudy.experiments.runs import fixed_gains, regulation
+from pdnstudy.experiments.tables import regulation_table
 from pdnstudy.readings.likelihood import Z95, interval_loglik
 
 LATENT_COLUMNS = ["latent", "unit", "map", "lo90", "hi90", "prior_lo", "prior_hi", "pinned_by"]
@@ -63,13 +65,6 @@ def torque_path(cfg: dict, law: str, kp, kv, t_s: np.ndarray) -> np.ndarray:
     return tau(sol.sol(np.asarray(t_s, float)).T)
 
 
-def fixed_gains(cfg: dict) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """PD's and Tanh's ``(kp, kv)`` (their gains do not come from the network)."""
-    c = cfg["controllers"]
-    return {name: (np.asarray(c[key]["kp"], float), pd_gains(c[key]["kp"], c[key]["rho"]))
-            for name, key in (("PD", "pd"), ("Tanh", "tanh"))}
-
-
 def instant_posterior(cfg: dict, laws: Mapping[str, str], printed: Mapping[str, tuple[float, float]],
                       pins: Mapping[str, tuple[str, int]], delta: float, n_points: int
                       ) -> tuple[np.ndarray, np.ndarray]:
@@ -79,7 +74,7 @@ def instant_posterior(cfg: dict, laws: Mapping[str, str], printed: Mapping[str, 
     torque."""
     h = cfg["simulation"]["sample_period_s"]
     t = np.linspace(0.0, h, int(n_points))
-    gains = fixed_gains(cfg)
+    gains = fixed_gains(cfg)                  # PD's and Tanh's: no network
     paths = {c: torque_path(cfg, laws[c], *gains[c], t) for c in {c for c, _ in pins.values()}}
     ll = np.zeros_like(t)
     for cid, (ctrl, joint) in pins.items():
@@ -141,9 +136,6 @@ def predictive_checks(cfg: dict, gain_sets, checks: Mapping[str, Mapping], print
     table), the range of the regulation's value with PDN's pinned ``gain_sets`` (map and interval ends), the
     paper's printed number, and ``inside``: the paper within the range widened by its printed half-unit and the
     95 % band of the declared discrepancy ``delta * |p|`` (the likelihood's own allowance)."""
-    from pdnstudy.experiments.runs import regulation
-    from pdnstudy.experiments.tables import regulation_table
-
     values = {cid: [] for cid in checks}
     for kp in gain_sets:
         res, gains = regulation(cfg, constant_map(kp))

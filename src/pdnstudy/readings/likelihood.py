@@ -19,7 +19,8 @@ of ``x`` in the interval). The members that enter it (:func:`member_loglik`): nu
 (``check: value``) of result families with roles ``primary`` or ``bound``, outside the stand-in families and
 those the paper's own numbers contradict (:func:`excluded_families`); rankings, bounds and significances are
 statements, not numbers, and enter only the probabilities of the verdicts. Pure functions;
-:func:`printed_intervals` reads the claims' text and :func:`load_discrepancy` a file.
+:func:`printed_intervals` reads the claims' YAML text it is given; ``data/likelihood.yaml`` is read by
+``pdnstudy_workflow.readings.load_likelihood``.
 """
 
 from __future__ import annotations
@@ -34,7 +35,7 @@ from scipy.special import log_ndtr
 from scipy.stats import norm
 
 from pdnstudy.audit.margins import TYPES, quantity_type
-from pdnstudy.audit.verdicts import half_unit
+from pdnstudy.readings.fit import number, printed_number
 
 #: The roles whose numbers enter the likelihood (twins restate a primary, implied values are computed from
 #: other printed numbers, probes test a reading of a metric, a duplicate is another family's number).
@@ -82,14 +83,6 @@ def _raw_scalars(text: str) -> dict[str, dict[str, str]]:
     return out
 
 
-def _is_number(text: str) -> bool:
-    try:
-        float(str(text).replace(",", ""))
-    except ValueError:
-        return False
-    return True
-
-
 def printed_intervals(claims_text: str, claims) -> dict[str, tuple[float, float]]:
     """``{claim id: (p, h)}`` of every value claim printing one number: ``p`` its value, ``h`` half a unit of
     its last printed digit as the raw text of ``claims_text`` (the YAML of ``claims``) writes it (``paper_text``
@@ -105,10 +98,9 @@ def printed_intervals(claims_text: str, claims) -> dict[str, tuple[float, float]
         if "half_width" in rule:
             out[c["id"]] = (float(c["value"]), float(rule["half_width"]))
             continue
-        text = r.get("paper_text") if _is_number(r.get("paper_text", "x")) else r.get("value")
-        if text is None or not _is_number(text):
-            continue
-        out[c["id"]] = (float(str(text).replace(",", "")), half_unit(str(text)))
+        printed = printed_number(r.get("paper_text")) or printed_number(r.get("value"))
+        if printed is not None:
+            out[c["id"]] = printed
     return out
 
 
@@ -148,22 +140,6 @@ def parse_discrepancy(doc, source: str = "likelihood") -> dict[str, float]:
     return out
 
 
-def load_discrepancy(path) -> dict[str, float]:
-    """:func:`parse_discrepancy` of a file (the one reader)."""
-    from pathlib import Path
-
-    return parse_discrepancy(yaml.safe_load(Path(path).read_text()), str(path))
-
-
-# ------------------------------------------------------------------ one audit's members
-def _number(x) -> float:
-    try:
-        v = float(x)
-    except (TypeError, ValueError):
-        return math.nan
-    return v
-
-
 def member_loglik(audit: pd.DataFrame, printed: Mapping[str, tuple[float, float]], columns: Mapping[str, str],
                   discrepancy: Mapping[str, float], excluded_families, sample_period_s: float) -> pd.DataFrame:
     """The members of one reading's audit that enter the likelihood, with their log-likelihood.
@@ -184,13 +160,13 @@ the likelihood is a density in it). Our value at full precision is
     for r in res.itertuples(index=False):
         p, h = printed[r.claim_id]
         centre = p  # the paper's interval is centred on its printed number
-        rel = _number(r.rel_diff)
+        rel = number(r.rel_diff)
         if r.verdict == "not checkable":
             ours = math.nan          # the reading gives no number: it cannot produce the printed one
         else:
-            ours = centre + rel * abs(centre) if math.isfinite(rel) and centre != 0 else _number(r.reproduced_value)
+            ours = centre + rel * abs(centre) if math.isfinite(rel) and centre != 0 else math.nan
         qtype = quantity_type(columns.get(r.claim_id, ""))
-        u_o, u_p = (_number(getattr(r, k, 0.0)) for k in ("u_ours", "u_paper"))
+        u_o, u_p = (number(getattr(r, k, 0.0)) for k in ("u_ours", "u_paper"))
         u_o, u_p = (0.0 if not math.isfinite(u) else u for u in (u_o, u_p))
         q = sample_period_s / math.sqrt(12) if qtype == "time" else 0.0
         sigma0 = math.sqrt((u_o / Z95) ** 2 + (u_p / Z95) ** 2 + q * q)
@@ -202,16 +178,11 @@ the likelihood is a density in it). Our value at full precision is
 
 
 def claim_columns_of(claims) -> dict[str, str]:
-    """``{claim id: the column whose quantity type it has}``: a statistics claim its metric, a table claim its
-    column (as the audit's margins read it)."""
-    out = {}
-    for c in claims:
-        q = c.get("quantity")
-        if not isinstance(q, Mapping):
-            continue
-        where = q.get("where") or {}
-        out[c["id"]] = str(where.get("metric") or q.get("column", ""))
-    return out
+    """``{claim id: the column whose quantity type it has}`` of the value claims, as the audit's margins read it
+    (``audit.evaluators.value_column``)."""
+    from pdnstudy.audit.evaluators import value_column
+
+    return {c["id"]: value_column(c) for c in claims if c.get("check") == "value"}
 
 
 def family_terms(members: pd.DataFrame) -> pd.DataFrame:

@@ -441,9 +441,9 @@ def posterior_tables(space: dict, factor_of: Mapping[str, str], rows: Sequence[M
 
     readings = {r["reading_id"]: r["reading"] for r in rows}
     cells = grid_cells(space, factor_of, available=[rid for rid in audits if rid in readings])
-    loglik = informative(family_loglik({rid: members[rid] for rid in dict.fromkeys(cells["reading_id"])
-                                        if rid in members} | {sid: members[sid] for sid in cells["setting"]
-                                                              if sid in members}))
+    on_grid = list(dict.fromkeys([*cells["reading_id"], *cells["setting"]]))
+    scored = family_loglik({rid: members[rid] for rid in on_grid if rid in members})
+    loglik = informative(scored)
     fam_factor = family_factors(claims)
     p_setting, p_given = combine(cells, loglik, fam_factor)
     prior_setting = pd.Series(1.0 / len(p_setting), index=p_setting.index)
@@ -452,17 +452,17 @@ def posterior_tables(space: dict, factor_of: Mapping[str, str], rows: Sequence[M
     totals = {rid: float(m["loglik"].sum()) for rid, m in members.items()}
     bf = bayes_factors(space, totals, rows)
     axes = axis_table(space, prior, post, bf, identified_mass=settings["identified_mass"])
-    ids = list(dict.fromkeys(list(cells["reading_id"]) + list(cells["setting"])))
-    verdicts = verdict_matrix({rid: audits[rid] for rid in ids}).T
+    verdicts = verdict_matrix({rid: audits[rid] for rid in on_grid}).T
     p_loo = claim_probabilities(cells, loglik, fam_factor, verdicts, claims)
     default = audits[DEFAULT_READING_ID].set_index("claim_id")["verdict"]
     claims_table = pd.DataFrame({"claim_id": claims["claim_id"], "family": claims["family"],
                                  "verdict_default": claims["claim_id"].map(default),
                                  "p_reproduced_loo": claims["claim_id"].map(p_loo)})
-    long = pd.concat([m.assign(reading_id=rid) for rid, m in members.items() if rid in set(ids)], ignore_index=True)
+    long = pd.concat([m.assign(reading_id=rid) for rid, m in members.items() if rid in set(on_grid)],
+                     ignore_index=True)
     calib = sbc(space, factor_of, cells, long, fam_factor, readings, n_papers=int(settings["sbc_papers"]),
                 level=float(settings["credible"]), rng=rng)
     worst = misfit(cells, p_setting, p_given, members, fam_factor, int(settings["misfit_top"]))
     return {"posterior_axes": axes, "posterior_claims": claims_table, "sbc": calib, "posterior_misfit": worst,
             "cells": cells, "p_setting": p_setting, "p_given": p_given,
-            "uninformative": sorted(set(family_loglik(members).columns) - set(loglik.columns))}
+            "uninformative": sorted(set(scored.columns) - set(loglik.columns))}

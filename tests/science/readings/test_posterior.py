@@ -306,10 +306,10 @@ def test_pinned_gains_at_rest_are_the_closed_form_and_later_a_solve_of_the_torqu
 
 
 def test_the_instant_posterior_finds_the_instant_a_synthetic_paper_read(cfg):
-    from pdnstudy.experiments.runs import control_laws
+    from pdnstudy.experiments.runs import control_laws, fixed_gains
 
     laws = control_laws(cfg)
-    gains = LT.fixed_gains(cfg)
+    gains = fixed_gains(cfg)
     t_true = 0.0011
     pins = {"a": ("PD", 1), "b": ("PD", 2), "c": ("Tanh", 1), "d": ("Tanh", 2)}
     at = {c: LT.torque_path(cfg, laws[c], *gains[c], np.array([t_true]))[0] for c in ("PD", "Tanh")}
