@@ -9,7 +9,7 @@ from __future__ import annotations
 from pdnstudy_workflow.registry import AUDITED, STAGES, TABLES
 
 MANIFEST = "manifest.json"
-__all__ = ["MANIFEST", "audit_table_paths", "chunk_path", "stage_path", "table_paths"]
+__all__ = ["MANIFEST", "audit_batches", "audit_table_paths", "chunk_path", "stage_path", "table_paths"]
 
 
 def stage_path(stage: str, key: str, name: str) -> str:
@@ -32,3 +32,15 @@ def table_paths(keys: dict[str, str], tables=tuple(TABLES)) -> dict[str, str]:
 def audit_table_paths(keys: dict[str, str]) -> dict[str, str]:
     """The result tables the audit reads (``registry.AUDITED``), keyed as in ``pdnstudy.audit.TABLE_COLUMNS``."""
     return table_paths(keys, AUDITED)
+
+
+def audit_batches(records: dict[str, dict], size: int) -> dict[str, list[str]]:
+    """The audit keys of ``records`` (``{key: audit record}``) in batches of at most ``size`` (one job each,
+    ``workflow/rules/audit.smk``): keys that read the same statistics are together (a batch reads each table
+    once), ordered by key; named ``<statistics key>_<n>``, so a reading added changes its own group's
+    batches only."""
+    groups: dict[str, list[str]] = {}
+    for key in sorted(records):
+        groups.setdefault(records[key]["inputs"]["statistics"], []).append(key)
+    return {f"{stat}_{n}": keys[i:i + size] for stat, keys in sorted(groups.items())
+            for n, i in enumerate(range(0, len(keys), size))}

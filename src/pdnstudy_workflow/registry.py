@@ -40,7 +40,8 @@ class Stage:
     """One keyed stage: ``config`` (dotted config entries its key covers), ``inputs`` (stages it reads),
     ``files`` (name -> file under its folder; chunk files are not listed), ``rule`` (writes the manifest),
     ``chunks`` (the chunk files' pattern under the folder, if the stage has chunk jobs), ``rank`` (its
-    place in the order) and ``tables`` (name -> :class:`Table`, what it publishes)."""
+    place in the order), ``tables`` (name -> :class:`Table`, what it publishes) and ``batch`` (keys per job of
+    its batch rules, 0 if it has none)."""
 
     config: tuple[str, ...]
     inputs: tuple[str, ...]
@@ -49,6 +50,7 @@ class Stage:
     chunks: str = ""
     rank: int = 0
     tables: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
+    batch: int = 0
 
 
 def stage_entry(path: Path) -> dict | None:
@@ -66,7 +68,8 @@ def _stage(name: str, entry: dict) -> Stage:
     if unknown:
         raise ValueError(f"stage {name}: its tables name files it does not write: {unknown}")
     return Stage(tuple(entry["config"]), tuple(entry["inputs"]), MappingProxyType(dict(entry["files"])),
-                 entry["rule"], entry.get("chunks", ""), int(entry["rank"]), MappingProxyType(tables))
+                 entry["rule"], entry.get("chunks", ""), int(entry["rank"]), MappingProxyType(tables),
+                 int(entry.get("batch", 0)))
 
 
 def load_stages(folder: Path = STAGE_DIR) -> dict[str, Stage]:

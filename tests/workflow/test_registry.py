@@ -14,7 +14,9 @@ from pdnstudy.audit import TABLE_COLUMNS
 from pdnstudy_workflow.layout import MANIFEST, chunk_path, stage_path, table_paths
 from pdnstudy_workflow.registry import AUDITED, STAGES, TABLES, chunk_count
 
-_RULE = re.compile(r"^(?:rule|checkpoint) (\w+):", re.M)
+# a rule, or a family of rules made in a loop (`rule:` with `name: f"<family>_{...}"`, indented once)
+_RULE = re.compile(r'^(?:(?:rule|checkpoint) (\w+):'
+                   r'|    rule:\n(?:        """[^\n]*\n)?        name:\n            f"(\w+?)_\{)', re.M)
 _SECTION = re.compile(r"^    (\w+):", re.M)
 _PATH = re.compile(r'"(results/[^"]+)"')
 
@@ -22,9 +24,11 @@ _PATH = re.compile(r'"(results/[^"]+)"')
 def rule_outputs(text: str) -> dict[str, list[str]]:
     """``{rule: [literal output paths under results/]}`` of a Snakefile's text."""
     out = {}
-    starts = [(m.start(), m.group(1)) for m in _RULE.finditer(text)] + [(len(text), None)]
+    starts = [(m.start(), m.group(1) or m.group(2)) for m in _RULE.finditer(text)] + [(len(text), None)]
     for (a, name), (b, _) in zip(starts, starts[1:]):
         body = text[a:b]
+        if body.startswith("    rule:"):  # a family made in a loop: its directives one level deeper
+            body = re.sub(r"^    ", "", body, flags=re.M)
         sections = [(m.start(), m.group(1)) for m in _SECTION.finditer(body)] + [(len(body), None)]
         out[name] = [p for (s, sec), (e, _) in zip(sections, sections[1:]) if sec == "output"
                      for p in _PATH.findall(body[s:e])]
@@ -64,11 +68,12 @@ rule b:
 @pytest.mark.parametrize("stage", list(STAGES))
 def test_every_registered_file_is_the_output_of_one_rule(stage, outputs):
     entry = STAGES[stage]
+    rules = [entry.rule, *([f"{entry.rule}_batch"] if entry.batch else [])]  # and its batches' family, if any
     manifest = stage_path(stage, "{key}", "manifest")
-    assert outputs.get(manifest) == [entry.rule], f"{manifest}: written by {outputs.get(manifest)}"
+    assert outputs.get(manifest) == rules, f"{manifest}: written by {outputs.get(manifest)}"
     for name in entry.files:
         path = stage_path(stage, "{key}", name)
-        assert outputs.get(path) == [entry.rule], f"{path}: written by {outputs.get(path)}, not {entry.rule}"
+        assert outputs.get(path) == rules, f"{path}: written by {outputs.get(path)}, not {rules}"
     if entry.chunks:
         pattern = f"results/{stage}/{{key}}/{entry.chunks}"
         assert len(outputs.get(pattern, [])) == 1, f"{pattern}: written by {outputs.get(pattern)}"

@@ -12,7 +12,7 @@ import pandas as pd
 from pdnstudy.audit import verdicts as V
 from pdnstudy.audit.claims import COLUMNS, KIND_VERDICTS, VERDICTS, NotCheckable, validate_claim
 from pdnstudy.audit.evaluators import EVALUATORS, SETUP_VERDICTS
-from pdnstudy.audit.lookup import matching_rows, paper_value_text, quantity_text
+from pdnstudy.audit.lookup import indexed, matching_rows, paper_value_text, quantity_text
 from pdnstudy.audit.margins import scaled
 
 
@@ -101,6 +101,7 @@ def run_audit(claims: Sequence[Mapping], tables: Mapping[str, pd.DataFrame], mar
     :data:`FAMILY_COLUMNS`). A missing table, column or row makes that claim ``not checkable``; it
     never stops the audit. A result claim's ``family_verdict`` and ``cause`` are its family's
     (:func:`family_table`); another kind's family is itself."""
+    tables = indexed(tables)  # each look-up column's text made once for all the claims
     df = pd.DataFrame([audit_claim(c, tables, margins) for c in claims], columns=COLUMNS)
     fams = family_table(df, claims).set_index("family")
     res = df["kind"] == "result"

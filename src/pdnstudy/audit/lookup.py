@@ -7,6 +7,7 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
 from pdnstudy.audit.claims import NotCheckable, claim_columns, is_number, paper_number, paper_p
@@ -59,11 +60,40 @@ def paper_value_text(c: Mapping) -> str:
 
 
 # ----------------------------------------------------------------- table look-up
-def _matches(s: pd.Series, val: Any) -> pd.Series:
-    out = pd.Series(False, index=s.index)
+class Tables(dict):
+    """The result tables by name (a plain ``dict``), with an index of the claims' look-ups: each column's values
+    as stripped text, made once per table and column (``row_mask`` compares every claim's ``where`` with
+    them; an audit asks the same columns ~400 times)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._text: dict = {}
+
+    def text(self, name: str, col: str) -> np.ndarray:
+        """``tables[name][col]`` as stripped strings (cached)."""
+        key = (name, col, id(self[name]))
+        if key not in self._text:
+            self._text[key] = self[name][col].astype(str).str.strip().to_numpy()
+        return self._text[key]
+
+
+def indexed(tables: Mapping[str, pd.DataFrame]) -> Tables:
+    """``tables`` as :class:`Tables` (the same object when it is one already)."""
+    return tables if isinstance(tables, Tables) else Tables(tables)
+
+
+def _matches(tables: Mapping, name: str, col: str, val: Any) -> np.ndarray:
+    """Rows of ``tables[name]`` whose ``col`` equals ``val`` (one value or any of a list): numerically for a
+    number in a numeric column, as stripped text otherwise."""
+    s = tables[name][col]
+    numeric = pd.api.types.is_numeric_dtype(s)
+    out = np.zeros(len(s), dtype=bool)
     for v in (val if isinstance(val, list) else [val]):
-        num = is_number(v) and pd.api.types.is_numeric_dtype(s)
-        out |= (s == v) if num else (s.astype(str).str.strip() == str(v))
+        if is_number(v) and numeric:
+            out |= (s == v).to_numpy()
+        else:
+            text = tables.text(name, col) if isinstance(tables, Tables) else s.astype(str).str.strip().to_numpy()
+            out |= text == str(v)
     return out
 
 
@@ -75,12 +105,12 @@ def row_mask(tables: Mapping[str, pd.DataFrame], q: Mapping, extra=()) -> tuple[
             *([q["per"]] if "per" in q else []), *extra]
     if miss := [col for col in need if col not in df.columns]:
         raise NotCheckable(f"column(s) {', '.join(miss)} missing from table {name!r}")
-    mask = pd.Series(True, index=df.index)
+    mask = np.ones(len(df), dtype=bool)
     for col, val in where.items():
-        mask &= _matches(df[col], val)
+        mask &= _matches(tables, name, col, val)
     if not mask.any():
         raise NotCheckable(f"no row of table {name!r} where {where_text(where)}")
-    return df, mask
+    return df, pd.Series(mask, index=df.index)
 
 
 def _numeric(s: pd.Series, what: str) -> pd.Series:
