@@ -1,28 +1,30 @@
-"""Cost of the reading space: the marginal wall time per reading and the share of stages reused.
+"""The whole study's cost on this machine: a fresh full run, the default reading alone, the reading space's share.
 
 Run on demand (not collected by pytest), from the repository root:
 
-    PYTHONPATH=src python benchmarks/bench_readings.py                    # the paper config (long)
-    PYTHONPATH=src python benchmarks/bench_readings.py --configfile .test/config/config.yaml
-    PYTHONPATH=src python benchmarks/bench_readings.py --cores 2 --set readings.axes='[mc_sd,ci_method]'
+    PYTHONPATH=src python benchmarks/bench_study.py                      # the paper config (~10-20 min)
+    PYTHONPATH=src python benchmarks/bench_study.py --configfile .test/config/config.yaml
+    PYTHONPATH=src python benchmarks/bench_study.py --from-run DIR        # the breakdown of a run made in DIR
 
 In one invocation, two temporary copies of the project (no results, logs or Snakemake state) run
 ``snakemake --cores N`` from nothing: one with ``readings.run: false`` (the default reading alone,
-``default_wall_s``) and one with the reading space (``wall_s``). The number of readings is the
-design's (``pdnstudy_workflow.readings.design_rows``: the default, one axis at a time, the factor grid, the
-seed replicates), known before any job runs.
-``reused_stage_fraction`` is 1 − (stage jobs the reading space adds) / (readings × stages): the share
-of the readings' (reading, stage) pairs that no job of their own serves, counted from the keys
-(``pdnstudy_workflow.readings``) of every reading run. The marginal cost per reading is
-(wall_s − default_wall_s) / (readings − 1).
+``default_s``) and one with the reading space (``full_s``); ``readings_ratio`` = full_s / default_s. The full run's
+committed-report files are compared with the repository's (``reports_identical``).
 
-Per stage (rule), for each run: the jobs Snakemake finished (its log) and the seconds their bodies took
-(first to last line of each job's log; process start-up, imports and Snakemake's own scheduling are the
-rest of wall × cores). The table is printed and written to ``benchmarks/results/bench_readings.csv``
-(git-ignored). ``--from-run DIR`` prints it for a run already made in DIR (no new run).
+Per rule, for each run: the jobs Snakemake finished (its log), the wall and CPU seconds of their bodies and the
+trajectory-steps they simulated (each job's ``job done in`` log line, ``pdnstudy_workflow.job``; a rule whose jobs
+have no such line is timed from its log's first to last line). Snakemake's own CPU is the run's CPU (every process)
+less the job bodies' CPU: scheduling, DAG updates, process start-up and imports.
+
+The floor: the trajectory-steps the full run simulated (``steps_G``, billions), at the simulator's throughput measured
+here in this process (the Monte Carlo workload of ``bench_simulator.py``: 600 trajectories, 3 s), on N cores
+(``floor_s``). The table is printed and written to ``benchmarks/results/bench_study.csv`` (git-ignored).
+
+``--record`` also writes the RESULT's numbers, with the config hash, commit and date, to ``benchmarks/measured.json``
+(committed): the README's times and the run's opening line (the Snakefile's ``onstart``) quote that file.
 
 The last line printed is machine-readable:
-``RESULT readings=<int> wall_s=<float> default_wall_s=<float> reused_stage_fraction=<float>``
+``RESULT full_s=<float> default_s=<float> readings_ratio=<float> steps_G=<float> floor_s=<float>``
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ from __future__ import annotations
 import argparse
 import collections
 import datetime
+import filecmp
 import re
 import resource
 import shutil
@@ -45,9 +48,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
 from pdnstudy.config import load_config  # noqa: E402
-from pdnstudy.readings import reading_config  # noqa: E402
-from pdnstudy_workflow.keys import stage_records  # noqa: E402
-from pdnstudy_workflow.readings import added_stage_keys, design_rows, load_space, reused_stage_fraction  # noqa: E402
+from pdnstudy_workflow.readings import design_rows, load_space  # noqa: E402
 
 ITEMS = ("Snakefile", "profiles", "workflow", "config", "data", "src", ".test", ".gitignore")
 
@@ -79,42 +80,57 @@ def overrides(sets: list[str]) -> dict:
 
 _STAMP = re.compile(r"^(\d{4}-\d\d-\d\d \d\d:\d\d:\d\d,\d{3}) ")
 _FINISHED = re.compile(r"Finished jobid: \d+ \(Rule: (\w+)\)")
+_DONE = re.compile(r"job done in ([\d.]+) s wall, ([\d.]+) CPU-s of its process(?:, (\d+) trajectory-steps)?")
 
 
-def _body_s(log: Path) -> float | None:
+def _span_s(text: str) -> float | None:
     """Seconds from a job log's first to its last time-stamped line (``pdnstudy_workflow.job.job_log``)."""
-    stamps = [m.group(1) for line in log.read_text(errors="replace").splitlines() if (m := _STAMP.match(line))]
+    stamps = [m.group(1) for line in text.splitlines() if (m := _STAMP.match(line))]
     if not stamps:
         return None
     t0, t1 = (datetime.datetime.strptime(t, "%Y-%m-%d %H:%M:%S,%f") for t in (stamps[0], stamps[-1]))
     return (t1 - t0).total_seconds()
 
 
+def job_costs(text: str) -> tuple[float, float, int] | None:
+    """(wall s, CPU s, trajectory-steps) of one job log: its ``job done in`` line, else its first-to-last span
+    (CPU and steps unknown: 0)."""
+    if m := _DONE.search(text):
+        return float(m.group(1)), float(m.group(2)), int(m.group(3) or 0)
+    span = _span_s(text)
+    return None if span is None else (span, 0.0, 0)
+
+
 def stage_breakdown(root: Path) -> list[dict]:
-    """One row per rule of the run in ``root``: ``jobs`` (finished, from Snakemake's newest log),
-    ``body_s`` (the job logs' seconds under ``logs/<rule>/``), sorted by ``body_s``, largest first."""
+    """One row per rule of the run in ``root``: ``jobs`` (finished, from Snakemake's newest log), ``body_s``,
+    ``body_cpu_s`` and ``steps`` (the job logs under ``logs/<rule>/``), largest ``body_s`` first. The batch rules of a
+    family (``audit_batch_*``) are one row."""
     logs = sorted((root / ".snakemake/log").glob("*.snakemake.log"))
-    jobs = collections.Counter(_FINISHED.findall(logs[-1].read_text())) if logs else collections.Counter()
-    body = collections.Counter()
+    finished = _FINISHED.findall(logs[-1].read_text()) if logs else []
+    jobs = collections.Counter(re.sub(r"^(\w+?_batch)_\w+$", r"\1", r) for r in finished)
+    cost = collections.defaultdict(lambda: [0.0, 0.0, 0])
     for f in (root / "logs").rglob("*.log"):
         rule = f.relative_to(root / "logs").parts[0].removesuffix(".log")
-        if (t := _body_s(f)) is not None:
-            body[rule] += t
-    rows = [{"rule": r, "jobs": jobs.get(r, 0), "body_s": round(body.get(r, 0.0), 1)} for r in set(jobs) | set(body)
-            if jobs.get(r) or body.get(r)]  # a log folder named otherwise than its rule, with one line per job
+        if (c := job_costs(f.read_text(errors="replace"))) is not None:
+            for i, v in enumerate(c):
+                cost[rule][i] += v
+    rows = [{"rule": r, "jobs": jobs.get(r, 0), "body_s": round(cost[r][0], 1), "body_cpu_s": round(cost[r][1], 1),
+             "steps": cost[r][2]} for r in set(jobs) | set(cost) if jobs.get(r) or cost[r][0]]
     return sorted(rows, key=lambda r: (-r["body_s"], r["rule"]))
 
 
 def print_breakdown(title: str, rows: list[dict]) -> None:
-    print(f"{title}: jobs and job-body seconds per rule")
+    print(f"{title}: jobs, job-body wall and CPU seconds, trajectory-steps per rule")
     for r in rows:
-        print(f"  {r['rule']:<22}{r['jobs']:>6} jobs{r['body_s']:>9.1f} s")
+        print(f"  {r['rule']:<24}{r['jobs']:>6} jobs{r['body_s']:>9.1f} s{r['body_cpu_s']:>9.1f} CPU-s"
+              f"{r['steps'] / 1e6:>10.1f} M steps")
 
 
 def write_breakdown(path: Path, runs: dict[str, list[dict]]) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
-    lines = ["run,rule,jobs,body_s"] + [f"{run},{r['rule']},{r['jobs']},{r['body_s']}" for run, rows in runs.items()
-                                        for r in rows]
+    lines = ["run,rule,jobs,body_s,body_cpu_s,steps"] + [
+        f"{run},{r['rule']},{r['jobs']},{r['body_s']},{r['body_cpu_s']},{r['steps']}"
+        for run, rows in runs.items() for r in rows]
     path.write_text("\n".join(lines) + "\n")
 
 
@@ -130,23 +146,65 @@ def run(root: Path, configfiles: list[Path], cores: int) -> tuple[float, float]:
     proc = subprocess.run(args, cwd=root, capture_output=True, text=True)
     wall, cpu = time.perf_counter() - t0, _children_cpu_s() - c0
     if proc.returncode:
-        sys.exit(f"bench_readings: snakemake failed in {root}:\n{proc.stderr[-3000:]}")
+        sys.exit(f"bench_study: snakemake failed in {root}:\n{proc.stderr[-3000:]}")
     return wall, cpu
 
 
+def simulator_rate() -> float:
+    """Trajectory-steps per second of the simulator on the Monte Carlo workload (``bench_simulator.py``), best of 3."""
+    sys.path.insert(0, str(REPO / "benchmarks"))
+    import numpy as np
+    from bench_simulator import bench_simulator
+
+    return bench_simulator(600, np.random.default_rng(0))[0]
+
+
+def reports_identical(root: Path) -> bool:
+    """The run's reports folder holds every committed report file, byte for byte."""
+    committed = [p for p in (REPO / "reports").rglob("*") if p.is_file() and p.name != "snakemake-report.html"]
+    return all((root / "reports" / p.relative_to(REPO / "reports")).is_file()
+               and filecmp.cmp(p, root / "reports" / p.relative_to(REPO / "reports"), shallow=False)
+               for p in committed)
+
+
+def summary(name: str, wall: float, cpu: float, rows: list[dict], cores: int) -> None:
+    body_cpu = sum(r["body_cpu_s"] for r in rows)
+    print(f"{name}: {wall:.1f} s wall, {cpu:.0f} CPU-s in all ({cores} cores, {cpu / wall:.2f} busy); job bodies "
+          f"{sum(r['body_s'] for r in rows):.0f} s wall, {body_cpu:.0f} CPU-s; Snakemake and start-up "
+          f"{cpu - body_cpu:.0f} CPU-s; {sum(r['jobs'] for r in rows)} jobs")
+
+
+MEASURED = REPO / "benchmarks/measured.json"
+
+
+def record(result: dict, cfg: dict, cores: int, reports_same) -> None:
+    """``benchmarks/measured.json``: the RESULT, the config hash it holds for, the commit, the date and the cores."""
+    import json
+
+    from pdnstudy.config import config_hash
+
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO, capture_output=True,
+                            text=True).stdout.strip()
+    MEASURED.write_text(json.dumps({**result, "config_hash": config_hash(cfg), "cores": cores, "commit": commit,
+                                    "date": datetime.date.today().isoformat(), "reports_identical": reports_same},
+                                   indent=1) + "\n")
+    print(f"recorded in {MEASURED}")
+
+
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0], allow_abbrev=False)
     ap.add_argument("--configfile", action="append", default=[], help="extra config files (merged in order)")
     ap.add_argument("--set", action="append", default=[],
                     help="dotted.key=value overrides, e.g. readings.posterior.sbc_papers=5")
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument("--keep", action="store_true", help="keep the temporary copies")
     ap.add_argument("--from-run", type=Path, help="print the per-rule breakdown of a run made in this folder")
+    ap.add_argument("--record", action="store_true", help="write the RESULT to benchmarks/measured.json")
     a = ap.parse_args()
     if a.from_run:
         print_breakdown(str(a.from_run), stage_breakdown(a.from_run))
         return
-    tmp = Path(tempfile.mkdtemp(prefix="bench_readings_"))
+    tmp = Path(tempfile.mkdtemp(prefix="bench_study_"))
     extra = tmp / "overrides.yaml"
     extra.write_text(yaml.safe_dump(overrides(a.set)))
     alone = tmp / "alone.yaml"
@@ -154,28 +212,33 @@ def main() -> None:
     files = [REPO / "config/config.yaml", *(Path(f).resolve() for f in a.configfile), extra]
     cfg = load_config(*files)
     try:
+        print(f"bench_study: the default reading alone, from nothing, in {tmp}/default", flush=True)
         default_root = copy_project(tmp / "default")
         default_wall, default_cpu = run(default_root, [*files[1:], alone], a.cores)
-        root = copy_project(tmp / "readings")
+        print(f"bench_study: the whole study, from nothing, in {tmp}/full", flush=True)
+        root = copy_project(tmp / "full")
         wall, cpu = run(root, files[1:], a.cores)
-        runs = {"default": stage_breakdown(default_root), "readings": stage_breakdown(root)}
+        runs = {"default": stage_breakdown(default_root), "full": stage_breakdown(root)}
         for name, rows in runs.items():
             print_breakdown(name, rows)
-        write_breakdown(REPO / "benchmarks/results/bench_readings.csv", runs)
-        space = load_space(REPO / "data/readings.yaml", cfg["readings"]["axes"])
-        rows = design_rows(cfg, space)  # the whole design: known before any job runs
-        records = {r["reading_id"]: stage_records(reading_config(cfg, space, r["reading"])) for r in rows}
-        new = added_stage_keys(records)
-        pairs = (len(records) - 1) * len(records["default"])
-        reused = reused_stage_fraction(records)
-        n = len(records)
-        print(f"design {len(rows)} readings ({sum(r['role'] == 'grid' for r in rows)} on the factor grid); "
-              f"{len(new)} stage jobs added for {pairs} "
-              f"(reading, stage) pairs; marginal cost {(wall - default_wall) / max(n - 1, 1):.2f} s per reading")
-        print(f"default alone: {default_wall:.1f} s wall, {default_cpu:.0f} CPU-s; with the reading space: "
-              f"{wall:.1f} s wall, {cpu:.0f} CPU-s ({a.cores} cores)")
-        print(f"RESULT readings={n} wall_s={wall:.1f} default_wall_s={default_wall:.1f} "
-              f"reused_stage_fraction={reused:.3f}")
+        write_breakdown(REPO / "benchmarks/results/bench_study.csv", runs)
+        summary("default alone", default_wall, default_cpu, runs["default"], a.cores)
+        summary("whole study", wall, cpu, runs["full"], a.cores)
+        rows = design_rows(cfg, load_space(REPO / "data/readings.yaml", cfg["readings"]["axes"]))
+        print(f"design: {len(rows)} readings ({sum(r['role'] == 'grid' for r in rows)} on the factor grid)")
+        same = reports_identical(root) if not a.configfile and not a.set else None
+        print(f"the full run's reports equal the committed ones: {same} (compared on the default config only)")
+        steps = sum(r["steps"] for r in runs["full"])
+        rate = simulator_rate()
+        floor = steps / rate / a.cores
+        print(f"trajectory-steps simulated: {steps / 1e9:.3f} G; simulator {rate / 1e6:.2f} M steps/s a core; "
+              f"floor {floor:.0f} s on {a.cores} cores")
+        result = {"full_s": round(wall, 1), "default_s": round(default_wall, 1),
+                  "readings_ratio": round(wall / default_wall, 2), "steps_G": round(steps / 1e9, 3),
+                  "floor_s": round(floor, 1)}
+        print("RESULT " + " ".join(f"{k}={v}" for k, v in result.items()))
+        if a.record:
+            record(result, cfg, a.cores, same)
     finally:
         if not a.keep:
             shutil.rmtree(tmp, ignore_errors=True)

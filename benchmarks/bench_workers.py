@@ -27,7 +27,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from bench_readings import _children_cpu_s, copy_project
+from bench_study import _children_cpu_s, copy_project
 
 
 def run(root: Path, args: list[str], workers: str | None) -> tuple[float, float]:

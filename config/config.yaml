@@ -123,7 +123,7 @@ definitions:                      # which measured definition the audit reads (p
 
 readings:                         # the reading space of data/readings.yaml (pdnstudy.readings)
   # On in the default run: the design's readings and the posterior (docs/reading_space.md; its cost is what
-  # benchmarks/bench_readings.py measures); config/default_only.yaml turns it off.
+  # benchmarks/bench_study.py measures); config/default_only.yaml turns it off.
   run: true                       # run the design and the posterior with the default (false: the default alone)
   axes: []                        # the axes of data/readings.yaml to vary (empty: every axis)
   robust_fraction: 0.9            # a claim is robust when this share of admissible readings gives the default's verdict

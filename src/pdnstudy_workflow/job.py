@@ -95,6 +95,13 @@ def _outputs(output) -> list[Path]:
     return [Path(p) for v in values for p in (v if isinstance(v, list) else [v])]
 
 
+def trajectory_steps() -> int:
+    """The simulator's count of trajectory-steps in this process (``pdnstudy.dynamics.simulate.TRAJECTORY_STEPS``),
+    0 before it is imported; read from ``sys.modules``, so that a job's code inputs do not include the simulator."""
+    sim = sys.modules.get("pdnstudy.dynamics.simulate")
+    return sim.TRAJECTORY_STEPS[0] if sim is not None else 0
+
+
 def run_job(stage, input, output, params, wildcards, log, rule: str) -> None:
     """Run ``stage(job)`` (a stage function) as the job of ``rule`` with these files, in this process.
 
@@ -103,7 +110,7 @@ def run_job(stage, input, output, params, wildcards, log, rule: str) -> None:
     cause chained for a caller that wants it; Snakemake prints the line).
     """
     with job_log(log[0]) as logger:
-        wall, cpu = time.perf_counter(), time.process_time()
+        wall, cpu, steps = time.perf_counter(), time.process_time(), trajectory_steps()
         try:
             stage(job_namespace(input, output, params, wildcards, log, rule, logger))
             missing = [str(p) for p in _outputs(output) if not p.is_file()]
@@ -113,8 +120,8 @@ def run_job(stage, input, output, params, wildcards, log, rule: str) -> None:
             for p in _outputs(output):
                 p.unlink(missing_ok=True)
             raise
-        logger.info("job done in %.3f s wall, %.3f CPU-s of its process", time.perf_counter() - wall,
-                    time.process_time() - cpu)
+        logger.info("job done in %.3f s wall, %.3f CPU-s of its process, %d trajectory-steps",
+                    time.perf_counter() - wall, time.process_time() - cpu, trajectory_steps() - steps)
 
 
 def run_script(sm, main) -> None:
@@ -122,7 +129,10 @@ def run_script(sm, main) -> None:
     line (the traceback is in the log) and exits with status 1."""
     try:
         with job_log(sm.log[0]) as logger:
+            wall, cpu, steps = time.perf_counter(), time.process_time(), trajectory_steps()
             main(sm, logger)
+            logger.info("job done in %.3f s wall, %.3f CPU-s of its process, %d trajectory-steps",
+                        time.perf_counter() - wall, time.process_time() - cpu, trajectory_steps() - steps)
     except JobFailed as exc:
         print(exc, file=sys.stderr)
         sys.exit(1)

@@ -155,3 +155,23 @@ def test_warnings_reach_the_console_in_one_line_and_tables_stay_in_the_log(tmp_p
     assert "one-line warning" in console.getvalue()
     assert "row 1" not in console.getvalue() and "progress" not in console.getvalue()
     assert "row 1" in log.read_text() and "progress" in log.read_text()
+
+
+def test_a_job_s_log_counts_the_trajectory_steps_it_simulated(tmp_path, paper_cfg):
+    """The `job done in` line names the trajectory-steps (trajectories x sample periods) the job asked the simulator
+    for: benchmarks/bench_study.py adds them up against the floor."""
+    from pdnstudy.config import nominal_coefficients
+    from pdnstudy.dynamics.simulate import constant_schedule, simulate
+
+    nominal = nominal_coefficients(paper_cfg)
+
+    def stage(job):
+        for n_traj, t_end_s in ((3, 0.5), (5, 0.25)):
+            simulate(nominal, nominal, "pd", constant_schedule([0.1, 0.2], [100.0, 5.0], [30.0, 2.0]),
+                     t_end_s=t_end_s, sample_period_s=0.0025, n_traj=n_traj)
+        with open(job.output["out"], "w") as fh:
+            fh.write("done")
+
+    log = tmp_path / "logs/sim.log"
+    run_job(stage, Files(), Files(out=str(tmp_path / "out.txt")), Files(), Files(), [str(log)], "test")
+    assert f", {3 * 200 + 5 * 100} trajectory-steps" in log.read_text().splitlines()[-1]

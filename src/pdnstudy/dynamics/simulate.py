@@ -119,6 +119,10 @@ def disturbance_samples_exact(pulses: Sequence[Pulse], n_samples: int, sample_pe
 SERIES_FIELDS = ("q_rad", "qdot_rad_s", "tau_Nm", "q_des_rad")
 BAND_FIELDS = ("err_mean_deg", "err_sd_deg")
 _METRIC_KEY = "metrics."
+#: Trajectory-steps (one trajectory advanced by one sample period) :func:`simulate` was asked for in this process
+#: so far: a job's log line reads it before and after (``pdnstudy_workflow.job.run_job``), and
+#: ``benchmarks/bench_study.py`` adds them up against the floor. A count, never an input of a result.
+TRAJECTORY_STEPS = [0]
 
 
 @dataclass
@@ -508,6 +512,7 @@ def simulate(
         raise ValueError(f"disturbance_Nm must have shape ({n_samples}, 2)")
     if band_groups is not None and n % band_groups:
         raise ValueError(f"band_groups = {band_groups} must divide N = {n}")
+    TRAJECTORY_STEPS[0] += n * n_samples
 
     plant_k, model = _prepare(plant, n), _prepare(nominal)
     ws = _Scratch(plant_k, n, h / substeps)
