@@ -5,7 +5,7 @@ Run on demand (not collected by pytest):
     python benchmarks/bench_scheduler.py            # 1200 jobs
     python benchmarks/bench_scheduler.py --jobs 400
 
-A temporary workflow of ``--jobs`` trivial ``run:`` jobs (each writes one small file) in groups of 40 that feed a
+A temporary workflow of ``--jobs`` trivial ``run:`` jobs (in threads, as the default profile runs them) (each writes one small file) in groups of 40 that feed a
 gather each, then one target, runs from nothing with ``--cores 2`` under each scheduler, interleaved (best of
 ``--repeats``). The jobs do no work, so the wall time is Snakemake's: DAG, scheduling passes, job bookkeeping.
 The study's DAG has the same shape (many small keyed jobs, their gathers): ``profiles/default`` ships the faster.
@@ -43,7 +43,8 @@ def run_once(root: Path, scheduler: str) -> float:
     for d in ("x", "g", ".snakemake"):
         shutil.rmtree(root / d, ignore_errors=True)
     t0 = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-m", "snakemake", "--cores", "2", "--quiet", "--scheduler", scheduler],
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "--cores", "2", "--quiet", "--force-use-threads",
+                           "--scheduler", scheduler],
                           cwd=root, capture_output=True, text=True)
     if proc.returncode:
         sys.exit(f"bench_scheduler: snakemake failed ({scheduler}):\n{proc.stderr[-2000:]}")
