@@ -88,6 +88,8 @@ rule report_readme:
     output:
         # in the order of pdnstudy.report.pages.PAGES: the headline, then the detail pages
         **{page.removesuffix(".md").lower(): f"{REPORTS}/{page}" for page in REPORT_PAGES},
+        # the HTML report's landing text (workflow/report/workflow.rst includes it)
+        landing=f"{REPORTS}/report_landing.rst",
     params:
         figures=FIGURE_NAMES,
         tables=TABLES,

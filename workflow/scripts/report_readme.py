@@ -9,7 +9,8 @@ from pdnstudy.config import config_hash
 from pdnstudy.io import read_csv, write_text
 from pdnstudy.readings.page import PAGE_TABLES
 from pdnstudy.report.engines import engine_check_line, read_engine_table
-from pdnstudy.report.pages import PAGES, render_pages, report_settings
+from pdnstudy.report.headline import landing_rst
+from pdnstudy.report.pages import PAGES, render_pages, report_settings, what_ran
 from pdnstudy_workflow.job import run_script
 
 
@@ -31,16 +32,19 @@ def main(sm, log):
         readings = {t: read_csv(inp[f"readings_{t}"]) for t in PAGE_TABLES}
         readings.update(n_axes=sm.params.n_axes, robust_fraction=cfg["readings"]["robust_fraction"],
                         pins=list(sm.params.pins))
-    pages = render_pages(audit=read_csv(inp.audit), sensitivity=read_csv(inp.sensitivity),
+    audit, settings = read_csv(inp.audit), report_settings(cfg)
+    pages = render_pages(audit=audit, sensitivity=read_csv(inp.sensitivity),
                          regulation=read_csv(inp.regulation), tracking=read_csv(inp.tracking),
                          rbf_fit=read_csv(inp.rbf_fit), run_info=run_info, figures=list(sm.params.figures),
-                         tables=list(sm.params.tables), settings=report_settings(cfg),
+                         tables=list(sm.params.tables), settings=settings,
                          variants={v: cfg["sensitivity"]["variants"][v] for v in cfg["sensitivity"]["run"]},
                          readings=readings, draw_counts=read_csv(inp.draw_counts),
                          margin_curve=read_csv(inp.margin_curve))
-    for name, path in zip(PAGES, sm.output):
+    for name in PAGES:
+        path = sm.output[name.removesuffix(".md").lower()]
         write_text(pages[name], path)
         log.info("wrote %s (%d lines)", path, pages[name].count("\n"))
+    write_text(landing_rst(audit, what_ran(settings)), sm.output.landing)
 
 
 run_script(snakemake, main)  # noqa: F821

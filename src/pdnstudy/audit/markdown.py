@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import math
+
 import pandas as pd
 
 from pdnstudy.audit import verdicts as V
 from pdnstudy.audit.claims import COLUMNS, KINDS
 from pdnstudy.audit.evaluate import family_counts, stand_in_counts, verdict_counts
+from pdnstudy.io import markdown_table
 
 
 def counts_line(df: pd.DataFrame, kind: str, bold: bool = False) -> str:
@@ -32,13 +35,18 @@ def counts_line(df: pd.DataFrame, kind: str, bold: bool = False) -> str:
 
 
 def audit_markdown(df: pd.DataFrame) -> str:
-    """A Markdown report: one counts line per kind (results first), then the audit table."""
+    """A Markdown report: one counts line per kind (results first), then the audit table (empty cells, not "nan";
+    whole numbers, such as a section, without ".0")."""
     heads = [counts_line(df, k, bold=True) for k in KINDS]
-    cell = lambda x: str(x).replace("|", "\\|").replace("\n", " ")  # noqa: E731
     cols = [c for c in COLUMNS if c in df.columns]
-    lines = ["\n\n".join(heads), "", "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-    lines += ["| " + " | ".join(cell(r[col]) for col in cols) + " |" for _, r in df.iterrows()]
-    return "\n".join(lines) + "\n"
+    return "\n\n".join(heads) + "\n\n" + markdown_table(df[cols].map(_cell), floatfmt="{:.6g}")
+
+
+def _cell(x):
+    """A cell as text: NaN empty, a whole float without its ".0", line breaks as spaces."""
+    if isinstance(x, float):
+        return "" if math.isnan(x) else (f"{x:.0f}" if x.is_integer() and abs(x) < 1e15 else f"{x:.6g}")
+    return str(x).replace("\n", " ")
 
 
 def why_markdown(df: pd.DataFrame) -> list[str]:

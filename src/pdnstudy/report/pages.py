@@ -7,11 +7,11 @@ Every number in them is read from a table the pipeline wrote; the prose around t
 
 from __future__ import annotations
 
+import math
 import re
 
 import pandas as pd
 
-from pdnstudy.audit import COLUMNS as AUDIT_COLUMNS
 from pdnstudy.audit import KIND_VERDICTS, KINDS, counts_line, family_counts, verdict_counts, why_markdown
 from pdnstudy.audit import verdicts as V
 from pdnstudy.io import markdown_table
@@ -19,6 +19,7 @@ from pdnstudy.plots.figures import FIGURE_CLAIMS, FIGURE_TITLES, FIGURES, SUMMAR
 from pdnstudy.readings.page import PAGE_TABLES
 from pdnstudy.readings.page import headline_lines as reading_headline_lines
 from pdnstudy.readings.page import page_lines as reading_page_lines
+from pdnstudy.report.headline import GLOSSARY_PAGE, answer_sentences, glossary_lines, verdict_table
 
 INTERPRETATIONS = [
     "Eq. (8) prints `diag{k_pi(q_d)} q̈`; we use `q̃ = q_d − q` (the text, eq. 5 and the proof say so).",
@@ -231,7 +232,7 @@ def report_settings(cfg: dict) -> dict:
             "rel_bound_pct": 100 * mc["rel_bound"], "mode": mc["mode"], "perturbed": PERTURBED[mc["mode"]],
             "n_points": tr["n_points"], "duration_s": tr["duration_s"],
             "setpoint": setpoint_text(cfg["regulation"]["setpoint_deg"]),
-            "mc_horizon_s": f"{mc['horizon_s']:g}", "n_setpoints": len(mc["setpoints_deg"]),
+            "mc_horizon_s": f"{mc['horizon_s']:g}", "n_setpoints": len(mc["setpoints_deg"]), "trials": mc["trials"],
             "tau2_max_Nm": f"{cfg['plant']['tau_max_Nm'][1]:g}",
             "sigma1_deg": f"{cfg['rbf']['sigma_deg'][0]:g}",
             "overshoot_pct": f"{cfg['calibration']['limits']['overshoot_pct']:g}",
@@ -249,7 +250,8 @@ def _fill(template: str, settings: dict) -> str:
 PAGES = {"README.md": "the headline", "audit.md": "every claim by experiment, and what could not be reproduced",
          "figures.md": "each paper figure beside ours, with the claims it shows",
          "sensitivity.md": "the verdicts under each alternative analysis choice",
-         "readings.md": "the verdicts across the readings of what the paper leaves open"}
+         "readings.md": "the verdicts across the readings of what the paper leaves open",
+         GLOSSARY_PAGE: "the terms these pages use"}
 SUMMARY_FIGURES = set(SUMMARY_FIGURE_NAMES)  # on the headline, not on figures.md
 HEADLINE_MAX_LINES = 150  # the headline is read in five minutes; the details live on the other pages
 TITLE = "Reproduction report: PD control with RBF-network gains (PDN)"
@@ -260,6 +262,15 @@ def _nav(page: str) -> list[str]:
     """The line under a detail page's title: back to the headline, and the other pages."""
     links = [f"[{p.removesuffix('.md')}]({p})" for p in PAGES if p not in ("README.md", page)]
     return [f"[← headline](README.md) · {' · '.join(links)}", ""]
+
+
+def what_ran(settings: dict) -> str:
+    """The first sentence's body: the study as configured."""
+    return ("The paper's whole study, from its equations and the config's values (`config/config.yaml`): gain "
+            f"calibration on {settings.get('n_points_ws', '?')} workspace points, the RBF networks (eq. 9-12), "
+            f"regulation at {settings.get('setpoint', '?')}, a Monte Carlo of {settings.get('trials', '?')} perturbed "
+            f"plants at {settings.get('n_setpoints', '?')} set-points, a disturbance pulse and owl tracking, then "
+            "Lilliefors, Kruskal–Wallis, Friedman/Wilcoxon and bootstrap statistics and an audit of every claim.")
 
 
 def render_pages(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: pd.DataFrame,
@@ -286,7 +297,8 @@ def render_pages(*, audit: pd.DataFrame, sensitivity: pd.DataFrame, regulation: 
                                         figures=[f for f in figures if f not in SUMMARY_FIGURES],
                                         tables=tables, settings=settings),
              "sensitivity.md": sensitivity_page(sensitivity, variants or {}),
-             "readings.md": readings_page(readings)}
+             "readings.md": readings_page(readings),
+             GLOSSARY_PAGE: ["# Glossary", "", *_nav(GLOSSARY_PAGE), *glossary_lines(), ""]}
     return {name: "\n".join(lines) + "\n" for name, lines in pages.items()}
 
 
@@ -324,10 +336,18 @@ def verdict_spread_lines(audit: pd.DataFrame, draw_counts: pd.DataFrame | None,
 
 def headline_page(*, audit, sensitivity, run_info, figures, settings, readings=None, draw_counts=None,
                   margin_curve=None) -> list[str]:
+    """The headline: the answer in three sentences and the verdict table (the first screen), the dashboard, the
+    counts and how much they rest on the draw and the margins, the findings, the reading space, the detail pages,
+    and at the end what was run (versions and provenance)."""
     lines = [f"# {TITLE}", "",
              "Muñiz-Montero, Sánchez-Gaspariano, Lemus-López (2025), re-run end to end by `snakemake --cores 2`. "
-             "Every number on these pages is read from a file the pipeline wrote.", "",
-             "## What was run", "", "| | |", "|---|---|", *[f"| {k} | `{v}` |" for k, v in run_info.items()], ""]
+             "Every number on these pages is read from a file the pipeline wrote; terms: "
+             f"[glossary]({GLOSSARY_PAGE}).", ""]
+    lines += [*(f"{t}  " for t in answer_sentences(audit, what_ran(settings))), ""]
+    lines += ["Result families by experiment (each family counted once; its member claims, with the paper's number, "
+              "ours and the difference, in [audit.md](audit.md)):", "", *verdict_table(audit), ""]
+    if DASHBOARD in figures:
+        lines += [f"![{FIGURE_TITLES[DASHBOARD]}](figures/{DASHBOARD}.png)", ""]
     lines += ["## Verdicts", "",
               "Result claims (decided by what the pipeline simulated; rules in `docs/verdict_rules.md`):", "",
               counts_line(audit, "result", bold=True), "",
@@ -337,8 +357,6 @@ def headline_page(*, audit, sensitivity, run_info, figures, settings, readings=N
     lines += verdict_spread_lines(audit, draw_counts, margin_curve)
     if SPREAD in figures:
         lines += [f"![{FIGURE_TITLES[SPREAD]}](figures/{SPREAD}.png)", ""]
-    if DASHBOARD in figures:
-        lines += [f"![{FIGURE_TITLES[DASHBOARD]}](figures/{DASHBOARD}.png)", ""]
     flips = sensitivity[sensitivity["flips"] > 0]
     lines += ["## Findings that matter", ""]
     lines += [f"{i}. {t} ([details]({page}))" for i, (page, t) in enumerate(findings_with_pages(audit, settings), 1)]
@@ -352,7 +370,29 @@ def headline_page(*, audit, sensitivity, run_info, figures, settings, readings=N
     lines += [f"- [{p}]({p}): {what}." for p, what in PAGES.items() if p != "README.md"]
     lines += ["- `tables/`: every table as CSV and Markdown (listed in [figures.md](figures.md#tables)); "
               "`claims_audit.csv`: one row per claim.", ""]
+    lines += ["## What was run", "", "| | |", "|---|---|", *[f"| {k} | `{v}` |" for k, v in run_info.items()], ""]
     return lines
+
+
+SIZE_COLUMNS = ("claim", "paper", "ours", "unit", "Δ %", "margin %", "verdict", "cause")
+
+
+def _pct(x) -> str:
+    return "" if pd.isna(x) else f"{100 * float(x):+.3g}".replace("-", "−")
+
+
+def size_rows(audit: pd.DataFrame) -> pd.DataFrame:
+    """The audit rows as a reader sees them (:data:`SIZE_COLUMNS`): the paper's number and ours, our relative
+    difference and the margin in per cent of the paper's number (empty where a claim has no number), the verdict
+    and a result's family cause (its first clause)."""
+    paper = pd.to_numeric(audit["paper_value"], errors="coerce").abs()
+    margin = audit["margin"].astype(float) / paper.where(paper > 0) if "margin" in audit.columns else paper * math.nan
+    cause = audit["cause"].fillna("").astype(str).str.split(":").str[0] if "cause" in audit.columns else ""
+    return pd.DataFrame({"claim": audit["claim_id"], "paper": audit["paper_value"].fillna("").astype(str),
+                         "ours": audit["reproduced_value"].fillna("").astype(str), "unit": audit["unit"].fillna(""),
+                         "Δ %": audit["rel_diff"].map(_pct) if "rel_diff" in audit.columns else "",
+                         "margin %": margin.map(lambda m: "" if pd.isna(m) else f"±{100 * m:.3g}"),
+                         "verdict": audit["verdict"], "cause": cause}, columns=list(SIZE_COLUMNS))
 
 
 def audit_page(audit: pd.DataFrame, settings: dict) -> list[str]:
@@ -361,11 +401,13 @@ def audit_page(audit: pd.DataFrame, settings: dict) -> list[str]:
              "One row per claim of `data/claims.yaml`, grouped by experiment; the note gives the reason "
              "(rules: `docs/verdict_rules.md`).", "", "## Interpretations of the paper used here", ""]
     lines += [f"{i}. {_fill(t, settings)}" for i, t in enumerate(INTERPRETATIONS, 1)] + [""]
-    columns = [c for c in AUDIT_COLUMNS if c in audit.columns]  # an audit before v3 has no family columns
+    lines += ["Each table: the claim, the paper's number, ours, our relative difference from the paper's (Δ %), the "
+              "relevance margin as a share of the paper's number, the verdict and, for a result, its family's cause; "
+              "the quantity, the note, the quote and the uncertainties are columns of "
+              "[`claims_audit.csv`](claims_audit.csv) ([glossary](glossary.md)).", ""]
     experiments = audit["claim_id"].map(experiment_of)
     for experiment in sorted(experiments.unique()):
-        part = audit[experiments == experiment]
-        lines += [f"## {experiment}", "", markdown_table(part[columns]), ""]
+        lines += [f"## {experiment}", "", markdown_table(size_rows(audit[experiments == experiment])), ""]
     lines += ["## What could not be reproduced, and why", ""]
     if "family_verdict" in audit.columns:  # families grouped by cause (docs/verdict_rules.md, "Causes")
         return lines + why_markdown(audit)
@@ -410,13 +452,24 @@ def figures_page(*, audit, regulation, tracking, rbf_fit, figures, tables, setti
     return lines
 
 
+def _override_text(override, prefix="") -> str:
+    """A variant's config override in words: ``{"metrics": {"settling_band": 0.02}}`` -> ``metrics.settling_band = 0.02``."""
+    if isinstance(override, dict):
+        return "; ".join(_override_text(v, f"{prefix}{k}.") for k, v in override.items())
+    return f"{prefix.rstrip('.')} = {override}"
+
+
 def sensitivity_page(sensitivity: pd.DataFrame, variants: dict) -> list[str]:
+    """The claims whose verdict flips under a variant (the others are counted, and listed in the CSV)."""
     lines = ["# Sensitivity", "", *_nav("sensitivity.md"),
-             "Each variant changes one analysis choice and reruns only what depends on it: "
-             + "; ".join(f"`{name}`: `{override}`" for name, override in variants.items())
-             + ". Claims whose verdict flips come first.", ""]
+             "Each variant changes one analysis choice and reruns only what depends on it:", "",
+             *[f"- `{name}`: {_override_text(override)}" for name, override in variants.items()], ""]
+    flips = sensitivity[sensitivity["flips"] > 0]
     verdict_cols = [c for c in sensitivity.columns if not c.endswith("_value") and c not in ("section", "quantity")]
-    return lines + [markdown_table(sensitivity[verdict_cols]), ""]
+    lines += [f"{len(flips)} of {len(sensitivity)} claims change verdict under at least one variant; the "
+              f"{len(sensitivity) - len(flips)} others keep theirs under every variant "
+              "(all in [`tables/sensitivity.csv`](tables/sensitivity.csv)).", ""]
+    return lines + ([markdown_table(flips[verdict_cols]), ""] if len(flips) else [])
 
 
 def readings_page(readings: dict | None) -> list[str]:

@@ -472,3 +472,69 @@ def test_a_finding_ends_with_its_familys_evidence():
     assert m.group("family", "verdict", "same", "draws", "rel") == ("reg_L2_PD", "not reproduced", "8", "10", "+21.6")
     # a sentence naming only a setting or a consistency claim has no subject, and no suffix
     assert RP.findings(audit, ["{reg_tau1_final_vs_gravity}."]) == ["-22.9."]
+
+
+# ------------------------------------------------------------------ the headline's first screen
+def _family_audit():
+    """AUDIT with families: two result claims share one family, one is a pooled duplicate."""
+    a = AUDIT.copy()
+    a["family"] = a["claim_id"].replace({"reg_tau1_final_Tanh": "reg_tau1_final_PD_PDN"})
+    a["family_verdict"] = a["verdict"].where(a["family"] != "reg_tau1_final_PD_PDN", "partly")
+    a["role"] = "primary"
+    a["cause"] = a["claim_id"].map({"reg_tau2_peak_PDN": "stand-in input: our points", "trk_L2_PDN_pct": ""}).fillna("")
+    extra = make_audit([("mcp_ISE_Tanh_median", 1.0, 1.0, "reproduced")]).assign(
+        family="mcp_ISE", family_verdict="duplicate", role="duplicate", cause="")
+    return pd.concat([a, extra], ignore_index=True)
+
+
+def test_the_first_screen_answers_in_three_sentences_and_a_verdict_table():
+    """The headline's first 40 lines hold the three sentences and the verdict table, every count computed from the
+    audit's families (a duplicate family is not counted as one, its member is among the claims)."""
+    audit = _family_audit()
+    head = RP.render_pages(**{**render_inputs(), "audit": audit})["README.md"].splitlines()[:40]
+    text = "\n".join(head)
+    for start in ("**What was re-run.**", "**What holds.**", "**What does not, and why.**"):
+        assert sum(line.startswith(start) for line in head) == 1, start
+    # families: reg_tau1 (partly, 2 claims), reg_L2_PD (partly), reg_tau2_peak_PDN (not, stand-in input cause),
+    # trk_L2_PDN_pct (not, unexplained), mc1_ISE (reproduced); mcp_ISE is a duplicate
+    assert "Of the paper's 5 independent result findings (claim families), 1 are reproduced and 2 partly." in text
+    assert "2 are not reproduced (by cause: 1 stand-in input, 1 unexplained)" in text
+    table = [line for line in head if line.startswith("| ")]
+    assert table[0] == "| experiment | families | reproduced | partly | not reproduced | stand-in input (not " \
+                       "checkable) | claims |"
+    assert table[-1] == "| **all** | 5 | 1 | 2 | 2 | 0 | 7 |"
+    body = [r.split(" | ") for r in table[1:-1]]
+    assert sum(int(r[1]) for r in body) == 5 and sum(int(r[-1].rstrip(" |")) for r in body) == 7
+
+
+def test_the_landing_text_of_the_html_report_is_the_headline_s():
+    from pdnstudy.report.headline import answer_sentences, landing_rst, verdict_rows
+
+    audit = _family_audit()
+    rst = landing_rst(audit, "the study.")
+    for sentence in answer_sentences(audit, "the study."):
+        assert sentence.replace("`", "``") in rst
+    assert ".. list-table::" in rst and "   * - all\n     - 5\n" in rst
+    assert len(verdict_rows(audit)) == 1 + audit.loc[audit["kind"] == "result", "claim_id"].map(
+        RP.experiment_of).nunique() + 1
+
+
+def test_every_page_links_the_glossary_and_the_glossary_defines_the_terms():
+    pages = RP.render_pages(**{**render_inputs(), "audit": _family_audit()})
+    for name, text in pages.items():
+        if name != "glossary.md":
+            assert "(glossary.md)" in text, name
+    glossary = pages["glossary.md"]
+    for term in ("family", "primary", "twin", "probe", "implied", "stand-in input", "reading", "plausible",
+                 "admissible", "misreport", "moot", "sp1", "mc1_", "mcp_", "margin", "Δ %"):
+        assert term in glossary, term
+
+
+def test_the_audit_page_shows_sizes_beside_verdicts():
+    """Each row of audit.md: the paper's number, ours, Δ % and the margin as a share of the paper's number."""
+    audit = _family_audit().assign(rel_diff=float("nan"), margin=float("nan"))
+    audit.loc[audit["claim_id"] == "reg_L2_PD", ["rel_diff", "margin"]] = [0.2159, 1.505]
+    page = RP.render_pages(**{**render_inputs(), "audit": audit})["audit.md"]
+    assert "| claim | paper | ours | unit | Δ % | margin % | verdict | cause |" in page
+    assert "| reg_L2_PD | 30.1 | 36.6 | u | +21.6 | ±5 | partly |  |" in page
+    assert "nan" not in page.split("## What could not be reproduced")[0]
