@@ -2,7 +2,8 @@
 
 ``pdnstudy simulate --controller pdn --setpoint -40 120 [--plot out.png]``
 prints the metrics of one regulation run; ``pdnstudy audit`` prints the
-verdict table from the results an earlier ``snakemake`` run left behind.
+verdict table from the results an earlier ``snakemake`` run left behind (or, in a fresh clone, from the
+committed ``reports/claims_audit.csv``); ``--claim ID`` prints one claim in full.
 User mistakes give one line on stderr and exit status 2, never a traceback.
 """
 
@@ -99,15 +100,19 @@ def _plot(res, i, name, path):
     fig.savefig(path, dpi=150)
 
 
-def _cmd_audit(args) -> int:
-    from pdnstudy.audit import KINDS, counts_line, load_claims, load_margins, run_audit
+COMMITTED_AUDIT = "reports/claims_audit.csv"
+
+
+def _computed_audit(args, root: Path):
+    """The audit of ``args.variant`` from this folder's results (as the audit stage computes it), or None when the
+    results are not there."""
+    from pdnstudy.audit import load_claims, load_margins, run_audit
     from pdnstudy.audit.definitions import apply_definitions, claims_under
     from pdnstudy.config import variant_config
     from pdnstudy.io import read_csv
     from pdnstudy_workflow.keys import stage_keys
     from pdnstudy_workflow.layout import audit_table_paths
 
-    root = Path(args.root)
     cfg = checked_config(root / args.config, *args.configfile)
     try:
         variant = variant_config(cfg, args.variant)
@@ -117,8 +122,7 @@ def _cmd_audit(args) -> int:
     paths = {k: root / v for k, v in audit_table_paths(keys).items()}
     missing = [str(p) for p in paths.values() if not p.is_file()]
     if missing:
-        raise UserError(f"no results to audit ({len(missing)} table(s) missing, e.g. {missing[0]}); "
-                        "run `snakemake --cores 2` with this config first")
+        return None, missing
     claims_path = root / args.claims
     if not claims_path.is_file():
         raise UserError(f"claims file not found: {claims_path}")
@@ -131,18 +135,85 @@ def _cmd_audit(args) -> int:
         raise UserError(str(exc)) from None
     # the metric definitions the config names, as the audit stage reads them (pdnstudy.audit.definitions)
     tables = apply_definitions({k: read_csv(p) for k, p in paths.items()}, variant["definitions"])
-    audit = run_audit(claims_under(load_claims(claims_path), variant["definitions"]), tables, margins)
+    return run_audit(claims_under(load_claims(claims_path), variant["definitions"]), tables, margins), []
+
+
+def _audit_table(args):
+    """(audit, where it comes from): this folder's results, else (the default reading, no config overrides) the
+    committed ``reports/claims_audit.csv``, else a one-line error."""
+    from pdnstudy.io import read_csv
+
+    root = Path(args.root)
+    audit, missing = _computed_audit(args, root)
+    if audit is not None:
+        return audit, f"computed from the results under {root / 'results'}"
+    committed = root / COMMITTED_AUDIT
+    if args.variant == "default" and not args.configfile and committed.is_file():
+        return read_csv(committed), f"read from the committed {COMMITTED_AUDIT} (no results in this folder)"
+    raise UserError(f"no results to audit ({len(missing)} table(s) missing, e.g. {missing[0]}); "
+                    "run `snakemake --cores 2` with this config first")
+
+
+def _one_of(value: str, allowed, what: str) -> str:
+    if value not in allowed:
+        import difflib
+
+        near = difflib.get_close_matches(value, list(allowed), n=5)
+        hint = f"; did you mean {', '.join(near)}?" if near else f"; one of {', '.join(sorted(allowed))}"
+        raise UserError(f"unknown {what} {value!r}{hint}")
+    return value
+
+
+def _cmd_audit(args) -> int:
+    from pdnstudy.audit import KINDS, VERDICTS, counts_line
+    from pdnstudy.audit.verdicts import FAMILY_VERDICTS
+
+    audit, source = _audit_table(args)
+    rows = audit
+    if args.claim:
+        _one_of(args.claim, set(audit["claim_id"]), "claim")
+        r = audit[audit["claim_id"] == args.claim].iloc[0]
+        print(f"{r['claim_id']}, {source}")
+        for label, col in (("section", "section"), ("quantity", "quantity"), ("paper", "paper_value"),
+                           ("ours", "reproduced_value"), ("unit", "unit"), ("relative difference", "rel_diff"),
+                           ("margin", "margin"), ("verdict", "verdict"), ("family", "family"),
+                           ("family verdict", "family_verdict"), ("role", "role"), ("cause", "cause"),
+                           ("note", "note"), ("quote", "quote")):
+            value = r.get(col, "")
+            if isinstance(value, float) and value != value:  # NaN: nothing to show
+                value = ""
+            elif col == "rel_diff":
+                value = f"{100 * float(value):+.3g} % of the paper's number"
+            elif col == "margin":
+                value = f"{float(value):.4g} {r.get('unit', '')}".rstrip()
+            print(f"  {label:>19}: {value}")
+        return 0
+    if args.family:
+        rows = rows[rows["family"] == _one_of(args.family, set(audit["family"]), "family")]
+    if args.verdict:
+        allowed = set(VERDICTS) | set(FAMILY_VERDICTS)
+        v = _one_of(args.verdict, allowed, "verdict")
+        rows = rows[(rows["verdict"] == v) | (rows.get("family_verdict", rows["verdict"]) == v)]
     width = {"claim_id": 28, "verdict": 22}
-    print(f"{'claim':<{width['claim_id']}} {'verdict':<{width['verdict']}} paper -> ours")
-    for r in audit.itertuples():
+    print(f"claims audit, {source}; one claim in full: --claim ID")
+    print(f"{'claim':<{width['claim_id']}} {'verdict':<{width['verdict']}} paper -> ours [unit]")
+    for r in rows.itertuples():
+        unit = f" [{r.unit}]" if isinstance(r.unit, str) and r.unit else ""
         print(f"{r.claim_id:<{width['claim_id']}} {r.verdict:<{width['verdict']}} "
-              f"{r.paper_value} -> {r.reproduced_value}")
-    print("\n".join(f"counts: {counts_line(audit, k)}" for k in KINDS))  # results, then each other kind
+              f"{r.paper_value} -> {r.reproduced_value}{unit}")
+    if len(rows) == len(audit):
+        print("\n".join(f"counts: {counts_line(audit, k)}" for k in KINDS))  # results, then each other kind
+    else:
+        print(f"{len(rows)} of {len(audit)} claims shown")
     return 0
 
 
 class _Parser(argparse.ArgumentParser):
     """argparse with one-line errors (``pdnstudy: error: ...``), exit status 2."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("allow_abbrev", False)  # `--claim` is never read as `--claims`
+        super().__init__(*args, **kwargs)
 
     def error(self, message):
         self.exit(2, f"pdnstudy: error: {message} (see '{self.prog} --help')\n")
@@ -152,7 +223,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="pdnstudy", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     sim = sub.add_parser("simulate", help="simulate one regulation run and print its metrics")
-    sim.add_argument("--controller", required=True, choices=sorted(CONTROLLER_NAMES))
+    sim.add_argument("--controller", required=True, type=str.lower, choices=sorted(CONTROLLER_NAMES),
+                     help="pd, tanh or pdn (any case: PD, Tanh, PDN as the pages write them)")
     sim.add_argument("--setpoint", required=True, nargs=2, type=float, metavar=("Q1", "Q2"), help="degrees")
     sim.add_argument("--config", default=DEFAULT_CONFIG)
     sim.add_argument("--configfile", action="append", default=[], help="merged over --config (repeatable)")
@@ -160,12 +232,16 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--horizon", type=float, help="seconds (default: regulation.horizon_s)")
     sim.add_argument("--plot", help="write a PNG of the errors here")
     sim.set_defaults(func=_cmd_simulate)
-    aud = sub.add_parser("audit", help="print the claims verdicts from existing results")
+    aud = sub.add_parser("audit", help="print the claims verdicts from existing results (or the committed "
+                                       "reports/claims_audit.csv)")
     aud.add_argument("--root", default=".", help="the project folder holding results/ and data/")
     aud.add_argument("--config", default=DEFAULT_CONFIG, help="relative to --root")
     aud.add_argument("--configfile", action="append", default=[], help="merged over --config (repeatable)")
     aud.add_argument("--variant", default="default")
-    aud.add_argument("--claims", default="data/claims.yaml")
+    aud.add_argument("--claim", help="print this one claim in full: its numbers, unit, note and cause")
+    aud.add_argument("--family", help="only this family's claims")
+    aud.add_argument("--verdict", help="only claims with this verdict or family verdict (e.g. 'not reproduced')")
+    aud.add_argument("--claims", default="data/claims.yaml", help="the claims file (data/claims.yaml)")
     aud.add_argument("--margins", default="data/margins.yaml", help="the relevance margins (data/margins.yaml)")
     aud.set_defaults(func=_cmd_audit)
     return parser

@@ -188,3 +188,53 @@ def test_the_schema_is_package_data():
     assert shipped.is_file()
     in_repo = hp.REPO / "workflow/schemas/config.schema.yaml"
     assert yaml.safe_load(shipped.read_text()) == yaml.safe_load(in_repo.read_text())
+
+
+def _fresh_clone(tmp_path: Path) -> Path:
+    """A folder as a fresh clone has it for the audit: the config, the claims and the committed claims audit, no
+    results."""
+    for rel in ("config/config.yaml", "data/claims.yaml", "data/margins.yaml", cli.COMMITTED_AUDIT):
+        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(hp.REPO / rel, tmp_path / rel)
+    return tmp_path
+
+
+def test_audit_of_one_claim_in_a_fresh_clone_reads_the_committed_audit(pdnstudy, tmp_path):
+    """`--claim ID` prints that claim's row (its note, unit and cause) from the committed claims audit when the
+    folder has no results; `--claim` is never read as `--claims` (no abbreviations)."""
+    import pandas as pd
+
+    root = _fresh_clone(tmp_path)
+    row = pd.read_csv(root / cli.COMMITTED_AUDIT).set_index("claim_id").loc["reg_L2_PD_pct"]
+    proc = pdnstudy("audit", "--claim", "reg_L2_PD_pct", cwd=root)
+    assert proc.returncode == 0, proc.stderr
+    assert "committed reports/claims_audit.csv" in proc.stdout.splitlines()[0]
+    assert f"unit: {row['unit']}" in proc.stdout and f"verdict: {row['verdict']}" in proc.stdout
+    assert f"note: {row['note']}" in proc.stdout and f"cause: {row['cause']}" in proc.stdout
+    assert_user_error(pdnstudy("audit", "--claim", "reg_L2_PD", cwd=root), "unknown claim 'reg_L2_PD'",
+                      "reg_L2_PD_pct")
+    assert_user_error(pdnstudy("audit", "--clai", "reg_L2_PD_pct", cwd=root), "unrecognized arguments")
+
+
+def test_audit_filters_by_family_and_verdict(pdnstudy, tmp_path):
+    import pandas as pd
+
+    root = _fresh_clone(tmp_path)
+    audit = pd.read_csv(root / cli.COMMITTED_AUDIT)
+    proc = pdnstudy("audit", "--verdict", "not reproduced", cwd=root)
+    assert proc.returncode == 0, proc.stderr
+    expected = audit[(audit["verdict"] == "not reproduced") | (audit["family_verdict"] == "not reproduced")]
+    shown = [line.split()[0] for line in proc.stdout.splitlines()[2:-1]]
+    assert shown == list(expected["claim_id"]) and proc.stdout.splitlines()[-1] == \
+        f"{len(expected)} of {len(audit)} claims shown"
+    family = audit["family"].iloc[0]
+    proc = pdnstudy("audit", "--family", family, cwd=root)
+    assert [line.split()[0] for line in proc.stdout.splitlines()[2:-1]] == \
+        list(audit.loc[audit["family"] == family, "claim_id"])
+    assert_user_error(pdnstudy("audit", "--verdict", "fine", cwd=root), "unknown verdict 'fine'", "reproduced")
+
+
+@pytest.mark.parametrize("name", ["PD", "Tanh", "PDN", "pdn"])
+def test_controller_names_are_case_insensitive(name):
+    assert cli.build_parser().parse_args(["simulate", "--controller", name, "--setpoint", "0", "0"]).controller == \
+        name.lower()
