@@ -54,6 +54,7 @@ onstart:
     _dirty = " (with uncommitted changes)" if _git("status", "--porcelain", "--untracked-files=no") else ""
     logger.info(f"pdnstudy: code commit {_git('rev-parse', 'HEAD') or 'unknown'}{_dirty}; "
                 f"config hash {CONFIG_HASH}; variant -> stage keys in {write_variant_table()}")
+    logger.info(plan_line())
 
 
 rule all:

@@ -43,3 +43,22 @@ def test_conda_env_installs_from_the_lock():
     assert "-r ../../requirements/lock.txt" in pip
     python = next(d for d in env["dependencies"] if isinstance(d, str) and d.startswith("python"))
     assert python.startswith("python=3.11")  # the lock was made with Python 3.11
+
+
+def test_the_runtime_lock_is_the_lock_without_the_test_only_packages():
+    """requirements/lock-runtime.txt (tools/runtime_lock.py) pins what the pipeline needs at the lock's versions:
+    every runtime dependency of pyproject.toml, none of the test extra's own packages."""
+    runtime = {}
+    for line in (REPO / "requirements/lock-runtime.txt").read_text().splitlines():
+        if line.strip() and not line.startswith("#"):
+            name, _, version = line.partition("==")
+            runtime[canonicalize_name(name)] = version
+    pins = _lock()
+    assert runtime and all(pins.get(n) == v for n, v in runtime.items()), "a runtime pin differs from the lock's"
+    project = tomllib.loads((REPO / "pyproject.toml").read_text())["project"]
+    own = canonicalize_name(project["name"])
+    needed = [Requirement(r) for r in (*project["dependencies"], *project["optional-dependencies"]["workflow"])]
+    assert {canonicalize_name(r.name) for r in needed} - {own} <= set(runtime)
+    test_only = {canonicalize_name(Requirement(r).name) for r in project["optional-dependencies"]["test"]} - \
+        {canonicalize_name(r.name) for r in needed} - {own}
+    assert test_only and not test_only & set(runtime), sorted(test_only & set(runtime))

@@ -233,3 +233,19 @@ def run_stage(name, input, output, params, wildcards, log, rule, conda_env=None,
 
     workers = worker_count(workflow.cores, workflow.is_main_process and workflow.local_exec)
     run(name, input, output, params, wildcards, log, rule, workers, conda_env, conda_base_path)
+
+
+def plan_line():
+    """The run's opening line: what the study holds (its stages' keys, fixed at parse time: the step total never
+    grows during a run) and how long it took from nothing on this machine (benchmarks/measured.json, when it was
+    measured for this config)."""
+    measured = Path(ROOT, "benchmarks/measured.json")
+    m = json.loads(measured.read_text()) if measured.is_file() else {}
+    took = m.get("full_s" if READINGS_ON else "default_s")
+    when = (f"from nothing it took {took / 60:.0f} min on {m['cores']} cores (benchmarks/measured.json, "
+            f"{m['date']}); a rerun redoes only what changed" if took and m.get("config_hash") == CONFIG_HASH
+            else "no time measured for this config (benchmarks/bench_study.py)")
+    readings = f" and {len(READING_ROWS)} readings of the reading space" if READINGS_ON else " alone"
+    return (f"pdnstudy: the default reading{readings}: {len(BY_KEY['calibration_sweep'])} calibration sweeps, "
+            f"{len(BY_KEY['montecarlo'])} Monte Carlo runs, {len(BY_KEY['statistics'])} statistics, "
+            f"{len(BY_KEY['audit'])} audits in {len(SINGLE_AUDITS) + len(AUDIT_BATCHES)} jobs (audit.smk); {when}")
