@@ -5,10 +5,11 @@ Run on demand (not collected by pytest):
     python benchmarks/bench_scheduler.py            # 1200 jobs
     python benchmarks/bench_scheduler.py --jobs 400
 
-A temporary workflow of ``--jobs`` trivial ``run:`` jobs (in threads, as the default profile runs them) (each writes one small file) in groups of 40 that feed a
-gather each, then one target, runs from nothing with ``--cores 2`` under each scheduler, interleaved (best of
-``--repeats``). The jobs do no work, so the wall time is Snakemake's: DAG, scheduling passes, job bookkeeping.
-The study's DAG has the same shape (many small keyed jobs, their gathers): ``profiles/default`` ships the faster.
+A temporary workflow of ``--jobs`` trivial ``run:`` jobs (in threads, as the default profile runs them; each writes
+one small file) in groups of 40 that feed a gather each, then one target, runs from nothing with ``--cores 2`` under
+each scheduler, interleaved (best of ``--repeats``). The jobs do no work, so the wall time is Snakemake's: DAG,
+scheduling passes, job bookkeeping. The study's DAG has the same shape (many small keyed jobs, their gathers):
+``profiles/default`` ships the faster.
 
 The last line printed is machine-readable: ``RESULT jobs=<int> ilp_ms_per_job=<float> greedy_ms_per_job=<float>``
 """

@@ -13,8 +13,9 @@ committed-report files are compared with the repository's (``reports_identical``
 
 Per rule, for each run: the jobs Snakemake finished (its log), the wall and CPU seconds of their bodies and the
 trajectory-steps they simulated (each job's ``job done in`` log line, ``pdnstudy_workflow.job``; a rule whose jobs
-have no such line is timed from its log's first to last line). Snakemake's own CPU is the run's CPU (every process)
-less the job bodies' CPU: scheduling, DAG updates, process start-up and imports.
+have no such line is timed from its log's first to last line). Snakemake's own CPU (its main process, threads included)
+is sampled from /proc while it runs: scheduling, DAG updates, job bookkeeping (the job bodies run in worker
+processes, the ``job done in`` lines).
 
 The floor: the trajectory-steps the full run simulated (``steps_G``, billions), at the simulator's throughput measured
 here in this process (the Monte Carlo workload of ``bench_simulator.py``: 600 trajectories, 3 s), on N cores
@@ -33,6 +34,7 @@ import argparse
 import collections
 import datetime
 import filecmp
+import os
 import re
 import resource
 import shutil
@@ -139,15 +141,31 @@ def _children_cpu_s() -> float:
     return ru.ru_utime + ru.ru_stime
 
 
-def run(root: Path, configfiles: list[Path], cores: int) -> tuple[float, float]:
-    """Wall time and CPU time (user + system, every process of the run) of ``snakemake`` from nothing."""
+def _own_cpu_s(pid: int) -> float | None:
+    """User + system CPU seconds of process ``pid`` itself, its threads included, its children not (/proc)."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return None
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def run(root: Path, configfiles: list[Path], cores: int) -> tuple[float, float, float]:
+    """Wall time, CPU time of every process of the run (user + system; the job bodies' worker processes are the
+    forkserver's children, which Snakemake does not reap, so they are added from the job logs) and the CPU of
+    Snakemake's own process (its scheduling, DAG and job bookkeeping; sampled from /proc until it ends)."""
     args = [sys.executable, "-m", "snakemake", "--cores", str(cores), "--configfile", *map(str, configfiles)]
     t0, c0 = time.perf_counter(), _children_cpu_s()
-    proc = subprocess.run(args, cwd=root, capture_output=True, text=True)
+    with open(root / "snakemake.out", "w") as out:
+        proc = subprocess.Popen(args, cwd=root, stdout=out, stderr=subprocess.STDOUT)
+        own = 0.0
+        while proc.poll() is None:
+            own = _own_cpu_s(proc.pid) or own
+            time.sleep(0.5)
     wall, cpu = time.perf_counter() - t0, _children_cpu_s() - c0
     if proc.returncode:
-        sys.exit(f"bench_study: snakemake failed in {root}:\n{proc.stderr[-3000:]}")
-    return wall, cpu
+        sys.exit(f"bench_study: snakemake failed in {root}:\n{(root / 'snakemake.out').read_text()[-3000:]}")
+    return wall, cpu, own
 
 
 def simulator_rate() -> float:
@@ -167,17 +185,17 @@ def reports_identical(root: Path) -> bool:
                for p in committed)
 
 
-def summary(name: str, wall: float, cpu: float, rows: list[dict], cores: int) -> None:
-    body_cpu = sum(r["body_cpu_s"] for r in rows)
-    print(f"{name}: {wall:.1f} s wall, {cpu:.0f} CPU-s in all ({cores} cores, {cpu / wall:.2f} busy); job bodies "
-          f"{sum(r['body_s'] for r in rows):.0f} s wall, {body_cpu:.0f} CPU-s; Snakemake and start-up "
-          f"{cpu - body_cpu:.0f} CPU-s; {sum(r['jobs'] for r in rows)} jobs")
+def summary(name: str, wall: float, own_cpu: float, rows: list[dict], cores: int) -> None:
+    body_wall, body_cpu = sum(r["body_s"] for r in rows), sum(r["body_cpu_s"] for r in rows)
+    print(f"{name}: {wall:.1f} s wall on {cores} cores, {sum(r['jobs'] for r in rows)} jobs; job bodies "
+          f"{body_wall:.0f} s wall ({body_wall / wall / cores:.0%} of the cores' time), {body_cpu:.0f} CPU-s; "
+          f"Snakemake's own process {own_cpu:.0f} CPU-s ({own_cpu / wall:.2f} of a core)")
 
 
 MEASURED = REPO / "benchmarks/measured.json"
 
 
-def record(result: dict, cfg: dict, cores: int, reports_same) -> None:
+def record(result: dict, cfg: dict, cores: int) -> None:
     """``benchmarks/measured.json``: the RESULT, the config hash it holds for, the commit, the date and the cores."""
     import json
 
@@ -185,8 +203,9 @@ def record(result: dict, cfg: dict, cores: int, reports_same) -> None:
 
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO, capture_output=True,
                             text=True).stdout.strip()
-    MEASURED.write_text(json.dumps({**result, "config_hash": config_hash(cfg), "cores": cores, "commit": commit,
-                                    "date": datetime.date.today().isoformat(), "reports_identical": reports_same},
+    old = json.loads(MEASURED.read_text()) if MEASURED.is_file() else {}  # bench_install.py's numbers stay
+    MEASURED.write_text(json.dumps({**old, **result, "config_hash": config_hash(cfg), "cores": cores, "commit": commit,
+                                    "date": datetime.date.today().isoformat()},
                                    indent=1) + "\n")
     print(f"recorded in {MEASURED}")
 
@@ -214,16 +233,16 @@ def main() -> None:
     try:
         print(f"bench_study: the default reading alone, from nothing, in {tmp}/default", flush=True)
         default_root = copy_project(tmp / "default")
-        default_wall, default_cpu = run(default_root, [*files[1:], alone], a.cores)
+        default_wall, _, default_own = run(default_root, [*files[1:], alone], a.cores)
         print(f"bench_study: the whole study, from nothing, in {tmp}/full", flush=True)
         root = copy_project(tmp / "full")
-        wall, cpu = run(root, files[1:], a.cores)
+        wall, _, own = run(root, files[1:], a.cores)
         runs = {"default": stage_breakdown(default_root), "full": stage_breakdown(root)}
         for name, rows in runs.items():
             print_breakdown(name, rows)
         write_breakdown(REPO / "benchmarks/results/bench_study.csv", runs)
-        summary("default alone", default_wall, default_cpu, runs["default"], a.cores)
-        summary("whole study", wall, cpu, runs["full"], a.cores)
+        summary("default alone", default_wall, default_own, runs["default"], a.cores)
+        summary("whole study", wall, own, runs["full"], a.cores)
         rows = design_rows(cfg, load_space(REPO / "data/readings.yaml", cfg["readings"]["axes"]))
         print(f"design: {len(rows)} readings ({sum(r['role'] == 'grid' for r in rows)} on the factor grid)")
         same = reports_identical(root) if not a.configfile and not a.set else None
@@ -238,7 +257,7 @@ def main() -> None:
                   "floor_s": round(floor, 1)}
         print("RESULT " + " ".join(f"{k}={v}" for k, v in result.items()))
         if a.record:
-            record(result, cfg, a.cores, same)
+            record(result, cfg, a.cores)
     finally:
         if not a.keep:
             shutil.rmtree(tmp, ignore_errors=True)
