@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 CHROMIUM = ("chromium", "chromium-browser", "google-chrome")
-WINDOW = (1280, 900)
+WINDOW = (1400, 900)  # a reviewer's laptop
 LOAD_TIMEOUT_S = 60
 SETTLE_S = 1.0
 
@@ -44,6 +44,7 @@ class PageView:
     title: str = ""
     text: str = ""
     images: list[int] = field(default_factory=list)  # natural widths of the page's loaded images at the end
+    shown: list[int] = field(default_factory=list)  # the widths they are displayed at, in CSS pixels
 
     def errors(self) -> list[str]:
         """Console messages of level SEVERE (uncaught exceptions, failed loads)."""
@@ -101,10 +102,17 @@ def view_page(path: Path, clicks: Sequence[str] = (), show: str | None = None) -
             view.text = driver.find_element(By.TAG_NAME, "body").text
         view.images = driver.execute_script(
             "return Array.from(document.images).filter(i => i.complete).map(i => i.naturalWidth)")
+        view.shown = driver.execute_script("return Array.from(document.images).filter(i => i.complete)"
+                                           ".map(i => Math.round(i.getBoundingClientRect().width))")
         view.console = driver.get_log("browser")
         return view
     finally:
         driver.quit()
+
+
+def first_text(path: Path) -> str:
+    """The text of the page's first view (before any click), as the browser renders it."""
+    return view_page(path).text
 
 
 def _xpath_literal(s: str) -> str:

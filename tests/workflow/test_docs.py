@@ -140,3 +140,21 @@ def test_the_stage_table_check_can_fail():
     row = _stage_table(text)["workspace"]
     assert set().union(*(_expand(s) for s in CODE_SPAN.findall(row["reads from the config"]))) == {
         "workspace", "plant.l_m", "plant.x"}
+
+
+def test_the_readme_quotes_its_times_and_sizes_from_the_benchmarks():
+    """The quick start's times and sizes are benchmarks/measured.json's (bench_study.py --record, bench_install.py
+    --record), rounded as written: a new measurement that is not copied into the README fails here."""
+    import json
+
+    m = json.loads((REPO / "benchmarks/measured.json").read_text())
+    i = m["install"]
+    quick = (REPO / "README.md").read_text().split("### Common tasks")[0]
+    text = " ".join(quick.split())
+    for quoted in (f"**{round(m['full_s'] / 60)} min on {m['cores']} cores**",
+                   f"default reading alone {round(m['default_s'] / 60)} min",
+                   f"~{round(i['runtime_mb'], -1):.0f} MB, ~{max(1, round(i['runtime_s'] / 60))} min to install",
+                   f"~{i['test_mb'] / 1024:.1f} GB"):
+        assert quoted in text, f"the README's quick start does not say {quoted!r} (benchmarks/measured.json)"
+    pins = [ln for ln in (REPO / "requirements/lock-runtime.txt").read_text().splitlines() if "==" in ln]
+    assert f"the {len(pins)} packages the pipeline needs" in text

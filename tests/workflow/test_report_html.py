@@ -87,6 +87,24 @@ def test_the_report_renders_in_a_browser_without_errors(browser, html_report, tm
     assert "Results" in view.text and spec.category in view.text
 
 
+def test_the_landing_page_answers_and_a_figure_is_shown_readable(browser, html_report, completed_run, tmp_path):
+    """At 1400 px, the report's first view carries the headline's three sentences and its verdict table (the same
+    counts as reports/README.md), and a figure opened from its category is shown at least 600 px wide."""
+    from pdnstudy.io import read_csv
+    from pdnstudy.report.headline import verdict_rows
+
+    spec = FIGURES[DASHBOARD]
+    view = hb.view_page(html_report, clicks=["Results", spec.category], show=DASHBOARD)
+    (tmp_path / "first.png").write_bytes(view.screenshots["first"])
+    first = hb.first_text(html_report)
+    for start in ("What was re-run.", "What holds.", "What does not, and why."):
+        assert start in first, f"{start!r} is not on the landing page ({tmp_path}/first.png)"
+    rows = verdict_rows(read_csv(completed_run / hp.TEST_REPORTS / "claims_audit.csv"))
+    assert " ".join(rows[0]) in " ".join(first.split()), "the verdict table's header is not on the landing page"
+    assert " ".join(rows[-1]) in " ".join(first.split()), "the verdict table's total row is not on the landing page"
+    assert max(view.shown, default=0) >= 600, f"the figure is shown at {view.shown} px"
+
+
 def test_every_link_of_every_report_page_resolves_to_a_file_the_run_wrote(completed_run):
     from test_docs import LINK
 

@@ -3,6 +3,7 @@ import shutil
 
 from pdnstudy.plots.figures import READING_FIGURE_NAMES as READING_FIGURES
 from pdnstudy.readings.tables import PUBLISHED_TABLES as READING_TABLES
+from pdnstudy.report.table_rows import TABLE_ROWS
 
 
 READINGS_OUT = f"results/readings/{READINGS_KEY}"
@@ -37,7 +38,14 @@ rule readings:
     input:
         **{name: f"{READINGS_OUT}/{path}" for name, path in READING_FILES.items()},
     output:
-        **{name: f"{REPORTS}/{path}" for name, path in READING_FILES.items()},
+        # in the HTML report's "Reading space" category: each table labelled with what a row is, each figure captioned
+        **{name: report(f"{REPORTS}/{path}", category="Reading space", caption="../report/table.rst",
+                        labels={"table": name, "a row": TABLE_ROWS[name]})
+           for name, path in READING_FILES.items() if name in READING_TABLES},
+        **{name: report(f"{REPORTS}/{path}", category="Reading space", caption=f"../report/{name}.rst",
+                        labels={"figure": name})
+           for name, path in READING_FILES.items() if name in READING_FIGURES},
+        **{name: f"{REPORTS}/{path}" for name, path in READING_FILES.items() if name.endswith("_pdf")},
     log:
         "logs/readings.log",
     run:

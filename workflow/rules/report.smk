@@ -2,6 +2,7 @@
 # reports_dir (reports/ for the default config). They show the default variant's results.
 from pdnstudy.audit.causes import stand_in_axes  # the reading-space axes that vary a stand-in input
 from pdnstudy.readings.page import PAGE_TABLES  # the reading-space tables the report pages read
+from pdnstudy.report.table_rows import TABLE_ROWS  # what a row of each published table is (the HTML report's label)
 
 TABLE_SOURCES = {
     **table_paths(KEY),  # the default's result tables (pdnstudy_workflow.registry.TABLES, in the report's order)
@@ -32,7 +33,8 @@ rule tables:
         cfg=snapshot("plant", "definitions"),
         lib=lib("publish_tables"),
     output:
-        **{f"{t}_csv": report(f"{REPORTS}/tables/{t}.csv", category="Tables", labels={"table": t}) for t in TABLES},
+        **{f"{t}_csv": report(f"{REPORTS}/tables/{t}.csv", category="Tables", caption="../report/table.rst",
+                              labels={"table": t, "a row": TABLE_ROWS[t]}) for t in TABLES},
         **{f"{t}_md": f"{REPORTS}/tables/{t}.md" for t in TABLES},
         audit_csv=report(f"{REPORTS}/claims_audit.csv", category="Claims audit", caption="../report/claims_audit.rst"),
         audit_md=f"{REPORTS}/claims_audit.md",

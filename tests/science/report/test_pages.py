@@ -538,3 +538,14 @@ def test_the_audit_page_shows_sizes_beside_verdicts():
     assert "| claim | paper | ours | unit | Δ % | margin % | verdict | cause |" in page
     assert "| reg_L2_PD | 30.1 | 36.6 | u | +21.6 | ±5 | partly |  |" in page
     assert "nan" not in page.split("## What could not be reproduced")[0]
+
+
+def test_every_published_table_says_what_a_row_is():
+    """The HTML report labels each table with what a row is (pdnstudy.report.table_rows): every table the reports
+    publish has an entry, and no entry names a table that is not published."""
+    from helpers_pipeline import REPO
+    from pdnstudy.report.table_rows import TABLE_ROWS
+
+    published = {p.stem for p in (REPO / "reports/tables").glob("*.csv")}
+    assert published == set(TABLE_ROWS), (sorted(published - set(TABLE_ROWS)), sorted(set(TABLE_ROWS) - published))
+    assert all(len(text) > 20 and text.startswith("one ") for text in TABLE_ROWS.values())
