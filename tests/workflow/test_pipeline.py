@@ -320,8 +320,8 @@ def _readings_axes(tmp_path, *axes):
 def test_a_reading_sharing_the_default_calibration_runs_no_calibration_job(completed, tmp_path):
     """A new axis of the Monte Carlo only: its readings run the Monte Carlo and after, never the calibration."""
     plan = dry_run(completed, "--configfile", TEST_CONFIG, str(_readings_axes(tmp_path, "mc_distribution")))
-    assert {"montecarlo_chunk", "statistics", "audit", "readings_tables"} <= plan.rules, \
-        plan.jobs
+    assert {"montecarlo_chunk", "statistics", "readings_tables"} <= plan.rules, plan.jobs
+    assert any(r.startswith("audit_batch_") for r in plan.rules), plan.jobs  # the readings' audits, in batches
     assert plan.rules.isdisjoint({"workspace", "calibration_sweep_chunk", "calibration_sweep", "calibration", "rbf"}), \
         plan.jobs
 
@@ -492,7 +492,8 @@ def test_slurm_profile_declares_generic_resources(completed):
     # the default profile is found through the top-level link profiles -> workflow/profiles
     assert "Using profiles workflow/profiles/slurm and workflow specific profile profiles/default" in out
     blocks = {m.group(1): m.group(2)
-              for m in re.finditer(r"^rule (\w+):\n(.*?)(?:\n\n|\Z)", out, flags=re.DOTALL | re.MULTILINE)}
+              for m in re.finditer(r"^rule (\w+):\n(.*?)(?=\n\n|\n\[|\nrule |\nJob stats|\Z)", out,
+                                   flags=re.DOTALL | re.MULTILINE)}  # a job's block ends where the next begins
     assert "mem_mb=16000" in blocks["statistics"] and "runtime=120" in blocks["statistics"]
     assert "mem_mb=2000" in blocks["montecarlo_chunk"] and "threads=1" in blocks["montecarlo_chunk"]
     # the default workflow profile, applied too, must not override the cluster settings

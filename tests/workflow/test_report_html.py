@@ -25,7 +25,8 @@ DASHBOARD = "dashboard_verdicts"
 @pytest.fixture(scope="module")
 def html_report(completed_run, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("html") / "report.html"
-    hp.check(hp.snakemake(completed_run, "--configfile", hp.TEST_CONFIG, "--report", str(out)),
+    hp.check(hp.snakemake(completed_run, "--configfile", hp.TEST_CONFIG, "--report", str(out),
+                          "--report-stylesheet", "workflow/report/report.css"),  # as the README builds it
              "snakemake --report on the .test run")
     return out
 
@@ -93,16 +94,17 @@ def test_the_landing_page_answers_and_a_figure_is_shown_readable(browser, html_r
     from pdnstudy.io import read_csv
     from pdnstudy.report.headline import verdict_rows
 
-    spec = FIGURES[DASHBOARD]
-    view = hb.view_page(html_report, clicks=["Results", spec.category], show=DASHBOARD)
-    (tmp_path / "first.png").write_bytes(view.screenshots["first"])
+    figure = "fig03_regulation"  # a landscape figure (the dashboard is tall: its height bounds it)
+    view = hb.view_page(html_report, clicks=["Results", FIGURES[figure].category], show=figure)
+    for name, png in view.screenshots.items():
+        (tmp_path / f"{name}.png").write_bytes(png)
     first = hb.first_text(html_report)
     for start in ("What was re-run.", "What holds.", "What does not, and why."):
         assert start in first, f"{start!r} is not on the landing page ({tmp_path}/first.png)"
     rows = verdict_rows(read_csv(completed_run / hp.TEST_REPORTS / "claims_audit.csv"))
     assert " ".join(rows[0]) in " ".join(first.split()), "the verdict table's header is not on the landing page"
     assert " ".join(rows[-1]) in " ".join(first.split()), "the verdict table's total row is not on the landing page"
-    assert max(view.shown, default=0) >= 600, f"the figure is shown at {view.shown} px"
+    assert max(view.shown, default=0) >= 600, f"{figure} is shown at {view.shown} px ({tmp_path}/clicked.png)"
 
 
 def test_every_link_of_every_report_page_resolves_to_a_file_the_run_wrote(completed_run):

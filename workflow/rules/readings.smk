@@ -40,10 +40,10 @@ rule readings:
     output:
         # in the HTML report's "Reading space" category: each table labelled with what a row is, each figure captioned
         **{name: report(f"{REPORTS}/{path}", category="Reading space", caption="../report/table.rst",
-                        labels={"table": name, "a row": TABLE_ROWS[name]})
+                        labels={"table": name, "a row": TABLE_ROWS.get(name, "see docs/reading_space.md")})
            for name, path in READING_FILES.items() if name in READING_TABLES},
         **{name: report(f"{REPORTS}/{path}", category="Reading space", caption=f"../report/{name}.rst",
-                        labels={"figure": name})
+                        labels={"reading-space figure": name})
            for name, path in READING_FILES.items() if name in READING_FIGURES},
         **{name: f"{REPORTS}/{path}" for name, path in READING_FILES.items() if name.endswith("_pdf")},
     log:

@@ -34,7 +34,7 @@ rule tables:
         lib=lib("publish_tables"),
     output:
         **{f"{t}_csv": report(f"{REPORTS}/tables/{t}.csv", category="Tables", caption="../report/table.rst",
-                              labels={"table": t, "a row": TABLE_ROWS[t]}) for t in TABLES},
+                              labels={"table": t, "a row": TABLE_ROWS.get(t, "see docs/architecture.md")}) for t in TABLES},
         **{f"{t}_md": f"{REPORTS}/tables/{t}.md" for t in TABLES},
         audit_csv=report(f"{REPORTS}/claims_audit.csv", category="Claims audit", caption="../report/claims_audit.rst"),
         audit_md=f"{REPORTS}/claims_audit.md",
