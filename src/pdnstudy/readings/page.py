@@ -88,8 +88,9 @@ def headline_lines(tables: Mapping[str, pd.DataFrame]) -> list[str]:
     checks = ", ".join(f"`{x.check}` {_num(x.predicted_lo, '{:.4g}')} to {_num(x.predicted_hi, '{:.4g}')} against "
                        f"{_num(x.paper, '{:.4g}')} ({'inside' if x.inside else 'outside'})"
                        for x in chk.itertuples(index=False))
-    return [f"Across the readings of what the paper leaves open, {c['admissible']} of {len(r)} readings are "
-            f"admissible. The paper's printed numbers identify {len(ident)} axes "
+    n_plausible = int((r["role"] != "misreport").sum())  # the denominator of readings.md's admissible count
+    return [f"Across the readings of what the paper leaves open, {c['admissible']} of {n_plausible} plausible "
+            f"readings are admissible. The paper's printed numbers identify {len(ident)} axes "
             f"({', '.join(f'`{a}`' for a in ident) or 'none'}); they pin {pinned}. With PDN's pinned gains instead "
             f"of the stand-in network the regulation predicts {checks or 'nothing'}. Under the posterior without "
             f"each claim's own family, {len(up)} claims the default does not reproduce are more likely reproduced "
