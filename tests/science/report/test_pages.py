@@ -378,7 +378,9 @@ def test_render_places_the_reading_space_on_its_own_page():
     assert "Not run for this report" in RP.render_pages(**render_inputs())["readings.md"]  # without the tables
     # the headline's lines: admissible readings, the identified axes, the latents, the checks, the overturned
     head = pages["README.md"]
-    assert "4 of 5 readings are admissible" in head
+    plausible = int((t["readings"]["role"] != "misreport").sum())
+    phrase = f"4 of {plausible} plausible readings are admissible"
+    assert phrase in head and phrase in pages["readings.md"]  # one denominator on both pages
     assert "identify 1 axes (`x1`)" in head and "torque_instant_ms 0.75 ms (90 % 0.7 to 0.8)" in head
     assert "`trk_c` 1 to 2 against 1.5 (inside)" in head
     assert "1 claims the default does not reproduce are more likely reproduced than not (`trk_b`)" in head
