@@ -248,7 +248,8 @@ def _fill(template: str, settings: dict) -> str:
 
 # The report's pages (file names under the reports folder): the headline first, then the details.
 PAGES = {"README.md": "the headline", "audit.md": "every claim by experiment, and what could not be reproduced",
-         "figures.md": "each paper figure beside ours, with the claims it shows",
+         "figures.md": "each of the paper's figures as we drew it (the paper's numbers marked where it prints "
+                       "them), with the claims it shows",
          "sensitivity.md": "the verdicts under each alternative analysis choice",
          "readings.md": "the verdicts across the readings of what the paper leaves open",
          GLOSSARY_PAGE: "the terms these pages use"}
@@ -420,7 +421,7 @@ def audit_page(audit: pd.DataFrame, settings: dict) -> list[str]:
 
 def figures_page(*, audit, regulation, tracking, rbf_fit, figures, tables, settings) -> list[str]:
     """Each paper figure as we drew it, with the numbers and the claims beside it, then the tables."""
-    lines = ["# Figures, with our numbers beside the paper's", "", *_nav("figures.md")]
+    lines = ["# Figures, as we drew them (the paper's numbers marked where it prints them)", "", *_nav("figures.md")]
     pdn = regulation.set_index("controller")
     for fig in figures:
         lines += [f"## {_fill(FIGURE_TITLES.get(fig, fig), settings)}", "", f"![{fig}](figures/{fig}.png)", ""]
