@@ -34,11 +34,13 @@ def table_drift(committed: pd.DataFrame, new: pd.DataFrame) -> dict:
                if pd.api.types.is_numeric_dtype(committed[c]) and pd.api.types.is_numeric_dtype(new[c])]
     a = committed[numeric].to_numpy(float)
     b = new[numeric].to_numpy(float)
-    both_nan = np.isnan(a) & np.isnan(b)
-    diff = np.where(both_nan, 0.0, np.abs(a - b))
+    same = (np.isnan(a) & np.isnan(b)) | (a == b)  # equal infinities too (inf - inf is NaN, not 0)
+    with np.errstate(invalid="ignore"):
+        diff = np.where(same, 0.0, np.abs(a - b))
     diff = np.where(np.isnan(diff), np.inf, diff)  # a value appeared or vanished
     scale = np.abs(a)
-    rel = np.divide(diff, scale, out=np.zeros_like(diff), where=scale > 0)
+    with np.errstate(invalid="ignore"):
+        rel = np.divide(diff, scale, out=np.zeros_like(diff), where=(scale > 0) & np.isfinite(scale))
     others = [c for c in committed.columns if c not in numeric]
     other = int((_text(committed[others]) != _text(new[others])).sum())
     max_abs = float(diff.max()) if diff.size else 0.0

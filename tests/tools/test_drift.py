@@ -53,3 +53,11 @@ def test_main_prints_a_summary_and_refuses_a_missing_folder(tmp_path, capsys):
     assert "drift: 1 of 1 tables identical" in capsys.readouterr().out
     assert drift.main(["--committed", str(tmp_path / "a"), "--new", str(tmp_path / "nope")]) == 2
     assert "nope: no such folder" in capsys.readouterr().err
+
+
+def test_equal_infinities_are_no_drift_and_a_sign_flip_is():
+    """inf in both tables (a CI bound of a degenerate paired difference) is the same value; -inf against inf is not."""
+    committed = pd.DataFrame({"x": [np.inf, -np.inf, 1.0]})
+    assert drift.table_drift(committed, committed.copy())["status"] == "identical"
+    flipped = pd.DataFrame({"x": [np.inf, np.inf, 1.0]})
+    assert drift.table_drift(committed, flipped)["max_abs_diff"] == np.inf
