@@ -199,12 +199,12 @@ def record(result: dict, cfg: dict, cores: int) -> None:
     """``benchmarks/measured.json``: the RESULT, the config hash it holds for, the commit, the date and the cores."""
     import json
 
-    from pdnstudy.config import config_hash
+    from pdnstudy_workflow.measured import study_hash
 
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO, capture_output=True,
                             text=True).stdout.strip()
     old = json.loads(MEASURED.read_text()) if MEASURED.is_file() else {}  # bench_install.py's numbers stay
-    MEASURED.write_text(json.dumps({**old, **result, "config_hash": config_hash(cfg), "cores": cores, "commit": commit,
+    MEASURED.write_text(json.dumps({**old, **result, "study_hash": study_hash(cfg), "cores": cores, "commit": commit,
                                     "date": datetime.date.today().isoformat()},
                                    indent=1) + "\n")
     print(f"recorded in {MEASURED}")

@@ -148,7 +148,9 @@ def _audit_table(args):
     if audit is not None:
         return audit, f"computed from the results under {root / 'results'}"
     committed = root / COMMITTED_AUDIT
-    if args.variant == "default" and not args.configfile and committed.is_file():
+    asked_default = (args.variant == "default" and not args.configfile and args.config == DEFAULT_CONFIG
+                     and args.claims == "data/claims.yaml" and args.margins == "data/margins.yaml")
+    if asked_default and committed.is_file():  # the committed audit is the default config's, with its claims
         return read_csv(committed), f"read from the committed {COMMITTED_AUDIT} (no results in this folder)"
     raise UserError(f"no results to audit ({len(missing)} table(s) missing, e.g. {missing[0]}); "
                     "run `snakemake --cores 2` with this config first")

@@ -39,6 +39,8 @@ def audit_batches(records: dict[str, dict], size: int) -> dict[str, list[str]]:
     ``workflow/rules/audit.smk``): keys that read the same statistics are together (a batch reads each table
     once), ordered by key; named ``<statistics key>_<n>``, so a reading added changes its own group's
     batches only."""
+    if size < 1:
+        raise ValueError(f"audit batch size must be >= 1, got {size}")
     groups: dict[str, list[str]] = {}
     for key in sorted(records):
         groups.setdefault(records[key]["inputs"]["statistics"], []).append(key)

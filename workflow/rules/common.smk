@@ -239,11 +239,11 @@ def plan_line():
     """The run's opening line: what the study holds (its stages' keys, fixed at parse time: the step total never
     grows during a run) and how long it took from nothing on this machine (benchmarks/measured.json, when it was
     measured for this config)."""
-    measured = Path(ROOT, "benchmarks/measured.json")
-    m = json.loads(measured.read_text()) if measured.is_file() else {}
-    took = m.get("full_s" if READINGS_ON else "default_s")
-    when = (f"from nothing it took {took / 60:.0f} min on {m['cores']} cores (benchmarks/measured.json, "
-            f"{m['date']}); a rerun redoes only what changed" if took and m.get("config_hash") == CONFIG_HASH
+    from pdnstudy_workflow.measured import measured_seconds
+
+    hit = measured_seconds(Path(ROOT, "benchmarks/measured.json"), config, READINGS_ON)
+    when = (f"from nothing it took {hit[0] / 60:.0f} min on {hit[1]['cores']} cores (benchmarks/measured.json, "
+            f"{hit[1]['date']}); a rerun redoes only what changed" if hit
             else "no time measured for this config (benchmarks/bench_study.py)")
     readings = f" and {len(READING_ROWS)} readings of the reading space" if READINGS_ON else " alone"
     return (f"pdnstudy: the default reading{readings}: {len(BY_KEY['calibration_sweep'])} calibration sweeps, "
