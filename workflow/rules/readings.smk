@@ -24,7 +24,7 @@ rule readings_tables:
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        f"logs/readings/{READINGS_KEY}.log",
+        f"logs/readings_tables/{READINGS_KEY}.log",
     script:
         "../scripts/readings.py"
 

@@ -66,7 +66,7 @@ rule figure:
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/figures/{figure}.log",
+        "logs/figure/{figure}.log",
     script:
         "../scripts/figures.py"
 
@@ -101,6 +101,6 @@ rule report_readme:
     conda:
         "../envs/pdnstudy.yaml"
     log:
-        "logs/report.log",
+        "logs/report_readme.log",
     script:
         "../scripts/report_readme.py"
