@@ -150,22 +150,22 @@ def _own_cpu_s(pid: int) -> float | None:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def run(root: Path, configfiles: list[Path], cores: int) -> tuple[float, float, float]:
-    """Wall time, CPU time of every process of the run (user + system; the job bodies' worker processes are the
-    forkserver's children, which Snakemake does not reap, so they are added from the job logs) and the CPU of
-    Snakemake's own process (its scheduling, DAG and job bookkeeping; sampled from /proc until it ends)."""
+def run(root: Path, configfiles: list[Path], cores: int) -> tuple[float, float]:
+    """Wall time and the CPU of Snakemake's own process (its scheduling, DAG and job bookkeeping; sampled from /proc
+    until it ends: the job bodies run in worker processes, the forkserver's children, which its rusage never sees;
+    their CPU is in the job logs)."""
     args = [sys.executable, "-m", "snakemake", "--cores", str(cores), "--configfile", *map(str, configfiles)]
-    t0, c0 = time.perf_counter(), _children_cpu_s()
+    t0 = time.perf_counter()
     with open(root / "snakemake.out", "w") as out:
         proc = subprocess.Popen(args, cwd=root, stdout=out, stderr=subprocess.STDOUT)
         own = 0.0
         while proc.poll() is None:
             own = _own_cpu_s(proc.pid) or own
             time.sleep(0.5)
-    wall, cpu = time.perf_counter() - t0, _children_cpu_s() - c0
+    wall = time.perf_counter() - t0
     if proc.returncode:
         sys.exit(f"bench_study: snakemake failed in {root}:\n{(root / 'snakemake.out').read_text()[-3000:]}")
-    return wall, cpu, own
+    return wall, own
 
 
 def simulator_rate() -> float:
@@ -233,10 +233,10 @@ def main() -> None:
     try:
         print(f"bench_study: the default reading alone, from nothing, in {tmp}/default", flush=True)
         default_root = copy_project(tmp / "default")
-        default_wall, _, default_own = run(default_root, [*files[1:], alone], a.cores)
+        default_wall, default_own = run(default_root, [*files[1:], alone], a.cores)
         print(f"bench_study: the whole study, from nothing, in {tmp}/full", flush=True)
         root = copy_project(tmp / "full")
-        wall, _, own = run(root, files[1:], a.cores)
+        wall, own = run(root, files[1:], a.cores)
         runs = {"default": stage_breakdown(default_root), "full": stage_breakdown(root)}
         for name, rows in runs.items():
             print_breakdown(name, rows)

@@ -104,14 +104,14 @@ COMMITTED_AUDIT = "reports/claims_audit.csv"
 
 
 def _computed_audit(args, root: Path):
-    """The audit of ``args.variant`` from this folder's results (as the audit stage computes it), or None when the
-    results are not there."""
-    from pdnstudy.audit import load_claims, load_margins, run_audit
-    from pdnstudy.audit.definitions import apply_definitions, claims_under
+    """The audit of ``args.variant`` from this folder's results, as the audit stage computes it
+    (``pdnstudy_workflow.stages.audit.audit_of``), or (None, the missing tables) when the results are not there."""
+    from pdnstudy.audit import load_claims, load_margins
     from pdnstudy.config import variant_config
     from pdnstudy.io import read_csv
     from pdnstudy_workflow.keys import stage_keys
     from pdnstudy_workflow.layout import audit_table_paths
+    from pdnstudy_workflow.stages.audit import audit_of
 
     cfg = checked_config(root / args.config, *args.configfile)
     try:
@@ -119,8 +119,7 @@ def _computed_audit(args, root: Path):
         keys = stage_keys(variant)
     except ConfigError as exc:
         raise UserError(str(exc)) from None
-    paths = {k: root / v for k, v in audit_table_paths(keys).items()}
-    missing = [str(p) for p in paths.values() if not p.is_file()]
+    missing = [str(root / p) for p in audit_table_paths(keys).values() if not (root / p).is_file()]
     if missing:
         return None, missing
     claims_path = root / args.claims
@@ -133,9 +132,8 @@ def _computed_audit(args, root: Path):
         margins = load_margins(margins_path)
     except ValueError as exc:
         raise UserError(str(exc)) from None
-    # the metric definitions the config names, as the audit stage reads them (pdnstudy.audit.definitions)
-    tables = apply_definitions({k: read_csv(p) for k, p in paths.items()}, variant["definitions"])
-    return run_audit(claims_under(load_claims(claims_path), variant["definitions"]), tables, margins), []
+    record = {"inputs": keys, "config": {"definitions": variant["definitions"]}}
+    return audit_of(record, lambda p: read_csv(root / p), load_claims(claims_path), margins), []
 
 
 def _audit_table(args):

@@ -16,6 +16,7 @@ from helpers_pipeline import TEST_CONFIG, summary_outputs
 from pdnstudy_workflow.layout import audit_batches, audit_table_paths, stage_path
 from pdnstudy_workflow.registry import STAGES
 from pdnstudy_workflow.stages import audit as audit_stage
+from pdnstudy_workflow.workers import Files  # what a job body reads of Snakemake's named lists
 
 RECORD_FIELDS = ("stage", "config", "inputs", "key")
 
@@ -63,9 +64,9 @@ def test_a_batch_writes_each_key_as_the_one_key_rule_does(completed_run, tmp_pat
     for p in outputs:
         Path(p).parent.mkdir(parents=True, exist_ok=True)
     repo_data = Path(audit_stage.__file__).parents[3] / "data"
-    job = SimpleNamespace(input=Inputs(inputs, claims=str(repo_data / "claims.yaml"),
-                                       margins=str(repo_data / "margins.yaml")),
-                          output=outputs, params=Params(records=records), rule="audit_batch_test",
+    named = {"claims": str(repo_data / "claims.yaml"), "margins": str(repo_data / "margins.yaml")}
+    job = SimpleNamespace(input=Files([*inputs, *named.values()], named), output=Files(outputs),
+                          params=Files([records], {"records": records}), rule="audit_batch_test",
                           logger=logging.getLogger("test_audit_batch"))
     audit_stage.run(job)
     for k in keys:
@@ -75,17 +76,6 @@ def test_a_batch_writes_each_key_as_the_one_key_rule_does(completed_run, tmp_pat
         assert new.pop("written_by") == "audit_batch_test"
         old.pop("written_by")
         assert new == old, k
-
-
-class Inputs(list):
-    def __init__(self, items, **named):
-        super().__init__([*items, *named.values()])
-        self.__dict__.update(named)
-
-
-class Params(dict):
-    def __getattr__(self, name):
-        return self[name]
 
 
 @pytest.mark.slow

@@ -39,7 +39,7 @@ def audit_markdown(df: pd.DataFrame) -> str:
     whole numbers, such as a section, without ".0")."""
     heads = [counts_line(df, k, bold=True) for k in KINDS]
     cols = [c for c in COLUMNS if c in df.columns]
-    return "\n\n".join(heads) + "\n\n" + markdown_table(df[cols].map(_cell), floatfmt="{:.6g}")
+    return "\n\n".join(heads) + "\n\n" + markdown_table(df[cols].map(_cell))
 
 
 def _cell(x):

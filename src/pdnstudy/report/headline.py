@@ -97,10 +97,6 @@ def landing_rst(audit: pd.DataFrame, what_ran: str) -> str:
     return "\n\n".join(sentences) + "\n\n" + "\n".join(table) + "\n"
 
 
-def _plural(n: int, one: str, many: str | None = None) -> str:
-    return f"{n} {one if n == 1 else (many or one + 's')}"
-
-
 def answer_sentences(audit: pd.DataFrame, what_ran: str) -> list[str]:
     """Three sentences: what was re-run, what holds, what does not and why (counted by cause)."""
     fams = result_families(audit)

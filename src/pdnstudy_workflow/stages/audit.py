@@ -43,7 +43,7 @@ def audit_of(record: dict, read, claims: list, margins: dict):
 def run(job) -> None:
     if "records" in job.params.keys():
         return run_batch(job)
-    cfg, log = start_job(job)
+    _, log = start_job(job)
     claims, margins = load_claims(job.input.claims), load_margins(job.input.margins)
     audit = audit_of(job.params.record, read_csv, claims, margins)
     write_csv(audit, job.output.audit)
